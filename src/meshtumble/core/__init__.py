@@ -1,0 +1,1 @@
+"""Pure numeric core: functions on numpy arrays in SI units. No I/O, no printing, no unit strings."""
