@@ -1,0 +1,70 @@
+"""The ``meshtumble`` command line: a thin layer over the stages.
+
+One module per subcommand, each with ``HELP``, ``add_args(parser)`` and ``run(args) -> int``.
+Heavy libraries (trimesh, scipy, matplotlib, rerun) are imported inside ``run`` so that
+``meshtumble --help`` stays fast.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import json
+import sys
+
+from .. import __version__
+from ..errors import MeshtumbleError
+
+#: subcommand name -> module under meshtumble.cli
+SUBCOMMANDS = {
+    "analyze": "analyze",
+    "simulate": "simulate",
+    "tumble": "tumble",
+    "replay": "replay",
+    "shape": "shape",
+    "materials": "materials",
+}
+
+
+def _load(name: str):
+    return importlib.import_module(f"{__name__}.{SUBCOMMANDS[name]}")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The full argument parser (imports each subcommand module, which are all light)."""
+    parser = argparse.ArgumentParser(
+        prog="meshtumble",
+        description="From a CAD part to its mass properties and its torque-free tumbling.",
+    )
+    parser.add_argument("--version", action="version", version=f"meshtumble {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for name in SUBCOMMANDS:
+        try:
+            module = _load(name)
+        except ModuleNotFoundError:  # a subcommand not built yet
+            continue
+        p = sub.add_parser(name, help=module.HELP, description=module.HELP)
+        module.add_args(p)
+        p.set_defaults(_run=module.run)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the command line with ``argv`` (default ``sys.argv[1:]``); return the exit code."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not hasattr(args, "_run"):
+        parser.print_help()
+        return 2
+    try:
+        return int(args._run(args) or 0)
+    except MeshtumbleError as exc:
+        message = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        if getattr(args, "json", False):
+            print(json.dumps({"error": message}))
+        else:
+            print(f"meshtumble: error: {message}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("meshtumble: interrupted", file=sys.stderr)
+        return 130
