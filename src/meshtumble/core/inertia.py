@@ -1,0 +1,145 @@
+"""Inertia tensors: parallel-axis shifts, principal frames and Inventor-style rotation angles.
+
+Tensor convention throughout: ``I = ∫ (|r|² E − r rᵀ) dm``, so ``Ixy = −∫ x y dm``.
+"""
+
+from __future__ import annotations
+
+from itertools import permutations, product
+
+import numpy as np
+
+#: relative gap below which two principal moments count as equal (axes then arbitrary in their plane)
+EQUAL_MOMENTS_RTOL = 1e-9
+
+
+def parallel_axis(inertia_centroid: np.ndarray, mass: float, point: np.ndarray) -> np.ndarray:
+    """Inertia tensor about a point, from the tensor about the centroid (Steiner's theorem).
+
+    Parameters
+    ----------
+    inertia_centroid : ndarray, shape (3, 3)
+        kg·m², about the centroid.
+    mass : float
+        kg.
+    point : ndarray, shape (3,)
+        Position of the centroid relative to the new reference point, m.
+
+    Returns
+    -------
+    ndarray, shape (3, 3)
+        kg·m², about the new point, same axes.
+    """
+    d = np.asarray(point, dtype=float)
+    return inertia_centroid + mass * (d @ d * np.eye(3) - np.outer(d, d))
+
+
+def _canonical_sign(axis: np.ndarray) -> np.ndarray:
+    """Flip ``axis`` so its largest-magnitude component is positive (a reproducible choice)."""
+    return axis if axis[np.argmax(np.abs(axis))] > 0 else -axis
+
+
+def principal_frame(inertia: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Principal moments (ascending) and a right-handed principal frame.
+
+    Parameters
+    ----------
+    inertia : ndarray, shape (3, 3)
+        Symmetric inertia tensor, kg·m².
+
+    Returns
+    -------
+    moments : ndarray, shape (3,)
+        Ascending, kg·m².
+    axes : ndarray, shape (3, 3)
+        Rows are unit principal axes in the tensor's coordinates, in the order of ``moments``;
+        ``det(axes) = +1``. Each axis points so that its largest component is positive, except
+        that the last one is reversed where needed to make the frame right-handed. Where moments
+        are equal, the axes in that eigenspace are chosen nearest the coordinate axes.
+    """
+    sym = 0.5 * (inertia + inertia.T)
+    moments, vectors = np.linalg.eigh(sym)
+    axes = vectors.T.copy()
+    scale = max(abs(moments[-1]), np.finfo(float).tiny)
+    gaps = np.diff(moments) / scale < EQUAL_MOMENTS_RTOL
+    if gaps.all():  # a sphere: every frame is principal
+        axes = np.eye(3)
+    elif gaps.any():  # two equal moments: pick the in-plane axis nearest a coordinate axis
+        pair = [0, 1] if gaps[0] else [1, 2]
+        single = 2 if gaps[0] else 0
+        projector = axes[pair].T @ axes[pair]
+        nearest = projector[np.argmax(np.einsum("ij,ij->j", projector, projector))]
+        first = nearest / np.linalg.norm(nearest)
+        axes[pair[0]] = first
+        axes[pair[1]] = np.cross(axes[single], first) if single == 2 else np.cross(first, axes[single])
+        if single == 2:
+            axes[pair[1]] = -axes[pair[1]]
+    axes = np.array([_canonical_sign(a) for a in axes])
+    if np.linalg.det(axes) < 0:
+        axes[2] = -axes[2]
+    return moments, axes
+
+
+def _proper_axis_relabellings() -> list[tuple[tuple[int, ...], np.ndarray]]:
+    """The 24 ways to relabel and re-sign three axes that keep a frame right-handed."""
+    out = []
+    for perm in permutations(range(3)):
+        for signs in product((1.0, -1.0), repeat=3):
+            matrix = np.zeros((3, 3))
+            matrix[range(3), perm] = signs
+            if np.linalg.det(matrix) > 0:
+                out.append((perm, np.array(signs)))
+    return out
+
+
+_RELABELLINGS = _proper_axis_relabellings()
+
+
+def inventor_principal(moments: np.ndarray, axes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Relabel a principal frame the way Inventor shows it: I1, I2, I3 nearest the x, y, z axes.
+
+    Of the 24 right-handed relabellings of the principal axes, the one whose rotation from the
+    part frame is smallest (largest trace) is chosen.
+
+    Parameters
+    ----------
+    moments : ndarray, shape (3,)
+        kg·m², in the order of ``axes``.
+    axes : ndarray, shape (3, 3)
+        Rows are unit principal axes, right-handed.
+
+    Returns
+    -------
+    moments : ndarray, shape (3,)
+        (I1, I2, I3), kg·m².
+    axes : ndarray, shape (3, 3)
+        Rows: the principal axes of I1, I2, I3; right-handed.
+    """
+    best = max(_RELABELLINGS, key=lambda ps: np.trace(ps[1][:, None] * axes[list(ps[0])]))
+    perm, signs = best
+    return moments[list(perm)], signs[:, None] * axes[list(perm)]
+
+
+def rotation_to_principal_deg(axes: np.ndarray) -> np.ndarray:
+    """Angles (Rx, Ry, Rz) in degrees of the rotation carrying the part axes onto ``axes``.
+
+    ``R = Rz(Rz)·Ry(Ry)·Rx(Rx)`` (rotate about x, then the fixed y, then the fixed z), whose
+    columns are the rows of ``axes``. At the gimbal lock (Ry = ±90°) Rx is set to 0.
+
+    Parameters
+    ----------
+    axes : ndarray, shape (3, 3)
+        Rows are the target unit axes in part coordinates, right-handed.
+
+    Returns
+    -------
+    ndarray, shape (3,)
+        Degrees; Rx, Rz in (−180, 180], Ry in [−90, 90].
+    """
+    r = np.asarray(axes, dtype=float).T
+    ry = np.arcsin(np.clip(-r[2, 0], -1.0, 1.0))
+    if np.hypot(r[2, 1], r[2, 2]) < 1e-12:
+        rx, rz = 0.0, np.arctan2(-r[0, 1], r[1, 1])
+    else:
+        rx, rz = np.arctan2(r[2, 1], r[2, 2]), np.arctan2(r[1, 0], r[0, 0])
+    return np.degrees([rx, ry, rz]) + 0.0  # + 0.0 turns −0.0 into 0.0
