@@ -1,0 +1,129 @@
+"""Material densities, with their sources, and parsing of ``--density`` values with units."""
+
+from __future__ import annotations
+
+import difflib
+import re
+from dataclasses import dataclass
+
+from .errors import MeshtumbleError
+
+
+@dataclass(frozen=True)
+class Material:
+    """A named homogeneous material.
+
+    Attributes
+    ----------
+    name : str
+        Display name.
+    density : float
+        kg/m³.
+    source : str
+        Where the density comes from.
+    aliases : tuple of str
+        Other names accepted on the command line (case-insensitive).
+    """
+
+    name: str
+    density: float
+    source: str
+    aliases: tuple[str, ...] = ()
+
+
+# Typical room-temperature densities. "Inventor" is the value of Autodesk Inventor's default
+# material library, which reproduces the article's iProperties (docs/physics.md §1); ASM is the
+# ASM Handbook / ASM Aerospace Specification Metals data sheets; CRC is the CRC Handbook of
+# Chemistry and Physics (97th ed.); polymer values are mid-range datasheet values (MatWeb).
+MATERIALS: tuple[Material, ...] = (
+    Material("Titanium", 4510.0, "Autodesk Inventor material library (commercially pure Ti)", ("ti", "titanium cp")),
+    Material("Ti-6Al-4V", 4430.0, "ASM Aerospace Specification Metals, Ti-6Al-4V (Grade 5)", ("ti64", "ti-6-4", "grade 5", "ti6al4v")),
+    Material("Aluminium 6061", 2700.0, "ASM Aerospace Specification Metals, Al 6061-T6", ("aluminum 6061", "al6061", "6061", "aluminium", "aluminum", "al")),
+    Material("Steel", 7850.0, "ASM Handbook Vol. 1, carbon steel (AISI 1020)", ("carbon steel", "mild steel", "1020")),
+    Material("Stainless steel", 8000.0, "ASM Handbook Vol. 1, AISI 304", ("stainless", "ss304", "304", "aisi 304")),
+    Material("Brass", 8500.0, "Copper Development Association, C36000 free-cutting brass", ("c360", "c36000")),
+    Material("Copper", 8960.0, "CRC Handbook of Chemistry and Physics, Cu at 20 °C", ("cu",)),
+    Material("ABS", 1040.0, "MatWeb, ABS (injection moulded), typical", ("abs plastic",)),
+    Material("PLA", 1240.0, "NatureWorks Ingeo 4043D datasheet", ("polylactic acid",)),
+    Material("Nylon", 1140.0, "MatWeb, nylon 6/6, typical", ("nylon 6/6", "pa66", "polyamide")),
+    Material("Polycarbonate", 1200.0, "MatWeb, polycarbonate, typical", ("pc",)),
+    Material("Acetal", 1410.0, "DuPont Delrin 100 datasheet (POM homopolymer)", ("pom", "delrin", "polyoxymethylene")),
+    Material("Water", 998.2, "CRC Handbook of Chemistry and Physics, water at 20 °C", ("h2o",)),
+)
+
+
+def _key(name: str) -> str:
+    return " ".join(name.lower().replace("_", " ").split())
+
+
+_BY_NAME = {_key(alias): m for m in MATERIALS for alias in (m.name, *m.aliases)}
+
+
+def find_material(name: str) -> Material:
+    """The material called ``name`` (case-insensitive, aliases accepted).
+
+    Raises
+    ------
+    MeshtumbleError
+        For an unknown name, suggesting the closest known names.
+    """
+    try:
+        return _BY_NAME[_key(name)]
+    except KeyError:
+        close = difflib.get_close_matches(_key(name), list(_BY_NAME), n=3, cutoff=0.5)
+        hint = f"; did you mean {', '.join(_BY_NAME[c].name for c in dict.fromkeys(close))}?" if close else ""
+        raise MeshtumbleError(
+            f"unknown material {name!r}{hint} (`meshtumble materials` lists them)"
+        ) from None
+
+
+#: kg/m³ per density unit (keys normalised: lower case, no spaces, no ^, ³ → 3)
+DENSITY_UNITS = {
+    "kg/m3": 1.0,
+    "g/cm3": 1000.0,
+    "g/cc": 1000.0,
+    "g/ml": 1000.0,
+    "kg/l": 1000.0,
+    "g/mm3": 1e6,
+    "kg/mm3": 1e9,
+    "lb/in3": 0.45359237 / 0.0254**3,
+    "lb/ft3": 0.45359237 / 0.3048**3,
+}
+
+_DENSITY = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)\s*$")
+
+
+def parse_density(text: str) -> float:
+    """A density such as ``"4.51 g/cm^3"``, ``"4510 kg/m^3"`` or ``"0.163 lb/in^3"``, in kg/m³.
+
+    A bare number is taken as kg/m³.
+    """
+    match = _DENSITY.match(text)
+    if not match:
+        raise MeshtumbleError(f"--density {text!r}: expected a number and a unit, e.g. '4.51 g/cm^3'")
+    value, unit = float(match.group(1)), match.group(2)
+    unit = unit.lower().replace(" ", "").replace("^", "").replace("³", "3") or "kg/m3"
+    if unit not in DENSITY_UNITS:
+        raise MeshtumbleError(
+            f"--density {text!r}: unknown unit {match.group(2)!r} (use {', '.join(DENSITY_UNITS)})"
+        )
+    density = value * DENSITY_UNITS[unit]
+    if not density > 0 or density == float("inf"):
+        raise MeshtumbleError(f"--density {text!r}: must be positive and finite")
+    return density
+
+
+def resolve_material(name: str | None, density: str | None) -> Material:
+    """The material to use from ``--material`` and ``--density``.
+
+    ``--density`` alone gives a custom material; with ``--material`` it overrides the library
+    density and keeps the name. With neither, the user is asked to choose.
+    """
+    if density is not None:
+        value = parse_density(density)
+        base = find_material(name) if name else None
+        label = f"{base.name} (density given)" if base else "custom"
+        return Material(label, value, f"--density {density}")
+    if name is None:
+        raise MeshtumbleError("no material: give --material NAME or --density VALUE (`meshtumble materials` lists them)")
+    return find_material(name)
