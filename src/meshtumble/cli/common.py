@@ -1,0 +1,42 @@
+"""Options shared by the subcommands that take a part and a material."""
+
+from __future__ import annotations
+
+import argparse
+
+from ..units import INERTIA_KG_M2, LENGTH_M
+
+
+def add_part_args(parser: argparse.ArgumentParser, part_required: bool = True) -> None:
+    """PART, ``--units``, ``--segments``, ``--material``, ``--density``."""
+    parser.add_argument(
+        "part", nargs=None if part_required else "?", default=None if part_required else "t-handle",
+        help="a mesh file (STL, OBJ, PLY, OFF, GLB, 3MF) or a built-in shape name (t-handle)",
+    )
+    parser.add_argument("--units", choices=list(LENGTH_M), default="mm",
+                        help="length unit of the mesh file (default: mm)")
+    parser.add_argument("--segments", type=int, default=None,
+                        help="segments around each cylinder of a built-in shape")
+    parser.add_argument("--material", default=None, help="material name (`meshtumble materials` lists them)")
+    parser.add_argument("--density", default=None,
+                        help="density with units, e.g. '4.51 g/cm^3', '4510 kg/m^3', '0.163 lb/in^3'")
+
+
+def add_report_args(parser: argparse.ArgumentParser) -> None:
+    """``--report-units`` and ``--products``."""
+    parser.add_argument("--report-units", choices=list(INERTIA_KG_M2), default="kg-cm2",
+                        help="unit of moments of inertia in the report (default: kg-cm2, as the article)")
+    parser.add_argument("--products", choices=["tensor", "positive"], default="tensor",
+                        help="sign convention of products of inertia in the report: tensor (Ixy = -∫xy dm, "
+                             "default) or positive (+∫xy dm, as SolidWorks shows them)")
+
+
+def load_analysis(args: argparse.Namespace):
+    """Load the part named by ``args`` and compute its mass properties."""
+    from ..geometry import load_part
+    from ..massprops import analyze
+    from ..materials import resolve_material
+
+    material = resolve_material(args.material, args.density)
+    part = load_part(args.part, units=args.units, segments=args.segments)
+    return analyze(part, material)

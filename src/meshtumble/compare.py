@@ -1,0 +1,171 @@
+"""Side-by-side comparison with values read off Inventor's iProperties (Physical tab).
+
+The values come from a small TOML file. Numbers may be written as strings to keep the digits
+Inventor printed (``Ixx = "0.2990"``); a plain number counts to its shortest decimal form. A
+value agrees when meshtumble's differs from it by at most half a unit in its last printed digit
+(the article's 0.299 means ±0.0005)::
+
+    [units]            # the document's units as Inventor showed them
+    length = "mm"      # mm | cm | m | in | ft   (area, volume, centre of gravity)
+    mass = "kg"        # kg | g | lb
+    inertia = "kg-cm2" # optional; default mass·length²
+    products = "tensor"  # or "positive" (SolidWorks, some Inventor set-ups)
+
+    mass = "0.052"
+    area = "4748.0"
+    volume = "11447.6"
+    center_of_gravity = ["8.512", "0.000", "0.000"]
+
+    [center_of_gravity_inertia]   # about the CoG, part axes: Ixx Iyy Izz Ixy Iyz Ixz
+    Ixx = "0.299"
+    [global_inertia]              # about the part origin, same keys
+    [principal]                   # I1 I2 I3 (Inventor's labelling) and Rx Ry Rz in degrees
+"""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import dataclass
+from decimal import Decimal, InvalidOperation
+from pathlib import Path
+
+
+from .errors import MeshtumbleError
+from .massprops import Analysis, products_sign
+from .units import INERTIA_KG_M2, LENGTH_M, MASS_KG
+
+_TENSOR_KEYS = {"Ixx": (0, 0), "Iyy": (1, 1), "Izz": (2, 2), "Ixy": (0, 1), "Iyz": (1, 2), "Ixz": (0, 2)}
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """One compared quantity, both values in the file's units.
+
+    ``tolerance`` is half a unit in the last digit of ``printed``.
+    """
+
+    quantity: str
+    unit: str
+    printed: str
+    reference: float
+    ours: float
+    tolerance: float
+
+    @property
+    def difference(self) -> float:
+        return self.ours - self.reference
+
+    @property
+    def relative(self) -> float | None:
+        return self.difference / self.reference if self.reference else None
+
+    @property
+    def agrees(self) -> bool:
+        # a hair of slack for the binary representation of the printed decimal
+        return abs(self.difference) <= self.tolerance * (1 + 1e-9) + 1e-15 * abs(self.reference)
+
+
+def _printed(value, where: str, path: Path) -> tuple[str, float, float]:
+    """(text, value, half unit in the last digit) of one value from the TOML file."""
+    if isinstance(value, bool) or not isinstance(value, (str, int, float)):
+        raise MeshtumbleError(f"{path}: {where} must be a number or a string holding one")
+    text = value.strip() if isinstance(value, str) else repr(value)
+    try:
+        number = Decimal(text)
+    except InvalidOperation:
+        raise MeshtumbleError(f"{path}: {where} = {value!r} is not a number") from None
+    if not number.is_finite():
+        raise MeshtumbleError(f"{path}: {where} = {value!r} is not finite")
+    half_unit = float(Decimal(5).scaleb(number.as_tuple().exponent - 1))
+    return text, float(number), half_unit
+
+
+def _unit(table: dict, key: str, choices: dict, default: str, path: Path) -> str:
+    unit = table.get(key, default)
+    if unit not in choices:
+        raise MeshtumbleError(f"{path}: [units] {key} = {unit!r} (choose from {', '.join(choices)})")
+    return unit
+
+
+def load_reference(path: str | Path) -> dict:
+    """Parse the TOML file; refusals name the file."""
+    path = Path(path)
+    try:
+        with open(path, "rb") as f:
+            return tomllib.load(f)
+    except FileNotFoundError:
+        raise MeshtumbleError(f"{path}: no such file") from None
+    except IsADirectoryError:
+        raise MeshtumbleError(f"{path}: is a directory, not a TOML file") from None
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        raise MeshtumbleError(f"{path}: not valid TOML ({str(exc).splitlines()[0]})") from None
+
+
+def compare(analysis: Analysis, path: str | Path) -> list[Comparison]:
+    """Compare ``analysis`` with the iProperties values in the TOML file at ``path``."""
+    path = Path(path)
+    data = load_reference(path)
+    units = data.get("units", {})
+    length = _unit(units, "length", LENGTH_M, "mm", path)
+    mass_unit = _unit(units, "mass", MASS_KG, "kg", path)
+    default_inertia = f"{mass_unit}-{length}2"
+    inertia_units = {**INERTIA_KG_M2, default_inertia: MASS_KG[mass_unit] * LENGTH_M[length] ** 2}
+    inertia_unit = _unit(units, "inertia", inertia_units, default_inertia, path)
+    products = _unit(units, "products", {"tensor": 0, "positive": 0}, "tensor", path)
+    to_length, to_mass, to_inertia = LENGTH_M[length], MASS_KG[mass_unit], inertia_units[inertia_unit]
+    p = analysis.properties
+
+    wanted: list[tuple[str, str, object, float]] = []  # (quantity, unit, printed value, ours)
+    for key, ours, unit, scale in (
+        ("mass", p.mass, mass_unit, to_mass),
+        ("area", p.area, f"{length}^2", to_length**2),
+        ("volume", p.volume, f"{length}^3", to_length**3),
+    ):
+        if key in data:
+            wanted.append((key, unit, data[key], ours / scale))
+    if "center_of_gravity" in data:
+        cog = data["center_of_gravity"]
+        if not isinstance(cog, list) or len(cog) != 3:
+            raise MeshtumbleError(f"{path}: center_of_gravity must be a list of three values (x, y, z)")
+        for axis, value, ours in zip("xyz", cog, p.centroid):
+            wanted.append((f"center of gravity {axis}", length, value, ours / to_length))
+    sign = products_sign(products)
+    for section, tensor, label in (
+        ("center_of_gravity_inertia", p.inertia_centroid, "at CoG"),
+        ("global_inertia", p.inertia_origin, "at origin"),
+    ):
+        for key, value in data.get(section, {}).items():
+            if key not in _TENSOR_KEYS:
+                raise MeshtumbleError(f"{path}: [{section}] {key}: expected one of {', '.join(_TENSOR_KEYS)}")
+            i, j = _TENSOR_KEYS[key]
+            ours = tensor[i, j] * (1.0 if i == j else sign)
+            wanted.append((f"{key} {label}", inertia_unit, value, ours / to_inertia))
+    principal = {"I1": p.inventor_moments[0], "I2": p.inventor_moments[1], "I3": p.inventor_moments[2]}
+    angles = dict(zip(("Rx", "Ry", "Rz"), p.rotation_to_principal_deg))
+    for key, value in data.get("principal", {}).items():
+        if key in principal:
+            wanted.append((f"principal {key}", inertia_unit, value, principal[key] / to_inertia))
+        elif key in angles:
+            wanted.append((f"rotation to principal {key}", "deg", value, angles[key]))
+        else:
+            raise MeshtumbleError(f"{path}: [principal] {key}: expected I1, I2, I3, Rx, Ry or Rz")
+    if not wanted:
+        raise MeshtumbleError(f"{path}: no values to compare (see `meshtumble analyze --help`)")
+    out = []
+    for quantity, unit, value, ours in wanted:
+        text, reference, tolerance = _printed(value, quantity, path)
+        out.append(Comparison(quantity, unit, text, reference, float(ours), tolerance))
+    return out
+
+
+def comparison_rows(comparisons: list[Comparison]) -> list[dict]:
+    """JSON-ready rows of :func:`compare`'s result."""
+    return [
+        {"quantity": c.quantity, "unit": c.unit, "inventor": c.printed, "meshtumble": c.ours,
+         "difference": c.difference, "relative": c.relative, "tolerance": c.tolerance,
+         "agrees": c.agrees}
+        for c in comparisons
+    ]
+
+
+__all__ = ["Comparison", "compare", "comparison_rows", "load_reference"]

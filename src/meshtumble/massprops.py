@@ -1,0 +1,91 @@
+"""The mass-properties stage: a part and a material in, an :class:`Analysis` out."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .core.solids import ExactSolid, t_handle_exact
+from .core.triangles import MassProperties, mesh_mass_properties
+from .geometry import Part
+from .materials import Material
+
+
+@dataclass(frozen=True)
+class Analysis:
+    """A part's mass properties for one material.
+
+    Attributes
+    ----------
+    part : Part
+    material : Material
+    properties : MassProperties
+        SI, part coordinates, products in the tensor convention.
+    exact : ExactSolid or None
+        The untessellated solid, for built-in shapes (to report the tessellation error).
+    """
+
+    part: Part
+    material: Material
+    properties: MassProperties
+    exact: ExactSolid | None = None
+
+    def tessellation_error(self) -> dict[str, float] | None:
+        """Relative error of the mesh against the exact solid: volume, area, Ixx, Iyy, Izz."""
+        if self.exact is None:
+            return None
+        p, e = self.properties, self.exact
+        mesh_moments = p.inertia_centroid.diagonal()
+        exact_moments = e.inertia_centroid(p.density).diagonal()
+        errors = {"volume": p.volume / e.volume - 1.0, "area": p.area / e.area - 1.0}
+        errors.update({f"I{a}{a}": m / x - 1.0 for a, m, x in zip("xyz", mesh_moments, exact_moments)})
+        return errors
+
+    def to_dict(self) -> dict:
+        """The ``--json`` object: SI throughout, products in the tensor convention."""
+        p, part = self.properties, self.part
+        return {
+            "file": part.source,
+            "part": part.name,
+            "units": part.units,
+            "material": {"name": self.material.name, "density_kg_m3": self.material.density,
+                         "source": self.material.source},
+            "mesh": {"triangles": int(len(part.faces)), "vertices": int(len(part.vertices)),
+                     "bodies": part.bodies, "closed": part.closed,
+                     "inverted_fixed": part.inverted_fixed, "degenerate": part.degenerate,
+                     "warnings": list(part.warnings)},
+            "products_convention": "tensor (Ixy = -∫ x y dm)",
+            "volume_m3": p.volume,
+            "area_m2": p.area,
+            "mass_kg": p.mass,
+            "centroid_m": p.centroid.tolist(),
+            "inertia_centroid_kg_m2": p.inertia_centroid.tolist(),
+            "inertia_origin_kg_m2": p.inertia_origin.tolist(),
+            "principal_moments_kg_m2": p.principal_moments.tolist(),
+            "principal_axes": p.principal_axes.tolist(),
+            "radii_of_gyration_m": p.radii_of_gyration.tolist(),
+            "inventor_principal_moments_kg_m2": p.inventor_moments.tolist(),
+            "rotation_to_principal_deg": p.rotation_to_principal_deg.tolist(),
+            "rotation_convention": "R = Rz·Ry·Rx about fixed part axes; columns are the axes of I1, I2, I3",
+            "tessellation_error": self.tessellation_error(),
+        }
+
+
+def analyze(part: Part, material: Material) -> Analysis:
+    """Mass properties of ``part`` made of ``material``; exact reference for built-in shapes."""
+    properties = mesh_mass_properties(part.vertices, part.faces, material.density)
+    exact = t_handle_exact(**part.parameters) if part.source == "built-in" and part.name == "t-handle" else None
+    return Analysis(part=part, material=material, properties=properties, exact=exact)
+
+
+def products_sign(convention: str) -> float:
+    """Factor turning tensor-convention products into ``convention`` ("tensor" or "positive")."""
+    return {"tensor": 1.0, "positive": -1.0}[convention]
+
+
+def displayed_tensor(inertia: np.ndarray, convention: str) -> np.ndarray:
+    """``inertia`` (tensor convention) with its off-diagonal terms in ``convention``."""
+    shown = inertia * products_sign(convention)
+    np.fill_diagonal(shown, inertia.diagonal())
+    return shown
