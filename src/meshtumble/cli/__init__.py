@@ -30,9 +30,16 @@ def _load(name: str):
     return importlib.import_module(f"{__name__}.{SUBCOMMANDS[name]}")
 
 
+class _Parser(argparse.ArgumentParser):
+    """An argument parser whose errors are one line (``meshtumble: error: ...``) and exit 2."""
+
+    def error(self, message: str):
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The full argument parser (imports each subcommand module, which are all light)."""
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="meshtumble",
         description="From a CAD part to its mass properties and its torque-free tumbling.",
     )
@@ -41,7 +48,9 @@ def build_parser() -> argparse.ArgumentParser:
     for name in SUBCOMMANDS:
         try:
             module = _load(name)
-        except ModuleNotFoundError:  # a subcommand not built yet
+        except ModuleNotFoundError as exc:  # a subcommand not built yet
+            if exc.name != f"{__name__}.{SUBCOMMANDS[name]}":
+                raise
             continue
         p = sub.add_parser(name, help=module.HELP, description=module.HELP)
         module.add_args(p)

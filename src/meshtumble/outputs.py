@@ -1,0 +1,138 @@
+"""The run folder of a simulation and the article's outputs: config, CSV tables, plots, summary.
+
+A run folder is built under a temporary name inside the output directory and renamed into place
+when complete, so a failed or interrupted run leaves nothing behind and an existing folder is
+never overwritten.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import shutil
+import tempfile
+from collections.abc import Mapping
+from datetime import datetime
+from pathlib import Path
+
+import numpy as np
+
+from .errors import MeshtumbleError
+
+
+def check_writable_dir(out: str | os.PathLike) -> Path:
+    """Create ``out`` if needed and check that a run folder can be made in it."""
+    out = Path(out)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise MeshtumbleError(f"{out}: cannot create the output folder ({exc.strerror})") from None
+    if not out.is_dir():
+        raise MeshtumbleError(f"{out}: not a folder")
+    if not os.access(out, os.W_OK | os.X_OK):
+        raise MeshtumbleError(f"{out}: output folder is not writable")
+    return out
+
+
+def run_folder_name(part: str, label: str, when: datetime | None = None) -> str:
+    """``<part>_<label>_<YYYYmmdd_HHMMSS>``, with characters unsafe in file names replaced."""
+    stamp = (when or datetime.now()).strftime("%Y%m%d_%H%M%S")
+    safe = "".join(c if c.isalnum() or c in "-._" else "-" for c in f"{part}_{label}").strip("-.")
+    return f"{safe}_{stamp}"
+
+
+class RunFolder:
+    """A run folder built under a temporary name and published on success.
+
+    ``with RunFolder(out, name) as run:`` write into ``run.tmp``; after the block ``run.path`` is
+    ``out/name`` (or ``out/name_2``, … if taken). On an exception the temporary folder is removed
+    and nothing is published.
+    """
+
+    def __init__(self, out: str | os.PathLike, name: str):
+        self.out = check_writable_dir(out)
+        self.name = name
+        self.tmp: Path | None = None
+        self.path: Path | None = None
+
+    def __enter__(self) -> "RunFolder":
+        self.tmp = Path(tempfile.mkdtemp(prefix=f".{self.name}.", suffix=".tmp", dir=self.out))
+        return self
+
+    def __exit__(self, exc_type, exc, tb) -> None:
+        if exc_type is not None:
+            shutil.rmtree(self.tmp, ignore_errors=True)
+            return
+        self.path = publish(self.tmp, self.out, self.name)
+
+
+def publish(tmp: Path, out: Path, name: str) -> Path:
+    """Rename the finished ``tmp`` folder to ``out/name``, adding ``_2``, ``_3``… if taken."""
+    for n in range(1, 10_000):
+        final = out / (name if n == 1 else f"{name}_{n}")
+        try:
+            os.mkdir(final)  # claim the name atomically; the rename then replaces the empty folder
+        except FileExistsError:
+            continue
+        os.replace(tmp, final)
+        return final
+    raise MeshtumbleError(f"{out}: too many run folders named {name}")
+
+
+def _toml_value(value) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, (int, np.integer)):
+        return str(int(value))
+    if isinstance(value, (float, np.floating)):
+        value = float(value)
+        if math.isnan(value):
+            return "nan"
+        if math.isinf(value):
+            return "inf" if value > 0 else "-inf"
+        return repr(value)
+    if isinstance(value, str):
+        return json.dumps(value, ensure_ascii=False)  # a TOML basic string is a JSON string
+    if isinstance(value, (list, tuple, np.ndarray)):
+        return "[" + ", ".join(_toml_value(v) for v in (value.tolist() if isinstance(value, np.ndarray) else value)) + "]"
+    raise TypeError(f"cannot write {type(value).__name__} to TOML")
+
+
+def to_toml(data: Mapping, header: str = "") -> str:
+    """A small TOML writer: scalars and arrays first, then one level of ``[tables]``."""
+    lines = [f"# {line}" for line in header.splitlines()]
+    tables = {k: v for k, v in data.items() if isinstance(v, Mapping)}
+    lines += [f"{k} = {_toml_value(v)}" for k, v in data.items() if k not in tables and v is not None]
+    for name, table in tables.items():
+        lines += ["", f"[{name}]"] + [f"{k} = {_toml_value(v)}" for k, v in table.items() if v is not None]
+    return "\n".join(lines) + "\n"
+
+
+def write_text(path: Path, text: str) -> Path:
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def write_csv(path: Path, header: list[str], columns: np.ndarray) -> Path:
+    """``columns`` (N, k) as CSV with ``header``, full double precision."""
+    np.savetxt(path, columns, delimiter=",", header=",".join(header), comments="", fmt="%.17g")
+    return path
+
+
+def plot_series(path: Path, t_s: np.ndarray, series: np.ndarray, labels: list[str], title: str, ylabel: str) -> Path:
+    """A titled line plot of ``series`` (N, k) against time, with units and a legend."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(9, 4.5), dpi=120, layout="constrained")
+    ax = fig.add_subplot()
+    for column, label in zip(np.asarray(series).T, labels):
+        ax.plot(t_s, column, label=label, linewidth=1.0)
+    ax.set(title=title, xlabel="time t (s)", ylabel=ylabel, xlim=(t_s[0], t_s[-1]))
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="upper right")
+    fig.savefig(path)
+    return path
