@@ -1,0 +1,95 @@
+"""``meshtumble tumble``: the article's whole study in one command.
+
+Mass properties (compared with Inventor's values for the built-in T-handle), then three runs —
+4 rad/s about the min, max and intermediate principal axes with 0.1 rad/s about the other two —
+each in its own run folder with its recording, plus one recording holding all three.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import shlex
+from pathlib import Path
+
+from .common import add_part_args, add_report_args
+from .simulate import add_run_args
+
+HELP = "the article's study: mass properties, then min / max / intermediate-axis runs, recorded"
+
+STUDY_AXES = ("min", "max", "intermediate")
+T_HANDLE_IPROPERTIES = Path(__file__).resolve().parents[3] / "shapes" / "t_handle.iproperties.toml"
+
+
+def add_args(parser: argparse.ArgumentParser) -> None:
+    add_part_args(parser, part_required=False)
+    add_report_args(parser)
+    parser.add_argument("--spin", type=float, default=4.0, help="spin rate about each axis, rad/s (default 4)")
+    parser.add_argument("--perturb", type=float, default=0.1,
+                        help="rate about the other two axes, rad/s (default 0.1)")
+    parser.add_argument("--compare", metavar="FILE", default=None,
+                        help="Inventor iProperties TOML (default for the built-in T-handle: shapes/t_handle.iproperties.toml)")
+    add_run_args(parser)
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..compare import compare
+    from ..outputs import RunFolder, check_writable_dir, run_folder_name
+    from ..report import analysis_report, comparison_report
+    from ..runs import RunOptions, simulate_part, timed, write_run
+    from .common import load_analysis
+
+    if args.material is None and args.density is None:
+        args.material = "titanium"
+    options = {axis: RunOptions(axis=axis, spin=args.spin, perturb=args.perturb, duration=args.duration,
+                                dt=args.dt, method=args.method, rtol=args.rtol).check()
+               for axis in STUDY_AXES}
+    out = check_writable_dir(args.out)
+    analysis = load_analysis(args)
+    reference = args.compare or (T_HANDLE_IPROPERTIES if analysis.part.name == "t-handle"
+                                 and analysis.part.source == "built-in" and T_HANDLE_IPROPERTIES.exists() else None)
+    comparisons = compare(analysis, reference) if reference else None
+
+    runs = {}
+    for axis, opts in options.items():
+        sim, wall = timed(simulate_part, analysis, opts)
+        path = write_run(out, analysis, opts, sim, wall_s=wall, record=not args.no_record,
+                         video=args.video, plot_format=args.plot_format)
+        runs[axis] = (sim, path, json.loads((path / "summary.json").read_text()))
+
+    combined = None
+    if not args.no_record:
+        from ..recording import write_combined_recording
+        from ..runs import recording_arrays
+
+        with RunFolder(out, run_folder_name(analysis.part.name, "study")) as folder:
+            write_combined_recording(folder.tmp / "tumble.rrd",
+                                     {axis: recording_arrays(analysis, sim) for axis, (sim, _, _) in runs.items()},
+                                     recording_id=folder.name)
+        combined = folder.path / "tumble.rrd"
+
+    if args.json:
+        print(json.dumps({"analysis": analysis.to_dict(),
+                          "comparison_agrees": None if comparisons is None else all(c.agrees for c in comparisons),
+                          "runs": {axis: {"folder": str(path), **summary} for axis, (_, path, summary) in runs.items()},
+                          "combined_recording": str(combined) if combined else None}, indent=2))
+    else:
+        print(analysis_report(analysis, args.report_units, args.products))
+        if comparisons is not None:
+            print(comparison_report(comparisons))
+        print(study_table(runs))
+        if not args.no_record:
+            print("\nReplay a run in the Rerun viewer (add --web without a display):")
+            for axis, (_, path, _) in runs.items():
+                print(f"  meshtumble replay {shlex.quote(str(path))}    # {axis} axis")
+            print(f"  meshtumble replay {shlex.quote(str(combined))}    # all three side by side")
+    return 0 if comparisons is None or all(c.agrees for c in comparisons) else 1
+
+
+def study_table(runs: dict) -> str:
+    lines = ["", f"  {'axis':<13} {'stable':<7} {'flips':>5} {'flip interval':>15} {'max energy error':>17}  run folder"]
+    for axis, (_, path, s) in runs.items():
+        interval = f"{s['flip_interval_s']:.6f} s" if s["flip_interval_s"] else "—"
+        lines.append(f"  {axis:<13} {'yes' if s['stable'] else 'no':<7} {s['flips']:>5} {interval:>15} "
+                     f"{s['max_rel_energy_error']:>17.2e}  {path}")
+    return "\n".join(lines)
