@@ -1,0 +1,531 @@
+"""Triangle meshes as numpy arrays: welding, bodies, degenerate faces, and the closed-surface test.
+
+Conventions: a *soup* is an ``(n, 3, 3)`` array of triangle corners (triangle, corner, xyz); an
+*indexed mesh* is ``vertices (V, 3)`` with ``faces (F, 3)`` int64 indices into it. Corners are
+counter-clockwise seen from outside, so a correctly wound closed surface has positive volume.
+Lengths are in whatever unit the caller uses (metres inside meshtumble); areas and volumes follow.
+
+No I/O, no printing. Functions raise ``ValueError`` only on programming errors (wrong shapes); the
+decisions about what to refuse are the caller's.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import sparse
+from scipy.sparse import csgraph
+
+#: relative tolerance of the integral closure tests (vector-area residual, origin dependence)
+CLOSURE_TOLERANCE = 1e-6
+
+#: a T-junction vertex may lie this far (relative to the mesh's bounding-box diagonal) off the edge
+T_JUNCTION_TOLERANCE = 1e-6
+
+#: above this many unbalanced edges the surface is reported open without looking for T-junctions
+MAX_T_JUNCTION_EDGES = 200_000
+
+# modulus of the randomised edge-balance test: a prime, so that the test polynomial has few roots
+_BALANCE_PRIME = 2_147_483_647
+
+
+# --------------------------------------------------------------------------------------------
+# welding
+
+
+def _mix64(h: np.ndarray, scratch: np.ndarray) -> None:
+    """splitmix64 finaliser, in place on the uint64 array ``h`` (wrapping arithmetic)."""
+    for shift, multiplier in ((30, 0xBF58476D1CE4E5B9), (27, 0x94D049BB133111EB)):
+        np.right_shift(h, np.uint64(shift), out=scratch)
+        h ^= scratch
+        h *= np.uint64(multiplier)
+    np.right_shift(h, np.uint64(31), out=scratch)
+    h ^= scratch
+
+
+def _point_hashes(words: np.ndarray, scratch: np.ndarray) -> np.ndarray:
+    """64-bit hash (P,) of each row of ``words`` (P, 3) uint32 or uint64 (bits of x, y, z)."""
+    h = words[:, 0].astype(np.uint64)
+    if words.dtype == np.uint32:
+        h <<= np.uint64(32)
+        scratch[:] = words[:, 1]
+        h |= scratch
+        rest = (2,)
+    else:
+        rest = (1, 2)
+    for column in rest:
+        _mix64(h, scratch)
+        scratch[:] = words[:, column]
+        h ^= scratch
+    _mix64(h, scratch)
+    return h
+
+
+def weld_vertices(
+    soup: np.ndarray, overwrite_input: bool = False
+) -> tuple[np.ndarray, np.ndarray]:
+    """Merge bit-identical corners of a triangle soup into an indexed mesh.
+
+    Parameters
+    ----------
+    soup : (n, 3, 3) float32 or float64 array
+        Triangle corners. Must be finite; ``-0.0`` and ``0.0`` are treated as equal.
+    overwrite_input : bool
+        Allow turning ``-0.0`` into ``0.0`` in ``soup`` itself (saves a copy when ``soup`` is
+        C-contiguous).
+
+    Returns
+    -------
+    vertices : (V, 3) array, same dtype as ``soup``
+        The distinct corner positions (in hash order: deterministic, otherwise arbitrary).
+    faces : (n, 3) int64 array
+        ``vertices[faces]`` reproduces ``soup`` (up to the sign of zero).
+
+    Notes
+    -----
+    Exact equality of the float bit patterns, no tolerance: CAD exporters write a shared vertex
+    with the same bits every time. Each corner gets a 64-bit hash; its high bits and the corner's
+    index are packed into one uint64 and sorted with ``np.sort`` (a SIMD sort, several times
+    faster than ``argsort``), which groups equal hashes. Every corner is then compared with the
+    first corner of its group; the rare groups that mix different points (truncated-hash
+    collisions) are split exactly by their coordinates.
+    """
+    soup = np.asarray(soup)
+    if soup.ndim != 3 or soup.shape[1:] != (3, 3):
+        raise ValueError(f"soup must have shape (n, 3, 3), got {soup.shape}")
+    if soup.dtype not in (np.float32, np.float64):
+        soup = soup.astype(np.float64)
+        overwrite_input = True
+    n_points = 3 * soup.shape[0]
+    zero = soup.dtype.type(0.0)
+    if overwrite_input and soup.flags.c_contiguous:
+        points = soup.reshape(n_points, 3)
+        points += zero  # -0.0 + 0.0 == +0.0: equal points get equal bits
+    else:
+        points = np.add(soup, zero).reshape(n_points, 3)
+    if n_points == 0:
+        return points, np.empty((0, 3), dtype=np.int64)
+    words = points.view(np.uint32 if points.dtype == np.float32 else np.uint64)
+
+    scratch = np.empty(n_points, dtype=np.uint64)
+    keys = _point_hashes(words, scratch)
+    index_bits = max(1, int(n_points - 1).bit_length())
+    if index_bits <= 40:
+        shift = np.uint64(index_bits)
+        keys >>= shift
+        keys <<= shift
+        keys |= np.arange(n_points, dtype=np.uint64)
+        keys.sort()
+        order = np.bitwise_and(keys, np.uint64((1 << index_bits) - 1), out=scratch).view(np.int64)
+        keys >>= shift
+    else:  # more than 2**40 corners: no room to pack, sort the indices by the full hash
+        order = np.argsort(keys, kind="stable")
+        keys = keys[order]
+    starts_group = np.empty(n_points, dtype=bool)
+    starts_group[0] = True
+    np.not_equal(keys[1:], keys[:-1], out=starts_group[1:])
+    labels_sorted = np.cumsum(starts_group, dtype=np.int64, out=keys.view(np.int64))
+    labels_sorted -= 1
+    labels = np.empty(n_points, dtype=np.int64)
+    labels[order] = labels_sorted
+    vertices = points[order[starts_group]]
+    del keys, scratch, order, labels_sorted, starts_group
+
+    colliding = _mismatched_labels(points, vertices, labels)
+    if len(colliding):
+        vertices, labels = _split_collisions(points, vertices, labels, colliding)
+    return vertices, labels.reshape(-1, 3)
+
+
+def _rows(array: np.ndarray) -> np.ndarray:
+    """View a C-contiguous (P, 3) array as (P,) opaque rows, for fast gathers and comparisons."""
+    return np.ascontiguousarray(array).view(np.dtype((np.void, 3 * array.itemsize))).ravel()
+
+
+def _mismatched_labels(
+    points: np.ndarray, vertices: np.ndarray, labels: np.ndarray, chunk: int = 1 << 20
+) -> np.ndarray:
+    """Labels whose vertex differs from some point given that label (hash collisions)."""
+    point_rows, vertex_rows = _rows(points), _rows(vertices)
+    bad = [
+        labels[first : first + chunk][
+            vertex_rows[labels[first : first + chunk]] != point_rows[first : first + chunk]
+        ]
+        for first in range(0, len(labels), chunk)
+    ]
+    return np.unique(np.concatenate(bad))
+
+
+def _split_collisions(points, vertices, labels, colliding):
+    """Relabel exactly the points whose hash group mixes different positions."""
+    members = np.flatnonzero(np.isin(labels, colliding))
+    distinct, inverse = np.unique(points[members], axis=0, return_inverse=True)
+    labels = labels.copy()
+    labels[members] = len(vertices) + inverse.ravel()
+    vertices = np.concatenate([vertices, distinct])
+    keep = np.ones(len(vertices), dtype=bool)
+    keep[colliding] = False
+    renumber = np.cumsum(keep, dtype=np.int64) - 1
+    return vertices[keep], renumber[labels]
+
+
+# --------------------------------------------------------------------------------------------
+# per-face quantities
+
+
+def doubled_area_vectors(triangles: np.ndarray) -> np.ndarray:
+    """``(b − a) × (c − a)`` of each triangle (F, 3, 3): normal times twice the area, (F, 3), length²."""
+    e1 = triangles[:, 1] - triangles[:, 0]
+    e2 = triangles[:, 2] - triangles[:, 0]
+    out = np.empty_like(e1)
+    out[:, 0] = e1[:, 1] * e2[:, 2] - e1[:, 2] * e2[:, 1]
+    out[:, 1] = e1[:, 2] * e2[:, 0] - e1[:, 0] * e2[:, 2]
+    out[:, 2] = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
+    return out
+
+
+def degenerate_faces(faces: np.ndarray, doubled_areas: np.ndarray) -> np.ndarray:
+    """Mask (F,) of zero-area faces: a repeated vertex, or corners exactly collinear.
+
+    Exactly zero only: such a face adds nothing to any surface integral, so dropping it changes
+    no mass property. Slivers of tiny but nonzero area are kept (they are part of the surface).
+    """
+    repeated = (
+        (faces[:, 0] == faces[:, 1]) | (faces[:, 1] == faces[:, 2]) | (faces[:, 2] == faces[:, 0])
+    )
+    return repeated | ~np.any(doubled_areas, axis=1)
+
+
+def face_signed_volumes(
+    triangles: np.ndarray, doubled_areas: np.ndarray, origin: np.ndarray
+) -> np.ndarray:
+    """Signed volume (F,) of the tetrahedron (origin, a, b, c) of each triangle, length³.
+
+    ``(a − origin) · ((b − a) × (c − a)) / 6``; their sum is the enclosed volume of a closed
+    surface. Choose ``origin`` near the mesh (e.g. its bounding-box centre) to limit round-off.
+    """
+    a = triangles[:, 0] - origin
+    return np.einsum("ij,ij->i", a, doubled_areas) / 6.0
+
+
+# --------------------------------------------------------------------------------------------
+# bodies
+
+
+def face_components(faces: np.ndarray, n_vertices: int) -> tuple[int, np.ndarray]:
+    """Connected components of faces that share a vertex (the *bodies*).
+
+    Parameters
+    ----------
+    faces : (F, 3) int array
+    n_vertices : int
+        ``V``, one more than the largest index.
+
+    Returns
+    -------
+    count : int
+    labels : (F,) int32 array, body number of each face, 0 .. count-1
+    """
+    n_faces = len(faces)
+    if n_faces == 0:
+        return 0, np.empty(0, dtype=np.int32)
+    # bipartite graph face -> vertex; the face rows are already in CSR order, no sort needed
+    indptr = np.empty(n_faces + n_vertices + 1, dtype=np.int32)
+    indptr[: n_faces + 1] = np.arange(0, 3 * n_faces + 1, 3, dtype=np.int32)
+    indptr[n_faces + 1 :] = 3 * n_faces
+    indices = faces.astype(np.int32).ravel()
+    indices += n_faces
+    graph = sparse.csr_matrix(
+        (np.ones(3 * n_faces, dtype=np.int8), indices, indptr),
+        shape=(n_faces + n_vertices, n_faces + n_vertices),
+    )
+    _, labels = csgraph.connected_components(graph, directed=False)
+    # renumber the face labels densely (vertex-only components, if any, are dropped)
+    face_labels = labels[:n_faces]
+    used = np.zeros(labels.max() + 1, dtype=np.int32)
+    used[face_labels] = 1
+    renumber = np.cumsum(used, dtype=np.int32) - 1
+    return int(used.sum()), renumber[face_labels]
+
+
+def body_sums(labels: np.ndarray, count: int, values: np.ndarray) -> np.ndarray:
+    """Sum of ``values`` (F,) per body: shape (count,)."""
+    return np.bincount(labels, weights=values, minlength=count)
+
+
+# --------------------------------------------------------------------------------------------
+# the closed-surface test
+
+
+def edges_balanced(faces: np.ndarray, n_vertices: int, seed: int = 0) -> bool:
+    """Whether every directed edge u→v is matched by one v→u (a closed, consistently wound surface).
+
+    A randomised test in O(F) without sorting: with a random value g per vertex, the sum over
+    directed edges of the antisymmetric φ(u, v) = g_u g_v (g_v − g_u) (mod a prime p) vanishes
+    when the edges pair up; per face it is (g_a − g_b)(g_b − g_c)(g_c − g_a). If some edge is
+    unmatched the sum is a nonzero cubic in g and vanishes with probability ≤ 3/p ≈ 1.4e-9
+    (Schwartz–Zippel). ``False`` means: look with :func:`unbalanced_edges`.
+    """
+    if len(faces) == 0:
+        return True
+    g = np.random.default_rng(seed).integers(0, _BALANCE_PRIME, n_vertices, dtype=np.int64)
+    p = np.int64(_BALANCE_PRIME)
+    corner = g[faces]
+    term = corner[:, 0] - corner[:, 1]
+    term *= corner[:, 1] - corner[:, 2]
+    term %= p
+    term *= corner[:, 2] - corner[:, 0]
+    term %= p
+    return int(term.sum() % p) == 0  # F·p < 2**63 for F < 4e9
+
+
+def directed_edges(faces: np.ndarray) -> np.ndarray:
+    """The three directed edges a→b, b→c, c→a of every face: (3F, 2) int64."""
+    faces = np.asarray(faces, dtype=np.int64)
+    return np.stack([faces.ravel(), faces[:, [1, 2, 0]].ravel()], axis=1)
+
+
+def cancel_directed_edges(edges: np.ndarray, n_vertices: int) -> np.ndarray:
+    """The directed edges left over when each u→v cancels one v→u.
+
+    Parameters
+    ----------
+    edges : (E, 2) int array, directed edges (start, end)
+    n_vertices : int
+
+    Returns
+    -------
+    (E', 2) int64 array; an edge used k more times one way than the other appears k times.
+    Self-edges u→u (from degenerate faces) cancel.
+    """
+    edges = np.asarray(edges, dtype=np.int64).reshape(-1, 2)
+    start, end = edges[:, 0], edges[:, 1]
+    key = np.minimum(start, end) * np.int64(n_vertices) + np.maximum(start, end)
+    sign = np.sign(end - start)
+    keys, inverse = np.unique(key, return_inverse=True)
+    net = np.bincount(inverse, weights=sign, minlength=len(keys)).astype(np.int64)
+    left = np.flatnonzero(net)
+    low, high = keys[left] // n_vertices, keys[left] % n_vertices
+    forward = net[left] > 0
+    kept = np.stack([np.where(forward, low, high), np.where(forward, high, low)], axis=1)
+    return np.repeat(kept, np.abs(net[left]), axis=0)
+
+
+def unbalanced_edges(faces: np.ndarray, n_vertices: int) -> np.ndarray:
+    """Directed edges of ``faces`` without an opposite partner: (E, 2) int64.
+
+    Empty for a closed, consistently wound surface; T-junctions and holes both leave edges here.
+    ``len(unbalanced_edges(...))`` is the count of unpaired edges of an open surface (a face wound
+    against its neighbours counts twice per edge).
+    """
+    return cancel_directed_edges(directed_edges(faces), n_vertices)
+
+
+def split_t_junctions(
+    vertices: np.ndarray, edges: np.ndarray, tolerance: float
+) -> np.ndarray:
+    """Split each directed edge at the edge endpoints that lie on it (T-junction vertices).
+
+    Parameters
+    ----------
+    vertices : (V, 3) float array
+    edges : (E, 2) int array, directed edges (typically :func:`unbalanced_edges`)
+    tolerance : float
+        Largest distance (length) from a vertex to the edge for it to count as lying on it.
+
+    Returns
+    -------
+    (E', 2) int64 array of directed sub-edges. At a T-junction the long edge A→B on one side is
+    cut into A→M, M→B, which then cancel the short edges B→M, M→A of the other side.
+    """
+    from scipy.spatial import cKDTree
+
+    if len(edges) == 0:
+        return np.empty((0, 2), dtype=np.int64)
+    ends = np.unique(edges)
+    tree = cKDTree(vertices[ends])
+    a = vertices[edges[:, 0]]
+    b = vertices[edges[:, 1]]
+    half = 0.5 * np.linalg.norm(b - a, axis=1)
+    candidates = tree.query_ball_point(0.5 * (a + b), half + tolerance)
+    lengths = np.fromiter((len(c) for c in candidates), dtype=np.int64, count=len(edges))
+    edge_of = np.repeat(np.arange(len(edges)), lengths)
+    if len(edge_of) == 0:
+        return np.asarray(edges, dtype=np.int64)
+    point = ends[np.concatenate([np.asarray(c, dtype=np.int64) for c in candidates if c])]
+    direction = b[edge_of] - a[edge_of]
+    length2 = np.einsum("ij,ij->i", direction, direction)
+    offset = vertices[point] - a[edge_of]
+    t = np.einsum("ij,ij->i", offset, direction) / np.where(length2 > 0, length2, 1.0)
+    distance2 = np.einsum("ij,ij->i", offset, offset) - t * t * length2
+    interior = (
+        (point != edges[edge_of, 0])
+        & (point != edges[edge_of, 1])
+        & (t > 0.0)
+        & (t < 1.0)
+        & (distance2 <= tolerance * tolerance)
+    )
+    edge_of, point, t = edge_of[interior], point[interior], t[interior]
+    # the chain of each edge: start (t=0), interior points by t, end (t=1)
+    n = len(edges)
+    chain_edge = np.concatenate([np.arange(n), edge_of, np.arange(n)])
+    chain_t = np.concatenate([np.zeros(n), t, np.ones(n)])
+    chain_point = np.concatenate([edges[:, 0], point, edges[:, 1]])
+    order = np.lexsort((chain_t, chain_edge))
+    chain_edge, chain_point = chain_edge[order], chain_point[order]
+    same_edge = chain_edge[1:] == chain_edge[:-1]
+    return np.stack([chain_point[:-1][same_edge], chain_point[1:][same_edge]], axis=1)
+
+
+@dataclass(frozen=True)
+class Closure:
+    """Outcome of :func:`closure`.
+
+    Attributes
+    ----------
+    closed : bool
+        Edges pair up (directly or across T-junctions) and both integral residuals are below
+        :data:`CLOSURE_TOLERANCE`.
+    unpaired_edges : int
+        Directed edges with no partner after splitting at T-junctions (0 when closed).
+    t_junction_edges : int
+        Edges that needed splitting at T-junctions (0 for a conforming mesh).
+    vector_area_residual : float
+        |Σ nᵢ Aᵢ| / Σ Aᵢ, dimensionless; 0 for a closed surface.
+    origin_dependence : float
+        Largest relative change of the volume when the integration origin moves anywhere in the
+        bounding box: |Σ nᵢ Aᵢ| · R / (3 |V|), dimensionless (R: farthest box corner from the
+        reference point). ``inf`` when the volume is zero.
+    """
+
+    closed: bool
+    unpaired_edges: int
+    t_junction_edges: int
+    vector_area_residual: float
+    origin_dependence: float
+
+
+def closure(
+    vertices: np.ndarray,
+    faces: np.ndarray,
+    doubled_areas: np.ndarray,
+    volume: float,
+    reference: np.ndarray,
+    tolerance: float = CLOSURE_TOLERANCE,
+) -> Closure:
+    """Decide whether an indexed surface is closed, accepting T-junctions.
+
+    Two tests, both required:
+
+    * combinatorial — every directed edge is cancelled by an opposite one, after cutting edges
+      at vertices lying on them (so a T-junction, where one long edge meets two short ones, is
+      fine). Fast path: :func:`edges_balanced`; only if that fails are edges sorted.
+    * integral — the vector area Σ nᵢAᵢ vanishes, and so the volume does not depend on the
+      integration origin (V(o) = V(0) − o·Σ nᵢAᵢ / 3, the two residuals are one test in two
+      scales). Alone it would accept an open tube (its two holes cancel); together with the
+      edge test it catches mistakes in the T-junction cutting.
+
+    Parameters
+    ----------
+    vertices : (V, 3) float array, length
+    faces : (F, 3) int array
+    doubled_areas : (F, 3) float array, from :func:`doubled_area_vectors`
+    volume : float
+        Signed enclosed volume, length³ (sum of :func:`face_signed_volumes`).
+    reference : (3,) float array
+        The origin used for ``volume`` (the bounding-box centre).
+    tolerance : float
+        Relative tolerance of the integral test.
+    """
+    area = 0.5 * float(np.sqrt(np.einsum("ij,ij->i", doubled_areas, doubled_areas)).sum())
+    vector_area = 0.5 * np.linalg.norm(doubled_areas.sum(axis=0))
+    residual = vector_area / area if area > 0 else float("inf")
+    if len(vertices):
+        reach = float(np.linalg.norm(np.maximum(vertices.max(0) - reference, reference - vertices.min(0))))
+    else:
+        reach = 0.0
+    origin_dependence = vector_area * reach / (3.0 * abs(volume)) if volume else float("inf")
+    integral_ok = residual <= tolerance and origin_dependence <= tolerance
+
+    n_vertices = len(vertices)
+    if edges_balanced(faces, n_vertices):
+        return Closure(integral_ok, 0, 0, residual, origin_dependence)
+    loose = unbalanced_edges(faces, n_vertices)
+    if len(loose) > MAX_T_JUNCTION_EDGES:
+        return Closure(False, len(loose), 0, residual, origin_dependence)
+    diagonal = float(np.linalg.norm(vertices.max(0) - vertices.min(0)))
+    pieces = split_t_junctions(vertices, loose, T_JUNCTION_TOLERANCE * diagonal)
+    left = cancel_directed_edges(pieces, n_vertices)
+    t_junction_edges = len(loose) if len(left) == 0 else 0
+    return Closure(
+        integral_ok and len(left) == 0, len(left), t_junction_edges, residual, origin_dependence
+    )
+
+
+# --------------------------------------------------------------------------------------------
+# nesting of bodies (cavities)
+
+
+def winding_numbers(points: np.ndarray, triangles: np.ndarray, chunk: int = 1 << 18) -> np.ndarray:
+    """Winding number (P,) of each point with respect to a closed surface given as (F, 3, 3).
+
+    Sum of signed solid angles (Van Oosterom & Strackee 1983) over 4π: ≈ ±1 inside, ≈ 0 outside.
+    """
+    points = np.atleast_2d(points)
+    total = np.zeros(len(points))
+    step = max(1, chunk // max(1, len(points)))
+    for first in range(0, len(triangles), step):
+        tri = triangles[first : first + step]
+        r = tri[None, :, :, :] - points[:, None, None, :]  # (P, f, 3, 3)
+        length = np.linalg.norm(r, axis=-1)
+        a, b, c = r[:, :, 0], r[:, :, 1], r[:, :, 2]
+        la, lb, lc = length[:, :, 0], length[:, :, 1], length[:, :, 2]
+        numerator = np.einsum("pfi,pfi->pf", a, np.cross(b, c))
+        denominator = (
+            la * lb * lc
+            + np.einsum("pfi,pfi->pf", a, b) * lc
+            + np.einsum("pfi,pfi->pf", b, c) * la
+            + np.einsum("pfi,pfi->pf", c, a) * lb
+        )
+        total += 2.0 * np.arctan2(numerator, denominator).sum(axis=1)
+    return total / (4.0 * np.pi)
+
+
+def nesting_depths(
+    vertices: np.ndarray,
+    faces: np.ndarray,
+    labels: np.ndarray,
+    count: int,
+    samples_per_body: int = 8,
+) -> np.ndarray:
+    """For each body, how many other bodies enclose it entirely: (count,) int.
+
+    A body is inside another when its bounding box is, and all of up to ``samples_per_body`` of its
+    vertices have winding number ≈ 1 about the other (whatever the other's winding). A cavity of a
+    hollow part has odd depth; bodies that merely intersect have depth 0.
+    """
+    depths = np.zeros(count, dtype=np.int64)
+    if count < 2:
+        return depths
+    order = np.argsort(labels, kind="stable")
+    bounds = np.searchsorted(labels[order], np.arange(count + 1))
+    face_sets = [order[bounds[k] : bounds[k + 1]] for k in range(count)]
+    body_vertices = [np.unique(faces[s]) for s in face_sets]
+    low = np.array([vertices[v].min(0) for v in body_vertices])
+    high = np.array([vertices[v].max(0) for v in body_vertices])
+    for outer in range(count):
+        inside_box = np.flatnonzero(
+            np.all(low >= low[outer], axis=1) & np.all(high <= high[outer], axis=1)
+        )
+        inside_box = inside_box[inside_box != outer]
+        if len(inside_box) == 0:
+            continue
+        triangles = vertices[faces[face_sets[outer]]]
+        for inner in inside_box:
+            candidates = body_vertices[inner]
+            picks = candidates[np.linspace(0, len(candidates) - 1, samples_per_body).astype(int)]
+            w = np.abs(winding_numbers(vertices[picks], triangles))
+            if np.all(np.abs(w - 1.0) < 0.25):
+                depths[inner] += 1
+    return depths
