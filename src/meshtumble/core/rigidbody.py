@@ -1,0 +1,469 @@
+"""Torque-free rigid body in its principal frame: invariants and the exact solution.
+
+Everything is SI: principal moments in kg·m², angular velocities in rad/s (body frame), time in
+s. Attitudes are scalar-first unit quaternions mapping body-frame vectors to the inertial frame
+(see :mod:`meshtumble.core.quaternion`).
+
+The exact solution follows Landau & Lifshitz, *Mechanics*, §37 (ω(t) in Jacobi elliptic
+functions) and Celledoni, Fassò, Säfström & Zanna, "The exact computation of the free rigid body
+motion and its use in splitting methods", SIAM J. Sci. Comput. 30 (2008) 2084–2112 (attitude as a
+rotation taking the body angular momentum to a fixed axis, then a precession about that axis
+whose angle is an elliptic integral of the third kind). It is evaluated directly at any times,
+with no stepping, and is vectorised over times and over bodies.
+
+Derivation notes (the working frame)
+------------------------------------
+Each body is relabelled by a proper signed permutation ``P`` (``ω_work = P ω``) so that axis 3 is
+the axis the angular momentum circulates (max axis if ``L² > 2E·I_mid``, min axis otherwise),
+axis 2 the intermediate one, and ``ω3 > 0``. With ``σ = sign(J3 − J1)``::
+
+    ω = (a1 cn u, σ a2 sn u, a3 dn u),   u = λ t + u0,
+
+which solves Euler's equations whichever way the moments are ordered. All the coefficients are
+formed from sums of non-negative terms (``2E·J3 − L² = Σ Ji ωi² (J3 − Ji)`` etc.), so they carry
+no cancellation; the complementary parameter ``k'² = 1 − k²`` is computed directly, and ``u0`` and
+``K`` come from Carlson's ``R_F`` with ``k'²`` as an argument, so nothing is lost near the
+separatrix.
+
+Attitude: ``R(t) = C · Rz(φ(t)) · B(t)``, where ``B(t)`` is the shortest-arc rotation taking
+``n = Iω/|L|`` to ``e3`` (never singular: ``n3 > 0``) and ``C`` is fixed by ``R(0)``. From
+``Rᵀ R' = [ω]×`` one finds::
+
+    φ' = 2E/L − σ J1 J2 a1 a2 λ dn / (L (L + c dn)),   c = J3 a3,
+
+whose integral over ``u`` is written with ``α = L² − c² = J1² a1²``, ``β = c² k²`` as
+(evaluated as ``α·G``, finite as ``α → 0``)::
+
+    G(u) = L·A(am u) − (c/α) u + (L² β / (3 c α²)) sn³ R_J(cn², dn², 1, 1 + (β/α) sn²),
+    A(φ) = ∫₀^φ dθ / (α + β sin²θ)  (elementary),
+
+for ``|u| ≤ K``, extended by ``G(u + 2K) = G(u) + 2 G(K)``. On the separatrix (``k = 1``)
+``G(u) = (2/√α) arctan(√α tanh(u/2) / (L + c))``. Then
+``φ(t) = (2E/L) t − τ·α (G(u) − G(u0))`` with ``τ = σ J1 J2 a1 a2 / (α L)``.
+
+Accuracy: round-off, times the condition number of the motion itself. Near the separatrix a
+perturbation of the initial state grows by ~1/k' between passages near the unstable axis; that
+factor (≈ 40 for the article's intermediate-axis case) applies to any method.
+"""
+
+from __future__ import annotations
+
+import os
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+from scipy import special
+
+from . import quaternion as quat
+
+__all__ = [
+    "energy",
+    "angular_momentum_norm",
+    "inertial_angular_momentum",
+    "euler_rates",
+    "TorqueFreeSolution",
+    "exact_solution",
+]
+
+
+def energy(moments: np.ndarray, omega: np.ndarray) -> np.ndarray:
+    """Rotational kinetic energy ``E = ½ Σ Iᵢ ωᵢ²`` in J.
+
+    Parameters
+    ----------
+    moments : array_like, shape (..., 3)
+        Principal moments, kg·m².
+    omega : array_like, shape (..., 3)
+        Body angular velocity in the principal frame, rad/s.
+
+    Returns
+    -------
+    ndarray, shape (...)
+    """
+    moments = np.asarray(moments, dtype=float)
+    omega = np.asarray(omega, dtype=float)
+    return 0.5 * np.sum(moments * omega * omega, axis=-1)
+
+
+def angular_momentum_norm(moments: np.ndarray, omega: np.ndarray) -> np.ndarray:
+    """``|L| = |I ω|`` in kg·m²/s. Shapes as in :func:`energy`."""
+    moments = np.asarray(moments, dtype=float)
+    return np.linalg.norm(moments * np.asarray(omega, dtype=float), axis=-1)
+
+
+def inertial_angular_momentum(moments: np.ndarray, omega: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """Angular momentum in the inertial frame, ``R(q) I ω`` in kg·m²/s.
+
+    Parameters
+    ----------
+    moments : array_like, shape (..., 3)
+    omega : array_like, shape (..., 3)
+    q : array_like, shape (..., 4)
+        Body-to-inertial attitude, scalar first.
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+        Constant in time for a torque-free body; the test that catches wrong kinematics.
+    """
+    moments = np.asarray(moments, dtype=float)
+    return quat.rotate(q, moments * np.asarray(omega, dtype=float))
+
+
+def euler_rates(moments: np.ndarray, omega: np.ndarray) -> np.ndarray:
+    """Torque-free Euler equations ``ω' = I⁻¹ (I ω × ω)`` in the principal frame, rad/s².
+
+    ``I1 ω1' = (I2 − I3) ω2 ω3`` and cyclic (Landau & Lifshitz §36, eq. 36.5).
+
+    Parameters
+    ----------
+    moments : array_like, shape (..., 3)
+    omega : array_like, shape (..., 3)
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+    """
+    i1, i2, i3 = np.moveaxis(np.asarray(moments, dtype=float), -1, 0)
+    w1, w2, w3 = np.moveaxis(np.asarray(omega, dtype=float), -1, 0)
+    return np.stack(
+        ((i2 - i3) / i1 * w2 * w3, (i3 - i1) / i2 * w3 * w1, (i1 - i2) / i3 * w1 * w2), axis=-1
+    )
+
+
+# Proper signed permutations used to build the working frame (rows map old axes to new).
+_SWAP_1_3 = np.array([[0.0, 0.0, 1.0], [0.0, -1.0, 0.0], [1.0, 0.0, 0.0]])
+_FLIP_2_3 = np.diag([1.0, -1.0, -1.0])
+_FLIP_1_2 = np.diag([-1.0, -1.0, 1.0])
+
+#: elements per evaluation chunk (keeps temporaries small; chunks run on a thread pool)
+_CHUNK_ELEMENTS = 1 << 16
+
+
+@dataclass(frozen=True)
+class _Group:
+    """Per-body constants of one regime, as (b, 1) columns ready to broadcast against t."""
+
+    index: np.ndarray
+    columns: dict
+
+
+class TorqueFreeSolution:
+    """Exact torque-free motion of one or many rigid bodies, evaluated at any times.
+
+    Parameters
+    ----------
+    moments : array_like, shape (3,) or (B, 3)
+        Principal moments of inertia, kg·m², positive, in any order (relabelled internally).
+    omega0 : array_like, shape (3,) or (B, 3)
+        Body angular velocity at ``t = 0`` in the same principal frame, rad/s.
+    q0 : array_like, shape (4,) or (B, 4), optional
+        Attitude at ``t = 0`` (scalar first, body to inertial); identity by default.
+
+    Notes
+    -----
+    Regimes, per body (:attr:`regime`): ``"circulating"`` (the generic case, including spin
+    exactly about the min or max axis and symmetric bodies, where ``k = 0``), ``"separatrix"``
+    (``L² = 2E·I_mid`` exactly with motion off the axis: the sech/tanh heteroclinic orbit) and
+    ``"stationary"`` (zero spin, a sphere, spin exactly about the intermediate axis, or spin in the
+    degenerate plane of a symmetric body: ω is constant and the body turns uniformly about it).
+    See the module docstring for the formulas and sources.
+    """
+
+    def __init__(self, moments, omega0, q0=None):
+        moments = np.asarray(moments, dtype=float)
+        omega0 = np.asarray(omega0, dtype=float)
+        self._batched = moments.ndim == 2 or omega0.ndim == 2 or (
+            q0 is not None and np.ndim(q0) == 2
+        )
+        shape = np.broadcast_shapes(moments.shape, omega0.shape)
+        if shape[-1] != 3 or len(shape) > 2:
+            raise ValueError(f"moments and omega0 must have shape (3,) or (B, 3), got {shape}")
+        moments = np.broadcast_to(moments, shape).reshape(-1, 3)
+        omega0 = np.broadcast_to(omega0, shape).reshape(-1, 3)
+        if q0 is None:
+            q0 = quat.identity((moments.shape[0],))
+        q0 = np.broadcast_to(np.asarray(q0, dtype=float), (moments.shape[0], 4)).copy()
+        if moments.shape[0] != q0.shape[0]:
+            raise ValueError("q0 must have shape (4,) or (B, 4) matching the bodies")
+        if not np.all(np.isfinite(moments)) or np.any(moments <= 0):
+            raise ValueError("principal moments must be finite and positive")
+        if not np.all(np.isfinite(omega0)):
+            raise ValueError("omega0 must be finite")
+        self.moments = moments
+        self.omega0 = omega0
+        self.q0 = quat.normalize(q0)
+        self._setup()
+
+    # ------------------------------------------------------------------ construction
+    def _setup(self) -> None:
+        n_bodies = self.moments.shape[0]
+        order = np.argsort(self.moments, axis=1, kind="stable")
+        perm = np.zeros((n_bodies, 3, 3))
+        np.put_along_axis(perm, order[:, :, None], 1.0, axis=2)
+        perm[:, 1, :] *= np.rint(np.linalg.det(perm))[:, None]  # make it a proper rotation
+        sorted_moments = np.take_along_axis(self.moments, order, axis=1)
+        w = np.einsum("bij,bj->bi", perm, self.omega0)
+        i1, i2, i3 = sorted_moments.T
+        w1, w2, w3 = w.T
+        # L² − 2E·I_mid from non-negative pieces: > 0 circulates the max axis, < 0 the min axis.
+        separatrix_gap = i3 * w3 * w3 * (i3 - i2) - i1 * w1 * w1 * (i2 - i1)
+        about_min = separatrix_gap < 0
+        separatrix = (separatrix_gap == 0) & (w1 != 0) & (w3 != 0) & (i1 < i2) & (i2 < i3)
+        stationary = (separatrix_gap == 0) & ~separatrix
+
+        perm = np.where(about_min[:, None, None], _SWAP_1_3 @ perm, perm)
+        work_moments = np.where(about_min[:, None], sorted_moments[:, ::-1], sorted_moments)
+        w = np.einsum("bij,bj->bi", perm, self.omega0)
+        perm = np.where((w[:, 2] < 0)[:, None, None], _FLIP_2_3 @ perm, perm)
+        w = np.einsum("bij,bj->bi", perm, self.omega0)
+        perm = np.where((separatrix & (w[:, 0] < 0))[:, None, None], _FLIP_1_2 @ perm, perm)
+        w = np.einsum("bij,bj->bi", perm, self.omega0)
+
+        self._perm = perm
+        self._perm_quat = quat.from_rotation_matrix(perm)
+        self.regime = np.where(
+            stationary, "stationary", np.where(separatrix, "separatrix", "circulating")
+        )
+        #: index (into the caller's axes) of the axis L circulates; -1 when not circulating
+        self.circulated_axis = np.where(
+            stationary | separatrix, -1, np.where(about_min, order[:, 0], order[:, 2])
+        )
+        self.energy = energy(self.moments, self.omega0)
+        self.angular_momentum_norm = angular_momentum_norm(self.moments, self.omega0)
+
+        moving = ~stationary
+        with np.errstate(divide="ignore", invalid="ignore"):
+            c = self._elliptic_constants(work_moments, w)
+        nan = np.full(n_bodies, np.nan)
+        self.modulus_squared = np.where(moving, c["m"], nan)
+        self.complementary_modulus_squared = np.where(moving, c["mc"], nan)
+        self.rate = np.where(moving, c["lam"], nan)
+        self.quarter_period = np.where(moving, c["K"], np.inf)
+        #: period of ω(t), 4K/λ (inf when not periodic)
+        self.omega_period = np.where(moving & ~separatrix, 4 * c["K"] / c["lam"], np.inf)
+        #: time between sign changes of the intermediate-axis component of ω, 2K/λ
+        self.half_period = self.omega_period / 2
+
+        q_work0 = quat.multiply(self.q0, quat.conjugate(self._perm_quat))
+        self._groups = {}
+        for name, mask in (("circulating", moving & ~separatrix), ("separatrix", separatrix)):
+            index = np.flatnonzero(mask)
+            if index.size:
+                columns = {key: value[index, None] for key, value in c.items()}
+                columns["perm"] = perm[index]
+                columns["p"] = self._perm_quat[index]
+                group = _Group(index, columns)
+                # φ(0) = 0 and C = R_work(0) B(0)ᵀ: evaluate the phase at t = 0 once.
+                _, b0, g0 = self._phase(name, group, np.zeros(1))
+                columns["G0"] = g0
+                columns["c0"] = quat.multiply(q_work0[index], quat.conjugate(b0[:, 0]))
+                self._groups[name] = group
+        index = np.flatnonzero(stationary)
+        if index.size:
+            self._groups["stationary"] = _Group(index, {})
+
+    @staticmethod
+    def _elliptic_constants(j: np.ndarray, w: np.ndarray) -> dict:
+        """Constants of the elliptic solution in the working frame (see module docstring)."""
+        j1, j2, j3 = j.T
+        w1, w2, w3 = w.T
+        sigma = np.sign(j3 - j1)
+        two_e = j1 * w1 * w1 + j2 * w2 * w2 + j3 * w3 * w3
+        l2 = (j1 * w1) ** 2 + (j2 * w2) ** 2 + (j3 * w3) ** 2
+        ell = np.sqrt(l2)
+        p3 = j1 * w1 * w1 * (j3 - j1) + j2 * w2 * w2 * (j3 - j2)  # 2E·J3 − L², sign σ
+        p1 = j2 * w2 * w2 * (j2 - j1) + j3 * w3 * w3 * (j3 - j1)  # L² − 2E·J1, sign σ
+        gap = j3 * w3 * w3 * (j3 - j2) - j1 * w1 * w1 * (j2 - j1)  # L² − 2E·J2, sign σ
+        a1 = np.sqrt(p3 / (j1 * (j3 - j1)))
+        a2 = np.sqrt(p3 / (j2 * (j3 - j2)))
+        a3 = np.sqrt(p1 / (j3 * (j3 - j1)))
+        lam = np.sqrt((j3 - j2) * p1 / (j1 * j2 * j3))
+        m = (j2 - j1) * p3 / ((j3 - j2) * p1)
+        mc = (j3 - j1) * gap / ((j3 - j2) * p1)
+        # Initial amplitude φ0: cos φ0 = ω1/a1, sin φ0 = σ ω2/a2 (scaled to avoid 0/0).
+        phi0 = np.arctan2(sigma * w2 * np.sqrt(j2 * (j3 - j2) * sigma),
+                          w1 * np.sqrt(j1 * (j3 - j1) * sigma))
+        s0, c0 = np.sin(phi0), np.cos(phi0)
+        big_k = special.elliprf(0.0, mc, 1.0)
+        f_reduced = s0 * special.elliprf(c0 * c0, c0 * c0 + mc * s0 * s0, 1.0)
+        u0 = np.where(c0 >= 0, f_reduced, np.copysign(2.0, s0) * big_k - f_reduced)
+        cc = j3 * a3
+        alpha = (j1 * a1) ** 2
+        beta = cc * cc * m
+        # Below this, B(t) is constant to round-off (the twist is O(α/L²)); α = 0 is spin
+        # exactly about axis 3.
+        has_twist = alpha > 1e-200 * l2
+        # τ = twist/α = σ J2 a2 / (J1 a1 L), finite as a1 → 0
+        tau = sigma * j2 / (j1 * ell) * np.sqrt(j1 * (j3 - j1) / (j2 * (j3 - j2)))
+        constants = dict(
+            sigma=sigma, a1=a1, a2=a2, a3=a3, lam=lam, m=m, mc=mc, K=big_k, u0=u0,
+            ell=ell, nu=two_e / ell, c=cc, alpha=np.where(has_twist, alpha, 1.0), beta=beta,
+            beta_over_alpha=np.where(has_twist, beta / alpha, 0.0),
+            tau=np.where(has_twist, tau, 0.0), j1=j1, j2=j2, j3=j3,
+        )
+        constants["half_period"] = 2 * big_k / lam
+        # G over one period of dn, 2·G(K): sn = 1, cn = 0, dn = k'.
+        constants["G_period"] = 2 * _twist_integral(
+            constants, big_k, np.ones_like(big_k), np.zeros_like(big_k), np.sqrt(mc))
+        return constants
+
+    # ------------------------------------------------------------------ evaluation
+    @staticmethod
+    def _phase(kind: str, group: _Group, t: np.ndarray):
+        """ω in the working frame, B(t) and the twist integral G(u(t)); shapes (b, n, ·)."""
+        c = group.columns
+        if kind == "circulating":
+            turns = np.rint((c["lam"] * t + c["u0"]) / (2 * c["K"]))
+            r = c["lam"] * (t - turns * c["half_period"]) + c["u0"]  # |r| ≤ K
+            sn, cn, _, _ = special.ellipj(r, c["m"])
+            dn = np.sqrt(cn * cn + c["mc"] * sn * sn)  # accurate where dn is small
+            g = turns * c["G_period"] + _twist_integral(c, r, sn, cn, dn)
+            parity = 1.0 - 2.0 * np.mod(turns, 2.0)  # sn, cn change sign every 2K
+            sn, cn = parity * sn, parity * cn
+        else:
+            u = c["lam"] * t + c["u0"]
+            decay = np.exp(-np.abs(u))
+            sn = np.sign(u) * (1 - decay * decay) / (1 + decay * decay)
+            cn = dn = 2 * decay / (1 + decay * decay)
+            root_alpha = np.sqrt(c["alpha"])
+            g = 2 * root_alpha * np.arctan(root_alpha * np.tanh(0.5 * u) / (c["ell"] + c["c"]))
+        omega = np.stack((c["a1"] * cn, c["sigma"] * c["a2"] * sn, c["a3"] * dn), axis=-1)
+        n1 = c["j1"] * omega[..., 0] / c["ell"]
+        n2 = c["j2"] * omega[..., 1] / c["ell"]
+        n3 = c["j3"] * omega[..., 2] / c["ell"]
+        b = np.stack((1 + n3, n2, -n1, np.zeros_like(n1)), axis=-1)
+        return omega, quat.normalize(b), g
+
+    def _evaluate_group(self, kind, group, t, omega_out, q_out):
+        c = group.columns
+        omega_work, b, g = self._phase(kind, group, t[None, :])
+        phi = c["nu"] * t - c["tau"] * (g - c["G0"])
+        bp = quat.multiply(b, c["p"][:, None, :])
+        half = 0.5 * phi
+        cz, sz = np.cos(half), np.sin(half)
+        rotated = np.stack(
+            (cz * bp[..., 0] - sz * bp[..., 3], cz * bp[..., 1] - sz * bp[..., 2],
+             cz * bp[..., 2] + sz * bp[..., 1], cz * bp[..., 3] + sz * bp[..., 0]), axis=-1)
+        omega_out[...] = np.einsum("bji,bnj->bni", c["perm"], omega_work)
+        q_out[...] = quat.multiply(c["c0"][:, None, :], rotated)
+
+    def evaluate(self, t, progress: Callable[[float], None] | None = None, workers: int | None = None):
+        """Angular velocity and attitude at the times ``t``.
+
+        Parameters
+        ----------
+        t : array_like, shape (N,) or scalar
+            Times in s (any order, any sign; the initial state holds at t = 0).
+        progress : callable(fraction), optional
+            Called with the completed fraction after each chunk.
+        workers : int, optional
+            Threads for the chunks (numpy and scipy release the GIL); default: CPU count.
+
+        Returns
+        -------
+        omega : ndarray, shape (B, N, 3) or (N, 3)
+            Body angular velocity in the caller's principal axes, rad/s.
+        q : ndarray, shape (B, N, 4) or (N, 4)
+            Body-to-inertial attitude, scalar first.
+        """
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        if t.ndim != 1:
+            raise ValueError("t must be a scalar or a 1-D array")
+        n_bodies, n_times = self.moments.shape[0], t.size
+        omega = np.empty((n_bodies, n_times, 3))
+        q = np.empty((n_bodies, n_times, 4))
+        if "stationary" in self._groups:
+            index = self._groups["stationary"].index
+            w = self.omega0[index]
+            omega[index] = w[:, None, :]
+            turn = quat.from_rotation_vector(w[:, None, :] * t[None, :, None])
+            q[index] = quat.multiply(self.q0[index][:, None, :], turn)
+
+        tasks = []
+        for kind in ("circulating", "separatrix"):
+            if kind not in self._groups:
+                continue
+            group = self._groups[kind]
+            rows = max(1, _CHUNK_ELEMENTS // max(n_times, 1))
+            cols = min(n_times, max(1, _CHUNK_ELEMENTS // rows))
+            for start in range(0, group.index.size, rows):
+                sub = _Group(group.index[start:start + rows],
+                             {k: v[start:start + rows] for k, v in group.columns.items()})
+                for t0 in range(0, n_times, cols):
+                    tasks.append((kind, sub, slice(t0, t0 + cols)))
+
+        done = [0]
+
+        def run(task):
+            kind, sub, cols = task
+            w_chunk = np.empty((sub.index.size, t[cols].size, 3))
+            q_chunk = np.empty((sub.index.size, t[cols].size, 4))
+            self._evaluate_group(kind, sub, t[cols], w_chunk, q_chunk)
+            rows = sub.index
+            if rows[-1] - rows[0] == rows.size - 1:  # contiguous: a view, not a scatter
+                rows = slice(rows[0], rows[-1] + 1)
+            omega[rows, cols] = w_chunk
+            q[rows, cols] = q_chunk
+            done[0] += 1
+            if progress is not None:
+                progress(done[0] / len(tasks))
+
+        workers = workers or os.cpu_count() or 1
+        if workers > 1 and len(tasks) > 1:
+            with ThreadPoolExecutor(max_workers=workers) as pool:
+                list(pool.map(run, tasks))
+        else:
+            for task in tasks:
+                run(task)
+        if not tasks and progress is not None:
+            progress(1.0)
+        if not self._batched:
+            return omega[0], q[0]
+        return omega, q
+
+    def angular_velocity(self, t) -> np.ndarray:
+        """Body angular velocity only; see :meth:`evaluate`."""
+        return self.evaluate(t)[0]
+
+
+def _twist_integral(c: dict, r, sn, cn, dn):
+    """``α·G(r)``, ``G(r) = ∫₀^r dn/(L + c dn) du``, for ``|r| ≤ K`` (module docstring).
+
+    Scaled by α so that every term stays finite as α → 0 (spin close to axis 3).
+    """
+    alpha, beta, ell, cc = c["alpha"], c["beta"], c["ell"], c["c"]
+    ratio = c["beta_over_alpha"]
+    amplitude_part = np.sqrt(alpha / (alpha + beta)) * np.arctan2(
+        np.sqrt(alpha + beta) * sn, np.sqrt(alpha) * cn)
+    third_kind = ratio * special.elliprj(cn * cn, dn * dn, 1.0, 1.0 + ratio * sn * sn)
+    return ell * amplitude_part - cc * r + (ell * ell / (3 * cc)) * sn ** 3 * third_kind
+
+
+def exact_solution(moments, omega0, t, q0=None, progress=None):
+    """Exact ω(t) and q(t) of a torque-free rigid body (one or many).
+
+    Parameters
+    ----------
+    moments : array_like, shape (3,) or (B, 3)
+        Principal moments, kg·m², positive, any order.
+    omega0 : array_like, shape (3,) or (B, 3)
+        Body angular velocity at t = 0 in the principal frame, rad/s.
+    t : array_like, shape (N,)
+        Times, s.
+    q0 : array_like, shape (4,) or (B, 4), optional
+        Initial attitude (scalar first, body to inertial); identity by default.
+    progress : callable(fraction), optional
+
+    Returns
+    -------
+    omega : ndarray, shape (N, 3) or (B, N, 3)
+    q : ndarray, shape (N, 4) or (B, N, 4)
+
+    See Also
+    --------
+    TorqueFreeSolution : the same, keeping the constants (k², λ, periods) for reuse.
+    """
+    return TorqueFreeSolution(moments, omega0, q0).evaluate(t, progress=progress)
