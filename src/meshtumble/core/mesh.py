@@ -396,7 +396,7 @@ class Closure:
     origin_dependence : float
         Largest relative change of the volume when the integration origin moves anywhere in the
         bounding box: |Σ nᵢ Aᵢ| · R / (3 |V|), dimensionless (R: farthest box corner from the
-        reference point). ``inf`` when the volume is zero.
+        reference point). For zero volume: 0 if Σ nᵢ Aᵢ = 0, else ``inf``.
     """
 
     closed: bool
@@ -445,7 +445,10 @@ def closure(
         reach = float(np.linalg.norm(np.maximum(vertices.max(0) - reference, reference - vertices.min(0))))
     else:
         reach = 0.0
-    origin_dependence = vector_area * reach / (3.0 * abs(volume)) if volume else float("inf")
+    if volume:
+        origin_dependence = vector_area * reach / (3.0 * abs(volume))
+    else:  # no volume to compare with (refused elsewhere); only a nonzero Σ nA counts here
+        origin_dependence = 0.0 if vector_area == 0 else float("inf")
     integral_ok = residual <= tolerance and origin_dependence <= tolerance
 
     n_vertices = len(vertices)

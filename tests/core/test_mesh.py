@@ -1,0 +1,205 @@
+"""Tests of meshtumble.core.mesh: welding, bodies, degenerate faces, the closed-surface test."""
+
+import numpy as np
+import pytest
+
+from meshtumble.core import mesh
+
+# a unit cube [0, 1]³, faces wound counter-clockwise seen from outside
+CUBE_VERTICES = np.array(
+    [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]],
+    dtype=np.float64,
+)
+CUBE_FACES = np.array(
+    [
+        [0, 2, 1], [0, 3, 2],  # z = 0, normal −z
+        [4, 5, 6], [4, 6, 7],  # z = 1, normal +z
+        [0, 1, 5], [0, 5, 4],  # y = 0
+        [2, 3, 7], [2, 7, 6],  # y = 1
+        [1, 2, 6], [1, 6, 5],  # x = 1
+        [3, 0, 4], [3, 4, 7],  # x = 0
+    ]
+)
+
+
+def cube_soup(offset=(0.0, 0.0, 0.0), size=1.0):
+    return (CUBE_VERTICES * size + np.asarray(offset))[CUBE_FACES]
+
+
+def t_junction_cube_soup():
+    """The unit cube with its top face cut at the midpoints of its edges: 4 T-junctions.
+
+    The side faces keep their full top edges; the top face meets each of them in two halves.
+    """
+    soup = [t for t in cube_soup() if not np.all(t[:, 2] == 1.0)]
+    c = np.array([[0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]], dtype=float)
+    m = 0.5 * (c + np.roll(c, -1, axis=0))  # m[i] between c[i] and c[i+1]
+    top = [
+        (c[0], m[0], m[3]), (c[1], m[1], m[0]), (c[2], m[2], m[1]), (c[3], m[3], m[2]),
+        (m[0], m[1], m[2]), (m[0], m[2], m[3]),
+    ]
+    return np.concatenate([np.array(soup), np.array(top)])
+
+
+def analyse(soup):
+    vertices, faces = mesh.weld_vertices(np.asarray(soup, dtype=np.float64))
+    triangles = vertices[faces]
+    doubled = mesh.doubled_area_vectors(triangles)
+    reference = 0.5 * (vertices.min(0) + vertices.max(0))
+    volume = mesh.face_signed_volumes(triangles, doubled, reference).sum()
+    return vertices, faces, mesh.closure(vertices, faces, doubled, volume, reference)
+
+
+# --- welding ---------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_weld_reproduces_the_soup_with_distinct_vertices(dtype):
+    rng = np.random.default_rng(1)
+    points = rng.normal(size=(50, 3)).astype(dtype)
+    soup = points[rng.integers(0, 50, size=(400, 3))]
+    vertices, faces = mesh.weld_vertices(soup)
+    assert vertices.dtype == dtype and faces.dtype == np.int64 and faces.shape == (400, 3)
+    np.testing.assert_array_equal(vertices[faces], soup)
+    assert len(vertices) == len(np.unique(soup.reshape(-1, 3), axis=0))
+
+
+def test_weld_merges_negative_zero():
+    soup = np.array([[[0.0, 0, 0], [1, 0, 0], [0, 1, 0]], [[-0.0, 0, 0], [0, 1, 0], [1, 0, 0]]])
+    vertices, faces = mesh.weld_vertices(soup)
+    assert len(vertices) == 3
+    assert faces[0, 0] == faces[1, 0]
+
+
+def test_weld_does_not_touch_its_input_unless_allowed():
+    soup = np.array([[[-0.0, 0, 0], [1, 0, 0], [0, 1, 0]]])
+    mesh.weld_vertices(soup)
+    assert np.signbit(soup[0, 0, 0])
+    mesh.weld_vertices(soup, overwrite_input=True)
+    assert not np.signbit(soup[0, 0, 0])
+
+
+def test_weld_is_exact_under_hash_collisions(monkeypatch):
+    """With a hash that keeps only 4 bits, nearly every group collides: the result stays exact."""
+    real = mesh._point_hashes
+
+    def poor_hash(words, scratch):
+        return real(words, scratch) & np.uint64(0xF000000000000000)
+
+    monkeypatch.setattr(mesh, "_point_hashes", poor_hash)
+    rng = np.random.default_rng(2)
+    points = rng.normal(size=(300, 3)).astype(np.float32)
+    soup = points[rng.integers(0, 300, size=(1000, 3))]
+    vertices, faces = mesh.weld_vertices(soup)
+    np.testing.assert_array_equal(vertices[faces], soup)
+    assert len(vertices) == len(np.unique(soup.reshape(-1, 3), axis=0))
+
+
+def test_weld_of_an_empty_soup():
+    vertices, faces = mesh.weld_vertices(np.empty((0, 3, 3)))
+    assert vertices.shape == (0, 3) and faces.shape == (0, 3)
+
+
+# --- bodies, degenerate faces, volumes --------------------------------------------------------
+
+
+def test_components_count_separate_bodies():
+    soup = np.concatenate([cube_soup(), cube_soup(offset=(3, 0, 0)), cube_soup(offset=(0, 5, 0))])
+    vertices, faces = mesh.weld_vertices(soup)
+    count, labels = mesh.face_components(faces, len(vertices))
+    assert count == 3
+    assert labels.shape == (36,)
+    assert [len(set(labels[12 * k : 12 * k + 12])) for k in range(3)] == [1, 1, 1]
+    assert len(set(labels)) == 3
+
+
+def test_degenerate_faces_repeated_vertex_or_collinear():
+    vertices = np.array([[0.0, 0, 0], [1, 0, 0], [2, 0, 0], [0, 1, 0]])
+    faces = np.array([[0, 1, 3], [0, 1, 2], [0, 0, 3]])
+    doubled = mesh.doubled_area_vectors(vertices[faces])
+    np.testing.assert_array_equal(mesh.degenerate_faces(faces, doubled), [False, True, True])
+
+
+def test_signed_volume_of_the_cube_per_body_and_inverted():
+    soup = np.concatenate([cube_soup(), cube_soup(offset=(3, 0, 0), size=2)[:, ::-1]])
+    vertices, faces = mesh.weld_vertices(soup)
+    triangles = vertices[faces]
+    volumes = mesh.face_signed_volumes(triangles, mesh.doubled_area_vectors(triangles), np.zeros(3))
+    count, labels = mesh.face_components(faces, len(vertices))
+    per_body = mesh.body_sums(labels, count, volumes)
+    np.testing.assert_allclose(sorted(per_body), [-8.0, 1.0])
+
+
+# --- closed-surface test -----------------------------------------------------------------------
+
+
+def test_closed_cube_passes_the_fast_test():
+    vertices, faces, closure = analyse(cube_soup())
+    assert mesh.edges_balanced(faces, len(vertices))
+    assert closure.closed and closure.unpaired_edges == 0 and closure.t_junction_edges == 0
+    assert closure.vector_area_residual < 1e-15
+
+
+def test_cube_with_a_missing_face_is_open_and_says_how_open():
+    vertices, faces, closure = analyse(cube_soup()[1:])
+    assert not mesh.edges_balanced(faces, len(vertices))
+    assert len(mesh.unbalanced_edges(faces, len(vertices))) == 3
+    assert not closure.closed
+    assert closure.unpaired_edges == 3
+    assert closure.vector_area_residual == pytest.approx(0.5 / 5.5)
+
+
+def test_t_junction_cube_is_closed():
+    soup = t_junction_cube_soup()
+    vertices, faces, closure = analyse(soup)
+    assert not mesh.edges_balanced(faces, len(vertices))  # edges are not shared vertex to vertex
+    assert closure.closed
+    assert closure.t_junction_edges > 0 and closure.unpaired_edges == 0
+    assert closure.vector_area_residual < 1e-15 and closure.origin_dependence < 1e-15
+
+
+def test_t_junction_cube_with_a_hole_is_open():
+    soup = t_junction_cube_soup()
+    vertices, faces, closure = analyse(soup[:-1])  # drop one triangle of the top's diamond
+    assert not closure.closed and closure.unpaired_edges == 3
+
+
+def test_open_tube_is_refused_although_its_vector_area_vanishes():
+    """An uncapped prism: its two holes cancel in Σ nA, but its edges do not pair."""
+    n = 16
+    angle = 2 * np.pi * np.arange(n) / n
+    ring = np.stack([np.cos(angle), np.sin(angle), np.zeros(n)], axis=1)
+    low, high = ring, ring + [0, 0, 2.0]
+    soup = []
+    for i in range(n):
+        j = (i + 1) % n
+        soup += [(low[i], low[j], high[j]), (low[i], high[j], high[i])]
+    vertices, faces, closure = analyse(np.array(soup))
+    assert closure.vector_area_residual < 1e-12
+    assert not closure.closed and closure.unpaired_edges == 2 * n
+
+
+def test_flipped_face_inside_a_body_is_not_closed():
+    soup = cube_soup()
+    soup[0] = soup[0][::-1]
+    _, _, closure = analyse(soup)
+    assert not closure.closed and closure.unpaired_edges == 6
+
+
+# --- nesting ------------------------------------------------------------------------------------
+
+
+def test_winding_numbers_inside_and_outside():
+    w = mesh.winding_numbers(np.array([[0.5, 0.5, 0.5], [2.0, 0.5, 0.5]]), cube_soup())
+    np.testing.assert_allclose(w, [1.0, 0.0], atol=1e-12)
+
+
+def test_nesting_depth_of_a_cavity():
+    soup = np.concatenate(
+        [cube_soup(size=3), cube_soup(offset=(1, 1, 1))[:, ::-1], cube_soup(offset=(5, 0, 0))]
+    )
+    vertices, faces = mesh.weld_vertices(soup)
+    count, labels = mesh.face_components(faces, len(vertices))
+    depths = mesh.nesting_depths(vertices, faces, labels, count)
+    by_face = depths[labels]
+    assert by_face[0] == 0 and by_face[12] == 1 and by_face[24] == 0

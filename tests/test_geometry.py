@@ -1,0 +1,367 @@
+"""Tests of the geometry stage: the T-handle, loading, the checks, writing."""
+
+import os
+import struct
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from meshtumble import geometry
+from meshtumble.errors import MeshtumbleError
+from meshtumble.geometry import Part, build_t_handle, load_part, read_stl, write_stl
+
+REPO = Path(__file__).resolve().parents[1]
+COMMITTED_STL = REPO / "shapes" / "t_handle.stl"
+
+# the unit cube [0, 1]³, counter-clockwise seen from outside (as in tests/core/test_mesh.py)
+CUBE_VERTICES = np.array(
+    [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]], float
+)
+CUBE_FACES = np.array(
+    [[0, 2, 1], [0, 3, 2], [4, 5, 6], [4, 6, 7], [0, 1, 5], [0, 5, 4],
+     [2, 3, 7], [2, 7, 6], [1, 2, 6], [1, 6, 5], [3, 0, 4], [3, 4, 7]]
+)
+
+
+def cube_soup(offset=(0.0, 0.0, 0.0), size=1.0):
+    return (CUBE_VERTICES * size + np.asarray(offset))[CUBE_FACES]
+
+
+def t_junction_cube_soup():
+    """The unit cube with its top face cut at its edge midpoints: the sides meet it in T-junctions."""
+    sides = [t for t in cube_soup() if not np.all(t[:, 2] == 1.0)]
+    c = np.array([[0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]], dtype=float)
+    m = 0.5 * (c + np.roll(c, -1, axis=0))
+    top = [(c[0], m[0], m[3]), (c[1], m[1], m[0]), (c[2], m[2], m[1]), (c[3], m[3], m[2]),
+           (m[0], m[1], m[2]), (m[0], m[2], m[3])]
+    return np.concatenate([np.array(sides), np.array(top)])
+
+
+def stl_bytes(soup, header=b"test".ljust(80, b" ")):
+    soup = np.asarray(soup, dtype=np.float32)
+    records = np.zeros(len(soup), dtype=geometry.STL_RECORD)
+    records["corners"] = soup
+    return header + struct.pack("<I", len(soup)) + records.tobytes()
+
+
+def write(path, soup, **kwargs):
+    path.write_bytes(stl_bytes(soup, **kwargs))
+    return path
+
+
+def ascii_stl(soup):
+    lines = ["solid test"]
+    for t in soup:
+        lines += ["facet normal 0 0 0", " outer loop"]
+        lines += [f"  vertex {x!r} {y!r} {z!r}" for x, y, z in t.tolist()]
+        lines += [" endloop", "endfacet"]
+    return "\n".join(lines + ["endsolid test", ""])
+
+
+def refusal(spec, **kwargs) -> str:
+    with pytest.raises(MeshtumbleError) as info:
+        load_part(spec, **kwargs)
+    message = str(info.value)
+    assert "\n" not in message
+    assert message.startswith(f"{spec}: ")
+    return message
+
+
+# --- the T-handle ------------------------------------------------------------------------------
+
+
+def test_t_handle_is_one_clean_closed_body():
+    part = build_t_handle()
+    assert isinstance(part, Part)
+    assert (part.name, part.source, part.units) == ("t-handle", "built-in", "mm")
+    assert part.bodies == 1 and part.inverted_fixed == 0 and part.degenerate == 0
+    assert part.closed and part.warnings == ()
+    assert part.vertices.dtype == np.float64 and part.faces.dtype == np.int64
+    assert part.triangles.shape == (len(part.faces), 3, 3)
+    low, high = part.vertices.min(0), part.vertices.max(0)
+    np.testing.assert_allclose(low, [-0.005, -0.005, -0.05], atol=1e-12)
+    np.testing.assert_allclose(high, [0.05, 0.005, 0.05], atol=1e-12)
+
+
+def test_t_handle_moments_within_1e_4_of_the_exact_solid():
+    triangles = pytest.importorskip("meshtumble.core.triangles")
+    props = triangles.mass_properties(build_t_handle().triangles, density=4510.0)
+    exact = np.array([0.2994311, 0.4084842, 0.1155443]) * 1e-4  # kg·m², physics.md §1
+    moments = np.diag(props.inertia_centroid)
+    assert np.all(np.abs(moments / exact - 1) < 1e-4)
+    assert props.volume == pytest.approx(11447.6391e-9, rel=1e-4)
+    assert props.centroid[0] == pytest.approx(8.511664e-3, rel=1e-4)
+
+
+def test_t_handle_dimensions_are_parameters():
+    part = build_t_handle(diameter=0.02, stem_length=0.03, bar_length=0.2, segments=64)
+    np.testing.assert_allclose(part.vertices.max(0), [0.03, 0.01, 0.1], atol=1e-12)
+    assert load_part("T-Handle", segments=64).faces.shape == part.faces.shape
+
+
+def test_committed_stl_matches_a_fresh_build():
+    fresh = build_t_handle()
+    committed = load_part(COMMITTED_STL, units="mm")
+    assert committed.faces.shape == fresh.faces.shape
+    np.testing.assert_allclose(
+        committed.triangles, fresh.triangles.astype(np.float32), rtol=0, atol=1e-9
+    )
+    assert COMMITTED_STL.stat().st_size < 2_000_000
+
+
+# --- good inputs --------------------------------------------------------------------------------
+
+
+def test_binary_stl_round_trip_and_units(tmp_path):
+    soup = cube_soup(size=2.0)
+    path = write(tmp_path / "cube.stl", soup)
+    for unit, metres in [("mm", 1e-3), ("cm", 1e-2), ("m", 1.0), ("in", 0.0254), ("ft", 0.3048)]:
+        part = load_part(path, units=unit)
+        assert part.units == unit and part.name == "cube" and part.source == str(path)
+        np.testing.assert_allclose(np.ptp(part.vertices, axis=0), 2.0 * metres, rtol=1e-12)
+
+
+def test_unknown_unit_is_refused(tmp_path):
+    with pytest.raises(MeshtumbleError, match="unknown length unit"):
+        load_part(write(tmp_path / "cube.stl", cube_soup()), units="furlong")
+
+
+def test_binary_stl_whose_header_begins_with_solid(tmp_path):
+    path = write(tmp_path / "cube.stl", cube_soup(), header=b"solid cube".ljust(80, b" "))
+    assert len(load_part(path).faces) == 12
+
+
+def test_ascii_stl(tmp_path):
+    path = tmp_path / "cube.stl"
+    path.write_text(ascii_stl(cube_soup(size=3.0)))
+    part = load_part(path, units="m")
+    assert len(part.faces) == 12
+    np.testing.assert_allclose(np.ptp(part.vertices, axis=0), 3.0)
+
+
+def test_write_stl_round_trip_refuses_to_overwrite(tmp_path):
+    part = build_t_handle(segments=32)
+    path = write_stl(tmp_path / "t.stl", part)
+    again = load_part(path, units=part.units)
+    np.testing.assert_allclose(again.triangles, part.triangles, atol=1e-9)
+    with pytest.raises(MeshtumbleError, match="exists"):
+        write_stl(path, part)
+    write_stl(path, build_t_handle(segments=16), overwrite=True)
+    assert len(load_part(path).faces) < len(part.faces)
+    assert [p.name for p in tmp_path.iterdir()] == ["t.stl"]  # no temporary left behind
+
+
+def test_t_junction_mesh_is_accepted(tmp_path):
+    part = load_part(write(tmp_path / "tj.stl", t_junction_cube_soup()), units="m")
+    assert part.closed and part.bodies == 1
+    assert any("T-junction" in w for w in part.warnings)
+    volumes = geometry.mesh.face_signed_volumes(
+        part.triangles, geometry.mesh.doubled_area_vectors(part.triangles), np.zeros(3)
+    )
+    assert volumes.sum() == pytest.approx(1.0)
+
+
+def test_inverted_body_is_fixed(tmp_path):
+    part = load_part(write(tmp_path / "inv.stl", cube_soup()[:, ::-1]), units="m")
+    assert part.inverted_fixed == 1
+    assert part.warnings[0] == "reversed the winding of 1 of 1 body"
+    assert signed_volume(part) == pytest.approx(1.0)
+
+
+def test_mixed_winding_bodies_are_fixed_per_body(tmp_path):
+    soup = np.concatenate([cube_soup(), cube_soup(offset=(3, 0, 0), size=2)[:, ::-1]])
+    part = load_part(write(tmp_path / "two.stl", soup), units="m")
+    assert part.bodies == 2 and part.inverted_fixed == 1
+    assert "reversed the winding of 1 of 2 bodies" in part.warnings
+    assert signed_volume(part) == pytest.approx(9.0)
+
+
+def test_cavity_of_a_hollow_part_stays_a_void(tmp_path):
+    soup = np.concatenate([cube_soup(size=3), cube_soup(offset=(1, 1, 1))[:, ::-1]])
+    part = load_part(write(tmp_path / "hollow.stl", soup), units="m")
+    assert part.bodies == 2 and part.inverted_fixed == 0
+    assert signed_volume(part) == pytest.approx(26.0)
+    # the whole file wound inside out: both bodies reversed, still a hollow cube
+    inside_out = load_part(write(tmp_path / "hollow_inv.stl", soup[:, ::-1]), units="m")
+    assert inside_out.inverted_fixed == 2
+    assert signed_volume(inside_out) == pytest.approx(26.0)
+
+
+def test_degenerate_triangles_are_ignored_and_counted(tmp_path):
+    flat = np.array([[[0, 0, 0], [1, 0, 0], [0.5, 0, 0]], [[0, 0, 0], [0, 0, 0], [0, 1, 0]]])
+    part = load_part(write(tmp_path / "deg.stl", np.concatenate([cube_soup(), flat])), units="m")
+    assert part.degenerate == 2 and len(part.faces) == 12
+    assert "ignored 2 zero-area triangles" in part.warnings
+
+
+def signed_volume(part):
+    m = geometry.mesh
+    return m.face_signed_volumes(part.triangles, m.doubled_area_vectors(part.triangles), np.zeros(3)).sum()
+
+
+# --- refusals -----------------------------------------------------------------------------------
+
+
+def test_open_mesh_is_refused_saying_how_open(tmp_path):
+    path = write(tmp_path / "open.stl", cube_soup()[1:])
+    message = refusal(path)
+    assert "not closed" in message and "3 unpaired edges" in message
+    assert "vector-area residual 9.1e-02" in message
+    part = load_part(path, allow_open=True)
+    assert not part.closed and "not closed" in part.warnings[0]
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
+def test_non_finite_coordinates_are_refused(tmp_path, bad):
+    soup = cube_soup()
+    soup[3, 1, 2] = bad
+    assert "NaN or infinity" in refusal(write(tmp_path / "bad.stl", soup))
+
+
+def test_non_finite_ascii_coordinates_are_refused(tmp_path):
+    path = tmp_path / "bad.stl"
+    path.write_text(ascii_stl(cube_soup()).replace("vertex 0.0", "vertex nan", 1))
+    assert "NaN or infinity" in refusal(path)
+
+
+def test_empty_stl_is_refused(tmp_path):
+    assert "no triangles" in refusal(write(tmp_path / "empty.stl", np.empty((0, 3, 3))))
+    (tmp_path / "zero.stl").write_bytes(b"")
+    assert "too short" in refusal(tmp_path / "zero.stl")
+    (tmp_path / "hollow.stl").write_text("solid empty\nendsolid empty\n")
+    assert "no triangles" in refusal(tmp_path / "hollow.stl")
+
+
+def test_truncated_stl_is_refused(tmp_path):
+    data = stl_bytes(cube_soup())
+    (tmp_path / "cut.stl").write_bytes(data[:-7])
+    assert "truncated" in refusal(tmp_path / "cut.stl")
+
+
+def test_garbage_is_refused(tmp_path):
+    (tmp_path / "junk.stl").write_bytes(os.urandom(1000))
+    assert "not a valid STL" in refusal(tmp_path / "junk.stl")
+    (tmp_path / "junk.obj").write_text("this is not a mesh\n")
+    refusal(tmp_path / "junk.obj")
+    (tmp_path / "junk.ply").write_bytes(b"ply\nformat binary_little_endian 1.0\nelement vertex 99\n")
+    refusal(tmp_path / "junk.ply")
+
+
+def test_malformed_ascii_is_refused(tmp_path):
+    path = tmp_path / "bad.stl"
+    path.write_text(ascii_stl(cube_soup()).replace("vertex 0.0", "vertex zero", 1))
+    assert "malformed ASCII STL" in refusal(path)
+    path.write_text("solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nendloop\nendfacet\n")
+    assert "malformed ASCII STL" in refusal(path)
+
+
+def test_zero_volume_is_refused(tmp_path):
+    sheet = np.array([[[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[0, 0, 0], [0, 1, 0], [1, 0, 0]]])
+    assert "encloses no volume" in refusal(write(tmp_path / "sheet.stl", sheet))
+
+
+def test_directory_missing_file_and_unknown_extension_are_refused(tmp_path):
+    assert "directory" in refusal(tmp_path)
+    assert "no such file" in refusal(tmp_path / "nothing.stl")
+    assert "no such file" in refusal("no-such-shape")
+    (tmp_path / "part.step").write_text("ISO-10303-21;")
+    assert "unknown mesh format '.step'" in refusal(tmp_path / "part.step")
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root reads any file")
+def test_unreadable_file_is_refused(tmp_path):
+    path = write(tmp_path / "locked.stl", cube_soup())
+    path.chmod(0)
+    try:
+        assert "cannot read" in refusal(path)
+    finally:
+        path.chmod(0o644)
+
+
+# --- fuzzing the STL reader ---------------------------------------------------------------------
+
+VALID = stl_bytes(np.concatenate([cube_soup(), cube_soup(offset=(2, 0, 0))[:, ::-1]]))
+
+
+def load_bytes(data: bytes):
+    with tempfile.TemporaryDirectory() as directory:
+        path = Path(directory) / "fuzz.stl"
+        path.write_bytes(data)
+        try:
+            part = load_part(path, units="m")
+        except MeshtumbleError as exc:
+            assert str(exc).startswith(f"{path}: ") and "\n" not in str(exc)
+            return None
+    assert part.closed and len(part.faces) > 0 and np.isfinite(part.vertices).all()
+    return part
+
+
+@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.binary(max_size=600))
+def test_arbitrary_bytes_give_a_part_or_a_refusal(data):
+    load_bytes(data)
+
+
+@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    st.lists(st.tuples(st.integers(0, len(VALID) - 1), st.integers(0, 255)), max_size=8),
+    st.integers(0, len(VALID) + 40),
+    st.booleans(),
+)
+def test_mutated_stl_gives_a_part_or_a_refusal(edits, length, as_ascii_header):
+    data = bytearray(VALID)
+    for position, value in edits:
+        data[position] = value
+    if as_ascii_header:
+        data[:5] = b"solid"
+    data = bytes(data[:length]) + b"\0" * max(0, length - len(data))
+    load_bytes(data)
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.lists(st.integers(0, 2000), max_size=6), st.sampled_from(["nan", "1e999", "x", "-0"]))
+def test_mutated_ascii_stl_gives_a_part_or_a_refusal(cuts, word):
+    text = ascii_stl(cube_soup())
+    for cut in cuts:
+        cut = min(cut, len(text))
+        text = text[:cut] + word + text[cut:]
+    load_bytes(text.encode())
+
+
+# --- other formats through trimesh -------------------------------------------------------------
+
+
+@pytest.mark.parametrize("extension", ["obj", "ply", "off", "glb", "3mf"])
+def test_trimesh_formats_round_trip_a_box(tmp_path, extension):
+    trimesh = pytest.importorskip("trimesh")
+    box = trimesh.creation.box(extents=(1.0, 2.0, 3.0))
+    path = tmp_path / f"box.{extension}"
+    try:
+        box.export(path)
+    except (ImportError, ModuleNotFoundError) as exc:
+        pytest.skip(f"trimesh cannot write {extension} here: {exc}")
+    try:
+        part = load_part(path, units="cm")
+    except MeshtumbleError as exc:
+        if "No module named" in str(exc):
+            pytest.skip(f"trimesh cannot read {extension} here: {exc}")
+        raise
+    assert part.closed and part.bodies == 1 and part.inverted_fixed == 0
+    np.testing.assert_allclose(np.sort(np.ptp(part.vertices, axis=0)), [0.01, 0.02, 0.03], rtol=1e-6)
+    assert signed_volume(part) == pytest.approx(6e-6, rel=1e-6)
+
+
+def test_scene_transforms_are_applied(tmp_path):
+    trimesh = pytest.importorskip("trimesh")
+    scene = trimesh.Scene()
+    scene.add_geometry(trimesh.creation.box(), transform=trimesh.transformations.translation_matrix([5, 0, 0]))
+    scene.add_geometry(trimesh.creation.box(), node_name="second")
+    path = tmp_path / "two.glb"
+    scene.export(path)
+    part = load_part(path, units="m")
+    assert part.bodies == 2
+    assert part.vertices[:, 0].max() == pytest.approx(5.5)
