@@ -1,0 +1,272 @@
+"""Time steppers for the torque-free rigid body on (ω, q), for comparison with the exact solution.
+
+All work in the principal frame (moments in any order, kg·m²; ω in rad/s; q scalar first, body to
+inertial; the initial state holds at t = 0). Output is sampled at the requested times ``t``
+(ascending, ≥ 0). Fixed-step methods split each output interval into equal steps no longer than
+``step`` (default: the smallest output spacing, i.e. one step per sample on a uniform grid).
+
+Methods
+-------
+``euler``
+    The source article's forward Euler (with Euler's equations corrected and the quaternion
+    update done as ``q += dt·½ Ξ(q) ω`` with the freshly updated ω, no renormalisation). First
+    order; drifts (≈ 15 % in energy over 100 s at 1 ms on the intermediate-axis case).
+``rk4``
+    Classical fixed-step Runge–Kutta on (ω, q), q renormalised after each step. Fourth order;
+    the energy drifts slowly and steadily.
+``splitting``
+    Strang Lie–Poisson splitting of ``T = Σ mᵢ²/(2Iᵢ)`` into three exactly solvable rotations about
+    the principal axes, ordered outer–middle–inner–middle–outer (default z-x-y-x-z): McLachlan,
+    "Explicit Lie–Poisson integration and the Euler equations", Phys. Rev. Lett. 71 (1993); Touma &
+    Wisdom, Astron. J. 107 (1994); Dullweber, Leimkuhler & McLachlan, J. Chem. Phys. 107 (1997)
+    (NO_SQUISH). Second order, symplectic and Poisson: |L| exact to round-off, energy error
+    bounded with no drift. Advances q exactly along each sub-rotation.
+``dop853``
+    scipy's adaptive 8th-order Dormand–Prince with dense output at ``t``.
+
+Fixed-step inner loops use plain Python floats for one body (50–70× faster than numpy on
+3-vectors); for B bodies the same loop runs on numpy arrays of shape (B,).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Callable
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from . import quaternion as quat
+
+__all__ = ["euler", "rk4", "splitting", "dop853", "integrate", "METHODS"]
+
+Progress = Callable[[float], None] | None
+
+
+def _prepare(moments, omega0, t, q0):
+    moments = np.asarray(moments, dtype=float)
+    omega0 = np.asarray(omega0, dtype=float)
+    batched = moments.ndim == 2 or omega0.ndim == 2 or (q0 is not None and np.ndim(q0) == 2)
+    shape = np.broadcast_shapes(moments.shape, omega0.shape)
+    moments = np.broadcast_to(moments, shape).reshape(-1, 3)
+    omega0 = np.broadcast_to(omega0, shape).reshape(-1, 3)
+    q0 = quat.identity((moments.shape[0],)) if q0 is None else np.asarray(q0, dtype=float)
+    q0 = np.broadcast_to(q0, (moments.shape[0], 4))
+    t = np.atleast_1d(np.asarray(t, dtype=float))
+    if t.ndim != 1 or np.any(np.diff(t) < 0) or t[0] < 0:
+        raise ValueError("t must be a 1-D ascending array of times ≥ 0")
+    if np.any(moments <= 0):
+        raise ValueError("principal moments must be positive")
+    return moments, omega0, q0, t, batched
+
+
+def _schedule(t: np.ndarray, step: float | None) -> list[tuple[int, float]]:
+    """(number of steps, step length) covering each interval between output times (from 0)."""
+    gaps = np.diff(t, prepend=0.0)
+    if step is None:
+        positive = gaps[gaps > 0]
+        step = positive.min() if positive.size else 1.0
+    if not step > 0:
+        raise ValueError("step must be positive")
+    counts = np.where(gaps > 0, np.maximum(1, np.ceil(gaps / step * (1 - 1e-6))), 0).astype(int)
+    return [(int(n), float(g / n) if n else 0.0) for n, g in zip(counts, gaps)]
+
+
+def _run_fixed(make_step, moments, omega0, t, q0, step, progress, **options):
+    """Drive a fixed-step method; returns (omega (B?, N, 3), q (B?, N, 4))."""
+    moments, omega0, q0, t, batched = _prepare(moments, omega0, t, q0)
+    schedule = _schedule(t, step)
+    single = moments.shape[0] == 1
+    if single:  # plain floats: the fast path for one body
+        consts = tuple(float(x) for x in moments[0])
+        state = tuple(float(x) for x in np.concatenate((omega0[0], q0[0])))
+        fns = math
+    else:
+        consts = tuple(moments.T.copy())
+        state = tuple(np.concatenate((omega0, q0), axis=1).T.copy())
+        fns = np
+    advance = make_step(*consts, fns, **options)
+    samples = []
+    report_every = max(1, len(schedule) // 100)
+    for index, (count, h) in enumerate(schedule):
+        for _ in range(count):
+            state = advance(state, h)
+        samples.append(state)
+        if progress is not None and (index % report_every == 0 or index == len(schedule) - 1):
+            progress((index + 1) / len(schedule))
+    out = np.asarray(samples, dtype=float)  # (N, 7) or (N, 7, B)
+    out = out[None] if single else np.moveaxis(out, 2, 0)
+    omega, q = out[..., :3], out[..., 3:]
+    if not batched:
+        return omega[0], q[0]
+    return omega, q
+
+
+def _quaternion_rates(a, b, c, d, w1, w2, w3):
+    """``½ Ξ(q) ω`` (physics.md §2, the article's matrix with its row-2 typo fixed)."""
+    return (0.5 * (-b * w1 - c * w2 - d * w3), 0.5 * (a * w1 - d * w2 + c * w3),
+            0.5 * (d * w1 + a * w2 - b * w3), 0.5 * (-c * w1 + b * w2 + a * w3))
+
+
+def _state_rates(k1, k2, k3, w1, w2, w3, a, b, c, d):
+    """Time derivative of (ω, q); ``kᵢ`` are the Euler-equation ratios, e.g. (I2 − I3)/I1."""
+    return (k1 * w2 * w3, k2 * w3 * w1, k3 * w1 * w2, *_quaternion_rates(a, b, c, d, w1, w2, w3))
+
+
+def _euler_step_factory(i1, i2, i3, fns):
+    k1, k2, k3 = (i2 - i3) / i1, (i3 - i1) / i2, (i1 - i2) / i3
+
+    def advance(state, h):
+        w1, w2, w3, a, b, c, d = state
+        w1, w2, w3 = w1 + h * k1 * w2 * w3, w2 + h * k2 * w3 * w1, w3 + h * k3 * w1 * w2
+        qa, qb, qc, qd = _quaternion_rates(a, b, c, d, w1, w2, w3)  # with the updated ω
+        return w1, w2, w3, a + h * qa, b + h * qb, c + h * qc, d + h * qd
+
+    return advance
+
+
+def _rk4_step_factory(i1, i2, i3, fns):
+    k1, k2, k3 = (i2 - i3) / i1, (i3 - i1) / i2, (i1 - i2) / i3
+    sqrt = fns.sqrt
+
+    def rates(*state):
+        return _state_rates(k1, k2, k3, *state)
+
+    def advance(state, h):
+        s1 = rates(*state)
+        s2 = rates(*[x + 0.5 * h * k for x, k in zip(state, s1)])
+        s3 = rates(*[x + 0.5 * h * k for x, k in zip(state, s2)])
+        s4 = rates(*[x + h * k for x, k in zip(state, s3)])
+        w1, w2, w3, a, b, c, d = [
+            x + h / 6 * (p + 2 * r + 2 * s + u) for x, p, r, s, u in zip(state, s1, s2, s3, s4)
+        ]
+        norm = sqrt(a * a + b * b + c * c + d * d)
+        return w1, w2, w3, a / norm, b / norm, c / norm, d / norm
+
+    return advance
+
+
+def _splitting_step_factory(i1, i2, i3, fns, order=(2, 0, 1)):
+    cos, sin = fns.cos, fns.sin
+    moments = (i1, i2, i3)
+    outer, middle, inner = order
+    if sorted(order) != [0, 1, 2]:
+        raise ValueError("order must be a permutation of (0, 1, 2)")
+
+    def flow(axis, tau, m, q):
+        """Exact flow of mᵢ²/(2Iᵢ) for time τ: m turns by −θ about eᵢ, q by +θ (body frame)."""
+        m1, m2, m3 = m
+        a, b, c, d = q
+        theta = m[axis] / moments[axis] * tau
+        ct, st = cos(theta), sin(theta)
+        ch, sh = cos(0.5 * theta), sin(0.5 * theta)
+        if axis == 0:
+            return ((m1, ct * m2 + st * m3, ct * m3 - st * m2),
+                    (a * ch - b * sh, a * sh + b * ch, c * ch + d * sh, d * ch - c * sh))
+        if axis == 1:
+            return ((ct * m1 - st * m3, m2, st * m1 + ct * m3),
+                    (a * ch - c * sh, b * ch - d * sh, a * sh + c * ch, b * sh + d * ch))
+        return ((ct * m1 + st * m2, ct * m2 - st * m1, m3),
+                (a * ch - d * sh, b * ch + c * sh, c * ch - b * sh, a * sh + d * ch))
+
+    def advance(state, h):
+        w1, w2, w3, a, b, c, d = state
+        m, q = (i1 * w1, i2 * w2, i3 * w3), (a, b, c, d)
+        half = 0.5 * h
+        m, q = flow(outer, half, m, q)
+        m, q = flow(middle, half, m, q)
+        m, q = flow(inner, h, m, q)
+        m, q = flow(middle, half, m, q)
+        m, q = flow(outer, half, m, q)
+        return (m[0] / i1, m[1] / i2, m[2] / i3, *q)
+
+    return advance
+
+
+def euler(moments, omega0, t, q0=None, step=None, progress: Progress = None):
+    """The article's forward Euler, corrected (see module docstring).
+
+    Parameters
+    ----------
+    moments : array_like, shape (3,) or (B, 3)
+        Principal moments, kg·m².
+    omega0 : array_like, shape (3,) or (B, 3)
+        Body angular velocity at t = 0, rad/s.
+    t : array_like, shape (N,)
+        Ascending output times ≥ 0, s.
+    q0 : array_like, shape (4,) or (B, 4), optional
+        Initial attitude, scalar first; identity by default.
+    step : float, optional
+        Largest step, s; default the smallest output spacing.
+    progress : callable(fraction), optional
+
+    Returns
+    -------
+    omega : ndarray, shape (N, 3) or (B, N, 3)
+    q : ndarray, shape (N, 4) or (B, N, 4)
+    """
+    return _run_fixed(_euler_step_factory, moments, omega0, t, q0, step, progress)
+
+
+def rk4(moments, omega0, t, q0=None, step=None, progress: Progress = None):
+    """Classical RK4 with renormalised q; arguments and returns as in :func:`euler`."""
+    return _run_fixed(_rk4_step_factory, moments, omega0, t, q0, step, progress)
+
+
+def splitting(moments, omega0, t, q0=None, step=None, progress: Progress = None,
+              order: tuple[int, int, int] = (2, 0, 1)):
+    """Strang Lie–Poisson splitting with exact principal-axis rotations.
+
+    Arguments and returns as in :func:`euler`, plus ``order = (outer, middle, inner)``: the axis
+    indices of the sub-rotations, applied outer(h/2) middle(h/2) inner(h) middle(h/2) outer(h/2).
+    The default (2, 0, 1) is z-x-y-x-z in the frame of ``moments``.
+    """
+    return _run_fixed(_splitting_step_factory, moments, omega0, t, q0, step, progress,
+                      order=tuple(order))
+
+
+def dop853(moments, omega0, t, q0=None, rtol=1e-12, atol=1e-14, progress: Progress = None):
+    """scipy DOP853 (adaptive) sampled at ``t``; arguments and returns as in :func:`euler`.
+
+    ``rtol`` and ``atol`` are passed to :func:`scipy.integrate.solve_ivp`; q is not renormalised.
+    """
+    moments, omega0, q0, t, batched = _prepare(moments, omega0, t, q0)
+    omega = np.empty((moments.shape[0], t.size, 3))
+    q = np.empty((moments.shape[0], t.size, 4))
+    for body in range(moments.shape[0]):
+        i1, i2, i3 = (float(x) for x in moments[body])
+        k1, k2, k3 = (i2 - i3) / i1, (i3 - i1) / i2, (i1 - i2) / i3
+
+        def rhs(_, y, k1=k1, k2=k2, k3=k3):
+            return _state_rates(k1, k2, k3, *y.tolist())
+
+        y0 = np.concatenate((omega0[body], q0[body]))
+        if t[-1] > 0:
+            sol = solve_ivp(rhs, (0.0, t[-1]), y0, method="DOP853", t_eval=t, rtol=rtol,
+                            atol=atol)
+            if not sol.success:
+                raise RuntimeError(f"DOP853 failed: {sol.message}")
+            y = sol.y.T
+        else:
+            y = np.tile(y0, (t.size, 1))
+        omega[body], q[body] = y[:, :3], y[:, 3:]
+        if progress is not None:
+            progress((body + 1) / moments.shape[0])
+    if not batched:
+        return omega[0], q[0]
+    return omega, q
+
+
+METHODS = {"euler": euler, "rk4": rk4, "splitting": splitting, "dop853": dop853}
+
+
+def integrate(method: str, moments, omega0, t, q0=None, *, step=None, rtol=1e-12, atol=1e-14,
+              progress: Progress = None):
+    """Dispatch to one of :data:`METHODS` by name with the options that method takes."""
+    if method == "dop853":
+        return dop853(moments, omega0, t, q0, rtol=rtol, atol=atol, progress=progress)
+    try:
+        stepper = METHODS[method]
+    except KeyError:
+        raise ValueError(f"unknown method {method!r} (choose from {', '.join(METHODS)})") from None
+    return stepper(moments, omega0, t, q0, step=step, progress=progress)
