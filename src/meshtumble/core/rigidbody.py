@@ -424,6 +424,32 @@ class TorqueFreeSolution:
             return omega[0], q[0]
         return omega, q
 
+    def intermediate_axis_zeros(self, t_end: float, t_start: float = 0.0) -> list[np.ndarray]:
+        """Times in ``[t_start, t_end]`` where ω along the intermediate axis changes sign.
+
+        These are the zeros of ``sn(λt + u0)``, ``t = (2Kn − u0)/λ``, exact to round-off.
+
+        Returns
+        -------
+        list of ndarray
+            One array of times (s) per body; empty unless the body is circulating with a
+            non-zero intermediate component (for a body circulating the min or max axis after a
+            start near the intermediate axis, these are the 180° flips of the tennis racket).
+        """
+        zeros = [np.empty(0) for _ in range(self.moments.shape[0])]
+        group = self._groups.get("circulating")
+        if group is None:
+            return zeros
+        c = group.columns
+        for row, body in enumerate(group.index):
+            lam, u0, big_k = c["lam"][row, 0], c["u0"][row, 0], c["K"][row, 0]
+            if c["a2"][row, 0] == 0:
+                continue
+            first = np.ceil((lam * t_start + u0) / (2 * big_k))
+            last = np.floor((lam * t_end + u0) / (2 * big_k))
+            zeros[body] = (2 * big_k * np.arange(first, last + 1) - u0) / lam
+        return zeros
+
     def angular_velocity(self, t) -> np.ndarray:
         """Body angular velocity only; see :meth:`evaluate`."""
         return self.evaluate(t)[0]

@@ -1,0 +1,281 @@
+"""Dynamics stage: from a part's principal frame and an initial spin to its torque-free tumbling.
+
+Frames. ``principal_axes`` (3, 3) has the unit principal axes, in part coordinates, as ROWS
+(ascending moments, right-handed), so ``A = principal_axes`` maps part to principal components:
+``ω_principal = A ω_part``. The motion is computed in the principal frame and returned in the
+part frame: ``ω_part = Aᵀ ω_principal`` and ``R_part(t) = R(t) A``, so the attitude quaternion
+``q_part`` (scalar first) maps PART-frame vectors, measured from the centroid, to the inertial
+frame, with ``q_part(0) = q0`` (identity by default).
+
+No printing and no file I/O here.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+
+from .core import integrators
+from .core import quaternion as quat
+from .core import rigidbody
+from .errors import MeshtumbleError
+
+__all__ = ["AXES", "METHODS", "initial_omega", "simulate", "Simulation"]
+
+#: principal-axis names, in the ascending order of the moments
+PRINCIPAL_NAMES = ("min", "intermediate", "max")
+AXES = PRINCIPAL_NAMES + ("x", "y", "z")
+METHODS = ("exact", "splitting", "rk4", "dop853", "euler")
+
+
+def _check_frame(principal_moments, principal_axes):
+    moments = np.asarray(principal_moments, dtype=float)
+    axes = np.asarray(principal_axes, dtype=float)
+    if moments.shape != (3,) or not np.all(np.isfinite(moments)) or np.any(moments <= 0):
+        raise MeshtumbleError(f"principal moments must be 3 positive numbers, got {moments}")
+    if np.any(np.diff(moments) < 0):
+        raise MeshtumbleError(f"principal moments must be ascending, got {moments}")
+    if axes.shape != (3, 3) or not np.allclose(axes @ axes.T, np.eye(3), atol=1e-9):
+        raise MeshtumbleError("principal axes must be a 3x3 matrix of orthonormal rows")
+    if np.linalg.det(axes) < 0:
+        raise MeshtumbleError("principal axes must be right-handed (det = +1)")
+    return moments, axes
+
+
+def initial_omega(principal_moments, principal_axes, axis: str = "intermediate",
+                  spin: float = 4.0, perturb: float = 0.1) -> np.ndarray:
+    """The article's initial condition: ``spin`` about one axis, ``perturb`` about the others.
+
+    Parameters
+    ----------
+    principal_moments : array_like, shape (3,)
+        Ascending principal moments, kg·m².
+    principal_axes : array_like, shape (3, 3)
+        Unit principal axes as rows, in part coordinates, right-handed.
+    axis : {"min", "intermediate", "max", "x", "y", "z"}
+        Principal axis (the other two get ``perturb``) or part axis (the other two part axes
+        get ``perturb``).
+    spin, perturb : float
+        rad/s. The article uses 4 and 0.1.
+
+    Returns
+    -------
+    ndarray, shape (3,)
+        ω0 in PART axes, rad/s.
+    """
+    _, axes = _check_frame(principal_moments, principal_axes)
+    if axis not in AXES:
+        raise MeshtumbleError(f"unknown axis {axis!r} (choose from {', '.join(AXES)})")
+    index = AXES.index(axis) % 3
+    omega = np.full(3, float(perturb))
+    omega[index] = float(spin)
+    return axes.T @ omega if axis in PRINCIPAL_NAMES else omega
+
+
+@dataclass(frozen=True)
+class Simulation:
+    """A simulated tumble, in the part frame, with its diagnostics and analysis.
+
+    Attributes
+    ----------
+    t_s : ndarray, shape (N,)
+        Sample times, s.
+    omega_part : ndarray, shape (N, 3)
+        Body angular velocity in part axes, rad/s.
+    q_part : ndarray, shape (N, 4)
+        Attitude, scalar first, part frame (about the centroid) to inertial.
+    principal_moments : ndarray, shape (3,)
+        Ascending, kg·m².
+    principal_axes : ndarray, shape (3, 3)
+        Rows: principal axes in part coordinates.
+    method : str
+    energy_J, angular_momentum_norm : ndarray, shape (N,)
+        Kinetic energy (J) and |L| (kg·m²/s) at each sample.
+    angular_momentum_inertial : ndarray, shape (N, 3)
+        L in the inertial frame, kg·m²/s (constant for an exact solution).
+    rel_energy_error, rel_momentum_error : ndarray, shape (N,)
+        ``E/E(0) − 1`` and ``|L|/|L(0)| − 1`` (zero when the initial value is zero).
+    momentum_angle_rad : ndarray, shape (N,)
+        Angle between inertial L(t) and L(0).
+    quaternion_norm_error : ndarray, shape (N,)
+        ``|q| − 1``.
+    nearest_axis : str
+        "min", "intermediate" or "max": the principal axis L(0) is closest to.
+    stable : bool
+        True when L circulates the axis it starts nearest to (a small wobble about the min or
+        max axis, or a steady spin). False for a start near the intermediate axis: L is then on
+        the far side of the separatrix from it, circulating the min or max axis in a wide orbit
+        that carries the body through 180° flips; also False for a spin exactly about the
+        intermediate axis (an unstable equilibrium) or a start on the separatrix.
+    flip_interval_s : float or None
+        2K/λ, the time between flips (sign changes of the ω component along the nearest axis),
+        when not stable and periodic; None otherwise.
+    flip_times_s : ndarray, shape (F,)
+        Times within the run where the ω component along the nearest axis changes sign — for the
+        article's T-handle x-axis run, every 3.857445 s from t ≈ 2.256 s. Exact to round-off for
+        ``method="exact"``, linearly interpolated between samples otherwise.
+    step_s : float or None
+        The fixed step used, if any.
+    """
+
+    t_s: np.ndarray
+    omega_part: np.ndarray
+    q_part: np.ndarray
+    principal_moments: np.ndarray
+    principal_axes: np.ndarray
+    method: str
+    energy_J: np.ndarray
+    angular_momentum_norm: np.ndarray
+    angular_momentum_inertial: np.ndarray
+    rel_energy_error: np.ndarray
+    rel_momentum_error: np.ndarray
+    momentum_angle_rad: np.ndarray
+    quaternion_norm_error: np.ndarray
+    nearest_axis: str
+    stable: bool
+    flip_interval_s: float | None
+    flip_times_s: np.ndarray = field(repr=False)
+    step_s: float | None = None
+
+    @property
+    def flips(self) -> int:
+        """Number of flips seen in the run."""
+        return int(self.flip_times_s.size)
+
+    @property
+    def omega_principal(self) -> np.ndarray:
+        """ω in principal axes (ascending moments), shape (N, 3), rad/s."""
+        return self.omega_part @ self.principal_axes.T
+
+    def summary(self) -> dict:
+        """JSON-ready digest of the run (Python scalars and lists only)."""
+        t = self.t_s
+        if self.step_s is not None:
+            dt = float(self.step_s)
+        else:
+            dt = float(np.median(np.diff(t))) if t.size > 1 else 0.0
+        return {
+            "method": self.method,
+            "principal_moments_kg_m2": [float(x) for x in self.principal_moments],
+            "omega0_rad_s": [float(x) for x in self.omega_part[0]],
+            "energy_J": float(self.energy_J[0]),
+            "angular_momentum_kg_m2_s": float(self.angular_momentum_norm[0]),
+            "nearest_axis": self.nearest_axis,
+            "stable": bool(self.stable),
+            "flip_interval_s": None if self.flip_interval_s is None else float(self.flip_interval_s),
+            "flips": self.flips,
+            "max_rel_energy_error": float(np.abs(self.rel_energy_error).max()),
+            "max_rel_momentum_error": float(np.abs(self.rel_momentum_error).max()),
+            "max_momentum_angle_rad": float(self.momentum_angle_rad.max()),
+            "samples": int(t.size),
+            "duration_s": float(t[-1] - t[0]) if t.size else 0.0,
+            "dt_s": dt,
+        }
+
+
+def _relative(values: np.ndarray, reference: float) -> np.ndarray:
+    return values / reference - 1 if reference > 0 else np.zeros_like(values)
+
+
+def simulate(principal_moments, principal_axes, omega0_part, t, method: str = "exact",
+             q0=None, rtol: float = 1e-12, atol: float = 1e-14, step: float | None = None,
+             progress: Callable[[float], None] | None = None) -> Simulation:
+    """Torque-free tumbling of a part, sampled at ``t``.
+
+    Parameters
+    ----------
+    principal_moments : array_like, shape (3,)
+        Ascending principal moments, kg·m².
+    principal_axes : array_like, shape (3, 3)
+        Unit principal axes as rows, in part coordinates, right-handed.
+    omega0_part : array_like, shape (3,)
+        Initial angular velocity in part axes, rad/s (see :func:`initial_omega`).
+    t : array_like, shape (N,)
+        Sample times, s; the initial state holds at t = 0. Ascending and ≥ 0 for the steppers.
+    method : {"exact", "splitting", "rk4", "dop853", "euler"}
+        ``exact`` evaluates the elliptic-function solution directly (no stepping); the others are
+        :mod:`meshtumble.core.integrators`. ``splitting`` uses the sub-rotation order
+        min–mid–max–mid–min (z-x-y-x-z in the T-handle's part axes).
+    q0 : array_like, shape (4,), optional
+        Initial part-frame attitude (scalar first); identity by default.
+    rtol, atol : float
+        Tolerances for ``dop853``.
+    step : float, optional
+        Fixed step for ``splitting``, ``rk4`` and ``euler``, s; default the sample spacing.
+    progress : callable(fraction), optional
+        Called with the completed fraction, for a progress bar.
+
+    Returns
+    -------
+    Simulation
+    """
+    moments, axes = _check_frame(principal_moments, principal_axes)
+    omega0_part = np.asarray(omega0_part, dtype=float)
+    if omega0_part.shape != (3,) or not np.all(np.isfinite(omega0_part)):
+        raise MeshtumbleError(f"initial angular velocity must be 3 finite numbers, got {omega0_part}")
+    if method not in METHODS:
+        raise MeshtumbleError(f"unknown method {method!r} (choose from {', '.join(METHODS)})")
+    t = np.atleast_1d(np.asarray(t, dtype=float))
+    if t.ndim != 1 or t.size == 0 or not np.all(np.isfinite(t)):
+        raise MeshtumbleError("sample times must be a non-empty 1-D array of finite numbers")
+    if method != "exact" and (np.any(np.diff(t) < 0) or t[0] < 0):
+        raise MeshtumbleError(f"method {method!r} needs ascending sample times ≥ 0")
+
+    axes_quat = quat.from_rotation_matrix(axes)  # part → principal coordinates
+    q0_part = quat.identity() if q0 is None else quat.normalize(np.asarray(q0, dtype=float))
+    q0_principal = quat.multiply(q0_part, quat.conjugate(axes_quat))
+    omega0 = axes @ omega0_part
+
+    solution = rigidbody.TorqueFreeSolution(moments, omega0, q0_principal)
+    if method == "exact":
+        omega, q = solution.evaluate(t, progress=progress)
+    elif method == "splitting":
+        omega, q = integrators.splitting(moments, omega0, t, q0_principal, step=step,
+                                         progress=progress, order=(0, 1, 2))
+    else:
+        omega, q = integrators.integrate(method, moments, omega0, t, q0_principal, step=step,
+                                         rtol=rtol, atol=atol, progress=progress)
+
+    omega_part = omega @ axes
+    q_part = quat.multiply(q, axes_quat)
+    energy = rigidbody.energy(moments, omega)
+    norm = rigidbody.angular_momentum_norm(moments, omega)
+    inertial = rigidbody.inertial_angular_momentum(moments, omega, q)
+    l0 = moments * omega0
+    inertial0 = quat.rotate(q0_principal, l0)
+    angle = np.arctan2(np.linalg.norm(np.cross(inertial, inertial0), axis=-1), inertial @ inertial0)
+
+    nearest = int(np.argmax(np.abs(l0))) if np.any(l0) else 2
+    circulated = int(solution.circulated_axis[0])
+    stable = nearest != 1 and (circulated == nearest or solution.regime[0] == "stationary")
+    interval = float(solution.half_period[0])
+    flip_interval = None if stable or not np.isfinite(interval) else interval
+    if stable:
+        flip_times = np.empty(0)
+    elif method == "exact" and nearest == 1:
+        flip_times = solution.intermediate_axis_zeros(t.max(), t.min())[0]
+    else:
+        flip_times = _sign_changes(t, omega[:, nearest])
+
+    return Simulation(
+        t_s=t, omega_part=omega_part, q_part=q_part, principal_moments=moments,
+        principal_axes=axes, method=method, energy_J=energy, angular_momentum_norm=norm,
+        angular_momentum_inertial=inertial,
+        rel_energy_error=_relative(energy, rigidbody.energy(moments, omega0)),
+        rel_momentum_error=_relative(norm, float(np.linalg.norm(l0))),
+        momentum_angle_rad=angle,
+        quaternion_norm_error=np.linalg.norm(q_part, axis=-1) - 1,
+        nearest_axis=PRINCIPAL_NAMES[nearest], stable=bool(stable), flip_interval_s=flip_interval,
+        flip_times_s=flip_times, step_s=None if method in ("exact", "dop853") else step,
+    )
+
+
+def _sign_changes(t: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """Linearly interpolated times where ``values`` changes sign between samples."""
+    order = np.argsort(t, kind="stable")
+    t, values = t[order], values[order]
+    crossing = np.flatnonzero(np.signbit(values[:-1]) != np.signbit(values[1:]))
+    v0, v1 = values[crossing], values[crossing + 1]
+    return t[crossing] + (t[crossing + 1] - t[crossing]) * v0 / (v0 - v1)
