@@ -395,8 +395,6 @@ class TorqueFreeSolution:
                 for t0 in range(0, n_times, cols):
                     tasks.append((kind, sub, slice(t0, t0 + cols)))
 
-        done = [0]
-
         def run(task):
             kind, sub, cols = task
             w_chunk = np.empty((sub.index.size, t[cols].size, 3))
@@ -407,17 +405,17 @@ class TorqueFreeSolution:
                 rows = slice(rows[0], rows[-1] + 1)
             omega[rows, cols] = w_chunk
             q[rows, cols] = q_chunk
-            done[0] += 1
-            if progress is not None:
-                progress(done[0] / len(tasks))
 
         workers = workers or os.cpu_count() or 1
-        if workers > 1 and len(tasks) > 1:
-            with ThreadPoolExecutor(max_workers=workers) as pool:
-                list(pool.map(run, tasks))
-        else:
-            for task in tasks:
-                run(task)
+        pool = ThreadPoolExecutor(max_workers=workers) if workers > 1 and len(tasks) > 1 else None
+        try:
+            results = pool.map(run, tasks) if pool else map(run, tasks)
+            for done, _ in enumerate(results, start=1):  # progress reported on this thread
+                if progress is not None:
+                    progress(done / len(tasks))
+        finally:
+            if pool:
+                pool.shutdown()
         if not tasks and progress is not None:
             progress(1.0)
         if not self._batched:

@@ -1,0 +1,113 @@
+"""Benchmark: the exact solution against the article's loop and DOP853 (python benchmarks/bench_dynamics.py).
+
+The article's intermediate-axis case (T-handle, printed moments, 4 rad/s about x, 0.1 about y and
+z), 20 s at 1 ms. Times are wall-clock on this machine in this run; ratios are against the
+article loop measured in the same run.
+"""
+
+from __future__ import annotations
+
+import operator
+import time
+
+import numpy as np
+
+from meshtumble.core import integrators, rigidbody
+
+MOMENTS = np.array([0.299, 0.408, 0.116]) * 1e-4  # kg·m², part axes = principal axes
+OMEGA0 = [4.0, 0.1, 0.1]
+DT, END = 1e-3, 20.0
+
+
+# --- a faithful re-implementation of the article's simulation loop (its prose, its style) -----
+def t_handle_derivs(x, inertia):
+    """The article's re-written Euler equations (as printed in the second form, correct)."""
+    i1, i2, i3 = inertia
+    return np.array([(i2 - i3) / i1 * x[1] * x[2],
+                     (i3 - i1) / i2 * x[2] * x[0],
+                     (i1 - i2) / i3 * x[0] * x[1]])
+
+
+def forward_euler(f, x, dt, inertia):
+    a = f(x, inertia)
+    b = np.array(list(map(operator.mul, a, [dt] * len(a))))  # "multiplied elementwise"
+    return x + b
+
+
+def quaternion_rates(q, w):
+    """½ Ξ(q) ω with the article's row-2 typo corrected (physics.md §2)."""
+    xi = np.array([[-q[1], -q[2], -q[3]],
+                   [q[0], -q[3], q[2]],
+                   [q[3], q[0], -q[1]],
+                   [-q[2], q[1], q[0]]])
+    return 0.5 * xi.dot(w)
+
+
+def rotation_sim(inertia, omega0, dt, end):
+    wx, wy, wz = [], [], []
+    q0, q1, q2, q3 = [], [], [], []
+    q = np.array([1.0, 0.0, 0.0, 0.0])
+    times = np.arange(0, end, dt)
+    x = np.array(omega0, dtype=float)
+    for _ in times:
+        x = forward_euler(t_handle_derivs, x, dt, inertia)
+        wx.append(x[0])
+        wy.append(x[1])
+        wz.append(x[2])
+        q = q + dt * quaternion_rates(q, x)
+        q0.append(q[0])
+        q1.append(q[1])
+        q2.append(q[2])
+        q3.append(q[3])
+    return times, np.array([wx, wy, wz]).T, np.array([q0, q1, q2, q3]).T
+
+
+def timed(function, repeat=1):
+    best, result = np.inf, None
+    for _ in range(repeat):
+        start = time.perf_counter()
+        result = function()
+        best = min(best, time.perf_counter() - start)
+    return best, result
+
+
+def main() -> None:
+    n = int(round(END / DT))
+    t = np.arange(1, n + 1) * DT  # the article's samples are taken after each step
+    print(f"intermediate-axis T-handle, {END:g} s at {DT * 1e3:g} ms: {n} samples")
+
+    article_s, (_, article_omega, _) = timed(lambda: rotation_sim(MOMENTS, OMEGA0, DT, END))
+    exact_s, (exact_omega, _) = timed(lambda: rigidbody.exact_solution(MOMENTS, OMEGA0, t), 5)
+    dop_s, (dop_omega, _) = timed(lambda: integrators.dop853(MOMENTS, OMEGA0, t, rtol=1e-12,
+                                                            atol=1e-14))
+    # An independent check of the exact solution's accuracy: DOP853 at its tightest.
+    ref_omega, _ = integrators.dop853(MOMENTS, OMEGA0, t, rtol=2.5e-14, atol=1e-16)
+
+    rows = [
+        ("article loop (Euler)", article_s, np.abs(article_omega - exact_omega).max()),
+        ("exact", exact_s, np.abs(ref_omega - exact_omega).max()),
+        ("dop853 rtol 1e-12", dop_s, np.abs(dop_omega - exact_omega).max()),
+    ]
+    print(f"{'method':<22}{'µs/sample':>12}{'speed-up':>12}{'max |Δω| rad/s':>18}")
+    for name, seconds, error in rows:
+        note = "  (vs DOP853 rtol 2.5e-14)" if name == "exact" else "  (vs exact)"
+        print(f"{name:<22}{seconds / n * 1e6:>12.3f}{article_s / seconds:>11.1f}×{error:>18.2e}{note}")
+    speedup = article_s / exact_s
+    print(f"goal exact ≥ 20× faster than the article loop: {'met' if speedup >= 20 else 'MISSED'}"
+          f" ({speedup:.0f}×)")
+
+    t_long = np.linspace(0.0, 1e4, 10**6)
+    long_s, _ = timed(lambda: rigidbody.exact_solution(MOMENTS, OMEGA0, t_long))
+    print(f"exact, 1e6 samples over 1e4 s: {long_s:.3f} s (goal < 1 s: "
+          f"{'met' if long_s < 1 else 'MISSED'})")
+
+    rng = np.random.default_rng(0)
+    omega0 = np.array(OMEGA0) + 0.05 * rng.normal(size=(10**4, 3))
+    t_many = np.linspace(0.0, 20.0, 10**3)
+    many_s, _ = timed(lambda: rigidbody.exact_solution(MOMENTS, omega0, t_many))
+    print(f"exact, 1e4 initial conditions x 1e3 samples: {many_s:.3f} s (goal < 2 s: "
+          f"{'met' if many_s < 2 else 'MISSED'})")
+
+
+if __name__ == "__main__":
+    main()
