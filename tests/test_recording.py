@@ -1,0 +1,251 @@
+"""meshtumble.recording: what is in the .rrd, read back with rerun.chunk.RrdReader."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+
+import numpy as np
+import pytest
+import rerun as rr
+from rerun.chunk import RrdReader
+
+from meshtumble.cli.replay import rerun_env, rerun_executable, validate_recording
+from meshtumble.errors import MeshtumbleError
+from meshtumble.recording import durations_ns, write_combined_recording, write_recording
+
+SPIN_RAD_S = 3.0
+
+
+@pytest.fixture(autouse=True)
+def strict_rerun():
+    rr.set_strict_mode(True)
+    yield
+    rr.set_strict_mode(False)
+
+
+def box(size_m=(0.1, 0.05, 0.02)):
+    """8 vertices, 12 outward triangles, centred at the origin."""
+    corners = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float)
+    faces = np.array(
+        [[0, 1, 3], [0, 3, 2], [4, 6, 7], [4, 7, 5], [0, 4, 5], [0, 5, 1],
+         [2, 3, 7], [2, 7, 6], [0, 2, 6], [0, 6, 4], [1, 5, 7], [1, 7, 3]]
+    )  # fmt: skip
+    return 0.5 * corners * np.asarray(size_m), faces
+
+
+def uniform_spin(n=500, seed=1):
+    """A uniform spin about body z, sampled at irregular increasing times."""
+    rng = np.random.default_rng(seed)
+    t = np.cumsum(rng.uniform(0.5e-3, 1.5e-3, n)) - 0.5e-3
+    vertices, faces = box()
+    moments = np.array([2.4e-6, 8.7e-6, 1.04e-5])
+    angle = SPIN_RAD_S * t
+    q = np.column_stack([np.cos(angle / 2), 0 * t, 0 * t, np.sin(angle / 2)])
+    omega = np.column_stack([1e-3 * np.sin(7 * t), 1e-3 * np.cos(5 * t), SPIN_RAD_S + 0 * t])
+    energy = 0.5 * (omega**2 @ moments)
+    momentum = np.linalg.norm(omega * moments, axis=1)
+    return dict(
+        vertices=vertices,
+        faces=faces,
+        t_s=t,
+        q_wxyz=q,
+        omega_body=omega,
+        energy=energy,
+        momentum=momentum,
+        rel_energy_error=energy / energy[0] - 1,
+        rel_momentum_error=momentum / momentum[0] - 1,
+        angular_momentum_world=np.tile([0.0, 0.0, moments[2] * SPIN_RAD_S], (n, 1)),
+        principal_axes=np.eye(3),
+        principal_moments=moments,
+    )
+
+
+def read_column(path, entity, component):
+    """(times in ns, values (rows, ...)) of a temporal component, sorted by ``sim_time``."""
+    chunks = (
+        RrdReader(path)
+        .store()
+        .stream()
+        .filter(content=entity, is_static=False, components=component)
+        .to_chunks()
+    )
+    assert chunks, f"no {component} on {entity}"
+    times, values = [], []
+    for chunk in chunks:
+        batch = chunk.to_record_batch()
+        times.append(batch.column("sim_time").cast("int64").to_numpy())
+        values.append(np.array(batch.column(component).to_pylist()))
+    times, values = np.concatenate(times), np.concatenate(values)
+    if values.ndim == 3:  # one instance per row: quaternions, arrows
+        values = values[:, 0]
+    elif values.shape[1] == 1:  # a single scalar series
+        values = values[:, 0]
+    order = np.argsort(times, kind="stable")
+    return times[order], values[order]
+
+
+def read_static(path, entity, component):
+    chunks = (
+        RrdReader(path)
+        .store()
+        .stream()
+        .filter(content=entity, is_static=True, components=component)
+        .to_chunks()
+    )
+    assert len(chunks) == 1
+    return np.array(chunks[0].to_record_batch().column(component).to_pylist()[0])
+
+
+def blueprint_view_classes(path):
+    reader = RrdReader(path)
+    (blueprint,) = reader.blueprints()
+    classes = []
+    for chunk in reader.stream(store=blueprint).to_chunks():
+        batch = chunk.to_record_batch()
+        if "ViewBlueprint:class_identifier" in batch.schema.names:
+            classes += [row[0] for row in batch.column("ViewBlueprint:class_identifier").to_pylist()]
+    return classes
+
+
+def expand_steps(times, values, at):
+    """Values of a step-after series at times ``at``."""
+    return values[np.searchsorted(times, at, side="right") - 1]
+
+
+@pytest.fixture
+def spin():
+    return uniform_spin()
+
+
+@pytest.fixture
+def recording(tmp_path, spin):
+    return write_recording(tmp_path / "tumble.rrd", recording_id="test-run", name="box", **spin)
+
+
+def test_mesh_is_static_with_its_counts(recording, spin):
+    positions = read_static(recording, "/world/body/mesh", "Mesh3D:vertex_positions")
+    triangles = read_static(recording, "/world/body/mesh", "Mesh3D:triangle_indices")
+    normals = read_static(recording, "/world/body/mesh", "Mesh3D:vertex_normals")
+    assert positions.shape == (8, 3) and normals.shape == (8, 3)
+    assert triangles.shape == (12, 3)
+    np.testing.assert_array_equal(triangles, spin["faces"])
+    np.testing.assert_allclose(np.linalg.norm(normals, axis=1), 1, rtol=1e-6)
+
+
+def test_quaternion_at_every_sample_scalar_last_float32(recording, spin):
+    times, q_xyzw = read_column(recording, "/world/body", "Transform3D:quaternion")
+    assert len(times) == len(spin["t_s"])
+    np.testing.assert_array_equal(times, np.rint(spin["t_s"] * 1e9).astype(np.int64))
+    assert q_xyzw.dtype == np.float64  # pylist of float32 values
+    np.testing.assert_array_equal(
+        q_xyzw.astype(np.float32), spin["q_wxyz"][:, [1, 2, 3, 0]].astype(np.float32)
+    )
+
+
+def test_omega_series_equals_input(recording, spin):
+    times, omega = read_column(recording, "/world/body", "Scalars:scalars")
+    np.testing.assert_array_equal(times, durations_ns(spin["t_s"]).astype(np.int64))
+    np.testing.assert_array_equal(omega, spin["omega_body"].astype(np.float32))
+    names = read_static(recording, "/world/body", "SeriesLines:names")
+    assert list(names) == ["ω_x", "ω_y", "ω_z"]
+
+
+@pytest.mark.parametrize(
+    "entity, key",
+    [("/plots/energy", "energy"), ("/plots/momentum", "momentum")],
+)
+def test_conserved_series_are_lossless_steps(recording, spin, entity, key):
+    times, values = read_column(recording, entity, "Scalars:scalars")
+    assert len(times) <= len(spin["t_s"])
+    at = durations_ns(spin["t_s"]).astype(np.int64)
+    np.testing.assert_array_equal(
+        expand_steps(times, values, at), spin[key].astype(np.float32)
+    )
+
+
+def test_errors_and_angular_momentum(recording, spin):
+    _, errors = read_column(recording, "/plots/errors", "Scalars:scalars")
+    expected = np.column_stack([spin["rel_energy_error"], spin["rel_momentum_error"]])
+    np.testing.assert_array_equal(errors, expected.astype(np.float32))
+    times, arrows = read_column(recording, "/world/angular_momentum", "Arrows3D:vectors")
+    at = durations_ns(spin["t_s"]).astype(np.int64)
+    shown = expand_steps(times, arrows, at)
+    # drawn along L, scaled to the part's size (0.1 m box: arrow of 0.1-0.2 m)
+    direction = spin["angular_momentum_world"] / np.linalg.norm(spin["angular_momentum_world"][0])
+    length = np.linalg.norm(shown, axis=1)
+    np.testing.assert_allclose(shown / length[:, None], direction, atol=1e-6)
+    assert np.all((0.05 < length) & (length < 0.2))
+
+
+def test_blueprint_has_3d_and_time_series_views(recording):
+    classes = blueprint_view_classes(recording)
+    assert "3D" in classes and "TimeSeries" in classes
+
+
+def test_application_and_recording_ids(recording):
+    (entry,) = RrdReader(recording).recordings()
+    assert entry.application_id == "meshtumble"
+    assert entry.recording_id == "test-run"
+
+
+def test_rerun_verify_accepts_it(recording):
+    result = subprocess.run(
+        [rerun_executable(), "rrd", "verify", str(recording)],
+        capture_output=True,
+        text=True,
+        env=rerun_env(),
+        timeout=60,
+    )
+    output = result.stdout + result.stderr
+    assert result.returncode == 0, output
+    assert "1 file verified without error" in output  # exit 0 alone also means "0 files"
+    validate_recording(recording)
+
+
+def test_rerun_off_in_environment_still_writes_the_file(tmp_path, spin, monkeypatch):
+    monkeypatch.setenv("RERUN", "off")
+    path = write_recording(tmp_path / "off.rrd", recording_id="off", **spin)
+    assert os.environ["RERUN"] == "off"  # restored
+    times, _ = read_column(path, "/world/body", "Transform3D:quaternion")
+    assert len(times) == len(spin["t_s"])
+    assert blueprint_view_classes(path)
+
+
+def test_never_overwrites_and_leaves_no_temporary_file(tmp_path, spin):
+    path = tmp_path / "tumble.rrd"
+    path.write_bytes(b"precious")
+    with pytest.raises(MeshtumbleError, match="already exists"):
+        write_recording(path, recording_id="x", **spin)
+    assert path.read_bytes() == b"precious"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["tumble.rrd"]
+
+
+def test_missing_folder_is_a_one_line_refusal(tmp_path, spin):
+    with pytest.raises(MeshtumbleError, match="does not exist"):
+        write_recording(tmp_path / "nope" / "tumble.rrd", recording_id="x", **spin)
+
+
+def test_bad_shapes_are_refused_before_writing(tmp_path, spin):
+    spin["omega_body"] = spin["omega_body"][:-1]
+    with pytest.raises(ValueError, match="omega_body"):
+        write_recording(tmp_path / "bad.rrd", recording_id="x", **spin)
+    assert not list(tmp_path.iterdir())
+
+
+def test_combined_recording_places_runs_side_by_side(tmp_path):
+    runs = [dict(uniform_spin(n=200, seed=i), name=name) for i, name in
+            enumerate(["min", "intermediate", "max"])]  # fmt: skip
+    path = write_combined_recording(tmp_path / "all.rrd", runs, recording_id="combined")
+    offsets = []
+    for name, run in zip(["min", "intermediate", "max"], runs):
+        times, q = read_column(path, f"/world/{name}/body", "Transform3D:quaternion")
+        assert len(times) == 200
+        np.testing.assert_array_equal(q, run["q_wxyz"][:, [1, 2, 3, 0]].astype(np.float32))
+        offsets.append(read_static(path, f"/world/{name}", "Transform3D:translation")[0])
+        read_column(path, f"/plots/{name}/errors", "Scalars:scalars")
+    gaps = np.diff(np.array(offsets)[:, 0])
+    assert np.all(gaps > 0.1)  # farther apart than the 0.1 m parts
+    classes = blueprint_view_classes(path)
+    assert classes.count("3D") == 1 and classes.count("TimeSeries") == 3 * 4
+    validate_recording(path)
