@@ -1,0 +1,263 @@
+"""Render the tumbling part to an MP4 (``tumble.mp4``): matplotlib Agg + imageio-ffmpeg, no display.
+
+Frames are taken at exact frame times ``t_s[0] + k / fps`` for every ``k`` with the time not
+after ``t_s[-1]``, so a clip of duration ``D`` has ``floor(D * fps) + 1`` frames (both ends
+included when ``D * fps`` is whole). The attitude at a frame time is the slerp between the two
+samples around it (or comes from a callable, see :func:`render_video`). Faces are shaded by
+Lambert's law from a light fixed in the world. Meshes with more than ``max_triangles``
+triangles are decimated for rendering (vertex clustering), which only changes the picture.
+
+matplotlib and imageio-ffmpeg are imported inside the functions.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+from .recording import atomic_output
+
+#: light direction in the world frame (towards the light), for Lambert shading
+LIGHT_DIR = np.array([0.4, -0.5, 0.77])
+_AMBIENT = 0.25
+_BASE_RGB = np.array([0.62, 0.66, 0.72])
+_VIEW_ELEV_DEG, _VIEW_AZIM_DEG = 22.0, -58.0
+
+
+def render_video(
+    path: str | os.PathLike[str],
+    *,
+    vertices,
+    faces,
+    t_s,
+    q_wxyz,
+    angular_momentum_world,
+    fps: float = 24,
+    size: tuple[int, int] = (640, 480),
+    max_triangles: int = 3000,
+    attitude: Callable[[np.ndarray], np.ndarray] | None = None,
+) -> Path:
+    """Write an MP4 of the part tumbling, with the world axes and the angular momentum.
+
+    Parameters
+    ----------
+    path : path-like
+        The ``.mp4`` to create; it must not exist (written to a temporary name, then renamed).
+    vertices : (V, 3) float, m
+        Mesh vertices in the body frame (centroid at the origin).
+    faces : (F, 3) int
+        Triangles (outward winding gives the right shading).
+    t_s : (N,) float, s
+        Sample times, increasing.
+    q_wxyz : (N, 4) float
+        Attitude at the samples, body to world, scalar first.
+    angular_momentum_world : (N, 3) or (3,) float, kg m^2/s
+        Angular momentum in the world frame (drawn scaled to the part's size).
+    fps : float
+        Frames per second of the video.
+    size : (int, int)
+        Frame width and height in pixels; both even (H.264, yuv420p).
+    max_triangles : int
+        Above this many triangles the mesh is decimated for rendering.
+    attitude : callable, optional
+        ``attitude(frame_times_s) -> (K, 4)`` body-to-world quaternions (w, x, y, z) at
+        exactly the frame times; when given, it replaces the slerp of ``q_wxyz``.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``, once complete.
+    """
+    import imageio_ffmpeg
+
+    width, height = (int(s) for s in size)
+    if width <= 0 or height <= 0 or width % 2 or height % 2:
+        raise ValueError(f"size: width and height must be positive and even, got {size}")
+    if fps <= 0:
+        raise ValueError(f"fps: must be positive, got {fps}")
+    vertices = np.asarray(vertices, dtype=np.float64)
+    faces = np.asarray(faces, dtype=np.int64)
+    t_s = np.asarray(t_s, dtype=np.float64)
+    q_wxyz = np.asarray(q_wxyz, dtype=np.float64)
+    if len(t_s) == 0 or q_wxyz.shape != (len(t_s), 4):
+        raise ValueError(f"q_wxyz: expected shape ({len(t_s)}, 4), got {q_wxyz.shape}")
+    if np.any(np.diff(t_s) < 0):
+        raise ValueError("t_s: times must be non-decreasing")
+
+    frame_times = frame_times_s(t_s[0], t_s[-1], fps)
+    q_frames = attitude(frame_times) if attitude is not None else slerp(t_s, q_wxyz, frame_times)
+    q_frames = np.asarray(q_frames, dtype=np.float64).reshape(len(frame_times), 4)
+    momentum = np.asarray(angular_momentum_world, dtype=np.float64)
+    if momentum.ndim == 1:
+        momentum = np.broadcast_to(momentum, (len(t_s), 3))
+    momentum_frames = np.column_stack(
+        [np.interp(frame_times, t_s, momentum[:, axis]) for axis in range(3)]
+    )
+    vertices, faces = decimate(vertices, faces, max_triangles)
+
+    with atomic_output(path) as tmp:
+        writer = imageio_ffmpeg.write_frames(
+            str(tmp),
+            (width, height),
+            fps=fps,
+            codec="libx264",
+            pix_fmt_out="yuv420p",
+            macro_block_size=2,  # never rescale: the size asked is the size written
+            ffmpeg_log_level="error",
+        )
+        writer.send(None)
+        try:
+            frames = _frames(vertices, faces, frame_times, q_frames, momentum_frames, width, height)
+            for frame in frames:
+                writer.send(frame)
+        finally:
+            writer.close()
+    return Path(path)
+
+
+def frame_times_s(start_s: float, end_s: float, fps: float) -> np.ndarray:
+    """``start_s + k / fps`` for ``k = 0 .. floor((end_s - start_s) * fps)`` (s).
+
+    A relative tolerance of 1e-9 keeps a frame that falls on ``end_s`` up to rounding.
+    """
+    count = int(np.floor((end_s - start_s) * fps * (1 + 1e-9) + 1e-9)) + 1
+    return start_s + np.arange(count) / fps
+
+
+def slerp(t_s: np.ndarray, q_wxyz: np.ndarray, at_s: np.ndarray) -> np.ndarray:
+    """Unit quaternions at times ``at_s`` by slerp between the two samples around each time.
+
+    Parameters
+    ----------
+    t_s : (N,) float, s
+        Increasing sample times.
+    q_wxyz : (N, 4) float
+        Samples (any sign; the shorter arc is taken).
+    at_s : (K,) float, s
+        Times within ``[t_s[0], t_s[-1]]`` (clamped otherwise).
+
+    Returns
+    -------
+    (K, 4) float
+    """
+    q = q_wxyz / np.linalg.norm(q_wxyz, axis=1, keepdims=True)
+    if len(t_s) == 1:
+        return np.repeat(q, len(at_s), axis=0)
+    at_s = np.clip(at_s, t_s[0], t_s[-1])
+    i = np.clip(np.searchsorted(t_s, at_s, side="right") - 1, 0, len(t_s) - 2)
+    span = t_s[i + 1] - t_s[i]
+    u = np.divide(at_s - t_s[i], span, out=np.zeros_like(at_s), where=span > 0)[:, None]
+    q0, q1 = q[i], q[i + 1]
+    dot = np.sum(q0 * q1, axis=1, keepdims=True)
+    q1 = np.where(dot < 0, -q1, q1)
+    dot = np.abs(dot).clip(max=1.0)
+    theta = np.arccos(dot)
+    sin_theta = np.sin(theta)
+    close = sin_theta < 1e-9  # nearly equal: linear interpolation is exact enough
+    safe = np.where(close, 1.0, sin_theta)
+    w0 = np.where(close, 1 - u, np.sin((1 - u) * theta) / safe)
+    w1 = np.where(close, u, np.sin(u * theta) / safe)
+    out = w0 * q0 + w1 * q1
+    return out / np.linalg.norm(out, axis=1, keepdims=True)
+
+
+def rotation_matrices(q_wxyz: np.ndarray) -> np.ndarray:
+    """(K, 3, 3) body-to-world rotation matrices of unit quaternions (w, x, y, z)."""
+    w, x, y, z = np.moveaxis(np.asarray(q_wxyz, dtype=np.float64), -1, 0)
+    return np.stack(
+        [
+            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
+            np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
+            np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
+        ],
+        -2,
+    )
+
+
+def decimate(vertices: np.ndarray, faces: np.ndarray, max_triangles: int):
+    """At most ``max_triangles`` triangles by vertex clustering (for display only).
+
+    Vertices are snapped to a cubic grid, merged per cell, and collapsed triangles dropped;
+    the cell grows until the count fits. A mesh already small enough is returned as is.
+    """
+    if len(faces) <= max_triangles:
+        return vertices, faces
+    extent = float(np.ptp(vertices, axis=0).max())
+    cell = extent * np.sqrt(2.0 / max_triangles)  # about max_triangles on a sphere-like part
+    while True:
+        keys = np.floor((vertices - vertices.min(axis=0)) / cell).astype(np.int64)
+        _, cluster, counts = np.unique(keys, axis=0, return_inverse=True, return_counts=True)
+        cluster = cluster.ravel()
+        centres = np.zeros((len(counts), 3))
+        np.add.at(centres, cluster, vertices)
+        centres /= counts[:, None]
+        merged = cluster[faces]
+        keep = (
+            (merged[:, 0] != merged[:, 1])
+            & (merged[:, 1] != merged[:, 2])
+            & (merged[:, 0] != merged[:, 2])
+        )
+        merged = np.unique(np.sort(merged[keep], axis=1), axis=0, return_index=True)[1]
+        new_faces = cluster[faces][keep][np.sort(merged)]
+        if len(new_faces) <= max_triangles:
+            return centres, new_faces
+        cell *= 1.25
+
+
+def _frames(vertices, faces, frame_times, q_frames, momentum_frames, width: int, height: int):
+    """Yield (height, width, 3) uint8 RGB frames, one per frame time."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    dpi = 100
+    figure = Figure(figsize=(width / dpi, height / dpi), dpi=dpi)
+    canvas = FigureCanvasAgg(figure)
+    axes = figure.add_axes((0, 0, 1, 1), projection="3d")
+    radius = float(np.sqrt((vertices**2).sum(axis=1).max())) or 1.0
+    limit = 1.6 * radius
+    axes.set_xlim(-limit, limit)
+    axes.set_ylim(-limit, limit)
+    axes.set_zlim(-limit, limit)
+    axes.set_box_aspect((1, 1, 1), zoom=1.5)
+    axes.view_init(elev=_VIEW_ELEV_DEG, azim=_VIEW_AZIM_DEG)
+    axes.set_axis_off()
+
+    for axis, colour in enumerate(("tab:red", "tab:green", "tab:blue")):  # world axes
+        tip = np.zeros(3)
+        tip[axis] = 1.3 * radius
+        axes.quiver(0, 0, 0, *tip, color=colour, linewidth=1.5, arrow_length_ratio=0.08)
+        axes.text(*(1.08 * tip), "xyz"[axis], color=colour)
+
+    light = LIGHT_DIR / np.linalg.norm(LIGHT_DIR)
+    body_triangles = vertices[faces]  # (F, 3, 3)
+    body_normals = np.cross(
+        body_triangles[:, 1] - body_triangles[:, 0], body_triangles[:, 2] - body_triangles[:, 0]
+    )
+    lengths = np.linalg.norm(body_normals, axis=1, keepdims=True)
+    body_normals = np.divide(body_normals, lengths, out=np.zeros_like(body_normals), where=lengths > 0)
+
+    mesh = Poly3DCollection(body_triangles, linewidths=0, edgecolors="none")
+    axes.add_collection3d(mesh)
+    momentum_scale = 1.4 * radius / max(float(np.linalg.norm(momentum_frames[0])), 1e-300)
+    arrow = None
+    axes.text2D(0.02, 0.90, "— L (world)", color="goldenrod", transform=axes.transAxes)
+    clock = axes.text2D(0.02, 0.95, "", transform=axes.transAxes)
+
+    for t, q, momentum in zip(frame_times, q_frames, momentum_frames):
+        rotation = rotation_matrices(q)
+        mesh.set_verts(body_triangles @ rotation.T)
+        lambert = np.clip((body_normals @ rotation.T) @ light, 0, None)
+        mesh.set_facecolor(np.clip(_BASE_RGB * (_AMBIENT + (1 - _AMBIENT) * lambert[:, None]), 0, 1))
+        if arrow is not None:
+            arrow.remove()
+        arrow = axes.quiver(
+            0, 0, 0, *(momentum * momentum_scale), color="goldenrod", linewidth=2.5,
+            arrow_length_ratio=0.1,
+        )  # fmt: skip
+        clock.set_text(f"t = {t:.3f} s")
+        canvas.draw()
+        yield np.ascontiguousarray(np.asarray(canvas.buffer_rgba())[:, :, :3])

@@ -1,0 +1,112 @@
+"""meshtumble.video: frame count and size of the MP4, exact frame times, slerp, decimation."""
+
+from __future__ import annotations
+
+import imageio.v2 as imageio
+import numpy as np
+import pytest
+
+from meshtumble.errors import MeshtumbleError
+from meshtumble.video import decimate, frame_times_s, render_video, rotation_matrices, slerp
+
+
+def box():
+    corners = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float)
+    faces = np.array(
+        [[0, 1, 3], [0, 3, 2], [4, 6, 7], [4, 7, 5], [0, 4, 5], [0, 5, 1],
+         [2, 3, 7], [2, 7, 6], [0, 2, 6], [0, 6, 4], [1, 5, 7], [1, 7, 3]]
+    )  # fmt: skip
+    return 0.5 * corners * [0.1, 0.05, 0.02], faces
+
+
+def read_frames(path):
+    """All frames of a video (the reader's length is inf for mp4: no ``list(reader)``)."""
+    with imageio.get_reader(path) as reader:
+        return [frame for frame in reader]
+
+
+def spin_about_z(t_s, rate_rad_s=3.0):
+    angle = rate_rad_s * np.asarray(t_s)
+    return np.column_stack([np.cos(angle / 2), 0 * angle, 0 * angle, np.sin(angle / 2)])
+
+
+def test_video_has_one_frame_per_exact_frame_time_and_the_asked_size(tmp_path):
+    duration_s, fps, size = 0.5, 24, (160, 120)
+    t = np.linspace(0, duration_s, 137)  # sample times unrelated to frame times
+    vertices, faces = box()
+    path = render_video(
+        tmp_path / "tumble.mp4",
+        vertices=vertices,
+        faces=faces,
+        t_s=t,
+        q_wxyz=spin_about_z(t),
+        angular_momentum_world=[0, 0, 1e-4],
+        fps=fps,
+        size=size,
+    )
+    frames = read_frames(path)
+    # frames at k / fps for every k with k / fps <= duration: floor(duration * fps) + 1
+    assert len(frames) == int(np.floor(duration_s * fps)) + 1 == 13
+    assert frames[0].shape == (size[1], size[0], 3)
+    assert frames[0].std() > 5  # something was drawn
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["tumble.mp4"]
+
+
+def test_callable_attitude_and_no_overwrite(tmp_path):
+    vertices, faces = box()
+    asked = []
+
+    def attitude(times):
+        asked.append(times)
+        return spin_about_z(times)
+
+    path = tmp_path / "clip.mp4"
+    render_video(
+        path, vertices=vertices, faces=faces, t_s=[0.0, 0.25], q_wxyz=spin_about_z([0, 0.25]),
+        angular_momentum_world=[0, 0, 1.0], fps=8, size=(64, 48), attitude=attitude,
+    )  # fmt: skip
+    np.testing.assert_allclose(asked[0], np.arange(3) / 8)
+    with pytest.raises(MeshtumbleError, match="already exists"):
+        render_video(
+            path, vertices=vertices, faces=faces, t_s=[0.0, 0.25],
+            q_wxyz=spin_about_z([0, 0.25]), angular_momentum_world=[0, 0, 1.0], size=(64, 48),
+        )  # fmt: skip
+
+
+def test_odd_size_is_refused(tmp_path):
+    vertices, faces = box()
+    with pytest.raises(ValueError, match="even"):
+        render_video(
+            tmp_path / "x.mp4", vertices=vertices, faces=faces, t_s=[0, 1],
+            q_wxyz=spin_about_z([0, 1]), angular_momentum_world=[0, 0, 1], size=(65, 48),
+        )  # fmt: skip
+
+
+def test_frame_times_include_the_end_when_whole():
+    np.testing.assert_allclose(frame_times_s(0.0, 1.0, 24), np.arange(25) / 24)
+    assert len(frame_times_s(2.0, 2.99, 24)) == 24  # floor(0.99 * 24) + 1
+    assert len(frame_times_s(0.0, 0.0, 24)) == 1
+
+
+def test_slerp_recovers_a_uniform_spin_between_samples():
+    t = np.array([0.0, 0.1, 0.3, 0.35, 1.0])
+    at = np.linspace(0, 1, 41)
+    q = spin_about_z(t)
+    q[2] *= -1  # same rotation, other sign: slerp must take the short arc
+    np.testing.assert_allclose(np.abs(np.sum(slerp(t, q, at) * spin_about_z(at), axis=1)), 1, atol=1e-12)
+
+
+def test_rotation_matrix_of_a_quarter_turn_about_z():
+    R = rotation_matrices(spin_about_z([np.pi / 2], rate_rad_s=1.0))[0]
+    np.testing.assert_allclose(R @ [1, 0, 0], [0, 1, 0], atol=1e-12)
+
+
+def test_decimation_caps_the_triangle_count():
+    import trimesh
+
+    sphere = trimesh.creation.icosphere(subdivisions=5)  # 20480 triangles
+    vertices, faces = decimate(sphere.vertices, sphere.faces, 2000)
+    assert 200 < len(faces) <= 2000
+    assert faces.max() < len(vertices)
+    small_v, small_f = decimate(sphere.vertices, sphere.faces, 10**6)
+    assert small_f is sphere.faces or np.array_equal(small_f, sphere.faces)
