@@ -140,6 +140,8 @@ _FLIP_1_2 = np.diag([-1.0, -1.0, 1.0])
 
 #: elements per evaluation chunk (keeps temporaries small; chunks run on a thread pool)
 _CHUNK_ELEMENTS = 1 << 16
+#: below this many samples in total, evaluate on the calling thread
+_THREAD_MIN_ELEMENTS = 1 << 16
 
 
 @dataclass(frozen=True)
@@ -148,6 +150,29 @@ class _Group:
 
     index: np.ndarray
     columns: dict
+
+
+def _subgroup(group: _Group, rows) -> _Group:
+    """The bodies ``rows`` (a slice or an index array into the group) of a group."""
+    return _Group(group.index[rows], {k: v[rows] for k, v in group.columns.items()})
+
+
+def _uniform_tasks(group: _Group, blocks: np.ndarray, n_times: int) -> list:
+    """Chunks of a uniform-grid evaluation: rows of bodies × whole blocks of samples."""
+    tasks = []
+    if not group.index.size:
+        return tasks
+    order = np.argsort(blocks, kind="stable")  # bodies needing similar blocks chunk together
+    if np.any(np.diff(order) < 0):
+        group, blocks = _subgroup(group, order), blocks[order]
+    rows = max(1, _UNIFORM_CHUNK_ELEMENTS // n_times)
+    for start in range(0, group.index.size, rows):
+        block = int(blocks[start:start + rows].min())
+        cols = max(block, _UNIFORM_CHUNK_ELEMENTS // rows // block * block)
+        sub = _subgroup(group, slice(start, start + rows))
+        for t0 in range(0, n_times, cols):
+            tasks.append(("circulating", sub, slice(t0, t0 + cols), block))
+    return tasks
 
 
 class TorqueFreeSolution:
@@ -260,6 +285,8 @@ class TorqueFreeSolution:
                 _, b0, g0 = self._phase(name, group, np.zeros(1))
                 columns["G0"] = g0
                 columns["c0"] = quat.multiply(q_work0[index], quat.conjugate(b0[:, 0]))
+                if name == "circulating":
+                    columns.update(_uniform_constants(columns))
                 self._groups[name] = group
         index = np.flatnonzero(stationary)
         if index.size:
@@ -316,13 +343,7 @@ class TorqueFreeSolution:
         """ω in the working frame, B(t) and the twist integral G(u(t)); shapes (b, n, ·)."""
         c = group.columns
         if kind == "circulating":
-            turns = np.rint((c["lam"] * t + c["u0"]) / (2 * c["K"]))
-            r = c["lam"] * (t - turns * c["half_period"]) + c["u0"]  # |r| ≤ K
-            sn, cn, _, _ = special.ellipj(r, c["m"])
-            dn = np.sqrt(cn * cn + c["mc"] * sn * sn)  # accurate where dn is small
-            g = turns * c["G_period"] + _twist_integral(c, r, sn, cn, dn)
-            parity = 1.0 - 2.0 * np.mod(turns, 2.0)  # sn, cn change sign every 2K
-            sn, cn = parity * sn, parity * cn
+            sn, cn, dn, g = _circulating_state(c, t)
         else:
             u = c["lam"] * t + c["u0"]
             decay = np.exp(-np.abs(u))
@@ -350,7 +371,8 @@ class TorqueFreeSolution:
         omega_out[...] = np.einsum("bji,bnj->bni", c["perm"], omega_work)
         q_out[...] = quat.multiply(c["c0"][:, None, :], rotated)
 
-    def evaluate(self, t, progress: Callable[[float], None] | None = None, workers: int | None = None):
+    def evaluate(self, t, progress: Callable[[float], None] | None = None,
+                 workers: int | None = None, *, method: str = "auto"):
         """Angular velocity and attitude at the times ``t``.
 
         Parameters
@@ -361,6 +383,12 @@ class TorqueFreeSolution:
             Called with the completed fraction after each chunk.
         workers : int, optional
             Threads for the chunks (numpy and scipy release the GIL); default: CPU count.
+            Small evaluations run on the calling thread.
+        method : {"auto", "direct"}, keyword-only
+            ``"auto"`` (default) detects a uniform grid ``t[i] = t[0] + i·dt`` (to 4 ulps of
+            ``max |t|``) and evaluates the elliptic functions exactly only every M samples,
+            filling in with the addition theorems (:func:`_evaluate_uniform`); it agrees with
+            ``"direct"``, which evaluates every sample independently, to round-off.
 
         Returns
         -------
@@ -383,31 +411,51 @@ class TorqueFreeSolution:
             q[index] = quat.multiply(self.q0[index][:, None, :], turn)
 
         tasks = []
+        if method not in ("auto", "direct"):
+            raise ValueError(f"method must be 'auto' or 'direct', got {method!r}")
+        dt = None
+        if method == "auto" and "circulating" in self._groups:
+            dt = _uniform_step(t)
         for kind in ("circulating", "separatrix"):
             if kind not in self._groups:
                 continue
             group = self._groups[kind]
+            if kind == "circulating" and dt is not None:
+                blocks = _block_length(group.columns, dt, n_times)
+                fast = np.flatnonzero(blocks)
+                tasks += _uniform_tasks(_subgroup(group, fast), blocks[fast], n_times)
+                group = _subgroup(group, np.flatnonzero(blocks == 0))
+                if not group.index.size:
+                    continue
             rows = max(1, _CHUNK_ELEMENTS // max(n_times, 1))
             cols = min(n_times, max(1, _CHUNK_ELEMENTS // rows))
             for start in range(0, group.index.size, rows):
-                sub = _Group(group.index[start:start + rows],
-                             {k: v[start:start + rows] for k, v in group.columns.items()})
+                sub = _subgroup(group, slice(start, start + rows))
                 for t0 in range(0, n_times, cols):
-                    tasks.append((kind, sub, slice(t0, t0 + cols)))
+                    tasks.append((kind, sub, slice(t0, t0 + cols), 0))
 
         def run(task):
-            kind, sub, cols = task
-            w_chunk = np.empty((sub.index.size, t[cols].size, 3))
-            q_chunk = np.empty((sub.index.size, t[cols].size, 4))
-            self._evaluate_group(kind, sub, t[cols], w_chunk, q_chunk)
+            kind, sub, cols, block = task
             rows = sub.index
             if rows[-1] - rows[0] == rows.size - 1:  # contiguous: a view, not a scatter
                 rows = slice(rows[0], rows[-1] + 1)
-            omega[rows, cols] = w_chunk
-            q[rows, cols] = q_chunk
+                w_chunk, q_chunk = omega[rows, cols], q[rows, cols]
+            else:
+                w_chunk = np.empty((sub.index.size, t[cols].size, 3))
+                q_chunk = np.empty((sub.index.size, t[cols].size, 4))
+            if block:
+                _evaluate_uniform(sub.columns, t[cols], dt, block, w_chunk, q_chunk)
+            else:
+                self._evaluate_group(kind, sub, t[cols], w_chunk, q_chunk)
+            if not isinstance(rows, slice):
+                omega[rows, cols] = w_chunk
+                q[rows, cols] = q_chunk
 
-        workers = workers or os.cpu_count() or 1
-        pool = ThreadPoolExecutor(max_workers=workers) if workers > 1 and len(tasks) > 1 else None
+        workers = min(workers or os.cpu_count() or 1, len(tasks))
+        # threads pay only when there is enough work to share out
+        if n_times * sum(task[1].index.size for task in tasks) < _THREAD_MIN_ELEMENTS:
+            workers = 1
+        pool = ThreadPoolExecutor(max_workers=workers) if workers > 1 else None
         try:
             results = pool.map(run, tasks) if pool else map(run, tasks)
             for done, _ in enumerate(results, start=1):  # progress reported on this thread
@@ -451,6 +499,195 @@ class TorqueFreeSolution:
     def angular_velocity(self, t) -> np.ndarray:
         """Body angular velocity only; see :meth:`evaluate`."""
         return self.evaluate(t)[0]
+
+
+# ---------------------------------------------------------------------- uniform time grids
+#: grids shorter than this are evaluated directly
+_UNIFORM_MIN_SAMPLES = 64
+#: block length bounds (samples per anchor) on a uniform grid
+_BLOCK_MIN, _BLOCK_MAX = 8, 256
+#: elements per fast-path chunk (its temporaries stay in cache)
+_UNIFORM_CHUNK_ELEMENTS = 1 << 14
+
+
+def _uniform_step(t: np.ndarray) -> float | None:
+    """``dt`` if ``t[i] = t[0] + i·dt`` to within 4 ulps of ``max |t|``, else None."""
+    n = t.size
+    if n < _UNIFORM_MIN_SAMPLES:
+        return None
+    t0, t1 = float(t[0]), float(t[-1])
+    dt = (t1 - t0) / (n - 1)
+    if not (np.isfinite(t0) and np.isfinite(t1) and np.isfinite(dt)):
+        return None
+    grid = np.arange(n, dtype=float)
+    grid *= dt
+    grid += t0
+    grid -= t
+    tolerance = 4 * np.spacing(max(abs(t0), abs(t1)))
+    return dt if np.abs(grid).max() <= tolerance else None
+
+
+def _uniform_constants(c: dict) -> dict:
+    """Per-body constants of the uniform-grid evaluation (:func:`_evaluate_uniform`)."""
+    rho = c["beta_over_alpha"]  # β/α = J3 (J2 − J1) / (J1 (J3 − J2)): moments only
+    root_rho = np.sqrt(rho)
+    big_r = np.sqrt((c["m"] + rho) * (1 + rho))
+    scale = np.concatenate((c["a1"], c["sigma"] * c["a2"], c["a3"]), axis=1)  # ω = scale·(cn, sn, dn)
+    jn = np.concatenate((c["j1"], c["j2"], c["j3"]), axis=1) * scale / c["ell"]  # n = jn·(cn, sn, dn)
+    # q = c0 ⊗ x ⊗ p is linear in x: row j of the matrix is c0 ⊗ e_j ⊗ p.
+    basis = np.eye(4)[None, :, :]
+    q_matrix = quat.multiply(c["c0"][:, None, :], quat.multiply(basis, c["p"][:, None, :]))
+    # Largest offset λ·|v| the addition formulas take (see _evaluate_uniform).
+    with np.errstate(divide="ignore"):
+        reach = np.minimum(0.5, np.minimum(2.5 / np.sqrt(1 + rho), 1.25 / root_rho))
+    return dict(
+        rho=rho, root_1p_rho=np.sqrt(1 + rho),
+        corr_scale=np.where(big_r > 0, root_rho / np.where(big_r > 0, big_r, 1.0), 0.0),
+        corr_q=root_rho * big_r, psi_coeff=c["tau"] * c["ell"] / np.sqrt(1 + rho),
+        pi_coeff=c["tau"] * c["ell"] ** 2 / c["c"], reach=reach,
+        omega_matrix=scale[:, :, None] * c["perm"], jn=jn, q_matrix=q_matrix,
+    )
+
+
+def _block_length(c: dict, dt: float, n: int) -> np.ndarray:
+    """Samples per anchor for each body, 0 where the uniform path does not apply."""
+    target = int(np.clip(np.sqrt(n), _BLOCK_MIN, _BLOCK_MAX))
+    step = c["lam"][:, 0] * abs(dt)
+    with np.errstate(divide="ignore"):
+        fit = np.floor(c["reach"][:, 0] / step) + 1
+    fit = np.where(step > 0, fit, target)
+    return np.where(fit >= _BLOCK_MIN, np.minimum(fit, target), 0).astype(int)
+
+
+def _evaluate_uniform(c: dict, t: np.ndarray, dt: float, block: int, omega_out, q_out):
+    """ω and q of circulating bodies on ``t[i] = t[0] + i·dt`` (``t[0]`` an anchor).
+
+    sn, cn, dn and the twist integral are evaluated exactly (as in the direct path) at the
+    anchors ``t[a·M]`` and at the offsets ``v_j = λ·j·dt``, ``j < M``; every sample then follows
+    from the addition theorems, with ``(s1, c1, d1)`` at the anchor, ``(s2, c2, d2)`` at the
+    offset and ``(s, c, d)`` at the sum (Byrd & Friedman 123.01; DLMF 22.8.1–3)::
+
+        s = (s1 c2 d2 + s2 c1 d1)/D,   c = (c1 c2 − s1 s2 d1 d2)/D,   D = 1 − k² s1² s2²,
+
+    ``d = √(c² + k'² s²)`` as in the direct path. For the twist integral
+    ``α·G = L·ψ/√(1+ρ) − c·u + (L²/c)·P(u)``, ``ψ = atan2(√(1+ρ) sn, cn)``, ``ρ = β/α``,
+    ``P(u) = ∫₀^u ρ sn²/(1 + ρ sn²)``, the angle ψ advances by the angle between the vectors
+    ``(c1, √(1+ρ) s1)`` and ``(c, √(1+ρ) s)``, and P obeys the addition theorem of the integral of
+    the third kind (Whittaker & Watson §22.741 with ``k² sn²a = −ρ``, a imaginary)::
+
+        P(u+v) = P(u) + P(v) + (√ρ/R) atan2(√ρ R s1 s2 s, 1 + ρ s² − ρ s1 s2 c d),
+        R = √((k² + ρ)(1 + ρ)).
+
+    Conditioning: with ``|v| ≤ 0.5``, ``|s2| ≤ |v|`` keeps ``D ≥ 3/4`` whatever k (no loss near
+    the separatrix, where D could otherwise approach k'²), and every numerator is a sum of
+    terms bounded by 1, so s and c carry a few ulps of absolute error, like ellipj's. ψ moves
+    at most ``√(1+ρ)|v|`` and the atan2 angle of P at most ``2√ρ|v|`` across an offset; keeping
+    both below 2.5 < π leaves each atan2 on its principal branch (the ``reach`` constant).
+    ``M`` is chosen so that ``λ·|dt|·(M − 1) ≤ reach``; bodies that would need ``M < 8`` are
+    evaluated directly. The grid itself must match ``t`` to 4 ulps of ``max |t|``, an error no
+    larger than that of the times themselves.
+    """
+    n = t.size
+    n_anchor = -(-n // block)
+    ta = t[::block]
+    s1, c1, d1, g1 = _circulating_state(c, ta[None, :])
+    phi_a = c["nu"] * ta - c["tau"] * (g1 - c["G0"])
+    steps = np.arange(block) * dt
+    v = c["lam"] * steps
+    s2, c2, d2, _ = special.ellipj(v, c["m"])
+    d2 = np.sqrt(c2 * c2 + c["mc"] * s2 * s2)
+    rho = c["rho"]
+    p2 = rho / 3 * s2 ** 3 * special.elliprj(c2 * c2, d2 * d2, 1.0, 1.0 + rho * s2 * s2)
+    h = c["nu"] * steps + (c["tau"] * c["c"]) * v - c["pi_coeff"] * p2
+
+    def anchor(x):
+        return x[:, :, None]
+
+    def offset(x):
+        return x[:, None, :]
+
+    def col(key):
+        return c[key][:, :, None]
+
+    shape = (s1.shape[0], n_anchor, block)
+    inv = np.multiply(anchor(c["m"] * s1 * s1), offset(s2 * s2))
+    np.subtract(1.0, inv, out=inv)
+    np.reciprocal(inv, out=inv)
+    sn = np.multiply(anchor(s1), offset(c2 * d2))
+    tmp = np.empty(shape)
+    sn += np.multiply(anchor(c1 * d1), offset(s2), out=tmp)
+    sn *= inv
+    cn = np.multiply(anchor(c1), offset(c2))
+    cn -= np.multiply(anchor(s1 * d1), offset(s2 * d2), out=tmp)
+    cn *= inv
+    s_sq = np.multiply(sn, sn)
+    dn = np.multiply(cn, cn, out=inv)
+    dn += np.multiply(col("mc"), s_sq, out=tmp)
+    np.sqrt(dn, out=dn)
+    # ψ(u) − ψ(anchor): angle from (c1, r s1) to (cn, r sn), r = √(1+ρ)
+    cross = np.multiply(anchor(c1), sn)
+    cross -= np.multiply(anchor(s1), cn, out=tmp)
+    cross *= col("root_1p_rho")
+    dot = np.multiply(anchor((1 + rho) * s1), sn)
+    dot += np.multiply(anchor(c1), cn, out=tmp)
+    phi = np.arctan2(cross, dot)
+    phi *= -col("psi_coeff")
+    # third-kind addition term
+    prod = np.multiply(anchor(s1), offset(s2), out=cross)  # s1 s2
+    num = np.multiply(prod, sn, out=dot)
+    num *= col("corr_q")
+    prod *= cn
+    prod *= dn
+    den = np.multiply(s_sq, col("rho"), out=s_sq)
+    den += 1.0
+    den -= np.multiply(col("rho"), prod, out=tmp)
+    corr = np.arctan2(num, den, out=tmp)
+    corr *= c["pi_coeff"][:, :, None] * col("corr_scale")
+    phi -= corr
+    phi += anchor(phi_a)
+    phi += offset(h)
+    phi *= 0.5
+
+    b = shape[0]
+    y = np.empty(shape + (3,))
+    y[..., 0], y[..., 1], y[..., 2] = cn, sn, dn
+    y = y.reshape(b, -1, 3)[:, :n]
+    np.matmul(y, c["omega_matrix"], out=omega_out)
+
+    # B(t) = (1 + n3, n2, −n1, 0)/|·|, then z(φ) ⊗ B = (cz b0, cz n2 + sz n1, cz(−n1) + sz n2, sz b0)
+    jn = c["jn"][:, None, None, :]
+    n1 = np.multiply(cn, jn[..., 0], out=cn)
+    n2 = np.multiply(sn, jn[..., 1], out=sn)
+    b0 = np.multiply(dn, jn[..., 2], out=dn)
+    b0 += 1.0
+    norm = np.multiply(b0, b0, out=num)
+    norm += np.multiply(n1, n1, out=tmp)
+    norm += np.multiply(n2, n2, out=tmp)
+    np.sqrt(norm, out=norm)
+    cz = np.cos(phi)
+    sz = np.sin(phi, out=phi)
+    cz /= norm
+    sz /= norm
+    x = np.empty(shape + (4,))
+    np.multiply(cz, b0, out=x[..., 0])
+    np.multiply(sz, b0, out=x[..., 3])
+    np.multiply(cz, n2, out=x[..., 1])
+    x[..., 1] += np.multiply(sz, n1, out=tmp)
+    np.multiply(sz, n2, out=x[..., 2])
+    x[..., 2] -= np.multiply(cz, n1, out=tmp)
+    x = x.reshape(b, -1, 4)[:, :n]
+    np.matmul(x, c["q_matrix"], out=q_out)
+
+
+def _circulating_state(c: dict, t):
+    """sn, cn, dn of ``u = λt + u0`` and the twist integral ``α·G(u)``, directly (any t)."""
+    turns = np.rint((c["lam"] * t + c["u0"]) / (2 * c["K"]))
+    r = c["lam"] * (t - turns * c["half_period"]) + c["u0"]  # |r| ≤ K
+    sn, cn, _, _ = special.ellipj(r, c["m"])
+    dn = np.sqrt(cn * cn + c["mc"] * sn * sn)  # accurate where dn is small
+    g = turns * c["G_period"] + _twist_integral(c, r, sn, cn, dn)
+    parity = 1.0 - 2.0 * np.mod(turns, 2.0)  # sn, cn change sign every 2K
+    return parity * sn, parity * cn, dn, g
 
 
 def _twist_integral(c: dict, r, sn, cn, dn):
