@@ -159,10 +159,7 @@ def test_t_junction_mesh_is_accepted(tmp_path):
     part = load_part(write(tmp_path / "tj.stl", t_junction_cube_soup()), units="m")
     assert part.closed and part.bodies == 1
     assert any("T-junction" in w for w in part.warnings)
-    volumes = geometry.mesh.face_signed_volumes(
-        part.triangles, geometry.mesh.doubled_area_vectors(part.triangles), np.zeros(3)
-    )
-    assert volumes.sum() == pytest.approx(1.0)
+    assert signed_volume(part) == pytest.approx(1.0)
 
 
 def test_inverted_body_is_fixed(tmp_path):
@@ -200,7 +197,8 @@ def test_degenerate_triangles_are_ignored_and_counted(tmp_path):
 
 def signed_volume(part):
     m = geometry.mesh
-    return m.face_signed_volumes(part.triangles, m.doubled_area_vectors(part.triangles), np.zeros(3)).sum()
+    a, b, c = m.corner_rows(part.vertices, part.faces)
+    return m.face_signed_volumes(a, m.doubled_area_vectors(a, b, c), np.zeros(3)).sum()
 
 
 # --- refusals -----------------------------------------------------------------------------------

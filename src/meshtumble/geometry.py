@@ -303,10 +303,13 @@ def _checked_part(
     if len(faces) == 0:
         raise MeshtumbleError(f"{where}: contains no triangles")
     warnings: list[str] = []
-    triangles = vertices[faces]
-    doubled = mesh.doubled_area_vectors(triangles)
-    reference = 0.5 * (vertices.min(axis=0) + vertices.max(axis=0))
-    face_volumes = mesh.face_signed_volumes(triangles, doubled, reference)
+    a, b, c = mesh.corner_rows(vertices, faces)
+    doubled = mesh.doubled_area_vectors(a, b, c)
+    del b, c
+    low, high = mesh.bounding_box(vertices)
+    reference = 0.5 * (low + high)
+    face_volumes = mesh.face_signed_volumes(a, doubled, reference)
+    del a
     volume = float(face_volumes.sum())
 
     closure = mesh.closure(vertices, faces, doubled, volume, reference)
@@ -331,7 +334,6 @@ def _checked_part(
         flip_faces = flip[labels]
         faces = faces.copy()
         faces[flip_faces] = faces[flip_faces][:, [0, 2, 1]]
-        triangles[flip_faces] = triangles[flip_faces][:, [0, 2, 1]]
         body_volumes = np.where(flip, -body_volumes, body_volumes)
         warnings.append(f"reversed the winding of {inverted} of {bodies} "
                         f"bod{'y' if bodies == 1 else 'ies'}")
@@ -342,7 +344,7 @@ def _checked_part(
         warnings.append(f"{bodies} separate bodies; their mass properties are summed")
 
     volume = float(body_volumes.sum())
-    extent = float(np.linalg.norm(vertices.max(axis=0) - vertices.min(axis=0)))
+    extent = float(np.linalg.norm(high - low))
     if not volume > 1e-12 * extent**3:
         raise MeshtumbleError(f"{where}: encloses no volume ({volume:.3g} m³)")
 
@@ -350,10 +352,10 @@ def _checked_part(
     n_degenerate = int(np.count_nonzero(degenerate))
     if n_degenerate:
         keep = ~degenerate
-        faces, triangles = faces[keep], triangles[keep]
+        faces = faces[keep]
         warnings.append(f"ignored {n_degenerate} zero-area triangle{'s' * (n_degenerate != 1)}")
 
-    part = Part(
+    return Part(
         name=name,
         source=source,
         units=units,
@@ -365,9 +367,6 @@ def _checked_part(
         closed=bool(closure.closed),
         warnings=tuple(warnings),
     )
-    triangles.setflags(write=False)
-    part.__dict__["triangles"] = triangles  # already computed: fill the cached property
-    return part
 
 
 # ------------------------------------------------------------------------------------------

@@ -43,10 +43,10 @@ def t_junction_cube_soup():
 
 def analyse(soup):
     vertices, faces = mesh.weld_vertices(np.asarray(soup, dtype=np.float64))
-    triangles = vertices[faces]
-    doubled = mesh.doubled_area_vectors(triangles)
+    a, b, c = mesh.corner_rows(vertices, faces)
+    doubled = mesh.doubled_area_vectors(a, b, c)
     reference = 0.5 * (vertices.min(0) + vertices.max(0))
-    volume = mesh.face_signed_volumes(triangles, doubled, reference).sum()
+    volume = mesh.face_signed_volumes(a, doubled, reference).sum()
     return vertices, faces, mesh.closure(vertices, faces, doubled, volume, reference)
 
 
@@ -113,18 +113,26 @@ def test_components_count_separate_bodies():
     assert len(set(labels)) == 3
 
 
+def test_components_with_repeated_vertices_in_a_face():
+    """A face (a, a, b) once sent scipy's strong-component search into an endless loop."""
+    faces = np.array([[0, 1, 2], [0, 0, 3], [4, 5, 5], [6, 6, 6]])
+    count, labels = mesh.face_components(faces, 7)
+    assert count == 3
+    assert labels[0] == labels[1] and len({labels[0], labels[2], labels[3]}) == 3
+
+
 def test_degenerate_faces_repeated_vertex_or_collinear():
     vertices = np.array([[0.0, 0, 0], [1, 0, 0], [2, 0, 0], [0, 1, 0]])
     faces = np.array([[0, 1, 3], [0, 1, 2], [0, 0, 3]])
-    doubled = mesh.doubled_area_vectors(vertices[faces])
+    doubled = mesh.doubled_area_vectors(*mesh.corner_rows(vertices, faces))
     np.testing.assert_array_equal(mesh.degenerate_faces(faces, doubled), [False, True, True])
 
 
 def test_signed_volume_of_the_cube_per_body_and_inverted():
     soup = np.concatenate([cube_soup(), cube_soup(offset=(3, 0, 0), size=2)[:, ::-1]])
     vertices, faces = mesh.weld_vertices(soup)
-    triangles = vertices[faces]
-    volumes = mesh.face_signed_volumes(triangles, mesh.doubled_area_vectors(triangles), np.zeros(3))
+    a, b, c = mesh.corner_rows(vertices, faces)
+    volumes = mesh.face_signed_volumes(a, mesh.doubled_area_vectors(a, b, c), np.zeros(3))
     count, labels = mesh.face_components(faces, len(vertices))
     per_body = mesh.body_sums(labels, count, volumes)
     np.testing.assert_allclose(sorted(per_body), [-8.0, 1.0])

@@ -158,35 +158,59 @@ def _mismatched_labels(
 
 
 def _split_collisions(points, vertices, labels, colliding):
-    """Relabel exactly the points whose hash group mixes different positions."""
-    members = np.flatnonzero(np.isin(labels, colliding))
-    distinct, inverse = np.unique(points[members], axis=0, return_inverse=True)
+    """Give each distinct point of a colliding hash group its own label (new ones appended)."""
+    in_collision = np.zeros(len(vertices), dtype=bool)
+    in_collision[colliding] = True
+    members = np.flatnonzero(in_collision[labels])
+    distinct, first, inverse = np.unique(
+        points[members], axis=0, return_index=True, return_inverse=True
+    )
+    old_label = labels[members[first]]
+    # the first distinct point of each old label keeps it; the others get fresh labels
+    by_label = np.argsort(old_label, kind="stable")
+    keeps = np.ones(len(distinct), dtype=bool)
+    keeps[by_label[1:]] = old_label[by_label[1:]] != old_label[by_label[:-1]]
+    new_label = old_label.copy()
+    new_label[~keeps] = len(vertices) + np.arange(np.count_nonzero(~keeps))
+    vertices = np.concatenate([vertices, distinct[~keeps]])
+    vertices[old_label[keeps]] = distinct[keeps]
     labels = labels.copy()
-    labels[members] = len(vertices) + inverse.ravel()
-    vertices = np.concatenate([vertices, distinct])
-    keep = np.ones(len(vertices), dtype=bool)
-    keep[colliding] = False
-    renumber = np.cumsum(keep, dtype=np.int64) - 1
-    return vertices[keep], renumber[labels]
+    labels[members] = new_label[inverse.ravel()]
+    return vertices, labels
 
 
 # --------------------------------------------------------------------------------------------
 # per-face quantities
 
 
-def doubled_area_vectors(triangles: np.ndarray) -> np.ndarray:
-    """``(b − a) × (c − a)`` of each triangle (F, 3, 3): normal times twice the area, (F, 3), length²."""
-    e1 = triangles[:, 1] - triangles[:, 0]
-    e2 = triangles[:, 2] - triangles[:, 0]
+def corner_rows(vertices: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The three corners of every face as component rows: ``a, b, c``, each (3, F) float64.
+
+    ``a[:, i]`` is ``vertices[faces[i, 0]]``. Rows (one per coordinate) keep every later
+    operation on long contiguous arrays.
+    """
+    rows = np.ascontiguousarray(np.asarray(vertices, dtype=np.float64).T)
+    return tuple(rows[:, faces[:, k]] for k in range(3))
+
+
+def doubled_area_vectors(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
+    """``(b − a) × (c − a)`` per face, from corner rows (3, F): normal × twice the area, (3, F)."""
+    e1 = b - a
+    e2 = c - a
     out = np.empty_like(e1)
-    out[:, 0] = e1[:, 1] * e2[:, 2] - e1[:, 2] * e2[:, 1]
-    out[:, 1] = e1[:, 2] * e2[:, 0] - e1[:, 0] * e2[:, 2]
-    out[:, 2] = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
+    np.multiply(e1[1], e2[2], out=out[0])
+    out[0] -= e1[2] * e2[1]
+    np.multiply(e1[2], e2[0], out=out[1])
+    out[1] -= e1[0] * e2[2]
+    np.multiply(e1[0], e2[1], out=out[2])
+    out[2] -= e1[1] * e2[0]
     return out
 
 
 def degenerate_faces(faces: np.ndarray, doubled_areas: np.ndarray) -> np.ndarray:
     """Mask (F,) of zero-area faces: a repeated vertex, or corners exactly collinear.
+
+    ``doubled_areas`` is (3, F), from :func:`doubled_area_vectors`.
 
     Exactly zero only: such a face adds nothing to any surface integral, so dropping it changes
     no mass property. Slivers of tiny but nonzero area are kept (they are part of the surface).
@@ -194,19 +218,21 @@ def degenerate_faces(faces: np.ndarray, doubled_areas: np.ndarray) -> np.ndarray
     repeated = (
         (faces[:, 0] == faces[:, 1]) | (faces[:, 1] == faces[:, 2]) | (faces[:, 2] == faces[:, 0])
     )
-    return repeated | ~np.any(doubled_areas, axis=1)
+    return repeated | ((doubled_areas[0] == 0) & (doubled_areas[1] == 0) & (doubled_areas[2] == 0))
 
 
-def face_signed_volumes(
-    triangles: np.ndarray, doubled_areas: np.ndarray, origin: np.ndarray
-) -> np.ndarray:
-    """Signed volume (F,) of the tetrahedron (origin, a, b, c) of each triangle, length³.
+def face_signed_volumes(a: np.ndarray, doubled_areas: np.ndarray, origin: np.ndarray) -> np.ndarray:
+    """Signed volume (F,) of the tetrahedron (origin, a, b, c) of each face, length³.
 
-    ``(a − origin) · ((b − a) × (c − a)) / 6``; their sum is the enclosed volume of a closed
-    surface. Choose ``origin`` near the mesh (e.g. its bounding-box centre) to limit round-off.
+    ``(a − origin) · ((b − a) × (c − a)) / 6`` with ``a`` the first-corner rows (3, F) and
+    ``doubled_areas`` (3, F); their sum is the enclosed volume of a closed surface. Choose
+    ``origin`` near the mesh (its bounding-box centre) to limit round-off.
     """
-    a = triangles[:, 0] - origin
-    return np.einsum("ij,ij->i", a, doubled_areas) / 6.0
+    volumes = (a[0] - origin[0]) * doubled_areas[0]
+    volumes += (a[1] - origin[1]) * doubled_areas[1]
+    volumes += (a[2] - origin[2]) * doubled_areas[2]
+    volumes /= 6.0
+    return volumes
 
 
 # --------------------------------------------------------------------------------------------
@@ -226,22 +252,55 @@ def face_components(faces: np.ndarray, n_vertices: int) -> tuple[int, np.ndarray
     -------
     count : int
     labels : (F,) int32 array, body number of each face, 0 .. count-1
+
+    Notes
+    -----
+    The graph has a node per face and per vertex, with edges both ways. The face rows of its CSR
+    are ``faces`` itself; the vertex rows need the corners grouped by vertex, got from one
+    ``np.sort`` of (vertex << bits | corner) keys. A symmetric graph lets csgraph's strong-
+    component search run without the transpose its undirected mode builds.
     """
     n_faces = len(faces)
     if n_faces == 0:
         return 0, np.empty(0, dtype=np.int32)
-    # bipartite graph face -> vertex; the face rows are already in CSR order, no sort needed
-    indptr = np.empty(n_faces + n_vertices + 1, dtype=np.int32)
-    indptr[: n_faces + 1] = np.arange(0, 3 * n_faces + 1, 3, dtype=np.int32)
-    indptr[n_faces + 1 :] = 3 * n_faces
-    indices = faces.astype(np.int32).ravel()
-    indices += n_faces
+    n_corners = 3 * n_faces
+    corner_bits = int(n_corners - 1).bit_length()
+    if corner_bits + int(max(n_vertices - 1, 1)).bit_length() <= 63:
+        keys = faces.astype(np.uint64).ravel()
+        keys <<= np.uint64(corner_bits)
+        keys |= np.arange(n_corners, dtype=np.uint64)
+        keys.sort()
+        keys &= np.uint64((1 << corner_bits) - 1)
+        corners_by_vertex = keys
+    else:
+        corners_by_vertex = np.argsort(faces.ravel(), kind="stable")
+    n_nodes = n_faces + n_vertices
+    indptr = np.empty(n_nodes + 1, dtype=np.int64)
+    indptr[: n_faces + 1] = np.arange(0, n_corners + 1, 3)
+    indptr[n_faces + 1 :] = n_corners + np.cumsum(np.bincount(faces.ravel(), minlength=n_vertices))
+    index_type = np.int32 if 2 * n_corners < 2**31 and n_nodes < 2**31 else np.int64
+    indptr = indptr.astype(index_type)
+    indices = np.empty(2 * n_corners, dtype=index_type)
+    np.add(faces.ravel(), n_faces, out=indices[:n_corners], casting="unsafe")
+    np.floor_divide(corners_by_vertex, np.uint64(3), out=indices[n_corners:], casting="unsafe")
+    # scipy's strong-component search never ends on a CSR with duplicate entries (scipy 1.17):
+    # a vertex repeated within a face becomes a self-loop on both sides instead
+    repeated = np.zeros((n_faces, 3), dtype=bool)
+    repeated[:, 1] = faces[:, 1] == faces[:, 0]
+    repeated[:, 2] = (faces[:, 2] == faces[:, 0]) | (faces[:, 2] == faces[:, 1])
+    if repeated.any():
+        corners = np.flatnonzero(repeated)
+        indices[corners] = corners // 3
+        repeated_by_vertex = repeated.ravel()[corners_by_vertex.astype(np.int64)]
+        where = n_corners + np.flatnonzero(repeated_by_vertex)
+        indices[where] = n_faces + faces.ravel()[corners_by_vertex[repeated_by_vertex].astype(np.int64)]
+    del corners_by_vertex
     graph = sparse.csr_matrix(
-        (np.ones(3 * n_faces, dtype=np.int8), indices, indptr),
-        shape=(n_faces + n_vertices, n_faces + n_vertices),
+        (np.broadcast_to(np.float64(1.0), indices.shape), indices, indptr),
+        shape=(n_nodes, n_nodes),
     )
-    _, labels = csgraph.connected_components(graph, directed=False)
-    # renumber the face labels densely (vertex-only components, if any, are dropped)
+    _, labels = csgraph.connected_components(graph, directed=True, connection="strong")
+    # number the face components densely (a vertex used by no face is a component of its own)
     face_labels = labels[:n_faces]
     used = np.zeros(labels.max() + 1, dtype=np.int32)
     used[face_labels] = 1
@@ -378,6 +437,16 @@ def split_t_junctions(
     return np.stack([chain_point[:-1][same_edge], chain_point[1:][same_edge]], axis=1)
 
 
+def bounding_box(vertices: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Lowest and highest corner (3,), (3,) of the vertices (V, 3); zeros if there are none."""
+    if len(vertices) == 0:
+        return np.zeros(3), np.zeros(3)
+    # per column: a reduction along axis 0 of a (V, 3) array is several times slower
+    low = np.array([vertices[:, k].min() for k in range(3)])
+    high = np.array([vertices[:, k].max() for k in range(3)])
+    return low, high
+
+
 @dataclass(frozen=True)
 class Closure:
     """Outcome of :func:`closure`.
@@ -430,7 +499,7 @@ def closure(
     ----------
     vertices : (V, 3) float array, length
     faces : (F, 3) int array
-    doubled_areas : (F, 3) float array, from :func:`doubled_area_vectors`
+    doubled_areas : (3, F) float array, from :func:`doubled_area_vectors`
     volume : float
         Signed enclosed volume, length³ (sum of :func:`face_signed_volumes`).
     reference : (3,) float array
@@ -438,13 +507,11 @@ def closure(
     tolerance : float
         Relative tolerance of the integral test.
     """
-    area = 0.5 * float(np.sqrt(np.einsum("ij,ij->i", doubled_areas, doubled_areas)).sum())
-    vector_area = 0.5 * np.linalg.norm(doubled_areas.sum(axis=0))
+    area = 0.5 * float(np.sqrt(np.einsum("in,in->n", doubled_areas, doubled_areas)).sum())
+    vector_area = 0.5 * float(np.linalg.norm(doubled_areas.sum(axis=1)))
     residual = vector_area / area if area > 0 else float("inf")
-    if len(vertices):
-        reach = float(np.linalg.norm(np.maximum(vertices.max(0) - reference, reference - vertices.min(0))))
-    else:
-        reach = 0.0
+    low, high = bounding_box(vertices)
+    reach = float(np.linalg.norm(np.maximum(high - reference, reference - low)))
     if volume:
         origin_dependence = vector_area * reach / (3.0 * abs(volume))
     else:  # no volume to compare with (refused elsewhere); only a nonzero Σ nA counts here
@@ -457,7 +524,7 @@ def closure(
     loose = unbalanced_edges(faces, n_vertices)
     if len(loose) > MAX_T_JUNCTION_EDGES:
         return Closure(False, len(loose), 0, residual, origin_dependence)
-    diagonal = float(np.linalg.norm(vertices.max(0) - vertices.min(0)))
+    diagonal = float(np.linalg.norm(high - low))
     pieces = split_t_junctions(vertices, loose, T_JUNCTION_TOLERANCE * diagonal)
     left = cancel_directed_edges(pieces, n_vertices)
     t_junction_edges = len(loose) if len(left) == 0 else 0
