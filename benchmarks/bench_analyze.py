@@ -101,16 +101,24 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--segments", type=int, default=2000, help="sphere segments (2000 → 2M triangles)")
     parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--write", type=Path, help=argparse.SUPPRESS)
     args = parser.parse_args()
+    if args.write:
+        print(write_sphere(args.write, args.segments))
+        return
     with tempfile.TemporaryDirectory() as directory:
         path = Path(directory) / "sphere.stl"
-        triangles = write_sphere(path, args.segments)
+        # in a child process: ru_maxrss survives fork + exec, so the parent must stay small
+        triangles = int(subprocess.run(
+            [sys.executable, __file__, "--write", str(path), "--segments", str(args.segments)],
+            check=True, capture_output=True, text=True,
+        ).stdout)
         print(f"{path.name}: {triangles:,} triangles, {path.stat().st_size / 1e6:.1f} MB, "
               f"best of {args.repeat}, each in a fresh process")
         results = {name: run(name, path, args.repeat) for name in WORKERS}
     for name, r in results.items():
         print(f"  {name:10s} {r['seconds']:7.3f} s   peak RSS {r['peak_mb']:7.0f} MB "
-              f"(after imports {r['baseline_mb']:.0f} MB)   volume {r['volume']:.9g} m³")
+              f"(at start {r['baseline_mb']:.0f} MB)   volume {r['volume']:.9g} m³")
     ratio = results["trimesh"]["seconds"] / results["meshtumble"]["seconds"]
     memory = results["meshtumble"]["peak_mb"] / results["trimesh"]["peak_mb"]
     floor = results["meshtumble"]["seconds"] / results["floor"]["seconds"]

@@ -114,11 +114,12 @@ def test_components_count_separate_bodies():
 
 
 def test_components_with_repeated_vertices_in_a_face():
-    """A face (a, a, b) once sent scipy's strong-component search into an endless loop."""
-    faces = np.array([[0, 1, 2], [0, 0, 3], [4, 5, 5], [6, 6, 6]])
-    count, labels = mesh.face_components(faces, 7)
-    assert count == 3
-    assert labels[0] == labels[1] and len({labels[0], labels[2], labels[3]}) == 3
+    """Repeated edges once sent scipy's strong-component search into an endless loop."""
+    faces = np.array([[0, 1, 2], [0, 0, 3], [4, 5, 5], [6, 6, 6], [0, 1, 2], [7, 8, 9], [8, 7, 9]])
+    count, labels = mesh.face_components(faces, 11)
+    assert count == 4
+    assert labels[0] == labels[1] == labels[4] and labels[5] == labels[6]
+    assert len({labels[0], labels[2], labels[3], labels[5]}) == 4
 
 
 def test_degenerate_faces_repeated_vertex_or_collinear():

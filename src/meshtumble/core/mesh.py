@@ -255,54 +255,40 @@ def face_components(faces: np.ndarray, n_vertices: int) -> tuple[int, np.ndarray
 
     Notes
     -----
-    The graph has a node per face and per vertex, with edges both ways. The face rows of its CSR
-    are ``faces`` itself; the vertex rows need the corners grouped by vertex, got from one
-    ``np.sort`` of (vertex << bits | corner) keys. A symmetric graph lets csgraph's strong-
-    component search run without the transpose its undirected mode builds.
+    Each face adds its directed cycle a→b→c→a to a graph on the vertices. Every edge then lies on
+    a directed cycle, so the strongly connected components are exactly the connected ones, and
+    csgraph's strong search needs no transposed copy (its undirected mode builds one). The CSR
+    comes from one ``np.sort`` of (start << bits | end) keys; repeated edges are dropped, since
+    scipy 1.17's strong search never returns on a CSR with duplicate entries.
     """
     n_faces = len(faces)
     if n_faces == 0:
         return 0, np.empty(0, dtype=np.int32)
-    n_corners = 3 * n_faces
-    corner_bits = int(n_corners - 1).bit_length()
-    if corner_bits + int(max(n_vertices - 1, 1)).bit_length() <= 63:
-        keys = faces.astype(np.uint64).ravel()
-        keys <<= np.uint64(corner_bits)
-        keys |= np.arange(n_corners, dtype=np.uint64)
-        keys.sort()
-        keys &= np.uint64((1 << corner_bits) - 1)
-        corners_by_vertex = keys
-    else:
-        corners_by_vertex = np.argsort(faces.ravel(), kind="stable")
-    n_nodes = n_faces + n_vertices
-    indptr = np.empty(n_nodes + 1, dtype=np.int64)
-    indptr[: n_faces + 1] = np.arange(0, n_corners + 1, 3)
-    indptr[n_faces + 1 :] = n_corners + np.cumsum(np.bincount(faces.ravel(), minlength=n_vertices))
-    index_type = np.int32 if 2 * n_corners < 2**31 and n_nodes < 2**31 else np.int64
-    indptr = indptr.astype(index_type)
-    indices = np.empty(2 * n_corners, dtype=index_type)
-    np.add(faces.ravel(), n_faces, out=indices[:n_corners], casting="unsafe")
-    np.floor_divide(corners_by_vertex, np.uint64(3), out=indices[n_corners:], casting="unsafe")
-    # scipy's strong-component search never ends on a CSR with duplicate entries (scipy 1.17):
-    # a vertex repeated within a face becomes a self-loop on both sides instead
-    repeated = np.zeros((n_faces, 3), dtype=bool)
-    repeated[:, 1] = faces[:, 1] == faces[:, 0]
-    repeated[:, 2] = (faces[:, 2] == faces[:, 0]) | (faces[:, 2] == faces[:, 1])
-    if repeated.any():
-        corners = np.flatnonzero(repeated)
-        indices[corners] = corners // 3
-        repeated_by_vertex = repeated.ravel()[corners_by_vertex.astype(np.int64)]
-        where = n_corners + np.flatnonzero(repeated_by_vertex)
-        indices[where] = n_faces + faces.ravel()[corners_by_vertex[repeated_by_vertex].astype(np.int64)]
-    del corners_by_vertex
+    bits = max(1, int(n_vertices - 1).bit_length())
+    if 2 * bits > 64:
+        raise ValueError(f"too many vertices for 64-bit edge keys: {n_vertices}")
+    shift, mask = np.uint64(bits), np.uint64((1 << bits) - 1)
+    keys = faces.astype(np.uint64).ravel()
+    keys <<= shift
+    keys |= faces[:, [1, 2, 0]].astype(np.uint64).ravel()
+    keys.sort()
+    distinct = np.empty(len(keys), dtype=bool)
+    distinct[0] = True
+    np.not_equal(keys[1:], keys[:-1], out=distinct[1:])
+    keys = keys[distinct]
+    index_type = np.int32 if max(n_vertices, len(keys)) < 2**31 else np.int64
+    indices = (keys & mask).astype(index_type)
+    indptr = np.zeros(n_vertices + 1, dtype=index_type)
+    np.cumsum(np.bincount((keys >> shift).astype(np.int64), minlength=n_vertices), out=indptr[1:])
+    del keys
     graph = sparse.csr_matrix(
         (np.broadcast_to(np.float64(1.0), indices.shape), indices, indptr),
-        shape=(n_nodes, n_nodes),
+        shape=(n_vertices, n_vertices),
     )
-    _, labels = csgraph.connected_components(graph, directed=True, connection="strong")
+    _, vertex_labels = csgraph.connected_components(graph, directed=True, connection="strong")
     # number the face components densely (a vertex used by no face is a component of its own)
-    face_labels = labels[:n_faces]
-    used = np.zeros(labels.max() + 1, dtype=np.int32)
+    face_labels = vertex_labels[faces[:, 0]]
+    used = np.zeros(vertex_labels.max() + 1, dtype=np.int32)
     used[face_labels] = 1
     renumber = np.cumsum(used, dtype=np.int32) - 1
     return int(used.sum()), renumber[face_labels]
