@@ -50,7 +50,7 @@ def test_one_digit_off_disagrees(t_handle, tmp_path):
 
 def test_units_are_converted(t_handle, tmp_path):
     p = t_handle.properties
-    path = write(tmp_path, f'[units]\nlength = "in"\nmass = "lb"\n'
+    path = write(tmp_path, f'[units]\nlength = "in"\nmass = "lb"\n[general]\n'
                            f'mass = "{p.mass / 0.45359237:.6f}"\nvolume = "{p.volume / 0.0254**3:.6f}"\n'
                            f'center_of_gravity = ["{p.centroid[0] / 0.0254:.6f}", "0.000000", "0.000000"]\n'
                            f'[center_of_gravity_inertia]\nIzz = "{p.inertia_centroid[2, 2] / (0.45359237 * 0.0254**2):.8f}"\n')
@@ -81,7 +81,7 @@ def test_positive_products_flip_the_sign(tmp_path):
     ("this is = not toml [", "not valid TOML"),
     ('[units]\nlength = "furlong"\n[center_of_gravity_inertia]\nIxx = "1"\n', "length"),
     ("[center_of_gravity_inertia]\nIqq = 1\n", "Iqq"),
-    ('center_of_gravity = ["1", "2"]\n', "three"),
+    ('[general]\ncenter_of_gravity = ["1", "2"]\n', "three"),
     ("[units]\n", "no values"),
 ])
 def test_bad_reference_files_are_refused_naming_the_file(t_handle, tmp_path, text, message):

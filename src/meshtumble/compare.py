@@ -11,6 +11,7 @@ value agrees when meshtumble's differs from it by at most half a unit in its las
     inertia = "kg-cm2" # optional; default mass·length²
     products = "tensor"  # or "positive" (SolidWorks, some Inventor set-ups)
 
+    [general]          # Inventor's "General Properties"
     mass = "0.052"
     area = "4748.0"
     volume = "11447.6"
@@ -115,16 +116,17 @@ def compare(analysis: Analysis, path: str | Path) -> list[Comparison]:
     to_length, to_mass, to_inertia = LENGTH_M[length], MASS_KG[mass_unit], inertia_units[inertia_unit]
     p = analysis.properties
 
+    general = data.get("general", {})
     wanted: list[tuple[str, str, object, float]] = []  # (quantity, unit, printed value, ours)
     for key, ours, unit, scale in (
         ("mass", p.mass, mass_unit, to_mass),
         ("area", p.area, f"{length}^2", to_length**2),
         ("volume", p.volume, f"{length}^3", to_length**3),
     ):
-        if key in data:
-            wanted.append((key, unit, data[key], ours / scale))
-    if "center_of_gravity" in data:
-        cog = data["center_of_gravity"]
+        if key in general:
+            wanted.append((key, unit, general[key], ours / scale))
+    if "center_of_gravity" in general:
+        cog = general["center_of_gravity"]
         if not isinstance(cog, list) or len(cog) != 3:
             raise MeshtumbleError(f"{path}: center_of_gravity must be a list of three values (x, y, z)")
         for axis, value, ours in zip("xyz", cog, p.centroid):

@@ -75,7 +75,8 @@ class Analysis:
 def analyze(part: Part, material: Material) -> Analysis:
     """Mass properties of ``part`` made of ``material``; exact reference for built-in shapes."""
     properties = mesh_mass_properties(part.vertices, part.faces, material.density)
-    exact = t_handle_exact(**part.parameters) if part.source == "built-in" and part.name == "t-handle" else None
+    # load_part builds the T-handle with the article's dimensions, which t_handle_exact defaults to
+    exact = t_handle_exact() if part.source == "built-in" and part.name == "t-handle" else None
     return Analysis(part=part, material=material, properties=properties, exact=exact)
 
 

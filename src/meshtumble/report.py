@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import numpy as np
+
 from .compare import Comparison
 from .massprops import Analysis, displayed_tensor
 from .units import INERTIA_KG_M2, LENGTH_M
@@ -12,10 +14,15 @@ PRODUCTS_LABEL = {
 }
 
 
-def _num(value: float, digits: int = 6) -> str:
-    """``value`` to ``digits`` significant figures, without a negative zero."""
-    text = f"{value:.{digits}g}"
-    return "0" if text in {"-0", "0"} or abs(value) < 1e-300 else text
+#: values smaller than this fraction of their quantity's scale are round-off and print as 0
+ROUND_OFF = 1e-12
+
+
+def _num(value: float, digits: int = 6, scale: float = 0.0) -> str:
+    """``value`` to ``digits`` significant figures; round-off below ``ROUND_OFF·scale`` prints 0."""
+    if abs(value) <= ROUND_OFF * abs(scale) or abs(value) < 1e-300:
+        return "0"
+    return f"{value:.{digits}g}"
 
 
 def _mass_unit(inertia_unit: str) -> str:
@@ -29,6 +36,7 @@ def analysis_report(analysis: Analysis, report_units: str = "kg-cm2", products: 
     to_len = LENGTH_M[length]
     inertia_scale = INERTIA_KG_M2[report_units]
     iu = report_units.replace("2", "²").replace("-", "·")
+    size = float(np.ptp(part.vertices, axis=0).max())  # the part's largest extent, m
     lines = [
         f"Part               {part.name}  ({part.source}; lengths in {length})",
         f"Mesh               {len(part.faces)} triangles, {part.bodies} bod{'y' if part.bodies == 1 else 'ies'}, "
@@ -43,23 +51,25 @@ def analysis_report(analysis: Analysis, report_units: str = "kg-cm2", products: 
         f"  Mass             {_num(p.mass)} kg",
         f"  Area             {_num(p.area / to_len**2)} {length}²",
         f"  Volume           {_num(p.volume / to_len**3)} {length}³",
-        "  Center of Gravity  " + "   ".join(f"{a} {_num(c / to_len)} {length}" for a, c in zip("XYZ", p.centroid)),
+        "  Center of Gravity  " + "   ".join(f"{a} {_num(c / to_len, scale=size / to_len)} {length}"
+                                            for a, c in zip("XYZ", p.centroid)),
         "",
         f"Principal moments about the center of gravity ({iu})",
         "  " + "   ".join(f"I{k} {_num(m / inertia_scale)}" for k, m in enumerate(p.inventor_moments, 1)),
-        "  Rotation to Principal  " + "   ".join(f"{a} {_num(d, 4)} deg" for a, d in zip(("Rx", "Ry", "Rz"), p.rotation_to_principal_deg)),
+        "  Rotation to Principal  " + "   ".join(f"{a} {_num(d, 4, scale=1e3)} deg" for a, d in zip(("Rx", "Ry", "Rz"), p.rotation_to_principal_deg)),
         "  (I1, I2, I3: principal axes nearest part x, y, z; R = Rz·Ry·Rx about the fixed part axes)",
         f"  Ascending        " + "   ".join(_num(m / inertia_scale) for m in p.principal_moments)
         + f" {iu};  radii of gyration " + "   ".join(_num(k / to_len, 5) for k in p.radii_of_gyration) + f" {length}",
     ]
     for title, tensor in (("Center of Gravity", p.inertia_centroid), ("Global (part origin)", p.inertia_origin)):
         shown = displayed_tensor(tensor, products) / inertia_scale
+        scale = np.abs(shown).max()
         lines += [
             "",
             f"Inertial properties, {title} ({iu}; {PRODUCTS_LABEL[products]})",
-            f"  Ixx {_num(shown[0, 0])}",
-            f"  Iyx {_num(shown[1, 0])}   Iyy {_num(shown[1, 1])}",
-            f"  Izx {_num(shown[2, 0])}   Izy {_num(shown[2, 1])}   Izz {_num(shown[2, 2])}",
+            f"  Ixx {_num(shown[0, 0], scale=scale)}",
+            f"  Iyx {_num(shown[1, 0], scale=scale)}   Iyy {_num(shown[1, 1], scale=scale)}",
+            f"  Izx {_num(shown[2, 0], scale=scale)}   Izy {_num(shown[2, 1], scale=scale)}   Izz {_num(shown[2, 2], scale=scale)}",
         ]
     errors = analysis.tessellation_error()
     if errors:
@@ -71,12 +81,15 @@ def analysis_report(analysis: Analysis, report_units: str = "kg-cm2", products: 
 def comparison_report(comparisons: list[Comparison]) -> str:
     """The ``--compare`` table: Inventor's value, ours, the difference and whether they agree."""
     width = max(len(c.quantity) for c in comparisons)
+    scales: dict[str, float] = {}
+    for c in comparisons:  # round-off is judged against the largest value of the same unit
+        scales[c.unit] = max(scales.get(c.unit, 0.0), abs(c.ours))
     lines = ["", "Comparison with Inventor iProperties (agree: within half a unit of the last printed digit)",
              f"  {'quantity':<{width}}  {'Inventor':>12}  {'meshtumble':>14}  {'rel. diff':>10}  unit"]
     for c in comparisons:
         rel = f"{c.relative:+.2e}" if c.relative is not None else "—"
         mark = "agrees" if c.agrees else "DISAGREES"
-        lines.append(f"  {c.quantity:<{width}}  {c.printed:>12}  {_num(c.ours, 7):>14}  {rel:>10}  {c.unit:<8} {mark} (±{_num(c.tolerance, 2)})")
+        lines.append(f"  {c.quantity:<{width}}  {c.printed:>12}  {_num(c.ours, 7, scale=scales[c.unit]):>14}  {rel:>10}  {c.unit:<8} {mark} (±{_num(c.tolerance, 2)})")
     agreed = sum(c.agrees for c in comparisons)
     lines.append(f"  {agreed} of {len(comparisons)} agree")
     return "\n".join(lines)

@@ -150,8 +150,8 @@ def recording_arrays(analysis: Analysis, sim) -> dict:
     vertices, faces = body_mesh(analysis)
     p = analysis.properties
     return dict(vertices=vertices, faces=faces, t_s=sim.t_s, q_wxyz=sim.q_part, omega_body=sim.omega_part,
-                energy=sim.energy, momentum=sim.momentum, rel_energy_error=sim.rel_energy_error,
-                rel_momentum_error=sim.rel_momentum_error, angular_momentum_world=sim.angular_momentum_world,
+                energy=sim.energy_J, momentum=sim.angular_momentum_norm, rel_energy_error=sim.rel_energy_error,
+                rel_momentum_error=sim.rel_momentum_error, angular_momentum_world=sim.angular_momentum_inertial,
                 principal_axes=p.principal_axes, principal_moments=p.principal_moments,
                 name=analysis.part.name)
 
@@ -159,7 +159,7 @@ def recording_arrays(analysis: Analysis, sim) -> dict:
 def video_arrays(analysis: Analysis, sim) -> dict:
     vertices, faces = body_mesh(analysis)
     return dict(vertices=vertices, faces=faces, t_s=sim.t_s, q_wxyz=sim.q_part,
-                angular_momentum_world=sim.angular_momentum_world)
+                angular_momentum_world=sim.angular_momentum_inertial)
 
 
 def timed(fn, *args, **kwargs):

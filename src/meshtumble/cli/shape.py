@@ -4,20 +4,23 @@ from __future__ import annotations
 
 import argparse
 
+from ..units import LENGTH_M
+
 HELP = "write a built-in shape (t-handle) as a binary STL file"
 
 
 def add_args(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("name", help="built-in shape: t-handle")
+    parser.add_argument("name", choices=["t-handle"], help="built-in shape: t-handle")
     parser.add_argument("--out", required=True, help="STL file to write (never overwritten)")
     parser.add_argument("--segments", type=int, default=None, help="segments around each cylinder")
-    parser.add_argument("--units", default="mm", help="length unit of the written file (default: mm)")
+    parser.add_argument("--units", choices=list(LENGTH_M), default="mm",
+                        help="length unit of the written coordinates (default: mm)")
 
 
 def run(args: argparse.Namespace) -> int:
     from ..geometry import load_part, write_stl
 
-    part = load_part(args.name, segments=args.segments)
-    path = write_stl(args.out, part, units=args.units)
+    part = load_part(args.name, units=args.units, segments=args.segments)
+    path = write_stl(args.out, part)
     print(f"wrote {path}: {len(part.faces)} triangles, lengths in {args.units}")
     return 0
