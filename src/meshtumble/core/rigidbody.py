@@ -157,21 +157,24 @@ def _subgroup(group: _Group, rows) -> _Group:
     return _Group(group.index[rows], {k: v[rows] for k, v in group.columns.items()})
 
 
-def _uniform_tasks(group: _Group, blocks: np.ndarray, n_times: int) -> list:
-    """Chunks of a uniform-grid evaluation: rows of bodies × whole blocks of samples."""
+def _uniform_tasks(group: _Group, halves: np.ndarray, n_times: int) -> list:
+    """Chunks of a uniform-grid evaluation: rows of bodies × whole blocks of samples.
+
+    Rows stay in the caller's order (contiguous rows are written in place); a chunk uses the
+    smallest block any of its bodies needs.
+    """
     tasks = []
-    if not group.index.size:
-        return tasks
-    order = np.argsort(blocks, kind="stable")  # bodies needing similar blocks chunk together
-    if np.any(np.diff(order) < 0):
-        group, blocks = _subgroup(group, order), blocks[order]
     rows = max(1, _UNIFORM_CHUNK_ELEMENTS // n_times)
     for start in range(0, group.index.size, rows):
-        block = int(blocks[start:start + rows].min())
-        cols = max(block, _UNIFORM_CHUNK_ELEMENTS // rows // block * block)
+        half = int(halves[start:start + rows].min())
+        block = 2 * half + 1
+        n_blocks = -(-n_times // block)
+        per_chunk = -(-_UNIFORM_CHUNK_ELEMENTS // (rows * block))  # blocks per chunk
+        n_chunks = -(-n_blocks // per_chunk)
+        cols = -(-n_blocks // n_chunks) * block  # equal chunks, none nearly empty
         sub = _subgroup(group, slice(start, start + rows))
         for t0 in range(0, n_times, cols):
-            tasks.append(("circulating", sub, slice(t0, t0 + cols), block))
+            tasks.append(("circulating", sub, slice(t0, t0 + cols), half))
     return tasks
 
 
@@ -421,7 +424,7 @@ class TorqueFreeSolution:
                 continue
             group = self._groups[kind]
             if kind == "circulating" and dt is not None:
-                blocks = _block_length(group.columns, dt, n_times)
+                blocks = _block_half_length(group.columns, dt, n_times)
                 fast = np.flatnonzero(blocks)
                 tasks += _uniform_tasks(_subgroup(group, fast), blocks[fast], n_times)
                 group = _subgroup(group, np.flatnonzero(blocks == 0))
@@ -504,8 +507,8 @@ class TorqueFreeSolution:
 # ---------------------------------------------------------------------- uniform time grids
 #: grids shorter than this are evaluated directly
 _UNIFORM_MIN_SAMPLES = 64
-#: block length bounds (samples per anchor) on a uniform grid
-_BLOCK_MIN, _BLOCK_MAX = 8, 256
+#: bounds on the offsets each side of an anchor (block 2H + 1 samples) on a uniform grid
+_BLOCK_MIN, _BLOCK_MAX = 4, 128
 #: elements per fast-path chunk (its temporaries stay in cache)
 _UNIFORM_CHUNK_ELEMENTS = 1 << 14
 
@@ -532,67 +535,76 @@ def _uniform_constants(c: dict) -> dict:
     rho = c["beta_over_alpha"]  # β/α = J3 (J2 − J1) / (J1 (J3 − J2)): moments only
     root_rho = np.sqrt(rho)
     big_r = np.sqrt((c["m"] + rho) * (1 + rho))
+    corr_scale = np.where(big_r > 0, root_rho / np.where(big_r > 0, big_r, 1.0), 0.0)
     scale = np.concatenate((c["a1"], c["sigma"] * c["a2"], c["a3"]), axis=1)  # ω = scale·(cn, sn, dn)
     jn = np.concatenate((c["j1"], c["j2"], c["j3"]), axis=1) * scale / c["ell"]  # n = jn·(cn, sn, dn)
-    # q = c0 ⊗ x ⊗ p is linear in x: row j of the matrix is c0 ⊗ e_j ⊗ p.
+    # q = c0 ⊗ x ⊗ p is linear in x; row j of this matrix is c0 ⊗ e_j ⊗ p. With
+    # x = (cz b0, cz n2 + sz n1, sz n2 − cz n1, sz b0) and n1 = jn1 cn, n2 = jn2 sn, q is the
+    # product of (cz b0, sz b0, cz sn, sz cn, sz sn, cz cn) with the rows below.
     basis = np.eye(4)[None, :, :]
-    q_matrix = quat.multiply(c["c0"][:, None, :], quat.multiply(basis, c["p"][:, None, :]))
-    # Largest offset λ·|v| the addition formulas take (see _evaluate_uniform).
+    rows = quat.multiply(c["c0"][:, None, :], quat.multiply(basis, c["p"][:, None, :]))
+    jn1, jn2 = jn[:, 0, None], jn[:, 1, None]
+    q_matrix = np.stack((rows[:, 0], rows[:, 3], jn2 * rows[:, 1], jn1 * rows[:, 1],
+                         jn2 * rows[:, 2], -jn1 * rows[:, 2]), axis=1)
+    # Largest |λ·v| the addition formulas take (see _evaluate_uniform).
     with np.errstate(divide="ignore"):
-        reach = np.minimum(0.5, np.minimum(2.5 / np.sqrt(1 + rho), 1.25 / root_rho))
+        reach = np.minimum(1.2, np.minimum(
+            3.0 / np.sqrt(1 + rho), 3.0 / (root_rho * np.sqrt((c["m"] + rho) / (1 + rho)))))
     return dict(
-        rho=rho, root_1p_rho=np.sqrt(1 + rho),
-        corr_scale=np.where(big_r > 0, root_rho / np.where(big_r > 0, big_r, 1.0), 0.0),
-        corr_q=root_rho * big_r, psi_coeff=c["tau"] * c["ell"] / np.sqrt(1 + rho),
+        rho=rho, one_p_rho=1 + rho, root_1p_rho=np.sqrt(1 + rho), corr_q=root_rho * big_r,
+        half_psi=-0.5 * c["tau"] * c["ell"] / np.sqrt(1 + rho),
+        half_corr=-0.5 * c["tau"] * c["ell"] ** 2 / c["c"] * corr_scale,
         pi_coeff=c["tau"] * c["ell"] ** 2 / c["c"], reach=reach,
         omega_matrix=scale[:, :, None] * c["perm"], jn=jn, q_matrix=q_matrix,
     )
 
 
-def _block_length(c: dict, dt: float, n: int) -> np.ndarray:
-    """Samples per anchor for each body, 0 where the uniform path does not apply."""
-    target = int(np.clip(np.sqrt(n), _BLOCK_MIN, _BLOCK_MAX))
+def _block_half_length(c: dict, dt: float, n: int) -> np.ndarray:
+    """Offsets each side of an anchor, per body (block 2H + 1); 0: evaluate directly."""
+    target = int(np.clip(np.sqrt(n / 2), _BLOCK_MIN, _BLOCK_MAX))
     step = c["lam"][:, 0] * abs(dt)
-    with np.errstate(divide="ignore"):
-        fit = np.floor(c["reach"][:, 0] / step) + 1
+    with np.errstate(divide="ignore", invalid="ignore"):
+        fit = np.floor(c["reach"][:, 0] / step)
     fit = np.where(step > 0, fit, target)
     return np.where(fit >= _BLOCK_MIN, np.minimum(fit, target), 0).astype(int)
 
 
-def _evaluate_uniform(c: dict, t: np.ndarray, dt: float, block: int, omega_out, q_out):
-    """ω and q of circulating bodies on ``t[i] = t[0] + i·dt`` (``t[0]`` an anchor).
+def _evaluate_uniform(c: dict, t: np.ndarray, dt: float, half: int, omega_out, q_out):
+    """ω and q of circulating bodies on the grid ``t[i] = t[0] + i·dt``.
 
-    sn, cn, dn and the twist integral are evaluated exactly (as in the direct path) at the
-    anchors ``t[a·M]`` and at the offsets ``v_j = λ·j·dt``, ``j < M``; every sample then follows
-    from the addition theorems, with ``(s1, c1, d1)`` at the anchor, ``(s2, c2, d2)`` at the
-    offset and ``(s, c, d)`` at the sum (Byrd & Friedman 123.01; DLMF 22.8.1–3)::
+    Blocks of ``2H + 1`` samples around anchors ``t_a = t[0] + (a(2H+1) + H)·dt``: sn, cn, dn
+    and the twist integral are evaluated exactly (as in the direct path) at the anchors and at
+    the offsets ``v_j = λ·j·dt``, ``0 ≤ j ≤ H`` (sn and P are odd, cn and dn even); every sample
+    then follows from the addition theorems, with ``(s1, c1, d1)`` at the anchor,
+    ``(s2, c2, d2)`` at the offset and ``(s, c, d)`` at the sum (DLMF 22.8.1–2)::
 
         s = (s1 c2 d2 + s2 c1 d1)/D,   c = (c1 c2 − s1 s2 d1 d2)/D,   D = 1 − k² s1² s2²,
 
     ``d = √(c² + k'² s²)`` as in the direct path. For the twist integral
     ``α·G = L·ψ/√(1+ρ) − c·u + (L²/c)·P(u)``, ``ψ = atan2(√(1+ρ) sn, cn)``, ``ρ = β/α``,
-    ``P(u) = ∫₀^u ρ sn²/(1 + ρ sn²)``, the angle ψ advances by the angle between the vectors
-    ``(c1, √(1+ρ) s1)`` and ``(c, √(1+ρ) s)``, and P obeys the addition theorem of the integral of
-    the third kind (Whittaker & Watson §22.741 with ``k² sn²a = −ρ``, a imaginary)::
+    ``P(u) = ∫₀^u ρ sn²/(1 + ρ sn²)`` (the ``R_J`` term), ψ advances by the angle between the
+    vectors ``(c1, √(1+ρ) s1)`` and ``(c, √(1+ρ) s)``, and P obeys the addition theorem of the
+    integral of the third kind (Whittaker & Watson §22.741 with ``k² sn²a = −ρ``, a imaginary)::
 
         P(u+v) = P(u) + P(v) + (√ρ/R) atan2(√ρ R s1 s2 s, 1 + ρ s² − ρ s1 s2 c d),
         R = √((k² + ρ)(1 + ρ)).
 
-    Conditioning: with ``|v| ≤ 0.5``, ``|s2| ≤ |v|`` keeps ``D ≥ 3/4`` whatever k (no loss near
-    the separatrix, where D could otherwise approach k'²), and every numerator is a sum of
-    terms bounded by 1, so s and c carry a few ulps of absolute error, like ellipj's. ψ moves
-    at most ``√(1+ρ)|v|`` and the atan2 angle of P at most ``2√ρ|v|`` across an offset; keeping
-    both below 2.5 < π leaves each atan2 on its principal branch (the ``reach`` constant).
-    ``M`` is chosen so that ``λ·|dt|·(M − 1) ≤ reach``; bodies that would need ``M < 8`` are
-    evaluated directly. The grid itself must match ``t`` to 4 ulps of ``max |t|``, an error no
-    larger than that of the times themselves.
+    Conditioning and branches, for ``|v| ≤ reach ≤ 1.2``: ``D ≥ 1 − k² sn²v = dn²v ≥ sech²v
+    ≥ 0.33`` whatever k (near the separatrix D could otherwise fall to k'²), and each numerator
+    is a sum of two terms bounded by 1, so s and c carry a few ulps of absolute error, like
+    ellipj's. ``ψ' = √(1+ρ) dn/(1 + ρ sn²)`` moves ψ by at most ``√(1+ρ)|v|``; since
+    ``0 ≤ P' ≤ ρ/(1+ρ)`` the P-term's angle is at most ``|v|√ρ √((k²+ρ)/(1+ρ))``. ``reach``
+    keeps both below 3 < π, so each atan2 is on its principal branch. Bodies that would need
+    ``H < 4`` are evaluated directly. The grid matches ``t`` to 4 ulps of ``max |t|``, no more
+    than the rounding of the times themselves.
     """
     n = t.size
+    block = 2 * half + 1
     n_anchor = -(-n // block)
-    ta = t[::block]
+    ta = t[0] + (np.arange(n_anchor) * block + half) * dt
     s1, c1, d1, g1 = _circulating_state(c, ta[None, :])
-    phi_a = c["nu"] * ta - c["tau"] * (g1 - c["G0"])
-    steps = np.arange(block) * dt
+    phase_a = 0.5 * (c["nu"] * ta - c["tau"] * (g1 - c["G0"]))
+    steps = np.arange(half + 1) * dt
     v = c["lam"] * steps
     s2, c2, d2, _ = special.ellipj(v, c["m"])
     d2 = np.sqrt(c2 * c2 + c["mc"] * s2 * s2)
@@ -600,82 +612,90 @@ def _evaluate_uniform(c: dict, t: np.ndarray, dt: float, block: int, omega_out, 
     p2 = rho / 3 * s2 ** 3 * special.elliprj(c2 * c2, d2 * d2, 1.0, 1.0 + rho * s2 * s2)
     h = c["nu"] * steps + (c["tau"] * c["c"]) * v - c["pi_coeff"] * p2
 
+    def odd(x):
+        return np.concatenate((-x[:, :0:-1], x), axis=1)[:, None, :]
+
+    def even(x):
+        return np.concatenate((x[:, :0:-1], x), axis=1)[:, None, :]
+
+    s2, c2, d2, phase_v = odd(s2), even(c2), even(d2), odd(0.5 * h)
+
     def anchor(x):
         return x[:, :, None]
-
-    def offset(x):
-        return x[:, None, :]
 
     def col(key):
         return c[key][:, :, None]
 
     shape = (s1.shape[0], n_anchor, block)
-    inv = np.multiply(anchor(c["m"] * s1 * s1), offset(s2 * s2))
-    np.subtract(1.0, inv, out=inv)
-    np.reciprocal(inv, out=inv)
-    sn = np.multiply(anchor(s1), offset(c2 * d2))
     tmp = np.empty(shape)
-    sn += np.multiply(anchor(c1 * d1), offset(s2), out=tmp)
-    sn *= inv
-    cn = np.multiply(anchor(c1), offset(c2))
-    cn -= np.multiply(anchor(s1 * d1), offset(s2 * d2), out=tmp)
-    cn *= inv
+    den = np.multiply(anchor(c["m"] * s1 * s1), s2 * s2)
+    np.subtract(1.0, den, out=den)
+    sn = np.multiply(anchor(s1), c2 * d2)
+    sn += np.multiply(anchor(c1 * d1), s2, out=tmp)
+    sn /= den
+    cn = np.multiply(anchor(c1), c2)
+    cn -= np.multiply(anchor(s1 * d1), s2 * d2, out=tmp)
+    cn /= den
     s_sq = np.multiply(sn, sn)
-    dn = np.multiply(cn, cn, out=inv)
+    dn = np.multiply(cn, cn, out=den)
     dn += np.multiply(col("mc"), s_sq, out=tmp)
     np.sqrt(dn, out=dn)
-    # ψ(u) − ψ(anchor): angle from (c1, r s1) to (cn, r sn), r = √(1+ρ)
-    cross = np.multiply(anchor(c1), sn)
-    cross -= np.multiply(anchor(s1), cn, out=tmp)
-    cross *= col("root_1p_rho")
-    dot = np.multiply(anchor((1 + rho) * s1), sn)
+    # ψ(u) − ψ(anchor): the angle from (c1, r s1) to (cn, r sn), r = √(1+ρ)
+    r = c["root_1p_rho"]
+    cross = np.multiply(anchor(r * c1), sn)
+    cross -= np.multiply(anchor(r * s1), cn, out=tmp)
+    dot = np.multiply(anchor(c["one_p_rho"] * s1), sn)
     dot += np.multiply(anchor(c1), cn, out=tmp)
-    phi = np.arctan2(cross, dot)
-    phi *= -col("psi_coeff")
-    # third-kind addition term
-    prod = np.multiply(anchor(s1), offset(s2), out=cross)  # s1 s2
-    num = np.multiply(prod, sn, out=dot)
-    num *= col("corr_q")
+    phase = np.arctan2(cross, dot)
+    phase *= col("half_psi")
+    # the third-kind addition term
+    num = np.multiply(anchor(c["corr_q"] * s1), s2, out=cross)
+    num *= sn
+    prod = np.multiply(anchor(s1), s2, out=dot)
     prod *= cn
     prod *= dn
-    den = np.multiply(s_sq, col("rho"), out=s_sq)
-    den += 1.0
-    den -= np.multiply(col("rho"), prod, out=tmp)
-    corr = np.arctan2(num, den, out=tmp)
-    corr *= c["pi_coeff"][:, :, None] * col("corr_scale")
-    phi -= corr
-    phi += anchor(phi_a)
-    phi += offset(h)
-    phi *= 0.5
+    s_sq -= prod
+    s_sq *= col("rho")
+    s_sq += 1.0
+    corr = np.arctan2(num, s_sq, out=tmp)
+    corr *= col("half_corr")
+    phase += corr
+    phase += anchor(phase_a)
+    phase += phase_v
 
     b = shape[0]
-    y = np.empty(shape + (3,))
-    y[..., 0], y[..., 1], y[..., 2] = cn, sn, dn
-    y = y.reshape(b, -1, 3)[:, :n]
-    np.matmul(y, c["omega_matrix"], out=omega_out)
+    flat = (b, n_anchor * block)
+    ys = [x.reshape(flat)[:, :n] for x in (cn, sn, dn)]
+    # ω_out[i] = Σ_j matrix[j, i] y_j: a signed, scaled permutation per body, so usually one
+    # term per output axis (two where the chunk mixes bodies about the min and max axes)
+    matrix = c["omega_matrix"]
+    used = np.any(matrix != 0, axis=0)
+    for i in range(3):
+        terms = np.flatnonzero(used[:, i])
+        out = omega_out[..., i]
+        if not terms.size:
+            out[...] = 0.0
+            continue
+        np.multiply(matrix[:, terms[0], i, None], ys[terms[0]], out=out)
+        for j in terms[1:]:
+            out += matrix[:, j, i, None] * ys[j]
 
-    # B(t) = (1 + n3, n2, −n1, 0)/|·|, then z(φ) ⊗ B = (cz b0, cz n2 + sz n1, cz(−n1) + sz n2, sz b0)
-    jn = c["jn"][:, None, None, :]
-    n1 = np.multiply(cn, jn[..., 0], out=cn)
-    n2 = np.multiply(sn, jn[..., 1], out=sn)
-    b0 = np.multiply(dn, jn[..., 2], out=dn)
+    # B(t) = (1 + n3, n2, −n1, 0)/|·|; products with (cos, sin)(φ/2), then the fixed rotations.
+    jn = c["jn"][:, :, None, None]
+    b0 = np.multiply(dn, jn[:, 2], out=dn)
     b0 += 1.0
     norm = np.multiply(b0, b0, out=num)
-    norm += np.multiply(n1, n1, out=tmp)
-    norm += np.multiply(n2, n2, out=tmp)
+    norm += np.multiply(cn, cn * jn[:, 0] ** 2, out=tmp)
+    norm += np.multiply(sn, sn * jn[:, 1] ** 2, out=tmp)
     np.sqrt(norm, out=norm)
-    cz = np.cos(phi)
-    sz = np.sin(phi, out=phi)
+    cz = np.cos(phase)
+    sz = np.sin(phase, out=phase)
     cz /= norm
     sz /= norm
-    x = np.empty(shape + (4,))
-    np.multiply(cz, b0, out=x[..., 0])
-    np.multiply(sz, b0, out=x[..., 3])
-    np.multiply(cz, n2, out=x[..., 1])
-    x[..., 1] += np.multiply(sz, n1, out=tmp)
-    np.multiply(sz, n2, out=x[..., 2])
-    x[..., 2] -= np.multiply(cz, n1, out=tmp)
-    x = x.reshape(b, -1, 4)[:, :n]
+    x = np.empty(shape + (6,))
+    for k, (f, g) in enumerate(((cz, b0), (sz, b0), (cz, sn), (sz, cn), (sz, sn), (cz, cn))):
+        np.multiply(f, g, out=x[..., k])
+    x = x.reshape(b, -1, 6)[:, :n]
     np.matmul(x, c["q_matrix"], out=q_out)
 
 
