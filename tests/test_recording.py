@@ -249,3 +249,26 @@ def test_combined_recording_places_runs_side_by_side(tmp_path):
     classes = blueprint_view_classes(path)
     assert classes.count("3D") == 1 and classes.count("TimeSeries") == 3 * 4
     validate_recording(path)
+
+
+def test_long_runs_keep_the_error_envelope_exactly(tmp_path, monkeypatch):
+    """Above MAX_ERROR_ROWS samples the error plot keeps each bucket's extremes (not every sample):
+    the global extremes and the attitude rows must all survive."""
+    import meshtumble.recording as recording
+
+    monkeypatch.setattr(recording, "MAX_ERROR_ROWS", 100)
+    spin = uniform_spin(n=2000, seed=3)
+    rng = np.random.default_rng(4)
+    spin["rel_energy_error"] = rng.normal(scale=1e-15, size=2000)
+    spin["rel_momentum_error"] = rng.normal(scale=1e-15, size=2000)
+    path = write_recording(tmp_path / "long.rrd", recording_id="long", **spin)
+    times, errors = read_column(path, "/plots/errors", "Scalars:scalars")
+    assert len(times) <= 2 * 100 + 2 < 2000
+    for column, key in enumerate(("rel_energy_error", "rel_momentum_error")):
+        expected = spin[key].astype(np.float32)
+        assert errors[:, column].max() == expected.max() and errors[:, column].min() == expected.min()
+    at = durations_ns(spin["t_s"]).astype(np.int64)
+    index = np.searchsorted(at, times)
+    np.testing.assert_array_equal(errors, np.column_stack([spin["rel_energy_error"], spin["rel_momentum_error"]])[index].astype(np.float32))
+    quaternion_times, _ = read_column(path, "/world/body", "Transform3D:quaternion")
+    assert len(quaternion_times) == 2000

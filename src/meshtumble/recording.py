@@ -48,6 +48,8 @@ TIMELINE = "sim_time"
 #: the polhode is drawn as a static strip; beyond this many points it is thinned by a stride
 #: (it is a closed curve traced over and over, so the shape is kept)
 MAX_POLHODE_POINTS = 20_000
+#: above this many samples the error plots keep each bucket's extremes instead of every sample
+MAX_ERROR_ROWS = 50_000
 
 _DEFAULT_COLOR = (0.62, 0.66, 0.72)  # brushed steel
 _AXIS_COLORS = np.array([[230, 60, 60], [60, 190, 60], [60, 110, 230]], dtype=np.uint8)
@@ -486,13 +488,15 @@ def _log_run(rec, run: TumbleRun, views: _RunViews, *, offset) -> None:
     _send_series(
         rec, run.t_s, views.momentum, run.momentum, ["|L| (kg·m²/s)"], [_L_COLOR], steps=True
     )
+    errors = np.column_stack([run.rel_energy_error, run.rel_momentum_error])
     _send_series(
         rec,
         run.t_s,
         views.errors,
-        np.column_stack([run.rel_energy_error, run.rel_momentum_error]),
+        errors,
         ["relative energy error", "relative |L| error"],
         [_E_COLOR, _L_COLOR],
+        rows=_envelope_rows(errors, MAX_ERROR_ROWS),
     )
 
 
@@ -506,6 +510,7 @@ def _send_series(
     *,
     steps: bool = False,
     with_columns=(),
+    rows=None,
 ) -> None:
     """One named plot (static names and colours), all samples in one call, at float32 precision.
 
@@ -514,11 +519,13 @@ def _send_series(
     samples where the float32 value changes are sent, drawn as a step-after line: the
     plotted curve is the same as with every sample, and a conserved quantity costs a few rows.
     ``with_columns`` (one row per sample, not with ``steps``) are sent in the same rows.
+    ``rows`` (indices) sends only those samples.
     """
     import rerun as rr
 
     values32 = np.asarray(values, dtype=np.float32)
-    rows = _change_rows(values32) if steps else slice(None)
+    if rows is None:
+        rows = _change_rows(values32) if steps else slice(None)
     rec.log(
         entity,
         rr.SeriesLines(
@@ -591,6 +598,24 @@ def _change_rows(values: np.ndarray) -> np.ndarray:
     changed[0] = changed[-1] = True
     changed[1:-1] = np.any(flat[1:-1] != flat[:-2], axis=1)
     return np.flatnonzero(changed)
+
+
+def _envelope_rows(values: np.ndarray, max_rows: int) -> slice | np.ndarray:
+    """All rows of ``values`` (N, k) if N <= max_rows, else each bucket's argmin and argmax per column.
+
+    The plotted envelope, and so every extreme a reader looks for in an error plot, is kept
+    exactly, with about ``max_rows`` rows whatever the run's length.
+    """
+    n = len(values)
+    if n <= max_rows:
+        return slice(None)
+    buckets = max(1, max_rows // (2 * values.shape[1]))
+    edges = np.linspace(0, n, buckets + 1).astype(np.int64)
+    picks = [np.array([0, n - 1])]
+    for start, stop in zip(edges[:-1], edges[1:]):
+        block = values[start:stop]
+        picks += [start + block.argmin(axis=0), start + block.argmax(axis=0)]
+    return np.unique(np.concatenate(picks))
 
 
 def _part_radius(vertices: np.ndarray) -> float:

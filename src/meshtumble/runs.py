@@ -116,7 +116,7 @@ def run_config(analysis: Analysis, options: RunOptions, omega0: np.ndarray) -> d
 def write_run(out: str | os.PathLike, analysis: Analysis, options: RunOptions, sim, *,
               wall_s: float, record: bool = True, video: bool = False, plot_format: str = "png") -> Path:
     """Write the run folder; returns its final path. Nothing is left behind on failure."""
-    summary = {**sim.summary(), "wall_s": wall_s}
+    summary = {**sim.summary(), "dt_s": options.dt, "wall_s": wall_s}
     t = sim.t_s
     with RunFolder(out, run_folder_name(analysis.part.name, options.label)) as run:
         d = run.tmp
