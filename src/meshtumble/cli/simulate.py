@@ -71,9 +71,8 @@ def options_from_args(args: argparse.Namespace):
         args.part = part.get("source", args.part)
         args.units = part.get("units", args.units)
         args.segments = part.get("segments", args.segments)
-        args.material = None
-        args.density = f"{material['density_kg_m3']} kg/m^3" if "density_kg_m3" in material else args.density
-        omega = sim.get("omega0_part_rad_s")
+        args.material, args.density = _material_of_config(material, args.config)
+        omega = sim.get("omega")  # an explicit --omega; omega0_part_rad_s is the record of the result
         return RunOptions(axis=sim.get("axis", "intermediate"), spin=sim.get("spin", 4.0),
                           perturb=sim.get("perturb", 0.1), omega=tuple(omega) if omega else None,
                           duration=sim.get("duration", 20.0), dt=sim.get("dt", 0.001),
@@ -81,6 +80,23 @@ def options_from_args(args: argparse.Namespace):
     omega = parse_omega(args.omega) if args.omega else None
     return RunOptions(axis=args.axis, spin=args.spin, perturb=args.perturb, omega=omega,
                       duration=args.duration, dt=args.dt, method=args.method, rtol=args.rtol).check()
+
+
+def _material_of_config(material: dict, path: str) -> tuple[str | None, str | None]:
+    """(--material, --density) that reproduce a config's material: the library name if its
+    density is the library's, else the recorded density."""
+    from ..errors import MeshtumbleError
+    from ..materials import find_material
+
+    if "density_kg_m3" not in material:
+        raise MeshtumbleError(f"{path}: [material] has no density_kg_m3")
+    density = float(material["density_kg_m3"])
+    try:
+        if find_material(material.get("name", "")).density == density:
+            return material["name"], None
+    except MeshtumbleError:
+        pass
+    return None, f"{density!r} kg/m^3"
 
 
 def human_summary(path, summary: dict) -> str:

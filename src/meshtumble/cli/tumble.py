@@ -64,7 +64,8 @@ def run(args: argparse.Namespace) -> int:
 
         with RunFolder(out, run_folder_name(analysis.part.name, "study")) as folder:
             write_combined_recording(folder.tmp / "tumble.rrd",
-                                     {axis: recording_arrays(analysis, sim) for axis, (sim, _, _) in runs.items()},
+                                     [{**recording_arrays(analysis, sim), "name": f"{axis} axis"}
+                                      for axis, (sim, _, _) in runs.items()],
                                      recording_id=folder.name)
         combined = folder.path / "tumble.rrd"
 

@@ -1,0 +1,132 @@
+"""``meshtumble simulate`` through ``main(argv)``: the run folder, re-running its config, refusals."""
+
+import csv
+import json
+import math
+import tomllib
+
+import numpy as np
+import pytest
+
+from meshtumble.cli import main
+
+ARTICLE = ["simulate", "t-handle", "--material", "titanium"]
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def only_folder(out_dir):
+    (folder,) = [p for p in out_dir.iterdir()]
+    return folder
+
+
+def test_run_folder_holds_every_file_with_the_right_columns_and_rows(capsys, tmp_path):
+    code, out, err = run(capsys, *ARTICLE, "--axis", "x", "--duration", "2", "--out", str(tmp_path), "--json")
+    assert code == 0, err
+    folder = only_folder(tmp_path)
+    assert folder.name.startswith("t-handle_x_")
+    names = {p.name for p in folder.iterdir()}
+    assert names == {"config.toml", "omega.csv", "quaternion.csv", "omega.png", "quaternion.png", "summary.json", "tumble.rrd"}
+    with open(folder / "omega.csv") as f:
+        rows = list(csv.reader(f))
+    assert rows[0] == ["t_s", "wx_rad_s", "wy_rad_s", "wz_rad_s"] and len(rows) == 2002
+    with open(folder / "quaternion.csv") as f:
+        q_rows = list(csv.reader(f))
+    assert q_rows[0] == ["t_s", "qw", "qx", "qy", "qz"] and len(q_rows) == 2002
+    q = np.array(q_rows[1:], dtype=float)
+    np.testing.assert_allclose(np.linalg.norm(q[:, 1:], axis=1), 1.0, atol=1e-12)
+    np.testing.assert_allclose(q[:, 0], np.arange(2001) * 1e-3, atol=1e-12)
+    summary = json.loads(out)
+    assert summary == json.loads((folder / "summary.json").read_text())
+    for key in ("method", "principal_moments_kg_m2", "omega0_rad_s", "energy_J", "angular_momentum_kg_m2_s",
+                "nearest_axis", "stable", "flip_interval_s", "flips", "max_rel_energy_error",
+                "max_rel_momentum_error", "max_momentum_angle_rad", "samples", "duration_s", "dt_s", "wall_s"):
+        assert key in summary
+    assert summary["samples"] == 2001 and summary["dt_s"] == 0.001 and summary["nearest_axis"] == "intermediate"
+    assert not summary["stable"] and summary["max_rel_energy_error"] < 1e-13
+    assert not any(p.name.startswith(".") for p in tmp_path.iterdir())  # no temporary left
+
+
+def test_config_reruns_the_same_simulation(capsys, tmp_path):
+    first, second = tmp_path / "a", tmp_path / "b"
+    assert run(capsys, *ARTICLE, "--axis", "min", "--duration", "1", "--dt", "0.01", "--method", "rk4",
+               "--out", str(first), "--no-record")[0] == 0
+    config = only_folder(first) / "config.toml"
+    settings = tomllib.loads(config.read_text())
+    assert settings["simulation"]["method"] == "rk4" and settings["material"]["density_kg_m3"] == 4510.0
+    assert "meshtumble_version" in settings and len(settings["mass_properties"]["principal_moments_kg_m2"]) == 3
+    assert run(capsys, "simulate", "--config", str(config), "--out", str(second), "--no-record")[0] == 0
+    a = np.loadtxt(only_folder(first) / "omega.csv", delimiter=",", skiprows=1)
+    b = np.loadtxt(only_folder(second) / "omega.csv", delimiter=",", skiprows=1)
+    np.testing.assert_array_equal(a, b)
+
+
+def test_two_runs_in_the_same_second_get_distinct_folders(capsys, tmp_path):
+    for _ in range(2):
+        assert run(capsys, *ARTICLE, "--duration", "0.1", "--out", str(tmp_path), "--no-record")[0] == 0
+    assert len(list(tmp_path.iterdir())) == 2
+
+
+def test_omega_vector_and_jpg_plots(capsys, tmp_path):
+    code, _, _ = run(capsys, *ARTICLE, "--omega", "0.1,4,0.1", "--duration", "0.5", "--out", str(tmp_path),
+                     "--no-record", "--plot-format", "jpg")
+    assert code == 0
+    folder = only_folder(tmp_path)
+    assert folder.name.startswith("t-handle_omega_") and (folder / "omega.jpg").exists()
+    first = np.loadtxt(folder / "omega.csv", delimiter=",", skiprows=1, max_rows=1)
+    np.testing.assert_allclose(first[1:], [0.1, 4.0, 0.1], atol=1e-14)
+
+
+@pytest.mark.parametrize("extra, message", [
+    (["--method", "leapfrog"], "--method"),
+    (["--axis", "w"], "--axis"),
+    (["--dt", "0"], "--dt"),
+    (["--dt", "-1"], "--dt"),
+    (["--duration", "0"], "--duration"),
+    (["--dt", "2", "--duration", "1"], "longer than"),
+    (["--duration", "1e12"], "samples"),
+    (["--omega", "nan,1,2"], "--omega"),
+    (["--omega", "1,2"], "--omega"),
+    (["--spin", "inf"], "--spin"),
+])
+def test_bad_options_are_one_line_exit_2_and_leave_nothing(capsys, tmp_path, extra, message):
+    code, out, err = run(capsys, *ARTICLE, "--out", str(tmp_path / "out"), *extra)
+    assert code == 2 and out == ""
+    assert len(err.strip().splitlines()) == 1 and message in err and "Traceback" not in err
+    assert not (tmp_path / "out").exists() or not any((tmp_path / "out").iterdir())
+
+
+def test_unwritable_out_is_refused(capsys, tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("not a folder")
+    code, _, err = run(capsys, *ARTICLE, "--out", str(blocker / "sub"))
+    assert code == 2 and "cannot create" in err and len(err.strip().splitlines()) == 1
+
+
+def test_failure_while_writing_leaves_no_run_folder(capsys, tmp_path, monkeypatch):
+    import meshtumble.runs as runs
+
+    def broken(*args, **kwargs):
+        raise OSError("disk full")
+
+    monkeypatch.setattr(runs, "plot_series", broken)
+    with pytest.raises(OSError):
+        main([*ARTICLE, "--duration", "0.1", "--out", str(tmp_path), "--no-record"])
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_splitting_conserves_and_euler_drifts_as_the_article(capsys, tmp_path):
+    code, out, _ = run(capsys, *ARTICLE, "--axis", "x", "--duration", "20", "--method", "euler",
+                       "--out", str(tmp_path / "e"), "--no-record", "--json")
+    euler = json.loads(out)
+    code2, out2, _ = run(capsys, *ARTICLE, "--axis", "x", "--duration", "20", "--method", "splitting",
+                         "--out", str(tmp_path / "s"), "--no-record", "--json")
+    splitting = json.loads(out2)
+    assert code == code2 == 0
+    assert euler["max_rel_energy_error"] > 1e-3  # forward Euler gains energy: the article's flaw
+    assert splitting["max_rel_energy_error"] < 1e-6
+    assert math.isclose(euler["energy_J"], splitting["energy_J"], rel_tol=1e-12)
