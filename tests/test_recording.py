@@ -272,3 +272,30 @@ def test_long_runs_keep_the_error_envelope_exactly(tmp_path, monkeypatch):
     np.testing.assert_array_equal(errors, np.column_stack([spin["rel_energy_error"], spin["rel_momentum_error"]])[index].astype(np.float32))
     quaternion_times, _ = read_column(path, "/world/body", "Transform3D:quaternion")
     assert len(quaternion_times) == 2000
+
+
+def test_simulate_run_folder_recording_matches_its_csv_files(tmp_path, capsys):
+    """End to end: `meshtumble simulate` writes tumble.rrd whose attitude and ω rows are the
+    quaternion.csv and omega.csv rows (as float32, scalar-last), with the part's mesh."""
+    from meshtumble.cli import main
+    from meshtumble.geometry import load_part
+
+    assert main(["simulate", "t-handle", "--material", "titanium", "--duration", "3", "--out", str(tmp_path)]) == 0
+    capsys.readouterr()
+    (folder,) = tmp_path.iterdir()
+    path = folder / "tumble.rrd"
+    part = load_part("t-handle")
+    assert read_static(path, "/world/body/mesh", "Mesh3D:vertex_positions").shape == part.vertices.shape
+    assert read_static(path, "/world/body/mesh", "Mesh3D:triangle_indices").shape == part.faces.shape
+    q_csv = np.loadtxt(folder / "quaternion.csv", delimiter=",", skiprows=1)
+    omega_csv = np.loadtxt(folder / "omega.csv", delimiter=",", skiprows=1)
+    times, q_xyzw = read_column(path, "/world/body", "Transform3D:quaternion")
+    assert len(times) == len(q_csv) == 3001
+    np.testing.assert_array_equal(times, durations_ns(q_csv[:, 0]).astype(np.int64))
+    np.testing.assert_array_equal(q_xyzw.astype(np.float32), q_csv[:, [2, 3, 4, 1]].astype(np.float32))
+    _, omega = read_column(path, "/world/body", "Scalars:scalars")
+    np.testing.assert_array_equal(omega.astype(np.float32), omega_csv[:, 1:].astype(np.float32))
+    assert {"3D", "TimeSeries"} <= set(blueprint_view_classes(path))
+    verify = subprocess.run([rerun_executable(), "rrd", "verify", str(path)], capture_output=True,
+                            text=True, env=rerun_env(), timeout=60)
+    assert verify.returncode == 0 and "1 file verified without error" in verify.stdout + verify.stderr

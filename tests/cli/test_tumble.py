@@ -1,0 +1,40 @@
+"""``meshtumble tumble`` with no arguments: the article's study, and ``--video`` on simulate."""
+
+import json
+
+import imageio.v3 as iio
+import pytest
+
+from meshtumble.cli import main
+
+
+def test_tumble_with_no_arguments_runs_the_article_study(capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # default --out is outputs/ under the working folder
+    code = main(["tumble"])
+    out, err = capsys.readouterr()
+    assert code == 0, err
+    outputs = tmp_path / "outputs"
+    folders = sorted(p.name for p in outputs.iterdir())
+    runs = {axis: next(outputs.glob(f"t-handle_{axis}_*")) for axis in ("min", "max", "intermediate")}
+    assert len(folders) == 4 and any(name.startswith("t-handle_study_") for name in folders)
+    for axis, folder in runs.items():
+        assert (folder / "tumble.rrd").stat().st_size > 0
+        summary = json.loads((folder / "summary.json").read_text())
+        assert summary["samples"] == 20001 and summary["duration_s"] == 20.0
+        if axis == "intermediate":
+            assert not summary["stable"] and summary["flips"] >= 5
+            assert summary["flip_interval_s"] == pytest.approx(3.8424, abs=1e-3)
+        else:
+            assert summary["stable"] and summary["flips"] == 0 and summary["flip_interval_s"] is None
+        assert f"meshtumble replay {folder.relative_to(tmp_path)}" in out
+    assert "6 of 6 agree" in out  # the article's Inventor values
+
+
+def test_simulate_video_has_the_expected_frames_and_size(capsys, tmp_path):
+    code = main(["simulate", "t-handle", "--material", "titanium", "--duration", "1", "--out", str(tmp_path),
+                 "--no-record", "--video"])
+    assert code == 0, capsys.readouterr().err
+    (folder,) = tmp_path.iterdir()
+    frames = list(iio.imiter(folder / "tumble.mp4"))
+    assert len(frames) == 25  # floor(1 s · 24 fps) + 1 frames at exact frame times
+    assert frames[0].shape[:2] == (480, 640)
