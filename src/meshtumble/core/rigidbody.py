@@ -311,7 +311,8 @@ class TorqueFreeSolution:
         a2 = np.sqrt(p3 / (j2 * (j3 - j2)))
         a3 = np.sqrt(p1 / (j3 * (j3 - j1)))
         lam = np.sqrt((j3 - j2) * p1 / (j1 * j2 * j3))
-        m = (j2 - j1) * p3 / ((j3 - j2) * p1)
+        # (rounding can put m a hair above 1 when k'² is tiny; ellipj would return NaN)
+        m = np.minimum((j2 - j1) * p3 / ((j3 - j2) * p1), 1.0)
         mc = (j3 - j1) * gap / ((j3 - j2) * p1)
         # Initial amplitude φ0: cos φ0 = ω1/a1, sin φ0 = σ ω2/a2 (scaled to avoid 0/0).
         phi0 = np.arctan2(sigma * w2 * np.sqrt(j2 * (j3 - j2) * sigma),
@@ -703,8 +704,17 @@ def _circulating_state(c: dict, t):
     """sn, cn, dn of ``u = λt + u0`` and the twist integral ``α·G(u)``, directly (any t)."""
     turns = np.rint((c["lam"] * t + c["u0"]) / (2 * c["K"]))
     r = c["lam"] * (t - turns * c["half_period"]) + c["u0"]  # |r| ≤ K
-    sn, cn, _, _ = special.ellipj(r, c["m"])
-    dn = np.sqrt(cn * cn + c["mc"] * sn * sn)  # accurate where dn is small
+    # ellipj loses digits towards u = K as k → 1 (~3e-13 at k'² = 1e-8, 1e-11 at 1e-12), but
+    # not below K/2: beyond it use w = K − |r| (exact) and sn = cd w, cn = k' sd w, dn = k' nd w,
+    # which also gives cn and dn to full relative accuracy where they are small.
+    far = np.abs(r) > 0.5 * c["K"]
+    w = np.where(far, c["K"] - np.abs(r), r)
+    s_w, c_w, _, _ = special.ellipj(w, c["m"])
+    d_w = np.sqrt(c_w * c_w + c["mc"] * s_w * s_w)  # accurate where dn is small
+    k_c = np.sqrt(c["mc"])
+    sn = np.where(far, np.copysign(c_w / d_w, r), s_w)
+    cn = np.where(far, k_c * s_w / d_w, c_w)
+    dn = np.where(far, k_c / d_w, d_w)
     g = turns * c["G_period"] + _twist_integral(c, r, sn, cn, dn)
     parity = 1.0 - 2.0 * np.mod(turns, 2.0)  # sn, cn change sign every 2K
     return parity * sn, parity * cn, dn, g
@@ -720,7 +730,58 @@ def _twist_integral(c: dict, r, sn, cn, dn):
     amplitude_part = np.sqrt(alpha / (alpha + beta)) * np.arctan2(
         np.sqrt(alpha + beta) * sn, np.sqrt(alpha) * cn)
     third_kind = ratio * special.elliprj(cn * cn, dn * dn, 1.0, 1.0 + ratio * sn * sn)
-    return ell * amplitude_part - cc * r + (ell * ell / (3 * cc)) * sn ** 3 * third_kind
+    third_kind = sn ** 3 * third_kind  # 3·P(r)
+    # scipy's elliprj loses digits when two arguments are small (cn², dn² → 0 near r = ±K close
+    # to the separatrix: ~1e-13 relative at k'² = 1e-5, 1e-9 at 1e-8); redo those by doubling.
+    fix = (dn * dn < _RJ_SAFE_DN2) & (c["mc"] < _RJ_SAFE_MC) & (ratio > 0) & np.isfinite(r)
+    if np.any(fix):
+        shape = np.broadcast_shapes(np.shape(r), np.shape(ratio))
+        pick = np.broadcast_to(fix, shape)
+
+        def take(x):
+            return np.broadcast_to(x, shape)[pick]
+
+        third_kind = np.array(np.broadcast_to(third_kind, shape))
+        third_kind[pick] = 3 * _third_kind_by_doubling(take(r), take(c["m"]), take(c["mc"]),
+                                                       take(ratio))
+    return ell * amplitude_part - cc * r + (ell * ell / (3 * cc)) * third_kind
+
+
+#: R_J(cn², dn², 1, p) is used directly where dn² ≥ this (dn(u) ≥ sech u: any |u| ≤ 2.18)…
+_RJ_SAFE_DN2 = 0.05
+#: …or where k'² ≥ this (elliprj is then accurate to ~1e-15 whatever the amplitude)
+_RJ_SAFE_MC = 2e-3
+
+
+def _third_kind_by_doubling(r, m, mc, rho):
+    """``P(r) = ∫₀^r ρ sn²/(1 + ρ sn²) du`` (1-D arrays), halving r until ``|r|/2^j ≤ 2``.
+
+    ``P`` there comes from ``R_J`` at well-separated arguments (dn² ≥ sech² 2), then the
+    duplication case of the third-kind addition theorem (:func:`_evaluate_uniform`)::
+
+        P(2u) = 2 P(u) + (√ρ/R) atan2(√ρ R sn²u sn 2u, 1 + ρ sn²2u − ρ sn²u cn 2u dn 2u),
+
+    whose second argument is ≥ 1 for |u| ≤ K (principal branch). The error doubles per level
+    (≤ 8 levels even for k'² ~ 1e-300).
+    """
+    level = np.clip(np.ceil(np.log2(np.abs(r) / 2.0)), 1.0, 1100.0)  # finite r only
+    big_r = np.sqrt((m + rho) * (1 + rho))
+    kappa, q_scale = np.sqrt(rho) / big_r, np.sqrt(rho) * big_r
+    s, c, d, _ = special.ellipj(np.ldexp(r, -level.astype(int)), m)
+    d = np.sqrt(c * c + mc * s * s)
+    p = rho / 3 * s ** 3 * special.elliprj(c * c, d * d, 1.0, 1.0 + rho * s * s)
+    while np.any(level > 0):
+        act = level > 0
+        level[act] -= 1
+        s_half = s[act]
+        s2, c2, d2, _ = special.ellipj(np.ldexp(r[act], -level[act].astype(int)), m[act])
+        d2 = np.sqrt(c2 * c2 + mc[act] * s2 * s2)
+        rho_a = rho[act]
+        p[act] = 2 * p[act] + kappa[act] * np.arctan2(
+            q_scale[act] * s_half * s_half * s2,
+            1 + rho_a * s2 * s2 - rho_a * s_half * s_half * c2 * d2)
+        s[act] = s2
+    return p
 
 
 def exact_solution(moments, omega0, t, q0=None, progress=None):
