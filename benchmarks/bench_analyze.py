@@ -6,7 +6,8 @@ Writes a finely tessellated sphere (manifold3d) as binary STL into a temporary d
 times, each in a fresh subprocess (so peak memory is the process's own ru_maxrss):
 
 * floor      — ``numpy.fromfile`` of the raw records;
-* meshtumble — ``load_part`` (read, weld, all checks) + ``core.triangles.mass_properties``;
+* meshtumble — ``load_part`` (read, weld, all checks) + ``massprops.analyze`` (mass properties),
+  the path of ``meshtumble analyze``;
 * trimesh    — ``trimesh.load_mesh`` + ``is_watertight`` + ``mass_properties``.
 
 Times exclude interpreter start-up and imports; the best of ``--repeat`` runs is reported.
@@ -33,11 +34,14 @@ volume = float("nan")
 """,
     "meshtumble": """
 from meshtumble.geometry import load_part
-from meshtumble.core.triangles import mass_properties
+from meshtumble.massprops import analyze
+from meshtumble.materials import Material
+material = Material("benchmark", DENSITY, "bench_analyze.py")
 t0 = time.perf_counter()
 part = load_part(PATH, units="mm")
-props = mass_properties(part.triangles, DENSITY)
+props = analyze(part, material).properties
 elapsed = time.perf_counter() - t0
+assert part.closed and part.bodies == 1
 volume = props.volume
 """,
     "trimesh": """

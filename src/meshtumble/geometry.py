@@ -18,6 +18,7 @@ import dataclasses
 import os
 import re
 import tempfile
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
@@ -25,6 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from .core import mesh
+from .core.triangles import SurfaceIntegrals, face_integrals
 from .errors import MeshtumbleError
 from .units import LENGTH_M, length_scale
 
@@ -88,6 +90,17 @@ class Part:
         triangles = self.vertices[self.faces]
         triangles.setflags(write=False)
         return triangles
+
+    @cached_property
+    def integrals(self) -> SurfaceIntegrals:
+        """Area, volume, first and second moments (m), about the bounding-box centre.
+
+        Computed once; :func:`load_part` hands over the ones its checks already summed (so
+        ``massprops.analyze`` makes no second pass over the faces). A copy made with
+        ``dataclasses.replace`` computes its own.
+        """
+        low, high = mesh.bounding_box(self.vertices)
+        return face_integrals(self.vertices, 0.5 * (low + high), faces=self.faces).integrals
 
 
 # ------------------------------------------------------------------------------------------
@@ -188,6 +201,7 @@ def load_part(
         soup = read_stl(path)
     elif suffix in TRIMESH_FORMATS:
         soup = _read_with_trimesh(path)
+        soup += 0.0  # -0.0 -> +0.0, as read_stl: equal points get equal bits
     else:
         known = ", ".join([".stl", *TRIMESH_FORMATS])
         raise MeshtumbleError(f"{text}: unknown mesh format {suffix or '(no extension)'!r} "
@@ -195,21 +209,31 @@ def load_part(
     if len(soup) == 0:
         raise MeshtumbleError(f"{text}: contains no triangles")
 
-    vertices, faces = mesh.weld_vertices(soup, overwrite_input=True)
-    del soup
-    if not np.isfinite(vertices).all():
+    welded = mesh.weld(soup, overwrite_input=True, signed_zeros=False)
+    if not np.isfinite(welded.vertices).all():
         raise MeshtumbleError(f"{text}: coordinates contain NaN or infinity")
-    vertices = vertices.astype(np.float64)  # the one float32 -> float64 conversion
+    vertices = welded.vertices.astype(np.float64)  # the one float32 -> float64 conversion
     vertices *= scale
-    return _checked_part(
-        vertices, faces, name=path.stem, source=text, units=units, allow_open=allow_open
-    )
+    bounds = mesh.bounding_box(vertices)
+    reference = 0.5 * (bounds[0] + bounds[1])
+    # the surface integrals straight from the soup (sequential reads, no gather: its corners,
+    # scaled, are bitwise those of vertices[faces]), on a second thread while this one finds
+    # the bodies and balances the edges; numpy releases the GIL in its loops
+    with ThreadPoolExecutor(max_workers=1) as pool:
+        face_pass = pool.submit(
+            face_integrals, soup, reference, scale=scale, tetra_volumes=True, zero_area=True
+        )
+        return _checked_part(
+            vertices, welded.faces, name=path.stem, source=text, units=units,
+            allow_open=allow_open, face_pass=face_pass.result, weld=welded, bounds=bounds,
+        )
 
 
 def read_stl(path: str | os.PathLike) -> np.ndarray:
     """Triangle corners (n, 3, 3) of a binary or ASCII STL, float32, in the file's unit.
 
-    Binary is recognised by its size: 84 + 50·n bytes for the n in its header (a binary file may
+    C-contiguous, with ``-0.0`` turned into ``0.0`` (so equal points have equal bits: the weld
+    needs no pass of its own). Binary is recognised by its size: 84 + 50·n bytes for the n in its header (a binary file may
     well begin with ``solid``). Anything else beginning with ``solid`` is read as ASCII.
     """
     path = Path(path)
@@ -223,7 +247,7 @@ def read_stl(path: str | os.PathLike) -> np.ndarray:
                     records = np.fromfile(stream, dtype=STL_RECORD, count=count)
                     if len(records) != count:
                         raise MeshtumbleError(f"{path}: truncated while reading")
-                    return np.ascontiguousarray(records["corners"])
+                    return np.add(records["corners"], np.float32(0.0))  # copy; -0.0 -> 0.0
             if head.lstrip()[:5].lower() == b"solid":
                 stream.seek(0)
                 return _parse_ascii_stl(path, stream.read())
@@ -264,7 +288,9 @@ def _parse_ascii_stl(path: Path, data: bytes) -> np.ndarray:
         raise MeshtumbleError(f"{path}: malformed ASCII STL: a vertex coordinate is not a number") from None
     if corners.size and np.abs(corners).max(initial=0.0) > np.finfo(np.float32).max:
         raise MeshtumbleError(f"{path}: coordinates contain NaN or infinity")
-    return corners.astype(np.float32).reshape(-1, 3, 3)
+    corners = corners.astype(np.float32).reshape(-1, 3, 3)
+    corners += np.float32(0.0)  # -0.0 -> 0.0
+    return corners
 
 
 def _read_with_trimesh(path: Path) -> np.ndarray:
@@ -297,22 +323,40 @@ def _checked_part(
     source: str,
     units: str,
     allow_open: bool = False,
+    face_pass=None,
+    weld: mesh.Weld | None = None,
+    bounds: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> Part:
-    """Check an indexed surface in metres and fix what can be fixed; see the module docstring."""
+    """Check an indexed surface in metres and fix what can be fixed; see the module docstring.
+
+    ``face_pass``, if given, returns the :class:`~meshtumble.core.triangles.FacePass` of these
+    faces about the bounding-box centre, with ``tetra_volumes`` and ``zero_area`` (e.g. the
+    ``result`` of a future computing it from the soup); ``weld`` lends its corners grouped by
+    vertex to the body search; ``bounds`` is the bounding box of ``vertices``.
+    """
     where = source if source != "built-in" else name
     if len(faces) == 0:
         raise MeshtumbleError(f"{where}: contains no triangles")
     warnings: list[str] = []
-    a, b, c = mesh.corner_rows(vertices, faces)
-    doubled = mesh.doubled_area_vectors(a, b, c)
-    del b, c
-    low, high = mesh.bounding_box(vertices)
+    low, high = mesh.bounding_box(vertices) if bounds is None else bounds
     reference = 0.5 * (low + high)
-    face_volumes = mesh.face_signed_volumes(a, doubled, reference)
-    del a
-    volume = float(face_volumes.sum())
+    n_vertices = len(vertices)
+    # combinatorics first (while face_pass may still be running on another thread)
+    corners, starts = (weld.corners, weld.starts) if weld is not None else (None, None)
+    bodies, labels = mesh.face_components(faces, n_vertices, corners, starts)
+    balanced = mesh.edges_balanced(faces, n_vertices)
+    repeated = mesh.repeated_vertex_faces(faces)
+    if face_pass is None:
+        sums = face_integrals(vertices, reference, faces=faces, tetra_volumes=True, zero_area=True)
+    else:
+        sums = face_pass()
+    integrals = sums.integrals
+    volume = integrals.volume
 
-    closure = mesh.closure(vertices, faces, doubled, volume, reference)
+    closure = mesh.closure_from_sums(
+        vertices, faces, integrals.area, sums.vector_area, volume, reference,
+        balanced=balanced, bounds=(low, high),
+    )
     if not closure.closed:
         how_open = (
             f"{closure.unpaired_edges} unpaired edges, vector-area residual "
@@ -324,16 +368,23 @@ def _checked_part(
     if closure.t_junction_edges:
         warnings.append(f"closed across T-junctions ({closure.t_junction_edges} edges split)")
 
-    bodies, labels = mesh.face_components(faces, len(vertices))
-    body_volumes = mesh.body_sums(labels, bodies, face_volumes)
+    if bodies > 1:
+        body_volumes = mesh.body_sums(labels, bodies, sums.tetra_volumes) / 6.0
+    else:
+        body_volumes = np.array([volume])
     depths = mesh.nesting_depths(vertices, faces, labels, bodies)
     wanted_sign = np.where(depths % 2 == 0, 1.0, -1.0)  # a cavity of a hollow part is negative
     flip = np.sign(body_volumes) == -wanted_sign
     inverted = int(np.count_nonzero(flip))
     if inverted:
-        flip_faces = flip[labels]
         faces = faces.copy()
-        faces[flip_faces] = faces[flip_faces][:, [0, 2, 1]]
+        if inverted == bodies:
+            faces[:, [1, 2]] = faces[:, [2, 1]]
+            integrals = integrals.reversed()  # exact: (c − a) × (b − a) = −(b − a) × (c − a)
+        else:
+            flip_faces = flip[labels]
+            faces[flip_faces] = faces[flip_faces][:, [0, 2, 1]]
+            integrals = face_integrals(vertices, reference, faces=faces).integrals
         body_volumes = np.where(flip, -body_volumes, body_volumes)
         warnings.append(f"reversed the winding of {inverted} of {bodies} "
                         f"bod{'y' if bodies == 1 else 'ies'}")
@@ -348,14 +399,14 @@ def _checked_part(
     if not volume > 1e-12 * extent**3:
         raise MeshtumbleError(f"{where}: encloses no volume ({volume:.3g} m³)")
 
-    degenerate = mesh.degenerate_faces(faces, doubled)
+    # zero-area faces add exactly nothing to the integrals, which therefore stand without them
+    degenerate = repeated | sums.zero_area
     n_degenerate = int(np.count_nonzero(degenerate))
     if n_degenerate:
-        keep = ~degenerate
-        faces = faces[keep]
+        faces = faces[~degenerate]
         warnings.append(f"ignored {n_degenerate} zero-area triangle{'s' * (n_degenerate != 1)}")
 
-    return Part(
+    part = Part(
         name=name,
         source=source,
         units=units,
@@ -367,6 +418,8 @@ def _checked_part(
         closed=bool(closure.closed),
         warnings=tuple(warnings),
     )
+    part.__dict__["integrals"] = integrals  # the cached_property, already known
+    return part
 
 
 # ------------------------------------------------------------------------------------------

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .core.solids import ExactSolid, t_handle_exact
-from .core.triangles import MassProperties, mesh_mass_properties
+from .core.triangles import MassProperties, properties_from_integrals
 from .geometry import Part
 from .materials import Material
 
@@ -73,8 +73,12 @@ class Analysis:
 
 
 def analyze(part: Part, material: Material) -> Analysis:
-    """Mass properties of ``part`` made of ``material``; exact reference for built-in shapes."""
-    properties = mesh_mass_properties(part.vertices, part.faces, material.density)
+    """Mass properties of ``part`` made of ``material``; exact reference for built-in shapes.
+
+    From ``part.integrals``, which :func:`~meshtumble.geometry.load_part` has already summed
+    during its checks (no second pass over the faces).
+    """
+    properties = properties_from_integrals(part.integrals, material.density)
     # load_part builds the T-handle with the article's dimensions, which t_handle_exact defaults to
     exact = t_handle_exact() if part.source == "built-in" and part.name == "t-handle" else None
     return Analysis(part=part, material=material, properties=properties, exact=exact)

@@ -26,6 +26,9 @@ T_JUNCTION_TOLERANCE = 1e-6
 #: above this many unbalanced edges the surface is reported open without looking for T-junctions
 MAX_T_JUNCTION_EDGES = 200_000
 
+# corners hashed per step (fits the L2 cache)
+_HASH_CHUNK = 1 << 17
+
 # modulus of the randomised edge-balance test: a prime, so that the test polynomial has few roots
 _BALANCE_PRIME = 2_147_483_647
 
@@ -45,7 +48,30 @@ def _mix64(h: np.ndarray, scratch: np.ndarray) -> None:
 
 
 def _point_hashes(words: np.ndarray, scratch: np.ndarray) -> np.ndarray:
-    """64-bit hash (P,) of each row of ``words`` (P, 3) uint32 or uint64 (bits of x, y, z)."""
+    """64-bit hash (P,) of each row of ``words`` (P, 3) uint32 or uint64 (bits of x, y, z).
+
+    Only the high bits are used (the low ones hold the corner index in the sort key), so each
+    step ends in a multiplication, which carries every input bit upwards.
+    """
+    if words.dtype == np.uint32 and words.flags.c_contiguous:
+        # float32: x and y are read together as one (unaligned) 64-bit word per 12-byte row;
+        # in chunks that stay in cache through the eight steps
+        n = len(words)
+        xy = np.ndarray((n,), dtype=np.uint64, buffer=words, strides=(12,))
+        h = np.empty(n, dtype=np.uint64)
+        for first in range(0, n, _HASH_CHUNK):
+            last = min(n, first + _HASH_CHUNK)
+            out, tmp = h[first:last], scratch[first:last]
+            np.multiply(xy[first:last], np.uint64(0x9E3779B97F4A7C15), out=out)
+            np.multiply(words[first:last, 2], np.uint64(0xC2B2AE3D27D4EB4F), out=tmp)
+            out ^= tmp
+            np.right_shift(out, np.uint64(29), out=tmp)
+            out ^= tmp
+            out *= np.uint64(0xBF58476D1CE4E5B9)
+            np.right_shift(out, np.uint64(32), out=tmp)
+            out ^= tmp
+            out *= np.uint64(0x94D049BB133111EB)
+        return h
     h = words[:, 0].astype(np.uint64)
     if words.dtype == np.uint32:
         h <<= np.uint64(32)
@@ -60,6 +86,29 @@ def _point_hashes(words: np.ndarray, scratch: np.ndarray) -> np.ndarray:
         h ^= scratch
     _mix64(h, scratch)
     return h
+
+
+@dataclass(frozen=True, eq=False)
+class Weld:
+    """An indexed mesh welded from a soup, with its corners grouped by vertex.
+
+    Attributes
+    ----------
+    vertices : (V, 3) array, the soup's dtype
+        The distinct corner positions, in order of first appearance in the soup (except the
+        rare points split off a hash collision, which come last).
+    faces : (F, 3) int64 array
+        ``vertices[faces]`` reproduces the soup (up to the sign of zero).
+    corners : (3F,) int64 array
+        Corner numbers ``3 f + k`` grouped by vertex: those of vertex ``v`` are
+        ``corners[starts[v]:starts[v + 1]]``, ascending. (The transpose of ``faces``.)
+    starts : (V + 1,) int64 array
+    """
+
+    vertices: np.ndarray
+    faces: np.ndarray
+    corners: np.ndarray
+    starts: np.ndarray
 
 
 def weld_vertices(
@@ -78,18 +127,33 @@ def weld_vertices(
     Returns
     -------
     vertices : (V, 3) array, same dtype as ``soup``
-        The distinct corner positions (in hash order: deterministic, otherwise arbitrary).
+        The distinct corner positions, in order of first appearance (see :class:`Weld`).
     faces : (n, 3) int64 array
         ``vertices[faces]`` reproduces ``soup`` (up to the sign of zero).
+
+    See :func:`weld`, which also returns the corners grouped by vertex.
+    """
+    welded = weld(soup, overwrite_input)
+    return welded.vertices, welded.faces
+
+
+def weld(soup: np.ndarray, overwrite_input: bool = False, *, signed_zeros: bool = True) -> Weld:
+    """:func:`weld_vertices`, keeping the grouping of corners by vertex (for :func:`face_components`).
+
+    ``signed_zeros=False`` promises that ``soup`` holds no ``-0.0`` (as :func:`read_stl`'s output),
+    skipping the pass that normalises them; with ``overwrite_input`` the soup is then not written.
 
     Notes
     -----
     Exact equality of the float bit patterns, no tolerance: CAD exporters write a shared vertex
     with the same bits every time. Each corner gets a 64-bit hash; its high bits and the corner's
     index are packed into one uint64 and sorted with ``np.sort`` (a SIMD sort, several times
-    faster than ``argsort``), which groups equal hashes. Every corner is then compared with the
-    first corner of its group; the rare groups that mix different points (truncated-hash
-    collisions) are split exactly by their coordinates.
+    faster than ``argsort``, and no random scatter), which groups equal hashes. The groups are
+    numbered by their first corner (a sort of one key per group), and a second sort of
+    (vertex, corner) keys gives the corners by vertex; writing each corner's vertex back in that
+    order touches memory almost sequentially, since a vertex's corners lie close together in a
+    coherent file. Every corner is then compared with its vertex; the rare groups that mix
+    different points (truncated-hash collisions) are split exactly by their coordinates.
     """
     soup = np.asarray(soup)
     if soup.ndim != 3 or soup.shape[1:] != (3, 3):
@@ -101,41 +165,113 @@ def weld_vertices(
     zero = soup.dtype.type(0.0)
     if overwrite_input and soup.flags.c_contiguous:
         points = soup.reshape(n_points, 3)
-        points += zero  # -0.0 + 0.0 == +0.0: equal points get equal bits
-    else:
+        if signed_zeros:
+            points += zero  # -0.0 + 0.0 == +0.0: equal points get equal bits
+    elif signed_zeros or not soup.flags.c_contiguous:
         points = np.add(soup, zero).reshape(n_points, 3)
+    else:
+        points = soup.reshape(n_points, 3)
     if n_points == 0:
-        return points, np.empty((0, 3), dtype=np.int64)
+        empty = np.empty(0, dtype=np.int64)
+        return Weld(points, empty.reshape(0, 3), empty, np.zeros(1, dtype=np.int64))
     words = points.view(np.uint32 if points.dtype == np.float32 else np.uint64)
 
+    index_bits = max(1, int(n_points - 1).bit_length())
+    if index_bits > 31:  # more than 2**31 corners: no room to pack two indices in 64 bits
+        return _weld_by_argsort(points, words)
     scratch = np.empty(n_points, dtype=np.uint64)
     keys = _point_hashes(words, scratch)
-    index_bits = max(1, int(n_points - 1).bit_length())
-    if index_bits <= 40:
-        shift = np.uint64(index_bits)
-        keys >>= shift
-        keys <<= shift
-        keys |= np.arange(n_points, dtype=np.uint64)
-        keys.sort()
-        order = np.bitwise_and(keys, np.uint64((1 << index_bits) - 1), out=scratch).view(np.int64)
-        keys >>= shift
-    else:  # more than 2**40 corners: no room to pack, sort the indices by the full hash
-        order = np.argsort(keys, kind="stable")
-        keys = keys[order]
+    shift = np.uint64(index_bits)
+    index_mask = np.uint64((1 << index_bits) - 1)
+    keys &= ~index_mask
+    for first in range(0, n_points, _HASH_CHUNK):
+        last = min(n_points, first + _HASH_CHUNK)
+        keys[first:last] |= np.arange(first, last, dtype=np.uint64)
+    keys.sort()
+    order = np.bitwise_and(keys, index_mask, out=scratch)  # corners, grouped by hash
+    keys >>= shift
     starts_group = np.empty(n_points, dtype=bool)
     starts_group[0] = True
     np.not_equal(keys[1:], keys[:-1], out=starts_group[1:])
-    labels_sorted = np.cumsum(starts_group, dtype=np.int64, out=keys.view(np.int64))
-    labels_sorted -= 1
+    del keys
+    group_start = np.flatnonzero(starts_group)
+    del starts_group
+    n_groups = len(group_start)
+    sizes = np.diff(group_start, append=n_points)
+    # number the groups by their first (= smallest) corner: one sort of (first, group) keys
+    first = order[group_start]
+    del group_start
+    first <<= shift
+    first |= np.arange(n_groups, dtype=np.uint64)
+    first.sort()
+    group_of_vertex = (first & index_mask).view(np.int64)
+    first >>= shift
+    vertices = points[first.view(np.int64)]
+    del first
+    vertex_of_group = np.empty(n_groups, dtype=np.uint64)
+    vertex_of_group[group_of_vertex] = np.arange(n_groups, dtype=np.uint64)
+    # (vertex << bits | corner), sorted: the corners grouped by vertex
+    pairs = np.repeat(vertex_of_group, sizes)
+    del vertex_of_group
+    pairs <<= shift
+    pairs |= order
+    del order, scratch
+    pairs.sort()
+    starts = np.zeros(n_groups + 1, dtype=np.int64)
+    np.cumsum(sizes[group_of_vertex], out=starts[1:])
+    del sizes, group_of_vertex
     labels = np.empty(n_points, dtype=np.int64)
-    labels[order] = labels_sorted
-    vertices = points[order[starts_group]]
-    del keys, scratch, order, labels_sorted, starts_group
+    corners = np.bitwise_and(pairs, index_mask).view(np.int64)
+    pairs >>= shift
+    labels[corners] = pairs.view(np.int64)
+    del pairs
 
     colliding = _mismatched_labels(points, vertices, labels)
     if len(colliding):
         vertices, labels = _split_collisions(points, vertices, labels, colliding)
-    return vertices, labels.reshape(-1, 3)
+        corners, starts = vertex_corners(labels, len(vertices))
+    return Weld(vertices, labels.reshape(-1, 3), corners, starts)
+
+
+def _weld_by_argsort(points: np.ndarray, words: np.ndarray) -> Weld:
+    """The weld for more than 2**31 corners: indices sorted by the full hash (slow, exact)."""
+    n_points = len(points)
+    keys = _point_hashes(words, np.empty(n_points, dtype=np.uint64))
+    order = np.argsort(keys, kind="stable")
+    keys = keys[order]
+    starts_group = np.empty(n_points, dtype=bool)
+    starts_group[0] = True
+    np.not_equal(keys[1:], keys[:-1], out=starts_group[1:])
+    labels = np.empty(n_points, dtype=np.int64)
+    labels[order] = np.cumsum(starts_group) - 1
+    vertices = points[order[starts_group]]
+    colliding = _mismatched_labels(points, vertices, labels)
+    if len(colliding):
+        vertices, labels = _split_collisions(points, vertices, labels, colliding)
+    corners, starts = vertex_corners(labels, len(vertices))
+    return Weld(vertices, labels.reshape(-1, 3), corners, starts)
+
+
+def vertex_corners(labels: np.ndarray, n_vertices: int) -> tuple[np.ndarray, np.ndarray]:
+    """Corners grouped by vertex: ``corners`` (P,) and ``starts`` (V + 1,), as in :class:`Weld`.
+
+    ``labels`` (P,) is the vertex of each corner (``faces.ravel()``).
+    """
+    labels = np.asarray(labels, dtype=np.int64).ravel()
+    n_points = len(labels)
+    starts = np.zeros(n_vertices + 1, dtype=np.int64)
+    if n_points == 0:
+        return np.empty(0, dtype=np.int64), starts
+    np.cumsum(np.bincount(labels, minlength=n_vertices), out=starts[1:])
+    bits = max(1, int(n_points - 1).bit_length())
+    if bits + max(1, int(n_vertices - 1).bit_length()) > 64:
+        return np.argsort(labels, kind="stable"), starts
+    keys = labels.astype(np.uint64)
+    keys <<= np.uint64(bits)
+    keys |= np.arange(n_points, dtype=np.uint64)
+    keys.sort()
+    keys &= np.uint64((1 << bits) - 1)
+    return keys.view(np.int64), starts
 
 
 def _rows(array: np.ndarray) -> np.ndarray:
@@ -144,9 +280,25 @@ def _rows(array: np.ndarray) -> np.ndarray:
 
 
 def _mismatched_labels(
-    points: np.ndarray, vertices: np.ndarray, labels: np.ndarray, chunk: int = 1 << 20
+    points: np.ndarray, vertices: np.ndarray, labels: np.ndarray, chunk: int = 1 << 16
 ) -> np.ndarray:
     """Labels whose vertex differs from some point given that label (hash collisions)."""
+    if points.dtype == np.float32 and points.flags.c_contiguous and vertices.flags.c_contiguous:
+        # a float32 point is one 64-bit word (x, y) and one 32-bit word (z)
+        def words(array):
+            xy = np.ndarray((len(array),), dtype=np.uint64, buffer=array, strides=(12,))
+            return xy, array.view(np.uint32)[:, 2]
+
+        (point_xy, point_z), (vertex_xy, vertex_z) = words(points), words(vertices)
+        vertex_xy, vertex_z = vertex_xy.copy(), vertex_z.copy()
+        bad = []
+        for first in range(0, len(labels), chunk):
+            label = labels[first : first + chunk]
+            differ = vertex_xy[label] != point_xy[first : first + chunk]
+            differ |= vertex_z[label] != point_z[first : first + chunk]
+            if differ.any():
+                bad.append(label[differ])
+        return np.unique(np.concatenate(bad)) if bad else np.empty(0, dtype=np.int64)
     point_rows, vertex_rows = _rows(points), _rows(vertices)
     bad = [
         labels[first : first + chunk][
@@ -207,6 +359,14 @@ def doubled_area_vectors(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndar
     return out
 
 
+def repeated_vertex_faces(faces: np.ndarray) -> np.ndarray:
+    """Mask (F,) of faces naming one vertex twice (their area is zero)."""
+    repeated = faces[:, 0] == faces[:, 1]
+    repeated |= faces[:, 1] == faces[:, 2]
+    repeated |= faces[:, 2] == faces[:, 0]
+    return repeated
+
+
 def degenerate_faces(faces: np.ndarray, doubled_areas: np.ndarray) -> np.ndarray:
     """Mask (F,) of zero-area faces: a repeated vertex, or corners exactly collinear.
 
@@ -215,9 +375,7 @@ def degenerate_faces(faces: np.ndarray, doubled_areas: np.ndarray) -> np.ndarray
     Exactly zero only: such a face adds nothing to any surface integral, so dropping it changes
     no mass property. Slivers of tiny but nonzero area are kept (they are part of the surface).
     """
-    repeated = (
-        (faces[:, 0] == faces[:, 1]) | (faces[:, 1] == faces[:, 2]) | (faces[:, 2] == faces[:, 0])
-    )
+    repeated = repeated_vertex_faces(faces)
     return repeated | ((doubled_areas[0] == 0) & (doubled_areas[1] == 0) & (doubled_areas[2] == 0))
 
 
@@ -239,7 +397,12 @@ def face_signed_volumes(a: np.ndarray, doubled_areas: np.ndarray, origin: np.nda
 # bodies
 
 
-def face_components(faces: np.ndarray, n_vertices: int) -> tuple[int, np.ndarray]:
+def face_components(
+    faces: np.ndarray,
+    n_vertices: int,
+    corners: np.ndarray | None = None,
+    starts: np.ndarray | None = None,
+) -> tuple[int, np.ndarray]:
     """Connected components of faces that share a vertex (the *bodies*).
 
     Parameters
@@ -247,6 +410,9 @@ def face_components(faces: np.ndarray, n_vertices: int) -> tuple[int, np.ndarray
     faces : (F, 3) int array
     n_vertices : int
         ``V``, one more than the largest index.
+    corners, starts : optional
+        The corners grouped by vertex (:attr:`Weld.corners`, :attr:`Weld.starts`, or
+        :func:`vertex_corners`); computed here if not given.
 
     Returns
     -------
@@ -255,40 +421,55 @@ def face_components(faces: np.ndarray, n_vertices: int) -> tuple[int, np.ndarray
 
     Notes
     -----
-    Each face adds its directed cycle a→b→c→a to a graph on the vertices. Every edge then lies on
-    a directed cycle, so the strongly connected components are exactly the connected ones, and
-    csgraph's strong search needs no transposed copy (its undirected mode builds one). The CSR
-    comes from one ``np.sort`` of (start << bits | end) keys; repeated edges are dropped, since
-    scipy 1.17's strong search never returns on a CSR with duplicate entries.
+    Each face adds its directed cycle a→b→c→a to a graph on the vertices, whose CSR is the corners
+    grouped by vertex (the weld's second sort; nothing is sorted here) with each corner's next
+    vertex. Every edge lies on a directed cycle, so the vertices reachable from one vertex are
+    exactly its connected component: one breadth-first search settles the common case of a single
+    body. Otherwise csgraph's weak search runs on a graph with a node per face and per vertex
+    (the face rows are ``faces`` itself; it builds the transpose). csgraph's strong search is not
+    used: in scipy 1.17 it never returns on a CSR with repeated entries (duplicated faces,
+    inconsistent winding, repeated vertices in a face).
     """
+    faces = np.asarray(faces)
     n_faces = len(faces)
     if n_faces == 0:
         return 0, np.empty(0, dtype=np.int32)
-    bits = max(1, int(n_vertices - 1).bit_length())
-    if 2 * bits > 64:
-        raise ValueError(f"too many vertices for 64-bit edge keys: {n_vertices}")
-    shift, mask = np.uint64(bits), np.uint64((1 << bits) - 1)
-    keys = faces.astype(np.uint64).ravel()
-    keys <<= shift
-    keys |= faces[:, [1, 2, 0]].astype(np.uint64).ravel()
-    keys.sort()
-    distinct = np.empty(len(keys), dtype=bool)
-    distinct[0] = True
-    np.not_equal(keys[1:], keys[:-1], out=distinct[1:])
-    keys = keys[distinct]
-    index_type = np.int32 if max(n_vertices, len(keys)) < 2**31 else np.int64
-    indices = (keys & mask).astype(index_type)
-    indptr = np.zeros(n_vertices + 1, dtype=index_type)
-    np.cumsum(np.bincount((keys >> shift).astype(np.int64), minlength=n_vertices), out=indptr[1:])
-    del keys
+    if corners is None or starts is None:
+        corners, starts = vertex_corners(faces, n_vertices)
+    if max(n_vertices, 3 * n_faces) < 2**31:
+        following = np.empty((n_faces, 3), dtype=np.int32)
+        following[:, 0] = faces[:, 1]
+        following[:, 1] = faces[:, 2]
+        following[:, 2] = faces[:, 0]
+        indices = np.take(following.ravel(), corners)
+        del following
+        cycles = sparse.csr_matrix(
+            (np.broadcast_to(np.float64(1.0), indices.shape), indices, starts.astype(np.int32)),
+            shape=(n_vertices, n_vertices),
+        )
+        reached = csgraph.breadth_first_order(
+            cycles, int(faces[0, 0]), directed=True, return_predecessors=False
+        )
+        del cycles, indices
+        if len(reached) == np.count_nonzero(np.diff(starts)):
+            return 1, np.zeros(n_faces, dtype=np.int32)
+
+    n_nodes = n_faces + n_vertices
+    index_type = np.int32 if n_nodes < 2**31 and 3 * n_faces < 2**31 else np.int64
+    indices = faces.astype(index_type).ravel()
+    indices += index_type(n_faces)
+    indptr = np.empty(n_nodes + 1, dtype=index_type)
+    indptr[: n_faces + 1] = np.arange(0, 3 * n_faces + 1, 3, dtype=index_type)
+    indptr[n_faces + 1 :] = 3 * n_faces
     graph = sparse.csr_matrix(
         (np.broadcast_to(np.float64(1.0), indices.shape), indices, indptr),
-        shape=(n_vertices, n_vertices),
+        shape=(n_nodes, n_nodes),
     )
-    _, vertex_labels = csgraph.connected_components(graph, directed=True, connection="strong")
+    _, node_labels = csgraph.connected_components(graph, directed=True, connection="weak")
+    del graph, indices, indptr
     # number the face components densely (a vertex used by no face is a component of its own)
-    face_labels = vertex_labels[faces[:, 0]]
-    used = np.zeros(vertex_labels.max() + 1, dtype=np.int32)
+    face_labels = node_labels[:n_faces]
+    used = np.zeros(node_labels.max() + 1, dtype=np.int32)
     used[face_labels] = 1
     renumber = np.cumsum(used, dtype=np.int32) - 1
     return int(used.sum()), renumber[face_labels]
@@ -494,9 +675,30 @@ def closure(
         Relative tolerance of the integral test.
     """
     area = 0.5 * float(np.sqrt(np.einsum("in,in->n", doubled_areas, doubled_areas)).sum())
-    vector_area = 0.5 * float(np.linalg.norm(doubled_areas.sum(axis=1)))
+    vector_area = 0.5 * doubled_areas.sum(axis=1)
+    return closure_from_sums(vertices, faces, area, vector_area, volume, reference, tolerance)
+
+
+def closure_from_sums(
+    vertices: np.ndarray,
+    faces: np.ndarray,
+    area: float,
+    vector_area: np.ndarray,
+    volume: float,
+    reference: np.ndarray,
+    tolerance: float = CLOSURE_TOLERANCE,
+    *,
+    balanced: bool | None = None,
+    bounds: tuple[np.ndarray, np.ndarray] | None = None,
+) -> Closure:
+    """:func:`closure` from sums already taken (e.g. by ``core.triangles.face_integrals``).
+
+    ``area`` Σ Aᵢ and ``vector_area`` Σ nᵢ Aᵢ (3,) replace the doubled-area vectors; ``balanced``
+    is :func:`edges_balanced` if already known, ``bounds`` the :func:`bounding_box`.
+    """
+    vector_area = float(np.linalg.norm(vector_area))
     residual = vector_area / area if area > 0 else float("inf")
-    low, high = bounding_box(vertices)
+    low, high = bounding_box(vertices) if bounds is None else bounds
     reach = float(np.linalg.norm(np.maximum(high - reference, reference - low)))
     if volume:
         origin_dependence = vector_area * reach / (3.0 * abs(volume))
@@ -505,7 +707,9 @@ def closure(
     integral_ok = residual <= tolerance and origin_dependence <= tolerance
 
     n_vertices = len(vertices)
-    if edges_balanced(faces, n_vertices):
+    if balanced is None:
+        balanced = edges_balanced(faces, n_vertices)
+    if balanced:
         return Closure(integral_ok, 0, 0, residual, origin_dependence)
     loose = unbalanced_edges(faces, n_vertices)
     if len(loose) > MAX_T_JUNCTION_EDGES:

@@ -81,27 +81,147 @@ class MassProperties:
         }
 
 
-def _cross_components(u: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """Cross products of column vectors stored as component rows: (3, n) × (3, n) → (3, n)."""
-    return np.stack(
-        (u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0])
-    )
+#: faces per step of :func:`face_integrals`: its dozen (3, n) float64 temporaries fit the L2 cache
+FACE_CHUNK = 1 << 13
 
 
-def _integrals(a: np.ndarray, b: np.ndarray, c: np.ndarray):
-    """Area, volume, first and second volume moments from vertex component rows.
+@dataclass(frozen=True, eq=False)
+class SurfaceIntegrals:
+    """Integrals over the solid bounded by a closed surface, about a reference point.
 
-    ``a``, ``b``, ``c`` are (3, n) arrays: the first, second and third vertex of each triangle,
-    relative to the reference point, one row per coordinate (long contiguous rows; BLAS sums).
+    Attributes
+    ----------
+    reference : ndarray, shape (3,)
+        The point the moments are taken about (L).
+    area : float
+        L².
+    volume : float
+        L³ (negative if the surface is wound inwards).
+    first : ndarray, shape (3,)
+        ``∫ r dV`` with r measured from ``reference``, L⁴.
+    second : ndarray, shape (3, 3)
+        ``∫ r rᵀ dV``, L⁵.
     """
-    ab = _cross_components(b - a, c - a)
-    area = 0.5 * float(np.sqrt(np.einsum("in,in->n", ab, ab)).sum())
-    det = np.einsum("in,in->n", a, _cross_components(b, c))  # 6 × each signed tetrahedron's volume
-    s = a + b + c
-    volume = float(det.sum()) / 6.0
-    first = s @ det / 24.0
-    second = sum((v * det) @ v.T for v in (a, b, c, s)) / 120.0
-    return area, volume, first, second
+
+    reference: np.ndarray
+    area: float
+    volume: float
+    first: np.ndarray
+    second: np.ndarray
+
+    def reversed(self) -> "SurfaceIntegrals":
+        """The same surface wound the other way: every volume integral changes sign (exactly)."""
+        return SurfaceIntegrals(self.reference, self.area, -self.volume, -self.first, -self.second)
+
+
+@dataclass(frozen=True, eq=False)
+class FacePass:
+    """Everything :func:`face_integrals` sums in its one pass over the faces.
+
+    Attributes
+    ----------
+    integrals : SurfaceIntegrals
+    vector_area : ndarray, shape (3,)
+        ``Σ nᵢ Aᵢ`` (L²); zero for a closed surface.
+    tetra_volumes : ndarray (n,) or None
+        Six times the signed volume of each tetrahedron (reference, a, b, c), L³, if asked for.
+    zero_area : ndarray (n,) bool or None
+        Faces whose ``(b − a) × (c − a)`` is exactly zero, if asked for.
+    """
+
+    integrals: SurfaceIntegrals
+    vector_area: np.ndarray
+    tetra_volumes: np.ndarray | None = None
+    zero_area: np.ndarray | None = None
+
+
+def face_integrals(
+    corners: np.ndarray,
+    reference: np.ndarray,
+    *,
+    faces: np.ndarray | None = None,
+    scale: float = 1.0,
+    tetra_volumes: bool = False,
+    zero_area: bool = False,
+    chunk: int = FACE_CHUNK,
+) -> FacePass:
+    """Area, vector area, volume, first and second moments of a triangle surface, in one pass.
+
+    Parameters
+    ----------
+    corners : ndarray
+        A soup ``(n, 3, 3)`` (any float dtype, e.g. the float32 of an STL file), or vertices
+        ``(V, 3)`` when ``faces`` is given.
+    reference : ndarray, shape (3,)
+        Point the moments are taken about, in the scaled unit.
+    faces : ndarray (n, 3) int, optional
+        Index into ``corners`` (an indexed mesh).
+    scale : float
+        Factor applied to the coordinates (float64) first, e.g. mm → m. The scaled corners are
+        bitwise those of ``vertices.astype(float64) * scale``.
+    tetra_volumes, zero_area : bool
+        Also return the per-face arrays of :class:`FacePass`.
+
+    Notes
+    -----
+    Per chunk of faces, in float64 and cache-sized: ``d = (b − a) × (c − a)`` from the corners
+    as given (so an exactly degenerate face has ``d = 0`` exactly), then with ``a, b, c``
+    relative to ``reference`` and ``s = a + b + c``: ``det = a · d`` (six times the tetrahedron's
+    signed volume), ``∫ dV = Σ det / 6``, ``∫ r dV = Σ s det / 24``,
+    ``∫ r rᵀ dV = Σ (a aᵀ + b bᵀ + c cᵀ + s sᵀ) det / 120`` (Tonon 2004), the last one a single
+    (3, 4n) × (4n, 3) product. A zero-area face adds exactly nothing to any integral.
+    """
+    corners = np.asarray(corners)
+    reference = np.asarray(reference, dtype=np.float64)
+    n = len(faces) if faces is not None else len(corners)
+    det_all = np.empty(n) if tetra_volumes else None
+    zero_all = np.empty(n, dtype=bool) if zero_area else None
+    area, volume = 0.0, 0.0
+    vector, first, second = np.zeros(3), np.zeros(3), np.zeros((3, 3))
+    shifted = reference[:, None, None]
+    buffers = None
+    for start in range(0, n, chunk):
+        stop = min(n, start + chunk)
+        m = stop - start
+        if buffers is None or m != buffers[0].shape[-1]:
+            buffers = (np.empty((3, 4, m)), np.empty((2, 5, m)), np.empty((3, m)), np.empty((3, m)),
+                       np.empty(m), np.empty((3, 4, m)))
+        rows, edges, d, tmp, det, weighted = buffers
+        tri = corners[start:stop] if faces is None else np.take(corners, faces[start:stop], axis=0)
+        corner_rows = rows[:, :3]  # (xyz, corner, face)
+        np.copyto(corner_rows, tri.transpose(2, 1, 0))
+        if scale != 1.0:
+            corner_rows *= scale
+        a, b, c, s = rows[:, 0], rows[:, 1], rows[:, 2], rows[:, 3]
+        e1, e2 = edges[0], edges[1]  # rows x, y, z, x, y: the rolled rows are slices
+        np.subtract(b, a, out=e1[:3])
+        np.subtract(c, a, out=e2[:3])
+        edges[:, 3:] = edges[:, :2]
+        np.multiply(e1[1:4], e2[2:5], out=d)
+        np.multiply(e1[2:5], e2[1:4], out=tmp)
+        d -= tmp
+        if zero_all is not None:
+            np.logical_not(np.any(d, axis=0), out=zero_all[start:stop])
+        vector += d.sum(axis=1)
+        np.multiply(d, d, out=tmp)
+        norms = np.add(tmp[0], tmp[1], out=det)
+        norms += tmp[2]
+        area += float(np.sqrt(norms, out=norms).sum())
+        corner_rows -= shifted
+        np.add(a, b, out=s)
+        s += c
+        np.einsum("in,in->n", a, d, out=det)
+        if det_all is not None:
+            det_all[start:stop] = det
+        volume += float(det.sum())
+        first += s @ det
+        np.multiply(rows, det, out=weighted)
+        second += weighted.reshape(3, 4 * m) @ rows.reshape(3, 4 * m).T
+    integrals = SurfaceIntegrals(
+        reference=reference.copy(), area=0.5 * area, volume=volume / 6.0,
+        first=first / 24.0, second=second / 120.0,
+    )
+    return FacePass(integrals, 0.5 * vector, det_all, zero_all)
 
 
 def surface_integrals(triangles: np.ndarray, reference: np.ndarray):
@@ -125,8 +245,8 @@ def surface_integrals(triangles: np.ndarray, reference: np.ndarray):
     second : ndarray, shape (3, 3)
         ``∫ r rᵀ dV``, L⁵.
     """
-    soup = np.moveaxis(np.asarray(triangles, dtype=np.float64), 0, -1)
-    return _integrals(*np.subtract(soup, np.asarray(reference)[None, :, None], order="C"))
+    i = face_integrals(np.asarray(triangles, dtype=np.float64), reference).integrals
+    return i.area, i.volume, i.first, i.second
 
 
 def mesh_surface_integrals(vertices: np.ndarray, faces: np.ndarray, reference: np.ndarray):
@@ -135,8 +255,8 @@ def mesh_surface_integrals(vertices: np.ndarray, faces: np.ndarray, reference: n
     Same results as ``surface_integrals(vertices[faces], reference)`` without building the
     (n, 3, 3) soup.
     """
-    rows = np.ascontiguousarray((np.asarray(vertices, dtype=np.float64) - reference).T)
-    return _integrals(*(rows[:, faces[:, k]] for k in range(3)))
+    i = face_integrals(np.asarray(vertices, dtype=np.float64), reference, faces=faces).integrals
+    return i.area, i.volume, i.first, i.second
 
 
 def inertia_from_second_moments(second: np.ndarray) -> np.ndarray:
@@ -161,14 +281,22 @@ def mass_properties(triangles: np.ndarray, density: float = 1.0) -> MassProperti
     """
     triangles = np.asarray(triangles, dtype=np.float64)
     reference = triangles[0, 0].copy()  # any point of the part keeps the integrals part-sized
-    return _assemble(*surface_integrals(triangles, reference), reference, density)
+    return properties_from_integrals(face_integrals(triangles, reference).integrals, density)
 
 
 def mesh_mass_properties(vertices: np.ndarray, faces: np.ndarray, density: float = 1.0) -> MassProperties:
     """:func:`mass_properties` of an indexed mesh: ``vertices`` (V, 3) m, ``faces`` (n, 3) int."""
     vertices = np.asarray(vertices, dtype=np.float64)
     reference = vertices[faces[0, 0]].copy()
-    return _assemble(*mesh_surface_integrals(vertices, faces, reference), reference, density)
+    return properties_from_integrals(
+        face_integrals(vertices, reference, faces=faces).integrals, density
+    )
+
+
+def properties_from_integrals(integrals: SurfaceIntegrals, density: float = 1.0) -> MassProperties:
+    """:class:`MassProperties` from the :class:`SurfaceIntegrals` of a closed surface (metres)."""
+    i = integrals
+    return _assemble(i.area, i.volume, i.first, i.second, i.reference, density)
 
 
 def _assemble(area, volume, first, second, reference, density) -> MassProperties:
