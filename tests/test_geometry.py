@@ -1,5 +1,7 @@
 """Tests of the geometry stage: the T-handle, loading, the checks, writing."""
 
+import builtins
+import errno
 import os
 import struct
 import tempfile
@@ -10,7 +12,9 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+import trimesh
 from meshtumble import geometry
+from meshtumble.core import triangles
 from meshtumble.errors import MeshtumbleError
 from meshtumble.geometry import Part, build_t_handle, load_part, read_stl, write_stl
 
@@ -88,7 +92,6 @@ def test_t_handle_is_one_clean_closed_body():
 
 
 def test_t_handle_moments_within_1e_4_of_the_exact_solid():
-    triangles = pytest.importorskip("meshtumble.core.triangles")
     props = triangles.mass_properties(build_t_handle().triangles, density=4510.0)
     exact = np.array([0.2994311, 0.4084842, 0.1155443]) * 1e-4  # kg·m², physics.md §1
     moments = np.diag(props.inertia_centroid)
@@ -270,14 +273,24 @@ def test_directory_missing_file_and_unknown_extension_are_refused(tmp_path):
     assert "unknown mesh format '.step'" in refusal(tmp_path / "part.step")
 
 
-@pytest.mark.skipif(os.geteuid() == 0, reason="root reads any file")
-def test_unreadable_file_is_refused(tmp_path):
+def test_unreadable_file_is_refused(tmp_path, monkeypatch):
     path = write(tmp_path / "locked.stl", cube_soup())
+    # root reads a mode-0 file anyway, so opening this one path is also denied the way the
+    # kernel denies it to anyone else
+    real_open = builtins.open
+
+    def denying_open(file, *args, **kwargs):
+        if isinstance(file, (str, os.PathLike)) and Path(file) == path:
+            raise PermissionError(errno.EACCES, os.strerror(errno.EACCES), os.fspath(file))
+        return real_open(file, *args, **kwargs)
+
+    monkeypatch.setattr(builtins, "open", denying_open)
     path.chmod(0)
     try:
-        assert "cannot read" in refusal(path)
+        message = refusal(path)
     finally:
         path.chmod(0o644)
+    assert "cannot read: Permission denied" in message
 
 
 # --- fuzzing the STL reader ---------------------------------------------------------------------
@@ -335,26 +348,17 @@ def test_mutated_ascii_stl_gives_a_part_or_a_refusal(cuts, word):
 
 @pytest.mark.parametrize("extension", ["obj", "ply", "off", "glb", "3mf"])
 def test_trimesh_formats_round_trip_a_box(tmp_path, extension):
-    trimesh = pytest.importorskip("trimesh")
+    # networkx and lxml (3MF) are declared dependencies: a missing reader fails here, loudly
     box = trimesh.creation.box(extents=(1.0, 2.0, 3.0))
     path = tmp_path / f"box.{extension}"
-    try:
-        box.export(path)
-    except (ImportError, ModuleNotFoundError) as exc:
-        pytest.skip(f"trimesh cannot write {extension} here: {exc}")
-    try:
-        part = load_part(path, units="cm")
-    except MeshtumbleError as exc:
-        if "No module named" in str(exc):
-            pytest.skip(f"trimesh cannot read {extension} here: {exc}")
-        raise
+    box.export(path)
+    part = load_part(path, units="cm")
     assert part.closed and part.bodies == 1 and part.inverted_fixed == 0
     np.testing.assert_allclose(np.sort(np.ptp(part.vertices, axis=0)), [0.01, 0.02, 0.03], rtol=1e-6)
     assert signed_volume(part) == pytest.approx(6e-6, rel=1e-6)
 
 
 def test_scene_transforms_are_applied(tmp_path):
-    trimesh = pytest.importorskip("trimesh")
     scene = trimesh.Scene()
     scene.add_geometry(trimesh.creation.box(), transform=trimesh.transformations.translation_matrix([5, 0, 0]))
     scene.add_geometry(trimesh.creation.box(), node_name="second")
@@ -363,3 +367,32 @@ def test_scene_transforms_are_applied(tmp_path):
     part = load_part(path, units="m")
     assert part.bodies == 2
     assert part.vertices[:, 0].max() == pytest.approx(5.5)
+
+
+# --- the integrals handed over by load_part -----------------------------------------------------
+
+
+@pytest.mark.parametrize("soup, expected_volume", [
+    (cube_soup(size=2.0), 8.0),
+    (cube_soup()[:, ::-1], 1.0),  # all bodies reversed: the integrals are negated
+    (np.concatenate([cube_soup(), cube_soup(offset=(3, 0, 0), size=2)[:, ::-1]]), 9.0),  # mixed
+    (np.concatenate([cube_soup(size=3), cube_soup(offset=(1, 1, 1))[:, ::-1]]), 26.0),  # cavity
+])
+def test_handed_over_integrals_match_a_fresh_computation(tmp_path, soup, expected_volume):
+    import dataclasses
+
+    part = load_part(write(tmp_path / "p.stl", soup), units="m")
+    fresh = dataclasses.replace(part).integrals  # a copy computes its own from vertices and faces
+    assert fresh is not part.integrals
+    assert part.integrals.volume == pytest.approx(expected_volume, rel=1e-12)
+    for key in ("reference", "first", "second"):
+        np.testing.assert_allclose(getattr(part.integrals, key), getattr(fresh, key), rtol=1e-12, atol=1e-12)
+    assert part.integrals.area == pytest.approx(fresh.area, rel=1e-13)
+    soup_props = triangles.mass_properties(part.triangles, 2700.0)
+    from meshtumble.massprops import analyze
+    from meshtumble.materials import Material
+
+    props = analyze(part, Material("x", 2700.0, "test")).properties
+    np.testing.assert_allclose(props.inertia_centroid, soup_props.inertia_centroid, rtol=0,
+                               atol=1e-11 * np.abs(soup_props.inertia_centroid).max())
+    np.testing.assert_allclose(props.centroid, soup_props.centroid, rtol=0, atol=1e-12)

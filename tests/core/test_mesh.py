@@ -212,3 +212,68 @@ def test_nesting_depth_of_a_cavity():
     depths = mesh.nesting_depths(vertices, faces, labels, count)
     by_face = depths[labels]
     assert by_face[0] == 0 and by_face[12] == 1 and by_face[24] == 0
+
+
+# --- the weld's bookkeeping and the body search's two paths ------------------------------------
+
+
+def test_weld_numbers_vertices_by_first_appearance_and_groups_corners():
+    rng = np.random.default_rng(3)
+    points = rng.normal(size=(200, 3)).astype(np.float32)
+    soup = points[rng.integers(0, 200, size=(700, 3))]
+    welded = mesh.weld(soup)
+    flat = welded.faces.ravel()
+    np.testing.assert_array_equal(welded.vertices[welded.faces], soup)
+    _, first_corner = np.unique(flat, return_index=True)
+    assert np.all(np.diff(first_corner) > 0)  # vertex v first appears before vertex v + 1
+    assert welded.starts[0] == 0 and welded.starts[-1] == len(flat)
+    for v in range(len(welded.vertices)):
+        group = welded.corners[welded.starts[v] : welded.starts[v + 1]]
+        np.testing.assert_array_equal(group, np.flatnonzero(flat == v))
+    corners, starts = mesh.vertex_corners(flat, len(welded.vertices))
+    np.testing.assert_array_equal(corners, welded.corners)
+    np.testing.assert_array_equal(starts, welded.starts)
+
+
+def test_weld_bookkeeping_stays_exact_under_hash_collisions(monkeypatch):
+    real = mesh._point_hashes
+    monkeypatch.setattr(mesh, "_point_hashes", lambda w, s: real(w, s) & np.uint64(0xF << 60))
+    rng = np.random.default_rng(4)
+    soup = rng.normal(size=(100, 3)).astype(np.float32)[rng.integers(0, 100, size=(300, 3))]
+    welded = mesh.weld(soup)
+    np.testing.assert_array_equal(welded.vertices[welded.faces], soup)
+    flat = welded.faces.ravel()
+    for v in range(len(welded.vertices)):
+        group = welded.corners[welded.starts[v] : welded.starts[v + 1]]
+        np.testing.assert_array_equal(group, np.flatnonzero(flat == v))
+
+
+def test_one_body_and_many_bodies_agree_with_or_without_the_weld():
+    one = mesh.weld(cube_soup())
+    assert mesh.face_components(one.faces, len(one.vertices), one.corners, one.starts)[0] == 1
+    soup = np.concatenate([cube_soup(offset=(3 * k, 0, 0)) for k in range(5)])
+    many = mesh.weld(soup)
+    count, labels = mesh.face_components(many.faces, len(many.vertices), many.corners, many.starts)
+    assert count == 5
+    assert [len(set(labels[12 * k : 12 * k + 12])) for k in range(5)] == [1] * 5
+    again = mesh.face_components(many.faces, len(many.vertices))
+    assert again[0] == 5 and np.array_equal(again[1], labels)
+
+
+def test_components_of_a_duplicated_body_with_unused_vertices():
+    """Repeated directed edges (the same cube twice) and vertices no face uses."""
+    faces = np.concatenate([CUBE_FACES, CUBE_FACES, CUBE_FACES + 10])
+    count, labels = mesh.face_components(faces, 20)
+    assert count == 2 and len(set(labels[:24])) == 1 and labels[24] != labels[0]
+
+
+def test_closure_from_sums_matches_closure():
+    soup = cube_soup()[1:]
+    vertices, faces, expected = analyse(soup)
+    a, b, c = mesh.corner_rows(vertices, faces)
+    doubled = mesh.doubled_area_vectors(a, b, c)
+    reference = 0.5 * (vertices.min(0) + vertices.max(0))
+    volume = mesh.face_signed_volumes(a, doubled, reference).sum()
+    area = 0.5 * np.linalg.norm(doubled, axis=0).sum()
+    got = mesh.closure_from_sums(vertices, faces, area, 0.5 * doubled.sum(axis=1), volume, reference)
+    assert got == expected

@@ -192,3 +192,46 @@ def test_parallel_axis_between_origin_and_centroid(extents, ang, offset):
     scale = np.abs(direct).max()
     np.testing.assert_allclose(p.inertia_origin, direct, rtol=0, atol=1e-10 * scale)
     np.testing.assert_allclose(parallel_axis(p.inertia_centroid, p.mass, p.centroid), direct, rtol=0, atol=1e-10 * scale)
+
+
+def test_face_pass_of_a_float32_soup_equals_the_indexed_mesh_scaled():
+    from meshtumble.core import mesh as meshes
+    from meshtumble.core.triangles import face_integrals
+
+    ico = trimesh.creation.icosphere(subdivisions=3, radius=20.0)  # mm
+    soup = ((ico.vertices @ rotation((0.3, 0.2, 0.1)).T + [100.0, -40.0, 7.0])[ico.faces]).astype(np.float32)
+    soup = np.concatenate([soup[:1, [0, 0, 1]], soup])  # and one zero-area face
+    vertices, faces = meshes.weld_vertices(soup)
+    metres = vertices.astype(np.float64) * 1e-3
+    reference = 0.5 * (metres.min(0) + metres.max(0))
+    from_soup = face_integrals(soup, reference, scale=1e-3, tetra_volumes=True, zero_area=True)
+    indexed = face_integrals(metres, reference, faces=faces, tetra_volumes=True, zero_area=True)
+    np.testing.assert_array_equal(from_soup.tetra_volumes, indexed.tetra_volumes)  # same corners, bitwise
+    np.testing.assert_array_equal(from_soup.zero_area, indexed.zero_area)
+    assert from_soup.zero_area[0] and from_soup.zero_area.sum() == 1 and from_soup.tetra_volumes[0] == 0
+    for key in ("area", "volume", "first", "second"):
+        np.testing.assert_array_equal(getattr(from_soup.integrals, key), getattr(indexed.integrals, key))
+    # the chunking changes only the order of the sums
+    chunked = face_integrals(soup, reference, scale=1e-3, chunk=37).integrals
+    size, volume = 0.02, from_soup.integrals.volume
+    for key, scale in (("area", size**2), ("volume", volume), ("first", volume * size), ("second", volume * size**2)):
+        np.testing.assert_allclose(getattr(chunked, key), getattr(from_soup.integrals, key), rtol=0, atol=1e-13 * scale)
+    # against the independent per-face formulas of core.mesh
+    a, b, c = meshes.corner_rows(metres, faces)
+    doubled = meshes.doubled_area_vectors(a, b, c)
+    np.testing.assert_allclose(from_soup.vector_area, 0.5 * doubled.sum(axis=1), rtol=0, atol=1e-18)
+    np.testing.assert_allclose(from_soup.tetra_volumes / 6, meshes.face_signed_volumes(a, doubled, reference), rtol=1e-12)
+    p = mesh_mass_properties(metres, faces, DENSITY)
+    assert from_soup.integrals.volume == pytest.approx(p.volume, rel=1e-13)
+    assert from_soup.integrals.area == pytest.approx(p.area, rel=1e-13)
+
+
+def test_reversed_integrals_are_those_of_the_reversed_surface():
+    from meshtumble.core.triangles import face_integrals
+
+    tri = box_triangles((0.02, 0.03, 0.05)) + [0.1, 0.2, 0.3]
+    forward = face_integrals(tri, np.array([0.1, 0.2, 0.3])).integrals
+    backward = face_integrals(tri[:, ::-1], np.array([0.1, 0.2, 0.3])).integrals
+    reversed_ = forward.reversed()
+    assert reversed_.area == backward.area and reversed_.volume == pytest.approx(backward.volume, rel=1e-15)
+    np.testing.assert_allclose(reversed_.second, backward.second, rtol=0, atol=1e-14 * np.abs(backward.second).max())
