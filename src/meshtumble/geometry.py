@@ -15,6 +15,7 @@ Every refusal is a :class:`~meshtumble.errors.MeshtumbleError` with one line ``<
 from __future__ import annotations
 
 import dataclasses
+import mmap
 import os
 import re
 import tempfile
@@ -244,10 +245,7 @@ def read_stl(path: str | os.PathLike) -> np.ndarray:
             if size >= _STL_HEADER_BYTES:
                 count = int(np.frombuffer(head, dtype="<u4", count=1, offset=80)[0])
                 if _STL_HEADER_BYTES + STL_RECORD.itemsize * count == size:
-                    records = np.fromfile(stream, dtype=STL_RECORD, count=count)
-                    if len(records) != count:
-                        raise MeshtumbleError(f"{path}: truncated while reading")
-                    return np.add(records["corners"], np.float32(0.0))  # copy; -0.0 -> 0.0
+                    return _binary_stl_corners(path, stream, count)
             if head.lstrip()[:5].lower() == b"solid":
                 stream.seek(0)
                 return _parse_ascii_stl(path, stream.read())
@@ -260,6 +258,26 @@ def read_stl(path: str | os.PathLike) -> np.ndarray:
         f"{path}: not a valid STL: binary header announces {count} triangles "
         f"({expected} bytes) but the file has {size} bytes (truncated or garbage)"
     )
+
+
+def _binary_stl_corners(path: Path, stream, count: int) -> np.ndarray:
+    """The corners of ``count`` binary records, copied straight out of a read-only mapping.
+
+    Mapping the file instead of reading it into a 50-byte-record buffer saves that buffer (and
+    the page faults of filling it: in a fresh process the copy out of the page cache costs less
+    than a third of ``np.fromfile``).
+    """
+    mapping = mmap.mmap(stream.fileno(), 0, access=mmap.ACCESS_READ)
+    try:
+        try:
+            records = np.frombuffer(mapping, dtype=STL_RECORD, count=count, offset=_STL_HEADER_BYTES)
+        except ValueError:  # the file shrank since its size was taken
+            raise MeshtumbleError(f"{path}: truncated while reading") from None
+        corners = np.add(records["corners"], np.float32(0.0))  # a copy; -0.0 -> 0.0
+        del records
+    finally:
+        mapping.close()
+    return corners
 
 
 def _file_size(path: Path) -> int:
