@@ -8,6 +8,7 @@ article loop measured in the same run.
 from __future__ import annotations
 
 import operator
+import os
 import time
 
 import numpy as np
@@ -74,6 +75,7 @@ def timed(function, repeat=1):
 def main() -> None:
     n = int(round(END / DT))
     t = np.arange(1, n + 1) * DT  # the article's samples are taken after each step
+    print(f"machine: {os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.2f} at start")
     print(f"intermediate-axis T-handle, {END:g} s at {DT * 1e3:g} ms: {n} samples")
 
     article_s, (_, article_omega, _) = timed(lambda: rotation_sim(MOMENTS, OMEGA0, DT, END))
@@ -92,6 +94,14 @@ def main() -> None:
     for name, seconds, error in rows:
         note = "  (vs DOP853 rtol 2.5e-14)" if name == "exact" else "  (vs exact)"
         print(f"{name:<22}{seconds / n * 1e6:>12.3f}{article_s / seconds:>11.1f}×{error:>18.2e}{note}")
+    # The uniform-grid path (addition theorems between exact anchors) against the per-sample
+    # direct evaluation of the same formulas, on the same times.
+    solution = rigidbody.TorqueFreeSolution(MOMENTS, OMEGA0)
+    direct_s, (direct_omega, direct_q) = timed(lambda: solution.evaluate(t, method="direct"))
+    _, exact_q = rigidbody.exact_solution(MOMENTS, OMEGA0, t)
+    print(f"{'exact, direct path':<22}{direct_s / n * 1e6:>12.3f}{article_s / direct_s:>11.1f}×"
+          f"{np.abs(direct_omega - exact_omega).max():>18.2e}  (vs exact; max |Δq| "
+          f"{np.abs(direct_q - exact_q).max():.1e})")
     speedup = article_s / exact_s
     print(f"goal exact ≥ 20× faster than the article loop: {'met' if speedup >= 20 else 'MISSED'}"
           f" ({speedup:.0f}×)")
@@ -107,6 +117,7 @@ def main() -> None:
     many_s, _ = timed(lambda: rigidbody.exact_solution(MOMENTS, omega0, t_many))
     print(f"exact, 1e4 initial conditions x 1e3 samples: {many_s:.3f} s (goal < 2 s: "
           f"{'met' if many_s < 2 else 'MISSED'})")
+    print(f"load average {os.getloadavg()[0]:.2f} at the end")
 
 
 if __name__ == "__main__":

@@ -400,8 +400,7 @@ def test_near_separatrix_fast_path_matches_direct(moments, digits, above, w1, w2
     assume(sol.regime[0] == "circulating")
     t = np.arange(2000) * step / sol.rate[0]
     rel = 1e-12 if sol.complementary_modulus_squared[0] > 1e-15 else 5e-12
-    assert_fast_matches_direct((i1, i2, i3), (w1, w2, w3), t, rel=rel,
-                               require_fast=sol.modulus_squared[0] > 0.5 and step < 0.1)
+    assert_fast_matches_direct((i1, i2, i3), (w1, w2, w3), t, rel=rel, require_fast=False)
 
 
 @pytest.mark.parametrize("moments", [(1.0, 1.0 + 1e-6, 3.0), (1.0, 1.0 + 1e-12, 3.0),

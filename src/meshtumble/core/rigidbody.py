@@ -311,14 +311,19 @@ class TorqueFreeSolution:
         a2 = np.sqrt(p3 / (j2 * (j3 - j2)))
         a3 = np.sqrt(p1 / (j3 * (j3 - j1)))
         lam = np.sqrt((j3 - j2) * p1 / (j1 * j2 * j3))
-        # (rounding can put m a hair above 1 when k'² is tiny; ellipj would return NaN)
-        m = np.minimum((j2 - j1) * p3 / ((j3 - j2) * p1), 1.0)
+        m = (j2 - j1) * p3 / ((j3 - j2) * p1)
         mc = (j3 - j1) * gap / ((j3 - j2) * p1)
+        # Near the separatrix take m = 1 − k'² (to half an ulp) so that ellipj's quarter period
+        # is the K computed from k'²: the quotient above can land an ulp or two off, even above
+        # 1 (ellipj: NaN), which shifts sn's period when k'² is below ~1e-16.
+        m = np.minimum(np.where(mc < 0.5, 1.0 - mc, m), 1.0)
         # Initial amplitude φ0: cos φ0 = ω1/a1, sin φ0 = σ ω2/a2 (scaled to avoid 0/0).
         phi0 = np.arctan2(sigma * w2 * np.sqrt(j2 * (j3 - j2) * sigma),
                           w1 * np.sqrt(j1 * (j3 - j1) * sigma))
         s0, c0 = np.sin(phi0), np.cos(phi0)
         big_k = special.elliprf(0.0, mc, 1.0)
+        # elliprf overflows for subnormal k'²; there K = ln(4/k') to all digits
+        big_k = np.where(np.isinf(big_k) & (mc > 0), np.log(4.0) - 0.5 * np.log(mc), big_k)
         f_reduced = s0 * special.elliprf(c0 * c0, c0 * c0 + mc * s0 * s0, 1.0)
         u0 = np.where(c0 >= 0, f_reduced, np.copysign(2.0, s0) * big_k - f_reduced)
         cc = j3 * a3
@@ -700,6 +705,19 @@ def _evaluate_uniform(c: dict, t: np.ndarray, dt: float, half: int, omega_out, q
     np.matmul(x, c["q_matrix"], out=q_out)
 
 
+def _jacobi(r, m, mc, big_k):
+    """sn, cn, dn for ``|r| ≤ K``, with ellipj called at ``|argument| ≤ K/2`` only."""
+    far = np.abs(r) > 0.5 * big_k
+    w = np.where(far, big_k - np.abs(r), r)
+    s_w, c_w, _, _ = special.ellipj(w, m)
+    d_w = np.sqrt(c_w * c_w + mc * s_w * s_w)  # accurate where dn is small
+    k_c = np.sqrt(mc)
+    sn = np.where(far, np.copysign(c_w / d_w, r), s_w)
+    cn = np.where(far, k_c * s_w / d_w, c_w)
+    dn = np.where(far, k_c / d_w, d_w)
+    return sn, cn, dn
+
+
 def _circulating_state(c: dict, t):
     """sn, cn, dn of ``u = λt + u0`` and the twist integral ``α·G(u)``, directly (any t)."""
     turns = np.rint((c["lam"] * t + c["u0"]) / (2 * c["K"]))
@@ -707,14 +725,7 @@ def _circulating_state(c: dict, t):
     # ellipj loses digits towards u = K as k → 1 (~3e-13 at k'² = 1e-8, 1e-11 at 1e-12), but
     # not below K/2: beyond it use w = K − |r| (exact) and sn = cd w, cn = k' sd w, dn = k' nd w,
     # which also gives cn and dn to full relative accuracy where they are small.
-    far = np.abs(r) > 0.5 * c["K"]
-    w = np.where(far, c["K"] - np.abs(r), r)
-    s_w, c_w, _, _ = special.ellipj(w, c["m"])
-    d_w = np.sqrt(c_w * c_w + c["mc"] * s_w * s_w)  # accurate where dn is small
-    k_c = np.sqrt(c["mc"])
-    sn = np.where(far, np.copysign(c_w / d_w, r), s_w)
-    cn = np.where(far, k_c * s_w / d_w, c_w)
-    dn = np.where(far, k_c / d_w, d_w)
+    sn, cn, dn = _jacobi(r, c["m"], c["mc"], c["K"])
     g = turns * c["G_period"] + _twist_integral(c, r, sn, cn, dn)
     parity = 1.0 - 2.0 * np.mod(turns, 2.0)  # sn, cn change sign every 2K
     return parity * sn, parity * cn, dn, g
@@ -743,17 +754,17 @@ def _twist_integral(c: dict, r, sn, cn, dn):
 
         third_kind = np.array(np.broadcast_to(third_kind, shape))
         third_kind[pick] = 3 * _third_kind_by_doubling(take(r), take(c["m"]), take(c["mc"]),
-                                                       take(ratio))
+                                                       take(ratio), take(c["K"]))
     return ell * amplitude_part - cc * r + (ell * ell / (3 * cc)) * third_kind
 
 
 #: R_J(cn², dn², 1, p) is used directly where dn² ≥ this (dn(u) ≥ sech u: any |u| ≤ 2.18)…
 _RJ_SAFE_DN2 = 0.05
-#: …or where k'² ≥ this (elliprj is then accurate to ~1e-15 whatever the amplitude)
-_RJ_SAFE_MC = 2e-3
+#: …or where k'² ≥ this (elliprj is then accurate to ~1e-14 whatever the amplitude)
+_RJ_SAFE_MC = 5e-4
 
 
-def _third_kind_by_doubling(r, m, mc, rho):
+def _third_kind_by_doubling(r, m, mc, rho, big_k):
     """``P(r) = ∫₀^r ρ sn²/(1 + ρ sn²) du`` (1-D arrays), halving r until ``|r|/2^j ≤ 2``.
 
     ``P`` there comes from ``R_J`` at well-separated arguments (dn² ≥ sech² 2), then the
@@ -774,8 +785,8 @@ def _third_kind_by_doubling(r, m, mc, rho):
         act = level > 0
         level[act] -= 1
         s_half = s[act]
-        s2, c2, d2, _ = special.ellipj(np.ldexp(r[act], -level[act].astype(int)), m[act])
-        d2 = np.sqrt(c2 * c2 + mc[act] * s2 * s2)
+        s2, c2, d2 = _jacobi(np.ldexp(r[act], -level[act].astype(int)), m[act], mc[act],
+                             big_k[act])
         rho_a = rho[act]
         p[act] = 2 * p[act] + kappa[act] * np.arctan2(
             q_scale[act] * s_half * s_half * s2,
