@@ -743,8 +743,8 @@ def _twist_integral(c: dict, r, sn, cn, dn):
     third_kind = ratio * special.elliprj(cn * cn, dn * dn, 1.0, 1.0 + ratio * sn * sn)
     third_kind = sn ** 3 * third_kind  # 3·P(r)
     # scipy's elliprj loses digits when two arguments are small (cn², dn² → 0 near r = ±K close
-    # to the separatrix: ~1e-13 relative at k'² = 1e-5, 1e-9 at 1e-8); redo those by doubling.
-    fix = (dn * dn < _RJ_SAFE_DN2) & (c["mc"] < _RJ_SAFE_MC) & (ratio > 0) & np.isfinite(r)
+    # to the separatrix: P off by ~1e-12 at k'² = 1e-5, 1e-9 at 1e-8); redo those by doubling.
+    fix = (dn * dn < _RJ_SAFE_DN2) & (ratio > 0) & np.isfinite(r)
     if np.any(fix):
         shape = np.broadcast_shapes(np.shape(r), np.shape(ratio))
         pick = np.broadcast_to(fix, shape)
@@ -758,16 +758,15 @@ def _twist_integral(c: dict, r, sn, cn, dn):
     return ell * amplitude_part - cc * r + (ell * ell / (3 * cc)) * third_kind
 
 
-#: R_J(cn², dn², 1, p) is used directly where dn² ≥ this (dn(u) ≥ sech u: any |u| ≤ 2.18)…
-_RJ_SAFE_DN2 = 0.05
-#: …or where k'² ≥ this (elliprj is then accurate to ~1e-14 whatever the amplitude)
-_RJ_SAFE_MC = 5e-4
+#: R_J(cn², dn², 1, p) is used directly where dn² ≥ this (P then good to ~2e-14 for any k';
+#: dn ≥ k', so only orbits with k'² below it ever take the doubling route)
+_RJ_SAFE_DN2 = 5e-3
 
 
 def _third_kind_by_doubling(r, m, mc, rho, big_k):
     """``P(r) = ∫₀^r ρ sn²/(1 + ρ sn²) du`` (1-D arrays), halving r until ``|r|/2^j ≤ 2``.
 
-    ``P`` there comes from ``R_J`` at well-separated arguments (dn² ≥ sech² 2), then the
+    ``P`` there comes from ``R_J`` at arguments ≥ sech² 2 = 0.07, then the
     duplication case of the third-kind addition theorem (:func:`_evaluate_uniform`)::
 
         P(2u) = 2 P(u) + (√ρ/R) atan2(√ρ R sn²u sn 2u, 1 + ρ sn²2u − ρ sn²u cn 2u dn 2u),
