@@ -341,6 +341,14 @@ class TorqueFreeSolution:
             tau=np.where(has_twist, tau, 0.0), j1=j1, j2=j2, j3=j3,
         )
         constants["half_period"] = 2 * big_k / lam
+        # P(K) (see _twist_integral), by doubling where R_J would lose digits
+        ratio = constants["beta_over_alpha"]
+        p_k = ratio / 3 * special.elliprj(0.0, mc, 1.0, 1.0 + ratio)
+        fix = (mc < _RJ_SAFE_DN2) & (ratio > 0) & np.isfinite(big_k)
+        if np.any(fix):
+            p_k[fix] = _third_kind_by_doubling(big_k[fix], m[fix], mc[fix], ratio[fix],
+                                               big_k[fix])
+        constants["P_K"] = p_k
         # G over one period of dn, 2·G(K): sn = 1, cn = 0, dn = k'.
         constants["G_period"] = 2 * _twist_integral(
             constants, big_k, np.ones_like(big_k), np.zeros_like(big_k), np.sqrt(mc))
@@ -753,14 +761,47 @@ def _twist_integral(c: dict, r, sn, cn, dn):
             return np.broadcast_to(x, shape)[pick]
 
         third_kind = np.array(np.broadcast_to(third_kind, shape))
-        third_kind[pick] = 3 * _third_kind_by_doubling(take(r), take(c["m"]), take(c["mc"]),
-                                                       take(ratio), take(c["K"]))
+        third_kind[pick] = 3 * _third_kind_accurate(take(r), take(c["m"]), take(c["mc"]),
+                                                    take(ratio), take(c["K"]), take(c["P_K"]))
     return ell * amplitude_part - cc * r + (ell * ell / (3 * cc)) * third_kind
 
 
 #: R_J(cn², dn², 1, p) is used directly where dn² ≥ this (P then good to ~2e-14 for any k';
 #: dn ≥ k', so only orbits with k'² below it ever take the doubling route)
 _RJ_SAFE_DN2 = 5e-3
+
+
+def _third_kind_accurate(r, m, mc, rho, big_k, p_k):
+    """``P(r)`` (1-D arrays, ``|r| ≤ K``) where ``R_J`` at ``r`` itself would lose digits.
+
+    Beyond K/2, reflect: the addition theorem at ``u = K`` (sn = 1, cn = 0, dn = k') gives
+    ``P(K − w) = P(K) − P(w) − (√ρ/R) atan(√ρ R sn w cd w / (1 + ρ))`` (its second argument is
+    1 + ρ > 0), with ``w = K − |r| ≤ K/2`` where dn² ≥ k'; below that, or where dn²(w) is still
+    small, double (:func:`_third_kind_by_doubling`).
+    """
+    p = np.empty_like(r)
+    far = np.abs(r) > 0.5 * big_k
+    w = np.where(far, big_k - np.abs(r), np.abs(r))
+    s_w, c_w, d_w = _jacobi(w, m, mc, big_k)
+    easy = far & (d_w * d_w >= _RJ_SAFE_DN2)
+    hard = ~easy
+    rho_e = rho[easy]
+    s_e, c_e, d_e = s_w[easy], c_w[easy], d_w[easy]
+    p_w = rho_e / 3 * s_e ** 3 * special.elliprj(c_e * c_e, d_e * d_e, 1.0,
+                                                 1.0 + rho_e * s_e * s_e)
+    big_r = np.sqrt((m[easy] + rho_e) * (1 + rho_e))
+    p[easy] = p_k[easy] - p_w - np.sqrt(rho_e) / big_r * np.arctan(
+        np.sqrt(rho_e) * big_r * s_e * c_e / (d_e * (1 + rho_e)))
+    if np.any(hard):
+        sub = np.flatnonzero(hard & far)
+        p[sub] = p_k[sub] - _third_kind_by_doubling(w[sub], m[sub], mc[sub], rho[sub],
+                                                    big_k[sub]) - np.sqrt(rho[sub]) / np.sqrt(
+            (m[sub] + rho[sub]) * (1 + rho[sub])) * np.arctan(
+            np.sqrt(rho[sub]) * np.sqrt((m[sub] + rho[sub]) * (1 + rho[sub])) * s_w[sub]
+            * c_w[sub] / (d_w[sub] * (1 + rho[sub])))
+        sub = np.flatnonzero(~far)
+        p[sub] = _third_kind_by_doubling(w[sub], m[sub], mc[sub], rho[sub], big_k[sub])
+    return np.copysign(p, r)
 
 
 def _third_kind_by_doubling(r, m, mc, rho, big_k):
@@ -774,7 +815,8 @@ def _third_kind_by_doubling(r, m, mc, rho, big_k):
     whose second argument is ≥ 1 for |u| ≤ K (principal branch). The error doubles per level
     (≤ 8 levels even for k'² ~ 1e-300).
     """
-    level = np.clip(np.ceil(np.log2(np.abs(r) / 2.0)), 1.0, 1100.0)  # finite r only
+    with np.errstate(divide="ignore"):  # r = 0: one level, harmlessly
+        level = np.clip(np.ceil(np.log2(np.abs(r) / 2.0)), 1.0, 1100.0)  # finite r only
     big_r = np.sqrt((m + rho) * (1 + rho))
     kappa, q_scale = np.sqrt(rho) / big_r, np.sqrt(rho) * big_r
     s, c, d, _ = special.ellipj(np.ldexp(r, -level.astype(int)), m)
