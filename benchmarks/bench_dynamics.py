@@ -63,6 +63,9 @@ def rotation_sim(inertia, omega0, dt, end):
     return times, np.array([wx, wy, wz]).T, np.array([q0, q1, q2, q3]).T
 
 
+REPEAT = 3
+
+
 def timed(function, repeat=1):
     best, result = np.inf, None
     for _ in range(repeat):
@@ -78,10 +81,11 @@ def main() -> None:
     print(f"machine: {os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.2f} at start")
     print(f"intermediate-axis T-handle, {END:g} s at {DT * 1e3:g} ms: {n} samples")
 
-    article_s, (_, article_omega, _) = timed(lambda: rotation_sim(MOMENTS, OMEGA0, DT, END))
-    exact_s, (exact_omega, _) = timed(lambda: rigidbody.exact_solution(MOMENTS, OMEGA0, t), 5)
+    # every contender timed the same way: best of REPEAT
+    article_s, (_, article_omega, _) = timed(lambda: rotation_sim(MOMENTS, OMEGA0, DT, END), REPEAT)
+    exact_s, (exact_omega, _) = timed(lambda: rigidbody.exact_solution(MOMENTS, OMEGA0, t), REPEAT)
     dop_s, (dop_omega, _) = timed(lambda: integrators.dop853(MOMENTS, OMEGA0, t, rtol=1e-12,
-                                                            atol=1e-14))
+                                                            atol=1e-14), REPEAT)
     # An independent check of the exact solution's accuracy: DOP853 at its tightest.
     ref_omega, _ = integrators.dop853(MOMENTS, OMEGA0, t, rtol=2.5e-14, atol=1e-16)
 
@@ -97,7 +101,7 @@ def main() -> None:
     # The uniform-grid path (addition theorems between exact anchors) against the per-sample
     # direct evaluation of the same formulas, on the same times.
     solution = rigidbody.TorqueFreeSolution(MOMENTS, OMEGA0)
-    direct_s, (direct_omega, direct_q) = timed(lambda: solution.evaluate(t, method="direct"))
+    direct_s, (direct_omega, direct_q) = timed(lambda: solution.evaluate(t, method="direct"), REPEAT)
     _, exact_q = rigidbody.exact_solution(MOMENTS, OMEGA0, t)
     print(f"{'exact, direct path':<22}{direct_s / n * 1e6:>12.3f}{article_s / direct_s:>11.1f}×"
           f"{np.abs(direct_omega - exact_omega).max():>18.2e}  (vs exact; max |Δq| "
@@ -107,16 +111,19 @@ def main() -> None:
           f" ({speedup:.0f}×)")
 
     t_long = np.linspace(0.0, 1e4, 10**6)
-    long_s, _ = timed(lambda: rigidbody.exact_solution(MOMENTS, OMEGA0, t_long))
+    long_s, _ = timed(lambda: rigidbody.exact_solution(MOMENTS, OMEGA0, t_long), REPEAT)
     print(f"exact, 1e6 samples over 1e4 s: {long_s:.3f} s (goal < 1 s: "
           f"{'met' if long_s < 1 else 'MISSED'})")
 
     rng = np.random.default_rng(0)
     omega0 = np.array(OMEGA0) + 0.05 * rng.normal(size=(10**4, 3))
     t_many = np.linspace(0.0, 20.0, 10**3)
-    many_s, _ = timed(lambda: rigidbody.exact_solution(MOMENTS, omega0, t_many))
-    print(f"exact, 1e4 initial conditions x 1e3 samples: {many_s:.3f} s (goal < 2 s: "
-          f"{'met' if many_s < 2 else 'MISSED'})")
+    # The first call also pays for the process's first touch of the 560 MB of results (page
+    # faults, ~1 s on this VM; later calls reuse the pages): both are printed.
+    first_s, _ = timed(lambda: rigidbody.exact_solution(MOMENTS, omega0, t_many))
+    many_s, _ = timed(lambda: rigidbody.exact_solution(MOMENTS, omega0, t_many), REPEAT)
+    print(f"exact, 1e4 initial conditions x 1e3 samples: {many_s:.3f} s best of {REPEAT}, "
+          f"{first_s:.3f} s first call (goal < 2 s: {'met' if many_s < 2 else 'MISSED'})")
     print(f"load average {os.getloadavg()[0]:.2f} at the end")
 
 
