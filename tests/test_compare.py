@@ -70,7 +70,7 @@ def test_positive_products_flip_the_sign(tmp_path):
     result = analyze(load_part(stl, units="m"), find_material("water"))
     ixy = result.properties.inertia_origin[0, 1]
     assert ixy < 0
-    text = f'[units]\nlength = "m"\ninertia = "kg-m2"\nproducts = "{{}}"\n[global_inertia]\nIxy = "{{:.6e}}"\n'
+    text = '[units]\nlength = "m"\ninertia = "kg-m2"\nproducts = "{}"\n[global_inertia]\nIxy = "{:.6e}"\n'
     positive = compare(result, write(tmp_path, text.format("positive", -ixy)))
     tensor = compare(result, write(tmp_path, text.format("tensor", ixy)))
     assert positive[0].agrees and tensor[0].agrees

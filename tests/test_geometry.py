@@ -16,7 +16,7 @@ import trimesh
 from meshtumble import geometry
 from meshtumble.core import triangles
 from meshtumble.errors import MeshtumbleError
-from meshtumble.geometry import Part, build_t_handle, load_part, read_stl, write_stl
+from meshtumble.geometry import Part, build_t_handle, load_part, write_stl
 
 REPO = Path(__file__).resolve().parents[1]
 COMMITTED_STL = REPO / "shapes" / "t_handle.stl"

@@ -18,7 +18,6 @@ import dataclasses
 import mmap
 import os
 import re
-import tempfile
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -29,6 +28,7 @@ import numpy as np
 from .core import mesh
 from .core.triangles import SurfaceIntegrals, face_integrals
 from .errors import MeshtumbleError
+from .outputs import atomic_output
 from .units import LENGTH_M, length_scale
 
 #: segments around each cylinder of the built-in T-handle: every central moment of inertia is
@@ -450,13 +450,12 @@ def write_stl(path: str | os.PathLike, part: Part, *, overwrite: bool = False) -
     STL carries no unit, so coordinates are written in the part's own unit (mm for the
     built-in T-handle), which is what CAD tools assume and what ``load_part(path,
     units=part.units)`` reads back. The header names the unit. Written to a temporary file in
-    the same directory, then moved into place; an existing file is refused unless ``overwrite``.
+    the same directory, then moved into place (:func:`meshtumble.outputs.atomic_output`); an
+    existing file is refused unless ``overwrite``.
     """
     path = Path(path)
-    if path.exists() and not overwrite:
-        raise MeshtumbleError(f"{path}: exists (pass overwrite to replace it)")
-    if path.is_dir():
-        raise MeshtumbleError(f"{path}: is a directory")
+    if path.exists() and not overwrite:  # refuse before any work
+        raise MeshtumbleError(f"{path}: already exists (pass overwrite to replace it)")
     triangles = part.triangles / LENGTH_M[part.units]
     records = np.zeros(len(triangles), dtype=STL_RECORD)
     records["corners"] = triangles
@@ -465,27 +464,8 @@ def write_stl(path: str | os.PathLike, part: Part, *, overwrite: bool = False) -
     records["normal"] = np.divide(normals, lengths, out=np.zeros_like(normals), where=lengths > 0)
     header = f"meshtumble {part.name} units={part.units}".encode("ascii", "replace")[:80]
     header = header.ljust(80, b" ") + np.uint32(len(records)).astype("<u4").tobytes()
-
-    directory = path.parent if str(path.parent) else Path(".")
-    try:
-        descriptor, temporary = tempfile.mkstemp(prefix=f".{path.name}.", dir=directory)
-    except OSError as exc:
-        raise MeshtumbleError(f"{path}: cannot write: {exc.strerror or exc}") from None
-    try:
-        with os.fdopen(descriptor, "wb") as stream:
+    with atomic_output(path, overwrite=overwrite) as temporary:
+        with open(temporary, "wb") as stream:
             stream.write(header)
             records.tofile(stream)
-        os.chmod(temporary, 0o644)
-        if overwrite:
-            os.replace(temporary, path)
-        else:
-            os.link(temporary, path)  # fails if path appeared meanwhile: never clobbers
-            os.unlink(temporary)
-    except FileExistsError:
-        os.unlink(temporary)
-        raise MeshtumbleError(f"{path}: exists (pass overwrite to replace it)") from None
-    except OSError as exc:
-        if os.path.exists(temporary):
-            os.unlink(temporary)
-        raise MeshtumbleError(f"{path}: cannot write: {exc.strerror or exc}") from None
     return path

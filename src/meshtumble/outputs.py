@@ -10,9 +10,11 @@ from __future__ import annotations
 import json
 import math
 import os
+import secrets
 import shutil
 import tempfile
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
 from datetime import datetime
 from pathlib import Path
 
@@ -78,6 +80,51 @@ def publish(tmp: Path, out: Path, name: str) -> Path:
         os.replace(tmp, final)
         return final
     raise MeshtumbleError(f"{out}: too many run folders named {name}")
+
+
+@contextmanager
+def atomic_output(path: str | os.PathLike[str], *, overwrite: bool = False) -> Iterator[Path]:
+    """Yield a temporary path next to ``path``; publish it as ``path`` if the block succeeds.
+
+    The temporary file keeps the suffix of ``path`` (tools such as ffmpeg choose the format
+    from it). Publishing uses a hard link, so an existing ``path`` is never replaced, even
+    if it appears while the block runs — unless ``overwrite``, which replaces it atomically.
+    On error the temporary file is removed.
+
+    Raises
+    ------
+    MeshtumbleError
+        If ``path`` exists already, its folder does not exist, or the block left no file.
+    """
+    final = Path(path)
+    if final.is_dir():
+        raise MeshtumbleError(f"{final}: is a directory")
+    if final.exists() and not overwrite:
+        raise MeshtumbleError(f"{final}: already exists (refusing to overwrite)")
+    if not final.parent.is_dir():
+        raise MeshtumbleError(f"{final}: folder {final.parent} does not exist")
+    tmp = final.with_name(f".{final.name}.{secrets.token_hex(4)}.part{final.suffix}")
+    try:  # O_EXCL: ours alone; mode 0o666 & umask, like any file the user creates
+        os.close(os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
+    except OSError as exc:
+        raise MeshtumbleError(f"{final}: cannot write in {final.parent} ({exc.strerror})") from None
+    try:
+        yield tmp
+        if not tmp.is_file() or tmp.stat().st_size == 0:
+            raise MeshtumbleError(f"{final}: nothing was written")
+        if overwrite:
+            os.replace(tmp, final)
+            return
+        try:
+            os.link(tmp, final)
+        except FileExistsError:
+            raise MeshtumbleError(f"{final}: already exists (refusing to overwrite)") from None
+        except OSError:  # a file system without hard links: check, then rename
+            if final.exists():
+                raise MeshtumbleError(f"{final}: already exists (refusing to overwrite)") from None
+            os.replace(tmp, final)
+    finally:
+        tmp.unlink(missing_ok=True)
 
 
 def _toml_value(value) -> str:

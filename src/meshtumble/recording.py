@@ -30,7 +30,6 @@ from __future__ import annotations
 
 import os
 import re
-import secrets
 import threading
 from collections.abc import Iterable, Iterator, Mapping
 from contextlib import contextmanager
@@ -41,6 +40,7 @@ from typing import Any
 import numpy as np
 
 from .errors import MeshtumbleError
+from .outputs import atomic_output
 
 APPLICATION_ID = "meshtumble"
 TIMELINE = "sim_time"
@@ -59,50 +59,6 @@ _E_COLOR = (240, 150, 40)
 _POLHODE_COLOR = (200, 90, 220)
 
 _env_lock = threading.Lock()
-
-
-# --------------------------------------------------------------------------------------------
-# Atomic output (shared with meshtumble.video)
-# --------------------------------------------------------------------------------------------
-
-
-@contextmanager
-def atomic_output(path: str | os.PathLike[str]) -> Iterator[Path]:
-    """Yield a temporary path next to ``path``; publish it as ``path`` if the block succeeds.
-
-    The temporary file keeps the suffix of ``path`` (tools such as ffmpeg choose the format
-    from it). Publishing uses a hard link, so an existing ``path`` is never replaced, even
-    if it appears while the block runs. On error the temporary file is removed.
-
-    Raises
-    ------
-    MeshtumbleError
-        If ``path`` exists already, its folder does not exist, or the block left no file.
-    """
-    final = Path(path)
-    if final.exists():
-        raise MeshtumbleError(f"{final}: already exists (refusing to overwrite)")
-    if not final.parent.is_dir():
-        raise MeshtumbleError(f"{final}: folder {final.parent} does not exist")
-    tmp = final.with_name(f".{final.name}.{secrets.token_hex(4)}.part{final.suffix}")
-    try:  # O_EXCL: ours alone; mode 0o666 & umask, like any file the user creates
-        os.close(os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
-    except OSError as exc:
-        raise MeshtumbleError(f"{final}: cannot write in {final.parent} ({exc.strerror})") from None
-    try:
-        yield tmp
-        if not tmp.is_file() or tmp.stat().st_size == 0:
-            raise MeshtumbleError(f"{final}: nothing was written")
-        try:
-            os.link(tmp, final)
-        except FileExistsError:
-            raise MeshtumbleError(f"{final}: already exists (refusing to overwrite)") from None
-        except OSError:  # a file system without hard links: check, then rename
-            if final.exists():
-                raise MeshtumbleError(f"{final}: already exists (refusing to overwrite)") from None
-            os.replace(tmp, final)
-    finally:
-        tmp.unlink(missing_ok=True)
 
 
 # --------------------------------------------------------------------------------------------

@@ -58,7 +58,7 @@ def analysis_report(analysis: Analysis, report_units: str = "kg-cm2", products: 
         "  " + "   ".join(f"I{k} {_num(m / inertia_scale)}" for k, m in enumerate(p.inventor_moments, 1)),
         "  Rotation to Principal  " + "   ".join(f"{a} {_num(d, 4, scale=1e3)} deg" for a, d in zip(("Rx", "Ry", "Rz"), p.rotation_to_principal_deg)),
         "  (I1, I2, I3: principal axes nearest part x, y, z; R = Rz·Ry·Rx about the fixed part axes)",
-        f"  Ascending        " + "   ".join(_num(m / inertia_scale) for m in p.principal_moments)
+        "  Ascending        " + "   ".join(_num(m / inertia_scale) for m in p.principal_moments)
         + f" {iu};  radii of gyration " + "   ".join(_num(k / to_len, 5) for k in p.radii_of_gyration) + f" {length}",
     ]
     for title, tensor in (("Center of Gravity", p.inertia_centroid), ("Global (part origin)", p.inertia_origin)):

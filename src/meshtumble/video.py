@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .recording import atomic_output
+from .outputs import atomic_output
 
 #: light direction in the world frame (towards the light), for Lambert shading
 LIGHT_DIR = np.array([0.4, -0.5, 0.77])
