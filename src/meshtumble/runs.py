@@ -114,8 +114,11 @@ def run_config(analysis: Analysis, options: RunOptions, omega0: np.ndarray) -> d
 
 
 def write_run(out: str | os.PathLike, analysis: Analysis, options: RunOptions, sim, *,
-              wall_s: float, record: bool = True, video: bool = False, plot_format: str = "png") -> Path:
-    """Write the run folder; returns its final path. Nothing is left behind on failure."""
+              wall_s: float, record: bool = True, video: bool = False,
+              plot_format: str = "png") -> tuple[Path, dict]:
+    """Write the run folder; returns its final path and the summary written in it.
+
+    Nothing is left behind on failure."""
     summary = {**sim.summary(), "dt_s": options.dt, "wall_s": wall_s}
     t = sim.t_s
     with RunFolder(out, run_folder_name(analysis.part.name, options.label)) as run:
@@ -138,7 +141,7 @@ def write_run(out: str | os.PathLike, analysis: Analysis, options: RunOptions, s
 
             render_video(d / "tumble.mp4", **video_arrays(analysis, sim))
         write_text(d / "summary.json", json.dumps(summary, indent=2) + "\n")
-    return run.path
+    return run.path, summary
 
 
 def body_mesh(analysis: Analysis) -> tuple[np.ndarray, np.ndarray]:

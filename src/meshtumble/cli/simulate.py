@@ -123,8 +123,7 @@ def run(args: argparse.Namespace) -> int:
     check_writable_dir(args.out)
     analysis = load_analysis(args)
     sim, wall = timed(simulate_part, analysis, options, progress=progress_bar())
-    path = write_run(args.out, analysis, options, sim, wall_s=wall, record=not args.no_record,
-                     video=args.video, plot_format=args.plot_format)
-    summary = json.loads((path / "summary.json").read_text())
+    path, summary = write_run(args.out, analysis, options, sim, wall_s=wall, record=not args.no_record,
+                              video=args.video, plot_format=args.plot_format)
     print(json.dumps(summary, indent=2) if args.json else human_summary(path, summary))
     return 0

@@ -53,9 +53,9 @@ def run(args: argparse.Namespace) -> int:
     runs = {}
     for axis, opts in options.items():
         sim, wall = timed(simulate_part, analysis, opts)
-        path = write_run(out, analysis, opts, sim, wall_s=wall, record=not args.no_record,
-                         video=args.video, plot_format=args.plot_format)
-        runs[axis] = (sim, path, json.loads((path / "summary.json").read_text()))
+        path, summary = write_run(out, analysis, opts, sim, wall_s=wall, record=not args.no_record,
+                                  video=args.video, plot_format=args.plot_format)
+        runs[axis] = (sim, path, summary)
 
     combined = None
     if not args.no_record:
