@@ -1,0 +1,28 @@
+"""``meshtumble shape``: the built-in T-handle as STL, equal to the committed shapes/t_handle.stl."""
+
+from pathlib import Path
+
+import numpy as np
+
+from meshtumble.cli import main
+from meshtumble.geometry import load_part
+
+COMMITTED = Path(__file__).resolve().parents[2] / "shapes" / "t_handle.stl"
+
+
+def test_shape_writes_the_committed_t_handle_and_never_overwrites(capsys, tmp_path):
+    out = tmp_path / "t.stl"
+    assert main(["shape", "t-handle", "--out", str(out)]) == 0
+    assert "lengths in mm" in capsys.readouterr().out
+    assert out.read_bytes() == COMMITTED.read_bytes()
+    assert main(["shape", "t-handle", "--out", str(out)]) == 2
+    assert "already exists" in capsys.readouterr().err
+
+
+def test_shape_in_inches_reads_back_the_same_part(capsys, tmp_path):
+    out = tmp_path / "t_in.stl"
+    assert main(["shape", "t-handle", "--out", str(out), "--units", "in", "--segments", "64"]) == 0
+    capsys.readouterr()
+    inches = load_part(out, units="in")
+    reference = load_part("t-handle", segments=64)
+    np.testing.assert_allclose(np.ptp(inches.vertices, axis=0), np.ptp(reference.vertices, axis=0), rtol=1e-6)
