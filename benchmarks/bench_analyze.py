@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import subprocess
 import sys
 import tempfile
@@ -121,8 +122,9 @@ def main() -> None:
               f"best of {args.repeat}, each in a fresh process")
         results = {name: run(name, path, args.repeat) for name in WORKERS}
     for name, r in results.items():
+        volume = "" if math.isnan(r["volume"]) else f"   volume {r['volume']:.9g} m³"
         print(f"  {name:10s} {r['seconds']:7.3f} s   peak RSS {r['peak_mb']:7.0f} MB "
-              f"(at start {r['baseline_mb']:.0f} MB)   volume {r['volume']:.9g} m³")
+              f"(at start {r['baseline_mb']:.0f} MB){volume}")
     ratio = results["trimesh"]["seconds"] / results["meshtumble"]["seconds"]
     memory = results["meshtumble"]["peak_mb"] / results["trimesh"]["peak_mb"]
     floor = results["meshtumble"]["seconds"] / results["floor"]["seconds"]
