@@ -244,10 +244,12 @@ def test_combined_recording_places_runs_side_by_side(tmp_path):
         np.testing.assert_array_equal(q, run["q_wxyz"][:, [1, 2, 3, 0]].astype(np.float32))
         offsets.append(read_static(path, f"/world/{name}", "Transform3D:translation")[0])
         read_column(path, f"/plots/{name}/errors", "Scalars:scalars")
+        assert list(read_static(path, f"/world/{name}/label", "Points3D:labels")) == [name]
     gaps = np.diff(np.array(offsets)[:, 0])
     assert np.all(gaps > 0.1)  # farther apart than the 0.1 m parts
     classes = blueprint_view_classes(path)
-    assert classes.count("3D") == 1 and classes.count("TimeSeries") == 3 * 4
+    # side by side each run shows ω and its relative errors (energy and |L| are read off those)
+    assert classes.count("3D") == 1 and classes.count("TimeSeries") == 3 * 2
     validate_recording(path)
 
 

@@ -232,7 +232,7 @@ def write_recording(
         color=color,
     ).checked()
 
-    views = _RunViews.under("world", "plots", run.name)
+    views = _RunViews.under("world", "plots", run)
 
     def log(rec) -> None:
         _log_world(rec, axis_length=1.5 * _part_radius(run.vertices))
@@ -284,7 +284,7 @@ def write_combined_recording(
     spacing = 3.0 * max(radii)
     offsets = (np.arange(len(checked)) - (len(checked) - 1) / 2) * spacing
 
-    views = [_RunViews.under(f"world/{k}", f"plots/{k}", r.name) for r, k in zip(checked, keys)]
+    views = [_RunViews.under(f"world/{k}", f"plots/{k}", r) for r, k in zip(checked, keys)]
 
     def log(rec) -> None:
         _log_world(rec, axis_length=1.5 * max(radii))
@@ -347,7 +347,7 @@ def _write(path, *, recording_id: str, recording_name: str, blueprint, log) -> P
 
 @dataclass(frozen=True)
 class _RunViews:
-    """Entity paths of one logged run, for the blueprint."""
+    """Entity paths of one logged run, and the plot ranges of its conserved quantities."""
 
     label: str
     world: str
@@ -355,16 +355,22 @@ class _RunViews:
     energy: str
     momentum: str
     errors: str
+    energy_top: float
+    momentum_top: float
 
     @classmethod
-    def under(cls, world: str, plots: str, label: str) -> _RunViews:
+    def under(cls, world: str, plots: str, run: TumbleRun) -> _RunViews:
+        # A conserved quantity plotted on an automatic axis collapses onto a meaningless band
+        # (Rerun shows ±1 around a constant); from 0 to 1.5× its peak it is a visibly flat line.
         return cls(
-            label=label,
+            label=run.name,
             world=world,
             omega=f"{world}/body",
             energy=f"{plots}/energy",
             momentum=f"{plots}/momentum",
             errors=f"{plots}/errors",
+            energy_top=1.5 * float(np.max(np.abs(run.energy))) or 1.0,
+            momentum_top=1.5 * float(np.max(np.abs(run.momentum))) or 1.0,
         )
 
 
@@ -376,7 +382,11 @@ def _log_world(rec, *, axis_length: float) -> None:
 
 
 def _log_run(rec, run: TumbleRun, views: _RunViews, *, offset) -> None:
-    """Log one checked run at the paths of ``views``; ``offset`` (m) shifts it in space."""
+    """Log one checked run at the paths of ``views``; ``offset`` (m) shifts it in space.
+
+    A shifted run (one of several side by side) is named by a label above it, and its
+    principal axes are unlabelled to keep the view legible.
+    """
     import rerun as rr
 
     radius = _part_radius(run.vertices)
@@ -385,6 +395,8 @@ def _log_run(rec, run: TumbleRun, views: _RunViews, *, offset) -> None:
 
     if offset is not None:
         rec.log(world, rr.Transform3D(translation=offset), static=True)
+        rec.log(f"{world}/label", rr.Points3D([[0.0, 0.0, 1.8 * radius]], labels=[run.name],
+                                              radii=0.0, show_labels=True), static=True)
 
     # Static, in the body frame.
     rec.log(f"{body}/mesh", _mesh(rr, run.vertices, run.faces, run.color), static=True)
@@ -394,7 +406,7 @@ def _log_run(rec, run: TumbleRun, views: _RunViews, *, offset) -> None:
         rr.Arrows3D(
             vectors=(1.25 * radius * run.principal_axes).astype(np.float32),
             colors=_AXIS_COLORS[ranks],
-            labels=[
+            labels=None if offset is not None else [
                 f"{_AXIS_NAMES[rank]}: {moment:.4g} kg·m²"
                 for rank, moment in zip(ranks, run.principal_moments)
             ],
@@ -504,13 +516,17 @@ def _blueprint(spatial_origin: str, runs: list[_RunViews]):
 
     def plot_column(views: _RunViews):
         suffix = f" — {views.label}" if len(runs) > 1 else ""
+        omega = rrb.TimeSeriesView(origin=views.omega, contents="$origin", name=f"ω body (rad/s){suffix}")
+        errors = rrb.TimeSeriesView(origin=views.errors, name=f"relative errors{suffix}")
+        if len(runs) > 1:  # side by side, the conserved quantities are read off their errors
+            return rrb.Vertical(omega, errors, name=views.label)
         return rrb.Vertical(
-            rrb.TimeSeriesView(
-                origin=views.omega, contents="$origin", name=f"ω body (rad/s){suffix}"
-            ),
-            rrb.TimeSeriesView(origin=views.energy, name=f"kinetic energy (J){suffix}"),
-            rrb.TimeSeriesView(origin=views.momentum, name=f"|L| (kg·m²/s){suffix}"),
-            rrb.TimeSeriesView(origin=views.errors, name=f"relative errors{suffix}"),
+            omega,
+            rrb.TimeSeriesView(origin=views.energy, name=f"kinetic energy (J){suffix}",
+                               axis_y=rrb.ScalarAxis(range=(0.0, views.energy_top))),
+            rrb.TimeSeriesView(origin=views.momentum, name=f"|L| (kg·m²/s){suffix}",
+                               axis_y=rrb.ScalarAxis(range=(0.0, views.momentum_top))),
+            errors,
             name=views.label,
         )
 
@@ -519,7 +535,7 @@ def _blueprint(spatial_origin: str, runs: list[_RunViews]):
         layout = rrb.Horizontal(spatial, plot_column(runs[0]), column_shares=[3, 2])
     else:
         layout = rrb.Vertical(
-            spatial, rrb.Horizontal(*[plot_column(v) for v in runs]), row_shares=[1, 1]
+            spatial, rrb.Horizontal(*[plot_column(v) for v in runs]), row_shares=[3, 2]
         )
     return rrb.Blueprint(
         layout,

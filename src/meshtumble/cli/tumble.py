@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import json
 import shlex
+import sys
 from pathlib import Path
 
 from .common import add_part_args, add_report_args
@@ -46,8 +47,12 @@ def run(args: argparse.Namespace) -> int:
                for axis in STUDY_AXES}
     out = check_writable_dir(args.out)
     analysis = load_analysis(args)
-    reference = args.compare or (T_HANDLE_IPROPERTIES if analysis.part.name == "t-handle"
-                                 and analysis.part.source == "built-in" and T_HANDLE_IPROPERTIES.exists() else None)
+    builtin_t_handle = analysis.part.name == "t-handle" and analysis.part.source == "built-in"
+    reference = args.compare or (T_HANDLE_IPROPERTIES if builtin_t_handle else None)
+    if reference == T_HANDLE_IPROPERTIES and not T_HANDLE_IPROPERTIES.exists():
+        # installed without the source tree: say so rather than skip the comparison silently
+        print(f"meshtumble: note: {T_HANDLE_IPROPERTIES} not found; no comparison with Inventor", file=sys.stderr)
+        reference = None
     comparisons = compare(analysis, reference) if reference else None
 
     runs = {}
