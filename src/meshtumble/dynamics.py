@@ -21,13 +21,9 @@ from .core import integrators
 from .core import quaternion as quat
 from .core import rigidbody
 from .errors import MeshtumbleError
+from .names import AXES, METHODS, PRINCIPAL_NAMES
 
 __all__ = ["AXES", "METHODS", "initial_omega", "simulate", "Simulation"]
-
-#: principal-axis names, in the ascending order of the moments
-PRINCIPAL_NAMES = ("min", "intermediate", "max")
-AXES = PRINCIPAL_NAMES + ("x", "y", "z")
-METHODS = ("exact", "splitting", "rk4", "dop853", "euler")
 
 
 def _check_frame(principal_moments, principal_axes):

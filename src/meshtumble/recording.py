@@ -40,6 +40,7 @@ from typing import Any
 import numpy as np
 
 from .errors import MeshtumbleError
+from .names import PRINCIPAL_NAMES
 from .outputs import atomic_output
 
 APPLICATION_ID = "meshtumble"
@@ -53,7 +54,6 @@ MAX_ERROR_ROWS = 50_000
 
 _DEFAULT_COLOR = (0.62, 0.66, 0.72)  # brushed steel
 _AXIS_COLORS = np.array([[230, 60, 60], [60, 190, 60], [60, 110, 230]], dtype=np.uint8)
-_AXIS_NAMES = ("min", "intermediate", "max")
 _L_COLOR = (250, 200, 40)
 _E_COLOR = (240, 150, 40)
 _POLHODE_COLOR = (200, 90, 220)
@@ -407,7 +407,7 @@ def _log_run(rec, run: TumbleRun, views: _RunViews, *, offset) -> None:
             vectors=(1.25 * radius * run.principal_axes).astype(np.float32),
             colors=_AXIS_COLORS[ranks],
             labels=None if offset is not None else [
-                f"{_AXIS_NAMES[rank]}: {moment:.4g} kg·m²"
+                f"{PRINCIPAL_NAMES[rank]}: {moment:.4g} kg·m²"
                 for rank, moment in zip(ranks, run.principal_moments)
             ],
             radii=0.015 * radius,
