@@ -6,8 +6,9 @@ import imageio.v2 as imageio
 import numpy as np
 import pytest
 
+from meshtumble.core.quaternion import to_rotation_matrix
 from meshtumble.errors import MeshtumbleError
-from meshtumble.video import decimate, frame_times_s, render_video, rotation_matrices, slerp
+from meshtumble.video import decimate, frame_times_s, render_video, slerp
 
 
 def box():
@@ -97,7 +98,8 @@ def test_slerp_recovers_a_uniform_spin_between_samples():
 
 
 def test_rotation_matrix_of_a_quarter_turn_about_z():
-    R = rotation_matrices(spin_about_z([np.pi / 2], rate_rad_s=1.0))[0]
+    """The frames rotate the mesh by ``core.quaternion.to_rotation_matrix``: body to world."""
+    R = to_rotation_matrix(spin_about_z([np.pi / 2], rate_rad_s=1.0))[0]
     np.testing.assert_allclose(R @ [1, 0, 0], [0, 1, 0], atol=1e-12)
 
 

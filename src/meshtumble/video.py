@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .core.quaternion import to_rotation_matrix
 from .outputs import atomic_output
 
 #: light direction in the world frame (towards the light), for Lambert shading
@@ -164,19 +165,6 @@ def slerp(t_s: np.ndarray, q_wxyz: np.ndarray, at_s: np.ndarray) -> np.ndarray:
     return out / np.linalg.norm(out, axis=1, keepdims=True)
 
 
-def rotation_matrices(q_wxyz: np.ndarray) -> np.ndarray:
-    """(K, 3, 3) body-to-world rotation matrices of unit quaternions (w, x, y, z)."""
-    w, x, y, z = np.moveaxis(np.asarray(q_wxyz, dtype=np.float64), -1, 0)
-    return np.stack(
-        [
-            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
-            np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
-            np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
-        ],
-        -2,
-    )
-
-
 def decimate(vertices: np.ndarray, faces: np.ndarray, max_triangles: int):
     """At most ``max_triangles`` triangles by vertex clustering (for display only).
 
@@ -248,7 +236,7 @@ def _frames(vertices, faces, frame_times, q_frames, momentum_frames, width: int,
     clock = axes.text2D(0.02, 0.95, "", transform=axes.transAxes)
 
     for t, q, momentum in zip(frame_times, q_frames, momentum_frames):
-        rotation = rotation_matrices(q)
+        rotation = to_rotation_matrix(q)
         mesh.set_verts(body_triangles @ rotation.T)
         lambert = np.clip((body_normals @ rotation.T) @ light, 0, None)
         mesh.set_facecolor(np.clip(_BASE_RGB * (_AMBIENT + (1 - _AMBIENT) * lambert[:, None]), 0, 1))
