@@ -14,7 +14,6 @@ Every refusal is a :class:`~meshtumble.errors.MeshtumbleError` with one line ``<
 
 from __future__ import annotations
 
-import dataclasses
 import mmap
 import os
 import re
@@ -29,7 +28,7 @@ from .core import mesh
 from .core.triangles import SurfaceIntegrals, face_integrals
 from .errors import MeshtumbleError
 from .outputs import atomic_output
-from .units import LENGTH_M, length_scale
+from .units import LENGTH_M, length_scale, length_unit
 
 #: segments around each cylinder of the built-in T-handle: every central moment of inertia is
 #: within 1e-4 (relative) of the exact solid's (measured: 2.6e-5; 256 segments give 1.05e-4); the
@@ -72,6 +71,8 @@ class Part:
         ``allow_open=True``).
     warnings : tuple of str
         Sentences for the user, e.g. ``"reversed the winding of 1 of 2 bodies"``.
+    segments : int or None
+        Tessellation of a built-in shape (``None`` for a mesh file), so a run can be repeated.
     """
 
     name: str
@@ -84,6 +85,7 @@ class Part:
     degenerate: int = 0
     closed: bool = True
     warnings: tuple[str, ...] = ()
+    segments: int | None = None
 
     @cached_property
     def triangles(self) -> np.ndarray:
@@ -113,6 +115,7 @@ def build_t_handle(
     stem_length: float = 0.050,
     bar_length: float = 0.100,
     segments: int = DEFAULT_SEGMENTS,
+    units: str = "mm",
 ) -> Part:
     """The T-handle of the article (physics.md §1): the union of two solid cylinders.
 
@@ -126,11 +129,9 @@ def build_t_handle(
         The crossbar runs along z, symmetric about the origin.
     segments : int
         Sides of each cylinder's polygon (inscribed in the circle).
-
-    Returns
-    -------
-    Part
-        ``units="mm"`` (the article's unit, used by reports and :func:`write_stl`).
+    units : str
+        The unit reports and :func:`write_stl` use (default mm, the article's); the geometry
+        itself is in metres whatever it is.
     """
     import manifold3d
 
@@ -145,10 +146,11 @@ def build_t_handle(
     result = solid.to_mesh64()
     vertices = np.asarray(result.vert_properties, dtype=np.float64)[:, :3]
     faces = np.asarray(result.tri_verts, dtype=np.int64)
-    return _checked_part(vertices, faces, name="t-handle", source="built-in", units="mm")
+    return _checked_part(vertices, faces, name="t-handle", source="built-in", units=length_unit(units),
+                         segments=int(segments))
 
 
-#: built-in shape name -> builder taking ``segments=``
+#: built-in shape name -> builder taking ``segments=`` and ``units=``
 BUILTIN_SHAPES = {"t-handle": build_t_handle}
 
 
@@ -188,8 +190,7 @@ def load_part(
     text = os.fspath(spec)
     builder = BUILTIN_SHAPES.get(text.strip().lower())
     if builder is not None:
-        part = builder(segments=DEFAULT_SEGMENTS if segments is None else segments)
-        return part if units == part.units else dataclasses.replace(part, units=units)
+        return builder(segments=DEFAULT_SEGMENTS if segments is None else segments, units=units)
 
     path = Path(text)
     if not path.exists():
@@ -344,6 +345,7 @@ def _checked_part(
     face_pass=None,
     weld: mesh.Weld | None = None,
     bounds: tuple[np.ndarray, np.ndarray] | None = None,
+    segments: int | None = None,
 ) -> Part:
     """Check an indexed surface in metres and fix what can be fixed; see the module docstring.
 
@@ -435,6 +437,7 @@ def _checked_part(
         degenerate=n_degenerate,
         closed=bool(closure.closed),
         warnings=tuple(warnings),
+        segments=segments,
     )
     part.__dict__["integrals"] = integrals  # the cached_property, already known
     return part
@@ -454,17 +457,15 @@ def write_stl(path: str | os.PathLike, part: Part, *, overwrite: bool = False) -
     existing file is refused unless ``overwrite``.
     """
     path = Path(path)
-    if path.exists() and not overwrite:  # refuse before any work
-        raise MeshtumbleError(f"{path}: already exists (pass overwrite to replace it)")
-    triangles = part.triangles / LENGTH_M[part.units]
-    records = np.zeros(len(triangles), dtype=STL_RECORD)
-    records["corners"] = triangles
-    normals = np.cross(triangles[:, 1] - triangles[:, 0], triangles[:, 2] - triangles[:, 0])
-    lengths = np.linalg.norm(normals, axis=1, keepdims=True)
-    records["normal"] = np.divide(normals, lengths, out=np.zeros_like(normals), where=lengths > 0)
-    header = f"meshtumble {part.name} units={part.units}".encode("ascii", "replace")[:80]
-    header = header.ljust(80, b" ") + np.uint32(len(records)).astype("<u4").tobytes()
-    with atomic_output(path, overwrite=overwrite) as temporary:
+    with atomic_output(path, overwrite=overwrite) as temporary:  # refuses an existing file first
+        triangles = part.triangles / LENGTH_M[part.units]
+        records = np.zeros(len(triangles), dtype=STL_RECORD)
+        records["corners"] = triangles
+        normals = np.cross(triangles[:, 1] - triangles[:, 0], triangles[:, 2] - triangles[:, 0])
+        lengths = np.linalg.norm(normals, axis=1, keepdims=True)
+        records["normal"] = np.divide(normals, lengths, out=np.zeros_like(normals), where=lengths > 0)
+        header = f"meshtumble {part.name} units={part.units}".encode("ascii", "replace")[:80]
+        header = header.ljust(80, b" ") + np.uint32(len(records)).astype("<u4").tobytes()
         with open(temporary, "wb") as stream:
             stream.write(header)
             records.tofile(stream)

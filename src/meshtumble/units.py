@@ -20,11 +20,13 @@ INERTIA_KG_M2 = {
 MASS_KG = {"kg": 1.0, "g": 1e-3, "lb": 0.45359237}
 
 
+def length_unit(unit: str) -> str:
+    """``unit`` if it is one of :data:`LENGTH_M`; refuses an unknown unit."""
+    if unit not in LENGTH_M:
+        raise MeshtumbleError(f"unknown length unit {unit!r} (choose from {', '.join(LENGTH_M)})")
+    return unit
+
+
 def length_scale(unit: str) -> float:
     """Metres per ``unit`` (one of :data:`LENGTH_M`); refuses an unknown unit."""
-    try:
-        return LENGTH_M[unit]
-    except KeyError:
-        raise MeshtumbleError(
-            f"unknown length unit {unit!r} (choose from {', '.join(LENGTH_M)})"
-        ) from None
+    return LENGTH_M[length_unit(unit)]
