@@ -36,7 +36,8 @@ def in_process_recording_cost(duration: float, repeat: int) -> tuple[float, floa
     from meshtumble.massprops import analyze
     from meshtumble.materials import find_material
     from meshtumble.recording import write_recording
-    from meshtumble.runs import RunOptions, recording_arrays, simulate_part, timed, write_run
+    from meshtumble.options import RunOptions
+    from meshtumble.runs import recording_arrays, simulate_part, timed, write_run
 
     analysis = analyze(load_part("t-handle"), find_material("titanium"))
     options = RunOptions(axis="intermediate", duration=duration).check()

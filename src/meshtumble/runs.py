@@ -1,12 +1,11 @@
-"""A simulation run of a part: options checked up front, the run computed, its folder written."""
+"""A simulation run of a part: the run computed from checked options, its folder written."""
 
 from __future__ import annotations
 
 import json
-import math
 import os
 import time
-from dataclasses import asdict, dataclass
+from dataclasses import asdict
 from pathlib import Path
 
 import numpy as np
@@ -14,75 +13,15 @@ import numpy as np
 from . import __version__
 from .errors import MeshtumbleError
 from .massprops import Analysis
-from .names import AXES, METHODS
+from .options import RunOptions
 from .outputs import RunFolder, plot_series, run_folder_name, to_toml, write_csv, write_text
 
-#: bytes held per output sample (ω, q, diagnostics, CSV buffers), to refuse runs that cannot fit
-BYTES_PER_SAMPLE = 400
-
-
-@dataclass(frozen=True)
-class RunOptions:
-    """What to simulate. ``omega`` (rad/s, part axes) overrides ``axis``/``spin``/``perturb``."""
-
-    axis: str = "intermediate"
-    spin: float = 4.0
-    perturb: float = 0.1
-    omega: tuple[float, float, float] | None = None
-    duration: float = 20.0
-    dt: float = 0.001
-    method: str = "exact"
-    rtol: float = 1e-12
-
-    @property
-    def label(self) -> str:
-        """The run's name in folder names: the axis, or ``omega`` for an explicit vector."""
-        return "omega" if self.omega is not None else self.axis
-
-    @property
-    def samples(self) -> int:
-        """Output samples from t = 0 to the last multiple of dt not beyond the duration."""
-        return int(math.floor(self.duration / self.dt * (1 + 1e-12))) + 1
-
-    def check(self) -> "RunOptions":
-        """Refuse impossible options with one line each, before any work is done."""
-        if self.method not in METHODS:
-            raise MeshtumbleError(f"--method {self.method!r}: choose from {', '.join(METHODS)}")
-        if self.omega is None and self.axis not in AXES:
-            raise MeshtumbleError(f"--axis {self.axis!r}: choose from {', '.join(AXES)}")
-        for name, value in (("--dt", self.dt), ("--duration", self.duration)):
-            if not (math.isfinite(value) and value > 0):
-                raise MeshtumbleError(f"{name} {value!r}: must be a positive number of seconds")
-        if self.dt > self.duration:
-            raise MeshtumbleError(f"--dt {self.dt} s is longer than --duration {self.duration} s")
-        for name, value in (("--spin", self.spin), ("--perturb", self.perturb), ("--rtol", self.rtol)):
-            if not math.isfinite(value):
-                raise MeshtumbleError(f"{name} {value!r}: must be finite")
-        if self.omega is not None and not all(math.isfinite(w) for w in self.omega):
-            raise MeshtumbleError(f"--omega {','.join(map(str, self.omega))}: components must be finite numbers")
-        needed = self.samples * BYTES_PER_SAMPLE
-        available = os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
-        if needed > available / 2:
-            raise MeshtumbleError(
-                f"{self.samples} samples (--duration {self.duration} s at --dt {self.dt} s) need about "
-                f"{needed / 1e9:.1f} GB, more than half of the {available / 1e9:.1f} GB free"
-            )
-        return self
-
-
-def parse_omega(text: str) -> tuple[float, float, float]:
-    """``"wx,wy,wz"`` in rad/s; refuses anything but three finite numbers."""
-    try:
-        values = tuple(float(v) for v in text.split(","))
-    except ValueError:
-        values = ()
-    if len(values) != 3 or not all(math.isfinite(v) for v in values):
-        raise MeshtumbleError(f"--omega {text!r}: expected three finite numbers wx,wy,wz in rad/s")
-    return values  # type: ignore[return-value]
-
-
 def simulate_part(analysis: Analysis, options: RunOptions, progress=None):
-    """Simulate the part's torque-free motion; returns the dynamics stage's ``Simulation``."""
+    """Simulate the part's torque-free motion; returns the dynamics stage's ``Simulation``.
+
+    A run whose state overflows (forward Euler at too large a step or rate) is refused here,
+    before anything is written.
+    """
     from .dynamics import initial_omega, simulate
 
     p = analysis.properties
@@ -91,8 +30,15 @@ def simulate_part(analysis: Analysis, options: RunOptions, progress=None):
     else:
         omega0 = initial_omega(p.principal_moments, p.principal_axes, options.axis, options.spin, options.perturb)
     t = np.arange(options.samples) * options.dt
-    return simulate(p.principal_moments, p.principal_axes, omega0, t, method=options.method,
-                    rtol=options.rtol, progress=progress)
+    with np.errstate(over="ignore", invalid="ignore"):  # divergence is reported below, once
+        sim = simulate(p.principal_moments, p.principal_axes, omega0, t, method=options.method,
+                       rtol=options.rtol, progress=progress)
+    finite = np.isfinite(sim.omega_part).all(axis=1) & np.isfinite(sim.q_part).all(axis=1)
+    if not finite.all():
+        at = float(t[np.argmin(finite)])
+        raise MeshtumbleError(f"--method {options.method} diverged (the state overflowed) at t = {at:g} s; "
+                              f"use a smaller --dt or another --method")
+    return sim
 
 
 def run_config(analysis: Analysis, options: RunOptions, omega0: np.ndarray) -> dict:
@@ -101,7 +47,7 @@ def run_config(analysis: Analysis, options: RunOptions, omega0: np.ndarray) -> d
     return {
         "meshtumble_version": __version__,
         "part": {"source": part.source if part.source != "built-in" else part.name, "name": part.name,
-                 "units": part.units, "segments": getattr(part, "segments", None)},
+                 "units": part.units, "segments": part.segments},
         "material": {"name": analysis.material.name, "density_kg_m3": analysis.material.density},
         "mass_properties": {
             "mass_kg": p.mass, "centroid_m": p.centroid,

@@ -97,7 +97,7 @@ def test_bad_options_are_one_line_exit_2_and_leave_nothing(capsys, tmp_path, ext
     code, out, err = run(capsys, *ARTICLE, "--out", str(tmp_path / "out"), *extra)
     assert code == 2 and out == ""
     assert len(err.strip().splitlines()) == 1 and message in err and "Traceback" not in err
-    assert not (tmp_path / "out").exists() or not any((tmp_path / "out").iterdir())
+    assert not (tmp_path / "out").exists()  # refused before anything, even the folder, is made
 
 
 def test_unwritable_out_is_refused(capsys, tmp_path):
@@ -107,16 +107,65 @@ def test_unwritable_out_is_refused(capsys, tmp_path):
     assert code == 2 and "cannot create" in err and len(err.strip().splitlines()) == 1
 
 
-def test_failure_while_writing_leaves_no_run_folder(capsys, tmp_path, monkeypatch):
+def test_failure_while_writing_is_one_line_and_leaves_no_run_folder(capsys, tmp_path, monkeypatch):
+    import errno
+
     import meshtumble.runs as runs
 
-    def broken(*args, **kwargs):
-        raise OSError("disk full")
+    def disk_full(path, *args, **kwargs):
+        raise OSError(errno.ENOSPC, "No space left on device", str(path))
 
-    monkeypatch.setattr(runs, "plot_series", broken)
-    with pytest.raises(OSError):
-        main([*ARTICLE, "--duration", "0.1", "--out", str(tmp_path), "--no-record"])
+    monkeypatch.setattr(runs, "plot_series", disk_full)
+    code, out, err = run(capsys, *ARTICLE, "--duration", "0.1", "--out", str(tmp_path), "--no-record")
+    assert code == 2 and out == "" and "Traceback" not in err
+    assert len(err.strip().splitlines()) == 1 and "omega.png: No space left on device" in err
     assert list(tmp_path.iterdir()) == []
+
+
+def test_diverging_run_is_refused_before_anything_is_written(capsys, tmp_path):
+    code, _, err = run(capsys, *ARTICLE, "--method", "euler", "--spin", "1e4", "--duration", "2",
+                       "--out", str(tmp_path / "out"))
+    assert code == 2 and "diverged" in err and len(err.strip().splitlines()) == 1
+    assert not (tmp_path / "out").exists()
+
+
+def test_config_keeps_the_segments_and_command_line_overrides_it(capsys, tmp_path):
+    first, second = tmp_path / "a", tmp_path / "b"
+    assert run(capsys, *ARTICLE, "--segments", "24", "--duration", "0.5", "--out", str(first), "--no-record", "--json")[0] == 0
+    config = only_folder(first) / "config.toml"
+    assert tomllib.loads(config.read_text())["part"]["segments"] == 24
+    code, out, err = run(capsys, "simulate", "--config", str(config), "--method", "rk4", "--out", str(second),
+                         "--no-record", "--json")
+    assert code == 0 and "warning" not in err
+    rerun = json.loads(out)
+    original = json.loads((only_folder(first) / "summary.json").read_text())
+    assert rerun["method"] == "rk4" and rerun["samples"] == original["samples"]
+    assert rerun["principal_moments_kg_m2"] == original["principal_moments_kg_m2"]  # 24 segments again
+
+
+@pytest.mark.parametrize("edit, message", [
+    (("duration = 0.5", 'duration = "long"'), "duration"),
+    (('source = "t-handle"', "source = 3"), "source"),
+    (("density_kg_m3 = 4510.0", 'density_kg_m3 = "heavy"'), "density_kg_m3"),
+    (("[simulation]", "[simulation]\nomega = [1, 2]"), "omega"),
+])
+def test_bad_config_is_refused_in_one_line_naming_it(capsys, tmp_path, edit, message):
+    assert run(capsys, *ARTICLE, "--duration", "0.5", "--out", str(tmp_path / "a"), "--no-record")[0] == 0
+    config = only_folder(tmp_path / "a") / "config.toml"
+    text = config.read_text()
+    assert edit[0] in text
+    config.write_text(text.replace(edit[0], edit[1]))
+    code, out, err = run(capsys, "simulate", "--config", str(config), "--out", str(tmp_path / "b"))
+    assert code == 2 and out == "" and str(config) in err and message in err
+    assert len(err.strip().splitlines()) == 1 and not (tmp_path / "b").exists()
+
+
+def test_config_of_a_changed_part_warns(capsys, tmp_path):
+    assert run(capsys, *ARTICLE, "--duration", "0.5", "--out", str(tmp_path / "a"), "--no-record")[0] == 0
+    config = only_folder(tmp_path / "a") / "config.toml"
+    code, _, err = run(capsys, "simulate", "--config", str(config), "--segments", "16", "--out", str(tmp_path / "b"),
+                       "--no-record")
+    assert code == 0 and "principal moments differ" in err
 
 
 def test_splitting_conserves_and_euler_drifts_as_the_article(capsys, tmp_path):

@@ -7,14 +7,24 @@ import argparse
 from ..units import INERTIA_KG_M2, LENGTH_M
 
 
+#: what PART and --units mean when not given
+DEFAULT_PART, DEFAULT_UNITS = "t-handle", "mm"
+
+
 def add_part_args(parser: argparse.ArgumentParser, part_required: bool = True) -> None:
-    """PART, ``--units``, ``--segments``, ``--material``, ``--density``."""
+    """PART, ``--units``, ``--segments``, ``--material``, ``--density``.
+
+    Their defaults are ``None`` so that a value given on the command line can be told from
+    one left out (``simulate --config`` lets the former override the config);
+    :func:`load_analysis` fills in :data:`DEFAULT_PART` and :data:`DEFAULT_UNITS`.
+    """
     parser.add_argument(
-        "part", nargs=None if part_required else "?", default=None if part_required else "t-handle",
-        help="a mesh file (STL, OBJ, PLY, OFF, GLB, 3MF) or a built-in shape name (t-handle)",
+        "part", nargs=None if part_required else "?", default=None,
+        help="a mesh file (STL, OBJ, PLY, OFF, GLB, 3MF) or a built-in shape name"
+             + ("" if part_required else f" (default: {DEFAULT_PART})"),
     )
-    parser.add_argument("--units", choices=list(LENGTH_M), default="mm",
-                        help="length unit of the mesh file (default: mm)")
+    parser.add_argument("--units", choices=list(LENGTH_M), default=None,
+                        help=f"length unit of the mesh file (default: {DEFAULT_UNITS})")
     parser.add_argument("--segments", type=int, default=None,
                         help="segments around each cylinder of a built-in shape")
     parser.add_argument("--material", default=None, help="material name (`meshtumble materials` lists them)")
@@ -38,5 +48,5 @@ def load_analysis(args: argparse.Namespace):
     from ..materials import resolve_material
 
     material = resolve_material(args.material, args.density)
-    part = load_part(args.part, units=args.units, segments=args.segments)
+    part = load_part(args.part or DEFAULT_PART, units=args.units or DEFAULT_UNITS, segments=args.segments)
     return analyze(part, material)

@@ -7,6 +7,7 @@ import json
 import sys
 
 from ..names import AXES, METHODS
+from ..options import DEFAULTS
 from .common import add_part_args
 
 HELP = "simulate a part's torque-free tumbling and write a run folder (CSV, plots, recording)"
@@ -15,12 +16,12 @@ HELP = "simulate a part's torque-free tumbling and write a run folder (CSV, plot
 def add_run_args(parser: argparse.ArgumentParser) -> None:
     """Options shared with ``meshtumble tumble``: output folder, method, recording, video, plots."""
 
-    parser.add_argument("--duration", type=float, default=20.0, help="simulated time, s (default 20)")
-    parser.add_argument("--dt", type=float, default=0.001,
-                        help="output sample spacing, s (the step of fixed-step methods; default 0.001)")
-    parser.add_argument("--method", choices=METHODS, default="exact",
-                        help="exact (Jacobi elliptic, default), splitting, rk4, dop853 or euler (the article's)")
-    parser.add_argument("--rtol", type=float, default=1e-12, help="relative tolerance of dop853")
+    parser.add_argument("--duration", type=float, help=f"simulated time, s (default {DEFAULTS['duration']:g})")
+    parser.add_argument("--dt", type=float, help="output sample spacing, s (the step of fixed-step methods; "
+                                                 f"default {DEFAULTS['dt']:g})")
+    parser.add_argument("--method", choices=METHODS, help=f"{', '.join(METHODS)} (default {DEFAULTS['method']}: "
+                                                          "Jacobi elliptic; euler is the article's)")
+    parser.add_argument("--rtol", type=float, help=f"relative tolerance of dop853 (default {DEFAULTS['rtol']:g})")
     parser.add_argument("--out", default="outputs", help="folder in which the run folder is made (default outputs/)")
     parser.add_argument("--plot-format", choices=["png", "jpg"], default="png", help="format of the plots")
     parser.add_argument("--no-record", action="store_true", help="do not write the Rerun recording tumble.rrd")
@@ -30,12 +31,13 @@ def add_run_args(parser: argparse.ArgumentParser) -> None:
 
 def add_args(parser: argparse.ArgumentParser) -> None:
     add_part_args(parser, part_required=False)
-    parser.add_argument("--config", default=None, help="re-run the config.toml of an earlier run")
-    parser.add_argument("--axis", choices=AXES, default="intermediate",
-                        help="spin axis: min | intermediate | max principal axis, or x | y | z of the part")
-    parser.add_argument("--spin", type=float, default=4.0, help="spin rate about --axis, rad/s (default 4)")
-    parser.add_argument("--perturb", type=float, default=0.1,
-                        help="rate about each of the other two axes, rad/s (default 0.1)")
+    parser.add_argument("--config", default=None,
+                        help="re-run the config.toml of an earlier run (options given as well override it)")
+    parser.add_argument("--axis", choices=AXES, help="spin axis: min | intermediate | max principal axis, "
+                                                     f"or x | y | z of the part (default {DEFAULTS['axis']})")
+    parser.add_argument("--spin", type=float, help=f"spin rate about --axis, rad/s (default {DEFAULTS['spin']:g})")
+    parser.add_argument("--perturb", type=float,
+                        help=f"rate about each of the other two axes, rad/s (default {DEFAULTS['perturb']:g})")
     parser.add_argument("--omega", default=None, help="explicit initial ω 'wx,wy,wz' in part axes, rad/s")
     add_run_args(parser)
 
@@ -59,44 +61,67 @@ def progress_bar():
     return show
 
 
+#: simulate's options that are RunOptions fields (same names); their argparse default is None
+RUN_OPTION_ARGS = ("axis", "spin", "perturb", "duration", "dt", "method", "rtol")
+
+
+def given_run_options(args: argparse.Namespace, names) -> dict:
+    """The RunOptions fields among ``names`` that the command line gave (not left at None)."""
+    return {name: getattr(args, name) for name in names if getattr(args, name, None) is not None}
+
+
 def options_from_args(args: argparse.Namespace):
-    """RunOptions from the command line, or from ``--config`` (which also sets the part)."""
-    from ..runs import RunOptions, parse_omega
+    """RunOptions from the command line, on top of ``--config`` if given.
 
+    A config sets the part, the material and every simulation option; anything given on the
+    command line as well overrides it (``--config c.toml --method rk4`` re-runs with RK4).
+    """
+    from ..options import RunOptions, parse_omega, read_run_config
+
+    settings = {}
     if args.config:
-        from ..compare import load_reference
-
-        config = load_reference(args.config)
-        part, material, sim = config.get("part", {}), config.get("material", {}), config.get("simulation", {})
-        args.part = part.get("source", args.part)
-        args.units = part.get("units", args.units)
-        args.segments = part.get("segments", args.segments)
-        args.material, args.density = _material_of_config(material, args.config)
-        omega = sim.get("omega")  # an explicit --omega; omega0_part_rad_s is the record of the result
-        return RunOptions(axis=sim.get("axis", "intermediate"), spin=sim.get("spin", 4.0),
-                          perturb=sim.get("perturb", 0.1), omega=tuple(omega) if omega else None,
-                          duration=sim.get("duration", 20.0), dt=sim.get("dt", 0.001),
-                          method=sim.get("method", "exact"), rtol=sim.get("rtol", 1e-12)).check()
-    omega = parse_omega(args.omega) if args.omega else None
-    return RunOptions(axis=args.axis, spin=args.spin, perturb=args.perturb, omega=omega,
-                      duration=args.duration, dt=args.dt, method=args.method, rtol=args.rtol).check()
+        config = read_run_config(args.config)
+        if args.part is None:
+            args.part, args.units = config.part, args.units or config.units
+            args.segments = config.segments if args.segments is None else args.segments
+        if args.material is None and args.density is None:
+            args.material, args.density = _material_of_config(config)
+        settings = dict(config.options)
+        args._recorded_moments = config.principal_moments
+    given = given_run_options(args, RUN_OPTION_ARGS)
+    if args.omega:
+        given["omega"] = parse_omega(args.omega)
+    elif "axis" in given:
+        settings.pop("omega", None)  # an axis on the command line replaces the config's ω vector
+    return RunOptions(**{**settings, **given}).check()
 
 
-def _material_of_config(material: dict, path: str) -> tuple[str | None, str | None]:
+def _material_of_config(config) -> tuple[str | None, str | None]:
     """(--material, --density) that reproduce a config's material: the library name if its
     density is the library's, else the recorded density."""
     from ..errors import MeshtumbleError
     from ..materials import find_material
 
-    if "density_kg_m3" not in material:
-        raise MeshtumbleError(f"{path}: [material] has no density_kg_m3")
-    density = float(material["density_kg_m3"])
     try:
-        if find_material(material.get("name", "")).density == density:
-            return material["name"], None
+        if config.material and find_material(config.material).density == config.density_kg_m3:
+            return config.material, None
     except MeshtumbleError:
         pass
-    return None, f"{density!r} kg/m^3"
+    return None, f"{config.density_kg_m3!r} kg/m^3"
+
+
+def warn_if_part_changed(args: argparse.Namespace, analysis) -> None:
+    """On ``--config``, say so if the part's principal moments differ from the recorded ones."""
+    import numpy as np
+
+    recorded = getattr(args, "_recorded_moments", None)
+    if recorded is None:
+        return
+    ours = analysis.properties.principal_moments
+    change = float(np.max(np.abs(np.asarray(recorded, dtype=float) / ours - 1)))
+    if change > 1e-9:
+        print(f"meshtumble: warning: {args.config}: principal moments differ from the recorded ones "
+              f"by {change:.1e} (relative): the part, its units, segments or material changed", file=sys.stderr)
 
 
 def human_summary(path, summary: dict) -> str:
@@ -122,6 +147,7 @@ def run(args: argparse.Namespace) -> int:
     options = options_from_args(args)
     check_writable_dir(args.out)
     analysis = load_analysis(args)
+    warn_if_part_changed(args, analysis)
     sim, wall = timed(simulate_part, analysis, options, progress=progress_bar())
     path, summary = write_run(args.out, analysis, options, sim, wall_s=wall, record=not args.no_record,
                               video=args.video, plot_format=args.plot_format)

@@ -13,8 +13,9 @@ import shlex
 import sys
 from pathlib import Path
 
+from ..options import DEFAULTS
 from .common import add_part_args, add_report_args
-from .simulate import add_run_args
+from .simulate import RUN_OPTION_ARGS, add_run_args, given_run_options
 
 HELP = "the article's study: mass properties, then min / max / intermediate-axis runs, recorded"
 
@@ -25,9 +26,9 @@ T_HANDLE_IPROPERTIES = Path(__file__).resolve().parents[3] / "shapes" / "t_handl
 def add_args(parser: argparse.ArgumentParser) -> None:
     add_part_args(parser, part_required=False)
     add_report_args(parser)
-    parser.add_argument("--spin", type=float, default=4.0, help="spin rate about each axis, rad/s (default 4)")
-    parser.add_argument("--perturb", type=float, default=0.1,
-                        help="rate about the other two axes, rad/s (default 0.1)")
+    parser.add_argument("--spin", type=float, help=f"spin rate about each axis, rad/s (default {DEFAULTS['spin']:g})")
+    parser.add_argument("--perturb", type=float,
+                        help=f"rate about the other two axes, rad/s (default {DEFAULTS['perturb']:g})")
     parser.add_argument("--compare", metavar="FILE", default=None,
                         help="Inventor iProperties TOML (default for the built-in T-handle: shapes/t_handle.iproperties.toml)")
     add_run_args(parser)
@@ -37,14 +38,14 @@ def run(args: argparse.Namespace) -> int:
     from ..compare import compare
     from ..outputs import RunFolder, check_writable_dir, run_folder_name
     from ..report import analysis_report, comparison_report
-    from ..runs import RunOptions, simulate_part, timed, write_run
+    from ..options import RunOptions
+    from ..runs import simulate_part, timed, write_run
     from .common import load_analysis
 
     if args.material is None and args.density is None:
         args.material = "titanium"
-    options = {axis: RunOptions(axis=axis, spin=args.spin, perturb=args.perturb, duration=args.duration,
-                                dt=args.dt, method=args.method, rtol=args.rtol).check()
-               for axis in STUDY_AXES}
+    given = given_run_options(args, [name for name in RUN_OPTION_ARGS if name != "axis"])
+    options = {axis: RunOptions(axis=axis, **given).check() for axis in STUDY_AXES}
     out = check_writable_dir(args.out)
     analysis = load_analysis(args)
     builtin_t_handle = analysis.part.name == "t-handle" and analysis.part.source == "built-in"
