@@ -83,6 +83,8 @@ def test_positive_products_flip_the_sign(tmp_path):
     ("[center_of_gravity_inertia]\nIqq = 1\n", "Iqq"),
     ('[general]\ncenter_of_gravity = ["1", "2"]\n', "three"),
     ("[units]\n", "no values"),
+    ('units = "mm"\n', "units must be a table"),
+    ("global_inertia = 3\n", "global_inertia must be a table"),
 ])
 def test_bad_reference_files_are_refused_naming_the_file(t_handle, tmp_path, text, message):
     path = write(tmp_path, text)
@@ -95,3 +97,20 @@ def test_missing_reference_file(t_handle, tmp_path):
     with pytest.raises(MeshtumbleError, match="no such file"):
         compare(t_handle, tmp_path / "nope.toml")
     assert np.isfinite(t_handle.properties.mass)
+
+
+def test_unreadable_reference_file_is_refused(t_handle, tmp_path, monkeypatch):
+    import builtins
+    import errno
+
+    path = write(tmp_path, '[center_of_gravity_inertia]\nIxx = "0.299"\n')
+    real_open = builtins.open
+
+    def denied(file, *args, **kwargs):
+        if str(file) == str(path):
+            raise PermissionError(errno.EACCES, "Permission denied", str(file))
+        return real_open(file, *args, **kwargs)
+
+    monkeypatch.setattr(builtins, "open", denied)
+    with pytest.raises(MeshtumbleError, match="cannot read: Permission denied"):
+        compare(t_handle, path)

@@ -98,6 +98,8 @@ def load_reference(path: str | Path) -> dict:
         raise MeshtumbleError(f"{path}: no such file") from None
     except IsADirectoryError:
         raise MeshtumbleError(f"{path}: is a directory, not a TOML file") from None
+    except OSError as exc:
+        raise MeshtumbleError(f"{path}: cannot read: {exc.strerror or exc}") from None
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
         raise MeshtumbleError(f"{path}: not valid TOML ({str(exc).splitlines()[0]})") from None
 
@@ -106,6 +108,9 @@ def compare(analysis: Analysis, path: str | Path) -> list[Comparison]:
     """Compare ``analysis`` with the iProperties values in the TOML file at ``path``."""
     path = Path(path)
     data = load_reference(path)
+    for key in ("units", "general", "center_of_gravity_inertia", "global_inertia", "principal"):
+        if not isinstance(data.get(key, {}), dict):
+            raise MeshtumbleError(f"{path}: {key} must be a table ([{key}])")
     units = data.get("units", {})
     length = _unit(units, "length", LENGTH_M, "mm", path)
     mass_unit = _unit(units, "mass", MASS_KG, "kg", path)

@@ -23,16 +23,22 @@ import numpy as np
 from .errors import MeshtumbleError
 
 
-def check_writable_dir(out: str | os.PathLike) -> Path:
-    """Create ``out`` if needed and check that a run folder can be made in it."""
+def check_writable_dir(out: str | os.PathLike, create: bool = False) -> Path:
+    """Check that run folders can be made in ``out``; create it (and its parents) if ``create``.
+
+    Without ``create`` nothing is made: a missing ``out`` passes if its nearest existing
+    parent is a writable folder, so bad options are refused before any work and leave no trace.
+    """
     out = Path(out)
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise MeshtumbleError(f"{out}: cannot create the output folder ({exc.strerror})") from None
-    if not out.is_dir():
-        raise MeshtumbleError(f"{out}: not a folder")
-    if not os.access(out, os.W_OK | os.X_OK):
+    if create:
+        try:
+            out.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise MeshtumbleError(f"{out}: cannot create the output folder ({exc.strerror})") from None
+    existing = next(p for p in (out, *out.parents) if p.exists() or p == Path(p.anchor) or str(p) == ".")
+    if not existing.is_dir():
+        raise MeshtumbleError(f"{out}: cannot create the output folder ({existing} is not a folder)")
+    if not os.access(existing, os.W_OK | os.X_OK):
         raise MeshtumbleError(f"{out}: output folder is not writable")
     return out
 
@@ -53,7 +59,7 @@ class RunFolder:
     """
 
     def __init__(self, out: str | os.PathLike, name: str):
-        self.out = check_writable_dir(out)
+        self.out = check_writable_dir(out, create=True)
         self.name = name
         self.tmp: Path | None = None
         self.path: Path | None = None

@@ -58,6 +58,23 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _refuse(exc: Exception, as_json: bool) -> int:
+    """Print a refusal in one line (JSON with ``--json``); exit code 2.
+
+    An ``OSError`` (disk full, permission denied…) that reaches here is reported as
+    ``<file>: <reason>``; the stages have already removed anything half-written.
+    """
+    if isinstance(exc, OSError):
+        message = f"{exc.filename}: {exc.strerror}" if exc.filename and exc.strerror else f"cannot write: {exc}"
+    else:
+        message = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+    if as_json:
+        print(json.dumps({"error": message}))
+    else:
+        print(f"meshtumble: error: {message}", file=sys.stderr)
+    return 2
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the command line with ``argv`` (default ``sys.argv[1:]``); return the exit code."""
     parser = build_parser()
@@ -70,13 +87,8 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     try:
         return int(args._run(args) or 0)
-    except MeshtumbleError as exc:
-        message = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        if getattr(args, "json", False):
-            print(json.dumps({"error": message}))
-        else:
-            print(f"meshtumble: error: {message}", file=sys.stderr)
-        return 2
+    except (MeshtumbleError, OSError) as exc:
+        return _refuse(exc, getattr(args, "json", False))
     except KeyboardInterrupt:
         print("meshtumble: interrupted", file=sys.stderr)
         return 130
