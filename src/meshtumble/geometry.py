@@ -25,6 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from .core import mesh
+from .core.solids import T_HANDLE_BAR_LENGTH, T_HANDLE_DIAMETER, T_HANDLE_STEM_LENGTH
 from .core.triangles import SurfaceIntegrals, face_integrals
 from .errors import MeshtumbleError
 from .outputs import atomic_output
@@ -111,9 +112,9 @@ class Part:
 
 
 def build_t_handle(
-    diameter: float = 0.010,
-    stem_length: float = 0.050,
-    bar_length: float = 0.100,
+    diameter: float = T_HANDLE_DIAMETER,
+    stem_length: float = T_HANDLE_STEM_LENGTH,
+    bar_length: float = T_HANDLE_BAR_LENGTH,
     segments: int = DEFAULT_SEGMENTS,
     units: str = "mm",
 ) -> Part:

@@ -79,7 +79,7 @@ def analyze(part: Part, material: Material) -> Analysis:
     during its checks (no second pass over the faces).
     """
     properties = properties_from_integrals(part.integrals, material.density)
-    # load_part builds the T-handle with the article's dimensions, which t_handle_exact defaults to
+    # load_part builds the T-handle with the article's dimensions, the defaults of both functions
     exact = t_handle_exact() if part.source == "built-in" and part.name == "t-handle" else None
     return Analysis(part=part, material=material, properties=properties, exact=exact)
 

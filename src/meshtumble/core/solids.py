@@ -28,7 +28,12 @@ class ExactSolid:
         return parallel_axis(origin, -density * self.volume, self.centroid)
 
 
-def t_handle_exact(diameter: float = 0.010, stem_length: float = 0.050, bar_length: float = 0.100) -> ExactSolid:
+#: the article's T-handle (docs/physics.md §1), m: both the mesh builder and the exact solid default to it
+T_HANDLE_DIAMETER, T_HANDLE_STEM_LENGTH, T_HANDLE_BAR_LENGTH = 0.010, 0.050, 0.100
+
+
+def t_handle_exact(diameter: float = T_HANDLE_DIAMETER, stem_length: float = T_HANDLE_STEM_LENGTH,
+                   bar_length: float = T_HANDLE_BAR_LENGTH) -> ExactSolid:
     """The exact T-handle: a crossbar along z (|z| ≤ bar_length/2) ∪ a stem along +x (0 ≤ x ≤ stem_length).
 
     Both cylinders have radius r = diameter/2 and axes through the origin. Their overlap H, for
