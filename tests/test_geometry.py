@@ -199,9 +199,7 @@ def test_degenerate_triangles_are_ignored_and_counted(tmp_path):
 
 
 def signed_volume(part):
-    m = geometry.mesh
-    a, b, c = m.corner_rows(part.vertices, part.faces)
-    return m.face_signed_volumes(a, m.doubled_area_vectors(a, b, c), np.zeros(3)).sum()
+    return triangles.face_integrals(part.vertices, np.zeros(3), faces=part.faces).integrals.volume
 
 
 # --- refusals -----------------------------------------------------------------------------------

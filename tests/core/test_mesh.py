@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from meshtumble.core import mesh
+from meshtumble.core.triangles import face_integrals
 
 # a unit cube [0, 1]³, faces wound counter-clockwise seen from outside
 CUBE_VERTICES = np.array(
@@ -42,12 +43,15 @@ def t_junction_cube_soup():
 
 
 def analyse(soup):
-    vertices, faces = mesh.weld_vertices(np.asarray(soup, dtype=np.float64))
-    a, b, c = mesh.corner_rows(vertices, faces)
-    doubled = mesh.doubled_area_vectors(a, b, c)
+    """Weld, integrate and test for closure as ``geometry`` does."""
+    welded = mesh.weld(np.asarray(soup, dtype=np.float64))
+    vertices, faces = welded.vertices, welded.faces
     reference = 0.5 * (vertices.min(0) + vertices.max(0))
-    volume = mesh.face_signed_volumes(a, doubled, reference).sum()
-    return vertices, faces, mesh.closure(vertices, faces, doubled, volume, reference)
+    sums = face_integrals(vertices, reference, faces=faces)
+    closure = mesh.closure_from_sums(
+        vertices, faces, sums.integrals.area, sums.vector_area, sums.integrals.volume, reference
+    )
+    return vertices, faces, closure
 
 
 # --- welding ---------------------------------------------------------------------------------
@@ -58,7 +62,8 @@ def test_weld_reproduces_the_soup_with_distinct_vertices(dtype):
     rng = np.random.default_rng(1)
     points = rng.normal(size=(50, 3)).astype(dtype)
     soup = points[rng.integers(0, 50, size=(400, 3))]
-    vertices, faces = mesh.weld_vertices(soup)
+    welded = mesh.weld(soup)
+    vertices, faces = welded.vertices, welded.faces
     assert vertices.dtype == dtype and faces.dtype == np.int64 and faces.shape == (400, 3)
     np.testing.assert_array_equal(vertices[faces], soup)
     assert len(vertices) == len(np.unique(soup.reshape(-1, 3), axis=0))
@@ -66,16 +71,17 @@ def test_weld_reproduces_the_soup_with_distinct_vertices(dtype):
 
 def test_weld_merges_negative_zero():
     soup = np.array([[[0.0, 0, 0], [1, 0, 0], [0, 1, 0]], [[-0.0, 0, 0], [0, 1, 0], [1, 0, 0]]])
-    vertices, faces = mesh.weld_vertices(soup)
+    welded = mesh.weld(soup)
+    vertices, faces = welded.vertices, welded.faces
     assert len(vertices) == 3
     assert faces[0, 0] == faces[1, 0]
 
 
 def test_weld_does_not_touch_its_input_unless_allowed():
     soup = np.array([[[-0.0, 0, 0], [1, 0, 0], [0, 1, 0]]])
-    mesh.weld_vertices(soup)
+    mesh.weld(soup)
     assert np.signbit(soup[0, 0, 0])
-    mesh.weld_vertices(soup, overwrite_input=True)
+    mesh.weld(soup, overwrite_input=True)
     assert not np.signbit(soup[0, 0, 0])
 
 
@@ -90,13 +96,15 @@ def test_weld_is_exact_under_hash_collisions(monkeypatch):
     rng = np.random.default_rng(2)
     points = rng.normal(size=(300, 3)).astype(np.float32)
     soup = points[rng.integers(0, 300, size=(1000, 3))]
-    vertices, faces = mesh.weld_vertices(soup)
+    welded = mesh.weld(soup)
+    vertices, faces = welded.vertices, welded.faces
     np.testing.assert_array_equal(vertices[faces], soup)
     assert len(vertices) == len(np.unique(soup.reshape(-1, 3), axis=0))
 
 
 def test_weld_of_an_empty_soup():
-    vertices, faces = mesh.weld_vertices(np.empty((0, 3, 3)))
+    welded = mesh.weld(np.empty((0, 3, 3)))
+    vertices, faces = welded.vertices, welded.faces
     assert vertices.shape == (0, 3) and faces.shape == (0, 3)
 
 
@@ -105,7 +113,8 @@ def test_weld_of_an_empty_soup():
 
 def test_components_count_separate_bodies():
     soup = np.concatenate([cube_soup(), cube_soup(offset=(3, 0, 0)), cube_soup(offset=(0, 5, 0))])
-    vertices, faces = mesh.weld_vertices(soup)
+    welded = mesh.weld(soup)
+    vertices, faces = welded.vertices, welded.faces
     count, labels = mesh.face_components(faces, len(vertices))
     assert count == 3
     assert labels.shape == (36,)
@@ -123,17 +132,18 @@ def test_components_with_repeated_vertices_in_a_face():
 
 
 def test_degenerate_faces_repeated_vertex_or_collinear():
+    """The zero-area faces ``geometry`` drops: a repeated vertex, or corners exactly collinear."""
     vertices = np.array([[0.0, 0, 0], [1, 0, 0], [2, 0, 0], [0, 1, 0]])
     faces = np.array([[0, 1, 3], [0, 1, 2], [0, 0, 3]])
-    doubled = mesh.doubled_area_vectors(*mesh.corner_rows(vertices, faces))
-    np.testing.assert_array_equal(mesh.degenerate_faces(faces, doubled), [False, True, True])
+    zero_area = face_integrals(vertices, np.zeros(3), faces=faces, zero_area=True).zero_area
+    np.testing.assert_array_equal(mesh.repeated_vertex_faces(faces) | zero_area, [False, True, True])
 
 
 def test_signed_volume_of_the_cube_per_body_and_inverted():
     soup = np.concatenate([cube_soup(), cube_soup(offset=(3, 0, 0), size=2)[:, ::-1]])
-    vertices, faces = mesh.weld_vertices(soup)
-    a, b, c = mesh.corner_rows(vertices, faces)
-    volumes = mesh.face_signed_volumes(a, mesh.doubled_area_vectors(a, b, c), np.zeros(3))
+    welded = mesh.weld(soup)
+    vertices, faces = welded.vertices, welded.faces
+    volumes = face_integrals(vertices, np.zeros(3), faces=faces, tetra_volumes=True).tetra_volumes / 6
     count, labels = mesh.face_components(faces, len(vertices))
     per_body = mesh.body_sums(labels, count, volumes)
     np.testing.assert_allclose(sorted(per_body), [-8.0, 1.0])
@@ -207,7 +217,8 @@ def test_nesting_depth_of_a_cavity():
     soup = np.concatenate(
         [cube_soup(size=3), cube_soup(offset=(1, 1, 1))[:, ::-1], cube_soup(offset=(5, 0, 0))]
     )
-    vertices, faces = mesh.weld_vertices(soup)
+    welded = mesh.weld(soup)
+    vertices, faces = welded.vertices, welded.faces
     count, labels = mesh.face_components(faces, len(vertices))
     depths = mesh.nesting_depths(vertices, faces, labels, count)
     by_face = depths[labels]
@@ -267,13 +278,14 @@ def test_components_of_a_duplicated_body_with_unused_vertices():
     assert count == 2 and len(set(labels[:24])) == 1 and labels[24] != labels[0]
 
 
-def test_closure_from_sums_matches_closure():
+def test_closure_from_sums_matches_per_face_cross_products():
+    """The sums of ``face_integrals`` and those of plain per-face cross products agree."""
     soup = cube_soup()[1:]
     vertices, faces, expected = analyse(soup)
-    a, b, c = mesh.corner_rows(vertices, faces)
-    doubled = mesh.doubled_area_vectors(a, b, c)
+    a, b, c = (vertices[faces[:, k]] for k in range(3))
+    doubled = np.cross(b - a, c - a)
     reference = 0.5 * (vertices.min(0) + vertices.max(0))
-    volume = mesh.face_signed_volumes(a, doubled, reference).sum()
-    area = 0.5 * np.linalg.norm(doubled, axis=0).sum()
-    got = mesh.closure_from_sums(vertices, faces, area, 0.5 * doubled.sum(axis=1), volume, reference)
+    volume = np.einsum("fi,fi->f", a - reference, doubled).sum() / 6
+    area = 0.5 * np.linalg.norm(doubled, axis=1).sum()
+    got = mesh.closure_from_sums(vertices, faces, area, 0.5 * doubled.sum(axis=0), volume, reference)
     assert got == expected

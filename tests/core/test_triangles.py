@@ -201,7 +201,8 @@ def test_face_pass_of_a_float32_soup_equals_the_indexed_mesh_scaled():
     ico = trimesh.creation.icosphere(subdivisions=3, radius=20.0)  # mm
     soup = ((ico.vertices @ rotation((0.3, 0.2, 0.1)).T + [100.0, -40.0, 7.0])[ico.faces]).astype(np.float32)
     soup = np.concatenate([soup[:1, [0, 0, 1]], soup])  # and one zero-area face
-    vertices, faces = meshes.weld_vertices(soup)
+    welded = meshes.weld(soup)
+    vertices, faces = welded.vertices, welded.faces
     metres = vertices.astype(np.float64) * 1e-3
     reference = 0.5 * (metres.min(0) + metres.max(0))
     from_soup = face_integrals(soup, reference, scale=1e-3, tetra_volumes=True, zero_area=True)
@@ -216,11 +217,11 @@ def test_face_pass_of_a_float32_soup_equals_the_indexed_mesh_scaled():
     size, volume = 0.02, from_soup.integrals.volume
     for key, scale in (("area", size**2), ("volume", volume), ("first", volume * size), ("second", volume * size**2)):
         np.testing.assert_allclose(getattr(chunked, key), getattr(from_soup.integrals, key), rtol=0, atol=1e-13 * scale)
-    # against the independent per-face formulas of core.mesh
-    a, b, c = meshes.corner_rows(metres, faces)
-    doubled = meshes.doubled_area_vectors(a, b, c)
-    np.testing.assert_allclose(from_soup.vector_area, 0.5 * doubled.sum(axis=1), rtol=0, atol=1e-18)
-    np.testing.assert_allclose(from_soup.tetra_volumes / 6, meshes.face_signed_volumes(a, doubled, reference), rtol=1e-12)
+    # against independent per-face formulas: (b − a) × (c − a) and (a − reference) · that / 6
+    a, b, c = (metres[faces[:, k]] for k in range(3))
+    doubled = np.cross(b - a, c - a)
+    np.testing.assert_allclose(from_soup.vector_area, 0.5 * doubled.sum(axis=0), rtol=0, atol=1e-18)
+    np.testing.assert_allclose(from_soup.tetra_volumes / 6, np.einsum("fi,fi->f", a - reference, doubled) / 6, rtol=1e-12)
     p = mesh_mass_properties(metres, faces, DENSITY)
     assert from_soup.integrals.volume == pytest.approx(p.volume, rel=1e-13)
     assert from_soup.integrals.area == pytest.approx(p.area, rel=1e-13)

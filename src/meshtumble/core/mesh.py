@@ -111,10 +111,8 @@ class Weld:
     starts: np.ndarray
 
 
-def weld_vertices(
-    soup: np.ndarray, overwrite_input: bool = False
-) -> tuple[np.ndarray, np.ndarray]:
-    """Merge bit-identical corners of a triangle soup into an indexed mesh.
+def weld(soup: np.ndarray, overwrite_input: bool = False, *, signed_zeros: bool = True) -> Weld:
+    """Merge bit-identical corners of a triangle soup into an indexed mesh (a :class:`Weld`).
 
     Parameters
     ----------
@@ -126,19 +124,9 @@ def weld_vertices(
 
     Returns
     -------
-    vertices : (V, 3) array, same dtype as ``soup``
-        The distinct corner positions, in order of first appearance (see :class:`Weld`).
-    faces : (n, 3) int64 array
-        ``vertices[faces]`` reproduces ``soup`` (up to the sign of zero).
-
-    See :func:`weld`, which also returns the corners grouped by vertex.
-    """
-    welded = weld(soup, overwrite_input)
-    return welded.vertices, welded.faces
-
-
-def weld(soup: np.ndarray, overwrite_input: bool = False, *, signed_zeros: bool = True) -> Weld:
-    """:func:`weld_vertices`, keeping the grouping of corners by vertex (for :func:`face_components`).
+    Weld
+        The distinct corner positions in order of first appearance, the faces indexing them,
+        and the corners grouped by vertex (for :func:`face_components`).
 
     ``signed_zeros=False`` promises that ``soup`` holds no ``-0.0`` (as :func:`read_stl`'s output),
     skipping the pass that normalises them; with ``overwrite_input`` the soup is then not written.
@@ -335,62 +323,12 @@ def _split_collisions(points, vertices, labels, colliding):
 # per-face quantities
 
 
-def corner_rows(vertices: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The three corners of every face as component rows: ``a, b, c``, each (3, F) float64.
-
-    ``a[:, i]`` is ``vertices[faces[i, 0]]``. Rows (one per coordinate) keep every later
-    operation on long contiguous arrays.
-    """
-    rows = np.ascontiguousarray(np.asarray(vertices, dtype=np.float64).T)
-    return tuple(rows[:, faces[:, k]] for k in range(3))
-
-
-def doubled_area_vectors(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
-    """``(b − a) × (c − a)`` per face, from corner rows (3, F): normal × twice the area, (3, F)."""
-    e1 = b - a
-    e2 = c - a
-    out = np.empty_like(e1)
-    np.multiply(e1[1], e2[2], out=out[0])
-    out[0] -= e1[2] * e2[1]
-    np.multiply(e1[2], e2[0], out=out[1])
-    out[1] -= e1[0] * e2[2]
-    np.multiply(e1[0], e2[1], out=out[2])
-    out[2] -= e1[1] * e2[0]
-    return out
-
-
 def repeated_vertex_faces(faces: np.ndarray) -> np.ndarray:
     """Mask (F,) of faces naming one vertex twice (their area is zero)."""
     repeated = faces[:, 0] == faces[:, 1]
     repeated |= faces[:, 1] == faces[:, 2]
     repeated |= faces[:, 2] == faces[:, 0]
     return repeated
-
-
-def degenerate_faces(faces: np.ndarray, doubled_areas: np.ndarray) -> np.ndarray:
-    """Mask (F,) of zero-area faces: a repeated vertex, or corners exactly collinear.
-
-    ``doubled_areas`` is (3, F), from :func:`doubled_area_vectors`.
-
-    Exactly zero only: such a face adds nothing to any surface integral, so dropping it changes
-    no mass property. Slivers of tiny but nonzero area are kept (they are part of the surface).
-    """
-    repeated = repeated_vertex_faces(faces)
-    return repeated | ((doubled_areas[0] == 0) & (doubled_areas[1] == 0) & (doubled_areas[2] == 0))
-
-
-def face_signed_volumes(a: np.ndarray, doubled_areas: np.ndarray, origin: np.ndarray) -> np.ndarray:
-    """Signed volume (F,) of the tetrahedron (origin, a, b, c) of each face, length³.
-
-    ``(a − origin) · ((b − a) × (c − a)) / 6`` with ``a`` the first-corner rows (3, F) and
-    ``doubled_areas`` (3, F); their sum is the enclosed volume of a closed surface. Choose
-    ``origin`` near the mesh (its bounding-box centre) to limit round-off.
-    """
-    volumes = (a[0] - origin[0]) * doubled_areas[0]
-    volumes += (a[1] - origin[1]) * doubled_areas[1]
-    volumes += (a[2] - origin[2]) * doubled_areas[2]
-    volumes /= 6.0
-    return volumes
 
 
 # --------------------------------------------------------------------------------------------
@@ -616,7 +554,7 @@ def bounding_box(vertices: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 @dataclass(frozen=True)
 class Closure:
-    """Outcome of :func:`closure`.
+    """Outcome of :func:`closure_from_sums`.
 
     Attributes
     ----------
@@ -642,13 +580,17 @@ class Closure:
     origin_dependence: float
 
 
-def closure(
+def closure_from_sums(
     vertices: np.ndarray,
     faces: np.ndarray,
-    doubled_areas: np.ndarray,
+    area: float,
+    vector_area: np.ndarray,
     volume: float,
     reference: np.ndarray,
     tolerance: float = CLOSURE_TOLERANCE,
+    *,
+    balanced: bool | None = None,
+    bounds: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> Closure:
     """Decide whether an indexed surface is closed, accepting T-junctions.
 
@@ -666,35 +608,20 @@ def closure(
     ----------
     vertices : (V, 3) float array, length
     faces : (F, 3) int array
-    doubled_areas : (3, F) float array, from :func:`doubled_area_vectors`
+    area : float
+        Σ Aᵢ, length² (e.g. from ``core.triangles.face_integrals``).
+    vector_area : (3,) float array
+        Σ nᵢ Aᵢ, length².
     volume : float
-        Signed enclosed volume, length³ (sum of :func:`face_signed_volumes`).
+        Signed enclosed volume, length³.
     reference : (3,) float array
         The origin used for ``volume`` (the bounding-box centre).
     tolerance : float
         Relative tolerance of the integral test.
-    """
-    area = 0.5 * float(np.sqrt(np.einsum("in,in->n", doubled_areas, doubled_areas)).sum())
-    vector_area = 0.5 * doubled_areas.sum(axis=1)
-    return closure_from_sums(vertices, faces, area, vector_area, volume, reference, tolerance)
-
-
-def closure_from_sums(
-    vertices: np.ndarray,
-    faces: np.ndarray,
-    area: float,
-    vector_area: np.ndarray,
-    volume: float,
-    reference: np.ndarray,
-    tolerance: float = CLOSURE_TOLERANCE,
-    *,
-    balanced: bool | None = None,
-    bounds: tuple[np.ndarray, np.ndarray] | None = None,
-) -> Closure:
-    """:func:`closure` from sums already taken (e.g. by ``core.triangles.face_integrals``).
-
-    ``area`` Σ Aᵢ and ``vector_area`` Σ nᵢ Aᵢ (3,) replace the doubled-area vectors; ``balanced``
-    is :func:`edges_balanced` if already known, ``bounds`` the :func:`bounding_box`.
+    balanced : bool, optional
+        :func:`edges_balanced`, if already known.
+    bounds : ((3,), (3,)) float arrays, optional
+        The :func:`bounding_box` of ``vertices``, if already known.
     """
     vector_area = float(np.linalg.norm(vector_area))
     residual = vector_area / area if area > 0 else float("inf")
