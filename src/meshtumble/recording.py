@@ -39,6 +39,7 @@ from typing import Any
 
 import numpy as np
 
+from .core.mesh import doubled_area_vectors, part_radius
 from .errors import MeshtumbleError
 from .names import PRINCIPAL_NAMES
 from .outputs import atomic_output
@@ -235,7 +236,7 @@ def write_recording(
     views = _RunViews.under("world", "plots", run)
 
     def log(rec) -> None:
-        _log_world(rec, axis_length=1.5 * _part_radius(run.vertices))
+        _log_world(rec, axis_length=1.5 * part_radius(run.vertices))
         _log_run(rec, run, views, offset=None)
 
     return _write(
@@ -280,7 +281,7 @@ def write_combined_recording(
     if len(set(keys)) != len(keys):
         raise ValueError(f"runs: names must be distinct once sanitised, got {keys}")
 
-    radii = [_part_radius(r.vertices) for r in checked]
+    radii = [part_radius(r.vertices) for r in checked]
     spacing = 3.0 * max(radii)
     offsets = (np.arange(len(checked)) - (len(checked) - 1) / 2) * spacing
 
@@ -389,7 +390,7 @@ def _log_run(rec, run: TumbleRun, views: _RunViews, *, offset) -> None:
     """
     import rerun as rr
 
-    radius = _part_radius(run.vertices)
+    radius = part_radius(run.vertices)
     world = views.world
     body = f"{world}/body"
 
@@ -590,14 +591,6 @@ def _envelope_rows(values: np.ndarray, max_rows: int) -> slice | np.ndarray:
     return np.unique(np.concatenate(picks))
 
 
-def _part_radius(vertices: np.ndarray) -> float:
-    """Largest distance of a vertex from the body origin (m); 1 for an empty or point mesh."""
-    if len(vertices) == 0:
-        return 1.0
-    radius = float(np.sqrt((vertices**2).sum(axis=1).max()))
-    return radius if radius > 0 else 1.0
-
-
 def vertex_normals(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
     """Area-weighted unit vertex normals.
 
@@ -611,10 +604,9 @@ def vertex_normals(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
     (V, 3) float32
         Unit normals (zero for vertices used by no face).
     """
-    v = np.asarray(vertices, dtype=np.float64)
     f = np.asarray(faces, dtype=np.int64)
-    face_normals = np.cross(v[f[:, 1]] - v[f[:, 0]], v[f[:, 2]] - v[f[:, 0]])  # length = 2 area
-    normals = np.zeros_like(v)
+    face_normals = doubled_area_vectors(vertices, f)  # length = 2 area
+    normals = np.zeros((len(vertices), 3))
     for corner in range(3):
         np.add.at(normals, f[:, corner], face_normals)
     length = np.linalg.norm(normals, axis=1, keepdims=True)

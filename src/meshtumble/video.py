@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .core.mesh import doubled_area_vectors, part_radius
 from .core.quaternion import to_rotation_matrix
 from .outputs import atomic_output
 
@@ -205,7 +206,7 @@ def _frames(vertices, faces, frame_times, q_frames, momentum_frames, width: int,
     figure = Figure(figsize=(width / dpi, height / dpi), dpi=dpi)
     canvas = FigureCanvasAgg(figure)
     axes = figure.add_axes((0, 0, 1, 1), projection="3d")
-    radius = float(np.sqrt((vertices**2).sum(axis=1).max())) or 1.0
+    radius = part_radius(vertices)
     limit = 1.6 * radius
     axes.set_xlim(-limit, limit)
     axes.set_ylim(-limit, limit)
@@ -222,9 +223,7 @@ def _frames(vertices, faces, frame_times, q_frames, momentum_frames, width: int,
 
     light = LIGHT_DIR / np.linalg.norm(LIGHT_DIR)
     body_triangles = vertices[faces]  # (F, 3, 3)
-    body_normals = np.cross(
-        body_triangles[:, 1] - body_triangles[:, 0], body_triangles[:, 2] - body_triangles[:, 0]
-    )
+    body_normals = doubled_area_vectors(vertices, faces)
     lengths = np.linalg.norm(body_normals, axis=1, keepdims=True)
     body_normals = np.divide(body_normals, lengths, out=np.zeros_like(body_normals), where=lengths > 0)
 

@@ -149,6 +149,20 @@ def test_signed_volume_of_the_cube_per_body_and_inverted():
     np.testing.assert_allclose(sorted(per_body), [-8.0, 1.0])
 
 
+def test_doubled_area_vectors_point_outwards_with_twice_the_area():
+    doubled = mesh.doubled_area_vectors(CUBE_VERTICES, CUBE_FACES)
+    centres = CUBE_VERTICES[CUBE_FACES].mean(axis=1) - 0.5
+    np.testing.assert_array_equal(np.linalg.norm(doubled, axis=1), 1.0)  # each half face: area ½
+    assert np.all(np.einsum("fi,fi->f", doubled, centres) > 0)
+    np.testing.assert_array_equal(doubled.sum(axis=0), 0.0)
+
+
+def test_part_radius_is_the_farthest_vertex_or_one():
+    assert mesh.part_radius(CUBE_VERTICES - 0.5) == pytest.approx(np.sqrt(0.75), rel=1e-15)
+    assert mesh.part_radius(np.empty((0, 3))) == 1.0
+    assert mesh.part_radius(np.zeros((4, 3))) == 1.0
+
+
 # --- closed-surface test -----------------------------------------------------------------------
 
 

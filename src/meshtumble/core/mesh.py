@@ -14,8 +14,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import sparse
-from scipy.sparse import csgraph
 
 #: relative tolerance of the integral closure tests (vector-area residual, origin dependence)
 CLOSURE_TOLERANCE = 1e-6
@@ -323,6 +321,26 @@ def _split_collisions(points, vertices, labels, colliding):
 # per-face quantities
 
 
+def doubled_area_vectors(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """``(b − a) × (c − a)`` of every face: the normal times twice the area, (F, 3) float64.
+
+    For drawing (shading, vertex normals). The mass-property pass computes the same products
+    chunk by chunk inside ``core.triangles.face_integrals``.
+    """
+    v = np.asarray(vertices, dtype=np.float64)
+    f = np.asarray(faces, dtype=np.int64)
+    a = v[f[:, 0]]
+    return np.cross(v[f[:, 1]] - a, v[f[:, 2]] - a)
+
+
+def part_radius(vertices: np.ndarray) -> float:
+    """Largest distance of a vertex from the origin; 1 for an empty or point mesh (a drawing scale)."""
+    if len(vertices) == 0:
+        return 1.0
+    radius = float(np.sqrt((vertices**2).sum(axis=1).max()))
+    return radius if radius > 0 else 1.0
+
+
 def repeated_vertex_faces(faces: np.ndarray) -> np.ndarray:
     """Mask (F,) of faces naming one vertex twice (their area is zero)."""
     repeated = faces[:, 0] == faces[:, 1]
@@ -368,6 +386,9 @@ def face_components(
     used: in scipy 1.17 it never returns on a CSR with repeated entries (duplicated faces,
     inconsistent winding, repeated vertices in a face).
     """
+    from scipy import sparse  # here, so that importing this module (for drawing) stays light
+    from scipy.sparse import csgraph
+
     faces = np.asarray(faces)
     n_faces = len(faces)
     if n_faces == 0:
