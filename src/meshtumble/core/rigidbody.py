@@ -779,28 +779,24 @@ def _third_kind_accurate(r, m, mc, rho, big_k, p_k):
     1 + ρ > 0), with ``w = K − |r| ≤ K/2`` where dn² ≥ k'; below that, or where dn²(w) is still
     small, double (:func:`_third_kind_by_doubling`).
     """
-    p = np.empty_like(r)
     far = np.abs(r) > 0.5 * big_k
     w = np.where(far, big_k - np.abs(r), np.abs(r))
     s_w, c_w, d_w = _jacobi(w, m, mc, big_k)
+    # P(w): from R_J where dn²(w) is safe (only beyond K/2), by doubling elsewhere
     easy = far & (d_w * d_w >= _RJ_SAFE_DN2)
     hard = ~easy
+    p = np.empty_like(r)
     rho_e = rho[easy]
     s_e, c_e, d_e = s_w[easy], c_w[easy], d_w[easy]
-    p_w = rho_e / 3 * s_e ** 3 * special.elliprj(c_e * c_e, d_e * d_e, 1.0,
-                                                 1.0 + rho_e * s_e * s_e)
-    big_r = np.sqrt((m[easy] + rho_e) * (1 + rho_e))
-    p[easy] = p_k[easy] - p_w - np.sqrt(rho_e) / big_r * np.arctan(
-        np.sqrt(rho_e) * big_r * s_e * c_e / (d_e * (1 + rho_e)))
+    p[easy] = rho_e / 3 * s_e ** 3 * special.elliprj(c_e * c_e, d_e * d_e, 1.0,
+                                                     1.0 + rho_e * s_e * s_e)
     if np.any(hard):
-        sub = np.flatnonzero(hard & far)
-        p[sub] = p_k[sub] - _third_kind_by_doubling(w[sub], m[sub], mc[sub], rho[sub],
-                                                    big_k[sub]) - np.sqrt(rho[sub]) / np.sqrt(
-            (m[sub] + rho[sub]) * (1 + rho[sub])) * np.arctan(
-            np.sqrt(rho[sub]) * np.sqrt((m[sub] + rho[sub]) * (1 + rho[sub])) * s_w[sub]
-            * c_w[sub] / (d_w[sub] * (1 + rho[sub])))
-        sub = np.flatnonzero(~far)
-        p[sub] = _third_kind_by_doubling(w[sub], m[sub], mc[sub], rho[sub], big_k[sub])
+        p[hard] = _third_kind_by_doubling(w[hard], m[hard], mc[hard], rho[hard], big_k[hard])
+    # beyond K/2, reflect: P(r) = P(K) − P(w) − (√ρ/R) atan(√ρ R sn w cd w / (1 + ρ))
+    rho_f = rho[far]
+    big_r = np.sqrt((m[far] + rho_f) * (1 + rho_f))
+    p[far] = p_k[far] - p[far] - np.sqrt(rho_f) / big_r * np.arctan(
+        np.sqrt(rho_f) * big_r * s_w[far] * c_w[far] / (d_w[far] * (1 + rho_f)))
     return np.copysign(p, r)
 
 
