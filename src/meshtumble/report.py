@@ -25,10 +25,6 @@ def _num(value: float, digits: int = 6, scale: float = 0.0) -> str:
     return f"{value:.{digits}g}"
 
 
-def _mass_unit(inertia_unit: str) -> str:
-    return inertia_unit.split("-")[0]
-
-
 def analysis_report(analysis: Analysis, report_units: str = "kg-cm2", products: str = "tensor") -> str:
     """The report of ``meshtumble analyze`` as text."""
     part, mat, p = analysis.part, analysis.material, analysis.properties

@@ -69,12 +69,9 @@ def test_article_table_values():
 
 
 def flip_times(moments, omega0, horizon):
-    """Zeros of the intermediate-axis component, sn(λt + u0) = 0, from the solution's constants."""
+    """The solution and its intermediate-axis zeros in [0, horizon] (``intermediate_axis_zeros``)."""
     sol = rb.TorqueFreeSolution(moments, omega0)
-    group = sol._groups["circulating"].columns
-    lam, u0, big_k = group["lam"][0, 0], group["u0"][0, 0], group["K"][0, 0]
-    n = np.arange(np.ceil(u0 / (2 * big_k)), (lam * horizon + u0) / (2 * big_k))
-    return sol, (2 * big_k * n - u0) / lam
+    return sol, sol.intermediate_axis_zeros(horizon)[0]
 
 
 def test_intermediate_axis_flip_interval_printed_moments():

@@ -12,10 +12,10 @@ from hypothesis import strategies as st
 
 from meshtumble.core.inertia import parallel_axis
 from meshtumble.core.triangles import (
+    face_integrals,
     inertia_from_second_moments,
     mass_properties,
-    mesh_mass_properties,
-    surface_integrals,
+    properties_from_integrals,
 )
 
 DENSITY = 2700.0
@@ -121,14 +121,17 @@ def test_indexed_mesh_gives_the_same_as_the_soup():
     mesh = trimesh.creation.icosphere(subdivisions=3, radius=0.02)
     vertices = (mesh.vertices * [1.0, 1.5, 2.0]) @ rotation((0.3, 0.2, 0.1)).T + [0.1, 0.2, 0.3]
     soup = mass_properties(vertices[mesh.faces], DENSITY)
-    indexed = mesh_mass_properties(vertices, mesh.faces, DENSITY)
+    reference = vertices[mesh.faces[0, 0]]
+    indexed = properties_from_integrals(
+        face_integrals(vertices, reference, faces=mesh.faces).integrals, DENSITY
+    )
     for key, value in soup.to_dict().items():
         np.testing.assert_allclose(indexed.to_dict()[key], value, rtol=1e-11, atol=1e-11 * np.abs(value).max(), err_msg=key)
 
 
 def test_inverted_winding_gives_negative_volume():
     tri = box_triangles((0.02, 0.03, 0.05))[:, ::-1]
-    _, volume, _, _ = surface_integrals(tri, np.zeros(3))
+    volume = face_integrals(tri, np.zeros(3)).integrals.volume
     assert volume == pytest.approx(-0.02 * 0.03 * 0.05)
 
 
@@ -187,7 +190,7 @@ def test_parallel_axis_between_origin_and_centroid(extents, ang, offset):
     tri = moved(box_triangles(extents), rotation(ang), np.array(offset))
     p = mass_properties(tri, DENSITY)
     # independent path: integrate about the origin directly
-    _, volume, _, second = surface_integrals(tri, np.zeros(3))
+    second = face_integrals(tri, np.zeros(3)).integrals.second
     direct = inertia_from_second_moments(DENSITY * second)
     scale = np.abs(direct).max()
     np.testing.assert_allclose(p.inertia_origin, direct, rtol=0, atol=1e-10 * scale)
@@ -196,7 +199,6 @@ def test_parallel_axis_between_origin_and_centroid(extents, ang, offset):
 
 def test_face_pass_of_a_float32_soup_equals_the_indexed_mesh_scaled():
     from meshtumble.core import mesh as meshes
-    from meshtumble.core.triangles import face_integrals
 
     ico = trimesh.creation.icosphere(subdivisions=3, radius=20.0)  # mm
     soup = ((ico.vertices @ rotation((0.3, 0.2, 0.1)).T + [100.0, -40.0, 7.0])[ico.faces]).astype(np.float32)
@@ -222,14 +224,14 @@ def test_face_pass_of_a_float32_soup_equals_the_indexed_mesh_scaled():
     doubled = np.cross(b - a, c - a)
     np.testing.assert_allclose(from_soup.vector_area, 0.5 * doubled.sum(axis=0), rtol=0, atol=1e-18)
     np.testing.assert_allclose(from_soup.tetra_volumes / 6, np.einsum("fi,fi->f", a - reference, doubled) / 6, rtol=1e-12)
-    p = mesh_mass_properties(metres, faces, DENSITY)
+    p = properties_from_integrals(
+        face_integrals(metres, metres[faces[0, 0]], faces=faces).integrals, DENSITY
+    )
     assert from_soup.integrals.volume == pytest.approx(p.volume, rel=1e-13)
     assert from_soup.integrals.area == pytest.approx(p.area, rel=1e-13)
 
 
 def test_reversed_integrals_are_those_of_the_reversed_surface():
-    from meshtumble.core.triangles import face_integrals
-
     tri = box_triangles((0.02, 0.03, 0.05)) + [0.1, 0.2, 0.3]
     forward = face_integrals(tri, np.array([0.1, 0.2, 0.3])).integrals
     backward = face_integrals(tri[:, ::-1], np.array([0.1, 0.2, 0.3])).integrals

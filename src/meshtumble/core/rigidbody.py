@@ -513,10 +513,6 @@ class TorqueFreeSolution:
             zeros[body] = (2 * big_k * np.arange(first, last + 1) - u0) / lam
         return zeros
 
-    def angular_velocity(self, t) -> np.ndarray:
-        """Body angular velocity only; see :meth:`evaluate`."""
-        return self.evaluate(t)[0]
-
 
 # ---------------------------------------------------------------------- uniform time grids
 #: grids shorter than this are evaluated directly

@@ -224,41 +224,6 @@ def face_integrals(
     return FacePass(integrals, 0.5 * vector, det_all, zero_all)
 
 
-def surface_integrals(triangles: np.ndarray, reference: np.ndarray):
-    """Area, volume, first and second moments of the solid bounded by ``triangles``.
-
-    Parameters
-    ----------
-    triangles : ndarray, shape (n, 3, 3)
-        Closed, outward-wound surface; vertex coordinates in any length unit L.
-    reference : ndarray, shape (3,)
-        Point the moments are taken about (L).
-
-    Returns
-    -------
-    area : float
-        L².
-    volume : float
-        L³ (negative if the surface is wound inwards).
-    first : ndarray, shape (3,)
-        ``∫ r dV`` with r measured from ``reference``, L⁴.
-    second : ndarray, shape (3, 3)
-        ``∫ r rᵀ dV``, L⁵.
-    """
-    i = face_integrals(np.asarray(triangles, dtype=np.float64), reference).integrals
-    return i.area, i.volume, i.first, i.second
-
-
-def mesh_surface_integrals(vertices: np.ndarray, faces: np.ndarray, reference: np.ndarray):
-    """:func:`surface_integrals` of an indexed mesh: ``vertices`` (V, 3), ``faces`` (n, 3) int.
-
-    Same results as ``surface_integrals(vertices[faces], reference)`` without building the
-    (n, 3, 3) soup.
-    """
-    i = face_integrals(np.asarray(vertices, dtype=np.float64), reference, faces=faces).integrals
-    return i.area, i.volume, i.first, i.second
-
-
 def inertia_from_second_moments(second: np.ndarray) -> np.ndarray:
     """Inertia tensor (tensor convention) from ``S = ∫ r rᵀ dm``: ``I = tr(S)·E − S``."""
     return np.trace(second) * np.eye(3) - second
@@ -284,33 +249,20 @@ def mass_properties(triangles: np.ndarray, density: float = 1.0) -> MassProperti
     return properties_from_integrals(face_integrals(triangles, reference).integrals, density)
 
 
-def mesh_mass_properties(vertices: np.ndarray, faces: np.ndarray, density: float = 1.0) -> MassProperties:
-    """:func:`mass_properties` of an indexed mesh: ``vertices`` (V, 3) m, ``faces`` (n, 3) int."""
-    vertices = np.asarray(vertices, dtype=np.float64)
-    reference = vertices[faces[0, 0]].copy()
-    return properties_from_integrals(
-        face_integrals(vertices, reference, faces=faces).integrals, density
-    )
-
-
 def properties_from_integrals(integrals: SurfaceIntegrals, density: float = 1.0) -> MassProperties:
     """:class:`MassProperties` from the :class:`SurfaceIntegrals` of a closed surface (metres)."""
-    i = integrals
-    return _assemble(i.area, i.volume, i.first, i.second, i.reference, density)
-
-
-def _assemble(area, volume, first, second, reference, density) -> MassProperties:
-    offset = first / volume  # centroid relative to the reference point
-    second_centroid = second - volume * np.outer(offset, offset)
+    volume = integrals.volume
+    offset = integrals.first / volume  # centroid relative to the reference point
+    second_centroid = integrals.second - volume * np.outer(offset, offset)
     mass = density * volume
-    centroid = reference + offset
+    centroid = integrals.reference + offset
     inertia_centroid = inertia_from_second_moments(density * second_centroid)
     moments, axes = principal_frame(inertia_centroid)
     inventor_moments, inventor_axes = inventor_principal(moments, axes)
     return MassProperties(
         density=float(density),
         volume=volume,
-        area=area,
+        area=integrals.area,
         mass=mass,
         centroid=centroid,
         inertia_centroid=inertia_centroid,
