@@ -2,8 +2,9 @@
 
 Run: ``.venv/bin/python benchmarks/bench_recording.py [--samples 20000 200000] [--repeat 3]``.
 
-The baseline, measured in the same run, is saving the same arrays as CSV with numpy: a
-stand-in for ``simulate --no-record`` until that stage exists. Goals: 200k samples in < 1 s
+The baseline, measured in the same run, is saving the same arrays as CSV with numpy, to put
+the recording's cost on a familiar scale; ``benchmarks/bench_cli.py`` measures the real
+``simulate`` with and without the recording (``--no-record``). Goals: 200k samples in < 1 s
 and < 15 MB.
 
 The synthetic run has the entropy of a real one: omega from the torque-free Euler solution

@@ -110,8 +110,10 @@ class Simulation:
         when not stable and periodic; None otherwise.
     flip_times_s : ndarray, shape (F,)
         Times within the run where the ω component along the nearest axis changes sign — for the
-        article's T-handle x-axis run, every 3.857445 s from t ≈ 2.256 s. Exact to round-off for
-        ``method="exact"``, linearly interpolated between samples otherwise.
+        article's x-axis run with its PRINTED moments (0.299, 0.408, 0.116) kg·cm², every
+        3.857445 s from t ≈ 2.256 s; the meshed built-in T-handle flips every 3.8424 s from
+        t ≈ 2.247 s. Exact to round-off for ``method="exact"``, linearly interpolated between
+        samples otherwise.
     step_s : float or None
         The fixed step used, if any.
     """

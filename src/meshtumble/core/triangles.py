@@ -5,7 +5,9 @@ Each triangle (a, b, c) and a reference point p span a signed tetrahedron; summi
 polynomial integrals of the tetrahedra over a closed, outward-wound surface gives the integrals over
 the enclosed solid (the divergence theorem in its simplest form; Tonon 2004, "Explicit exact formulas
 for the 3-D tetrahedron inertia tensor in terms of its vertex coordinates", J. Math. Stat. 1). The
-reference point is the mean vertex, so a part placed far from the origin loses no digits.
+reference point is a point of the part, so a part placed far from the origin loses no digits:
+:func:`face_integrals` takes it from the caller (``geometry`` passes the bounding-box centre) and
+:func:`mass_properties` uses the first corner of the first triangle.
 """
 
 from __future__ import annotations
