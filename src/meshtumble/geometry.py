@@ -462,7 +462,7 @@ def write_stl(path: str | os.PathLike, part: Part, *, overwrite: bool = False) -
         triangles = part.triangles / LENGTH_M[part.units]
         records = np.zeros(len(triangles), dtype=STL_RECORD)
         records["corners"] = triangles
-        normals = np.cross(triangles[:, 1] - triangles[:, 0], triangles[:, 2] - triangles[:, 0])
+        normals = mesh.doubled_area_vectors(part.vertices, part.faces)
         lengths = np.linalg.norm(normals, axis=1, keepdims=True)
         records["normal"] = np.divide(normals, lengths, out=np.zeros_like(normals), where=lengths > 0)
         header = f"meshtumble {part.name} units={part.units}".encode("ascii", "replace")[:80]
