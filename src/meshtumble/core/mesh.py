@@ -14,6 +14,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy import sparse
+from scipy.sparse import csgraph
 
 #: relative tolerance of the integral closure tests (vector-area residual, origin dependence)
 CLOSURE_TOLERANCE = 1e-6
@@ -386,9 +388,6 @@ def face_components(
     used: in scipy 1.17 it never returns on a CSR with repeated entries (duplicated faces,
     inconsistent winding, repeated vertices in a face).
     """
-    from scipy import sparse  # here, so that importing this module (for drawing) stays light
-    from scipy.sparse import csgraph
-
     faces = np.asarray(faces)
     n_faces = len(faces)
     if n_faces == 0:
