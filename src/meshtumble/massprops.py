@@ -39,7 +39,7 @@ class Analysis:
         mesh_moments = p.inertia_centroid.diagonal()
         exact_moments = e.inertia_centroid(p.density).diagonal()
         errors = {"volume": p.volume / e.volume - 1.0, "area": p.area / e.area - 1.0}
-        errors.update({f"I{a}{a}": m / x - 1.0 for a, m, x in zip("xyz", mesh_moments, exact_moments)})
+        errors.update({f"I{a}{a}": float(m / x - 1.0) for a, m, x in zip("xyz", mesh_moments, exact_moments)})
         return errors
 
     def to_dict(self) -> dict:
