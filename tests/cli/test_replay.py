@@ -138,3 +138,16 @@ def test_web_viewer_answers_on_loopback_then_stops(recording, stop_signal, expec
     assert f"http://127.0.0.1:{port}/" in out
     assert "Traceback" not in err
     assert not is_serving(url)  # the viewer child went with it
+
+
+def test_web_port_in_use_is_refused_before_starting(recording, capsys):
+    import socket
+
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as busy:
+        busy.bind(("127.0.0.1", 0))
+        busy.listen()
+        port = busy.getsockname()[1]
+        code = main(["replay", str(recording), "--web", "--port", str(port)])
+    out, err = capsys.readouterr()
+    assert code == 2 and out == ""  # no URL printed for a viewer that cannot start
+    assert len(err.strip().splitlines()) == 1 and f"--port {port}: already in use" in err

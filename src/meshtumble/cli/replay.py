@@ -124,6 +124,7 @@ def rerun_env() -> dict[str, str]:
     env = dict(os.environ)
     env["CI"] = env.get("CI") or "1"  # re_analytics stays off (and writes nothing) on CI
     env.pop("FORCE_RERUN_ANALYTICS", None)
+    env.setdefault("RUST_LOG", "warn")  # the viewer's start-up INFO lines only repeat our URL
     return env
 
 
@@ -132,6 +133,16 @@ def free_port(host: str = "127.0.0.1") -> int:
     with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as sock:
         sock.bind((host, 0))
         return sock.getsockname()[1]
+
+
+def port_is_free(port: int, host: str = "127.0.0.1") -> bool:
+    """Whether ``port`` on ``host`` can be bound right now (checked before starting the viewer)."""
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as sock:
+        try:
+            sock.bind((host, port))
+        except OSError:
+            return False
+    return True
 
 
 def web_command(recording: Path, *, web_port: int, grpc_port: int) -> list[str]:
@@ -153,6 +164,8 @@ def serve_web(recording: Path, *, web_port: int) -> int:
     """Serve ``recording`` on http://127.0.0.1:web_port until interrupted."""
     if not 0 < web_port < 65536:
         raise MeshtumbleError(f"--port {web_port}: not a TCP port (1-65535)")
+    if not port_is_free(web_port):
+        raise MeshtumbleError(f"--port {web_port}: already in use on 127.0.0.1; choose another --port")
     grpc_port = free_port()
     while grpc_port == web_port:
         grpc_port = free_port()
