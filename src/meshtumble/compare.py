@@ -32,7 +32,7 @@ from pathlib import Path
 
 
 from .errors import MeshtumbleError
-from .massprops import Analysis, products_sign
+from .massprops import Analysis, displayed_tensor
 from .units import INERTIA_KG_M2, LENGTH_M, MASS_KG
 
 _TENSOR_KEYS = {"Ixx": (0, 0), "Iyy": (1, 1), "Izz": (2, 2), "Ixy": (0, 1), "Iyz": (1, 2), "Ixz": (0, 2)}
@@ -136,17 +136,16 @@ def compare(analysis: Analysis, path: str | Path) -> list[Comparison]:
             raise MeshtumbleError(f"{path}: center_of_gravity must be a list of three values (x, y, z)")
         for axis, value, ours in zip("xyz", cog, p.centroid):
             wanted.append((f"center of gravity {axis}", length, value, ours / to_length))
-    sign = products_sign(products)
     for section, tensor, label in (
         ("center_of_gravity_inertia", p.inertia_centroid, "at CoG"),
         ("global_inertia", p.inertia_origin, "at origin"),
     ):
+        shown = displayed_tensor(tensor, products)
         for key, value in data.get(section, {}).items():
             if key not in _TENSOR_KEYS:
                 raise MeshtumbleError(f"{path}: [{section}] {key}: expected one of {', '.join(_TENSOR_KEYS)}")
             i, j = _TENSOR_KEYS[key]
-            ours = tensor[i, j] * (1.0 if i == j else sign)
-            wanted.append((f"{key} {label}", inertia_unit, value, ours / to_inertia))
+            wanted.append((f"{key} {label}", inertia_unit, value, shown[i, j] / to_inertia))
     principal = {"I1": p.inventor_moments[0], "I2": p.inventor_moments[1], "I3": p.inventor_moments[2]}
     angles = dict(zip(("Rx", "Ry", "Rz"), p.rotation_to_principal_deg))
     for key, value in data.get("principal", {}).items():
