@@ -61,15 +61,20 @@ def uniform_spin(n=500, seed=1):
     )
 
 
-def read_column(path, entity, component):
-    """(times in ns, values (rows, ...)) of a temporal component, sorted by ``sim_time``."""
-    chunks = (
+def read_chunks(path, entity, component, *, static):
+    """The chunks of ``path`` holding ``component`` on ``entity``, static or temporal."""
+    return (
         RrdReader(path)
         .store()
         .stream()
-        .filter(content=entity, is_static=False, components=component)
+        .filter(content=entity, is_static=static, components=component)
         .to_chunks()
     )
+
+
+def read_column(path, entity, component):
+    """(times in ns, values (rows, ...)) of a temporal component, sorted by ``sim_time``."""
+    chunks = read_chunks(path, entity, component, static=False)
     assert chunks, f"no {component} on {entity}"
     times, values = [], []
     for chunk in chunks:
@@ -86,13 +91,7 @@ def read_column(path, entity, component):
 
 
 def read_static(path, entity, component):
-    chunks = (
-        RrdReader(path)
-        .store()
-        .stream()
-        .filter(content=entity, is_static=True, components=component)
-        .to_chunks()
-    )
+    chunks = read_chunks(path, entity, component, static=True)
     assert len(chunks) == 1
     return np.array(chunks[0].to_record_batch().column(component).to_pylist()[0])
 
