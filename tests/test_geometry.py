@@ -18,6 +18,8 @@ from meshtumble.core import triangles
 from meshtumble.errors import MeshtumbleError
 from meshtumble.geometry import Part, build_t_handle, load_part, write_stl
 
+from meshcompare import assert_same_solid
+
 REPO = Path(__file__).resolve().parents[1]
 COMMITTED_STL = REPO / "shapes" / "t_handle.stl"
 
@@ -109,10 +111,9 @@ def test_t_handle_dimensions_are_parameters():
 def test_committed_stl_matches_a_fresh_build():
     fresh = build_t_handle()
     committed = load_part(COMMITTED_STL, units="mm")
-    assert committed.faces.shape == fresh.faces.shape
-    np.testing.assert_allclose(
-        committed.triangles, fresh.triangles.astype(np.float32), rtol=0, atol=1e-9
-    )
+    # the same solid (manifold3d 4 orders and cuts the triangles unlike 3): the same corners to
+    # float32, and the integrals of the committed file equal those of the build rounded as it was
+    assert_same_solid(committed.triangles, fresh.triangles.astype(np.float32), atol=1e-9, rtol=1e-6)
     assert COMMITTED_STL.stat().st_size < 2_000_000
 
 

@@ -58,6 +58,9 @@ class Part:
         The path as given, or ``"built-in"``.
     units : str
         Length unit of the source (a key of :data:`meshtumble.units.LENGTH_M`); reports print it.
+    units_source : str
+        Where ``units`` came from: ``"file"`` (declared by the file: 3MF ``unit``, glTF metres),
+        ``"option"`` (given by the caller) or ``"default"`` (neither: mm).
     vertices : (V, 3) float64 array, m
     faces : (F, 3) int64 array
         Counter-clockwise seen from outside (winding fixed per body); degenerate faces removed.
@@ -81,6 +84,7 @@ class Part:
     units: str
     vertices: np.ndarray = field(repr=False)
     faces: np.ndarray = field(repr=False)
+    units_source: str = "default"
     bodies: int = 1
     inverted_fixed: int = 0
     degenerate: int = 0

@@ -5,7 +5,7 @@ from __future__ import annotations
 from .errors import MeshtumbleError
 
 #: metres per length unit accepted by ``--units``
-LENGTH_M = {"mm": 1e-3, "cm": 1e-2, "m": 1.0, "in": 0.0254, "ft": 0.3048}
+LENGTH_M = {"um": 1e-6, "mm": 1e-3, "cm": 1e-2, "m": 1.0, "in": 0.0254, "ft": 0.3048}
 
 #: kg·m² per unit of moment of inertia accepted by ``--report-units``
 INERTIA_KG_M2 = {

@@ -1,4 +1,4 @@
-"""``meshtumble shape``: the built-in T-handle as STL, equal to the committed shapes/t_handle.stl."""
+"""``meshtumble shape``: the built-in T-handle as STL, the same surface as the committed shapes/t_handle.stl."""
 
 from pathlib import Path
 
@@ -7,6 +7,8 @@ import numpy as np
 from meshtumble.cli import main
 from meshtumble.geometry import load_part
 
+from meshcompare import assert_same_solid
+
 COMMITTED = Path(__file__).resolve().parents[2] / "shapes" / "t_handle.stl"
 
 
@@ -14,7 +16,11 @@ def test_shape_writes_the_committed_t_handle_and_never_overwrites(capsys, tmp_pa
     out = tmp_path / "t.stl"
     assert main(["shape", "t-handle", "--out", str(out)]) == 0
     assert "lengths in mm" in capsys.readouterr().out
-    assert out.read_bytes() == COMMITTED.read_bytes()
+    # the same solid as the committed file (not the same bytes: manifold3d 4 orders and cuts the
+    # triangles unlike 3): the same corners, each to float32, and the same integrals
+    written, committed = load_part(out, units="mm"), load_part(COMMITTED, units="mm")
+    assert_same_solid(written.triangles, committed.triangles, atol=1e-9, rtol=1e-6)
+    assert out.read_bytes()[:80].startswith(b"meshtumble t-handle units=mm")
     assert main(["shape", "t-handle", "--out", str(out)]) == 2
     assert "already exists" in capsys.readouterr().err
 
