@@ -49,6 +49,7 @@ class Analysis:
             "file": part.source,
             "part": part.name,
             "units": part.units,
+            "units_source": getattr(part, "units_source", None),
             "material": {"name": self.material.name, "density_kg_m3": self.material.density,
                          "source": self.material.source},
             "mesh": {"triangles": int(len(part.faces)), "vertices": int(len(part.vertices)),

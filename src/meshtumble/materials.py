@@ -70,8 +70,10 @@ def find_material(name: str) -> Material:
     try:
         return _BY_NAME[_key(name)]
     except KeyError:
-        close = difflib.get_close_matches(_key(name), list(_BY_NAME), n=3, cutoff=0.5)
-        hint = f"; did you mean {', '.join(_BY_NAME[c].name for c in dict.fromkeys(close))}?" if close else ""
+        # every alias is a key: ask for all close keys, then keep the first three distinct materials
+        close = difflib.get_close_matches(_key(name), list(_BY_NAME), n=len(_BY_NAME), cutoff=0.5)
+        names = list(dict.fromkeys(_BY_NAME[c].name for c in close))[:3]
+        hint = f"; did you mean {', '.join(names)}?" if names else ""
         raise MeshtumbleError(
             f"unknown material {name!r}{hint} (`meshtumble materials` lists them)"
         ) from None
@@ -93,16 +95,30 @@ DENSITY_UNITS = {
 _DENSITY = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)\s*$")
 
 
+#: g/cm³ above which a bare number is more likely kg/m³ (osmium, the densest element, is 22.6)
+_DENSEST_G_CM3 = 30.0
+
+
 def parse_density(text: str) -> float:
     """A density such as ``"4.51 g/cm^3"``, ``"4510 kg/m^3"`` or ``"0.163 lb/in^3"``, in kg/m³.
 
-    A bare number is taken as kg/m³.
+    The unit is required: a bare number is refused, suggesting it in both g/cm³ and kg/m³
+    (``2.7`` could be either aluminium in g/cm³ or a foam in kg/m³, a factor 1000 apart).
+
+    Raises
+    ------
+    MeshtumbleError
+        For a missing or unknown unit, or a density that is not positive and finite.
     """
     match = _DENSITY.match(text)
     if not match:
         raise MeshtumbleError(f"--density {text!r}: expected a number and a unit, e.g. '4.51 g/cm^3'")
     value, unit = float(match.group(1)), match.group(2)
-    unit = unit.lower().replace(" ", "").replace("^", "").replace("³", "3") or "kg/m3"
+    if not unit:
+        g_cm3 = value if abs(value) < _DENSEST_G_CM3 else value / 1000.0
+        raise MeshtumbleError(f"--density {text!r}: give a unit, e.g. '{g_cm3:g} g/cm^3' "
+                              f"or '{g_cm3 * 1000.0:g} kg/m^3'")
+    unit = unit.lower().replace(" ", "").replace("^", "").replace("³", "3")
     if unit not in DENSITY_UNITS:
         raise MeshtumbleError(
             f"--density {text!r}: unknown unit {match.group(2)!r} (use {', '.join(DENSITY_UNITS)})"

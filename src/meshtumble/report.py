@@ -6,13 +6,15 @@ import numpy as np
 
 from .compare import Comparison
 from .massprops import Analysis, displayed_tensor
-from .units import INERTIA_KG_M2, LENGTH_M
+from .units import INERTIA_KG_M2, LENGTH_M, MASS_KG, REPORT_UNITS, inertia_label
 
 PRODUCTS_LABEL = {
     "tensor": "products in the tensor convention, Ixy = -∫ x y dm",
     "positive": "products as the positive integral, Ixy = +∫ x y dm (SolidWorks style)",
 }
 
+#: how the Part line says where the part's length unit came from (``Part.units_source``)
+UNITS_SOURCE_LABEL = {"file": "(from the file)", "option": "(--units)", "default": "(default)"}
 
 #: values smaller than this fraction of their quantity's scale are round-off and print as 0
 ROUND_OFF = 1e-12
@@ -26,15 +28,29 @@ def _num(value: float, digits: int = 6, scale: float = 0.0) -> str:
 
 
 def analysis_report(analysis: Analysis, report_units: str = "kg-cm2", products: str = "tensor") -> str:
-    """The report of ``meshtumble analyze`` as text."""
+    """The report of ``meshtumble analyze`` as text.
+
+    Parameters
+    ----------
+    analysis : Analysis
+    report_units : str
+        A key of :data:`meshtumble.units.REPORT_UNITS`: the mass, length and inertia units of
+        the report (kg-cm2 keeps lengths in the part's own unit); the report names them.
+    products : {"tensor", "positive"}
+        Sign convention of the printed products of inertia.
+    """
     part, mat, p = analysis.part, analysis.material, analysis.properties
-    length = part.units
+    units = REPORT_UNITS[report_units]
+    length = units.length_for(part.units)
     to_len = LENGTH_M[length]
-    inertia_scale = INERTIA_KG_M2[report_units]
-    iu = report_units.replace("2", "²").replace("-", "·")
+    mass_unit, to_mass = units.mass, MASS_KG[units.mass]
+    inertia_scale = INERTIA_KG_M2[units.inertia]
+    iu = inertia_label(units.inertia)
     size = float(np.ptp(part.vertices, axis=0).max())  # the part's largest extent, m
+    source_label = UNITS_SOURCE_LABEL.get(getattr(part, "units_source", None))
+    units_from = f" {source_label}" if source_label else ""
     lines = [
-        f"Part               {part.name}  ({part.source}; lengths in {length})",
+        f"Part               {part.name}  ({part.source}; lengths in {part.units}{units_from})",
         f"Mesh               {len(part.faces)} triangles, {part.bodies} bod{'y' if part.bodies == 1 else 'ies'}, "
         f"{'closed' if part.closed else 'open'}"
         + (f", {part.degenerate} degenerate ignored" if part.degenerate else ""),
@@ -42,9 +58,10 @@ def analysis_report(analysis: Analysis, report_units: str = "kg-cm2", products: 
     lines += [f"Warning            {w}" for w in part.warnings]
     lines += [
         f"Material           {mat.name}  ({_num(mat.density / 1000.0)} g/cm³; {mat.source})",
+        units.line(part.units),
         "",
         "General Properties",
-        f"  Mass             {_num(p.mass)} kg",
+        f"  Mass             {_num(p.mass / to_mass)} {mass_unit}",
         f"  Area             {_num(p.area / to_len**2)} {length}²",
         f"  Volume           {_num(p.volume / to_len**3)} {length}³",
         "  Center of Gravity  " + "   ".join(f"{a} {_num(c / to_len, scale=size / to_len)} {length}"

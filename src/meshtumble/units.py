@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 from .errors import MeshtumbleError
 
 #: metres per length unit accepted by ``--units``
@@ -18,6 +20,51 @@ INERTIA_KG_M2 = {
 
 #: kg per mass unit
 MASS_KG = {"kg": 1.0, "g": 1e-3, "lb": 0.45359237}
+
+
+@dataclass(frozen=True)
+class ReportUnits:
+    """A consistent set of units for a report: mass, length and moment of inertia.
+
+    Attributes
+    ----------
+    mass : str
+        A key of :data:`MASS_KG`.
+    length : str or None
+        A key of :data:`LENGTH_M`; ``None`` keeps the part's own unit (``Part.units``).
+    inertia : str
+        A key of :data:`INERTIA_KG_M2`.
+    """
+
+    mass: str
+    length: str | None
+    inertia: str
+
+    def length_for(self, part_units: str) -> str:
+        """The length unit to print for a part whose own unit is ``part_units``."""
+        return self.length or part_units
+
+    def line(self, part_units: str) -> str:
+        """One line saying which units a report uses, e.g. ``Units: mass lb, length in, inertia lb·in²``."""
+        return (f"Units: mass {self.mass}, length {self.length_for(part_units)}, "
+                f"inertia {inertia_label(self.inertia)}")
+
+
+#: ``--report-units`` choices, each a consistent set named after its inertia unit. kg-cm2 is
+#: Inventor's and the article's: its lengths stay in the part's unit (mm for the T-handle), as
+#: Inventor prints them in the document's unit
+REPORT_UNITS = {
+    "kg-cm2": ReportUnits("kg", None, "kg-cm2"),
+    "kg-mm2": ReportUnits("kg", "mm", "kg-mm2"),
+    "g-mm2": ReportUnits("g", "mm", "g-mm2"),
+    "kg-m2": ReportUnits("kg", "m", "kg-m2"),
+    "lb-in2": ReportUnits("lb", "in", "lb-in2"),
+}
+
+
+def inertia_label(unit: str) -> str:
+    """``"kg-cm2"`` as printed: ``"kg·cm²"``."""
+    return unit.replace("2", "²").replace("-", "·")
 
 
 def length_unit(unit: str) -> str:

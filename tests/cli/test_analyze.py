@@ -1,6 +1,7 @@
 """``meshtumble analyze`` through ``main(argv)``; exit codes, JSON, comparison, bad input."""
 
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -62,11 +63,54 @@ def test_report_units_and_products_label(capsys):
     assert code == 0 and "lb·in²" in out and "+∫ x y dm" in out
 
 
+def _printed(out: str, label: str) -> tuple[float, str]:
+    """(value, unit) of a report line ``  <label>  <value> <unit>``."""
+    line = next(line for line in out.splitlines() if line.strip().startswith(label))
+    value, unit = line.split()[-2:]
+    return float(value), unit
+
+
+# every --report-units choice is one consistent set: (mass unit, kg per it, length unit, m per it)
+REPORT_SETS = {
+    "kg-cm2": ("kg", 1.0, "mm", 1e-3),  # Inventor's default: lengths stay in the part's unit
+    "kg-mm2": ("kg", 1.0, "mm", 1e-3),
+    "g-mm2": ("g", 1e-3, "mm", 1e-3),
+    "kg-m2": ("kg", 1.0, "m", 1.0),
+    "lb-in2": ("lb", 0.45359237, "in", 0.0254),
+}
+
+
+@pytest.mark.parametrize("choice", list(REPORT_SETS))
+def test_report_units_are_a_consistent_set_and_said_in_one_line(capsys, choice):
+    mass_unit, kg, length_unit, metres = REPORT_SETS[choice]
+    code, out, _ = run(capsys, "analyze", "t-handle", "--material", "titanium", "--report-units", choice)
+    assert code == 0
+    inertia = choice.replace("2", "²").replace("-", "·")
+    assert f"Units: mass {mass_unit}, length {length_unit}, inertia {inertia}" in out.splitlines()
+    exact = t_handle_exact()  # closed form; the 512-segment mesh is within 3e-5 of it
+    mass, unit = _printed(out, "Mass")
+    assert unit == mass_unit and mass == pytest.approx(exact.volume * 4510.0 / kg, rel=1e-4)
+    volume, unit = _printed(out, "Volume")
+    assert unit == f"{length_unit}³" and volume == pytest.approx(exact.volume / metres**3, rel=1e-4)
+    cog = re.search(r"Center of Gravity  X (\S+) (\S+)", out)  # in the same length unit
+    assert cog[2] == length_unit and float(cog[1]) == pytest.approx(exact.centroid[0] / metres, rel=1e-4)
+
+
+def test_part_line_and_json_say_where_the_length_unit_came_from(capsys, tmp_path):
+    code, out, _ = run(capsys, "analyze", "t-handle", "--material", "titanium")
+    assert code == 0 and "lengths in mm (default))" in out.splitlines()[0]
+    code, out, _ = run(capsys, "analyze", "t-handle", "--material", "titanium", "--json")
+    data = json.loads(out)
+    assert data["units"] == "mm" and data["units_source"] == "default"
+
+
 @pytest.mark.parametrize("argv, message", [
     (["analyze", "missing.stl", "--material", "titanium"], "missing.stl"),
     (["analyze", "t-handle", "--material", "unobtainium"], "unknown material"),
     (["analyze", "t-handle"], "no material"),
     (["analyze", "t-handle", "--density", "-4 g/cm^3"], "--density"),
+    (["analyze", "t-handle", "--density", "2.7"], "--density '2.7': give a unit, e.g. '2.7 g/cm^3' or '2700 kg/m^3'"),
+    (["analyze", "t-handle", "--report-units", "lb-ft2", "--material", "ti"], "--report-units"),
 ])
 def test_refusals_are_one_line_exit_2(capsys, argv, message):
     code, out, err = run(capsys, *argv)

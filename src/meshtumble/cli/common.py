@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from ..units import INERTIA_KG_M2, LENGTH_M
+from ..units import LENGTH_M, REPORT_UNITS
 
 
 #: what PART and --units mean when not given
@@ -34,8 +34,10 @@ def add_part_args(parser: argparse.ArgumentParser, part_required: bool = True) -
 
 def add_report_args(parser: argparse.ArgumentParser) -> None:
     """``--report-units`` and ``--products``."""
-    parser.add_argument("--report-units", choices=list(INERTIA_KG_M2), default="kg-cm2",
-                        help="unit of moments of inertia in the report (default: kg-cm2, as the article)")
+    parser.add_argument("--report-units", choices=list(REPORT_UNITS), default="kg-cm2",
+                        help="units of the report, named by their inertia unit: kg-cm2 (default, as the "
+                             "article and Inventor: kg, lengths in the part's unit), kg-mm2 (kg, mm), "
+                             "g-mm2 (g, mm), kg-m2 (kg, m), lb-in2 (lb, in)")
     parser.add_argument("--products", choices=["tensor", "positive"], default="tensor",
                         help="sign convention of products of inertia in the report: tensor (Ixy = -∫xy dm, "
                              "default) or positive (+∫xy dm, as SolidWorks shows them)")
