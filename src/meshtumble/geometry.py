@@ -14,6 +14,7 @@ Every refusal is a :class:`~meshtumble.errors.MeshtumbleError` with one line ``<
 
 from __future__ import annotations
 
+import dataclasses
 import mmap
 import os
 import re
@@ -24,7 +25,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .core import mesh
+from .core import mesh, topology
+from .core import nesting as nest
+from .core.topology import WELD_TOLERANCE
 from .core.solids import T_HANDLE_BAR_LENGTH, T_HANDLE_DIAMETER, T_HANDLE_STEM_LENGTH
 from .core.triangles import SurfaceIntegrals, face_integrals
 from .errors import MeshtumbleError
@@ -35,6 +38,9 @@ from .units import LENGTH_M, length_scale, length_unit
 #: within 1e-4 (relative) of the exact solid's (measured: 2.6e-5; 256 segments give 1.05e-4); the
 #: inscribed polygon loses ~(2π/N)²/6 of the area
 DEFAULT_SEGMENTS = 512
+
+#: length unit of a mesh file that declares none, when none is given
+DEFAULT_UNITS = "mm"
 
 #: file extensions read through trimesh (STL is read here directly)
 TRIMESH_FORMATS = (".obj", ".ply", ".off", ".glb", ".gltf", ".3mf")
@@ -165,10 +171,12 @@ BUILTIN_SHAPES = {"t-handle": build_t_handle}
 
 def load_part(
     spec: str | os.PathLike,
-    units: str = "mm",
+    units: str | None = None,
     segments: int | None = None,
     *,
     allow_open: bool = False,
+    weld_tol: float | None = None,
+    union: bool = False,
 ) -> Part:
     """A built-in shape (name, case-insensitive) or a mesh file, checked and in metres.
 
@@ -177,44 +185,56 @@ def load_part(
     spec : str or path
         ``"t-handle"`` or a path to ``.stl`` (binary or ASCII), ``.obj``, ``.ply``, ``.off``,
         ``.glb``/``.gltf`` or ``.3mf``.
-    units : str
-        Length unit of the file's coordinates (mesh files carry none; CAD usually writes mm).
-        For a built-in shape only the reporting unit (``Part.units``).
+    units : str, optional
+        Length unit of the file's coordinates. A unit the file declares (3MF ``unit``, glTF's
+        metres) is used when this is ``None``; an explicit unit that contradicts the file wins,
+        with a warning. Neither: :data:`DEFAULT_UNITS` (mm, what CAD usually writes to STL),
+        with a warning if the part's size is implausible in it. ``Part.units_source`` says which.
+        For a built-in shape only the reporting unit.
     segments : int, optional
         Tessellation of a built-in shape (default :data:`DEFAULT_SEGMENTS`); ignored for files.
     allow_open : bool
         Keep an open surface (with a warning, ``closed=False``) instead of refusing it. Its mass
         properties are then meaningless; for inspection only.
+    weld_tol : float, optional
+        Ends of unpaired edges closer than this fraction of the bounding-box diagonal are merged
+        (default :data:`~meshtumble.core.topology.WELD_TOLERANCE`, 1e-10).
+    union : bool
+        Merge overlapping solids with a boolean union (manifold3d) instead of counting their
+        common volume twice.
 
     Raises
     ------
     MeshtumbleError
         ``<path>: <problem>`` for anything that cannot give a solid.
     """
-    scale = length_scale(units)
+    if units is not None:
+        length_unit(units)
     text = os.fspath(spec)
     builder = BUILTIN_SHAPES.get(text.strip().lower())
     if builder is not None:
-        return builder(segments=DEFAULT_SEGMENTS if segments is None else segments, units=units)
+        return builder(segments=DEFAULT_SEGMENTS if segments is None else segments,
+                       units=DEFAULT_UNITS if units is None else units)
 
     path = Path(text)
     if not path.exists():
         known = ", ".join(BUILTIN_SHAPES)
-        raise MeshtumbleError(f"{text}: no such file (and not a built-in shape: {known})")
+        reason = "a broken symbolic link" if path.is_symlink() else "no such file"
+        raise MeshtumbleError(f"{text}: {reason} (and not a built-in shape: {known})")
     if path.is_dir():
         raise MeshtumbleError(f"{text}: is a directory, not a mesh file")
-    suffix = path.suffix.lower()
-    if suffix == ".stl":
-        soup = read_stl(path)
-    elif suffix in TRIMESH_FORMATS:
-        soup = _read_with_trimesh(path)
-        soup += 0.0  # -0.0 -> +0.0, as read_stl: equal points get equal bits
-    else:
-        known = ", ".join([".stl", *TRIMESH_FORMATS])
-        raise MeshtumbleError(f"{text}: unknown mesh format {suffix or '(no extension)'!r} "
-                              f"(known: {known})")
+    data = _read_mesh(path)
+    soup = data.triangles
     if len(soup) == 0:
         raise MeshtumbleError(f"{text}: contains no triangles")
+    notes = list(data.warnings)
+    if units is None:
+        units, units_source = (data.unit, "file") if data.unit else (DEFAULT_UNITS, "default")
+    else:
+        units_source = "option"
+        if data.unit and data.unit != units:
+            notes.append(f"the file declares its lengths in {data.unit}; read in {units} as --units asks")
+    scale = length_scale(units)
 
     welded = mesh.weld(soup, overwrite_input=True, signed_zeros=False)
     if not np.isfinite(welded.vertices).all():
@@ -222,6 +242,8 @@ def load_part(
     vertices = welded.vertices.astype(np.float64)  # the one float32 -> float64 conversion
     vertices *= scale
     bounds = mesh.bounding_box(vertices)
+    if not (np.isfinite(bounds[0]).all() and np.isfinite(bounds[1]).all()):
+        raise MeshtumbleError(f"{text}: coordinates too large to use in metres")
     reference = 0.5 * (bounds[0] + bounds[1])
     # the surface integrals straight from the soup (sequential reads, no gather: its corners,
     # scaled, are bitwise those of vertices[faces]), on a second thread while this one finds
@@ -232,8 +254,30 @@ def load_part(
         )
         return _checked_part(
             vertices, welded.faces, name=path.stem, source=text, units=units,
-            allow_open=allow_open, face_pass=face_pass.result, weld=welded, bounds=bounds,
+            units_source=units_source, notes=tuple(notes), allow_open=allow_open,
+            face_pass=face_pass.result, weld=welded, bounds=bounds, weld_tol=weld_tol, union=union,
         )
+
+
+@dataclass(frozen=True)
+class _MeshData:  # stand-in for readers.MeshData until the reader registry lands
+    triangles: np.ndarray
+    unit: str | None = None
+    warnings: tuple[str, ...] = ()
+
+
+def _read_mesh(path: Path):
+    """The file's triangles (in its own unit), the unit it declares, and the reader's warnings."""
+    suffix = path.suffix.lower()
+    if suffix == ".stl":
+        return _MeshData(read_stl(path))
+    if suffix in TRIMESH_FORMATS:
+        soup = _read_with_trimesh(path)
+        soup += 0.0  # -0.0 -> +0.0, as read_stl: equal points get equal bits
+        return _MeshData(soup, "m" if suffix in (".glb", ".gltf") else None)
+    known = ", ".join([".stl", *TRIMESH_FORMATS])
+    raise MeshtumbleError(f"{path}: unknown mesh format {suffix or '(no extension)'!r} "
+                          f"(known: {known})")
 
 
 def read_stl(path: str | os.PathLike) -> np.ndarray:
@@ -346,49 +390,95 @@ def _checked_part(
     name: str,
     source: str,
     units: str,
+    units_source: str = "default",
+    notes: tuple[str, ...] = (),
     allow_open: bool = False,
     face_pass=None,
     weld: mesh.Weld | None = None,
     bounds: tuple[np.ndarray, np.ndarray] | None = None,
     segments: int | None = None,
+    weld_tol: float | None = None,
+    union: bool = False,
 ) -> Part:
     """Check an indexed surface in metres and fix what can be fixed; see the module docstring.
 
     ``face_pass``, if given, returns the :class:`~meshtumble.core.triangles.FacePass` of these
     faces about the bounding-box centre, with ``tetra_volumes`` and ``zero_area`` (e.g. the
     ``result`` of a future computing it from the soup); ``weld`` lends its corners grouped by
-    vertex to the body search; ``bounds`` is the bounding box of ``vertices``.
+    vertex to the body search; ``bounds`` is the bounding box of ``vertices``. ``weld_tol``
+    (relative to the bounding-box diagonal, default :data:`WELD_TOLERANCE`) merges the ends of
+    unpaired edges lying that close; ``union`` merges overlapping solids (manifold3d).
     """
     where = source if source != "built-in" else name
     if len(faces) == 0:
         raise MeshtumbleError(f"{where}: contains no triangles")
-    warnings: list[str] = []
+    weld_tol = WELD_TOLERANCE if weld_tol is None else float(weld_tol)
+    if not (0 <= weld_tol < 1):
+        raise MeshtumbleError(f"--weld-tol {weld_tol!r}: must be a fraction of the part's size in [0, 1)")
+    warnings: list[str] = list(notes)
     low, high = mesh.bounding_box(vertices) if bounds is None else bounds
     reference = 0.5 * (low + high)
+    diagonal = float(np.linalg.norm(high - low))
+    unit_m = LENGTH_M[units]
     n_vertices = len(vertices)
-    # combinatorics first (while face_pass may still be running on another thread)
     corners, starts = (weld.corners, weld.starts) if weld is not None else (None, None)
-    bodies, labels = mesh.face_components(faces, n_vertices, corners, starts)
     balanced = mesh.edges_balanced(faces, n_vertices)
-    repeated = mesh.repeated_vertex_faces(faces)
-    if face_pass is None:
+    loose = None
+    faces_changed = False  # once true, face_pass no longer describes ``faces``
+    if not balanced:
+        loose = topology.unbalanced_edges(faces, n_vertices)
+        tolerance = weld_tol * diagonal
+        mapping = topology.merge_within(vertices, loose.ravel(), tolerance)
+        if mapping is not None:
+            merged = int(np.count_nonzero(mapping != np.arange(n_vertices)))
+            faces = mapping[faces]
+            faces = faces[~mesh.repeated_vertex_faces(faces)]  # slivers collapsed to an edge
+            faces_changed, corners, starts = True, None, None
+            warnings.append(f"welded {merged} vertices lying within {tolerance / unit_m:.1e} {units} "
+                            f"of another ({weld_tol:g} of the part's size; --weld-tol)")
+            loose = topology.unbalanced_edges(faces, n_vertices)
+        if len(loose) and _has_misoriented_edges(loose, n_vertices):
+            oriented = topology.orient_consistently(faces, n_vertices)
+            if oriented.flipped:
+                faces, faces_changed = oriented.faces, True
+                warnings.append(
+                    f"made the winding consistent: flipped {oriented.flipped} of {len(faces)} faces "
+                    f"in {oriented.surfaces} surface{'s' * (oriented.surfaces != 1)}"
+                )
+                loose = topology.unbalanced_edges(faces, n_vertices)
+        balanced = len(loose) == 0
+    if faces_changed or face_pass is None:
         sums = face_integrals(vertices, reference, faces=faces, tetra_volumes=True, zero_area=True)
     else:
         sums = face_pass()
+    bodies, labels = mesh.face_components(faces, n_vertices, corners, starts)
     integrals = sums.integrals
     volume = integrals.volume
 
     closure = mesh.closure_from_sums(
         vertices, faces, integrals.area, sums.vector_area, volume, reference,
-        balanced=balanced, bounds=(low, high),
+        balanced=balanced, bounds=(low, high), loose=loose,
     )
-    if not closure.closed:
-        how_open = (
-            f"{closure.unpaired_edges} unpaired edges, vector-area residual "
-            f"{closure.vector_area_residual:.1e} of the total area"
+    extent = float(np.ptp(vertices, axis=0).max()) if n_vertices else 0.0
+    flat = abs(volume) <= 1e-9 * integrals.area * extent
+    if closure.unpaired_edges == 0 and flat:
+        raise MeshtumbleError(
+            f"{where}: encloses no volume ({volume / unit_m**3:.3g} {units}³ for "
+            f"{integrals.area / unit_m**2:.3g} {units}² of surface: a two-sided surface, or sheets)"
         )
+    if not closure.closed:
+        if closure.unpaired_edges:
+            gaps = topology.openings(vertices, _left_open(vertices, faces, loose, low, high))
+            how_open = (
+                f"{gaps.edges} boundary edges in {gaps.loops} hole{'s' * (gaps.loops != 1)} or "
+                f"crack{'s' * (gaps.loops != 1)}, the widest gap {gaps.widest_gap / unit_m:.3g} {units} "
+                f"(welded within {weld_tol * diagonal / unit_m:.1e} {units}; --weld-tol)"
+            )
+        else:
+            how_open = (f"its edges pair up but its vector area does not vanish (residual "
+                        f"{closure.vector_area_residual:.1e} of the total area)")
         if not allow_open:
-            raise MeshtumbleError(f"{where}: surface is not closed ({how_open})")
+            raise MeshtumbleError(f"{where}: surface is not closed: {how_open}")
         warnings.append(f"the surface is not closed ({how_open}); its mass properties are wrong")
     if closure.t_junction_edges:
         warnings.append(f"closed across T-junctions ({closure.t_junction_edges} edges split)")
@@ -397,9 +487,13 @@ def _checked_part(
         body_volumes = mesh.body_sums(labels, bodies, sums.tetra_volumes) / 6.0
     else:
         body_volumes = np.array([volume])
-    depths = mesh.nesting_depths(vertices, faces, labels, bodies)
-    wanted_sign = np.where(depths % 2 == 0, 1.0, -1.0)  # a cavity of a hollow part is negative
-    flip = np.sign(body_volumes) == -wanted_sign
+    nesting = nest.body_nesting(vertices, faces, labels, bodies, body_volumes)
+    windings = nest.interpret_windings(body_volumes, nesting.parent)
+    if union and (windings.overlapping.any() or len(nesting.intersecting)):
+        return _united(vertices, faces, labels, body_volumes, nesting, windings, where=where,
+                       warnings=warnings, name=name, source=source, units=units,
+                       units_source=units_source, segments=segments, weld_tol=weld_tol)
+    flip = windings.flip
     inverted = int(np.count_nonzero(flip))
     if inverted:
         faces = faces.copy()
@@ -413,23 +507,36 @@ def _checked_part(
         body_volumes = np.where(flip, -body_volumes, body_volumes)
         warnings.append(f"reversed the winding of {inverted} of {bodies} "
                         f"bod{'y' if bodies == 1 else 'ies'}")
-    cavities = int(np.count_nonzero(depths % 2))
+    cavities = int(np.count_nonzero(windings.cavity))
     if cavities:
-        warnings.append(f"{cavities} of {bodies} bodies are cavities inside others (kept as voids)")
+        warnings.append(f"{cavities} of {bodies} bodies are wound against the body enclosing them: "
+                        f"cavities (kept as voids)")
+    overlapping = int(np.count_nonzero(windings.overlapping))
+    if overlapping:
+        warnings.append(f"{overlapping} of {bodies} bodies lie inside a body wound the same way: "
+                        f"overlapping solids, their common volume counted twice (--union merges them)")
+    if len(nesting.intersecting):
+        warnings.append(f"{len(nesting.intersecting)} pairs of bodies intersect: their common volume "
+                        f"is counted twice (--union merges them)")
     if bodies > 1:
         warnings.append(f"{bodies} separate bodies; their mass properties are summed")
+    crowded = topology.non_manifold_edges(faces, n_vertices)
+    if crowded and closure.closed:
+        warnings.append(f"{crowded} non-manifold edges (shared by more than two faces); accepted, "
+                        f"as every edge is matched by one running the other way")
 
     volume = float(body_volumes.sum())
-    extent = float(np.linalg.norm(high - low))
-    if not volume > 1e-12 * extent**3:
-        raise MeshtumbleError(f"{where}: encloses no volume ({volume:.3g} m³)")
+    if not volume > 1e-12 * diagonal**3:
+        raise MeshtumbleError(f"{where}: encloses no volume ({volume / unit_m**3:.3g} {units}³)")
 
     # zero-area faces add exactly nothing to the integrals, which therefore stand without them
-    degenerate = repeated | sums.zero_area
+    degenerate = mesh.repeated_vertex_faces(faces) | sums.zero_area
     n_degenerate = int(np.count_nonzero(degenerate))
     if n_degenerate:
         faces = faces[~degenerate]
         warnings.append(f"ignored {n_degenerate} zero-area triangle{'s' * (n_degenerate != 1)}")
+    if units_source == "default":
+        warnings.extend(_implausible_size(extent, units))
 
     part = Part(
         name=name,
@@ -437,6 +544,7 @@ def _checked_part(
         units=units,
         vertices=vertices,
         faces=faces,
+        units_source=units_source,
         bodies=bodies,
         inverted_fixed=inverted,
         degenerate=n_degenerate,
@@ -446,6 +554,93 @@ def _checked_part(
     )
     part.__dict__["integrals"] = integrals  # the cached_property, already known
     return part
+
+
+def _united(vertices, faces, labels, body_volumes, nesting, windings, *, where, warnings, **part):
+    """The part with its overlapping solids merged by manifold3d's boolean union (``--union``).
+
+    Each body becomes the region it bounds, wound outwards; a body's region is united with the
+    regions of the bodies inside it wound the same way and loses those wound against it
+    (recursively, so a solid inside a cavity stays solid); the outermost regions are united.
+    The result is checked again from scratch.
+    """
+    import manifold3d
+
+    count = len(body_volumes)
+    children: list[list[int]] = [[] for _ in range(count)]
+    for body, parent in enumerate(nesting.parent):
+        if parent >= 0:
+            children[parent].append(body)
+    order = np.argsort(labels, kind="stable")
+    starts = np.searchsorted(labels[order], np.arange(count + 1))
+    regions = []
+    for body in range(count):
+        body_faces = faces[order[starts[body] : starts[body + 1]]]
+        if body_volumes[body] < 0:
+            body_faces = body_faces[:, [0, 2, 1]]
+        used, local = np.unique(body_faces, return_inverse=True)
+        solid = manifold3d.Manifold(manifold3d.Mesh64(
+            vert_properties=np.ascontiguousarray(vertices[used], dtype=np.float64),
+            tri_verts=np.ascontiguousarray(local.reshape(-1, 3), dtype=np.uint64)))
+        status = solid.status()
+        if status != manifold3d.Error.NoError:
+            raise MeshtumbleError(f"{where}: cannot --union: body {body + 1} of {count} is not a "
+                                  f"valid solid for manifold3d ({status.name})")
+        regions.append(solid)
+
+    def region(body: int):
+        result = regions[body]
+        for child in children[body]:
+            if windings.overlapping[child]:
+                result = result + region(child)
+        for child in children[body]:
+            if windings.cavity[child]:
+                result = result - region(child)
+        return result
+
+    united = None
+    for body in np.flatnonzero(nesting.parent < 0):
+        united = region(int(body)) if united is None else united + region(int(body))
+    merged = united.to_mesh64()
+    new_vertices = np.asarray(merged.vert_properties, dtype=np.float64)[:, :3]
+    new_faces = np.asarray(merged.tri_verts, dtype=np.int64)
+    before = float(np.sum(np.abs(body_volumes)))
+    result = _checked_part(np.ascontiguousarray(new_vertices), new_faces, **part)
+    unit_m = LENGTH_M[result.units]
+    note = (f"united {count} bodies with manifold3d's boolean union (--union): volume "
+            f"{before / unit_m**3:.6g} {result.units}³ counted body by body, "
+            f"{result.integrals.volume / unit_m**3:.6g} {result.units}³ united")
+    united_part = dataclasses.replace(result, warnings=(*warnings, note, *result.warnings))
+    united_part.__dict__["integrals"] = result.integrals
+    return united_part
+
+#: with the default unit, a largest extent outside this range (m) is probably another unit
+PLAUSIBLE_EXTENT_M = (0.5e-3, 20.0)
+
+
+def _implausible_size(extent: float, units: str) -> list[str]:
+    """A warning when a part read in the default unit is implausibly small or large."""
+    shown = f"{extent / LENGTH_M[units]:.3g} {units}"
+    if extent < PLAUSIBLE_EXTENT_M[0]:
+        return [f"the part is only {shown} across: is it in metres? pass --units m"]
+    if extent > PLAUSIBLE_EXTENT_M[1]:
+        return [f"the part is {shown} across: is it in micrometres? pass --units um"]
+    return []
+
+
+def _has_misoriented_edges(loose: np.ndarray, n_vertices: int) -> bool:
+    """Whether some unpaired edge u→v appears twice (two faces running it the same way)."""
+    keys = np.minimum(loose[:, 0], loose[:, 1]) * np.int64(n_vertices) + np.maximum(loose[:, 0], loose[:, 1])
+    keys.sort()
+    return bool(np.any(keys[1:] == keys[:-1]))
+
+
+def _left_open(vertices, faces, loose, low, high) -> np.ndarray:
+    """The unpaired edges that stay unpaired across T-junctions."""
+    if loose is None:
+        loose = topology.unbalanced_edges(faces, len(vertices))
+    tolerance = mesh.T_JUNCTION_TOLERANCE * float(np.linalg.norm(high - low))
+    return mesh.cancel_directed_edges(mesh.split_t_junctions(vertices, loose, tolerance), len(vertices))
 
 
 # ------------------------------------------------------------------------------------------

@@ -611,6 +611,7 @@ def closure_from_sums(
     *,
     balanced: bool | None = None,
     bounds: tuple[np.ndarray, np.ndarray] | None = None,
+    loose: np.ndarray | None = None,
 ) -> Closure:
     """Decide whether an indexed surface is closed, accepting T-junctions.
 
@@ -642,6 +643,8 @@ def closure_from_sums(
         :func:`edges_balanced`, if already known.
     bounds : ((3,), (3,)) float arrays, optional
         The :func:`bounding_box` of ``vertices``, if already known.
+    loose : (E, 2) int array, optional
+        The :func:`unbalanced_edges`, if already known.
     """
     vector_area = float(np.linalg.norm(vector_area))
     residual = vector_area / area if area > 0 else float("inf")
@@ -658,7 +661,8 @@ def closure_from_sums(
         balanced = edges_balanced(faces, n_vertices)
     if balanced:
         return Closure(integral_ok, 0, 0, residual, origin_dependence)
-    loose = unbalanced_edges(faces, n_vertices)
+    if loose is None:
+        loose = unbalanced_edges(faces, n_vertices)
     if len(loose) > MAX_T_JUNCTION_EDGES:
         return Closure(False, len(loose), 0, residual, origin_dependence)
     diagonal = float(np.linalg.norm(high - low))

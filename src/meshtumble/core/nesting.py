@@ -1,0 +1,175 @@
+"""Which body of a mesh lies inside which, and what the windings then mean (cavity or overlap).
+
+Bodies are the connected pieces of a mesh (:func:`meshtumble.core.mesh.face_components`), each a
+closed surface with a signed volume (positive when wound counter-clockwise seen from outside).
+Containment is decided by the winding number of a few points of one body about another (robust:
+a point is inside or outside by a whole turn, whatever the noise in the coordinates), after a
+bounding-box search that looks only at boxes near each body (output-sensitive, no all-pairs
+loop).
+
+No I/O, no printing.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .mesh import winding_numbers
+
+
+@dataclass(frozen=True)
+class Nesting:
+    """Outcome of :func:`body_nesting`.
+
+    Attributes
+    ----------
+    parent : (B,) int64 array
+        The innermost body enclosing each body, ``-1`` for an outermost one.
+    depth : (B,) int64 array
+        How many bodies enclose each body.
+    intersecting : (K, 2) int64 array
+        Pairs of bodies whose surfaces cross (some sample points inside, some outside).
+    """
+
+    parent: np.ndarray
+    depth: np.ndarray
+    intersecting: np.ndarray
+
+
+def body_boxes(vertices: np.ndarray, faces: np.ndarray, labels: np.ndarray, count: int):
+    """Bounding boxes of the bodies, and the faces of each body.
+
+    Returns
+    -------
+    low, high : (B, 3) float arrays
+    order : (F,) int64 array
+        Faces sorted by body; body ``b`` has ``order[starts[b]:starts[b + 1]]``.
+    starts : (B + 1,) int64 array
+    """
+    order = np.argsort(labels, kind="stable")
+    starts = np.searchsorted(labels[order], np.arange(count + 1))
+    corners = vertices[faces[order]]  # (F, 3, 3)
+    low = np.minimum.reduceat(corners.min(axis=1), starts[:-1], axis=0)
+    high = np.maximum.reduceat(corners.max(axis=1), starts[:-1], axis=0)
+    return low, high, order, starts
+
+
+def body_nesting(
+    vertices: np.ndarray,
+    faces: np.ndarray,
+    labels: np.ndarray,
+    count: int,
+    volumes: np.ndarray,
+    samples: int = 3,
+) -> Nesting:
+    """Containment of the bodies of a mesh.
+
+    Parameters
+    ----------
+    vertices : (V, 3) float array
+    faces : (F, 3) int array
+    labels : (F,) int array
+        Body of each face, ``0 .. count - 1``.
+    count : int
+    volumes : (B,) float array
+        Signed volume of each body (its magnitude orders the enclosing bodies).
+    samples : int
+        Vertices of each inner body whose winding number about an outer body is taken; all of
+        them inside means inside, some inside means the surfaces cross.
+    """
+    from scipy.spatial import cKDTree
+
+    parent = np.full(count, -1, dtype=np.int64)
+    depth = np.zeros(count, dtype=np.int64)
+    none = np.empty((0, 2), dtype=np.int64)
+    if count < 2:
+        return Nesting(parent, depth, none)
+    low, high, order, starts = body_boxes(vertices, faces, labels, count)
+    centre = 0.5 * (low + high)
+    radius = 0.5 * np.linalg.norm(high - low, axis=1)
+    # a box inside another has its centre within the other's circumscribed sphere
+    near = cKDTree(centre).query_ball_point(centre, radius * (1 + 1e-9) + 1e-300)
+    outer = np.repeat(np.arange(count), [len(n) for n in near])
+    inner = np.concatenate([np.asarray(n, dtype=np.int64) for n in near])
+    inside_box = (
+        (outer != inner)
+        & np.all(low[inner] >= low[outer], axis=1)
+        & np.all(high[inner] <= high[outer], axis=1)
+    )
+    outer, inner = outer[inside_box], inner[inside_box]
+    if len(outer) == 0:
+        return Nesting(parent, depth, none)
+    # sample points: vertices spread over each inner body's faces
+    picks = np.linspace(0, 1, samples)
+    sizes = starts[1:] - starts[:-1]
+    containers: list[np.ndarray] = []
+    crossing: list[np.ndarray] = []
+    by_outer = np.argsort(outer, kind="stable")
+    outer, inner = outer[by_outer], inner[by_outer]
+    cuts = np.flatnonzero(np.diff(outer)) + 1
+    for o_group, i_group in zip(np.split(outer, cuts), np.split(inner, cuts)):
+        o = int(o_group[0])
+        triangles = vertices[faces[order[starts[o] : starts[o + 1]]]]
+        face_index = starts[i_group][:, None] + np.round(picks[None, :] * (sizes[i_group][:, None] - 1)).astype(np.int64)
+        points = vertices[faces[order[face_index.ravel()], 0]]
+        w = np.abs(winding_numbers(points, triangles)).reshape(len(i_group), samples)
+        inside = w > 0.5
+        all_in = inside.all(axis=1)
+        some_in = inside.any(axis=1) & ~all_in
+        containers.append(np.stack([i_group[all_in], np.full(all_in.sum(), o)], axis=1))
+        crossing.append(np.stack([i_group[some_in], np.full(some_in.sum(), o)], axis=1))
+    pairs = np.concatenate(containers)
+    intersecting = np.concatenate(crossing)
+    if len(pairs):
+        depth = np.bincount(pairs[:, 0], minlength=count).astype(np.int64)
+        # the innermost container: the smallest enclosed volume
+        rank = np.lexsort((np.abs(volumes[pairs[:, 1]]), pairs[:, 0]))
+        pairs = pairs[rank]
+        first = np.concatenate([[True], pairs[1:, 0] != pairs[:-1, 0]])
+        parent[pairs[first, 0]] = pairs[first, 1]
+    return Nesting(parent, depth, intersecting)
+
+
+@dataclass(frozen=True)
+class Windings:
+    """What the windings of nested bodies mean (:func:`interpret_windings`).
+
+    Attributes
+    ----------
+    flip : (B,) bool array
+        Bodies to reverse: an outermost body wound inside out, with every body nested in it.
+    cavity : (B,) bool array
+        Bodies wound against the body enclosing them: voids (or solids inside a void).
+    overlapping : (B,) bool array
+        Bodies wound like the body enclosing them: overlapping solids, their common volume
+        counted twice.
+    """
+
+    flip: np.ndarray
+    cavity: np.ndarray
+    overlapping: np.ndarray
+
+
+def interpret_windings(volumes: np.ndarray, parent: np.ndarray) -> Windings:
+    """Trust a consistently wound file; flip what is inverted as a whole.
+
+    An outermost body with negative volume is inverted: it is flipped together with the bodies
+    nested in it (their relative windings are kept). A body wound against its innermost enclosing
+    body is a cavity; one wound like it overlaps it.
+    """
+    volumes = np.asarray(volumes, dtype=np.float64)
+    parent = np.asarray(parent, dtype=np.int64)
+    count = len(volumes)
+    root = np.where(parent < 0, np.arange(count), parent)
+    while True:  # pointer doubling up to the outermost body
+        up = np.where(parent[root] < 0, root, parent[root])
+        if np.array_equal(up, root):
+            break
+        root = up
+    flip = volumes[root] < 0
+    nested = parent >= 0
+    safe_parent = np.where(nested, parent, 0)
+    same = np.sign(volumes) == np.sign(volumes[safe_parent])
+    return Windings(flip=flip, cavity=nested & ~same, overlapping=nested & same)
