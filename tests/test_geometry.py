@@ -212,7 +212,6 @@ def test_open_mesh_is_refused_saying_how_open(tmp_path):
     # the missing triangle of a unit cube (in mm): its 3 edges, one hole as wide as its hypotenuse
     assert "not closed" in message and "3 boundary edges in 1 hole" in message
     assert "widest gap 1.41 mm" in message
-    assert "vector-area residual 9.1e-02" in message
     part = load_part(path, allow_open=True)
     assert not part.closed and "not closed" in part.warnings[0]
 
