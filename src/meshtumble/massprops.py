@@ -6,8 +6,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .core.inertia import physical_violation
 from .core.solids import ExactSolid, t_handle_exact
 from .core.triangles import MassProperties, properties_from_integrals
+from .errors import MeshtumbleError
 from .geometry import Part
 from .materials import Material
 
@@ -78,8 +80,21 @@ def analyze(part: Part, material: Material) -> Analysis:
 
     From ``part.integrals``, which :func:`~meshtumble.geometry.load_part` has already summed
     during its checks (no second pass over the faces).
+
+    Raises
+    ------
+    MeshtumbleError
+        When the principal moments are not those of a real body (a moment not positive, or
+        ``I1 + I2 < I3`` beyond round-off, see :func:`~meshtumble.core.inertia.physical_violation`):
+        a closed surface that intersects itself encloses regions of negative signed volume.
     """
     properties = properties_from_integrals(part.integrals, material.density)
+    violation = physical_violation(properties.principal_moments)
+    if violation is not None:
+        where = part.source if part.source != "built-in" else part.name
+        moments = ", ".join(f"{m:.6g}" for m in properties.principal_moments)
+        raise MeshtumbleError(f"{where}: not a physically valid solid: principal moments I1, I2, I3 = "
+                              f"{moments} kg·m² ({violation}); the surface probably intersects itself")
     # load_part builds the T-handle with the article's dimensions, the defaults of both functions
     exact = t_handle_exact() if part.source == "built-in" and part.name == "t-handle" else None
     return Analysis(part=part, material=material, properties=properties, exact=exact)

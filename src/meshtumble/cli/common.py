@@ -50,5 +50,7 @@ def load_analysis(args: argparse.Namespace):
     from ..materials import resolve_material
 
     material = resolve_material(args.material, args.density)
-    part = load_part(args.part or DEFAULT_PART, units=args.units or DEFAULT_UNITS, segments=args.segments)
+    # units None lets load_part take a unit the file declares (else its default, mm) and say so
+    part = load_part(args.part or DEFAULT_PART, units=args.units, segments=args.segments,
+                     weld_tol=getattr(args, "weld_tol", None), union=getattr(args, "union", False))
     return analyze(part, material)

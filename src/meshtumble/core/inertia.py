@@ -13,6 +13,40 @@ import numpy as np
 EQUAL_MOMENTS_RTOL = 1e-9
 
 
+#: relative round-off allowed in the triangle inequality I1 + I2 ≥ I3 (a thin flat plate has
+#: I1 + I2 = I3 exactly, which summation may miss by a few ulps of I3)
+TRIANGLE_RTOL = 1e-9
+
+
+def physical_violation(moments: np.ndarray, rtol: float = TRIANGLE_RTOL) -> str | None:
+    """Which condition a rigid body's principal moments break, or None if they are valid.
+
+    A real body's principal moments are positive and obey the triangle inequality
+    ``Ia + Ib ≥ Ic`` for every permutation (physics.md §10; MuJoCo's compiler and Drake's
+    ``IsPhysicallyValid`` check the same); for ascending moments only ``I1 + I2 ≥ I3`` can fail.
+
+    Parameters
+    ----------
+    moments : array_like, shape (3,)
+        Principal moments, kg·m², in any order.
+    rtol : float
+        Round-off allowed in the triangle inequality, relative to the largest moment.
+
+    Returns
+    -------
+    str or None
+        ``"I1 > 0 violated"`` or ``"I1 + I2 ≥ I3 violated"`` (ascending labels), else None.
+    """
+    i1, i2, i3 = np.sort(np.asarray(moments, dtype=float))
+    if not np.all(np.isfinite([i1, i2, i3])):
+        return "finite moments violated"
+    if not i1 > 0:
+        return "I1 > 0 violated"
+    if i1 + i2 < i3 * (1 - rtol):
+        return "I1 + I2 ≥ I3 violated"
+    return None
+
+
 def parallel_axis(inertia_centroid: np.ndarray, mass: float, point: np.ndarray) -> np.ndarray:
     """Inertia tensor about a point, from the tensor about the centroid (Steiner's theorem).
 
