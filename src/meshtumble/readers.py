@@ -1,0 +1,787 @@
+"""Mesh readers, registered by file suffix: a file to its triangle corners, in the file's unit.
+
+:func:`read_mesh` picks the reader of a path's suffix (case-insensitive) from :data:`READERS`;
+:func:`register` adds one. Every reader returns a :class:`MeshData` and refuses a file it cannot
+read with a one-line :class:`~meshtumble.errors.MeshtumbleError` ``"<path>: <cause>"``; no
+third-party warning, log line or traceback reaches the terminal.
+
+========== ===================================================================================
+suffix     reader
+========== ===================================================================================
+``.stl``   :func:`read_stl`: binary (float32, memory-mapped) or ASCII (float64, vectorised),
+           told apart by size and content; ASCII ``solid`` blocks are bodies
+``.obj``   :func:`read_obj`: native; relative (negative) indices, ``v/vt/vn`` forms,
+           polygons fan-triangulated, ``o``/``g`` names as bodies
+``.3mf``   :func:`read_3mf`: native; ``<model unit>``, build-item and component transforms,
+           object names as bodies; zip bombs refused before anything is decompressed
+``.glb``   :func:`read_gltf`: through trimesh; metres; node transforms applied; node names
+``.gltf``  as bodies; non-triangle primitives ignored with a warning
+``.ply``   :func:`read_ply_off`: through trimesh (``process=False``); no unit
+``.off``
+========== ===================================================================================
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import mmap
+import os
+import re
+import warnings
+import zipfile
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .errors import MeshtumbleError
+
+__all__ = [
+    "MeshData",
+    "READERS",
+    "register",
+    "read_mesh",
+    "read_stl",
+    "read_obj",
+    "read_3mf",
+    "read_gltf",
+    "read_ply_off",
+    "STL_RECORD",
+]
+
+
+@dataclass(frozen=True)
+class MeshData:
+    """What a mesh file holds: its triangle corners in its own unit, and what it says of them.
+
+    Attributes
+    ----------
+    triangles : (n, 3, 3) float32 or float64 array, file unit
+        Corners of each triangle, in the order the file gives them (its winding kept).
+        float32 for binary STL (the file's own precision), float64 otherwise. C-contiguous;
+        ``-0.0`` is turned into ``0.0`` (so equal points have equal bits).
+    unit : str or None
+        Length unit the file *declares* (a key of :data:`meshtumble.units.LENGTH_M`): 3MF's
+        ``<model unit>``, ``"m"`` for glTF; ``None`` when the format carries none.
+    body_names : tuple of str
+        Names of the solids/objects when the file has several (ASCII STL ``solid`` blocks, OBJ
+        ``o``/``g`` groups, 3MF build objects, glTF nodes); empty otherwise.
+    body_of_triangle : (n,) int64 array or None
+        Index into ``body_names`` of each triangle; ``None`` when ``body_names`` is empty.
+    warnings : tuple of str
+        Sentences for the user about what was read past or repaired.
+    """
+
+    triangles: np.ndarray
+    unit: str | None
+    body_names: tuple[str, ...] = ()
+    body_of_triangle: np.ndarray | None = None
+    warnings: tuple[str, ...] = ()
+
+
+#: suffix (lower case, with its dot) -> reader
+READERS: dict[str, Callable[[Path], MeshData]] = {}
+
+
+def register(suffixes: str | Iterable[str], reader: Callable[[Path], MeshData]) -> None:
+    """Make ``reader`` the reader of ``suffixes`` (``".stl"`` or ``["glb", ".GLTF"]``).
+
+    Parameters
+    ----------
+    suffixes : str or iterable of str
+        File suffixes, with or without the dot, any case; a later registration replaces an
+        earlier one.
+    reader : callable
+        ``reader(path: Path) -> MeshData``; refuses what it cannot read with a
+        :class:`~meshtumble.errors.MeshtumbleError` ``"<path>: <cause>"``.
+    """
+    if isinstance(suffixes, str):
+        suffixes = [suffixes]
+    for suffix in suffixes:
+        suffix = suffix.strip().lower()
+        if not suffix.lstrip("."):
+            raise ValueError("an empty suffix cannot be registered")
+        READERS[suffix if suffix.startswith(".") else "." + suffix] = reader
+
+
+def read_mesh(path: str | os.PathLike) -> MeshData:
+    """Read a mesh file with the reader registered for its suffix (case-insensitive).
+
+    Parameters
+    ----------
+    path : str or path-like
+
+    Returns
+    -------
+    MeshData
+        Triangles (n, 3, 3) in the file's unit, the unit it declares, its bodies, warnings.
+
+    Raises
+    ------
+    MeshtumbleError
+        ``"<path>: <cause>"``: no such file, a directory, an unknown suffix (the known ones are
+        listed), or whatever the reader refuses.
+    """
+    path = Path(path)
+    suffix = path.suffix.lower()
+    reader = READERS.get(suffix)
+    if reader is None:
+        known = ", ".join(sorted(READERS))
+        raise MeshtumbleError(
+            f"{path}: unknown mesh format {suffix or '(no extension)'!r} (known: {known})"
+        )
+    if not path.exists():
+        raise MeshtumbleError(f"{path}: no such file")
+    if path.is_dir():
+        raise MeshtumbleError(f"{path}: is a directory, not a mesh file")
+    return reader(path)
+
+
+# ------------------------------------------------------------------------------------------
+# shared helpers
+
+
+def _finish(
+    path: Path,
+    triangles: np.ndarray,
+    unit: str | None,
+    names: list[str] | tuple[str, ...] = (),
+    body: np.ndarray | None = None,
+    warnings_: list[str] | tuple[str, ...] = (),
+) -> MeshData:
+    """A :class:`MeshData` with the invariants every reader promises (contiguous, no -0.0).
+
+    Bodies are kept only when there are two or more of them; ``body`` (n,) indexes ``names``.
+    Names of bodies without a triangle are dropped (and ``body`` renumbered).
+    """
+    dtype = np.float32 if triangles.dtype == np.float32 else np.float64
+    triangles = np.ascontiguousarray(triangles, dtype=dtype).reshape(-1, 3, 3)
+    triangles += dtype(0.0)  # -0.0 -> 0.0
+    names = tuple(names)
+    if body is not None and len(names) > 0:
+        body = np.asarray(body, dtype=np.int64)
+        used = np.unique(body)
+        if len(used) != len(names):
+            remap = np.full(len(names), -1, dtype=np.int64)
+            remap[used] = np.arange(len(used))
+            body = remap[body]
+            names = tuple(names[i] for i in used)
+    if body is None or len(names) < 2:
+        names, body = (), None
+    return MeshData(triangles, unit, names, body, tuple(warnings_))
+
+
+def _file_size(path: Path) -> int:
+    try:
+        return path.stat().st_size
+    except OSError as exc:
+        raise MeshtumbleError(f"{path}: cannot read: {exc.strerror or exc}") from None
+
+
+def _read_bytes(path: Path) -> bytes:
+    try:
+        return path.read_bytes()
+    except OSError as exc:
+        raise MeshtumbleError(f"{path}: cannot read: {exc.strerror or exc}") from None
+
+
+@contextlib.contextmanager
+def _quiet():
+    """Silence Python warnings and trimesh's logger (restored afterwards)."""
+    logger = logging.getLogger("trimesh")
+    level, propagate = logger.level, logger.propagate
+    logger.setLevel(logging.CRITICAL + 1)
+    logger.propagate = False
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            with np.errstate(all="ignore"):
+                yield
+    finally:
+        logger.setLevel(level)
+        logger.propagate = propagate
+
+
+def _first_line(exc: BaseException) -> str:
+    text = str(exc).strip()
+    return text.splitlines()[0] if text else type(exc).__name__
+
+
+def _plural(count: int, word: str, plural: str | None = None) -> str:
+    return f"{count} {word if count == 1 else (plural or word + 's')}"
+
+
+# ------------------------------------------------------------------------------------------
+# STL
+
+#: the 50-byte record of a binary STL triangle
+STL_RECORD = np.dtype(
+    [("normal", "<f4", (3,)), ("corners", "<f4", (3, 3)), ("attribute", "<u2")]
+)
+_STL_HEADER_BYTES = 84
+_TEXT_SAMPLE = 1 << 16
+#: control characters that never appear in a text file (tab, LF, VT, FF, CR do)
+_NOT_TEXT = re.compile(rb"[\x00-\x08\x0e-\x1f\x7f]")
+
+
+def read_stl(path: str | os.PathLike) -> MeshData:
+    """Read a binary or ASCII STL.
+
+    Binary or ASCII is decided by size and content, not by the word ``solid`` (binary headers
+    often begin with it): a file of exactly 84 + 50·n bytes for the n of its header is binary;
+    otherwise text (no control characters in its first 64 KiB) beginning with ``solid`` or
+    holding ``facet`` is ASCII (so is a damaged text with ``facet`` and ``vertex`` keywords,
+    to be refused with its line); other text is refused; anything else is binary with a header
+    that disagrees with the size.
+
+    Binary (float32, the file's precision; memory-mapped, no record buffer):
+
+    * bytes after the last announced record are ignored, with a warning giving their count;
+    * a header count that disagrees with a size that is an exact multiple of records (e.g. 0,
+      as some exporters write) gives way to the size, with a warning;
+    * a file shorter than its header announces is refused as truncated.
+
+    ASCII (float64: the digits are parsed as written, never rounded to float32): keywords in
+    any case, any whitespace and line endings (LF, CRLF, CR), several ``solid`` blocks (one body
+    each, named by the block's name), ``endsolid`` optional. Facet normals are not used (nor
+    parsed: some exporters write ``1.#IND`` there). Anything malformed is refused with its line
+    number.
+
+    Parameters
+    ----------
+    path : str or path-like
+
+    Returns
+    -------
+    MeshData
+        ``triangles`` (n, 3, 3) float32 (binary) or float64 (ASCII), file unit; ``unit=None``.
+    """
+    path = Path(path)
+    size = _file_size(path)
+    try:
+        with open(path, "rb") as stream:
+            head = stream.read(_STL_HEADER_BYTES)
+            count = None
+            if size >= _STL_HEADER_BYTES:
+                count = int(np.frombuffer(head, dtype="<u4", count=1, offset=80)[0])
+                if _STL_HEADER_BYTES + STL_RECORD.itemsize * count == size:
+                    return _finish(path, _binary_stl_corners(path, stream, count), None)
+            sample = head + stream.read(_TEXT_SAMPLE - len(head))
+            if _is_text(sample) or _damaged_ascii_stl(sample):
+                if not _looks_like_ascii_stl(sample):
+                    raise MeshtumbleError(
+                        f"{path}: not an STL: text without 'solid' or 'facet' keywords")
+                stream.seek(0)
+                return _parse_ascii_stl(path, stream.read())
+            if count is None:
+                raise MeshtumbleError(f"{path}: too short for an STL ({size} bytes)")
+            return _binary_stl_mismatched(path, stream, size, count)
+    except OSError as exc:
+        raise MeshtumbleError(f"{path}: cannot read: {exc.strerror or exc}") from None
+
+
+def _is_text(sample: bytes) -> bool:
+    """Not empty nor blank, and no control character but tab, LF, VT, FF, CR."""
+    return bool(sample.strip()) and _NOT_TEXT.search(sample) is None
+
+
+def _damaged_ascii_stl(sample: bytes) -> bool:
+    """Not text, but ASCII STL by its keywords: ``facet`` and three ``vertex`` (one past the
+    84 bytes of a binary header), so that the error names the offending line."""
+    lowered = sample.lower()
+    return b"facet" in lowered and lowered.count(b"vertex") >= 3 and b"vertex" in lowered[84:]
+
+
+def _looks_like_ascii_stl(sample: bytes) -> bool:
+    """Begins with ``solid`` or holds ``facet`` (any case)."""
+    lowered = sample.lower()
+    return lowered.lstrip().startswith(b"solid") or b"facet" in lowered
+
+
+def _binary_stl_mismatched(path: Path, stream, size: int, count: int) -> MeshData:
+    """A binary STL whose size is not 84 + 50·count: trailing bytes, a wrong count, or truncated."""
+    record = STL_RECORD.itemsize
+    expected = _STL_HEADER_BYTES + record * count
+    available, extra = divmod(size - _STL_HEADER_BYTES, record)
+    if size < expected:
+        raise MeshtumbleError(
+            f"{path}: truncated: header announces {count} triangles ({expected} bytes) but the "
+            f"file has {size}"
+        )
+    if extra == 0:  # an exact multiple of records: the header's count is wrong
+        note = (f"binary STL header says {count} triangles; read {available} from the file size")
+        return _finish(path, _binary_stl_corners(path, stream, available), None, warnings_=[note])
+    if count == 0:
+        note = (f"binary STL header says 0 triangles; read {available} from the file size and "
+                f"ignored {_plural(extra, 'trailing byte')}")
+        return _finish(path, _binary_stl_corners(path, stream, available), None, warnings_=[note])
+    trailing = size - expected
+    note = f"ignored {_plural(trailing, 'byte')} after the last of the {count} triangles"
+    return _finish(path, _binary_stl_corners(path, stream, count), None, warnings_=[note])
+
+
+def _binary_stl_corners(path: Path, stream, count: int) -> np.ndarray:
+    """The corners (count, 3, 3) float32 of ``count`` binary records, copied out of a mapping.
+
+    Mapping the file instead of reading it into a 50-byte-record buffer saves that buffer (and
+    the page faults of filling it).
+    """
+    if count == 0:
+        return np.empty((0, 3, 3), dtype=np.float32)
+    mapping = mmap.mmap(stream.fileno(), 0, access=mmap.ACCESS_READ)
+    try:
+        try:
+            records = np.frombuffer(mapping, dtype=STL_RECORD, count=count, offset=_STL_HEADER_BYTES)
+        except ValueError:  # the file shrank since its size was taken
+            raise MeshtumbleError(f"{path}: truncated while reading") from None
+        corners = np.add(records["corners"], np.float32(0.0))  # a copy; -0.0 -> 0.0
+        del records
+    finally:
+        mapping.close()
+    return corners
+
+
+# ---- ASCII STL
+
+# token classes
+_OTHER, _SOLID, _ENDSOLID, _FACET, _NORMAL, _OUTER, _LOOP, _VERTEX, _ENDLOOP, _ENDFACET = range(10)
+_KEYWORDS = {
+    b"solid": _SOLID, b"endsolid": _ENDSOLID, b"facet": _FACET, b"normal": _NORMAL,
+    b"outer": _OUTER, b"loop": _LOOP, b"vertex": _VERTEX, b"endloop": _ENDLOOP,
+    b"endfacet": _ENDFACET,
+}
+_KEYWORD_KEYS = {
+    int.from_bytes(word.ljust(8, b"\0"), "little"): code for word, code in _KEYWORDS.items()
+}
+#: the 21 tokens of a facet
+_FACET_PATTERN = np.array(
+    [_FACET, _NORMAL, _OTHER, _OTHER, _OTHER, _OUTER, _LOOP]
+    + [_VERTEX, _OTHER, _OTHER, _OTHER] * 3
+    + [_ENDLOOP, _ENDFACET],
+    dtype=np.uint8,
+)
+_FACET_TOKENS = len(_FACET_PATTERN)
+_VERTEX_COLUMNS = np.array([8, 9, 10, 12, 13, 14, 16, 17, 18])
+_LENGTH_MASKS = np.array([(1 << (8 * k)) - 1 for k in range(8)] + [(1 << 64) - 1], dtype=np.uint64)
+
+
+class _Slow(Exception):
+    """The vectorised ASCII parser declines; the careful one decides (and explains)."""
+
+
+def _parse_ascii_stl(path: Path, data: bytes) -> MeshData:
+    """Triangles (n, 3, 3) float64 of ASCII STL text; see :func:`read_stl`."""
+    try:
+        return _parse_ascii_stl_fast(path, data)
+    except _Slow:
+        return _parse_ascii_stl_careful(path, data)
+
+
+_CHUNK = 1 << 20
+
+
+def _ascii_tokens(data: bytes) -> tuple[np.ndarray, np.ndarray, bool]:
+    """Start and end offsets (T,) int64 of the whitespace-separated tokens of ``data``, and
+    whether it is text (no control character but tab, LF, VT, FF, CR).
+
+    Worked through in 1 MiB chunks, so no temporary is as large as the file (in a fresh process
+    the page faults of file-sized temporaries cost more than the arithmetic).
+    """
+    text = np.frombuffer(data, dtype=np.uint8)
+    edges = []
+    previous = True  # before the first byte: blank
+    is_text = True
+    for a in range(0, len(text), _CHUNK):
+        chunk = text[a: a + _CHUNK]
+        blank = chunk <= 32
+        if is_text:
+            spacing = np.subtract(chunk, 9, dtype=np.uint8) < 5  # \t \n \v \f \r
+            spacing |= chunk == 32
+            is_text = not (np.any(blank & ~spacing) or np.any(chunk == 127))
+        found = np.flatnonzero(blank[1:] != blank[:-1]) + (a + 1)
+        if blank[0] != previous:
+            found = np.concatenate([[a], found])
+        edges.append(found)
+        previous = bool(blank[-1])
+    if not previous:
+        edges.append(np.array([len(text)]))
+    edges = np.concatenate(edges) if edges else np.empty(0, dtype=np.int64)
+    edges = edges.astype(np.int64, copy=False)
+    return edges[0::2], edges[1::2], is_text
+
+
+def _window_keys(text: np.ndarray, starts: np.ndarray, width: int) -> np.ndarray:
+    """Bytes ``text[s : s + width]`` of each start (k, width) uint8, zero past the end of text.
+
+    Gathered as unaligned 8-byte words (a strided view of the buffer), ``width`` rounded up to a
+    multiple of 8 and cut back.
+    """
+    words = -(-width // 8)
+    span = 8 * words
+    out = np.zeros((len(starts), span), dtype=np.uint8)
+    inner = starts <= len(text) - span
+    if len(text) >= span:
+        view = np.ndarray(shape=(len(text) - span + 1, words), dtype="<u8", buffer=text,
+                          strides=(1, 8))
+        out.view("<u8")[inner] = view[starts[inner]]
+    for row in np.flatnonzero(~inner).tolist():
+        piece = text[starts[row]: starts[row] + span]
+        out[row, : len(piece)] = piece
+    return out[:, :width] if span != width else out
+
+
+def _classify(data: bytes, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
+    """Token class (T,) uint8 of each token: a keyword's code (any case), or ``_OTHER``."""
+    classes = np.zeros(len(starts), dtype=np.uint8)
+    if len(starts) == 0:
+        return classes
+    text = np.frombuffer(data, dtype=np.uint8)
+    lengths = ends - starts
+    first = text[starts] | np.uint8(0x20)  # ASCII letters folded to lower case
+    candidate = np.flatnonzero((first >= ord("a")) & (first <= ord("z")) & (lengths >= 4) & (lengths <= 8))
+    if len(candidate) == 0:
+        return classes
+    keys = _window_keys(text, starts[candidate], 8).view("<u8")[:, 0]
+    keys |= np.uint64(0x2020202020202020)  # lower case (a keyword's bytes are all letters)
+    keys &= _LENGTH_MASKS[lengths[candidate]]
+    for key, code in _KEYWORD_KEYS.items():
+        classes[candidate[keys == np.uint64(key)]] = code
+    return classes
+
+
+def _name_tokens(data: bytes, classes: np.ndarray, starts: np.ndarray, ends: np.ndarray) -> dict[int, list[int]]:
+    """For each ``solid``/``endsolid`` token, the tokens of its name: the rest of its line
+    (up to a ``facet``, ``solid`` or ``endsolid`` keyword)."""
+    names: dict[int, list[int]] = {}
+    stop = (_FACET, _SOLID, _ENDSOLID)
+    for marker in np.flatnonzero((classes == _SOLID) | (classes == _ENDSOLID)).tolist():
+        tokens = []
+        j = marker + 1
+        while j < len(classes) and classes[j] not in stop:
+            gap = data[ends[j - 1]: starts[j]]
+            if b"\n" in gap or b"\r" in gap:
+                break
+            tokens.append(j)
+            j += 1
+        names[marker] = tokens
+    return names
+
+
+def _name_text(data: bytes, starts, ends, tokens: list[int]) -> str:
+    return " ".join(data[starts[t]: ends[t]].decode("utf-8", "replace") for t in tokens)
+
+
+def _parse_ascii_stl_fast(path: Path, data: bytes) -> MeshData:
+    """The vectorised parser: tokens by numpy, grammar by array comparison, numbers by
+    :func:`_parse_numbers` (correctly rounded float64). Raises :class:`_Slow` on anything it
+    does not accept, for :func:`_parse_ascii_stl_careful` to accept or explain."""
+    starts, ends, is_text = _ascii_tokens(data)
+    if not is_text:
+        raise _Slow
+    classes = _classify(data, starts, ends)
+    names = _name_tokens(data, classes, starts, ends)
+    is_name = np.zeros(len(classes), dtype=bool)
+    for tokens in names.values():
+        is_name[tokens] = True
+    kept = np.flatnonzero(~is_name)
+    sequence = classes[kept]
+    is_marker = (sequence == _SOLID) | (sequence == _ENDSOLID)
+    marker_at = np.flatnonzero(is_marker)
+    facet_tokens = kept[~is_marker]
+    if len(facet_tokens) % _FACET_TOKENS:
+        raise _Slow
+    facet_tokens = facet_tokens.reshape(-1, _FACET_TOKENS)
+    if not np.array_equal(classes[facet_tokens], np.broadcast_to(_FACET_PATTERN, facet_tokens.shape)):
+        raise _Slow
+    # where the markers fall, in facets: always between two facets
+    marker_facet, misplaced = np.divmod(marker_at - np.arange(len(marker_at)), _FACET_TOKENS)
+    if misplaced.any():
+        raise _Slow
+    n = len(facet_tokens)
+    body_names: list[str] = []
+    body_starts: list[int] = []
+    if len(marker_at) == 0:
+        if n == 0:
+            raise _Slow
+    else:
+        inside = False
+        previous_end = 0
+        for index, facet in zip(kept[marker_at].tolist(), marker_facet.tolist()):
+            if classes[index] == _SOLID:
+                if not inside and facet != previous_end:
+                    raise _Slow  # facets outside a solid block
+                body_names.append(_name_text(data, starts, ends, names[index]))
+                body_starts.append(facet)
+                inside = True
+            else:
+                if not inside:
+                    raise _Slow  # endsolid without solid
+                inside = False
+                previous_end = facet
+        if not inside and previous_end != n:
+            raise _Slow
+    vertex_tokens = facet_tokens[:, _VERTEX_COLUMNS].ravel()
+    triangles, bad = _parse_numbers(data, starts[vertex_tokens], ends[vertex_tokens])
+    if bad is not None:
+        token = int(vertex_tokens[bad])
+        text = data[starts[token]: ends[token]].decode("utf-8", "replace")
+        shown = repr(text if len(text) <= 40 else text[:37] + "...")
+        raise MeshtumbleError(
+            f"{path}: malformed ASCII STL at line {_line_of(data, int(starts[token]))}: "
+            f"{shown} is not a number (for vertex {bad % 9 // 3 + 1}'s {'xyz'[bad % 3]})"
+        )
+    body = None
+    if len(body_starts) > 1:
+        counts = np.diff(np.append(body_starts, n))
+        body = np.repeat(np.arange(len(body_starts)), counts)
+    return _finish(path, triangles.reshape(-1, 3, 3), None, body_names, body)
+
+
+#: exact powers of ten (10**22 is the largest exactly representable in float64)
+_POW10 = np.array([10.0**k for k in range(23)])
+_MAX_WIDTH = 31
+
+
+def _parse_numbers(data: bytes, starts: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, int | None]:
+    """The tokens ``data[starts[i]:ends[i]]`` as float64 (k,), correctly rounded, and the index
+    of the first token that is not a number (``None`` if all are).
+
+    Tokens are grouped by length and leading ``-``; within a group, by layout (where the ``.``
+    and the ``e`` are), taken from one row and checked on all, so that the digits of a layout
+    sit in fixed columns: the mantissa is built column by column (an integer below 2**53,
+    exact), then scaled by one exact power of ten — one correctly rounded operation on exact
+    operands (Clinger's fast path), the same double as ``strtod`` gives. Anything else (more
+    than 15 digits, shifts past ±22, ``+1``, ``nan``, ``inf``, garbage) goes to numpy's
+    string-to-float conversion (``strtod``), and what that refuses is not a number.
+    """
+    k = len(starts)
+    values = np.empty(k, dtype=np.float64)
+    if k == 0:
+        return values, None
+    text = np.frombuffer(data, dtype=np.uint8)
+    lengths = ends - starts
+    key = (2 * lengths + (text[starts] == 45)).astype(np.uint16)
+    key[lengths > _MAX_WIDTH] = 0  # to strtod
+    order = np.argsort(key, kind="stable")  # a radix sort for 16-bit keys
+    sorted_keys = key[order]
+    bounds = np.concatenate([[0], np.flatnonzero(np.diff(sorted_keys)) + 1, [k]]).tolist()
+    leftovers = []
+    for a, b in zip(bounds[:-1], bounds[1:]):
+        rows = order[a:b]
+        length, negative = divmod(int(sorted_keys[a]), 2)
+        if length == 0:
+            leftovers.append(rows)
+            continue
+        chars = _window_keys(text, starts[rows], length)
+        pending = np.arange(len(rows))
+        for _ in range(16):
+            if len(pending) == 0:
+                break
+            group = chars[pending] if len(pending) != len(rows) else chars
+            numbers, ok = _parse_layout(group, negative)
+            values[rows[pending[ok]]] = numbers[ok]
+            sample_ok = bool(ok[0])
+            pending = pending[~ok]
+            if not sample_ok:  # the row the layout was taken from does not fit it: strtod
+                leftovers.append(rows[pending[:1]])
+                pending = pending[1:]
+        leftovers.append(rows[pending])
+    if leftovers:
+        rows = np.sort(np.concatenate(leftovers))
+        if len(rows):
+            bad = _parse_strtod(data, starts[rows], ends[rows], values, rows)
+            if bad is not None:
+                return values, bad
+    return values, None
+
+
+def _parse_layout(chars: np.ndarray, negative: int) -> tuple[np.ndarray, np.ndarray]:
+    """Numbers (k,) float64 of the rows of ``chars`` (k, length) uint8 that have the layout of
+    the first row, and which rows (k,) bool have it (and are exact on the fast path)."""
+    k, length = chars.shape
+    sample = chars[0].tobytes().lower()
+    dot = sample.find(b".")
+    e_at = sample.find(b"e")
+    end_mantissa = e_at if e_at >= 0 else length
+    none = np.zeros(k, dtype=bool)
+    if dot > end_mantissa:
+        return np.empty(k), none
+    columns = [j for j in range(negative, end_mantissa) if j != dot]
+    if not 1 <= len(columns) <= 15:
+        return np.empty(k), none
+    ok = np.ones(k, dtype=bool)
+    if dot >= 0:
+        ok &= chars[:, dot] == 46
+    if e_at >= 0:
+        ok &= (chars[:, e_at] | np.uint8(0x20)) == ord("e")
+    digits = chars[:, columns] - np.uint8(48)
+    ok &= (digits < 10).all(axis=1)
+    mantissa = digits[:, 0].astype(np.float64)
+    for column in range(1, len(columns)):  # below 10**15 < 2**53: exact
+        mantissa *= 10.0
+        mantissa += digits[:, column]
+    shift = -(end_mantissa - dot - 1 if dot >= 0 else 0)
+    if e_at >= 0:
+        exponent_chars = chars[:, e_at + 1:]
+        if exponent_chars.shape[1] == 0 or exponent_chars.shape[1] > 5:
+            return np.empty(k), none
+        sign = exponent_chars[:, 0]
+        signed = (sign == 43) | (sign == 45)
+        exponent_digits = exponent_chars - np.uint8(48)
+        exponent_digits[:, 0][signed] = 0
+        ok &= (exponent_digits < 10).all(axis=1)
+        if exponent_chars.shape[1] == 1:
+            ok &= ~signed
+        exponent = np.zeros(k, dtype=np.int64)
+        for column in range(exponent_digits.shape[1]):
+            exponent *= 10
+            exponent += exponent_digits[:, column]
+        shift = np.where(sign == 45, -exponent, exponent) + shift
+        ok &= np.abs(shift) <= 22
+        scale = _POW10[np.minimum(np.abs(shift), 22)]
+        numbers = np.where(shift >= 0, mantissa * scale, mantissa / scale)
+    elif shift == 0:
+        numbers = mantissa
+    elif shift >= -22:
+        numbers = mantissa / _POW10[-shift]
+    else:
+        return np.empty(k), none
+    if negative:
+        np.negative(numbers, out=numbers)
+    return numbers, ok
+
+
+def _parse_strtod(data: bytes, starts, ends, values: np.ndarray, rows: np.ndarray) -> int | None:
+    """Parse the tokens ``rows`` with numpy's ``strtod`` into ``values``; the first row (index
+    into ``values``) that is not a number, or ``None``."""
+    tokens = [data[a:b] for a, b in zip(starts.tolist(), ends.tolist())]
+    try:
+        values[rows] = np.array(tokens, dtype=np.bytes_).astype(np.float64)
+        return None
+    except ValueError:
+        pass
+    for row, token in zip(rows.tolist(), tokens):
+        if _NUMBER.fullmatch(token) is None:
+            return row
+        values[row] = float(token)
+    return None
+
+
+_NUMBER = re.compile(rb"[+-]?(?:\d+\.?\d*|\.\d+)(?:e[+-]?\d+)?|[+-]?(?:nan|inf|infinity)", re.I)
+
+
+def _parse_ascii_stl_careful(path: Path, data: bytes) -> MeshData:
+    """Token by token (Python), the same grammar as the vectorised parser: accepts what it
+    missed, or refuses with the line and the cause."""
+    if (bad := _NOT_TEXT.search(data)) is not None:
+        raise MeshtumbleError(
+            f"{path}: malformed ASCII STL: binary byte 0x{data[bad.start()]:02x} at line "
+            f"{_line_of(data, bad.start())} (is it a truncated binary STL?)"
+        )
+    starts, ends, _ = _ascii_tokens(data)
+    classes = _classify(data, starts, ends)
+    names = _name_tokens(data, classes, starts, ends)
+    name_of = {t for tokens in names.values() for t in tokens}
+    keyword = {code: word.decode() for word, code in _KEYWORDS.items()}
+
+    def fail(token: int | None, message: str):
+        where = f"line {_line_of(data, int(starts[token]))}" if token is not None else "end of file"
+        raise MeshtumbleError(f"{path}: malformed ASCII STL at {where}: {message}")
+
+    def shown(token: int) -> str:
+        text = data[starts[token]: ends[token]].decode("utf-8", "replace")
+        return repr(text if len(text) <= 40 else text[:37] + "...")
+
+    tokens = [t for t in range(len(classes)) if t not in name_of]
+    coordinates: list[float] = []
+    body_names: list[str] = []
+    body_starts: list[int] = []
+    facets = 0
+    inside = False
+    any_marker = bool(names)
+    i = 0
+
+    def expect(code: int, context: str) -> None:
+        nonlocal i
+        if i >= len(tokens):
+            fail(None, f"file ends inside a facet (expected '{keyword[code]}' {context})")
+        t = tokens[i]
+        if classes[t] != code:
+            fail(t, f"expected '{keyword[code]}' {context}, found {shown(t)}")
+        i += 1
+
+    def number(context: str, keep: bool) -> None:
+        nonlocal i
+        if i >= len(tokens):
+            fail(None, f"file ends inside a facet (expected a number {context})")
+        t = tokens[i]
+        text = data[starts[t]: ends[t]]
+        if classes[t] != _OTHER:
+            fail(t, f"expected a number {context}, found {shown(t)}")
+        if keep:
+            if _NUMBER.fullmatch(text) is None:
+                fail(t, f"{shown(t)} is not a number ({context})")
+            coordinates.append(float(text))
+        i += 1
+
+    while i < len(tokens):
+        t = tokens[i]
+        code = classes[t]
+        if code == _SOLID:
+            body_names.append(_name_text(data, starts, ends, names[t]))
+            body_starts.append(facets)
+            inside = True
+            i += 1
+        elif code == _ENDSOLID:
+            if not inside:
+                fail(t, "'endsolid' without a 'solid' before it")
+            inside = False
+            i += 1
+        elif code == _FACET:
+            if any_marker and not inside:
+                fail(t, "facet outside a 'solid' ... 'endsolid' block")
+            facet_token = t
+            i += 1
+            expect(_NORMAL, "after 'facet'")
+            for axis in "xyz":
+                number(f"for the normal's {axis}", keep=False)
+            expect(_OUTER, "after the facet normal")
+            expect(_LOOP, "after 'outer'")
+            vertices = 0
+            while i < len(tokens) and classes[tokens[i]] == _VERTEX:
+                vertices += 1
+                i += 1
+                for axis in "xyz":
+                    number(f"for vertex {vertices}'s {axis}", keep=vertices <= 3)
+            if vertices != 3:
+                line = _line_of(data, int(starts[facet_token]))
+                if i < len(tokens) and classes[tokens[i]] != _ENDLOOP:
+                    fail(tokens[i], f"expected 'vertex' or 'endloop' in the facet of line {line}, "
+                                    f"found {shown(tokens[i])}")
+                raise MeshtumbleError(
+                    f"{path}: malformed ASCII STL: facet with {vertices} vertices at line {line} "
+                    f"(only triangles are allowed)"
+                )
+            expect(_ENDLOOP, "after the third vertex")
+            expect(_ENDFACET, "after 'endloop'")
+            facets += 1
+        else:
+            fail(t, f"expected 'solid', 'facet' or 'endsolid', found {shown(t)}")
+    if facets == 0 and not any_marker:
+        raise MeshtumbleError(f"{path}: not an STL: text without 'solid' or 'facet'")
+    triangles = np.array(coordinates, dtype=np.float64).reshape(-1, 3, 3)
+    body = None
+    if len(body_starts) > 1:
+        body = np.repeat(np.arange(len(body_starts)), np.diff(np.append(body_starts, facets)))
+    return _finish(path, triangles, None, body_names, body)
+
+
+def _line_of(data: bytes, offset: int) -> int:
+    """1-based line number of byte ``offset`` (LF, CRLF or lone-CR line endings)."""
+    head = data[:offset]
+    return head.count(b"\n") + 1 if b"\n" in data else head.count(b"\r") + 1
+
+
+register(".stl", read_stl)

@@ -1,0 +1,392 @@
+"""Tests of meshtumble.readers: the registry and each format's reader (bytes built in the test)."""
+
+from __future__ import annotations
+
+import logging
+import struct
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from meshtumble import readers
+from meshtumble.errors import MeshtumbleError
+from meshtumble.readers import READERS, STL_RECORD, MeshData, read_mesh, register
+
+DATA = Path(__file__).resolve().parent / "data" / "readers"
+
+# the unit cube [0, 1]³, counter-clockwise seen from outside
+CUBE_VERTICES = np.array(
+    [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]], float
+)
+CUBE_FACES = np.array(
+    [[0, 2, 1], [0, 3, 2], [4, 5, 6], [4, 6, 7], [0, 1, 5], [0, 5, 4],
+     [2, 3, 7], [2, 7, 6], [1, 2, 6], [1, 6, 5], [3, 0, 4], [3, 4, 7]]
+)
+CUBE = CUBE_VERTICES[CUBE_FACES]
+
+
+def volume(triangles: np.ndarray) -> float:
+    """Signed volume enclosed by a triangle soup (n, 3, 3)."""
+    t = np.asarray(triangles, dtype=np.float64)
+    return float(np.einsum("ij,ij->i", t[:, 0], np.cross(t[:, 1], t[:, 2])).sum() / 6.0)
+
+
+def binary_stl(triangles: np.ndarray, count: int | None = None, header: bytes = b"meshtumble test",
+               trailing: bytes = b"") -> bytes:
+    records = np.zeros(len(triangles), dtype=STL_RECORD)
+    records["corners"] = triangles
+    n = len(triangles) if count is None else count
+    return header.ljust(80, b" ")[:80] + struct.pack("<I", n) + records.tobytes() + trailing
+
+
+def ascii_stl(blocks: list[tuple[str, np.ndarray]], fmt: str = "{:.17g}", newline: str = "\n",
+              indent: str = "  ", endsolid: bool = True) -> bytes:
+    lines = []
+    for name, triangles in blocks:
+        lines.append(f"solid {name}".rstrip())
+        for t in triangles:
+            lines.append(f"{indent}facet normal 0 0 1")
+            lines.append(f"{indent * 2}outer loop")
+            for v in t:
+                lines.append(f"{indent * 3}vertex " + " ".join(fmt.format(c) for c in v))
+            lines.append(f"{indent * 2}endloop")
+            lines.append(f"{indent}endfacet")
+        if endsolid:
+            lines.append(f"endsolid {name}".rstrip())
+    return (newline.join(lines) + newline).encode()
+
+
+def write(tmp_path: Path, name: str, data: bytes) -> Path:
+    path = tmp_path / name
+    path.write_bytes(data)
+    return path
+
+
+# ------------------------------------------------------------------------------------------
+# registry
+
+
+def test_registry_knows_the_formats():
+    for suffix in (".stl",):
+        assert suffix in READERS
+
+
+def test_unknown_suffix_lists_the_known_ones(tmp_path):
+    path = write(tmp_path, "part.xyz", b"1 2 3\n")
+    with pytest.raises(MeshtumbleError) as info:
+        read_mesh(path)
+    message = str(info.value)
+    assert message.startswith(f"{path}: unknown mesh format '.xyz'")
+    assert ".stl" in message and ".obj" in message and "\n" not in message
+
+
+def test_missing_file_and_directory(tmp_path):
+    with pytest.raises(MeshtumbleError, match="no such file"):
+        read_mesh(tmp_path / "absent.stl")
+    (tmp_path / "folder.stl").mkdir()
+    with pytest.raises(MeshtumbleError, match="is a directory"):
+        read_mesh(tmp_path / "folder.stl")
+
+
+def test_suffix_is_case_insensitive(tmp_path):
+    path = write(tmp_path, "PART.STL", binary_stl(CUBE))
+    mesh = read_mesh(path)
+    assert mesh.triangles.shape == (12, 3, 3)
+
+
+def test_register_a_reader(tmp_path):
+    def reader(path: Path) -> MeshData:
+        return MeshData(np.zeros((1, 3, 3)), "mm")
+
+    saved = dict(READERS)
+    try:
+        register(["XYZ", ".Abc"], reader)
+        assert READERS[".xyz"] is reader and READERS[".abc"] is reader
+        assert read_mesh(write(tmp_path, "p.ABC", b"")).unit == "mm"
+    finally:
+        READERS.clear()
+        READERS.update(saved)
+
+
+# ------------------------------------------------------------------------------------------
+# binary STL
+
+
+def test_binary_stl_is_float32_contiguous_without_negative_zero(tmp_path):
+    soup = CUBE.copy()
+    soup[0, 0] = [-0.0, -0.0, -0.0]
+    mesh = read_mesh(write(tmp_path, "cube.stl", binary_stl(soup)))
+    assert mesh.triangles.dtype == np.float32 and mesh.triangles.flags.c_contiguous
+    assert mesh.unit is None and mesh.warnings == () and mesh.body_names == ()
+    assert mesh.body_of_triangle is None
+    np.testing.assert_array_equal(mesh.triangles, CUBE.astype(np.float32))
+    assert not np.signbit(mesh.triangles).any()
+    assert volume(mesh.triangles) == pytest.approx(1.0)
+
+
+def test_binary_stl_whose_header_begins_with_solid(tmp_path):
+    mesh = read_mesh(write(tmp_path, "cube.stl", binary_stl(CUBE, header=b"solid cube exported")))
+    np.testing.assert_array_equal(mesh.triangles, CUBE.astype(np.float32))
+
+
+def test_binary_stl_with_header_solid_and_trailing_bytes(tmp_path):
+    data = binary_stl(CUBE, header=b"solid cube", trailing=b"\0\0\x01")
+    mesh = read_mesh(write(tmp_path, "cube.stl", data))
+    assert len(mesh.triangles) == 12
+    assert mesh.warnings == ("ignored 3 bytes after the last of the 12 triangles",)
+
+
+def test_binary_stl_trailing_bytes(tmp_path):
+    mesh = read_mesh(write(tmp_path, "cube.stl", binary_stl(CUBE, trailing=b"x")))
+    np.testing.assert_array_equal(mesh.triangles, CUBE.astype(np.float32))
+    assert mesh.warnings == ("ignored 1 byte after the last of the 12 triangles",)
+
+
+@pytest.mark.parametrize("count", [0, 5])
+def test_binary_stl_count_that_disagrees_with_the_size(tmp_path, count):
+    mesh = read_mesh(write(tmp_path, "cube.stl", binary_stl(CUBE, count=count)))
+    np.testing.assert_array_equal(mesh.triangles, CUBE.astype(np.float32))
+    assert mesh.warnings == (
+        f"binary STL header says {count} triangles; read 12 from the file size",
+    )
+
+
+def test_binary_stl_count_zero_and_trailing_bytes(tmp_path):
+    mesh = read_mesh(write(tmp_path, "cube.stl", binary_stl(CUBE, count=0, trailing=b"ab")))
+    assert len(mesh.triangles) == 12
+    assert "says 0 triangles; read 12" in mesh.warnings[0] and "2 trailing bytes" in mesh.warnings[0]
+
+
+def test_binary_stl_truncated(tmp_path):
+    data = binary_stl(CUBE)[:-20]
+    path = write(tmp_path, "cube.stl", data)
+    with pytest.raises(MeshtumbleError) as info:
+        read_mesh(path)
+    assert str(info.value) == (
+        f"{path}: truncated: header announces 12 triangles (684 bytes) but the file has 664"
+    )
+
+
+def test_binary_stl_too_short(tmp_path):
+    with pytest.raises(MeshtumbleError, match=r"too short for an STL \(10 bytes\)"):
+        read_mesh(write(tmp_path, "x.stl", b"\0" * 10))
+    with pytest.raises(MeshtumbleError, match=r"too short for an STL \(0 bytes\)"):
+        read_mesh(write(tmp_path, "empty.stl", b""))
+
+
+def test_binary_stl_empty(tmp_path):
+    mesh = read_mesh(write(tmp_path, "none.stl", binary_stl(np.zeros((0, 3, 3)))))
+    assert mesh.triangles.shape == (0, 3, 3) and mesh.warnings == ()
+
+
+# ------------------------------------------------------------------------------------------
+# ASCII STL
+
+
+def test_ascii_stl_keeps_float64_digits(tmp_path):
+    soup = CUBE.copy()
+    soup[0, 0] = [1.00000001, -2.5e-12, 123456.789012345]
+    mesh = read_mesh(write(tmp_path, "cube.stl", ascii_stl([("cube", soup)])))
+    assert mesh.triangles.dtype == np.float64 and mesh.triangles.flags.c_contiguous
+    np.testing.assert_array_equal(mesh.triangles, soup)  # exact: every digit kept
+    assert mesh.triangles[0, 0, 0] == 1.00000001 and float(np.float32(1.00000001)) != 1.00000001
+    assert mesh.body_names == () and mesh.body_of_triangle is None and mesh.unit is None
+
+
+def test_ascii_stl_numbers_are_correctly_rounded(tmp_path):
+    # the fast path (Clinger) and the strtod fallback must both give Python's float()
+    rng = np.random.default_rng(7)
+    values = rng.standard_normal(36 * 9) * 10.0 ** rng.integers(-30, 30, 36 * 9)
+    formats = ["{:.17g}", "{:.6e}", "{:.9E}", "{:+.3f}", "{:.15g}", "{:g}"]
+    texts = [formats[i % len(formats)].format(v) for i, v in enumerate(values)]
+    texts[:6] = ["-0.0", ".5", "5.", "1e5", "-7E-03", "123456789012345678"]
+    soup = np.array([float(t) for t in texts]).reshape(-1, 3, 3)
+    lines = ["solid x"]
+    for t in range(len(soup)):
+        lines += ["facet normal 0 0 0", "outer loop"]
+        lines += ["vertex " + " ".join(texts[9 * t + 3 * v: 9 * t + 3 * v + 3]) for v in range(3)]
+        lines += ["endloop", "endfacet"]
+    mesh = read_mesh(write(tmp_path, "n.stl", "\n".join(lines).encode()))
+    np.testing.assert_array_equal(mesh.triangles, soup + 0.0)
+
+
+def test_ascii_stl_several_solids_are_named_bodies(tmp_path):
+    data = ascii_stl([("Part One", CUBE), ("second", CUBE[:4] + 5.0)])
+    mesh = read_mesh(write(tmp_path, "two.stl", data))
+    assert mesh.body_names == ("Part One", "second")
+    np.testing.assert_array_equal(mesh.body_of_triangle, [0] * 12 + [1] * 4)
+    np.testing.assert_array_equal(mesh.triangles, np.concatenate([CUBE, CUBE[:4] + 5.0]))
+
+
+def test_ascii_stl_crlf_tabs_upper_case_and_no_endsolid(tmp_path):
+    plain = read_mesh(write(tmp_path, "a.stl", ascii_stl([("cube", CUBE)]))).triangles
+    data = ascii_stl([("CUBE", CUBE)], newline="\r\n", indent="\t", endsolid=False).upper()
+    mesh = read_mesh(write(tmp_path, "b.stl", data))
+    np.testing.assert_array_equal(mesh.triangles, plain)
+    data = ascii_stl([("c", CUBE)], newline="\r", indent=" \t ")
+    np.testing.assert_array_equal(read_mesh(write(tmp_path, "c.stl", data)).triangles, plain)
+
+
+def test_ascii_stl_without_solid_line_and_all_on_one_line(tmp_path):
+    data = ascii_stl([("cube", CUBE)]).decode()
+    body = data.split("\n", 1)[1].rsplit("endsolid", 1)[0]
+    plain = read_mesh(write(tmp_path, "a.stl", data.encode())).triangles
+    np.testing.assert_array_equal(read_mesh(write(tmp_path, "b.stl", body.encode())).triangles, plain)
+    one_line = " ".join(data.split())
+    np.testing.assert_array_equal(read_mesh(write(tmp_path, "c.stl", one_line.encode())).triangles, plain)
+
+
+def test_ascii_stl_empty_solid(tmp_path):
+    mesh = read_mesh(write(tmp_path, "e.stl", b"solid empty\nendsolid empty\n"))
+    assert mesh.triangles.shape == (0, 3, 3)
+
+
+def test_ascii_stl_normals_are_not_parsed(tmp_path):
+    data = ascii_stl([("cube", CUBE)]).replace(b"normal 0 0 1", b"normal -1.#IND00e+000 1.#QNAN 0")
+    np.testing.assert_array_equal(read_mesh(write(tmp_path, "n.stl", data)).triangles, CUBE)
+
+
+def _malformed(tmp_path, data: bytes) -> str:
+    path = write(tmp_path, "bad.stl", data)
+    with pytest.raises(MeshtumbleError) as info:
+        read_mesh(path)
+    message = str(info.value)
+    assert message.startswith(f"{path}: ") and "\n" not in message
+    return message
+
+
+def test_ascii_stl_four_vertices(tmp_path):
+    lines = ascii_stl([("cube", CUBE[:2])]).decode().splitlines()
+    lines.insert(6, "      vertex 9 9 9")  # the first facet (line 2) gets a 4th vertex
+    message = _malformed(tmp_path, "\n".join(lines).encode())
+    assert "facet with 4 vertices at line 2" in message
+
+
+def test_ascii_stl_not_a_number(tmp_path):
+    data = ascii_stl([("cube", CUBE)]).replace(b"vertex 1 0 0", b"vertex 1 zero 0", 1)
+    message = _malformed(tmp_path, data)
+    line = data.split(b"zero")[0].count(b"\n") + 1
+    assert f"at line {line}: 'zero' is not a number (for vertex" in message
+
+
+def test_ascii_stl_number_glued_to_garbage(tmp_path):
+    data = ascii_stl([("cube", CUBE)]).replace(b"vertex 1 0 0", b"vertex 1-2 0 0", 1)
+    assert "'1-2' is not a number" in _malformed(tmp_path, data)
+
+
+@pytest.mark.parametrize(
+    "edit, expected",
+    [
+        ((b"endloop", b"endlop"), "expected 'endloop' after the third vertex, found 'endlop'"),
+        ((b"outer loop", b"outer"), "expected 'loop' after 'outer'"),
+        ((b"facet normal 0 0 1", b"facet normal 0 0"), "expected a number"),
+        ((b"endfacet\nendsolid", b"endfacet\nendsolid cube\nendsolid"), "'endsolid' without a 'solid'"),
+    ],
+)
+def test_ascii_stl_malformed(tmp_path, edit, expected):
+    data = ascii_stl([("cube", CUBE)], indent="")
+    assert edit[0] in data
+    assert expected in _malformed(tmp_path, data.replace(edit[0], edit[1], 1))
+
+
+def test_ascii_stl_truncated_inside_a_facet(tmp_path):
+    data = ascii_stl([("cube", CUBE)])
+    assert "file ends inside a facet" in _malformed(tmp_path, data[: len(data) // 2].rsplit(b"\n", 2)[0])
+
+
+def test_ascii_stl_with_a_binary_byte(tmp_path):
+    data = ascii_stl([("cube", CUBE)]).replace(b"endloop", b"end\0loop", 1)
+    assert "binary byte 0x00 at line 7" in _malformed(tmp_path, data)
+
+
+def test_text_that_is_not_an_stl(tmp_path):
+    message = _malformed(tmp_path, b"hello world, this is some text\n" * 10)
+    assert message.endswith("not an STL: text without 'solid' or 'facet' keywords")
+
+
+# ---- hypothesis: random dialects give the same triangles; garbage gives MeshtumbleError
+
+_KEYWORDS = ["solid", "facet", "normal", "outer", "loop", "vertex", "endloop", "endfacet", "endsolid"]
+
+
+@st.composite
+def dialects(draw):
+    n = draw(st.integers(0, 4))
+    soup = draw(st.lists(st.floats(-1e6, 1e6, allow_nan=False), min_size=9 * n, max_size=9 * n))
+    soup = np.array(soup, dtype=np.float64).reshape(n, 3, 3)
+    spaces = st.text(alphabet=" \t", min_size=1, max_size=3)
+    newline = draw(st.sampled_from(["\n", "\r\n", "\r"]))
+    fmt = draw(st.sampled_from(["{!r}", "{:.17e}", "{:.17E}"]))
+    words = []
+
+    def kw(word):
+        return "".join(c.upper() if draw(st.booleans()) else c for c in word)
+
+    def line(*parts):
+        words.append(draw(spaces) * draw(st.booleans()) + draw(spaces).join(parts) + draw(spaces) * draw(st.booleans()))
+
+    line(kw("solid"), "part")
+    for t in soup:
+        line(kw("facet"), kw("normal"), "0", "0", "1")
+        line(kw("outer"), kw("loop"))
+        for v in t:
+            line(kw("vertex"), *[fmt.format(float(c)) for c in v])
+        line(kw("endloop"))
+        line(kw("endfacet"))
+    if draw(st.booleans()):
+        line(kw("endsolid"), "part")
+    blank_lines = draw(st.integers(0, 2))
+    return (newline * blank_lines + newline.join(words) + newline * draw(st.integers(0, 2))).encode(), soup
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(dialects())
+def test_hypothesis_ascii_dialects_give_the_same_triangles(tmp_path, case):
+    data, soup = case
+    mesh = read_mesh(write(tmp_path, "h.stl", data))
+    np.testing.assert_array_equal(mesh.triangles, soup + 0.0)
+    careful = readers._parse_ascii_stl_careful(Path("h.stl"), data)
+    np.testing.assert_array_equal(careful.triangles, mesh.triangles)
+
+
+@st.composite
+def garbage(draw):
+    good = ascii_stl([("cube", CUBE[:2])], fmt="{:g}")
+    tokens = st.one_of(
+        st.sampled_from(_KEYWORDS + [k.upper() for k in _KEYWORDS]),
+        st.sampled_from(["1", "-2.5", "1e5", "nan", "inf", "+3", ".", "-", "e", "1-2", "0x10", "1.2.3"]),
+        st.text(min_size=1, max_size=6),
+        st.sampled_from(["\n", "\r\n", "\t", " ", "\0", "\x7f"]),
+    )
+    kind = draw(st.integers(0, 2))
+    if kind == 0:  # a good file with edits
+        data = bytearray(good)
+        for _ in range(draw(st.integers(1, 4))):
+            at = draw(st.integers(0, len(data)))
+            cut = draw(st.integers(0, 8))
+            data[at: at + cut] = draw(tokens).encode("utf-8", "surrogatepass")
+        return bytes(data)
+    if kind == 1:  # a stream of tokens
+        return b"solid " + " ".join(draw(st.lists(tokens, max_size=60))).encode("utf-8", "surrogatepass")
+    return draw(st.binary(max_size=400))
+
+
+@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(garbage())
+def test_hypothesis_garbage_raises_only_meshtumble_error(tmp_path, data):
+    path = write(tmp_path, "g.stl", data)
+    try:
+        mesh = read_mesh(path)
+    except MeshtumbleError as exc:
+        assert "\n" not in str(exc) and str(exc).startswith(f"{path}: ")
+        return
+    assert mesh.triangles.ndim == 3 and mesh.triangles.shape[1:] == (3, 3)
+    assert mesh.triangles.flags.c_contiguous
+    if mesh.triangles.dtype == np.float64:  # ASCII: the careful parser agrees with the fast one
+        careful = readers._parse_ascii_stl_careful(path, data)
+        np.testing.assert_array_equal(careful.triangles, mesh.triangles)
+        assert careful.body_names == mesh.body_names
