@@ -96,7 +96,8 @@ def test_summary_is_json_ready_and_diagnostics_are_small_for_exact():
         "method", "principal_moments_kg_m2", "omega0_rad_s", "energy_J",
         "angular_momentum_kg_m2_s", "nearest_axis", "stable", "flip_interval_s", "flips",
         "max_rel_energy_error", "max_rel_momentum_error", "max_momentum_angle_rad", "samples",
-        "duration_s", "dt_s"}
+        "duration_s", "dt_s", "symmetry", "precession_rate_rad_s"}
+    assert summary["symmetry"] == "asymmetric" and summary["precession_rate_rad_s"] is None
     json.dumps(summary)
     assert summary["samples"] == 1001 and summary["dt_s"] == pytest.approx(0.1)
     assert summary["flips"] == 26
@@ -128,3 +129,98 @@ def test_special_starts():
         dynamics.simulate(MOMENTS, AXES, [1.0, 0, 0], t, method="leapfrog")
     with pytest.raises(MeshtumbleError):
         dynamics.simulate(MOMENTS[::-1], AXES, [1.0, 0, 0], t)
+
+
+# ------------------------------------------------------------------------------------------
+# symmetric parts (physics.md §10)
+
+#: a torus-like body: I1 = I2 but for 1e-8 of tessellation noise, I3 the symmetry axis, kg·m²
+TORUS = np.array([1.0, 1.0 + 1e-8, 1.94]) * 1e-5
+#: a rod-like body: I2 = I3 but for the noise, I1 the symmetry axis
+ROD = np.array([2e-8, 8.2e-6, 8.2e-6 * (1 + 3e-8)])
+
+
+def precession_angle(omega_principal, axis):
+    """Unwrapped angle of ω's component across ``axis`` (0 or 2), measured about +axis."""
+    a, b = (1, 2) if axis == 0 else (0, 1)
+    return np.unwrap(np.arctan2(omega_principal[:, b], omega_principal[:, a]))
+
+
+def test_noise_in_equal_moments_made_the_torus_unstable_and_no_longer_does():
+    t = np.linspace(0, 100, 10001)
+    omega0 = dynamics.initial_omega(TORUS, np.eye(3), "intermediate")  # 4 rad/s in the plane, 0.1 off it
+    strict = dynamics.simulate(TORUS, np.eye(3), omega0, t, symmetry_tol=0)
+    assert not strict.stable and strict.flips > 0  # what the strict I1 < I2 < I3 classifier said
+    sim = dynamics.simulate(TORUS, np.eye(3), omega0, t)
+    assert sim.symmetry == "axisymmetric" and sim.stable
+    assert sim.flip_interval_s is None and sim.flips == 0
+    assert sim.nearest_axis == "equal-moment plane"
+    # Ω = (I3 − I1)/I1 · ω3 (physics.md §10), with I1 the mean of the equal pair
+    i1, i3 = TORUS[:2].mean(), TORUS[2]
+    expected = (i3 - i1) / i1 * omega0[2]
+    assert sim.precession_rate_rad_s == pytest.approx(expected, rel=1e-12)
+    summary = sim.summary()
+    assert summary["symmetry"] == "axisymmetric" and summary["flip_interval_s"] is None
+    assert summary["precession_rate_rad_s"] == pytest.approx(expected, rel=1e-12)
+    # and the motion is that precession: ω's in-plane part turns about +e3 at Ω, ω3 constant
+    angle = precession_angle(sim.omega_principal, 2)
+    np.testing.assert_allclose(angle - angle[0], expected * t, atol=1e-9)
+    np.testing.assert_allclose(sim.omega_principal[:, 2], omega0[2], rtol=1e-12)
+
+
+def rod_phase_error(method, step):
+    """Largest error (rad) of ω's precession angle about the rod's axis against Ω·t over 20 s."""
+    t = np.linspace(0, 20, 2001)
+    omega0 = np.array([0.5, 4.0, 0.3])  # principal axes: symmetry axis first
+    sim = dynamics.simulate(ROD, np.eye(3), omega0, t, method=method, step=step)
+    i_s, i_p = ROD[0], ROD[1:].mean()
+    expected = (i_s - i_p) / i_p * 0.5
+    assert sim.symmetry == "axisymmetric" and sim.precession_rate_rad_s == pytest.approx(expected, rel=1e-12)
+    assert expected < 0 and sim.stable and sim.flips == 0 and sim.nearest_axis == "equal-moment plane"
+    angle = precession_angle(sim.omega_principal, 0)
+    return np.abs(angle - angle[0] - expected * t).max()
+
+
+@pytest.mark.parametrize("method", ["exact", "rk4", "dop853"])
+def test_rod_precesses_backwards_about_its_axis(method):
+    """Prolate: I_s < I_p, so Ω = (I_s − I_p)/I_p · ω_s < 0 for ω_s > 0 (physics.md §10)."""
+    assert rod_phase_error(method, 1e-3) < 1e-9
+
+
+def test_splitting_precesses_the_rod_to_second_order():
+    coarse, fine = rod_phase_error("splitting", 1e-3), rod_phase_error("splitting", 1e-4)
+    assert coarse < 0.03 and fine < coarse / 50  # Strang: error ∝ step²
+
+
+def test_a_cube_is_spherical_and_its_omega_stays_constant():
+    cube = np.array([1.0, 1.0 + 3e-8, 1.0 + 7e-8]) * 1.3e-7
+    t = np.linspace(0, 50, 501)
+    omega0 = np.array([4.0, 0.1, 0.1])
+    for method in ("exact", "rk4"):
+        sim = dynamics.simulate(cube, np.eye(3), omega0, t, method=method)
+        assert sim.symmetry == "spherical" and sim.nearest_axis == "any"
+        assert sim.stable and sim.flips == 0 and sim.flip_interval_s is None
+        assert sim.precession_rate_rad_s == 0.0
+        np.testing.assert_allclose(sim.omega_part, np.tile(omega0, (t.size, 1)), atol=1e-12)
+
+
+@pytest.mark.parametrize("omega0", [[4.0, 0.1, 0.0], [0.0, 0.0, 4.0], [0.0, 0.0, 0.0], [3.0, 0.0, 0.0]])
+@pytest.mark.parametrize("method", ["exact", "splitting", "rk4", "dop853", "euler"])
+def test_symmetric_special_starts_give_no_nan(omega0, method):
+    """In the equal-moment plane (ω3 = 0, ω constant), along the symmetry axis, at rest."""
+    t = np.linspace(0, 5, 501)
+    sim = dynamics.simulate(TORUS, np.eye(3), omega0, t, method=method, step=1e-3)
+    assert np.isfinite(sim.omega_part).all() and np.isfinite(sim.q_part).all()
+    summary = sim.summary()
+    assert all(v is None or np.isfinite(v) for v in summary.values() if isinstance(v, (float, type(None))))
+    assert sim.stable and sim.flips == 0
+    assert sim.precession_rate_rad_s == pytest.approx((1.94 - 1.0) / 1.0 * omega0[2], abs=1e-7)
+    if omega0[2] == 0:  # in the plane: no precession, ω constant (the 1e-8 no longer makes it flip)
+        # the splitting's sub-rotations about single axes leave it only to O(step²): 1.3e-5 rad/s
+        np.testing.assert_allclose(sim.omega_part, np.tile(omega0, (t.size, 1)),
+                                   atol=1e-4 if method == "splitting" else 1e-9)
+
+
+def test_symmetry_tolerance_is_checked():
+    with pytest.raises(MeshtumbleError, match="symmetry tolerance"):
+        dynamics.simulate(TORUS, np.eye(3), [1.0, 0, 0], [0.0, 1.0], symmetry_tol=-1e-6)

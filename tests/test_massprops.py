@@ -84,3 +84,26 @@ def test_report_and_json_say_where_the_length_unit_came_from(source, label):
     assert first.endswith(f"(built-in; lengths in mm {label})")
     data = analysis.to_dict()
     assert data["units"] == "mm" and data["units_source"] == source
+
+
+@pytest.mark.parametrize("moments, expected", [
+    ((1.0, 2.0, 3.0), ("asymmetric", None)),
+    ((1.0, 1.0 + 5e-9, 1.94), ("axisymmetric", 2)),       # a torus: the symmetry axis is the max
+    ((2e-3, 1.0, 1.0 + 3e-8), ("axisymmetric", 0)),       # a rod: the symmetry axis is the min
+    ((1.0, 1.0 + 3e-8, 1.0 + 7e-8), ("spherical", None)),  # a cube
+    ((1.0, 1.0 + 2e-6, 1.0 + 2e-6 + 3e-7), ("axisymmetric", 0)),  # a chain: the closer pair is equal
+    ((1.0, 1.0 + 2e-6, 3.0), ("asymmetric", None)),       # 2e-6 apart: beyond the 1e-6 default
+])
+def test_symmetry_within_the_default_tolerance(moments, expected):
+    from meshtumble.core.inertia import classify_symmetry
+    from meshtumble.options import SYMMETRY_RTOL
+
+    assert classify_symmetry(moments, SYMMETRY_RTOL) == expected
+
+
+def test_analysis_of_the_t_handle_is_asymmetric_unless_the_tolerance_is_huge():
+    part = load_part("t-handle", segments=16)
+    assert analyze(part, STEEL).symmetry == "asymmetric"
+    assert analyze(part, STEEL).to_dict()["symmetry_tolerance"] == 1e-6
+    with pytest.raises(MeshtumbleError, match="--symmetry-tol"):
+        analyze(part, STEEL, symmetry_tol=0.5)

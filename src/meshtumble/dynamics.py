@@ -7,6 +7,17 @@ part frame: ``ω_part = Aᵀ ω_principal`` and ``R_part(t) = R(t) A``, so the a
 ``q_part`` (scalar first) maps PART-frame vectors, measured from the centroid, to the inertial
 frame, with ``q_part(0) = q0`` (identity by default).
 
+Symmetric parts. Principal moments equal within ``symmetry_tol`` (relative, default 1e-6: the
+tessellation leaves ~1e-8 between the equal moments of a torus, rod or cube) make the part
+axisymmetric or spherical (:func:`meshtumble.core.inertia.classify_symmetry`). :func:`simulate`
+then symmetrises the moments (the equal ones replaced by their mean, a change within the
+tolerance) before any method runs, and gives the symmetric verdict: free precession, never
+"unstable", no flips (physics.md §10). Symmetrising is chosen over evaluating the slightly
+unequal moments so that the motion agrees with that verdict however long the run: with
+I1 < I2 by 1e-8, a spin in the plane of the equal moments is an intermediate-axis spin whose
+"flip" after thousands of seconds is tessellation noise, not physics. The exact solution handles
+equal moments without NaN (k = 0, or ω constant for a sphere or a spin in the equal-moment plane).
+
 No printing and no file I/O here.
 """
 
@@ -20,8 +31,10 @@ import numpy as np
 from .core import integrators
 from .core import quaternion as quat
 from .core import rigidbody
+from .core.inertia import classify_symmetry, symmetrized_moments
 from .errors import MeshtumbleError
 from .names import AXES, METHODS, PRINCIPAL_NAMES
+from .options import SYMMETRY_RTOL
 
 __all__ = ["AXES", "METHODS", "initial_omega", "simulate", "Simulation"]
 
@@ -83,7 +96,8 @@ class Simulation:
     q_part : ndarray, shape (N, 4)
         Attitude, scalar first, part frame (about the centroid) to inertial.
     principal_moments : ndarray, shape (3,)
-        Ascending, kg·m².
+        Ascending, kg·m², as simulated: the given ones, with those equal within the symmetry
+        tolerance replaced by their mean.
     principal_axes : ndarray, shape (3, 3)
         Rows: principal axes in part coordinates.
     method : str
@@ -98,16 +112,19 @@ class Simulation:
     quaternion_norm_error : ndarray, shape (N,)
         ``|q| − 1``.
     nearest_axis : str
-        "min", "intermediate" or "max": the principal axis L(0) is closest to.
+        "min", "intermediate" or "max": the principal axis L(0) is closest to. For an
+        axisymmetric part "symmetry axis" or "equal-moment plane" (whichever holds the larger
+        part of L(0)); for a spherical one "any".
     stable : bool
         True when L circulates the axis it starts nearest to (a small wobble about the min or
         max axis, or a steady spin). False for a start near the intermediate axis: L is then on
         the far side of the separatrix from it, circulating the min or max axis in a wide orbit
         that carries the body through 180° flips; also False for a spin exactly about the
-        intermediate axis (an unstable equilibrium) or a start on the separatrix.
+        intermediate axis (an unstable equilibrium) or a start on the separatrix. Always True
+        for a symmetric part: free precession is neutrally stable.
     flip_interval_s : float or None
         2K/λ, the time between flips (sign changes of the ω component along the nearest axis),
-        when not stable and periodic; None otherwise.
+        when not stable and periodic; None otherwise (always None for a symmetric part).
     flip_times_s : ndarray, shape (F,)
         Times within the run where the ω component along the nearest axis changes sign — for the
         article's x-axis run with its PRINTED moments (0.299, 0.408, 0.116) kg·cm², every
@@ -116,6 +133,18 @@ class Simulation:
         samples otherwise.
     step_s : float or None
         The fixed step used, if any.
+    symmetry : {"asymmetric", "axisymmetric", "spherical"}
+        Of the moments, within ``symmetry_tolerance``.
+    symmetry_tolerance : float
+        Relative.
+    precession_rate_rad_s : float or None
+        Axisymmetric part: the body-frame free-precession rate of ω about the symmetry axis
+        (physics.md §10), Ω = (I_s − I_p)/I_p · ω_s, with I_s the moment about the symmetry axis
+        (the row of ``principal_axes`` whose moment differs), I_p the other two and ω_s the
+        component of ω(0) along that row. Signed: ω's component across the axis turns by
+        +Ω about that row (counter-clockwise seen from its tip), ω_perp' = Ω e_s × ω_perp; the
+        period of ω(t) is 2π/|Ω|. 0.0 for a spherical part (ω constant in the body frame);
+        None for an asymmetric one.
     """
 
     t_s: np.ndarray
@@ -136,6 +165,9 @@ class Simulation:
     flip_interval_s: float | None
     flip_times_s: np.ndarray = field(repr=False)
     step_s: float | None = None
+    symmetry: str = "asymmetric"
+    symmetry_tolerance: float = SYMMETRY_RTOL
+    precession_rate_rad_s: float | None = None
 
     @property
     def flips(self) -> int:
@@ -160,10 +192,13 @@ class Simulation:
             "omega0_rad_s": [float(x) for x in self.omega_part[0]],
             "energy_J": float(self.energy_J[0]),
             "angular_momentum_kg_m2_s": float(self.angular_momentum_norm[0]),
+            "symmetry": self.symmetry,
             "nearest_axis": self.nearest_axis,
             "stable": bool(self.stable),
             "flip_interval_s": None if self.flip_interval_s is None else float(self.flip_interval_s),
             "flips": self.flips,
+            "precession_rate_rad_s": (None if self.precession_rate_rad_s is None
+                                      else float(self.precession_rate_rad_s)),
             "max_rel_energy_error": float(np.abs(self.rel_energy_error).max()),
             "max_rel_momentum_error": float(np.abs(self.rel_momentum_error).max()),
             "max_momentum_angle_rad": float(self.momentum_angle_rad.max()),
@@ -179,7 +214,8 @@ def _relative(values: np.ndarray, reference: float) -> np.ndarray:
 
 def simulate(principal_moments, principal_axes, omega0_part, t, method: str = "exact",
              q0=None, rtol: float = 1e-12, atol: float = 1e-14, step: float | None = None,
-             progress: Callable[[float], None] | None = None) -> Simulation:
+             progress: Callable[[float], None] | None = None,
+             symmetry_tol: float = SYMMETRY_RTOL) -> Simulation:
     """Torque-free tumbling of a part, sampled at ``t``.
 
     Parameters
@@ -204,12 +240,19 @@ def simulate(principal_moments, principal_axes, omega0_part, t, method: str = "e
         Fixed step for ``splitting``, ``rk4`` and ``euler``, s; default the sample spacing.
     progress : callable(fraction), optional
         Called with the completed fraction, for a progress bar.
+    symmetry_tol : float
+        Moments equal within this relative tolerance are made exactly equal (their mean) and
+        the run gets the symmetric verdict (module docstring). 0 keeps them as given.
 
     Returns
     -------
     Simulation
     """
     moments, axes = _check_frame(principal_moments, principal_axes)
+    if not (np.isfinite(symmetry_tol) and 0 <= symmetry_tol < 1):
+        raise MeshtumbleError(f"symmetry tolerance must be in [0, 1), got {symmetry_tol!r}")
+    symmetry, symmetry_axis = classify_symmetry(moments, symmetry_tol)
+    moments = symmetrized_moments(moments, symmetry, symmetry_axis)
     omega0_part = np.asarray(omega0_part, dtype=float)
     if omega0_part.shape != (3,) or not np.all(np.isfinite(omega0_part)):
         raise MeshtumbleError(f"initial angular velocity must be 3 finite numbers, got {omega0_part}")
@@ -245,11 +288,25 @@ def simulate(principal_moments, principal_axes, omega0_part, t, method: str = "e
     inertial0 = quat.rotate(q0_principal, l0)
     angle = np.arctan2(np.linalg.norm(np.cross(inertial, inertial0), axis=-1), inertial @ inertial0)
 
-    nearest = int(np.argmax(np.abs(l0))) if np.any(l0) else 2
-    circulated = int(solution.circulated_axis[0])
-    stable = nearest != 1 and (circulated == nearest or solution.regime[0] == "stationary")
-    interval = float(solution.half_period[0])
-    flip_interval = None if stable or not np.isfinite(interval) else interval
+    precession = None
+    if symmetry == "asymmetric":
+        nearest = int(np.argmax(np.abs(l0))) if np.any(l0) else 2
+        nearest_name = PRINCIPAL_NAMES[nearest]
+        circulated = int(solution.circulated_axis[0])
+        stable = nearest != 1 and (circulated == nearest or solution.regime[0] == "stationary")
+        interval = float(solution.half_period[0])
+        flip_interval = None if stable or not np.isfinite(interval) else interval
+    else:  # free precession (or none): neutrally stable, nothing flips
+        stable, flip_interval = True, None
+        if symmetry == "spherical":
+            nearest_name, precession = "any", 0.0
+        else:
+            s = symmetry_axis
+            plane = [1, 2] if s == 0 else [0, 1]
+            across = float(np.linalg.norm(l0[plane]))
+            nearest_name = "symmetry axis" if abs(l0[s]) >= across else "equal-moment plane"
+            i_s, i_p = moments[s], moments[plane[0]]
+            precession = float((i_s - i_p) / i_p * omega0[s]) + 0.0  # + 0.0: no −0.0
     if stable:
         flip_times = np.empty(0)
     elif method == "exact" and nearest == 1:
@@ -265,8 +322,9 @@ def simulate(principal_moments, principal_axes, omega0_part, t, method: str = "e
         rel_momentum_error=_relative(norm, float(np.linalg.norm(l0))),
         momentum_angle_rad=angle,
         quaternion_norm_error=np.linalg.norm(q_part, axis=-1) - 1,
-        nearest_axis=PRINCIPAL_NAMES[nearest], stable=bool(stable), flip_interval_s=flip_interval,
+        nearest_axis=nearest_name, stable=bool(stable), flip_interval_s=flip_interval,
         flip_times_s=flip_times, step_s=None if method in ("exact", "dop853") else step,
+        symmetry=symmetry, symmetry_tolerance=float(symmetry_tol), precession_rate_rad_s=precession,
     )
 
 

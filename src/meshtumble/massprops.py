@@ -2,16 +2,24 @@
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
 
-from .core.inertia import physical_violation
+from .core.inertia import (
+    classify_symmetry,
+    inventor_principal,
+    physical_violation,
+    principal_frame,
+    rotation_to_principal_deg,
+)
 from .core.solids import ExactSolid, t_handle_exact
 from .core.triangles import MassProperties, properties_from_integrals
 from .errors import MeshtumbleError
 from .geometry import Part
 from .materials import Material
+from .options import SYMMETRY_RTOL, check_symmetry_tol
 
 
 @dataclass(frozen=True)
@@ -26,12 +34,21 @@ class Analysis:
         SI, part coordinates, products in the tensor convention.
     exact : ExactSolid or None
         The untessellated solid, for built-in shapes (to report the tessellation error).
+    symmetry : {"asymmetric", "axisymmetric", "spherical"}
+        Whether two or three principal moments are equal within ``symmetry_tolerance``
+        (:func:`~meshtumble.core.inertia.classify_symmetry`). The principal axes in the plane of
+        equal moments are then arbitrary (chosen nearest the part axes), and the part precesses
+        freely instead of flipping (physics.md §10).
+    symmetry_tolerance : float
+        Relative tolerance of that judgement (``--symmetry-tol``).
     """
 
     part: Part
     material: Material
     properties: MassProperties
     exact: ExactSolid | None = None
+    symmetry: str = "asymmetric"
+    symmetry_tolerance: float = SYMMETRY_RTOL
 
     def tessellation_error(self) -> dict[str, float] | None:
         """Relative error of the mesh against the exact solid: volume, area, Ixx, Iyy, Izz."""
@@ -71,15 +88,27 @@ class Analysis:
             "inventor_principal_moments_kg_m2": p.inventor_moments.tolist(),
             "rotation_to_principal_deg": p.rotation_to_principal_deg.tolist(),
             "rotation_convention": "R = Rz·Ry·Rx about fixed part axes; columns are the axes of I1, I2, I3",
+            "symmetry": self.symmetry,
+            "symmetry_tolerance": self.symmetry_tolerance,
             "tessellation_error": self.tessellation_error(),
         }
 
 
-def analyze(part: Part, material: Material) -> Analysis:
+def analyze(part: Part, material: Material, symmetry_tol: float | None = None) -> Analysis:
     """Mass properties of ``part`` made of ``material``; exact reference for built-in shapes.
 
     From ``part.integrals``, which :func:`~meshtumble.geometry.load_part` has already summed
     during its checks (no second pass over the faces).
+
+    Parameters
+    ----------
+    part : Part
+    material : Material
+    symmetry_tol : float, optional
+        Principal moments equal within this relative tolerance make the part axisymmetric or
+        spherical (default :data:`~meshtumble.options.SYMMETRY_RTOL`, 1e-6). The moments are
+        reported as integrated; only the axes in a plane of equal moments are re-chosen, nearest
+        the part axes (the tessellation noise would otherwise pick them).
 
     Raises
     ------
@@ -95,9 +124,19 @@ def analyze(part: Part, material: Material) -> Analysis:
         moments = ", ".join(f"{m:.6g}" for m in properties.principal_moments)
         raise MeshtumbleError(f"{where}: not a physically valid solid: principal moments I1, I2, I3 = "
                               f"{moments} kg·m² ({violation}); the surface probably intersects itself")
+    tolerance = check_symmetry_tol(symmetry_tol)
+    symmetry, _ = classify_symmetry(properties.principal_moments, tolerance)
+    if symmetry != "asymmetric":
+        moments, axes = principal_frame(properties.inertia_centroid, equal_rtol=tolerance)
+        inventor_moments, inventor_axes = inventor_principal(moments, axes)
+        properties = dataclasses.replace(
+            properties, principal_moments=moments, principal_axes=axes, inventor_moments=inventor_moments,
+            rotation_to_principal_deg=rotation_to_principal_deg(inventor_axes),
+        )
     # load_part builds the T-handle with the article's dimensions, the defaults of both functions
     exact = t_handle_exact() if part.source == "built-in" and part.name == "t-handle" else None
-    return Analysis(part=part, material=material, properties=properties, exact=exact)
+    return Analysis(part=part, material=material, properties=properties, exact=exact,
+                    symmetry=symmetry, symmetry_tolerance=tolerance)
 
 
 def products_sign(convention: str) -> float:

@@ -11,6 +11,21 @@ from dataclasses import dataclass, fields
 from .errors import MeshtumbleError
 from .names import AXES, METHODS
 
+#: relative tolerance within which principal moments count as equal (``--symmetry-tol``): above
+#: the ~1e-8 a tessellation leaves between the equal moments of a torus, rod or cube, below the
+#: 1e-4 the default T-handle mesh is within of its exact solid
+SYMMETRY_RTOL = 1e-6
+
+
+def check_symmetry_tol(value: float | None) -> float:
+    """``value`` (default :data:`SYMMETRY_RTOL`) if it is a relative tolerance in [0, 0.1]."""
+    if value is None:
+        return SYMMETRY_RTOL
+    if isinstance(value, bool) or not (isinstance(value, (int, float)) and 0 <= value <= 0.1):
+        raise MeshtumbleError(f"--symmetry-tol {value!r}: must be a relative tolerance in [0, 0.1]")
+    return float(value)
+
+
 #: bytes held per output sample (ω, q, diagnostics, CSV buffers), to refuse runs that cannot fit
 BYTES_PER_SAMPLE = 400
 
@@ -86,7 +101,8 @@ class RunConfig:
     """A ``config.toml`` of an earlier run, checked: what to load and what to simulate.
 
     ``options`` holds only the :class:`RunOptions` fields the file sets; ``principal_moments``
-    are the recorded ones (kg·m², ascending), to tell whether the part still is the same.
+    are the recorded ones (kg·m², ascending), to tell whether the part still is the same;
+    ``symmetry_tol`` the recorded ``--symmetry-tol`` (None in configs older than it).
     """
 
     part: str
@@ -96,6 +112,7 @@ class RunConfig:
     density_kg_m3: float
     options: dict
     principal_moments: tuple[float, ...] | None
+    symmetry_tol: float | None = None
 
 
 def _table(data: dict, key: str, path) -> dict:
@@ -139,8 +156,16 @@ def read_run_config(path) -> RunConfig:
         if len(omega) != 3 or any(isinstance(w, bool) or not isinstance(w, number) for w in omega):
             raise MeshtumbleError(f"{path}: [simulation] omega = {omega!r}: expected three numbers (rad/s)")
         options["omega"] = tuple(float(w) for w in omega)
-    moments = _typed(_table(data, "mass_properties", path), "principal_moments_kg_m2", list,
-                     "three moments", f"{path}: [mass_properties]")
+    mass_properties = _table(data, "mass_properties", path)
+    moments = _typed(mass_properties, "principal_moments_kg_m2", list, "three moments",
+                     f"{path}: [mass_properties]")
+    symmetry_tol = _typed(mass_properties, "symmetry_tolerance", number, "a relative tolerance",
+                          f"{path}: [mass_properties]")
+    if symmetry_tol is not None:
+        try:
+            symmetry_tol = check_symmetry_tol(symmetry_tol)
+        except MeshtumbleError as exc:
+            raise MeshtumbleError(f"{path}: [mass_properties] {exc}") from None
     return RunConfig(
         part=source,
         units=_typed(part, "units", str, "a length unit", f"{path}: [part]"),
@@ -149,6 +174,7 @@ def read_run_config(path) -> RunConfig:
         density_kg_m3=float(density),
         options={k: (float(v) if k in _NUMBER_FIELDS else v) for k, v in options.items() if v is not None},
         principal_moments=tuple(moments) if moments else None,
+        symmetry_tol=symmetry_tol,
     )
 
 

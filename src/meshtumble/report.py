@@ -74,6 +74,7 @@ def analysis_report(analysis: Analysis, report_units: str = "kg-cm2", products: 
         "  Ascending        " + "   ".join(_num(m / inertia_scale) for m in p.principal_moments)
         + f" {iu};  radii of gyration " + "   ".join(_num(k / to_len, 5) for k in p.radii_of_gyration) + f" {length}",
     ]
+    lines += symmetry_lines(analysis)
     for title, tensor in (("Center of Gravity", p.inertia_centroid), ("Global (part origin)", p.inertia_origin)):
         shown = displayed_tensor(tensor, products) / inertia_scale
         scale = np.abs(shown).max()
@@ -89,6 +90,22 @@ def analysis_report(analysis: Analysis, report_units: str = "kg-cm2", products: 
         lines += ["", "Tessellation error against the exact solid (relative): "
                   + ", ".join(f"{k} {v:+.2e}" for k, v in errors.items())]
     return "\n".join(lines)
+
+
+def symmetry_lines(analysis: Analysis) -> list[str]:
+    """What the report says of the part's symmetry (physics.md §10)."""
+    tol = f"{analysis.symmetry_tolerance:g}"
+    if analysis.symmetry == "asymmetric":
+        return [f"  Symmetry         asymmetric (no two principal moments equal within {tol}, relative)"]
+    if analysis.symmetry == "spherical":
+        return [f"  Symmetry         spherical: the three principal moments are equal within {tol} (relative);",
+                "                   every axis is principal (shown: the part axes), so the axes are arbitrary;",
+                "                   torque-free, ω stays constant in the body frame: never unstable, no flips"]
+    return [f"  Symmetry         axisymmetric: two principal moments are equal within {tol} (relative);",
+            "                   the axes in the plane of the equal moments are arbitrary (shown: nearest the part axes);",
+            "                   spun off the symmetry axis, ω precesses about it (free precession, neutrally stable,",
+            "                   never unstable, no flips) at Ω = (I_s − I_p)/I_p · ω_s in the body frame",
+            "                   (I_s about the symmetry axis, I_p the equal pair, ω_s the spin along the symmetry axis)"]
 
 
 def comparison_report(comparisons: list[Comparison]) -> str:

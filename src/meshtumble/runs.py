@@ -32,7 +32,7 @@ def simulate_part(analysis: Analysis, options: RunOptions, progress=None):
     t = np.arange(options.samples) * options.dt
     with np.errstate(over="ignore", invalid="ignore"):  # divergence is reported below, once
         sim = simulate(p.principal_moments, p.principal_axes, omega0, t, method=options.method,
-                       rtol=options.rtol, progress=progress)
+                       rtol=options.rtol, progress=progress, symmetry_tol=analysis.symmetry_tolerance)
     finite = np.isfinite(sim.omega_part).all(axis=1) & np.isfinite(sim.q_part).all(axis=1)
     if not finite.all():
         at = float(t[np.argmin(finite)])
@@ -53,6 +53,7 @@ def run_config(analysis: Analysis, options: RunOptions, omega0: np.ndarray) -> d
             "mass_kg": p.mass, "centroid_m": p.centroid,
             "principal_moments_kg_m2": p.principal_moments,
             "principal_axes": p.principal_axes,
+            "symmetry": analysis.symmetry, "symmetry_tolerance": analysis.symmetry_tolerance,
         },
         "simulation": {**{k: v for k, v in asdict(options).items() if v is not None},
                        "omega0_part_rad_s": omega0, "samples": options.samples},

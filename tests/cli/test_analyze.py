@@ -134,3 +134,58 @@ def test_cli_import_is_light():
 def test_materials_command(capsys):
     code, out, _ = run(capsys, "materials")
     assert code == 0 and "Titanium" in out and "4510" in out
+
+
+def tessellated(kind, path):
+    """A torus, rod or cube turned off the part axes and written as STL: float32 corners leave
+    its equal principal moments unequal by 1e-10..1e-7 (physics.md §10), mm."""
+    import trimesh
+    from scipy.spatial.transform import Rotation
+
+    shape = {"torus": lambda: trimesh.creation.torus(major_radius=20, minor_radius=5, major_sections=128,
+                                                     minor_sections=64),
+             "rod": lambda: trimesh.creation.cylinder(radius=2, height=100, sections=128),
+             "cube": lambda: trimesh.creation.box(extents=(10, 10, 10))}[kind]()
+    turn = np.eye(4)
+    turn[:3, :3] = Rotation.from_euler("xyz", [17, 29, 41], degrees=True).as_matrix()
+    shape.apply_transform(turn)
+    shape.export(path)
+    return str(path)
+
+
+@pytest.mark.parametrize("kind, symmetry", [("torus", "axisymmetric"), ("rod", "axisymmetric"),
+                                            ("cube", "spherical")])
+def test_symmetric_parts_are_said_to_be_so(capsys, tmp_path, kind, symmetry):
+    path = tessellated(kind, tmp_path / f"{kind}.stl")
+    code, out, _ = run(capsys, "analyze", path, "--material", "steel", "--json")
+    data = json.loads(out)
+    moments = np.array(data["principal_moments_kg_m2"])
+    gaps = np.diff(moments) / moments[1:]
+    equal = gaps[gaps < 1e-3]
+    assert equal.size and np.all((equal > 0) & (equal < 1e-6))  # unequal by noise only
+    assert data["symmetry"] == symmetry and data["symmetry_tolerance"] == 1e-6
+    code, out, _ = run(capsys, "analyze", path, "--material", "steel")
+    assert code == 0 and f"Symmetry         {symmetry}" in out and "arbitrary" in out
+    code, out, _ = run(capsys, "analyze", path, "--material", "steel", "--json", "--symmetry-tol", "0")
+    assert json.loads(out)["symmetry"] == "asymmetric"  # exact equality asked: the noise shows
+
+
+def test_the_t_handle_is_asymmetric_and_a_bad_symmetry_tol_is_refused(capsys):
+    code, out, _ = run(capsys, "analyze", "t-handle", "--material", "titanium", "--json")
+    assert json.loads(out)["symmetry"] == "asymmetric"
+    for value, shown in (("-1e-6", "-1e-06"), ("0.5", "0.5"), ("nan", "nan")):
+        code, out, err = run(capsys, "analyze", "t-handle", "--material", "titanium", f"--symmetry-tol={value}")
+        assert code == 2 and out == "" and err.strip() == (
+            f"meshtumble: error: --symmetry-tol {shown}: must be a relative tolerance in [0, 0.1]")
+
+
+def test_a_torus_gets_axes_nearest_the_part_axes_in_its_equal_moment_plane(capsys, tmp_path):
+    """Untilted, its symmetry axis is z: the in-plane axes are x and y, no rotation to principal."""
+    import trimesh
+
+    path = tmp_path / "torus.stl"
+    trimesh.creation.torus(major_radius=20, minor_radius=5, major_sections=96, minor_sections=48).export(path)
+    code, out, _ = run(capsys, "analyze", str(path), "--material", "steel", "--json")
+    data = json.loads(out)
+    np.testing.assert_allclose(np.abs(data["principal_axes"]), np.eye(3), atol=1e-12)
+    np.testing.assert_allclose(data["rotation_to_principal_deg"], 0.0, atol=1e-9)

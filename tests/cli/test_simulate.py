@@ -179,3 +179,57 @@ def test_splitting_conserves_and_euler_drifts_as_the_article(capsys, tmp_path):
     assert euler["max_rel_energy_error"] > 1e-3  # forward Euler gains energy: the article's flaw
     assert splitting["max_rel_energy_error"] < 1e-6
     assert math.isclose(euler["energy_J"], splitting["energy_J"], rel_tol=1e-12)
+
+
+def torus_stl(path):
+    """A torus turned off the part axes: float32 corners leave I1, I2 unequal by ~5e-9."""
+    import trimesh
+    from scipy.spatial.transform import Rotation
+
+    torus = trimesh.creation.torus(major_radius=20, minor_radius=5, major_sections=128, minor_sections=64)
+    turn = np.eye(4)
+    turn[:3, :3] = Rotation.from_euler("xyz", [17, 29, 41], degrees=True).as_matrix()
+    torus.apply_transform(turn)
+    torus.export(path)
+    return str(path)
+
+
+def test_a_torus_precesses_instead_of_flipping(capsys, tmp_path):
+    """Before: "unstable, flips every 33.35 s" (its 1e-8 noise read as I1 < I2 < I3)."""
+    part = torus_stl(tmp_path / "torus.stl")
+    code, out, err = run(capsys, "simulate", part, "--material", "steel", "--duration", "100", "--dt", "0.01",
+                         "--out", str(tmp_path / "a"), "--no-record", "--json")
+    assert code == 0, err
+    summary = json.loads(out)
+    assert summary["symmetry"] == "axisymmetric" and summary["stable"]
+    assert summary["flips"] == 0 and summary["flip_interval_s"] is None
+    # physics.md §10: Ω = (I3 − I1)/I1 · ω3, the moments from the torus's own analysis
+    moments = np.array(summary["principal_moments_kg_m2"])
+    omega3 = (np.array(summary["omega0_rad_s"]) @ np.array(
+        tomllib.loads((only_folder(tmp_path / "a") / "config.toml").read_text())
+        ["mass_properties"]["principal_axes"]).T)[2]
+    assert omega3 == pytest.approx(0.1, rel=1e-12)  # the --perturb about the symmetry (max) axis
+    assert summary["precession_rate_rad_s"] == pytest.approx((moments[2] - moments[0]) / moments[0] * 0.1,
+                                                             rel=1e-12)
+    assert moments[0] == moments[1]  # symmetrised within the tolerance before simulating
+    code, out, _ = run(capsys, "simulate", part, "--material", "steel", "--duration", "1",
+                       "--out", str(tmp_path / "b"), "--no-record")
+    assert code == 0 and "unstable" not in out and "free precession" in out and "arbitrary" in out
+    # --symmetry-tol 0 asks for exact equality: the noise then reads as an intermediate axis again
+    code, out, _ = run(capsys, "simulate", part, "--material", "steel", "--duration", "100", "--dt", "0.01",
+                       "--out", str(tmp_path / "c"), "--no-record", "--json", "--symmetry-tol", "0")
+    strict = json.loads(out)
+    assert not strict["stable"] and strict["flip_interval_s"] == pytest.approx(
+        math.pi / summary["precession_rate_rad_s"], rel=1e-3)
+
+
+def test_config_keeps_the_symmetry_tolerance(capsys, tmp_path):
+    part = torus_stl(tmp_path / "torus.stl")
+    assert run(capsys, "simulate", part, "--material", "steel", "--duration", "0.5", "--symmetry-tol", "0",
+               "--out", str(tmp_path / "a"), "--no-record")[0] == 0
+    config = only_folder(tmp_path / "a") / "config.toml"
+    recorded = tomllib.loads(config.read_text())["mass_properties"]
+    assert recorded["symmetry"] == "asymmetric" and recorded["symmetry_tolerance"] == 0.0
+    code, out, _ = run(capsys, "simulate", "--config", str(config), "--out", str(tmp_path / "b"), "--no-record",
+                       "--json")
+    assert code == 0 and json.loads(out)["symmetry"] == "asymmetric"

@@ -38,3 +38,31 @@ def test_simulate_video_has_the_expected_frames_and_size(capsys, tmp_path):
     frames = list(iio.imiter(folder / "tumble.mp4"))
     assert len(frames) == 25  # floor(1 s · 24 fps) + 1 frames at exact frame times
     assert frames[0].shape[:2] == (480, 640)
+
+
+def test_tumble_of_a_cube_calls_no_axis_unstable(capsys, tmp_path):
+    """A cube turned off the part axes: float32 corners leave its moments unequal by ~3e-8."""
+    import numpy as np
+    import trimesh
+    from scipy.spatial.transform import Rotation
+
+    cube = trimesh.creation.box(extents=(10, 10, 10))
+    turn = np.eye(4)
+    turn[:3, :3] = Rotation.from_euler("xyz", [17, 29, 41], degrees=True).as_matrix()
+    cube.apply_transform(turn)
+    cube.export(tmp_path / "cube.stl")
+    code = main(["tumble", str(tmp_path / "cube.stl"), "--material", "steel", "--duration", "2", "--no-record",
+                 "--out", str(tmp_path / "out"), "--json"])
+    out, err = capsys.readouterr()
+    assert code == 0, err
+    data = json.loads(out)
+    assert data["analysis"]["symmetry"] == "spherical"
+    for axis, summary in data["runs"].items():
+        assert summary["symmetry"] == "spherical" and summary["stable"] and summary["flips"] == 0
+        assert summary["flip_interval_s"] is None and summary["precession_rate_rad_s"] == 0.0
+    code = main(["tumble", str(tmp_path / "cube.stl"), "--material", "steel", "--duration", "2", "--no-record",
+                 "--out", str(tmp_path / "out2")])
+    out = capsys.readouterr().out
+    assert code == 0 and "Symmetry         spherical" in out and "spherical part: every axis is principal" in out
+    rows = [line.split() for line in out.splitlines() if line.split()[:1] in (["min"], ["max"], ["intermediate"])]
+    assert len(rows) == 3 and all(row[1] == "yes" and row[2] == "0" for row in rows)  # stable, 0 flips

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 
+from ..options import SYMMETRY_RTOL
 from ..units import LENGTH_M, REPORT_UNITS
 
 
@@ -33,7 +34,7 @@ def add_part_args(parser: argparse.ArgumentParser, part_required: bool = True) -
 
 
 def add_report_args(parser: argparse.ArgumentParser) -> None:
-    """``--report-units`` and ``--products``."""
+    """``--report-units``, ``--products`` and ``--symmetry-tol``."""
     parser.add_argument("--report-units", choices=list(REPORT_UNITS), default="kg-cm2",
                         help="units of the report, named by their inertia unit: kg-cm2 (default, as the "
                              "article and Inventor: kg, lengths in the part's unit), kg-mm2 (kg, mm), "
@@ -41,6 +42,13 @@ def add_report_args(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--products", choices=["tensor", "positive"], default="tensor",
                         help="sign convention of products of inertia in the report: tensor (Ixy = -∫xy dm, "
                              "default) or positive (+∫xy dm, as SolidWorks shows them)")
+    parser.add_argument("--symmetry-tol", type=float, default=None, metavar="RTOL",
+                        help=SYMMETRY_TOL_HELP)
+
+
+#: help of ``--symmetry-tol`` (analyze and tumble through add_report_args; simulate adds it itself)
+SYMMETRY_TOL_HELP = (f"principal moments equal within this relative tolerance make the part axisymmetric "
+                     f"or spherical: free precession, no flips (default {SYMMETRY_RTOL:g})")
 
 
 def load_analysis(args: argparse.Namespace):
@@ -48,9 +56,11 @@ def load_analysis(args: argparse.Namespace):
     from ..geometry import load_part
     from ..massprops import analyze
     from ..materials import resolve_material
+    from ..options import check_symmetry_tol
 
+    symmetry_tol = check_symmetry_tol(getattr(args, "symmetry_tol", None))  # before any work
     material = resolve_material(args.material, args.density)
     # units None lets load_part take a unit the file declares (else its default, mm) and say so
     part = load_part(args.part or DEFAULT_PART, units=args.units, segments=args.segments,
                      weld_tol=getattr(args, "weld_tol", None), union=getattr(args, "union", False))
-    return analyze(part, material)
+    return analyze(part, material, symmetry_tol=symmetry_tol)

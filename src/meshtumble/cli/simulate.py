@@ -4,11 +4,12 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 
 from ..names import AXES, METHODS
 from ..options import DEFAULTS
-from .common import add_part_args
+from .common import SYMMETRY_TOL_HELP, add_part_args
 
 HELP = "simulate a part's torque-free tumbling and write a run folder (CSV, plots, recording)"
 
@@ -39,6 +40,7 @@ def add_args(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--perturb", type=float,
                         help=f"rate about each of the other two axes, rad/s (default {DEFAULTS['perturb']:g})")
     parser.add_argument("--omega", default=None, help="explicit initial ω 'wx,wy,wz' in part axes, rad/s")
+    parser.add_argument("--symmetry-tol", type=float, default=None, metavar="RTOL", help=SYMMETRY_TOL_HELP)
     add_run_args(parser)
 
 
@@ -88,6 +90,8 @@ def options_from_args(args: argparse.Namespace):
             args.material, args.density = _material_of_config(config)
         settings = dict(config.options)
         args._recorded_moments = config.principal_moments
+        if args.symmetry_tol is None:
+            args.symmetry_tol = config.symmetry_tol
     given = given_run_options(args, RUN_OPTION_ARGS)
     if args.omega:
         given["omega"] = parse_omega(args.omega)
@@ -124,15 +128,30 @@ def warn_if_part_changed(args: argparse.Namespace, analysis) -> None:
               f"by {change:.1e} (relative): the part, its units, segments or material changed", file=sys.stderr)
 
 
+def spin_verdict(summary: dict) -> str:
+    """The run's verdict in words: stability and flips, or free precession for a symmetric part."""
+    symmetry = summary.get("symmetry", "asymmetric")
+    if symmetry == "spherical":
+        return ("spherical part (three equal moments): ω stays constant in the body frame, "
+                "no precession, no flips")
+    if symmetry == "axisymmetric":
+        rate = summary["precession_rate_rad_s"]
+        period = f", period {2 * math.pi / abs(rate):.6g} s" if rate else ""
+        return (f"axisymmetric part, L(0) nearest the {summary['nearest_axis']}: free precession, "
+                f"neutrally stable, no flips; ω precesses about the symmetry axis at "
+                f"Ω = (I_s − I_p)/I_p·ω_s = {rate:.6g} rad/s (body frame{period}); "
+                f"axes in the equal-moment plane are arbitrary")
+    flips, interval = summary["flips"], summary["flip_interval_s"]
+    return (f"nearest the {summary['nearest_axis']} axis: {'stable' if summary['stable'] else 'unstable'}"
+            + (f", flips every {interval:.6f} s (predicted 2K/λ), {flips} seen" if interval else f", {flips} flips"))
+
+
 def human_summary(path, summary: dict) -> str:
-    flips = summary["flips"]
-    interval = summary["flip_interval_s"]
     return "\n".join([
         f"run folder      {path}",
         f"method          {summary['method']}, {summary['samples']} samples, {summary['duration_s']} s at "
         f"{summary['dt_s']} s, {summary['wall_s']:.3f} s wall",
-        f"spin            nearest the {summary['nearest_axis']} axis: {'stable' if summary['stable'] else 'unstable'}"
-        + (f", flips every {interval:.6f} s (predicted 2K/λ), {flips} seen" if interval else f", {flips} flips"),
+        f"spin            {spin_verdict(summary)}",
         f"energy          {summary['energy_J']:.9g} J, max relative error {summary['max_rel_energy_error']:.2e}",
         f"|L|             {summary['angular_momentum_kg_m2_s']:.9g} kg·m²/s, max relative error "
         f"{summary['max_rel_momentum_error']:.2e}, max drift of its direction {summary['max_momentum_angle_rad']:.2e} rad",

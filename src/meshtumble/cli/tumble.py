@@ -94,9 +94,25 @@ def run(args: argparse.Namespace) -> int:
 
 
 def study_table(runs: dict) -> str:
+    """The three runs side by side; a symmetric part shows its free-precession rate Ω instead
+    of a flip interval (and says that its axes in the equal-moment plane are arbitrary)."""
     lines = ["", f"  {'axis':<13} {'stable':<7} {'flips':>5} {'flip interval':>15} {'max energy error':>17}  run folder"]
+    symmetries = set()
     for axis, (_, path, s) in runs.items():
-        interval = f"{s['flip_interval_s']:.6f} s" if s["flip_interval_s"] else "—"
+        symmetry = s.get("symmetry", "asymmetric")
+        symmetries.add(symmetry)
+        if s["flip_interval_s"]:
+            interval = f"{s['flip_interval_s']:.6f} s"
+        elif symmetry == "axisymmetric":
+            interval = f"Ω {s['precession_rate_rad_s']:.4g}/s"
+        else:
+            interval = "—"
         lines.append(f"  {axis:<13} {'yes' if s['stable'] else 'no':<7} {s['flips']:>5} {interval:>15} "
                      f"{s['max_rel_energy_error']:>17.2e}  {path}")
+    if "axisymmetric" in symmetries:
+        lines.append("  axisymmetric part: free precession of ω about the symmetry axis at Ω rad/s (body frame), "
+                     "no flips; min and intermediate (or intermediate and max) are arbitrary axes of the "
+                     "equal-moment plane")
+    elif "spherical" in symmetries:
+        lines.append("  spherical part: every axis is principal, ω stays constant in the body frame, no flips")
     return "\n".join(lines)

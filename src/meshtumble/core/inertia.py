@@ -47,6 +47,61 @@ def physical_violation(moments: np.ndarray, rtol: float = TRIANGLE_RTOL) -> str 
     return None
 
 
+#: the three answers of :func:`classify_symmetry`
+SYMMETRIES = ("asymmetric", "axisymmetric", "spherical")
+
+
+def _equal(a: float, b: float, rtol: float) -> bool:
+    return abs(b - a) <= rtol * max(abs(a), abs(b))
+
+
+def classify_symmetry(moments, rtol: float) -> tuple[str, int | None]:
+    """Whether principal moments are all different, two equal, or three equal within ``rtol``.
+
+    Tessellation leaves the equal moments of a symmetric part unequal by ~1e-8 (physics.md §10),
+    so equality is judged within a relative tolerance above that noise.
+
+    Parameters
+    ----------
+    moments : array_like, shape (3,)
+        Ascending principal moments, kg·m².
+    rtol : float
+        Two moments ``a ≤ b`` are equal when ``b − a ≤ rtol · b``.
+
+    Returns
+    -------
+    symmetry : {"asymmetric", "axisymmetric", "spherical"}
+        ``"spherical"`` when the smallest and the largest are equal; ``"axisymmetric"`` when
+        one neighbouring pair is (the closer pair, relative to its larger moment, if both are).
+    axis : int or None
+        For ``"axisymmetric"`` the index (0 or 2) of the symmetry axis, the moment that differs
+        from the other two; else None.
+    """
+    i1, i2, i3 = (float(m) for m in moments)
+    if _equal(i1, i3, rtol):
+        return "spherical", None
+    low, high = _equal(i1, i2, rtol), _equal(i2, i3, rtol)
+    if low and high:  # a chain of two small gaps: the closer pair is the equal one
+        low = (i2 - i1) / i2 <= (i3 - i2) / i3
+        high = not low
+    if low:
+        return "axisymmetric", 2
+    if high:
+        return "axisymmetric", 0
+    return "asymmetric", None
+
+
+def symmetrized_moments(moments, symmetry: str, axis: int | None) -> np.ndarray:
+    """The moments with the equal ones replaced by their mean (ascending order kept), kg·m²."""
+    moments = np.array(moments, dtype=float)
+    if symmetry == "spherical":
+        moments[:] = moments.mean()
+    elif symmetry == "axisymmetric":
+        pair = [1, 2] if axis == 0 else [0, 1]
+        moments[pair] = moments[pair].mean()
+    return moments
+
+
 def parallel_axis(inertia_centroid: np.ndarray, mass: float, point: np.ndarray) -> np.ndarray:
     """Inertia tensor about a point, from the tensor about the centroid (Steiner's theorem).
 
@@ -73,13 +128,18 @@ def _canonical_sign(axis: np.ndarray) -> np.ndarray:
     return axis if axis[np.argmax(np.abs(axis))] > 0 else -axis
 
 
-def principal_frame(inertia: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def principal_frame(inertia: np.ndarray, equal_rtol: float = EQUAL_MOMENTS_RTOL) -> tuple[np.ndarray, np.ndarray]:
     """Principal moments (ascending) and a right-handed principal frame.
 
     Parameters
     ----------
     inertia : ndarray, shape (3, 3)
         Symmetric inertia tensor, kg·m².
+    equal_rtol : float
+        Moments equal within this relative tolerance (as :func:`classify_symmetry` judges
+        them) have axes arbitrary in their plane, chosen nearest the coordinate axes
+        (``massprops`` passes its symmetry tolerance, so a tessellated torus gets part-aligned
+        axes instead of whatever the 1e-8 noise picks).
 
     Returns
     -------
@@ -94,13 +154,11 @@ def principal_frame(inertia: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     sym = 0.5 * (inertia + inertia.T)
     moments, vectors = np.linalg.eigh(sym)
     axes = vectors.T.copy()
-    scale = max(abs(moments[-1]), np.finfo(float).tiny)
-    gaps = np.diff(moments) / scale < EQUAL_MOMENTS_RTOL
-    if gaps.all():  # a sphere: every frame is principal
+    symmetry, single = classify_symmetry(moments, equal_rtol)
+    if symmetry == "spherical":  # every frame is principal
         axes = np.eye(3)
-    elif gaps.any():  # two equal moments: pick the in-plane axis nearest a coordinate axis
-        pair = [0, 1] if gaps[0] else [1, 2]
-        single = 2 if gaps[0] else 0
+    elif symmetry == "axisymmetric":  # two equal moments: pick the in-plane axis nearest a coordinate axis
+        pair = [0, 1] if single == 2 else [1, 2]
         projector = axes[pair].T @ axes[pair]
         nearest = projector[np.argmax(np.einsum("ij,ij->j", projector, projector))]
         first = nearest / np.linalg.norm(nearest)
