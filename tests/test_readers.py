@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+import json
 import logging
 import struct
+import time
+import tracemalloc
 import warnings
+import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -71,7 +75,7 @@ def write(tmp_path: Path, name: str, data: bytes) -> Path:
 
 
 def test_registry_knows_the_formats():
-    for suffix in (".stl",):
+    for suffix in (".stl", ".obj", ".3mf", ".glb", ".gltf", ".ply", ".off"):
         assert suffix in READERS
 
 
@@ -390,3 +394,364 @@ def test_hypothesis_garbage_raises_only_meshtumble_error(tmp_path, data):
         careful = readers._parse_ascii_stl_careful(path, data)
         np.testing.assert_array_equal(careful.triangles, mesh.triangles)
         assert careful.body_names == mesh.body_names
+
+
+# ------------------------------------------------------------------------------------------
+# OBJ
+
+OBJ_CUBE = "\n".join(f"v {x:g} {y:g} {z:g}" for x, y, z in CUBE_VERTICES)
+
+
+def test_obj_negative_indices_match_positive_ones(tmp_path):
+    positive = OBJ_CUBE + "\n" + "\n".join(f"f {a + 1} {b + 1} {c + 1}" for a, b, c in CUBE_FACES)
+    # negative: relative to the vertices read so far; more vertices follow (trimesh gets this wrong)
+    negative = OBJ_CUBE + "\n" + "\n".join(f"f {a - 8} {b - 8} {c - 8}" for a, b, c in CUBE_FACES)
+    negative += "\nv 9 9 9\nv 8 8 8\n"
+    a = read_mesh(write(tmp_path, "p.obj", positive.encode()))
+    b = read_mesh(write(tmp_path, "n.obj", negative.encode()))
+    np.testing.assert_array_equal(a.triangles, CUBE)
+    np.testing.assert_array_equal(b.triangles, a.triangles)
+    assert a.triangles.dtype == np.float64 and a.unit is None
+
+
+def test_obj_relative_indices_between_vertex_blocks(tmp_path):
+    text = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf -3 -2 -1\nv 0 0 5\nv 5 0 5\nv 0 5 5\nf -3 -2 -1\nf 1 -2 -1\n"
+    mesh = read_mesh(write(tmp_path, "r.obj", text.encode()))
+    np.testing.assert_array_equal(mesh.triangles, [
+        [[0, 0, 0], [1, 0, 0], [0, 1, 0]],
+        [[0, 0, 5], [5, 0, 5], [0, 5, 5]],
+        [[0, 0, 0], [5, 0, 5], [0, 5, 5]],
+    ])
+
+
+def test_obj_corner_forms_polygons_and_bodies(tmp_path):
+    text = "\n".join([
+        "# a quad and a pentagon, in two objects",
+        "mtllib x.mtl",
+        "v 0 0 0", "v 1 0 0", "v 1 1 0", "v 0 1 0", "v 0.5 1.5 0 1.0",
+        "vt 0 0", "vn 0 0 1",
+        "o first", "usemtl a", "s off",
+        "f 1/1/1 2/1/1 3/1/1 4/1/1",
+        "g second part",
+        "f 1//1 2//1 3//1 5//1 4//1",
+        "o first",
+        "f 1/1 2/1 3/1",
+    ]) + "\r\n"
+    mesh = read_mesh(write(tmp_path, "q.obj", text.encode()))
+    v = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0.5, 1.5, 0]], float)
+    expected = v[[[0, 1, 2], [0, 2, 3], [0, 1, 2], [0, 2, 4], [0, 4, 3], [0, 1, 2]]]
+    np.testing.assert_array_equal(mesh.triangles, expected)
+    assert mesh.body_names == ("first", "second part")
+    np.testing.assert_array_equal(mesh.body_of_triangle, [0, 0, 1, 1, 1, 0])
+
+
+def test_obj_keeps_float64_digits_and_vertex_colours(tmp_path):
+    text = "v 1.00000001 0 0 0.5 0.5 0.5\nv 0 1 0 1 1 1\nv 0 0 1 0 0 0\nf 1 2 3\n"
+    mesh = read_mesh(write(tmp_path, "c.obj", text.encode()))
+    assert mesh.triangles[0, 0, 0] == 1.00000001
+
+
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", "line 4: vertex index 4 out of range"),
+        ("v 0 0 0\nv 1 0 0\nf -3 -2 -1\nv 0 1 0\n", "line 3: vertex index -3 out of range (2 vertices"),
+        ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n", "line 4: vertex index 0 out of range"),
+        ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\n", "line 4: a face with 2 corners"),
+        ("v 0 0 0\nv 1 x 0\nv 0 1 0\nf 1 2 3\n", "line 2: 'x' is not a number"),
+        ("v 0 0 0\nv 1 0\nv 0 1 0\nf 1 2 3\n", "line 2: a vertex with 2 coordinates"),
+        ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 a 3\n", "line 4: face corner 'a' is not a vertex index"),
+    ],
+)
+def test_obj_malformed(tmp_path, text, expected):
+    path = write(tmp_path, "bad.obj", text.encode())
+    with pytest.raises(MeshtumbleError) as info:
+        read_mesh(path)
+    assert str(info.value).startswith(f"{path}: malformed OBJ at ")
+    assert expected in str(info.value)
+
+
+# ------------------------------------------------------------------------------------------
+# 3MF
+
+NS = "http://schemas.microsoft.com/3dmanufacturing/core/2015/02"
+RELS = (
+    '<?xml version="1.0" encoding="UTF-8"?><Relationships xmlns="http://schemas.openxmlformats.org/'
+    'package/2006/relationships"><Relationship Target="/3D/3dmodel.model" Id="rel0" '
+    'Type="http://schemas.microsoft.com/3dmanufacturing/2013/01/3dmodel"/></Relationships>'
+)
+
+
+def mesh_xml(vertices, faces) -> str:
+    v = "".join(f'<vertex x="{float(x)!r}" y="{float(y)!r}" z="{float(z)!r}"/>' for x, y, z in vertices)
+    t = "".join(f'<triangle v1="{a}" v2="{b}" v3="{c}"/>' for a, b, c in faces)
+    return f"<mesh><vertices>{v}</vertices><triangles>{t}</triangles></mesh>"
+
+
+def three_mf(tmp_path, model: str, name="part.3mf") -> Path:
+    path = tmp_path / name
+    with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as archive:
+        archive.writestr("[Content_Types].xml", '<?xml version="1.0"?><Types/>')
+        archive.writestr("_rels/.rels", RELS)
+        archive.writestr("3D/3dmodel.model", model)
+    return path
+
+
+def test_3mf_unit_transforms_and_names(tmp_path):
+    cube = mesh_xml(CUBE_VERTICES, CUBE_FACES)
+    # item 1: the cube (object 1) through a component (object 2) translated by (10, 0, 0),
+    # the item scaled by 2; item 2: the cube, rotated 90° about z then moved up by 5
+    model = (
+        f'<?xml version="1.0" encoding="UTF-8"?><model unit="inch" xml:lang="en-US" xmlns="{NS}">'
+        f'<resources><object id="1" name="cube" type="model">{cube}</object>'
+        '<object id="2" name="assembly" type="model"><components>'
+        '<component objectid="1" transform="1 0 0 0 1 0 0 0 1 10 0 0"/></components></object>'
+        '<object id="3" type="support">' + mesh_xml(CUBE_VERTICES, CUBE_FACES) + "</object>"
+        '</resources><build>'
+        '<item objectid="2" transform="2 0 0 0 2 0 0 0 2 0 0 0"/>'
+        '<item objectid="1" transform="0 1 0 -1 0 0 0 0 1 0 0 5"/>'
+        '<item objectid="3"/>'
+        '</build></model>'
+    )
+    mesh = read_mesh(three_mf(tmp_path, model))
+    assert mesh.unit == "in"
+    assert mesh.body_names == ("assembly", "cube")
+    first = mesh.triangles[mesh.body_of_triangle == 0]
+    second = mesh.triangles[mesh.body_of_triangle == 1]
+    np.testing.assert_allclose(first, (CUBE + [10, 0, 0]) * 2)
+    assert volume(first) == pytest.approx(8.0)
+    rotated = CUBE @ np.array([[0, 1, 0], [-1, 0, 0], [0, 0, 1]]) + [0, 0, 5]  # row vectors
+    np.testing.assert_allclose(second, rotated)
+    np.testing.assert_allclose(second[0, 0], [0, 0, 5])
+    np.testing.assert_allclose(second[0, 1], [-1, 1, 5])  # (1, 1, 0) -> (-1, 1, 0) + 5 z
+    assert volume(second) == pytest.approx(1.0)
+    assert mesh.warnings == ("ignored 1 build item of type 'support' (not part of the solid)",)
+
+
+@pytest.mark.parametrize("unit, key", [(None, "mm"), ("micron", "um"), ("centimeter", "cm"),
+                                       ("foot", "ft"), ("meter", "m"), ("millimeter", "mm")])
+def test_3mf_units(tmp_path, unit, key):
+    attribute = f' unit="{unit}"' if unit else ""
+    model = (f'<model{attribute} xmlns="{NS}"><resources><object id="1" type="model">'
+             f'{mesh_xml(CUBE_VERTICES, CUBE_FACES)}</object></resources>'
+             '<build><item objectid="1"/></build></model>')
+    mesh = read_mesh(three_mf(tmp_path, model))
+    assert mesh.unit == key and volume(mesh.triangles) == pytest.approx(1.0)
+    assert mesh.body_names == ()
+
+
+def test_3mf_mirror_keeps_the_solid_outward(tmp_path):
+    model = (f'<model xmlns="{NS}"><resources><object id="1" type="model">'
+             f'{mesh_xml(CUBE_VERTICES, CUBE_FACES)}</object></resources>'
+             '<build><item objectid="1" transform="-1 0 0 0 1 0 0 0 1 0 0 0"/></build></model>')
+    assert volume(read_mesh(three_mf(tmp_path, model)).triangles) == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize(
+    "model, expected",
+    [
+        (f'<model unit="furlong" xmlns="{NS}"><resources/><build/></model>', "unknown 3MF unit 'furlong'"),
+        (f'<model xmlns="{NS}"><resources/><build><item objectid="9"/></build></model>',
+         "refers to object '9'"),
+        (f'<model xmlns="{NS}"><resources><object id="1">' + mesh_xml(CUBE_VERTICES, [[0, 1, 99]])
+         + '</object></resources><build><item objectid="1"/></build></model>', "index out of range"),
+        (f'<model xmlns="{NS}"><resources><object id="1">' + mesh_xml(CUBE_VERTICES, CUBE_FACES)
+         + '</object></resources><build><item objectid="1" transform="1 0 0"/></build></model>',
+         "malformed 3MF transform"),
+        (f'<model xmlns="{NS}"><resources><object id="1"><components><component objectid="1"/>'
+         '</components></object></resources><build><item objectid="1"/></build></model>',
+         "nest deeper than 32"),
+        ('<model xmlns="x"><resources>', "cannot read as 3MF"),
+    ],
+)
+def test_3mf_malformed(tmp_path, model, expected):
+    path = three_mf(tmp_path, model)
+    with pytest.raises(MeshtumbleError) as info:
+        read_mesh(path)
+    assert str(info.value).startswith(f"{path}: ") and "\n" not in str(info.value)
+    assert expected in str(info.value)
+
+
+def test_3mf_not_a_zip(tmp_path):
+    path = write(tmp_path, "x.3mf", b"not a zip at all")
+    with pytest.raises(MeshtumbleError, match="not a 3MF \\(zip\\) package"):
+        read_mesh(path)
+
+
+def _peak_memory_of(call) -> int:
+    tracemalloc.start()
+    try:
+        call()
+    finally:
+        peak = tracemalloc.get_traced_memory()[1]
+        tracemalloc.stop()
+    return peak
+
+
+def test_3mf_zip_bomb_by_ratio_is_refused_quickly_with_bounded_memory(tmp_path):
+    path = tmp_path / "bomb.3mf"
+    with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED, compresslevel=9) as archive:
+        archive.writestr("_rels/.rels", RELS)
+        with archive.open("3D/3dmodel.model", "w", force_zip64=True) as member:
+            block = b" " * (1 << 20)
+            member.write(f'<model xmlns="{NS}"><resources>'.encode())
+            for _ in range(64):  # 64 MiB of spaces: deflate shrinks it ~1000 times
+                member.write(block)
+            member.write(b"</resources><build/></model>")
+    assert path.stat().st_size < 200_000
+    started = time.perf_counter()
+    with pytest.raises(MeshtumbleError) as info:
+        _peak = _peak_memory_of(lambda: read_mesh(path))
+    assert time.perf_counter() - started < 1.0
+    assert "refused: zip member '3D/3dmodel.model' would expand" in str(info.value)
+    assert "zip bomb" in str(info.value)
+    assert _peak_memory_of(lambda: pytest.raises(MeshtumbleError, read_mesh, path)) < 5_000_000
+
+
+def test_3mf_zip_bomb_by_declared_size_is_refused(tmp_path):
+    # a package whose central directory declares 3 GiB for a member: refused from the directory
+    path = three_mf(tmp_path, f'<model xmlns="{NS}"><resources/><build/></model>')
+    data = bytearray(path.read_bytes())
+    entry = data.rfind(b"PK\x01\x02")
+    name_length = struct.unpack_from("<H", data, entry + 28)[0]
+    assert data[entry + 46: entry + 46 + name_length] == b"3D/3dmodel.model"
+    struct.pack_into("<I", data, entry + 24, 3 << 30)  # uncompressed size
+    struct.pack_into("<I", data, entry + 20, 3 << 20)  # compressed size: ratio 1024 -> total wins?
+    struct.pack_into("<I", data, entry + 20, 4 << 20)  # ratio 768: below the ratio bound
+    path.write_bytes(bytes(data))
+    started = time.perf_counter()
+    with pytest.raises(MeshtumbleError) as info:
+        read_mesh(path)
+    assert time.perf_counter() - started < 1.0
+    assert "refused: the zip members would expand to 3.0 GiB (more than 2 GiB; a zip bomb?)" in str(info.value)
+
+
+def test_3mf_members_are_read_no_further_than_declared(tmp_path):
+    # a member that lies about its size (declares less than it holds) is not expanded past it
+    path = three_mf(tmp_path, f'<model xmlns="{NS}"><resources/><build/></model>' + " " * 100_000)
+    data = bytearray(path.read_bytes())
+    entry = data.rfind(b"PK\x01\x02")
+    struct.pack_into("<I", data, entry + 24, 1000)
+    path.write_bytes(bytes(data))
+    with pytest.raises(MeshtumbleError) as info:
+        read_mesh(path)
+    assert "cannot read as 3MF: Bad CRC-32" in str(info.value)
+
+
+# ------------------------------------------------------------------------------------------
+# glTF / GLB, PLY, OFF (through trimesh)
+
+
+def test_glb_scaled_node_volume_scales_by_s_cubed(tmp_path):
+    import trimesh
+
+    box = trimesh.creation.box([1.0, 2.0, 3.0])
+    scene = trimesh.Scene()
+    s = 2.5
+    transform = trimesh.transformations.translation_matrix([3, 0, 0]) @ np.diag([s, s, s, 1.0])
+    scene.add_geometry(box, node_name="scaled", geom_name="box", transform=transform)
+    scene.add_geometry(box, node_name="plain", geom_name="box2")
+    path = tmp_path / "scene.glb"
+    scene.export(path)
+    mesh = read_mesh(path)
+    assert mesh.unit == "m"
+    assert set(mesh.body_names) == {"scaled", "plain"}
+    scaled = mesh.triangles[mesh.body_of_triangle == mesh.body_names.index("scaled")]
+    plain = mesh.triangles[mesh.body_of_triangle == mesh.body_names.index("plain")]
+    assert volume(plain) == pytest.approx(6.0)
+    assert volume(scaled) == pytest.approx(6.0 * s**3)
+    np.testing.assert_allclose(scaled.reshape(-1, 3).mean(axis=0), [3, 0, 0], atol=1e-9)
+
+
+def test_glb_mirrored_node_still_faces_out(tmp_path):
+    import trimesh
+
+    scene = trimesh.Scene()
+    scene.add_geometry(trimesh.creation.box([1, 1, 1]), node_name="m", transform=np.diag([-1.0, 1, 1, 1]))
+    path = tmp_path / "mirror.glb"
+    scene.export(path)
+    assert volume(read_mesh(path).triangles) == pytest.approx(1.0)
+
+
+def _glb(document: dict, binary: bytes) -> bytes:
+    text = json.dumps(document).encode()
+    text += b" " * (-len(text) % 4)
+    binary += b"\0" * (-len(binary) % 4)
+    body = struct.pack("<I4s", len(text), b"JSON") + text + struct.pack("<I4s", len(binary), b"BIN\0") + binary
+    return struct.pack("<4sII", b"glTF", 2, 12 + len(body)) + body
+
+
+def test_glb_non_triangle_primitives_are_ignored_with_a_warning(tmp_path, capsys, caplog):
+    positions = CUBE_VERTICES.astype("<f4").tobytes()
+    indices = CUBE_FACES.astype("<u2").tobytes()
+    lines = np.array([0, 1, 1, 2], "<u2").tobytes()
+    binary = positions + indices + lines
+    document = {
+        "asset": {"version": "2.0"},
+        "buffers": [{"byteLength": len(binary)}],
+        "bufferViews": [
+            {"buffer": 0, "byteOffset": 0, "byteLength": len(positions)},
+            {"buffer": 0, "byteOffset": len(positions), "byteLength": len(indices)},
+            {"buffer": 0, "byteOffset": len(positions) + len(indices), "byteLength": len(lines)},
+        ],
+        "accessors": [
+            {"bufferView": 0, "componentType": 5126, "count": 8, "type": "VEC3",
+             "min": [0, 0, 0], "max": [1, 1, 1]},
+            {"bufferView": 1, "componentType": 5123, "count": 36, "type": "SCALAR"},
+            {"bufferView": 2, "componentType": 5123, "count": 4, "type": "SCALAR"},
+        ],
+        "meshes": [
+            {"name": "cube", "primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]},
+            {"name": "wire", "primitives": [{"attributes": {"POSITION": 0}, "indices": 2, "mode": 1},
+                                            {"attributes": {"POSITION": 0}, "mode": 0}]},
+        ],
+        "nodes": [{"name": "solid", "mesh": 0}, {"name": "edges", "mesh": 1, "scale": [2, 2, 2]}],
+        "scenes": [{"nodes": [0, 1]}],
+        "scene": 0,
+    }
+    path = write(tmp_path, "mixed.glb", _glb(document, binary))
+    with caplog.at_level(logging.DEBUG):
+        mesh = read_mesh(path)
+    np.testing.assert_allclose(mesh.triangles, CUBE)
+    assert mesh.unit == "m" and mesh.body_names == ()
+    assert mesh.warnings == ("ignored 2 primitives that are not triangles (1 lines, 1 points)",)
+    captured = capsys.readouterr()
+    assert captured.out == "" and captured.err == ""
+    assert not [r for r in caplog.records if r.name.startswith("trimesh")]
+
+
+def test_glb_damaged_is_one_line(tmp_path, capsys, caplog):
+    path = write(tmp_path, "bad.glb", b"glTF\x02\0\0\0garbage")
+    with caplog.at_level(logging.DEBUG), warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(MeshtumbleError) as info:
+            read_mesh(path)
+    assert str(info.value).startswith(f"{path}: cannot read as GLB: ") and "\n" not in str(info.value)
+    captured = capsys.readouterr()
+    assert captured.out == "" and captured.err == ""
+    assert not [r for r in caplog.records if r.name.startswith("trimesh")]
+
+
+def test_ply_and_off(tmp_path):
+    ply = ("ply\nformat ascii 1.0\nelement vertex 8\nproperty double x\nproperty double y\n"
+           "property double z\nelement face 12\nproperty list uchar int vertex_indices\nend_header\n"
+           + "".join(f"{x:g} {y:g} {z:g}\n" for x, y, z in CUBE_VERTICES)
+           + "".join(f"3 {a} {b} {c}\n" for a, b, c in CUBE_FACES))
+    off = ("OFF\n8 12 0\n" + "".join(f"{x:g} {y:g} {z:g}\n" for x, y, z in CUBE_VERTICES)
+           + "".join(f"3 {a} {b} {c}\n" for a, b, c in CUBE_FACES))
+    for name, text in (("cube.PLY", ply), ("cube.off", off)):
+        mesh = read_mesh(write(tmp_path, name, text.encode()))
+        assert mesh.unit is None and mesh.triangles.dtype == np.float64
+        np.testing.assert_array_equal(mesh.triangles, CUBE)
+
+
+def test_ply_damaged_is_one_line_and_quiet(tmp_path, capsys, caplog):
+    path = write(tmp_path, "bad.ply", b"ply\nformat ascii 1.0\nelement vertex 3\nend_header\n1 2\n")
+    with caplog.at_level(logging.DEBUG), warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(MeshtumbleError) as info:
+            read_mesh(path)
+    assert str(info.value).startswith(f"{path}: cannot read as PLY") and "\n" not in str(info.value)
+    captured = capsys.readouterr()
+    assert captured.out == "" and captured.err == ""
+    assert not [r for r in caplog.records if r.name.startswith("trimesh")]

@@ -28,6 +28,7 @@ import logging
 import mmap
 import os
 import re
+import struct
 import warnings
 import zipfile
 from collections.abc import Callable, Iterable
@@ -784,4 +785,540 @@ def _line_of(data: bytes, offset: int) -> int:
     return head.count(b"\n") + 1 if b"\n" in data else head.count(b"\r") + 1
 
 
+# ------------------------------------------------------------------------------------------
+# OBJ
+
+
+def read_obj(path: str | os.PathLike) -> MeshData:
+    """Read a Wavefront OBJ: ``v`` and ``f`` lines, natively (trimesh resolves relative indices
+    against the final vertex count, not the count at the face, and so gets ``f -3 -2 -1``
+    wrong when vertices follow).
+
+    * ``v x y z [w]`` (extra values such as vertex colours ignored), float64;
+    * ``f`` with ``i``, ``i/t``, ``i//n`` or ``i/t/n`` corners, 1-based, or negative: relative
+      to the vertices read so far (``-1`` the last one);
+    * polygons fan-triangulated (``a b c d`` gives ``a b c``, ``a c d``), winding kept;
+    * ``o`` and ``g`` name the bodies that follow (the same name again continues its body);
+    * other statements (``vt``, ``vn``, ``usemtl``, ``s``, ``l``, ``p``, ...) ignored.
+
+    Parameters
+    ----------
+    path : str or path-like
+
+    Returns
+    -------
+    MeshData
+        ``triangles`` (n, 3, 3) float64, file unit; ``unit=None``; bodies from ``o``/``g``.
+    """
+    path = Path(path)
+    data = _read_bytes(path)
+    if b"\0" in data:
+        raise MeshtumbleError(f"{path}: not an OBJ: binary data")
+    vertex_lines: list[bytes] = []
+    vertex_numbers: list[int] = []
+    face_tokens: list[bytes] = []
+    face_sizes: list[int] = []
+    face_lines: list[int] = []
+    face_base: list[int] = []
+    face_body: list[int] = []
+    bodies: dict[str, int] = {}
+    body = -1
+    for number, line in enumerate(data.splitlines(), 1):
+        head = line[:2]
+        if head == b"v " or head == b"v\t":
+            vertex_lines.append(line)
+            vertex_numbers.append(number)
+        elif head == b"f " or head == b"f\t":
+            corners = line.split()[1:]
+            if len(corners) < 3:
+                raise MeshtumbleError(f"{path}: malformed OBJ at line {number}: a face with "
+                                      f"{len(corners)} corners")
+            face_tokens.extend(corners)
+            face_sizes.append(len(corners))
+            face_lines.append(number)
+            face_base.append(len(vertex_lines))
+            if body < 0:
+                body = bodies.setdefault("", len(bodies))
+            face_body.append(body)
+        elif head in (b"o ", b"g ", b"o\t", b"g\t"):
+            name = " ".join(line[2:].decode("utf-8", "replace").split())
+            body = bodies.setdefault(name, len(bodies))
+        elif head[:1] in (b" ", b"\t"):  # indented statement: rare, read it the slow way
+            stripped = line.lstrip()
+            if stripped[:2] in (b"v ", b"v\t"):
+                vertex_lines.append(stripped)
+                vertex_numbers.append(number)
+            elif stripped[:2] in (b"f ", b"f\t", b"o ", b"g ", b"o\t", b"g\t"):
+                raise MeshtumbleError(f"{path}: malformed OBJ at line {number}: an indented "
+                                      f"'{stripped[:1].decode()}' statement is not supported")
+    vertices = _obj_vertices(path, vertex_lines, vertex_numbers)
+    if not face_sizes:
+        return _finish(path, np.empty((0, 3, 3)), None)
+    sizes = np.array(face_sizes, dtype=np.int64)
+    indices = _obj_indices(path, face_tokens, sizes, face_lines)
+    base = np.repeat(np.array(face_base, dtype=np.int64), sizes)
+    resolved = np.where(indices < 0, base + indices, indices - 1)
+    bad = (indices == 0) | (resolved < 0) | (resolved >= len(vertices))
+    if bad.any():
+        at = int(np.flatnonzero(bad)[0])
+        face = int(np.searchsorted(np.cumsum(sizes), at, side="right"))
+        raise MeshtumbleError(
+            f"{path}: malformed OBJ at line {face_lines[face]}: vertex index {int(indices[at])} "
+            f"out of range ({face_base[face]} vertices defined before this face, "
+            f"{len(vertices)} in all)"
+        )
+    # fan triangulation: polygon (c0 .. ck-1) -> (c0, ci, ci+1) for i = 1 .. k-2
+    per_face = sizes - 2
+    first = np.concatenate([[0], np.cumsum(sizes)[:-1]])
+    face_of = np.repeat(np.arange(len(sizes)), per_face)
+    step = np.arange(int(per_face.sum())) - np.repeat(np.cumsum(per_face) - per_face, per_face) + 1
+    a = first[face_of]
+    corners = np.stack([resolved[a], resolved[a + step], resolved[a + step + 1]], axis=1)
+    names = [name for name, _ in sorted(bodies.items(), key=lambda item: item[1])]
+    body_of = np.repeat(np.array(face_body, dtype=np.int64), per_face)
+    return _finish(path, vertices[corners], None, names, body_of)
+
+
+def _obj_vertices(path: Path, lines: list[bytes], numbers: list[int]) -> np.ndarray:
+    """(V, 3) float64 coordinates of ``v`` lines (their first three numbers)."""
+    if not lines:
+        return np.empty((0, 3))
+    text = b"\n".join(line[2:] for line in lines)
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            flat = np.fromstring(text, dtype=np.float64, sep=" ")
+    except (ValueError, DeprecationWarning):
+        flat = None
+    if flat is not None and len(flat) == 3 * len(lines):
+        return flat.reshape(-1, 3)
+    rows = []
+    for line, number in zip(lines, numbers):  # extra values (w, colours) or a bad number
+        parts = line.split()[1:4]
+        if len(parts) < 3:
+            raise MeshtumbleError(f"{path}: malformed OBJ at line {number}: a vertex with "
+                                  f"{len(parts)} coordinates")
+        rows.append(parts)
+    try:
+        return np.array(rows, dtype=np.bytes_).astype(np.float64)
+    except ValueError:
+        for parts, number in zip(rows, numbers):
+            for part in parts:
+                if _NUMBER.fullmatch(part) is None:
+                    raise MeshtumbleError(
+                        f"{path}: malformed OBJ at line {number}: "
+                        f"{part.decode('utf-8', 'replace')!r} is not a number"
+                    ) from None
+        raise
+
+
+def _obj_indices(path: Path, tokens: list[bytes], sizes: np.ndarray, lines: list[int]) -> np.ndarray:
+    """Vertex index (k,) int64 of each face corner token (``i``, ``i/t``, ``i//n``, ``i/t/n``)."""
+    joined = b" ".join(tokens)
+    if b"/" in joined:
+        joined = re.sub(rb"/\S*", b"", joined)
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            indices = np.fromstring(joined, dtype=np.int64, sep=" ")
+    except (ValueError, DeprecationWarning):
+        indices = None
+    if indices is not None and len(indices) == len(tokens):
+        return indices
+    ends = np.cumsum(sizes)
+    for at, token in enumerate(tokens):
+        head = token.split(b"/", 1)[0]
+        if re.fullmatch(rb"[+-]?\d+", head) is None:
+            face = int(np.searchsorted(ends, at, side="right"))
+            raise MeshtumbleError(
+                f"{path}: malformed OBJ at line {lines[face]}: face corner "
+                f"{token.decode('utf-8', 'replace')!r} is not a vertex index"
+            )
+    raise MeshtumbleError(f"{path}: malformed OBJ: unreadable face indices")
+
+
+# ------------------------------------------------------------------------------------------
+# 3MF
+
+#: 3MF ``<model unit>`` -> a key of :data:`meshtumble.units.LENGTH_M`
+THREEMF_UNITS = {"micron": "um", "millimeter": "mm", "centimeter": "cm", "inch": "in",
+                 "foot": "ft", "meter": "m"}
+#: refused before anything is decompressed: more than this in all (declared sizes) ...
+ZIP_MAX_BYTES = 2 << 30
+#: ... or a member that expands more than this many times
+ZIP_MAX_RATIO = 1000
+_MAX_DEPTH = 32
+_MODEL_RELATIONSHIP = "http://schemas.microsoft.com/3dmanufacturing/2013/01/3dmodel"
+_PRODUCTION_PATH = "{http://schemas.microsoft.com/3dmanufacturing/production/2015/06}path"
+
+
+def read_3mf(path: str | os.PathLike) -> MeshData:
+    """Read a 3MF package (core specification; production-extension ``p:path`` components).
+
+    * ``unit`` of ``<model>`` (micron, millimeter, centimeter, inch, foot, meter; millimeter
+      when absent, by the specification) is :attr:`MeshData.unit`;
+    * each ``<build><item>`` places its object with the item's ``transform``; components are
+      placed by theirs, composed (3MF's row-vector 3×4 matrices); a transform that mirrors
+      (negative determinant) has its triangles' winding reversed, so they still face out;
+    * one body per build item, named by its object's ``name`` (else ``"object <id>"``); items
+      whose object is not of type ``model`` (supports, surfaces, other) are left out, with a
+      warning;
+    * a zip bomb is refused before anything is decompressed: members whose declared
+      uncompressed sizes add up to more than :data:`ZIP_MAX_BYTES`, or one that expands more
+      than :data:`ZIP_MAX_RATIO` times (and reading never goes past a declared size).
+
+    Parameters
+    ----------
+    path : str or path-like
+
+    Returns
+    -------
+    MeshData
+        ``triangles`` (n, 3, 3) float64 in the model's unit; ``unit`` from ``<model unit>``.
+    """
+    path = Path(path)
+    try:
+        archive = zipfile.ZipFile(path)
+    except (zipfile.BadZipFile, OSError, EOFError, ValueError) as exc:
+        raise MeshtumbleError(f"{path}: not a 3MF (zip) package: {_first_line(exc)}") from None
+    with archive:
+        _refuse_zip_bomb(path, archive)
+        try:
+            return _read_3mf_package(path, archive)
+        except MeshtumbleError:
+            raise
+        except Exception as exc:  # zlib, XML and zip errors of a damaged package
+            raise MeshtumbleError(f"{path}: cannot read as 3MF: {_first_line(exc)}") from None
+
+
+def _refuse_zip_bomb(path: Path, archive: zipfile.ZipFile) -> None:
+    """Refuse, from the central directory alone, a package that would expand too far."""
+    total = 0
+    for info in archive.infolist():
+        total += info.file_size
+        if info.file_size > ZIP_MAX_RATIO * max(info.compress_size, 1):
+            raise MeshtumbleError(
+                f"{path}: refused: zip member {info.filename!r} would expand "
+                f"{info.file_size / max(info.compress_size, 1):.0f} times ({info.compress_size} to "
+                f"{info.file_size} bytes; a zip bomb?)"
+            )
+    if total > ZIP_MAX_BYTES:
+        raise MeshtumbleError(
+            f"{path}: refused: the zip members would expand to {total / 2**30:.1f} GiB "
+            f"(more than {ZIP_MAX_BYTES / 2**30:.0f} GiB; a zip bomb?)"
+        )
+
+
+@dataclass
+class _Object3MF:
+    name: str | None
+    kind: str = "model"
+    vertices: np.ndarray | None = None  # (V, 3) float64
+    faces: np.ndarray | None = None  # (F, 3) int64
+    components: list | None = None  # [(part, object id, (4, 4) transform)]
+
+
+def _read_3mf_package(path: Path, archive: zipfile.ZipFile) -> MeshData:
+    from lxml import etree
+
+    members = {info.filename.lower().lstrip("/"): info.filename for info in archive.infolist()}
+    root = "3d/3dmodel.model"
+    if "_rels/.rels" in members:
+        rels = etree.fromstring(archive.read(members["_rels/.rels"]), _xml_parser())
+        for rel in rels.iter("{*}Relationship"):
+            if rel.get("Type") == _MODEL_RELATIONSHIP and rel.get("Target"):
+                root = rel.get("Target").strip("/").lower()
+                break
+    if root not in members:
+        raise MeshtumbleError(f"{path}: not a 3MF package: no model part {root!r}")
+    parts: dict[str, dict[str, _Object3MF]] = {}
+    unit_attribute, items = _parse_model_part(path, archive, members, root, parts, build=True)
+    unit = THREEMF_UNITS.get((unit_attribute or "millimeter").strip().lower())
+    if unit is None:
+        raise MeshtumbleError(
+            f"{path}: unknown 3MF unit {unit_attribute!r} (the specification allows "
+            f"{', '.join(THREEMF_UNITS)})"
+        )
+    pieces, names, bodies = [], [], []
+    ignored: dict[str, int] = {}
+    for part, object_id, transform in items:
+        body = len(names)
+        found = _object(path, archive, members, parts, part, object_id)
+        if found.kind != "model":  # support, solidsupport, surface, other
+            ignored[found.kind] = ignored.get(found.kind, 0) + 1
+            continue
+        names.append(found.name or f"object {object_id}")
+        for corners in _place(path, archive, members, parts, part, object_id, transform, 0):
+            pieces.append(corners)
+            bodies.append(np.full(len(corners), body, dtype=np.int64))
+    notes = [f"ignored {_plural(count, 'build item')} of type {kind!r} (not part of the solid)"
+             for kind, count in sorted(ignored.items())]
+    if not pieces:
+        return _finish(path, np.empty((0, 3, 3)), unit, warnings_=notes)
+    return _finish(path, np.concatenate(pieces), unit, names, np.concatenate(bodies), notes)
+
+
+def _xml_parser():
+    from lxml import etree
+
+    return etree.XMLParser(resolve_entities=False, no_network=True, huge_tree=True)
+
+
+def _transform(path: Path, text: str | None) -> np.ndarray:
+    """A 3MF transform attribute (12 numbers, row-vector convention) as a (4, 4) matrix acting on
+    row vectors: ``[x y z 1] @ M``."""
+    matrix = np.eye(4)
+    if text is None:
+        return matrix
+    try:
+        values = [float(v) for v in text.split()]
+    except ValueError:
+        values = []
+    if len(values) != 12 or not np.isfinite(values).all():
+        raise MeshtumbleError(f"{path}: malformed 3MF transform {text!r} (12 numbers expected)")
+    matrix[:, :3] = np.array(values).reshape(4, 3)
+    return matrix
+
+
+def _parse_model_part(path, archive, members, part, parts, build=False):
+    """Read the objects of model part ``part`` into ``parts[part]``; with ``build``, return the
+    ``<model unit>`` and the build items ``[(part, object id, (4, 4) transform)]``."""
+    from lxml import etree
+
+    objects: dict[str, _Object3MF] = {}
+    parts[part] = objects
+    unit = None
+    items = []
+    with archive.open(members[part]) as stream:
+        context = etree.iterparse(stream, events=("start", "end"), resolve_entities=False,
+                                  no_network=True, huge_tree=True)
+        for event, element in context:
+            tag = element.tag.rsplit("}", 1)[-1]
+            if event == "start":
+                if tag == "model":
+                    unit = element.get("unit")
+                continue
+            if tag == "object":
+                object_id = element.get("id")
+                found = _Object3MF(element.get("name"), (element.get("type") or "model").lower())
+                mesh = element.find("{*}mesh")
+                if mesh is not None:
+                    found.vertices, found.faces = _read_3mf_mesh(path, mesh)
+                components = element.find("{*}components")
+                if components is not None:
+                    found.components = [
+                        ((c.get(_PRODUCTION_PATH) or "").strip("/").lower() or part,
+                         c.get("objectid"), _transform(path, c.get("transform")))
+                        for c in components.iter("{*}component")
+                    ]
+                objects[object_id] = found
+                element.clear()
+            elif tag == "item" and build:
+                item_part = (element.get(_PRODUCTION_PATH) or "").strip("/").lower() or part
+                items.append((item_part, element.get("objectid"), _transform(path, element.get("transform"))))
+    return unit, items
+
+
+def _read_3mf_mesh(path: Path, mesh) -> tuple[np.ndarray, np.ndarray]:
+    """(V, 3) float64 vertices and (F, 3) int64 faces of a ``<mesh>`` element."""
+    vertices = mesh.find("{*}vertices")
+    triangles = mesh.find("{*}triangles")
+    try:
+        coordinates = " ".join(
+            f"{v.attrib['x']} {v.attrib['y']} {v.attrib['z']}" for v in
+            (vertices.iter("{*}vertex") if vertices is not None else ())
+        )
+        corners = " ".join(
+            f"{t.attrib['v1']} {t.attrib['v2']} {t.attrib['v3']}" for t in
+            (triangles.iter("{*}triangle") if triangles is not None else ())
+        )
+    except KeyError as exc:
+        raise MeshtumbleError(f"{path}: malformed 3MF mesh: a vertex or triangle without "
+                              f"{exc.args[0]!r}") from None
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            xyz = np.fromstring(coordinates, dtype=np.float64, sep=" ") if coordinates else np.empty(0)
+            faces = np.fromstring(corners, dtype=np.int64, sep=" ") if corners else np.empty(0, np.int64)
+    except (ValueError, DeprecationWarning):
+        raise MeshtumbleError(f"{path}: malformed 3MF mesh: a coordinate or index is not a number") from None
+    xyz, faces = xyz.reshape(-1, 3), faces.reshape(-1, 3)
+    if len(faces) and (faces.min() < 0 or faces.max() >= len(xyz)):
+        raise MeshtumbleError(f"{path}: malformed 3MF mesh: triangle vertex index out of range "
+                              f"({len(xyz)} vertices)")
+    return xyz, faces
+
+
+def _object(path, archive, members, parts, part, object_id) -> _Object3MF:
+    if part not in parts:
+        if part not in members:
+            raise MeshtumbleError(f"{path}: 3MF component refers to a missing part {part!r}")
+        _parse_model_part(path, archive, members, part, parts)
+    found = parts[part].get(object_id)
+    if found is None:
+        raise MeshtumbleError(f"{path}: 3MF refers to object {object_id!r}, not defined in {part!r}")
+    return found
+
+
+def _place(path, archive, members, parts, part, object_id, transform, depth):
+    """Triangle corners (n, 3, 3) float64 of an object and its components, placed by
+    ``transform`` (4, 4), one array per mesh."""
+    if depth > _MAX_DEPTH:
+        raise MeshtumbleError(f"{path}: 3MF components nest deeper than {_MAX_DEPTH} (a cycle?)")
+    found = _object(path, archive, members, parts, part, object_id)
+    if found.vertices is not None and len(found.faces):
+        placed = found.vertices @ transform[:3, :3] + transform[3, :3]
+        faces = found.faces
+        if np.linalg.det(transform[:3, :3]) < 0:
+            faces = faces[:, [0, 2, 1]]
+        yield placed[faces]
+    for child_part, child_id, child_transform in found.components or ():
+        yield from _place(path, archive, members, parts, child_part, child_id,
+                          child_transform @ transform, depth + 1)
+
+
+# ------------------------------------------------------------------------------------------
+# glTF / GLB, PLY, OFF: through trimesh
+
+_GLTF_TRIANGLE_MODES = (4, 5)  # TRIANGLES, TRIANGLE_STRIP (trimesh reads both)
+_GLTF_MODE_NAMES = {0: "points", 1: "lines", 2: "line loop", 3: "line strip", 6: "triangle fan"}
+
+
+def read_gltf(path: str | os.PathLike) -> MeshData:
+    """Read a glTF 2.0 file (``.glb`` binary or ``.gltf`` with its buffers) through trimesh.
+
+    * ``unit`` is ``"m"``: glTF lengths are metres by the specification;
+    * every node's global transform (translation, rotation, scale, matrix) is applied; a
+      transform that mirrors reverses the winding (as the specification says), so triangles
+      still face out;
+    * one body per node that holds a mesh, named by the node (trimesh makes names unique);
+    * primitives that are not triangles (points, lines, fans) are ignored, with a warning.
+
+    Parameters
+    ----------
+    path : str or path-like
+
+    Returns
+    -------
+    MeshData
+        ``triangles`` (n, 3, 3) float64, metres.
+    """
+    path = Path(path)
+    skipped = _gltf_skipped_primitives(path)
+    pieces, names, warnings_ = _scene_triangles(path, path.suffix.lower().lstrip("."))
+    if skipped:
+        kinds = ", ".join(f"{count} {kind}" for kind, count in sorted(skipped.items()))
+        warnings_.append(f"ignored {_plural(sum(skipped.values()), 'primitive')} that "
+                         f"{'is' if sum(skipped.values()) == 1 else 'are'} not triangles ({kinds})")
+    return _pieces(path, pieces, names, "m", warnings_)
+
+
+def read_ply_off(path: str | os.PathLike) -> MeshData:
+    """Read a PLY (ASCII or binary) or OFF file through trimesh (``process=False``: the file's
+    vertices and faces as they are; polygons triangulated by trimesh).
+
+    Parameters
+    ----------
+    path : str or path-like
+
+    Returns
+    -------
+    MeshData
+        ``triangles`` (n, 3, 3) float64, file unit; ``unit=None``.
+    """
+    path = Path(path)
+    pieces, names, warnings_ = _scene_triangles(path, path.suffix.lower().lstrip("."))
+    return _pieces(path, pieces, names, None, warnings_)
+
+
+def _pieces(path, pieces, names, unit, warnings_) -> MeshData:
+    if not pieces:
+        return _finish(path, np.empty((0, 3, 3)), unit, warnings_=warnings_)
+    body = np.concatenate([np.full(len(p), i, dtype=np.int64) for i, p in enumerate(pieces)])
+    return _finish(path, np.concatenate(pieces), unit, names, body, warnings_)
+
+
+def _load_trimesh(path: Path, file_type: str):
+    import trimesh
+
+    with _quiet():
+        try:
+            return trimesh.load(str(path), file_type=file_type, process=False)
+        except Exception as exc:  # a third-party parser: any failure means "cannot read this file"
+            raise MeshtumbleError(f"{path}: cannot read as {file_type.upper()}: {_first_line(exc)}") from None
+
+
+def _scene_triangles(path: Path, file_type: str):
+    """Triangle corners (n_i, 3, 3) float64 per mesh node of what trimesh loads, each placed by
+    its node's global transform; the node names; warnings (geometry that is not triangles)."""
+    import trimesh
+
+    loaded = _load_trimesh(path, file_type)
+    warnings_: list[str] = []
+    if isinstance(loaded, trimesh.Trimesh):
+        return [_corners(loaded, np.eye(4))], [path.stem], warnings_
+    if not isinstance(loaded, trimesh.Scene):
+        return [], [], [f"no triangles: trimesh read a {type(loaded).__name__}"]
+    pieces, names = [], []
+    other = 0
+    for node in loaded.graph.nodes_geometry:
+        transform, geometry = loaded.graph[node]
+        mesh = loaded.geometry.get(geometry)
+        if not isinstance(mesh, trimesh.Trimesh):
+            other += 1
+            continue
+        if len(mesh.faces) == 0:
+            continue
+        pieces.append(_corners(mesh, np.asarray(transform, dtype=np.float64)))
+        names.append(str(node))
+    if other and file_type not in ("glb", "gltf"):  # glTF counts its own, by primitive
+        warnings_.append(f"ignored {_plural(other, 'node')} that hold no triangles")
+    return pieces, names, warnings_
+
+
+def _corners(mesh, transform: np.ndarray) -> np.ndarray:
+    """(F, 3, 3) float64 corners of a trimesh mesh placed by a (4, 4) column-vector transform;
+    winding reversed if the transform mirrors."""
+    vertices = np.asarray(mesh.vertices, dtype=np.float64)
+    faces = np.asarray(mesh.faces, dtype=np.int64)
+    if not np.array_equal(transform, np.eye(4)):
+        vertices = vertices @ transform[:3, :3].T + transform[:3, 3]
+        if np.linalg.det(transform[:3, :3]) < 0:
+            faces = faces[:, [0, 2, 1]]
+    return vertices[faces]
+
+
+def _gltf_skipped_primitives(path: Path) -> dict[str, int]:
+    """Primitives of a glTF's meshes that are not triangles, counted by kind (from its JSON)."""
+    import json
+
+    try:
+        with open(path, "rb") as stream:
+            head = stream.read(20)
+            if head[:4] == b"glTF" and len(head) == 20:
+                length, kind = struct.unpack("<I4s", head[12:20])
+                if kind != b"JSON":
+                    return {}
+                document = json.loads(stream.read(length))
+            elif head[:4] == b"glTF":
+                return {}
+            else:
+                document = json.loads(head + stream.read())
+    except (OSError, ValueError, RecursionError):
+        return {}  # trimesh will say what is wrong
+    skipped: dict[str, int] = {}
+    meshes = document.get("meshes", []) if isinstance(document, dict) else []
+    for mesh in meshes if isinstance(meshes, list) else []:
+        for primitive in (mesh.get("primitives", []) if isinstance(mesh, dict) else []):
+            mode = primitive.get("mode", 4) if isinstance(primitive, dict) else 4
+            if mode not in _GLTF_TRIANGLE_MODES:
+                kind = _GLTF_MODE_NAMES.get(mode, f"mode {mode}")
+                skipped[kind] = skipped.get(kind, 0) + 1
+    return skipped
+
+
 register(".stl", read_stl)
+register(".obj", read_obj)
+register(".3mf", read_3mf)
+register([".glb", ".gltf"], read_gltf)
+register([".ply", ".off"], read_ply_off)
