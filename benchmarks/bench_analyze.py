@@ -1,16 +1,25 @@
-"""End-to-end analysis of a ~2-million-triangle binary STL: meshtumble against trimesh.
+"""End-to-end analysis of mesh files: meshtumble against trimesh, each in a fresh process.
 
-    python benchmarks/bench_analyze.py [--segments 2000] [--repeat 3]
+    python benchmarks/bench_analyze.py [--repeat 3] [--cases pole,bodies,ascii]
 
-Writes a finely tessellated sphere (manifold3d) as binary STL into a temporary directory, then
-times, each in a fresh subprocess (so peak memory is the process's own ru_maxrss):
+Three files, written into a temporary directory by a child process:
 
-* floor      — ``numpy.fromfile`` of the raw records;
-* meshtumble — ``load_part`` (read, weld, all checks) + ``massprops.analyze`` (mass properties),
-  the path of ``meshtumble analyze``;
+* ``pole``   — a 2-million-triangle UV sphere (r = 50 mm, binary STL) whose two poles are fans of
+  points 1e-15 mm apart (the noise of a CAD exporter): meshtumble must weld them within its
+  tolerance (goal: ≥ 8× faster than trimesh);
+* ``bodies`` — 1000 bodies: 500 hollow balls, each an outer sphere and a cavity wound inwards
+  (nesting by winding number; goal: no slower than trimesh, ratio ≥ 1);
+* ``ascii``  — a 200k-triangle ASCII STL (float64 digits; the ratio is printed).
+
+and ``floor`` (``numpy.fromfile`` of the raw records of the binary file). Each is timed in a fresh
+subprocess (so peak memory is the process's own ru_maxrss), the best of ``--repeat``:
+
+* meshtumble — ``load_part`` (read, weld, all checks) + ``massprops.analyze``, the path of
+  ``meshtumble analyze``;
 * trimesh    — ``trimesh.load_mesh`` + ``is_watertight`` + ``mass_properties``.
 
-Times exclude interpreter start-up and imports; the best of ``--repeat`` runs is reported.
+"in process" excludes interpreter start-up and imports; "whole process" is the wall time of the
+subprocess from start to exit, imports included.
 """
 
 from __future__ import annotations
@@ -21,6 +30,7 @@ import math
 import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 DENSITY = 4510.0  # kg/m³, titanium
@@ -42,7 +52,7 @@ t0 = time.perf_counter()
 part = load_part(PATH, units="mm")
 props = analyze(part, material).properties
 elapsed = time.perf_counter() - t0
-assert part.closed and part.bodies == 1
+assert part.closed
 volume = props.volume
 """,
     "trimesh": """
@@ -70,66 +80,124 @@ print(json.dumps({"seconds": elapsed, "peak_mb": peak / 1024, "baseline_mb": bas
 """
 
 
-def write_sphere(path: Path, segments: int) -> int:
-    """A closed sphere of radius 50 mm with ~segments²/2 triangles, binary STL in mm."""
-    import manifold3d
+def uv_sphere(n_lon: int, n_lat: int, radius: float, noise: float = 0.0, centre=(0.0, 0.0, 0.0)):
+    """Triangles (n, 3, 3) of a UV sphere; each pole triangle has its own pole point, ``noise``
+    apart from the next (a fan of nearly coincident points, as CAD exporters write them).
+    2·n_lon·(n_lat − 1) triangles, counter-clockwise seen from outside."""
     import numpy as np
 
-    result = manifold3d.Manifold.sphere(50.0, segments).to_mesh()
-    vertices = np.asarray(result.vert_properties, dtype=np.float32)[:, :3]
-    faces = np.asarray(result.tri_verts, dtype=np.int64)
-    records = np.zeros(len(faces), dtype=[("n", "<f4", 3), ("v", "<f4", (3, 3)), ("a", "<u2")])
-    records["v"] = vertices[faces]
+    theta = np.linspace(0.0, np.pi, n_lat + 1)[1:-1]
+    phi = np.linspace(0.0, 2 * np.pi, n_lon, endpoint=False)
+    ring = radius * np.stack([np.sin(theta)[:, None] * np.cos(phi), np.sin(theta)[:, None] * np.sin(phi),
+                              np.broadcast_to(np.cos(theta)[:, None], (len(theta), n_lon))], axis=-1)
+    ring += np.asarray(centre)
+    after = np.roll(np.arange(n_lon), -1)
+    upper, lower = ring[:-1], ring[1:]
+    quads = [np.stack([upper, lower, lower[:, after]], axis=2), np.stack([upper, lower[:, after], upper[:, after]], axis=2)]
+    fan = noise * np.stack([np.cos(phi), np.sin(phi), np.zeros(n_lon)], axis=1)
+    north = fan + np.asarray(centre) + [0.0, 0.0, radius]
+    south = fan + np.asarray(centre) - [0.0, 0.0, radius]
+    caps = [np.stack([north, ring[0], ring[0, after]], axis=1), np.stack([south, ring[-1, after], ring[-1]], axis=1)]
+    return np.concatenate([caps[0], *(q.reshape(-1, 3, 3) for q in quads), caps[1]])
+
+
+def write_binary_stl(path: Path, triangles) -> int:
+    import numpy as np
+
+    records = np.zeros(len(triangles), dtype=[("n", "<f4", 3), ("v", "<f4", (3, 3)), ("a", "<u2")])
+    records["v"] = triangles
     with open(path, "wb") as stream:
-        stream.write(b"meshtumble benchmark sphere".ljust(80, b" "))
-        stream.write(np.uint32(len(faces)).tobytes())
+        stream.write(b"meshtumble benchmark".ljust(80, b" "))
+        stream.write(np.uint32(len(triangles)).tobytes())
         records.tofile(stream)
-    return len(faces)
+    return len(triangles)
+
+
+def write_case(case: str, path: Path) -> int:
+    """Write the file of ``case``; return its triangle count."""
+    import numpy as np
+
+    if case == "pole":
+        return write_binary_stl(path, uv_sphere(2000, 500, 50.0, noise=1e-15))
+    if case == "bodies":
+        balls = []
+        for k in range(500):
+            centre = 30.0 * np.array([k % 10, (k // 10) % 10, k // 100], dtype=float)
+            balls.append(uv_sphere(12, 6, 10.0, centre=centre))
+            balls.append(uv_sphere(12, 6, 6.0, centre=centre)[:, ::-1])  # the cavity, wound inwards
+        return write_binary_stl(path, np.concatenate(balls))
+    if case == "ascii":
+        triangles = uv_sphere(400, 251, 50.0)
+        normals = np.cross(triangles[:, 1] - triangles[:, 0], triangles[:, 2] - triangles[:, 0])
+        normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+        with open(path, "w") as stream:
+            stream.write("solid benchmark\n")
+            for n, t in zip(normals, triangles):
+                stream.write(f"facet normal {n[0]:.9e} {n[1]:.9e} {n[2]:.9e}\n outer loop\n")
+                for v in t:
+                    stream.write(f"  vertex {v[0]:.15e} {v[1]:.15e} {v[2]:.15e}\n")
+                stream.write(" endloop\nendfacet\n")
+            stream.write("endsolid benchmark\n")
+        return len(triangles)
+    raise ValueError(case)
+
+
+GOALS = {"pole": 8.0, "bodies": 1.0, "ascii": None}
 
 
 def run(worker: str, path: Path, repeat: int) -> dict:
-    """Best time and largest peak over ``repeat`` fresh subprocesses."""
+    """Best time and largest peak over ``repeat`` fresh subprocesses (in process and whole)."""
     code = PRELUDE + WORKERS[worker] + EPILOGUE
     runs = []
     for _ in range(repeat):
+        start = time.perf_counter()
         out = subprocess.run(
             [sys.executable, "-c", code, str(path), str(DENSITY)],
             check=True, capture_output=True, text=True,
         )
-        runs.append(json.loads(out.stdout.strip().splitlines()[-1]))
+        whole = time.perf_counter() - start
+        runs.append(json.loads(out.stdout.strip().splitlines()[-1]) | {"whole": whole})
     best = min(runs, key=lambda r: r["seconds"])
+    best["whole"] = min(r["whole"] for r in runs)
     best["peak_mb"] = max(r["peak_mb"] for r in runs)
     return best
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--segments", type=int, default=2000, help="sphere segments (2000 → 2M triangles)")
     parser.add_argument("--repeat", type=int, default=3)
-    parser.add_argument("--write", type=Path, help=argparse.SUPPRESS)
+    parser.add_argument("--cases", default="pole,bodies,ascii")
+    parser.add_argument("--write", nargs=2, help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.write:
-        print(write_sphere(args.write, args.segments))
+        print(write_case(args.write[0], Path(args.write[1])))
         return
-    with tempfile.TemporaryDirectory() as directory:
-        path = Path(directory) / "sphere.stl"
-        # in a child process: ru_maxrss survives fork + exec, so the parent must stay small
-        triangles = int(subprocess.run(
-            [sys.executable, __file__, "--write", str(path), "--segments", str(args.segments)],
-            check=True, capture_output=True, text=True,
-        ).stdout)
-        print(f"{path.name}: {triangles:,} triangles, {path.stat().st_size / 1e6:.1f} MB, "
-              f"best of {args.repeat}, each in a fresh process")
-        results = {name: run(name, path, args.repeat) for name in WORKERS}
-    for name, r in results.items():
-        volume = "" if math.isnan(r["volume"]) else f"   volume {r['volume']:.9g} m³"
-        print(f"  {name:10s} {r['seconds']:7.3f} s   peak RSS {r['peak_mb']:7.0f} MB "
-              f"(at start {r['baseline_mb']:.0f} MB){volume}")
-    ratio = results["trimesh"]["seconds"] / results["meshtumble"]["seconds"]
-    memory = results["meshtumble"]["peak_mb"] / results["trimesh"]["peak_mb"]
-    floor = results["meshtumble"]["seconds"] / results["floor"]["seconds"]
-    print(f"  meshtumble is {ratio:.1f}× faster than trimesh (goal ≥ 8×), uses {memory:.2f}× its "
-          f"peak memory, and takes {floor:.1f}× the raw read")
+    for case in args.cases.split(","):
+        with tempfile.TemporaryDirectory() as directory:
+            path = Path(directory) / f"{case}.stl"
+            # in a child process: ru_maxrss survives fork + exec, so the parent must stay small
+            triangles = int(subprocess.run(
+                [sys.executable, __file__, "--write", case, str(path)],
+                check=True, capture_output=True, text=True,
+            ).stdout)
+            print(f"{case}: {path.name}, {triangles:,} triangles, {path.stat().st_size / 1e6:.1f} MB, "
+                  f"best of {args.repeat}, each in a fresh process")
+            workers = ["floor", "meshtumble", "trimesh"] if case == "pole" else ["meshtumble", "trimesh"]
+            results = {name: run(name, path, args.repeat) for name in workers}
+        for name, r in results.items():
+            volume = "" if math.isnan(r["volume"]) else f"   volume {r['volume']:.9g} m³"
+            print(f"  {name:10s} {r['seconds']:7.3f} s in process, {r['whole']:7.3f} s whole   "
+                  f"peak RSS {r['peak_mb']:6.0f} MB{volume}")
+        ours, theirs = results["meshtumble"], results["trimesh"]
+        ratio, whole = theirs["seconds"] / ours["seconds"], theirs["whole"] / ours["whole"]
+        goal = GOALS[case]
+        verdict = "" if goal is None else f" (goal ≥ {goal:g}×: {'met' if min(ratio, whole) >= goal else 'NOT met'})"
+        memory = ours["peak_mb"] / theirs["peak_mb"]
+        line = (f"  meshtumble is {ratio:.1f}× faster than trimesh in process, {whole:.1f}× as whole "
+                f"processes{verdict}; {memory:.2f}× its peak memory")
+        if "floor" in results:
+            line += f"; {ours['seconds'] / results['floor']['seconds']:.1f}× the raw read"
+        print(line)
 
 
 if __name__ == "__main__":

@@ -211,7 +211,7 @@ def test_open_mesh_is_refused_saying_how_open(tmp_path):
     message = refusal(path)
     # the missing triangle of a unit cube (in mm): its 3 edges, one hole as wide as its hypotenuse
     assert "not closed" in message and "3 boundary edges in 1 hole" in message
-    assert "widest gap 1.41 mm" in message
+    assert "the widest spanning 1.41 mm" in message
     part = load_part(path, allow_open=True)
     assert not part.closed and "not closed" in part.warnings[0]
 
@@ -396,3 +396,111 @@ def test_handed_over_integrals_match_a_fresh_computation(tmp_path, soup, expecte
     np.testing.assert_allclose(props.inertia_centroid, soup_props.inertia_centroid, rtol=0,
                                atol=1e-11 * np.abs(soup_props.inertia_centroid).max())
     np.testing.assert_allclose(props.centroid, soup_props.centroid, rtol=0, atol=1e-12)
+
+
+# --- what real exporters write (issue 7) ----------------------------------------------------------
+
+
+def write_obj(path, soup):
+    """An OBJ with one vertex per corner (nothing shared), coordinates at float64's full digits."""
+    lines = [f"v {x!r} {y!r} {z!r}" for x, y, z in np.asarray(soup, float).reshape(-1, 3).tolist()]
+    lines += [f"f {3 * k + 1} {3 * k + 2} {3 * k + 3}" for k in range(len(soup))]
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def noisy_cube_soup(offset=(0.0, 0.0, 0.0)):
+    """A 10 mm cube in which every corner at 0 is written as ±1e-16 or 1e-33 in some triangles."""
+    soup = cube_soup(size=10.0)
+    rng = np.random.default_rng(7)
+    noise = rng.choice([0.0, 1e-16, -1e-16, 1e-33], size=soup.shape)
+    return np.where(soup == 0.0, noise, soup) + np.asarray(offset)
+
+
+def test_noise_at_zero_is_welded_and_the_result_does_not_depend_on_position(tmp_path):
+    part = load_part(write_obj(tmp_path / "noisy.obj", noisy_cube_soup()), units="mm")
+    assert part.closed and part.bodies == 1
+    assert any("welded" in w and "--weld-tol" in w for w in part.warnings)
+    assert part.integrals.volume == pytest.approx(1e-6, rel=1e-12)  # 10 mm cube, closed form
+    far = load_part(write_obj(tmp_path / "far.obj", noisy_cube_soup((1234.5, -987.25, 3e4))), units="mm")
+    a = triangles.properties_from_integrals(part.integrals, 1000.0)
+    b = triangles.properties_from_integrals(far.integrals, 1000.0)
+    assert b.volume == pytest.approx(a.volume, rel=1e-9)
+    np.testing.assert_allclose(b.inertia_centroid, a.inertia_centroid, rtol=0, atol=1e-9 * a.inertia_centroid.max())
+    # the exact weld alone would have refused it: a tolerance of 0 leaves the cracks open
+    assert "not closed" in refusal(tmp_path / "noisy.obj", units="mm", weld_tol=0.0)
+
+
+def test_a_crack_wider_than_the_tolerance_is_refused_with_its_width(tmp_path):
+    """A 10 mm cube cut at z = 5 mm into two open boxes 1 µm apart: two rims, 1 µm between them."""
+    bottom_box = cube_soup(size=10.0) * [1, 1, 0.5]
+    top_box = cube_soup(size=10.0) * [1, 1, 0.5] + [0, 0, 5.001]
+    keep_bottom = ~np.all(bottom_box[:, :, 2] == 5.0, axis=1)   # the lower box without its top
+    keep_top = ~np.all(top_box[:, :, 2] == 5.001, axis=1)       # the upper box without its bottom
+    path = write_obj(tmp_path / "cracked.obj", np.concatenate([bottom_box[keep_bottom], top_box[keep_top]]))
+    message = refusal(path, units="mm")
+    assert "not closed: 8 boundary edges in 2 holes or cracks" in message
+    assert "the widest spanning 14.1 mm, the nearest rims 0.001 mm apart" in message
+    part = load_part(path, units="mm", weld_tol=1e-3)  # 1e-3 of its 17.3 mm diagonal: 0.017 mm
+    # the upper rim welded onto the lower one: one box from z = 0 to 10.001 mm
+    assert part.closed and part.integrals.volume == pytest.approx(1000.1e-9, rel=1e-9)
+
+
+def test_inconsistent_winding_is_fixed_and_counted(tmp_path):
+    soup = cube_soup(size=10.0)
+    soup[[1, 4, 9]] = soup[[1, 4, 9]][:, ::-1]
+    part = load_part(write(tmp_path / "mixed.stl", soup), units="mm")
+    assert "flipped 3 of 12 faces in 1 surface" in " ".join(part.warnings)
+    assert part.integrals.volume == pytest.approx(1e-6, rel=1e-12)
+
+
+def test_a_two_sided_sheet_encloses_no_volume(tmp_path):
+    sheet = np.array([[[0, 0, 0], [10, 0, 0], [10, 10, 0]], [[0, 0, 0], [10, 10, 0], [0, 10, 0]]], float)
+    soup = np.concatenate([sheet, sheet[:, ::-1]])
+    assert "encloses no volume" in refusal(write(tmp_path / "sheet.stl", soup))
+
+
+def test_non_manifold_edge_is_accepted_and_warned(tmp_path):
+    soup = np.concatenate([cube_soup(size=10.0), cube_soup(offset=(10.0, 10.0, 0.0), size=10.0)])
+    part = load_part(write(tmp_path / "touching.stl", soup), units="mm")
+    assert part.closed and "1 non-manifold edges" in " ".join(part.warnings)
+    assert part.integrals.volume == pytest.approx(2e-6, rel=1e-12)
+
+
+def test_a_solid_inside_a_solid_wound_alike_overlaps_and_union_merges_it(tmp_path):
+    outer, inner = cube_soup(size=10.0), cube_soup(offset=(2, 2, 2), size=6.0)
+    path = write(tmp_path / "overlap.stl", np.concatenate([outer, inner]))
+    part = load_part(path, units="mm")
+    assert "overlapping solids" in " ".join(part.warnings) and "--union" in " ".join(part.warnings)
+    assert part.integrals.volume == pytest.approx((1000 + 216) * 1e-9, rel=1e-12)  # counted twice
+    united = load_part(path, units="mm", union=True)
+    assert united.integrals.volume == pytest.approx(1000e-9, rel=1e-9)
+    assert united.bodies == 1 and "united 2 bodies" in " ".join(united.warnings)
+    # the same file with the inner cube wound inwards: a cavity, and --union keeps it
+    cavity = write(tmp_path / "hollow.stl", np.concatenate([outer, inner[:, ::-1]]))
+    assert load_part(cavity, units="mm", union=True).integrals.volume == pytest.approx(784e-9, rel=1e-12)
+
+
+def test_union_of_crossing_solids_counts_their_common_volume_once(tmp_path):
+    a, b = cube_soup(size=10.0), cube_soup(offset=(5, 0, 0), size=10.0)
+    path = write(tmp_path / "crossing.stl", np.concatenate([a, b]))
+    assert load_part(path, units="mm").integrals.volume == pytest.approx(2000e-9, rel=1e-12)
+    assert load_part(path, units="mm", union=True).integrals.volume == pytest.approx(1500e-9, rel=1e-9)
+
+
+def test_a_part_implausibly_small_in_the_default_unit_is_warned(tmp_path):
+    path = write(tmp_path / "sensor.stl", cube_soup(size=0.076))  # a 76 mm sensor written in metres
+    part = load_part(path)
+    assert part.units_source == "default" and "pass --units m" in " ".join(part.warnings)
+    explicit = load_part(path, units="m")
+    assert explicit.units_source == "option" and not any("--units" in w for w in explicit.warnings)
+
+
+def test_gltf_is_in_metres_by_its_specification(tmp_path):
+    path = tmp_path / "box.glb"
+    trimesh.creation.box(extents=(0.1, 0.2, 0.3)).export(path)
+    part = load_part(path)
+    assert part.units == "m" and part.units_source == "file"
+    assert part.integrals.volume == pytest.approx(0.006, rel=1e-6)  # glTF stores float32
+    forced = load_part(path, units="mm")
+    assert forced.units_source == "option" and "declares its lengths in m" in " ".join(forced.warnings)

@@ -24,6 +24,8 @@ from functools import cached_property
 from pathlib import Path
 
 import numpy as np
+from scipy import sparse
+from scipy.sparse import csgraph
 
 from .core import mesh, topology
 from .core import nesting as nest
@@ -38,6 +40,10 @@ from .units import LENGTH_M, length_scale, length_unit
 #: within 1e-4 (relative) of the exact solid's (measured: 2.6e-5; 256 segments give 1.05e-4); the
 #: inscribed polygon loses ~(2π/N)²/6 of the area
 DEFAULT_SEGMENTS = 512
+
+#: welded corners that moved by less than this fraction of the part's size leave the integrals of
+#: the soup standing (they change by less than that, relatively)
+SOUP_INTEGRALS_STAND = 1e-12
 
 #: length unit of a mesh file that declares none, when none is given
 DEFAULT_UNITS = "mm"
@@ -422,36 +428,42 @@ def _checked_part(
     unit_m = LENGTH_M[units]
     n_vertices = len(vertices)
     corners, starts = (weld.corners, weld.starts) if weld is not None else (None, None)
-    balanced = mesh.edges_balanced(faces, n_vertices)
+    bodies, labels = mesh.face_components(faces, n_vertices, corners, starts)
+    flagged = topology.unbalanced_vertices(faces, n_vertices)
+    balanced = not flagged.any()
     loose = None
-    faces_changed = False  # once true, face_pass no longer describes ``faces``
+    reintegrate = False  # once true, face_pass no longer describes ``faces``
     if not balanced:
-        loose = topology.unbalanced_edges(faces, n_vertices)
+        loose = topology.unbalanced_edges(faces, n_vertices, flagged)
         tolerance = weld_tol * diagonal
         mapping = topology.merge_within(vertices, loose.ravel(), tolerance)
         if mapping is not None:
-            merged = int(np.count_nonzero(mapping != np.arange(n_vertices)))
+            moved = np.flatnonzero(mapping != np.arange(n_vertices))
+            bodies, labels = _join_bodies(faces, labels, bodies, moved, mapping[moved], n_vertices)
+            # faces collapsed to an edge now name a vertex twice: dropped below as zero-area. The
+            # integrals of the soup stand if no corner moved by more than 1e-12 of the part's
+            # size (they change by less than that, relatively); else they are summed again
+            shift = float(np.abs(vertices[moved] - vertices[mapping[moved]]).max())
+            reintegrate = shift > SOUP_INTEGRALS_STAND * diagonal
             faces = mapping[faces]
-            faces = faces[~mesh.repeated_vertex_faces(faces)]  # slivers collapsed to an edge
-            faces_changed, corners, starts = True, None, None
-            warnings.append(f"welded {merged} vertices lying within {tolerance / unit_m:.1e} {units} "
+            warnings.append(f"welded {len(moved)} vertices lying within {tolerance / unit_m:.1e} {units} "
                             f"of another ({weld_tol:g} of the part's size; --weld-tol)")
-            loose = topology.unbalanced_edges(faces, n_vertices)
+            # only edges at flagged vertices can be unbalanced, before or after merging them
+            loose = topology.unbalanced_edges(faces, n_vertices, flagged)
         if len(loose) and _has_misoriented_edges(loose, n_vertices):
             oriented = topology.orient_consistently(faces, n_vertices)
             if oriented.flipped:
-                faces, faces_changed = oriented.faces, True
+                faces, reintegrate = oriented.faces, True
                 warnings.append(
                     f"made the winding consistent: flipped {oriented.flipped} of {len(faces)} faces "
                     f"in {oriented.surfaces} surface{'s' * (oriented.surfaces != 1)}"
                 )
                 loose = topology.unbalanced_edges(faces, n_vertices)
         balanced = len(loose) == 0
-    if faces_changed or face_pass is None:
+    if reintegrate or face_pass is None:
         sums = face_integrals(vertices, reference, faces=faces, tetra_volumes=True, zero_area=True)
     else:
         sums = face_pass()
-    bodies, labels = mesh.face_components(faces, n_vertices, corners, starts)
     integrals = sums.integrals
     volume = integrals.volume
 
@@ -459,7 +471,7 @@ def _checked_part(
         vertices, faces, integrals.area, sums.vector_area, volume, reference,
         balanced=balanced, bounds=(low, high), loose=loose,
     )
-    extent = float(np.ptp(vertices, axis=0).max()) if n_vertices else 0.0
+    extent = float((high - low).max())
     flat = abs(volume) <= 1e-9 * integrals.area * extent
     if closure.unpaired_edges == 0 and flat:
         raise MeshtumbleError(
@@ -469,10 +481,12 @@ def _checked_part(
     if not closure.closed:
         if closure.unpaired_edges:
             gaps = topology.openings(vertices, _left_open(vertices, faces, loose, low, high))
+            rims = (f", the nearest rims {gaps.nearest_rims / unit_m:.3g} {units} apart"
+                    if gaps.loops > 1 else "")
             how_open = (
                 f"{gaps.edges} boundary edges in {gaps.loops} hole{'s' * (gaps.loops != 1)} or "
-                f"crack{'s' * (gaps.loops != 1)}, the widest gap {gaps.widest_gap / unit_m:.3g} {units} "
-                f"(welded within {weld_tol * diagonal / unit_m:.1e} {units}; --weld-tol)"
+                f"crack{'s' * (gaps.loops != 1)}, the widest spanning {gaps.widest / unit_m:.3g} {units}"
+                f"{rims} (welded within {weld_tol * diagonal / unit_m:.1e} {units}; --weld-tol)"
             )
         else:
             how_open = (f"its edges pair up but its vector area does not vanish (residual "
@@ -626,6 +640,19 @@ def _implausible_size(extent: float, units: str) -> list[str]:
     if extent > PLAUSIBLE_EXTENT_M[1]:
         return [f"the part is {shown} across: is it in micrometres? pass --units um"]
     return []
+
+
+def _join_bodies(faces, labels, bodies, moved, targets, n_vertices):
+    """Bodies once the vertices ``moved`` (K,) merge into ``targets`` (K,): merging can only join
+    bodies, so their labels are the components of a graph with one node per old body."""
+    if bodies == 1:
+        return bodies, labels
+    body_of_vertex = np.zeros(n_vertices, dtype=np.int64)
+    body_of_vertex[faces.ravel()] = np.repeat(labels, 3)
+    links = sparse.coo_matrix((np.ones(len(moved)), (body_of_vertex[moved], body_of_vertex[targets])),
+                              shape=(bodies, bodies))
+    count, joined = csgraph.connected_components(links, directed=False)
+    return int(count), joined[labels].astype(labels.dtype)
 
 
 def _has_misoriented_edges(loose: np.ndarray, n_vertices: int) -> bool:

@@ -30,7 +30,8 @@ class Nesting:
     depth : (B,) int64 array
         How many bodies enclose each body.
     intersecting : (K, 2) int64 array
-        Pairs of bodies whose surfaces cross (some sample points inside, some outside).
+        Pairs of bodies (lower number first) whose surfaces cross: their boxes overlap and some
+        sample points of one lie inside the other, but not all of them in a box inside its box.
     """
 
     parent: np.ndarray
@@ -62,7 +63,7 @@ def body_nesting(
     labels: np.ndarray,
     count: int,
     volumes: np.ndarray,
-    samples: int = 3,
+    samples: int = 8,
 ) -> Nesting:
     """Containment of the bodies of a mesh.
 
@@ -76,8 +77,10 @@ def body_nesting(
     volumes : (B,) float array
         Signed volume of each body (its magnitude orders the enclosing bodies).
     samples : int
-        Vertices of each inner body whose winding number about an outer body is taken; all of
-        them inside means inside, some inside means the surfaces cross.
+        Faces of each inner body (spread over its faces) whose centroids' winding numbers about
+        an outer body are taken: all inside (or on the outer surface) means inside, some inside
+        and some outside means the surfaces cross. A centroid on the outer surface itself
+        (coplanar faces, winding number near 1/2) decides nothing.
     """
     from scipy.spatial import cKDTree
 
@@ -89,16 +92,17 @@ def body_nesting(
     low, high, order, starts = body_boxes(vertices, faces, labels, count)
     centre = 0.5 * (low + high)
     radius = 0.5 * np.linalg.norm(high - low, axis=1)
-    # a box inside another has its centre within the other's circumscribed sphere
-    near = cKDTree(centre).query_ball_point(centre, radius * (1 + 1e-9) + 1e-300)
+    # boxes that overlap have centres closer than the sum of their circumscribed radii
+    near = cKDTree(centre).query_ball_point(centre, radius + radius.max() + 1e-300)
     outer = np.repeat(np.arange(count), [len(n) for n in near])
     inner = np.concatenate([np.asarray(n, dtype=np.int64) for n in near])
-    inside_box = (
+    overlap = (
         (outer != inner)
-        & np.all(low[inner] >= low[outer], axis=1)
-        & np.all(high[inner] <= high[outer], axis=1)
+        & np.all(low[inner] <= high[outer], axis=1)
+        & np.all(high[inner] >= low[outer], axis=1)
     )
-    outer, inner = outer[inside_box], inner[inside_box]
+    outer, inner = outer[overlap], inner[overlap]
+    inside_box = np.all(low[inner] >= low[outer], axis=1) & np.all(high[inner] <= high[outer], axis=1)
     if len(outer) == 0:
         return Nesting(parent, depth, none)
     # sample points: vertices spread over each inner body's faces
@@ -107,21 +111,27 @@ def body_nesting(
     containers: list[np.ndarray] = []
     crossing: list[np.ndarray] = []
     by_outer = np.argsort(outer, kind="stable")
-    outer, inner = outer[by_outer], inner[by_outer]
+    outer, inner, inside_box = outer[by_outer], inner[by_outer], inside_box[by_outer]
     cuts = np.flatnonzero(np.diff(outer)) + 1
-    for o_group, i_group in zip(np.split(outer, cuts), np.split(inner, cuts)):
+    for o_group, i_group, boxed in zip(np.split(outer, cuts), np.split(inner, cuts), np.split(inside_box, cuts)):
         o = int(o_group[0])
         triangles = vertices[faces[order[starts[o] : starts[o + 1]]]]
         face_index = starts[i_group][:, None] + np.round(picks[None, :] * (sizes[i_group][:, None] - 1)).astype(np.int64)
-        points = vertices[faces[order[face_index.ravel()], 0]]
+        points = vertices[faces[order[face_index.ravel()]]].mean(axis=1)  # face centroids
         w = np.abs(winding_numbers(points, triangles)).reshape(len(i_group), samples)
-        inside = w > 0.5
-        all_in = inside.all(axis=1)
+        # a point on the other surface (coplanar faces) has w near 1/2: it decides nothing
+        inside, outside = w > 0.75, w < 0.25
+        all_in = inside.any(axis=1) & ~outside.any(axis=1) & boxed
         some_in = inside.any(axis=1) & ~all_in
         containers.append(np.stack([i_group[all_in], np.full(all_in.sum(), o)], axis=1))
         crossing.append(np.stack([i_group[some_in], np.full(some_in.sum(), o)], axis=1))
     pairs = np.concatenate(containers)
-    intersecting = np.concatenate(crossing)
+    intersecting = np.unique(np.sort(np.concatenate(crossing), axis=1), axis=0)
+    # a body nested in another is not also "crossing" it (a sample on a shared plane may say so)
+    if len(pairs) and len(intersecting):
+        nested = set(map(tuple, np.sort(pairs, axis=1).tolist()))
+        intersecting = np.array([p for p in intersecting.tolist() if tuple(p) not in nested],
+                                dtype=np.int64).reshape(-1, 2)
     if len(pairs):
         depth = np.bincount(pairs[:, 0], minlength=count).astype(np.int64)
         # the innermost container: the smallest enclosed volume

@@ -21,52 +21,141 @@ from .mesh import cancel_directed_edges, directed_edges
 #: default weld tolerance, relative to the bounding-box diagonal of the part
 WELD_TOLERANCE = 1e-10
 
-# random vertex weights below 2**20: a vertex's signed sum of neighbour weights is an integer far
+# random vertex weights below 2**26: a vertex's signed sum of neighbour weights is an integer far
 # below 2**53, so float64 bincount sums it exactly
-_WEIGHT_BITS = 20
+_WEIGHT_BITS = 26
 
 
 def unbalanced_vertices(faces: np.ndarray, n_vertices: int, seed: int = 0) -> np.ndarray:
-    """Mask (V,) of the vertices that some unbalanced directed edge touches (a superset, w.h.p. exact).
+    """Mask (V,) of the vertices that some unbalanced directed edge touches (w.h.p. exactly those).
 
     With a random integer weight r per vertex, vertex u sums +r_v over its edges u→v and −r_w over
-    its edges w→u. Every pair u→v, v→u cancels, so a vertex all of whose edges are balanced sums
-    to exactly 0; one with an unbalanced edge sums to a nonzero integer combination of random
-    weights, zero with probability below 2⁻²⁰ for each of two independent draws. O(F), no sort.
+    its edges w→u; per face (a, b, c) that is r_b − r_c at a, r_c − r_a at b, r_a − r_b at c. Every
+    pair u→v, v→u cancels, so a vertex all of whose edges are balanced sums to exactly 0 (the sums
+    are integers far below 2⁵³: float64 adds them exactly); one with an unbalanced edge sums to a
+    nonzero integer combination of random weights, zero with probability about 2⁻²⁶, and both ends
+    of an unbalanced edge are missed with probability about 2⁻⁵². One gather and one ``bincount``:
+    O(F), no sort. ``not mask.any()`` is the closed-and-consistently-wound test.
     """
-    faces = np.asarray(faces, dtype=np.int64)
-    following = faces[:, [1, 2, 0]].ravel()
-    starts = faces.ravel()
-    flagged = np.zeros(n_vertices, dtype=bool)
-    rng = np.random.default_rng(seed)
-    for _ in range(2):
-        r = rng.integers(1, 1 << _WEIGHT_BITS, n_vertices).astype(np.float64)
-        sums = np.bincount(starts, weights=r[following], minlength=n_vertices)
-        sums -= np.bincount(following, weights=r[starts], minlength=n_vertices)
-        flagged |= sums != 0
-    return flagged
+    faces = np.asarray(faces)
+    r = np.random.default_rng(seed).integers(1, 1 << _WEIGHT_BITS, n_vertices).astype(np.float64)
+    corner = r[faces]  # (F, 3)
+    around = np.empty_like(corner)
+    np.subtract(corner[:, 1], corner[:, 2], out=around[:, 0])
+    np.subtract(corner[:, 2], corner[:, 0], out=around[:, 1])
+    np.subtract(corner[:, 0], corner[:, 1], out=around[:, 2])
+    del corner
+    return np.bincount(faces.ravel(), weights=around.ravel(), minlength=n_vertices) != 0
 
 
 def unbalanced_edges(faces: np.ndarray, n_vertices: int, flagged: np.ndarray | None = None) -> np.ndarray:
     """The directed edges (E, 2) of ``faces`` left when each u→v cancels one v→u.
 
     Exact, and fast when few edges are unbalanced: only the edges between two vertices of
-    :func:`unbalanced_vertices` (``flagged``, computed if not given) are sorted, since an
-    unbalanced edge has both its ends flagged.
+    :func:`unbalanced_vertices` (``flagged``, computed if not given; any superset will do) are
+    sorted, since an unbalanced edge has both its ends flagged.
     """
     if flagged is None:
         flagged = unbalanced_vertices(faces, n_vertices)
-    edges = directed_edges(faces)
-    edges = edges[flagged[edges[:, 0]] & flagged[edges[:, 1]]]
-    return cancel_directed_edges(edges, n_vertices)
+    faces = np.asarray(faces, dtype=np.int64)
+    edges = directed_edges(faces[flagged[faces].sum(axis=1) >= 2])
+    return cancel_directed_edges(edges[flagged[edges[:, 0]] & flagged[edges[:, 1]]], n_vertices)
+
+
+#: above this many points :func:`close_groups` uses a k-d tree instead of its cell lookups
+_CELL_POINTS = 200_000
+
+# the 62 cell offsets in [-2, 2]³ that come after (0, 0, 0) lexicographically
+_OFFSETS = np.array(
+    [(i, j, k) for i in range(-2, 3) for j in range(-2, 3) for k in range(-2, 3) if (i, j, k) > (0, 0, 0)],
+    dtype=np.int64,
+)
+
+
+def _cell_hash(cells: np.ndarray) -> np.ndarray:
+    """A 64-bit hash (C,) of integer cell triples (C, 3) (wrapping multiply-xor)."""
+    h = cells[:, 0].astype(np.uint64) * np.uint64(0x9E3779B97F4A7C15)
+    h ^= cells[:, 1].astype(np.uint64) * np.uint64(0xC2B2AE3D27D4EB4F)
+    h ^= h >> np.uint64(29)
+    h ^= cells[:, 2].astype(np.uint64) * np.uint64(0x165667B19E3779F9)
+    h *= np.uint64(0xBF58476D1CE4E5B9)
+    h ^= h >> np.uint64(32)
+    return h
+
+
+def close_groups(points: np.ndarray, tolerance: float) -> np.ndarray:
+    """Group (P,) of each point when every two points at most ``tolerance`` apart are joined.
+
+    The connected components of the graph "at most ``tolerance`` apart" (Euclidean, so the groups
+    do not depend on where the points sit), without listing all pairs of a dense cluster:
+
+    1. points sharing a cubic cell of side ``tolerance / 2`` (diagonal 0.87 ``tolerance``) are
+       all within ``tolerance`` of each other, so each cell is joined at once;
+    2. two cells can hold a close pair only if their indices differ by at most 2 on every axis:
+       each occupied cell looks up its 62 forward neighbours (hashed cell indices, sorted, found
+       by ``searchsorted``), and the members of occupied neighbours are compared exactly.
+
+    Beyond :data:`_CELL_POINTS` points a k-d tree lists the pairs instead.
+
+    Parameters
+    ----------
+    points : (P, 3) float array, length
+    tolerance : float, length, > 0
+
+    Returns
+    -------
+    (P,) int64 array: equal numbers for joined points, ``0 .. groups - 1``.
+    """
+    points = np.asarray(points, dtype=np.float64)
+    n = len(points)
+    if n < 2:
+        return np.zeros(n, dtype=np.int64)
+    if n > _CELL_POINTS:
+        from scipy.spatial import cKDTree
+
+        pairs = cKDTree(points).query_pairs(tolerance, output_type="ndarray")
+        graph = sparse.coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
+        return csgraph.connected_components(graph, directed=False)[1].astype(np.int64)
+    cell_index = np.floor((points - points.min(axis=0)) / (0.5 * tolerance)).astype(np.int64)
+    cells, cell_of = np.unique(cell_index, axis=0, return_inverse=True)
+    cell_of = cell_of.ravel()
+    n_cells = len(cells)
+    hashes = _cell_hash(cells)
+    by_hash = np.argsort(hashes)
+    sorted_hashes = hashes[by_hash]
+    a_list, b_list = [], []
+    for offset in _OFFSETS:
+        wanted = cells + offset
+        at = np.minimum(np.searchsorted(sorted_hashes, _cell_hash(wanted)), n_cells - 1)
+        b = by_hash[at]
+        hit = np.all(cells[b] == wanted, axis=1)
+        a_list.append(np.flatnonzero(hit))
+        b_list.append(b[hit])
+    a, b = np.concatenate(a_list), np.concatenate(b_list)
+    # members of each neighbouring cell pair, compared exactly
+    members = np.argsort(cell_of, kind="stable")
+    starts = np.searchsorted(cell_of[members], np.arange(n_cells + 1))
+    sizes = np.diff(starts)
+    count = sizes[a] * sizes[b]
+    pair_of = np.repeat(np.arange(len(a)), count)
+    rank = np.arange(int(count.sum())) - np.repeat(np.cumsum(count) - count, count)
+    i = members[starts[a[pair_of]] + rank // sizes[b[pair_of]]]
+    j = members[starts[b[pair_of]] + rank % sizes[b[pair_of]]]
+    gap = points[i] - points[j]
+    close = np.einsum("ij,ij->i", gap, gap) <= tolerance * tolerance
+    joined = np.unique(pair_of[close])
+    graph = sparse.coo_matrix(
+        (np.ones(len(joined)), (a[joined], b[joined])), shape=(n_cells, n_cells)
+    )
+    return csgraph.connected_components(graph, directed=False)[1][cell_of].astype(np.int64)
 
 
 def merge_within(vertices: np.ndarray, candidates: np.ndarray, tolerance: float) -> np.ndarray | None:
     """Vertex map (V,) that merges the ``candidates`` lying within ``tolerance`` of each other.
 
-    Pairs closer than ``tolerance`` (Euclidean, a k-d tree: no hashing cells to straddle) are
-    joined, and each connected group maps to its lowest-numbered vertex, so the result does not
-    depend on where the part sits. ``None`` when nothing merges.
+    Pairs at most ``tolerance`` apart (Euclidean: no hashing cells to straddle,
+    :func:`close_groups`) are joined, and each connected group maps to its lowest-numbered vertex,
+    so the result does not depend on where the part sits. ``None`` when nothing merges.
 
     Parameters
     ----------
@@ -76,17 +165,12 @@ def merge_within(vertices: np.ndarray, candidates: np.ndarray, tolerance: float)
         closes nothing by merging).
     tolerance : float, length
     """
-    from scipy.spatial import cKDTree
-
     candidates = np.unique(np.asarray(candidates, dtype=np.int64))
     if len(candidates) < 2 or not tolerance > 0:
         return None
-    pairs = cKDTree(vertices[candidates]).query_pairs(tolerance, output_type="ndarray")
-    if len(pairs) == 0:
+    group = close_groups(vertices[candidates], tolerance)
+    if group.max() == len(candidates) - 1:
         return None
-    n = len(candidates)
-    graph = sparse.coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
-    _, group = csgraph.connected_components(graph, directed=False)
     lowest = np.full(group.max() + 1, np.iinfo(np.int64).max)
     np.minimum.at(lowest, group, candidates)
     mapping = np.arange(len(vertices), dtype=np.int64)
@@ -102,13 +186,20 @@ def undirected_keys(faces: np.ndarray, n_vertices: int) -> tuple[np.ndarray, np.
 
 
 def non_manifold_edges(faces: np.ndarray, n_vertices: int) -> int:
-    """Number of distinct edges shared by more than two faces (or twice in the same direction).
+    """Number of distinct edges run low→high by more than one face.
 
-    Counts repeated directed edges u→v with u < v: in a balanced surface each edge shared by
-    exactly two faces appears once that way.
+    In a balanced surface an edge shared by exactly two faces is run once each way, so this
+    counts the edges shared by more than two faces (two solids touching along an edge, a
+    duplicated face). One sort of the 3F/2 low→high edges.
     """
-    keys, forward = undirected_keys(faces, n_vertices)
-    keys = np.sort(keys[forward])
+    faces = np.asarray(faces, dtype=np.int64)
+    keys = []
+    for a, b in ((0, 1), (1, 2), (2, 0)):
+        start, end = faces[:, a], faces[:, b]
+        forward = start < end
+        keys.append(start[forward] * np.int64(n_vertices) + end[forward])
+    keys = np.concatenate(keys)
+    keys.sort()
     repeated = keys[1:] == keys[:-1]
     if not repeated.any():
         return 0
@@ -211,49 +302,44 @@ class Openings:
         Boundary (unpaired) directed edges.
     loops : int
         Connected chains of boundary edges (holes or cracks).
-    widest_gap : float, length
-        The widest opening: for each loop, how far its vertices lie from the nearest vertex of
-        another loop (the width of a crack) but at most the loop's own extent (a hole's size);
-        the largest of these.
+    widest : float, length
+        The largest extent (bounding-box diagonal) of a loop: a hole's size, a slit's length.
+    nearest_rims : float, length
+        The smallest distance between vertices of two different loops (the width of a crack
+        between two pieces); ``inf`` for a single loop.
     """
 
     edges: int
     loops: int
-    widest_gap: float
+    widest: float
+    nearest_rims: float
 
 
 def openings(vertices: np.ndarray, edges: np.ndarray) -> Openings:
-    """Describe the boundary ``edges`` (E, 2) of an open surface: count, loops, widest gap."""
+    """Describe the boundary ``edges`` (E, 2) of an open surface: count, loops, sizes."""
     from scipy.spatial import cKDTree
 
     edges = np.asarray(edges, dtype=np.int64).reshape(-1, 2)
     if len(edges) == 0:
-        return Openings(0, 0, 0.0)
+        return Openings(0, 0, 0.0, float("inf"))
     ends, local = np.unique(edges, return_inverse=True)
     local = local.reshape(-1, 2)
     n = len(ends)
     graph = sparse.coo_matrix((np.ones(len(local)), (local[:, 0], local[:, 1])), shape=(n, n))
     n_loops, loop = csgraph.connected_components(graph, directed=False)
     points = vertices[ends]
-    extent = np.zeros(n_loops)
     low = np.full((n_loops, 3), np.inf)
     high = np.full((n_loops, 3), -np.inf)
     np.minimum.at(low, loop, points)
     np.maximum.at(high, loop, points)
-    extent = np.linalg.norm(high - low, axis=1)
+    widest = float(np.linalg.norm(high - low, axis=1).max())
     if n_loops == 1:
-        return Openings(len(edges), 1, float(extent[0]))
-    # nearest vertex of another loop: query a few neighbours, widen where all share the loop
-    tree = cKDTree(points)
-    across = np.full(n, np.inf)
-    k = min(n, 16)
-    distance, index = tree.query(points, k=k)
+        return Openings(len(edges), 1, widest, float("inf"))
+    # the nearest vertex of another loop: a few neighbours, all points where none is found
+    distance, index = cKDTree(points).query(points, k=min(n, 16))
     other = loop[index] != loop[:, None]
-    has = other.any(axis=1)
-    across[has] = np.where(other, distance, np.inf)[has].min(axis=1)
-    for i in np.flatnonzero(~has):  # rare: a loop with more than k vertices clustered here
-        mask = loop != loop[i]
-        across[i] = np.sqrt(((points[mask] - points[i]) ** 2).sum(axis=1)).min()
-    width = np.zeros(n_loops)
-    np.maximum.at(width, loop, across)
-    return Openings(len(edges), int(n_loops), float(np.minimum(width, extent).max()))
+    nearest = float(np.where(other, distance, np.inf).min())
+    if not np.isfinite(nearest):
+        nearest = min(float(np.sqrt(((points[loop != k][:, None] - points[loop == k][None]) ** 2).sum(-1)).min())
+                      for k in range(n_loops))
+    return Openings(len(edges), int(n_loops), widest, nearest)
