@@ -15,9 +15,7 @@ Every refusal is a :class:`~meshtumble.errors.MeshtumbleError` with one line ``<
 from __future__ import annotations
 
 import dataclasses
-import mmap
 import os
-import re
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -30,10 +28,10 @@ from scipy.sparse import csgraph
 from .core import mesh, topology
 from .core import nesting as nest
 from .core.topology import WELD_TOLERANCE
-from .core.solids import T_HANDLE_BAR_LENGTH, T_HANDLE_DIAMETER, T_HANDLE_STEM_LENGTH
 from .core.triangles import SurfaceIntegrals, face_integrals
 from .errors import MeshtumbleError
 from .outputs import atomic_output
+from .readers import STL_RECORD, read_mesh
 from .units import LENGTH_M, length_scale, length_unit
 
 #: segments around each cylinder of the built-in T-handle: every central moment of inertia is
@@ -48,14 +46,6 @@ SOUP_INTEGRALS_STAND = 1e-12
 #: length unit of a mesh file that declares none, when none is given
 DEFAULT_UNITS = "mm"
 
-#: file extensions read through trimesh (STL is read here directly)
-TRIMESH_FORMATS = (".obj", ".ply", ".off", ".glb", ".gltf", ".3mf")
-
-#: the 50-byte record of a binary STL triangle
-STL_RECORD = np.dtype(
-    [("normal", "<f4", (3,)), ("corners", "<f4", (3, 3)), ("attribute", "<u2")]
-)
-_STL_HEADER_BYTES = 84
 
 
 @dataclass(frozen=True, eq=False)
@@ -124,51 +114,17 @@ class Part:
 
 
 # ------------------------------------------------------------------------------------------
-# the built-in T-handle
+# the built-in shapes live in meshtumble.shapes (the registry SHAPES); imported lazily, since
+# their builders make their parts with _checked_part
 
 
-def build_t_handle(
-    diameter: float = T_HANDLE_DIAMETER,
-    stem_length: float = T_HANDLE_STEM_LENGTH,
-    bar_length: float = T_HANDLE_BAR_LENGTH,
-    segments: int = DEFAULT_SEGMENTS,
-    units: str = "mm",
-) -> Part:
-    """The T-handle of the article (physics.md §1): the union of two solid cylinders.
+def __getattr__(name: str):
+    """``build_t_handle``, re-exported lazily from :mod:`meshtumble.shapes` (no import cycle)."""
+    if name == "build_t_handle":
+        from .shapes import build_t_handle
 
-    Parameters
-    ----------
-    diameter : float, m
-        Of both cylinders.
-    stem_length : float, m
-        The stem runs along +x from the origin, x ∈ [0, stem_length].
-    bar_length : float, m
-        The crossbar runs along z, symmetric about the origin.
-    segments : int
-        Sides of each cylinder's polygon (inscribed in the circle).
-    units : str
-        The unit reports and :func:`write_stl` use (default mm, the article's); the geometry
-        itself is in metres whatever it is.
-    """
-    import manifold3d
-
-    if not (diameter > 0 and stem_length > 0 and bar_length > 0):
-        raise MeshtumbleError("t-handle: diameter and lengths must be positive")
-    if segments < 3:
-        raise MeshtumbleError(f"t-handle: needs at least 3 segments, got {segments}")
-    radius = diameter / 2
-    stem = manifold3d.Manifold.cylinder(stem_length, radius, radius, segments).rotate([0, 90, 0])
-    bar = manifold3d.Manifold.cylinder(bar_length, radius, radius, segments, center=True)
-    solid = stem + bar
-    result = solid.to_mesh64()
-    vertices = np.asarray(result.vert_properties, dtype=np.float64)[:, :3]
-    faces = np.asarray(result.tri_verts, dtype=np.int64)
-    return _checked_part(vertices, faces, name="t-handle", source="built-in", units=length_unit(units),
-                         segments=int(segments))
-
-
-#: built-in shape name -> builder taking ``segments=`` and ``units=``
-BUILTIN_SHAPES = {"t-handle": build_t_handle}
+        return build_t_handle
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 # ------------------------------------------------------------------------------------------
@@ -217,19 +173,21 @@ def load_part(
     if units is not None:
         length_unit(units)
     text = os.fspath(spec)
-    builder = BUILTIN_SHAPES.get(text.strip().lower())
-    if builder is not None:
-        return builder(segments=DEFAULT_SEGMENTS if segments is None else segments,
-                       units=DEFAULT_UNITS if units is None else units)
+    from .shapes import SHAPES  # lazily: the shapes package builds its parts with _checked_part
+
+    shape = SHAPES.get(text.strip().lower())
+    if shape is not None:
+        return shape.builder(segments=DEFAULT_SEGMENTS if segments is None else segments,
+                             units=DEFAULT_UNITS if units is None else units)
 
     path = Path(text)
     if not path.exists():
-        known = ", ".join(BUILTIN_SHAPES)
+        known = ", ".join(SHAPES)
         reason = "a broken symbolic link" if path.is_symlink() else "no such file"
         raise MeshtumbleError(f"{text}: {reason} (and not a built-in shape: {known})")
     if path.is_dir():
         raise MeshtumbleError(f"{text}: is a directory, not a mesh file")
-    data = _read_mesh(path)
+    data = read_mesh(path)
     soup = data.triangles
     if len(soup) == 0:
         raise MeshtumbleError(f"{text}: contains no triangles")
@@ -263,126 +221,6 @@ def load_part(
             units_source=units_source, notes=tuple(notes), allow_open=allow_open,
             face_pass=face_pass.result, weld=welded, bounds=bounds, weld_tol=weld_tol, union=union,
         )
-
-
-@dataclass(frozen=True)
-class _MeshData:  # stand-in for readers.MeshData until the reader registry lands
-    triangles: np.ndarray
-    unit: str | None = None
-    warnings: tuple[str, ...] = ()
-
-
-def _read_mesh(path: Path):
-    """The file's triangles (in its own unit), the unit it declares, and the reader's warnings."""
-    suffix = path.suffix.lower()
-    if suffix == ".stl":
-        return _MeshData(read_stl(path))
-    if suffix in TRIMESH_FORMATS:
-        soup = _read_with_trimesh(path)
-        soup += 0.0  # -0.0 -> +0.0, as read_stl: equal points get equal bits
-        return _MeshData(soup, "m" if suffix in (".glb", ".gltf") else None)
-    known = ", ".join([".stl", *TRIMESH_FORMATS])
-    raise MeshtumbleError(f"{path}: unknown mesh format {suffix or '(no extension)'!r} "
-                          f"(known: {known})")
-
-
-def read_stl(path: str | os.PathLike) -> np.ndarray:
-    """Triangle corners (n, 3, 3) of a binary or ASCII STL, float32, in the file's unit.
-
-    C-contiguous, with ``-0.0`` turned into ``0.0`` (so equal points have equal bits: the weld
-    needs no pass of its own). Binary is recognised by its size: 84 + 50·n bytes for the n in its header (a binary file may
-    well begin with ``solid``). Anything else beginning with ``solid`` is read as ASCII.
-    """
-    path = Path(path)
-    size = _file_size(path)
-    try:
-        with open(path, "rb") as stream:
-            head = stream.read(_STL_HEADER_BYTES)
-            if size >= _STL_HEADER_BYTES:
-                count = int(np.frombuffer(head, dtype="<u4", count=1, offset=80)[0])
-                if _STL_HEADER_BYTES + STL_RECORD.itemsize * count == size:
-                    return _binary_stl_corners(path, stream, count)
-            if head.lstrip()[:5].lower() == b"solid":
-                stream.seek(0)
-                return _parse_ascii_stl(path, stream.read())
-    except OSError as exc:
-        raise MeshtumbleError(f"{path}: cannot read: {exc.strerror or exc}") from None
-    if size < _STL_HEADER_BYTES:
-        raise MeshtumbleError(f"{path}: too short for an STL ({size} bytes)")
-    expected = _STL_HEADER_BYTES + STL_RECORD.itemsize * count
-    raise MeshtumbleError(
-        f"{path}: not a valid STL: binary header announces {count} triangles "
-        f"({expected} bytes) but the file has {size} bytes (truncated or garbage)"
-    )
-
-
-def _binary_stl_corners(path: Path, stream, count: int) -> np.ndarray:
-    """The corners of ``count`` binary records, copied straight out of a read-only mapping.
-
-    Mapping the file instead of reading it into a 50-byte-record buffer saves that buffer (and
-    the page faults of filling it: in a fresh process the copy out of the page cache costs less
-    than a third of ``np.fromfile``).
-    """
-    mapping = mmap.mmap(stream.fileno(), 0, access=mmap.ACCESS_READ)
-    try:
-        try:
-            records = np.frombuffer(mapping, dtype=STL_RECORD, count=count, offset=_STL_HEADER_BYTES)
-        except ValueError:  # the file shrank since its size was taken
-            raise MeshtumbleError(f"{path}: truncated while reading") from None
-        corners = np.add(records["corners"], np.float32(0.0))  # a copy; -0.0 -> 0.0
-        del records
-    finally:
-        mapping.close()
-    return corners
-
-
-def _file_size(path: Path) -> int:
-    try:
-        return path.stat().st_size
-    except OSError as exc:
-        raise MeshtumbleError(f"{path}: cannot read: {exc.strerror or exc}") from None
-
-
-_ASCII_VERTEX = re.compile(rb"vertex\s+(\S+)\s+(\S+)\s+(\S+)")
-
-
-def _parse_ascii_stl(path: Path, data: bytes) -> np.ndarray:
-    """Corners (n, 3, 3) float32 of ASCII STL text (``vertex x y z`` lines, 3 per facet)."""
-    if b"\0" in data:
-        raise MeshtumbleError(f"{path}: not a valid STL: begins with 'solid' but is not text")
-    numbers = _ASCII_VERTEX.findall(data)
-    facets = len(re.findall(rb"\bendloop\b", data))
-    if len(numbers) != 3 * facets:
-        raise MeshtumbleError(
-            f"{path}: malformed ASCII STL: {len(numbers)} vertices in {facets} facets"
-        )
-    try:
-        corners = np.array(numbers, dtype=np.bytes_).astype(np.float64)
-    except ValueError:
-        raise MeshtumbleError(f"{path}: malformed ASCII STL: a vertex coordinate is not a number") from None
-    if corners.size and np.abs(corners).max(initial=0.0) > np.finfo(np.float32).max:
-        raise MeshtumbleError(f"{path}: coordinates contain NaN or infinity")
-    corners = corners.astype(np.float32).reshape(-1, 3, 3)
-    corners += np.float32(0.0)  # -0.0 -> 0.0
-    return corners
-
-
-def _read_with_trimesh(path: Path) -> np.ndarray:
-    """Triangle corners (n, 3, 3) float64 of any format trimesh reads; scenes are flattened."""
-    import trimesh
-
-    try:
-        loaded = trimesh.load(str(path), process=False)
-    except Exception as exc:  # a third-party parser: any failure means "cannot read this file"
-        reason = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
-        raise MeshtumbleError(f"{path}: cannot read as {path.suffix.lower()}: {reason}") from None
-    if isinstance(loaded, trimesh.Scene):
-        meshes = [g for g in loaded.dump() if isinstance(g, trimesh.Trimesh)]
-    else:
-        meshes = [loaded] if isinstance(loaded, trimesh.Trimesh) else []
-    if not meshes:
-        raise MeshtumbleError(f"{path}: contains no triangle mesh")
-    return np.concatenate([np.asarray(m.triangles, dtype=np.float64) for m in meshes])
 
 
 # ------------------------------------------------------------------------------------------
