@@ -25,9 +25,12 @@ value agrees when meshtumble's differs from it by at most half a unit in its las
 
 from __future__ import annotations
 
+import os
 import tomllib
 from dataclasses import dataclass
 from decimal import Decimal, InvalidOperation
+from importlib.resources import as_file
+from importlib.resources.abc import Traversable
 from pathlib import Path
 
 
@@ -88,8 +91,12 @@ def _unit(table: dict, key: str, choices: dict, default: str, path: Path) -> str
     return unit
 
 
-def load_reference(path: str | Path) -> dict:
-    """Parse the TOML file; refusals name the file."""
+def load_reference(path: str | os.PathLike | Traversable) -> dict:
+    """Parse the TOML file (a path, or package data as an :mod:`importlib.resources` Traversable);
+    refusals name the file."""
+    if not isinstance(path, (str, os.PathLike)):  # package data, e.g. SHAPES["t-handle"].reference
+        with as_file(path) as real:
+            return load_reference(real)
     path = Path(path)
     try:
         with open(path, "rb") as f:
@@ -104,10 +111,13 @@ def load_reference(path: str | Path) -> dict:
         raise MeshtumbleError(f"{path}: not valid TOML ({str(exc).splitlines()[0]})") from None
 
 
-def compare(analysis: Analysis, path: str | Path) -> list[Comparison]:
-    """Compare ``analysis`` with the iProperties values in the TOML file at ``path``."""
-    path = Path(path)
+def compare(analysis: Analysis, path: str | os.PathLike | Traversable) -> list[Comparison]:
+    """Compare ``analysis`` with the iProperties values in the TOML file at ``path``.
+
+    ``path`` may be package data, e.g. ``meshtumble.shapes.SHAPES["t-handle"].reference``.
+    """
     data = load_reference(path)
+    path = Path(path) if isinstance(path, (str, os.PathLike)) else path
     for key in ("units", "general", "center_of_gravity_inertia", "global_inertia", "principal"):
         if not isinstance(data.get(key, {}), dict):
             raise MeshtumbleError(f"{path}: {key} must be a table ([{key}])")

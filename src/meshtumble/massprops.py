@@ -14,12 +14,13 @@ from .core.inertia import (
     principal_frame,
     rotation_to_principal_deg,
 )
-from .core.solids import ExactSolid, t_handle_exact
+from .core.solids import ExactSolid
 from .core.triangles import MassProperties, properties_from_integrals
 from .errors import MeshtumbleError
 from .geometry import Part
 from .materials import Material
 from .options import SYMMETRY_RTOL, check_symmetry_tol
+from .shapes import exact_solid
 
 
 @dataclass(frozen=True)
@@ -33,7 +34,8 @@ class Analysis:
     properties : MassProperties
         SI, part coordinates, products in the tensor convention.
     exact : ExactSolid or None
-        The untessellated solid, for built-in shapes (to report the tessellation error).
+        The untessellated solid of a built-in shape, of the dimensions the part was built with
+        (:func:`meshtumble.shapes.exact_solid`), to report the tessellation error; else None.
     symmetry : {"asymmetric", "axisymmetric", "spherical"}
         Whether two or three principal moments are equal within ``symmetry_tolerance``
         (:func:`~meshtumble.core.inertia.classify_symmetry`). The principal axes in the plane of
@@ -133,8 +135,8 @@ def analyze(part: Part, material: Material, symmetry_tol: float | None = None) -
             properties, principal_moments=moments, principal_axes=axes, inventor_moments=inventor_moments,
             rotation_to_principal_deg=rotation_to_principal_deg(inventor_axes),
         )
-    # load_part builds the T-handle with the article's dimensions, the defaults of both functions
-    exact = t_handle_exact() if part.source == "built-in" and part.name == "t-handle" else None
+    # a built-in shape's own dimensions (BuiltinPart.parameters) give its exact solid
+    exact = exact_solid(part)
     return Analysis(part=part, material=material, properties=properties, exact=exact,
                     symmetry=symmetry, symmetry_tolerance=tolerance)
 

@@ -32,3 +32,10 @@ def test_shape_in_inches_reads_back_the_same_part(capsys, tmp_path):
     inches = load_part(out, units="in")
     reference = load_part("t-handle", segments=64)
     np.testing.assert_allclose(np.ptp(inches.vertices, axis=0), np.ptp(reference.vertices, axis=0), rtol=1e-6)
+
+
+def test_unknown_shape_is_refused_in_one_line(capsys, tmp_path):
+    assert main(["shape", "sphere", "--out", str(tmp_path / "s.stl")]) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and err.strip() == "meshtumble: error: unknown shape 'sphere' (built-in: t-handle)"
+    assert not (tmp_path / "s.stl").exists()

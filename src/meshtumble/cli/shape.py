@@ -10,7 +10,8 @@ HELP = "write a built-in shape (t-handle) as a binary STL file"
 
 
 def add_args(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("name", choices=["t-handle"], help="built-in shape: t-handle")
+    # no choices=: the registry (meshtumble.shapes) imports numpy and trimesh, too heavy for --help
+    parser.add_argument("name", help="built-in shape (meshtumble.shapes.SHAPES): t-handle")
     parser.add_argument("--out", required=True, help="STL file to write (never overwritten)")
     parser.add_argument("--segments", type=int, default=None, help="segments around each cylinder")
     parser.add_argument("--units", choices=list(LENGTH_M), default="mm",
@@ -18,8 +19,12 @@ def add_args(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from ..errors import MeshtumbleError
     from ..geometry import load_part, write_stl
+    from ..shapes import SHAPES
 
+    if args.name.strip().lower() not in SHAPES:
+        raise MeshtumbleError(f"unknown shape {args.name!r} (built-in: {', '.join(SHAPES)})")
     part = load_part(args.name, units=args.units, segments=args.segments)
     path = write_stl(args.out, part)
     print(f"wrote {path}: {len(part.faces)} triangles, lengths in {args.units}")

@@ -11,7 +11,6 @@ import argparse
 import json
 import shlex
 import sys
-from pathlib import Path
 
 from ..options import DEFAULTS
 from .common import add_part_args, add_report_args
@@ -20,7 +19,6 @@ from .simulate import RUN_OPTION_ARGS, add_run_args, given_run_options
 HELP = "the article's study: mass properties, then min / max / intermediate-axis runs, recorded"
 
 STUDY_AXES = ("min", "max", "intermediate")
-T_HANDLE_IPROPERTIES = Path(__file__).resolve().parents[3] / "shapes" / "t_handle.iproperties.toml"
 
 
 def add_args(parser: argparse.ArgumentParser) -> None:
@@ -30,7 +28,8 @@ def add_args(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--perturb", type=float,
                         help=f"rate about the other two axes, rad/s (default {DEFAULTS['perturb']:g})")
     parser.add_argument("--compare", metavar="FILE", default=None,
-                        help="Inventor iProperties TOML (default for the built-in T-handle: shapes/t_handle.iproperties.toml)")
+                        help="Inventor iProperties TOML (default for a built-in shape of its default "
+                             "dimensions: its values shipped with meshtumble, e.g. the article's T-handle)")
     add_run_args(parser)
 
 
@@ -48,13 +47,16 @@ def run(args: argparse.Namespace) -> int:
     options = {axis: RunOptions(axis=axis, **given).check() for axis in STUDY_AXES}
     out = check_writable_dir(args.out)
     analysis = load_analysis(args)
-    builtin_t_handle = analysis.part.name == "t-handle" and analysis.part.source == "built-in"
-    reference = args.compare or (T_HANDLE_IPROPERTIES if builtin_t_handle else None)
-    if reference == T_HANDLE_IPROPERTIES and not T_HANDLE_IPROPERTIES.exists():
-        # installed without the source tree: say so rather than skip the comparison silently
-        print(f"meshtumble: note: {T_HANDLE_IPROPERTIES} not found; no comparison with Inventor", file=sys.stderr)
-        reference = None
-    comparisons = compare(analysis, reference) if reference else None
+    reference = args.compare
+    if reference is None:  # a built-in shape's own Inventor values (package data), if it has them
+        from ..shapes import reference_for
+
+        reference = reference_for(analysis.part)
+        if reference is not None and not reference.is_file():
+            # a broken installation: say so rather than skip the comparison silently
+            print(f"meshtumble: note: {reference} not found; no comparison with Inventor", file=sys.stderr)
+            reference = None
+    comparisons = compare(analysis, reference) if reference is not None else None
 
     runs = {}
     for axis, opts in options.items():

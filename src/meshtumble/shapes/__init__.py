@@ -1,0 +1,104 @@
+"""Built-in shapes: the registry :data:`SHAPES`, name → :class:`Shape`.
+
+Each entry has a builder, its parameters (defaults and units), the exact solid of the same
+dimensions (so a built-in part's tessellation error is measured against its own closed form) and
+an Inventor reference TOML for the default dimensions, or None. ``load_part(name)`` builds a
+registered shape; :func:`register_shape` adds one::
+
+    from meshtumble.shapes import Parameter, Shape, make_part, register_shape
+
+    def build_plate(side=0.1, thickness=0.01, segments=None, units="mm"):
+        ...  # vertices (m) and counter-clockwise faces of the plate
+        return make_part(vertices, faces, shape="plate", units=units,
+                         parameters={"side": side, "thickness": thickness})
+
+    register_shape("plate", Shape(build_plate, {"side": Parameter(0.1, "m"),
+                                                "thickness": Parameter(0.01, "m")}))
+
+The Inventor values of the T-handle ship as package data (``t_handle.iproperties.toml``, read
+through :mod:`importlib.resources`), so they are found wherever meshtumble is installed.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from importlib.resources.abc import Traversable
+from pathlib import Path
+
+from ..core.solids import ExactSolid
+from ..errors import MeshtumbleError
+from ._base import BuiltinPart, Parameter, Shape, as_builtin, make_part
+from .t_handle import T_HANDLE, build_t_handle
+
+__all__ = ["SHAPES", "BuiltinPart", "Parameter", "Shape", "as_builtin", "build_t_handle", "exact_solid",
+           "make_part", "reference_for", "register_shape"]
+
+#: built-in shape name (lower case) → :class:`Shape`
+SHAPES: dict[str, Shape] = {}
+
+
+def _key(name: str) -> str:
+    return name.strip().lower()
+
+
+def register_shape(name: str, shape: Shape, *, replace: bool = False) -> Shape:
+    """Add ``shape`` to :data:`SHAPES` as ``name`` (case-insensitive); return it.
+
+    Raises
+    ------
+    MeshtumbleError
+        If ``name`` is empty or already registered (unless ``replace``), or ``shape`` is not a
+        :class:`Shape` with a callable builder.
+    """
+    key = _key(name)
+    if not key:
+        raise MeshtumbleError("a shape needs a name")
+    if not isinstance(shape, Shape) or not callable(shape.builder):
+        raise MeshtumbleError(f"shape {name!r}: expected a Shape with a callable builder")
+    if key in SHAPES and not replace:
+        raise MeshtumbleError(f"shape {name!r} is already registered (replace=True replaces it)")
+    SHAPES[key] = shape
+    return shape
+
+
+def _built_from(part) -> tuple[Shape, dict[str, float]] | None:
+    """The registered shape a part was built from and its full parameters, or None."""
+    if not isinstance(part, BuiltinPart) or part.source != "built-in":
+        return None
+    shape = SHAPES.get(_key(part.shape))
+    if shape is None:
+        return None
+    return shape, {**shape.defaults(), **part.parameters}
+
+
+def exact_solid(part) -> ExactSolid | None:
+    """The exact solid of the dimensions ``part`` was built with, or None.
+
+    None for a mesh file, a shape without a closed form, or dimensions its formula does not
+    cover (e.g. a T-handle whose radius exceeds its stem).
+    """
+    built = _built_from(part)
+    if built is None or built[0].exact is None:
+        return None
+    shape, parameters = built
+    try:
+        return shape.exact(**parameters)
+    except ValueError:
+        return None
+
+
+def reference_for(part) -> Traversable | Path | None:
+    """The Inventor reference TOML of ``part``'s shape if it was built with the default dimensions."""
+    built = _built_from(part)
+    if built is None or built[0].reference is None:
+        return None
+    shape, parameters = built
+    defaults = shape.defaults()
+    if not all(math.isclose(parameters[k], v, rel_tol=1e-12) for k, v in defaults.items()):
+        return None  # the Inventor values are those of the default dimensions only
+    reference = shape.reference
+    return Path(reference) if isinstance(reference, (str, os.PathLike)) else reference
+
+
+register_shape("t-handle", T_HANDLE)
