@@ -27,7 +27,7 @@ from scipy.sparse import csgraph
 
 from .core import mesh, topology
 from .core import nesting as nest
-from .core.topology import WELD_TOLERANCE
+from .options import WELD_TOLERANCE
 from .core.triangles import SurfaceIntegrals, face_integrals
 from .errors import MeshtumbleError
 from .outputs import atomic_output
@@ -160,7 +160,7 @@ def load_part(
         properties are then meaningless; for inspection only.
     weld_tol : float, optional
         Ends of unpaired edges closer than this fraction of the bounding-box diagonal are merged
-        (default :data:`~meshtumble.core.topology.WELD_TOLERANCE`, 1e-10).
+        (default :data:`~meshtumble.options.WELD_TOLERANCE`, 1e-10).
     union : bool
         Merge overlapping solids with a boolean union (manifold3d) instead of counting their
         common volume twice.

@@ -17,6 +17,12 @@ from .names import AXES, METHODS
 SYMMETRY_RTOL = 1e-6
 
 
+#: ends of unpaired edges closer than this fraction of the part's bounding-box diagonal are welded
+#: (``--weld-tol``): far above the ~1e-16 relative noise of exporters that write 0 as ±1e-16, far
+#: below any real feature or gap
+WELD_TOLERANCE = 1e-10
+
+
 def check_symmetry_tol(value: float | None) -> float:
     """``value`` (default :data:`SYMMETRY_RTOL`) if it is a relative tolerance in [0, 0.1]."""
     if value is None:

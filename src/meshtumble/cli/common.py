@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from ..options import SYMMETRY_RTOL
+from ..options import SYMMETRY_RTOL, WELD_TOLERANCE
 from ..units import LENGTH_M, REPORT_UNITS
 
 
@@ -13,7 +13,7 @@ DEFAULT_PART, DEFAULT_UNITS = "t-handle", "mm"
 
 
 def add_part_args(parser: argparse.ArgumentParser, part_required: bool = True) -> None:
-    """PART, ``--units``, ``--segments``, ``--material``, ``--density``.
+    """PART, ``--units``, ``--segments``, ``--weld-tol``, ``--union``, ``--material``, ``--density``.
 
     Their defaults are ``None`` so that a value given on the command line can be told from
     one left out (``simulate --config`` lets the former override the config);
@@ -25,12 +25,31 @@ def add_part_args(parser: argparse.ArgumentParser, part_required: bool = True) -
              + ("" if part_required else f" (default: {DEFAULT_PART})"),
     )
     parser.add_argument("--units", choices=list(LENGTH_M), default=None,
-                        help=f"length unit of the mesh file (default: {DEFAULT_UNITS})")
+                        help=f"length unit of the mesh file (default: the unit the file declares, "
+                             f"3MF's or glTF's metres, else {DEFAULT_UNITS})")
     parser.add_argument("--segments", type=int, default=None,
                         help="segments around each cylinder of a built-in shape")
+    parser.add_argument("--weld-tol", type=_fraction, default=None, metavar="FRACTION",
+                        help=f"merge the ends of unpaired edges closer than this fraction of the part's "
+                             f"bounding-box diagonal (default {WELD_TOLERANCE:g}; 0 welds only "
+                             f"identical points)")
+    parser.add_argument("--union", action="store_true", default=None,
+                        help="merge overlapping solids with a boolean union (manifold3d) instead of "
+                             "counting their common volume twice")
     parser.add_argument("--material", default=None, help="material name (`meshtumble materials` lists them)")
     parser.add_argument("--density", default=None,
                         help="density with units, e.g. '4.51 g/cm^3', '4510 kg/m^3', '0.163 lb/in^3'")
+
+
+def _fraction(text: str) -> float:
+    """A float in [0, 1) for ``--weld-tol``."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not 0.0 <= value < 1.0:
+        raise argparse.ArgumentTypeError(f"must be a fraction in [0, 1), got {text}")
+    return value
 
 
 def add_report_args(parser: argparse.ArgumentParser) -> None:
@@ -62,5 +81,5 @@ def load_analysis(args: argparse.Namespace):
     material = resolve_material(args.material, args.density)
     # units None lets load_part take a unit the file declares (else its default, mm) and say so
     part = load_part(args.part or DEFAULT_PART, units=args.units, segments=args.segments,
-                     weld_tol=getattr(args, "weld_tol", None), union=getattr(args, "union", False))
+                     weld_tol=getattr(args, "weld_tol", None), union=bool(getattr(args, "union", False)))
     return analyze(part, material, symmetry_tol=symmetry_tol)

@@ -18,9 +18,6 @@ from scipy.sparse import csgraph
 
 from .mesh import cancel_directed_edges, directed_edges
 
-#: default weld tolerance, relative to the bounding-box diagonal of the part
-WELD_TOLERANCE = 1e-10
-
 # random vertex weights below 2**26: a vertex's signed sum of neighbour weights is an integer far
 # below 2**53, so float64 bincount sums it exactly
 _WEIGHT_BITS = 26

@@ -1,0 +1,63 @@
+"""The options of every command that reads a part: --units (and where the unit came from),
+--weld-tol, --union. Reference values: cubes, whose volumes are known in closed form."""
+
+import json
+import struct
+
+import numpy as np
+import pytest
+
+from meshtumble.cli import main
+from meshtumble.readers import STL_RECORD
+
+CUBE_VERTICES = np.array(
+    [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]], float
+)
+CUBE_FACES = np.array(
+    [[0, 2, 1], [0, 3, 2], [4, 5, 6], [4, 6, 7], [0, 1, 5], [0, 5, 4],
+     [2, 3, 7], [2, 7, 6], [1, 2, 6], [1, 6, 5], [3, 0, 4], [3, 4, 7]]
+)
+
+
+def write_stl(path, soup):
+    records = np.zeros(len(soup), dtype=STL_RECORD)
+    records["corners"] = soup
+    path.write_bytes(b"t".ljust(80) + struct.pack("<I", len(soup)) + records.tobytes())
+    return str(path)
+
+
+def analyze_json(capsys, *argv):
+    code = main(["analyze", *argv, "--density", "1000 kg/m^3", "--json"])
+    return code, json.loads(capsys.readouterr().out)
+
+
+def test_union_merges_a_solid_nested_in_a_solid(tmp_path, capsys):
+    outer = (CUBE_VERTICES * 10)[CUBE_FACES]
+    inner = (CUBE_VERTICES * 4 + 3)[CUBE_FACES]
+    path = write_stl(tmp_path / "nested.stl", np.concatenate([outer, inner]))
+    code, counted = analyze_json(capsys, path)
+    assert code == 0 and counted["volume_m3"] == pytest.approx(1064e-9, rel=1e-12)
+    assert any("overlapping solids" in w for w in counted["mesh"]["warnings"])
+    code, united = analyze_json(capsys, path, "--union")
+    assert code == 0 and united["volume_m3"] == pytest.approx(1000e-9, rel=1e-9)
+    assert counted["units"] == "mm" and counted["units_source"] == "default"
+
+
+def test_weld_tol_widens_the_weld(tmp_path, capsys):
+    soup = (CUBE_VERTICES * 10)[CUBE_FACES]
+    soup[0, 0] += [1e-3, 0, 0]  # one corner 1 µm off: 5.8e-5 of the diagonal, a real crack
+    path = write_stl(tmp_path / "cracked.stl", soup.astype(np.float32))
+    assert main(["analyze", path, "--density", "1000 kg/m^3"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "not closed" in err and path in err and "--weld-tol" in err
+    code, result = analyze_json(capsys, path, "--weld-tol", "1e-4")
+    assert code == 0 and any("welded 1 vertices" in w for w in result["mesh"]["warnings"])
+    # the welded corner sits 1 µm off the cube corner: the volume moves by ~1e-3 mm × 50 mm² / 1000 mm³
+    assert result["volume_m3"] == pytest.approx(1000e-9, rel=1e-4)
+
+
+@pytest.mark.parametrize("bad", ["-1", "1", "x", "nan"])
+def test_bad_weld_tol_is_one_line_exit_2(tmp_path, capsys, bad):
+    assert main(["analyze", "t-handle", "--material", "titanium", "--weld-tol", bad]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--weld-tol" in err
