@@ -106,15 +106,14 @@ def study_table(runs: dict) -> str:
         if s["flip_interval_s"]:
             interval = f"{s['flip_interval_s']:.6f} s"
         elif symmetry == "axisymmetric":
-            interval = f"Ω {s['precession_rate_rad_s']:.4g}/s"
+            interval = f"Ω {s['precession_rate_rad_s']:.4g} rad/s"
         else:
             interval = "—"
         lines.append(f"  {axis:<13} {'yes' if s['stable'] else 'no':<7} {s['flips']:>5} {interval:>15} "
                      f"{s['max_rel_energy_error']:>17.2e}  {path}")
     if "axisymmetric" in symmetries:
-        lines.append("  axisymmetric part: free precession of ω about the symmetry axis at Ω rad/s (body frame), "
-                     "no flips; min and intermediate (or intermediate and max) are arbitrary axes of the "
-                     "equal-moment plane")
+        lines.append("  axisymmetric part: free precession of ω about the symmetry axis at Ω (body frame) "
+                     "instead of flips; the two axes of the equal-moment plane are arbitrary")
     elif "spherical" in symmetries:
         lines.append("  spherical part: every axis is principal, ω stays constant in the body frame, no flips")
     return "\n".join(lines)
