@@ -16,7 +16,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .mesh import winding_numbers
 
 
 @dataclass(frozen=True)
@@ -51,9 +50,15 @@ def body_boxes(vertices: np.ndarray, faces: np.ndarray, labels: np.ndarray, coun
     """
     order = np.argsort(labels, kind="stable")
     starts = np.searchsorted(labels[order], np.arange(count + 1))
-    corners = vertices[faces[order]]  # (F, 3, 3)
-    low = np.minimum.reduceat(corners.min(axis=1), starts[:-1], axis=0)
-    high = np.maximum.reduceat(corners.max(axis=1), starts[:-1], axis=0)
+    # per vertex, not per corner: each vertex with the body of a face that uses it
+    body_of_vertex = np.full(len(vertices), -1, dtype=np.int64)
+    body_of_vertex[faces.ravel()] = np.repeat(labels, 3)
+    used = np.flatnonzero(body_of_vertex >= 0)
+    by_body = used[np.argsort(body_of_vertex[used], kind="stable")]
+    first = np.searchsorted(body_of_vertex[by_body], np.arange(count))
+    points = vertices[by_body]
+    low = np.minimum.reduceat(points, first, axis=0)
+    high = np.maximum.reduceat(points, first, axis=0)
     return low, high, order, starts
 
 
@@ -63,7 +68,7 @@ def body_nesting(
     labels: np.ndarray,
     count: int,
     volumes: np.ndarray,
-    samples: int = 8,
+    samples: int = 5,
 ) -> Nesting:
     """Containment of the bodies of a mesh.
 
@@ -103,28 +108,23 @@ def body_nesting(
     )
     outer, inner = outer[overlap], inner[overlap]
     inside_box = np.all(low[inner] >= low[outer], axis=1) & np.all(high[inner] <= high[outer], axis=1)
+    # a pair whose outer box lies inside the inner one is looked at the other way round only
+    around_box = np.all(low[outer] >= low[inner], axis=1) & np.all(high[outer] <= high[inner], axis=1)
+    keep = inside_box | ~around_box
+    outer, inner, inside_box = outer[keep], inner[keep], inside_box[keep]
     if len(outer) == 0:
         return Nesting(parent, depth, none)
-    # sample points: vertices spread over each inner body's faces
-    picks = np.linspace(0, 1, samples)
+    # sample points: centroids of faces spread over each inner body
     sizes = starts[1:] - starts[:-1]
-    containers: list[np.ndarray] = []
-    crossing: list[np.ndarray] = []
-    by_outer = np.argsort(outer, kind="stable")
-    outer, inner, inside_box = outer[by_outer], inner[by_outer], inside_box[by_outer]
-    cuts = np.flatnonzero(np.diff(outer)) + 1
-    for o_group, i_group, boxed in zip(np.split(outer, cuts), np.split(inner, cuts), np.split(inside_box, cuts)):
-        o = int(o_group[0])
-        triangles = vertices[faces[order[starts[o] : starts[o + 1]]]]
-        face_index = starts[i_group][:, None] + np.round(picks[None, :] * (sizes[i_group][:, None] - 1)).astype(np.int64)
-        points = vertices[faces[order[face_index.ravel()]]].mean(axis=1)  # face centroids
-        w = np.abs(winding_numbers(points, triangles)).reshape(len(i_group), samples)
-        # a point on the other surface (coplanar faces) has w near 1/2: it decides nothing
-        inside, outside = w > 0.75, w < 0.25
-        all_in = inside.any(axis=1) & ~outside.any(axis=1) & boxed
-        some_in = inside.any(axis=1) & ~all_in
-        containers.append(np.stack([i_group[all_in], np.full(all_in.sum(), o)], axis=1))
-        crossing.append(np.stack([i_group[some_in], np.full(some_in.sum(), o)], axis=1))
+    picks = np.round(np.linspace(0, 1, samples)[None, :] * (sizes[inner][:, None] - 1)).astype(np.int64)
+    points = vertices[faces[order[starts[inner][:, None] + picks]]].mean(axis=2)  # (K, samples, 3)
+    w = np.abs(_pair_windings(points, outer, vertices, faces, order, starts))
+    # a point on the other surface (coplanar faces) has w near 1/2: it decides nothing
+    inside, outside = w > 0.75, w < 0.25
+    all_in = inside.any(axis=1) & ~outside.any(axis=1) & inside_box
+    some_in = inside.any(axis=1) & ~all_in
+    containers = [np.stack([inner[all_in], outer[all_in]], axis=1)]
+    crossing = [np.stack([inner[some_in], outer[some_in]], axis=1)]
     pairs = np.concatenate(containers)
     intersecting = np.unique(np.sort(np.concatenate(crossing), axis=1), axis=0)
     # a body nested in another is not also "crossing" it (a sample on a shared plane may say so)
@@ -140,6 +140,41 @@ def body_nesting(
         first = np.concatenate([[True], pairs[1:, 0] != pairs[:-1, 0]])
         parent[pairs[first, 0]] = pairs[first, 1]
     return Nesting(parent, depth, intersecting)
+
+
+def _pair_windings(points, outer, vertices, faces, order, starts, chunk: int = 1 << 20) -> np.ndarray:
+    """Winding numbers (K, S) of the sample points (K, S, 3) of pair k about body ``outer[k]``.
+
+    All pairs in one vectorised pass (in chunks of about ``chunk`` point–triangle terms): the
+    signed solid angle of every triangle of the outer body seen from every sample point (Van
+    Oosterom & Strackee 1983), summed per point with ``bincount``.
+    """
+    n_pairs, samples = points.shape[:2]
+    counts = (starts[outer + 1] - starts[outer]) * samples  # terms of each pair
+    total = np.zeros(n_pairs * samples)
+    bounds = np.searchsorted(np.cumsum(counts), np.arange(chunk, int(counts.sum()) + chunk, chunk))
+    first = 0
+    for last in np.unique(np.minimum(bounds + 1, n_pairs)):
+        if last <= first:
+            continue
+        k = np.arange(first, last)
+        n_faces = starts[outer[k] + 1] - starts[outer[k]]
+        pair_of = np.repeat(k, n_faces * samples)
+        rank = np.arange(len(pair_of)) - np.repeat(np.cumsum(n_faces * samples) - n_faces * samples, n_faces * samples)
+        sample = rank // np.repeat(n_faces, n_faces * samples)
+        face = order[starts[outer[pair_of]] + rank % np.repeat(n_faces, n_faces * samples)]
+        r = vertices[faces[face]] - points[pair_of, sample][:, None, :]  # (E, 3, 3)
+        length = np.sqrt(np.einsum("eci,eci->ec", r, r))
+        a, b, c = r[:, 0], r[:, 1], r[:, 2]
+        numerator = np.einsum("ei,ei->e", a, np.cross(b, c))
+        denominator = (length[:, 0] * length[:, 1] * length[:, 2]
+                       + np.einsum("ei,ei->e", a, b) * length[:, 2]
+                       + np.einsum("ei,ei->e", b, c) * length[:, 0]
+                       + np.einsum("ei,ei->e", c, a) * length[:, 1])
+        total += np.bincount(pair_of * samples + sample, weights=np.arctan2(numerator, denominator),
+                             minlength=n_pairs * samples)
+        first = last
+    return (total / (2.0 * np.pi)).reshape(n_pairs, samples)
 
 
 @dataclass(frozen=True)
