@@ -171,7 +171,8 @@ def test_binary_stl_truncated(tmp_path):
     with pytest.raises(MeshtumbleError) as info:
         read_mesh(path)
     assert str(info.value) == (
-        f"{path}: truncated: header announces 12 triangles (684 bytes) but the file has 664"
+        f"{path}: not a valid STL: truncated: header announces 12 triangles (684 bytes) but the "
+        "file has 664"
     )
 
 
@@ -287,7 +288,8 @@ def test_ascii_stl_number_glued_to_garbage(tmp_path):
     [
         ((b"endloop", b"endlop"), "expected 'endloop' after the third vertex, found 'endlop'"),
         ((b"outer loop", b"outer"), "expected 'loop' after 'outer'"),
-        ((b"facet normal 0 0 1", b"facet normal 0 0"), "expected a number"),
+        ((b"facet normal 0 0 1", b"facet normal 0 0"), "expected 'outer' after the facet normal, found 'loop'"),
+        ((b"vertex 1 0 0", b"vertex 1 0 endloop"), "line 6: 'endloop' is not a number (for vertex 3's z)"),
         ((b"endfacet\nendsolid", b"endfacet\nendsolid cube\nendsolid"), "'endsolid' without a 'solid'"),
     ],
 )
@@ -445,6 +447,13 @@ def test_obj_corner_forms_polygons_and_bodies(tmp_path):
     np.testing.assert_array_equal(mesh.body_of_triangle, [0, 0, 1, 1, 1, 0])
 
 
+def test_obj_line_continuation_and_short_faces(tmp_path):
+    text = "v 0 0 0\r\nv 1 0 0\r\nv 0 1 0\r\nv 0 0 1\r\nf 1 3 \\\r\n 2\r\nf 1 2\r\nf 1// 2// 4//\r\n"
+    mesh = read_mesh(write(tmp_path, "c.obj", text.encode()))
+    np.testing.assert_array_equal(mesh.triangles, CUBE_VERTICES[[[0, 3, 1], [0, 1, 4]]])
+    assert mesh.warnings == ("ignored 1 face of fewer than 3 corners",)
+
+
 def test_obj_keeps_float64_digits_and_vertex_colours(tmp_path):
     text = "v 1.00000001 0 0 0.5 0.5 0.5\nv 0 1 0 1 1 1\nv 0 0 1 0 0 0\nf 1 2 3\n"
     mesh = read_mesh(write(tmp_path, "c.obj", text.encode()))
@@ -457,7 +466,6 @@ def test_obj_keeps_float64_digits_and_vertex_colours(tmp_path):
         ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", "line 4: vertex index 4 out of range"),
         ("v 0 0 0\nv 1 0 0\nf -3 -2 -1\nv 0 1 0\n", "line 3: vertex index -3 out of range (2 vertices"),
         ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n", "line 4: vertex index 0 out of range"),
-        ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\n", "line 4: a face with 2 corners"),
         ("v 0 0 0\nv 1 x 0\nv 0 1 0\nf 1 2 3\n", "line 2: 'x' is not a number"),
         ("v 0 0 0\nv 1 0\nv 0 1 0\nf 1 2 3\n", "line 2: a vertex with 2 coordinates"),
         ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 a 3\n", "line 4: face corner 'a' is not a vertex index"),
@@ -755,3 +763,41 @@ def test_ply_damaged_is_one_line_and_quiet(tmp_path, capsys, caplog):
     captured = capsys.readouterr()
     assert captured.out == "" and captured.err == ""
     assert not [r for r in caplog.records if r.name.startswith("trimesh")]
+
+
+# ------------------------------------------------------------------------------------------
+# real files (tests/data/readers/SOURCES.tsv); expected counts and volumes are trimesh's
+
+
+@pytest.mark.parametrize(
+    "name, triangles, expected_volume, unit, bodies, dtype",
+    [
+        ("unit_cube.STL", 12, 1.0, None, (), np.float32),
+        ("multibody.stl", 32, 0.003697747280473593, None, ("bodyB", "bodyA"), np.float64),
+        ("HalfDonut.stl", 288, 2.3431489967633614, None, (), np.float32),  # trimesh fails on it
+        ("Moon_Chinese.stl", 116, 0.888722627460825, None, (), np.float64),
+        ("negative_indices.obj", 12, 8.0, None, (), np.float64),
+        ("cube.glb", 12, 7.9999999205274825, "m", (), np.float64),
+        ("featuretype.3MF", 2208, 11.63602947586413, "in", (), np.float64),
+        ("pyramids.3mf", 3276, 195037.70388861024, "mm", ("Pyramid",) * 3
+         + ("Pyramid_labeled_1", "Pyramid_labeled_2", "Pyramid_labeled_3") + ("Composed Part",) * 3,
+         np.float64),
+    ],
+)
+def test_real_files(name, triangles, expected_volume, unit, bodies, dtype):
+    mesh = read_mesh(DATA / name)
+    assert mesh.triangles.shape == (triangles, 3, 3) and mesh.triangles.dtype == dtype
+    assert volume(mesh.triangles) == pytest.approx(expected_volume, rel=1e-9)
+    assert mesh.unit == unit and mesh.body_names == bodies
+    if name == "HalfDonut.stl":
+        assert mesh.warnings == ("ignored 1 byte after the last of the 288 triangles",)
+
+
+def test_real_files_agree_with_trimesh():
+    import trimesh
+
+    for name in ("multibody.stl", "Moon_Chinese.stl", "negative_indices.obj", "featuretype.3MF"):
+        mine = read_mesh(DATA / name).triangles
+        theirs = trimesh.load(str(DATA / name), process=False, force="mesh")
+        assert len(mine) == len(theirs.faces)
+        assert volume(mine) == pytest.approx(volume(theirs.triangles), rel=1e-9)

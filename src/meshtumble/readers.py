@@ -151,6 +151,8 @@ def _finish(
     names: list[str] | tuple[str, ...] = (),
     body: np.ndarray | None = None,
     warnings_: list[str] | tuple[str, ...] = (),
+    *,
+    zeros_done: bool = False,
 ) -> MeshData:
     """A :class:`MeshData` with the invariants every reader promises (contiguous, no -0.0).
 
@@ -159,7 +161,8 @@ def _finish(
     """
     dtype = np.float32 if triangles.dtype == np.float32 else np.float64
     triangles = np.ascontiguousarray(triangles, dtype=dtype).reshape(-1, 3, 3)
-    triangles += dtype(0.0)  # -0.0 -> 0.0
+    if not zeros_done:
+        triangles += dtype(0.0)  # -0.0 -> 0.0
     names = tuple(names)
     if body is not None and len(names) > 0:
         body = np.asarray(body, dtype=np.int64)
@@ -268,7 +271,8 @@ def read_stl(path: str | os.PathLike) -> MeshData:
             if size >= _STL_HEADER_BYTES:
                 count = int(np.frombuffer(head, dtype="<u4", count=1, offset=80)[0])
                 if _STL_HEADER_BYTES + STL_RECORD.itemsize * count == size:
-                    return _finish(path, _binary_stl_corners(path, stream, count), None)
+                    corners = _binary_stl_corners(path, stream, count)
+                    return _finish(path, corners, None, zeros_done=True)
             sample = head + stream.read(_TEXT_SAMPLE - len(head))
             if _is_text(sample) or _damaged_ascii_stl(sample):
                 if not _looks_like_ascii_stl(sample):
@@ -308,19 +312,22 @@ def _binary_stl_mismatched(path: Path, stream, size: int, count: int) -> MeshDat
     available, extra = divmod(size - _STL_HEADER_BYTES, record)
     if size < expected:
         raise MeshtumbleError(
-            f"{path}: truncated: header announces {count} triangles ({expected} bytes) but the "
-            f"file has {size}"
+            f"{path}: not a valid STL: truncated: header announces {count} triangles ({expected} "
+            f"bytes) but the file has {size}"
         )
     if extra == 0:  # an exact multiple of records: the header's count is wrong
         note = (f"binary STL header says {count} triangles; read {available} from the file size")
-        return _finish(path, _binary_stl_corners(path, stream, available), None, warnings_=[note])
+        return _finish(path, _binary_stl_corners(path, stream, available), None, warnings_=[note],
+                       zeros_done=True)
     if count == 0:
         note = (f"binary STL header says 0 triangles; read {available} from the file size and "
                 f"ignored {_plural(extra, 'trailing byte')}")
-        return _finish(path, _binary_stl_corners(path, stream, available), None, warnings_=[note])
+        return _finish(path, _binary_stl_corners(path, stream, available), None, warnings_=[note],
+                       zeros_done=True)
     trailing = size - expected
     note = f"ignored {_plural(trailing, 'byte')} after the last of the {count} triangles"
-    return _finish(path, _binary_stl_corners(path, stream, count), None, warnings_=[note])
+    return _finish(path, _binary_stl_corners(path, stream, count), None, warnings_=[note],
+                   zeros_done=True)
 
 
 def _binary_stl_corners(path: Path, stream, count: int) -> np.ndarray:
@@ -353,9 +360,8 @@ _KEYWORDS = {
     b"outer": _OUTER, b"loop": _LOOP, b"vertex": _VERTEX, b"endloop": _ENDLOOP,
     b"endfacet": _ENDFACET,
 }
-_KEYWORD_KEYS = {
-    int.from_bytes(word.ljust(8, b"\0"), "little"): code for word, code in _KEYWORDS.items()
-}
+_KEY = {word: int.from_bytes(word.ljust(8, b"\0"), "little") for word in _KEYWORDS}
+_KEYWORD_KEYS = {_KEY[word]: code for word, code in _KEYWORDS.items()}
 #: the 21 tokens of a facet
 _FACET_PATTERN = np.array(
     [_FACET, _NORMAL, _OTHER, _OTHER, _OTHER, _OUTER, _LOOP]
@@ -364,6 +370,11 @@ _FACET_PATTERN = np.array(
     dtype=np.uint8,
 )
 _FACET_TOKENS = len(_FACET_PATTERN)
+#: (column, keyword) of the 9 keywords of a facet
+_FACET_KEYWORD_COLUMNS = [
+    (column, word) for column, code in enumerate(_FACET_PATTERN.tolist()) if code != _OTHER
+    for word, c in _KEYWORDS.items() if c == code
+]
 _VERTEX_COLUMNS = np.array([8, 9, 10, 12, 13, 14, 16, 17, 18])
 _LENGTH_MASKS = np.array([(1 << (8 * k)) - 1 for k in range(8)] + [(1 << 64) - 1], dtype=np.uint64)
 
@@ -381,6 +392,9 @@ def _parse_ascii_stl(path: Path, data: bytes) -> MeshData:
 
 
 _CHUNK = 1 << 20
+#: threads for the ASCII parser's big steps (numpy releases the GIL in its loops)
+_THREADS = max(1, min(4, os.cpu_count() or 1))
+_PARALLEL_MIN = 1 << 18
 
 
 def _ascii_tokens(data: bytes) -> tuple[np.ndarray, np.ndarray, bool]:
@@ -388,13 +402,36 @@ def _ascii_tokens(data: bytes) -> tuple[np.ndarray, np.ndarray, bool]:
     whether it is text (no control character but tab, LF, VT, FF, CR).
 
     Worked through in 1 MiB chunks, so no temporary is as large as the file (in a fresh process
-    the page faults of file-sized temporaries cost more than the arithmetic).
+    the page faults of file-sized temporaries cost more than the arithmetic), by up to
+    :data:`_THREADS` threads.
     """
     text = np.frombuffer(data, dtype=np.uint8)
+    chunks = list(range(0, len(text), _CHUNK))
+    if _THREADS > 1 and len(text) >= 4 * _CHUNK:
+        from concurrent.futures import ThreadPoolExecutor
+
+        cuts = np.linspace(0, len(chunks), _THREADS + 1).astype(int).tolist()
+        pieces = [chunks[a:b] for a, b in zip(cuts[:-1], cuts[1:]) if b > a]
+        with ThreadPoolExecutor(max_workers=len(pieces)) as pool:
+            results = list(pool.map(lambda piece: _token_edges(text, piece), pieces))
+    else:
+        results = [_token_edges(text, chunks)]
+    edges = [found for found_list, _ in results for found in found_list]
+    is_text = all(flag for _, flag in results)
+    if len(text) and text[-1] > 32:
+        edges.append(np.array([len(text)]))
+    edges = np.concatenate(edges) if edges else np.empty(0, dtype=np.int64)
+    edges = edges.astype(np.int64, copy=False)
+    return edges[0::2], edges[1::2], is_text
+
+
+def _token_edges(text: np.ndarray, chunks: list[int]) -> tuple[list[np.ndarray], bool]:
+    """Offsets where text turns from blank to not blank or back, in the chunks starting at
+    ``chunks`` (consecutive); whether they hold text only."""
     edges = []
-    previous = True  # before the first byte: blank
     is_text = True
-    for a in range(0, len(text), _CHUNK):
+    previous = True if not chunks or chunks[0] == 0 else bool(text[chunks[0] - 1] <= 32)
+    for a in chunks:
         chunk = text[a: a + _CHUNK]
         blank = chunk <= 32
         if is_text:
@@ -406,11 +443,7 @@ def _ascii_tokens(data: bytes) -> tuple[np.ndarray, np.ndarray, bool]:
             found = np.concatenate([[a], found])
         edges.append(found)
         previous = bool(blank[-1])
-    if not previous:
-        edges.append(np.array([len(text)]))
-    edges = np.concatenate(edges) if edges else np.empty(0, dtype=np.int64)
-    edges = edges.astype(np.int64, copy=False)
-    return edges[0::2], edges[1::2], is_text
+    return edges, is_text
 
 
 def _window_keys(text: np.ndarray, starts: np.ndarray, width: int) -> np.ndarray:
@@ -452,17 +485,18 @@ def _classify(data: bytes, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
     return classes
 
 
-def _name_tokens(data: bytes, classes: np.ndarray, starts: np.ndarray, ends: np.ndarray) -> dict[int, list[int]]:
-    """For each ``solid``/``endsolid`` token, the tokens of its name: the rest of its line
-    (up to a ``facet``, ``solid`` or ``endsolid`` keyword)."""
+def _name_tokens(data: bytes, markers: list[int], starts: np.ndarray, ends: np.ndarray) -> dict[int, list[int]]:
+    """For each ``solid``/``endsolid`` token (``markers``, sorted), the tokens of its name: the
+    rest of its line, up to a ``facet``, ``solid`` or ``endsolid`` keyword."""
     names: dict[int, list[int]] = {}
-    stop = (_FACET, _SOLID, _ENDSOLID)
-    for marker in np.flatnonzero((classes == _SOLID) | (classes == _ENDSOLID)).tolist():
+    marker_set = set(markers)
+    count = len(starts)
+    for marker in markers:
         tokens = []
         j = marker + 1
-        while j < len(classes) and classes[j] not in stop:
+        while j < count and j not in marker_set:
             gap = data[ends[j - 1]: starts[j]]
-            if b"\n" in gap or b"\r" in gap:
+            if b"\n" in gap or b"\r" in gap or data[starts[j]: ends[j]].lower() == b"facet":
                 break
             tokens.append(j)
             j += 1
@@ -475,62 +509,94 @@ def _name_text(data: bytes, starts, ends, tokens: list[int]) -> str:
 
 
 def _parse_ascii_stl_fast(path: Path, data: bytes) -> MeshData:
-    """The vectorised parser: tokens by numpy, grammar by array comparison, numbers by
-    :func:`_parse_numbers` (correctly rounded float64). Raises :class:`_Slow` on anything it
-    does not accept, for :func:`_parse_ascii_stl_careful` to accept or explain."""
+    """The vectorised parser. Raises :class:`_Slow` on anything it does not accept, for
+    :func:`_parse_ascii_stl_careful` to accept or explain.
+
+    Tokens by numpy (:func:`_ascii_tokens`); the few ``solid``/``endsolid`` markers (and their
+    names) found among the tokens of 5 or 8 characters; between them, facets of exactly 21
+    tokens, whose 9 keyword columns are compared with the keywords as 8-byte words (any case),
+    whose 3 normal tokens are skipped and whose 9 vertex numbers go to :func:`_parse_numbers`.
+    """
     starts, ends, is_text = _ascii_tokens(data)
     if not is_text:
         raise _Slow
-    classes = _classify(data, starts, ends)
-    names = _name_tokens(data, classes, starts, ends)
-    is_name = np.zeros(len(classes), dtype=bool)
-    for tokens in names.values():
-        is_name[tokens] = True
-    kept = np.flatnonzero(~is_name)
-    sequence = classes[kept]
-    is_marker = (sequence == _SOLID) | (sequence == _ENDSOLID)
-    marker_at = np.flatnonzero(is_marker)
-    facet_tokens = kept[~is_marker]
-    if len(facet_tokens) % _FACET_TOKENS:
-        raise _Slow
-    facet_tokens = facet_tokens.reshape(-1, _FACET_TOKENS)
-    if not np.array_equal(classes[facet_tokens], np.broadcast_to(_FACET_PATTERN, facet_tokens.shape)):
-        raise _Slow
-    # where the markers fall, in facets: always between two facets
-    marker_facet, misplaced = np.divmod(marker_at - np.arange(len(marker_at)), _FACET_TOKENS)
-    if misplaced.any():
-        raise _Slow
-    n = len(facet_tokens)
+    text = np.frombuffer(data, dtype=np.uint8)
+    count = len(starts)
+    # the markers: 'solid' (5 characters) and 'endsolid' (8)
+    if count:
+        lengths = ends - starts
+        first = text[starts] | np.uint8(0x20)
+        candidate = np.flatnonzero(((first == ord("s")) & (lengths == 5))
+                                   | ((first == ord("e")) & (lengths == 8)))
+        keys = _words(text, starts[candidate]) | np.uint64(0x2020202020202020)
+        keys &= _LENGTH_MASKS[lengths[candidate]]
+        del lengths, first
+        solid = keys == np.uint64(_KEY[b"solid"])
+        endsolid = keys == np.uint64(_KEY[b"endsolid"])
+        markers = candidate[solid | endsolid].tolist()
+        is_solid = set(candidate[solid].tolist())
+    else:
+        markers, is_solid = [], set()
+    names = _name_tokens(data, markers, starts, ends)
+    # blocks of facet tokens: between a marker (and its name) and the next marker
+    ranges: list[tuple[int, int]] = []  # token ranges of facets
     body_names: list[str] = []
     body_starts: list[int] = []
-    if len(marker_at) == 0:
-        if n == 0:
-            raise _Slow
+    facets = 0
+    if not markers:
+        ranges.append((0, count))
     else:
+        if markers[0] != 0:
+            raise _Slow  # facets before the first 'solid'
         inside = False
-        previous_end = 0
-        for index, facet in zip(kept[marker_at].tolist(), marker_facet.tolist()):
-            if classes[index] == _SOLID:
-                if not inside and facet != previous_end:
-                    raise _Slow  # facets outside a solid block
-                body_names.append(_name_text(data, starts, ends, names[index]))
-                body_starts.append(facet)
+        for index, marker in enumerate(markers):
+            after = (names[marker][-1] + 1) if names[marker] else marker + 1
+            until = markers[index + 1] if index + 1 < len(markers) else count
+            if marker in is_solid:
+                body_names.append(_name_text(data, starts, ends, names[marker]))
+                body_starts.append(facets)
                 inside = True
+            elif not inside:
+                raise _Slow  # 'endsolid' without 'solid'
             else:
-                if not inside:
-                    raise _Slow  # endsolid without solid
                 inside = False
-                previous_end = facet
-        if not inside and previous_end != n:
+            if until > after:
+                if not inside:
+                    raise _Slow  # facets after 'endsolid'
+                ranges.append((after, until))
+                facets += (until - after) // _FACET_TOKENS
+            if (until - after) % _FACET_TOKENS:
+                raise _Slow
+    if any((b - a) % _FACET_TOKENS for a, b in ranges):
+        raise _Slow
+    if len(ranges) == 1:
+        a, b = ranges[0]
+        facet_starts = starts[a:b].reshape(-1, _FACET_TOKENS)
+        facet_ends = ends[a:b].reshape(-1, _FACET_TOKENS)
+    else:
+        facet_starts = np.concatenate([starts[a:b] for a, b in ranges] or [starts[:0]])
+        facet_ends = np.concatenate([ends[a:b] for a, b in ranges] or [ends[:0]])
+        facet_starts = facet_starts.reshape(-1, _FACET_TOKENS)
+        facet_ends = facet_ends.reshape(-1, _FACET_TOKENS)
+    n = len(facet_starts)
+    if n == 0 and not markers:
+        raise _Slow
+    for column, word in _FACET_KEYWORD_COLUMNS:
+        columns = facet_starts[:, column]
+        if not np.array_equal(facet_ends[:, column] - columns, np.broadcast_to(len(word), (n,))):
             raise _Slow
-    vertex_tokens = facet_tokens[:, _VERTEX_COLUMNS].ravel()
-    triangles, bad = _parse_numbers(data, starts[vertex_tokens], ends[vertex_tokens])
+        keys = _words(text, columns) | np.uint64(0x2020202020202020)
+        keys &= _LENGTH_MASKS[len(word)]
+        if not (keys == np.uint64(_KEY[word])).all():
+            raise _Slow
+    vertex_starts = facet_starts[:, _VERTEX_COLUMNS].ravel()
+    vertex_ends = facet_ends[:, _VERTEX_COLUMNS].ravel()
+    triangles, bad = _parse_numbers(data, vertex_starts, vertex_ends)
     if bad is not None:
-        token = int(vertex_tokens[bad])
-        text = data[starts[token]: ends[token]].decode("utf-8", "replace")
-        shown = repr(text if len(text) <= 40 else text[:37] + "...")
+        shown = data[vertex_starts[bad]: vertex_ends[bad]].decode("utf-8", "replace")
+        shown = repr(shown if len(shown) <= 40 else shown[:37] + "...")
         raise MeshtumbleError(
-            f"{path}: malformed ASCII STL at line {_line_of(data, int(starts[token]))}: "
+            f"{path}: malformed ASCII STL at line {_line_of(data, int(vertex_starts[bad]))}: "
             f"{shown} is not a number (for vertex {bad % 9 // 3 + 1}'s {'xyz'[bad % 3]})"
         )
     body = None
@@ -540,12 +606,48 @@ def _parse_ascii_stl_fast(path: Path, data: bytes) -> MeshData:
     return _finish(path, triangles.reshape(-1, 3, 3), None, body_names, body)
 
 
+def _words(text: np.ndarray, offsets: np.ndarray) -> np.ndarray:
+    """The 8 bytes at each offset (k,) as little-endian uint64, zero past the end of text."""
+    if len(text) < 8:
+        padded = np.zeros(8, dtype=np.uint8)
+        padded[: len(text)] = text
+        return np.array([int.from_bytes(padded[o:].tobytes()[:8].ljust(8, b"\0"), "little")
+                         for o in offsets.tolist()], dtype=np.uint64)
+    view = np.ndarray(shape=(len(text) - 7,), dtype="<u8", buffer=text, strides=(1,))
+    inner = offsets <= len(text) - 8
+    if inner.all():
+        return view[offsets]
+    out = np.zeros(len(offsets), dtype=np.uint64)
+    out[inner] = view[offsets[inner]]
+    for row in np.flatnonzero(~inner).tolist():
+        out[row] = int.from_bytes(text[offsets[row]:].tobytes().ljust(8, b"\0"), "little")
+    return out
+
+
 #: exact powers of ten (10**22 is the largest exactly representable in float64)
 _POW10 = np.array([10.0**k for k in range(23)])
 _MAX_WIDTH = 31
 
 
 def _parse_numbers(data: bytes, starts: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, int | None]:
+    """:func:`_parse_numbers_serial` on up to :data:`_THREADS` slices at once (numpy releases
+    the GIL in its loops)."""
+    k = len(starts)
+    if _THREADS == 1 or k < _PARALLEL_MIN:
+        return _parse_numbers_serial(data, starts, ends)
+    from concurrent.futures import ThreadPoolExecutor
+
+    cuts = np.linspace(0, k, _THREADS + 1).astype(int).tolist()
+    with ThreadPoolExecutor(max_workers=_THREADS) as pool:
+        parts = list(pool.map(lambda ab: _parse_numbers_serial(data, starts[ab[0]:ab[1]], ends[ab[0]:ab[1]]),
+                              zip(cuts[:-1], cuts[1:])))
+    for a, (_, bad) in zip(cuts[:-1], parts):
+        if bad is not None:
+            return np.empty(0), a + bad
+    return np.concatenate([values for values, _ in parts]), None
+
+
+def _parse_numbers_serial(data: bytes, starts: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, int | None]:
     """The tokens ``data[starts[i]:ends[i]]`` as float64 (k,), correctly rounded, and the index
     of the first token that is not a number (``None`` if all are).
 
@@ -617,8 +719,10 @@ def _parse_layout(chars: np.ndarray, negative: int) -> tuple[np.ndarray, np.ndar
         ok &= chars[:, dot] == 46
     if e_at >= 0:
         ok &= (chars[:, e_at] | np.uint8(0x20)) == ord("e")
-    digits = chars[:, columns] - np.uint8(48)
-    ok &= (digits < 10).all(axis=1)
+    digits = chars[:, columns]
+    digits -= np.uint8(48)
+    if (digits >= 10).any():
+        ok &= (digits < 10).all(axis=1)
     mantissa = digits[:, 0].astype(np.float64)
     for column in range(1, len(columns)):  # below 10**15 < 2**53: exact
         mantissa *= 10.0
@@ -632,7 +736,8 @@ def _parse_layout(chars: np.ndarray, negative: int) -> tuple[np.ndarray, np.ndar
         signed = (sign == 43) | (sign == 45)
         exponent_digits = exponent_chars - np.uint8(48)
         exponent_digits[:, 0][signed] = 0
-        ok &= (exponent_digits < 10).all(axis=1)
+        if (exponent_digits >= 10).any():
+            ok &= (exponent_digits < 10).all(axis=1)
         if exponent_chars.shape[1] == 1:
             ok &= ~signed
         exponent = np.zeros(k, dtype=np.int64)
@@ -683,7 +788,8 @@ def _parse_ascii_stl_careful(path: Path, data: bytes) -> MeshData:
         )
     starts, ends, _ = _ascii_tokens(data)
     classes = _classify(data, starts, ends)
-    names = _name_tokens(data, classes, starts, ends)
+    markers = np.flatnonzero((classes == _SOLID) | (classes == _ENDSOLID)).tolist()
+    names = _name_tokens(data, markers, starts, ends)
     name_of = {t for tokens in names.values() for t in tokens}
     keyword = {code: word.decode() for word, code in _KEYWORDS.items()}
 
@@ -719,7 +825,7 @@ def _parse_ascii_stl_careful(path: Path, data: bytes) -> MeshData:
             fail(None, f"file ends inside a facet (expected a number {context})")
         t = tokens[i]
         text = data[starts[t]: ends[t]]
-        if classes[t] != _OTHER:
+        if keep and classes[t] != _OTHER:
             fail(t, f"expected a number {context}, found {shown(t)}")
         if keep:
             if _NUMBER.fullmatch(text) is None:
@@ -746,7 +852,7 @@ def _parse_ascii_stl_careful(path: Path, data: bytes) -> MeshData:
             facet_token = t
             i += 1
             expect(_NORMAL, "after 'facet'")
-            for axis in "xyz":
+            for axis in "xyz":  # any token: normals are not used (nor parsed)
                 number(f"for the normal's {axis}", keep=False)
             expect(_OUTER, "after the facet normal")
             expect(_LOOP, "after 'outer'")
@@ -799,6 +905,8 @@ def read_obj(path: str | os.PathLike) -> MeshData:
       to the vertices read so far (``-1`` the last one);
     * polygons fan-triangulated (``a b c d`` gives ``a b c``, ``a c d``), winding kept;
     * ``o`` and ``g`` name the bodies that follow (the same name again continues its body);
+    * a line ending in ``\\`` continues on the next; faces of fewer than 3 corners are
+      ignored, with a warning;
     * other statements (``vt``, ``vn``, ``usemtl``, ``s``, ``l``, ``p``, ...) ignored.
 
     Parameters
@@ -823,16 +931,17 @@ def read_obj(path: str | os.PathLike) -> MeshData:
     face_body: list[int] = []
     bodies: dict[str, int] = {}
     body = -1
-    for number, line in enumerate(data.splitlines(), 1):
+    short_faces = 0
+    for number, line in _obj_lines(data):
         head = line[:2]
         if head == b"v " or head == b"v\t":
             vertex_lines.append(line)
             vertex_numbers.append(number)
         elif head == b"f " or head == b"f\t":
             corners = line.split()[1:]
-            if len(corners) < 3:
-                raise MeshtumbleError(f"{path}: malformed OBJ at line {number}: a face with "
-                                      f"{len(corners)} corners")
+            if len(corners) < 3:  # no area: nothing to integrate (trimesh skips them too)
+                short_faces += 1
+                continue
             face_tokens.extend(corners)
             face_sizes.append(len(corners))
             face_lines.append(number)
@@ -852,8 +961,9 @@ def read_obj(path: str | os.PathLike) -> MeshData:
                 raise MeshtumbleError(f"{path}: malformed OBJ at line {number}: an indented "
                                       f"'{stripped[:1].decode()}' statement is not supported")
     vertices = _obj_vertices(path, vertex_lines, vertex_numbers)
+    notes = [f"ignored {_plural(short_faces, 'face')} of fewer than 3 corners"] if short_faces else []
     if not face_sizes:
-        return _finish(path, np.empty((0, 3, 3)), None)
+        return _finish(path, np.empty((0, 3, 3)), None, warnings_=notes)
     sizes = np.array(face_sizes, dtype=np.int64)
     indices = _obj_indices(path, face_tokens, sizes, face_lines)
     base = np.repeat(np.array(face_base, dtype=np.int64), sizes)
@@ -876,7 +986,31 @@ def read_obj(path: str | os.PathLike) -> MeshData:
     corners = np.stack([resolved[a], resolved[a + step], resolved[a + step + 1]], axis=1)
     names = [name for name, _ in sorted(bodies.items(), key=lambda item: item[1])]
     body_of = np.repeat(np.array(face_body, dtype=np.int64), per_face)
-    return _finish(path, vertices[corners], None, names, body_of)
+    return _finish(path, vertices[corners], None, names, body_of, notes)
+
+
+def _obj_lines(data: bytes):
+    """(1-based line number, line) of OBJ text; a line ending in a backslash continues on the
+    next (numbered by its first line)."""
+    lines = data.splitlines()
+    if b"\\" not in data:
+        yield from enumerate(lines, 1)
+        return
+    pending, first = b"", 0
+    for number, line in enumerate(lines, 1):
+        stripped = line.rstrip()
+        if stripped.endswith(b"\\"):
+            if not pending:
+                first = number
+            pending += stripped[:-1] + b" "
+            continue
+        if pending:
+            yield first, pending + line
+            pending = b""
+        else:
+            yield number, line
+    if pending:
+        yield first, pending
 
 
 def _obj_vertices(path: Path, lines: list[bytes], numbers: list[int]) -> np.ndarray:
@@ -1244,6 +1378,10 @@ def _load_trimesh(path: Path, file_type: str):
     with _quiet():
         try:
             return trimesh.load(str(path), file_type=file_type, process=False)
+        except FileNotFoundError as exc:  # a .gltf's buffer or image file
+            missing = exc.filename or (exc.args[0] if exc.args else "?")
+            raise MeshtumbleError(f"{path}: cannot read as {file_type.upper()}: the file "
+                                  f"{missing!r} it refers to is missing") from None
         except Exception as exc:  # a third-party parser: any failure means "cannot read this file"
             raise MeshtumbleError(f"{path}: cannot read as {file_type.upper()}: {_first_line(exc)}") from None
 
