@@ -6,6 +6,7 @@ Writes into a temporary directory a finely tessellated sphere (manifold3d, radiu
 
 * ASCII STL, ~200k triangles, coordinates written ``%.9e`` (as many CAD exporters do);
 * binary STL, ~2M triangles;
+* OBJ (``v`` and ``f a//a b//b c//c`` lines), ~200k triangles;
 
 then times, each in a fresh subprocess (times exclude interpreter start-up and imports; the best
 of ``--repeat`` runs is reported):
@@ -73,8 +74,8 @@ print(json.dumps({"seconds": elapsed, "triangles": len(t), "volume": volume,
 """
 
 
-def write_sphere(path: Path, segments: int, ascii: bool) -> int:
-    """A closed sphere of radius 50 mm, ~segments²/2 triangles, as STL (ASCII or binary)."""
+def write_sphere(path: Path, segments: int, kind: str) -> int:
+    """A closed sphere of radius 50 mm, ~segments²/2 triangles, as ASCII STL, binary STL or OBJ."""
     import manifold3d
     import numpy as np
 
@@ -82,7 +83,13 @@ def write_sphere(path: Path, segments: int, ascii: bool) -> int:
     vertices = np.asarray(result.vert_properties, dtype=np.float64)[:, :3]
     faces = np.asarray(result.tri_verts, dtype=np.int64)
     corners = vertices[faces]
-    if ascii:
+    if kind == "obj":
+        with open(path, "w") as stream:
+            stream.write("o sphere\n")
+            stream.writelines("v %.9g %.9g %.9g\n" % tuple(v) for v in vertices.tolist())
+            stream.writelines("f %d//%d %d//%d %d//%d\n" % (a, a, b, b, c, c)
+                              for a, b, c in (faces + 1).tolist())
+    elif kind == "ascii":
         normals = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
         normals /= np.linalg.norm(normals, axis=1, keepdims=True)
         block = ("  facet normal {:.6e} {:.6e} {:.6e}\n    outer loop\n"
@@ -137,7 +144,7 @@ def main() -> None:
     args = parser.parse_args()
     if args.write:
         target, segments, kind = args.write
-        print(write_sphere(Path(target), int(segments), kind == "ascii"))
+        print(write_sphere(Path(target), int(segments), kind))
         return
     print(f"best of {args.repeat}, each in a fresh process")
     with tempfile.TemporaryDirectory() as directory:
@@ -145,14 +152,16 @@ def main() -> None:
             ("ascii", args.ascii_segments, ("meshtumble", "trimesh"), "goal: much faster"),
             ("binary", args.binary_segments, ("meshtumble", "today", "trimesh"),
              "goal: as fast as today's"),
+            ("obj", args.ascii_segments, ("meshtumble", "trimesh"), "positive indices: trimesh "
+             "gets relative ones wrong"),
         ):
-            path = Path(directory) / f"sphere_{kind}.stl"
+            path = Path(directory) / f"sphere_{kind}.{'obj' if kind == 'obj' else 'stl'}"
             triangles = int(subprocess.run(
                 [sys.executable, __file__, "--write", str(path), str(segments), kind],
                 check=True, capture_output=True, text=True,
             ).stdout)
             results = {name: run(name, path, args.repeat) for name in workers}
-            report(f"{kind} STL", path, triangles, results, goal)
+            report("OBJ" if kind == "obj" else f"{kind} STL", path, triangles, results, goal)
             path.unlink()
 
 

@@ -801,3 +801,62 @@ def test_real_files_agree_with_trimesh():
         theirs = trimesh.load(str(DATA / name), process=False, force="mesh")
         assert len(mine) == len(theirs.faces)
         assert volume(mine) == pytest.approx(volume(theirs.triangles), rel=1e-9)
+
+
+@st.composite
+def obj_texts(draw):
+    """Random OBJ text: vertices, faces of 3-5 corners in every corner form, absolute or
+    relative indices, o/g groups, comments, blank lines, indentation, CRLF."""
+    lines, vertices, groups = [], 0, ["part a", "b", "c"]
+    spaces = st.sampled_from([" ", "  ", "\t", " \t"])
+    for _ in range(draw(st.integers(0, 30))):
+        kind = draw(st.sampled_from(["v", "v", "f", "f", "f", "g", "o", "#", "vt", "vn", ""]))
+        indent = draw(st.sampled_from(["", "", " ", "\t"]))
+        s = draw(spaces)
+        if kind == "v":
+            xyz = draw(st.lists(st.floats(-1e3, 1e3, allow_nan=False), min_size=3, max_size=3))
+            lines.append(indent + "v" + s + s.join(repr(c) for c in xyz))
+            vertices += 1
+        elif kind == "f" and vertices:
+            k = draw(st.integers(1, 5))
+            corners = []
+            for _ in range(k):
+                i = draw(st.integers(1, vertices))
+                index = str(i) if draw(st.booleans()) else str(i - vertices - 1)
+                form = draw(st.sampled_from(["{}", "{}/1", "{}//2", "{}/3/4"]))
+                corners.append(form.format(index))
+            lines.append(indent + "f" + s + s.join(corners))
+        elif kind in ("g", "o"):
+            lines.append(indent + kind + s + draw(st.sampled_from(groups)))
+        elif kind == "#":
+            lines.append("# v 1 2 3")
+        elif kind in ("vt", "vn"):
+            lines.append(f"{kind} 0 0 1")
+        else:
+            lines.append(draw(spaces) * draw(st.booleans()))
+    newline = draw(st.sampled_from(["\n", "\r\n"]))
+    return newline.join(lines) + newline * draw(st.booleans())
+
+
+@settings(max_examples=200, deadline=None)
+@given(obj_texts())
+def test_hypothesis_obj_vectorised_parser_agrees_with_the_line_parser(text):
+    data = text.encode()
+    path = Path("h.obj")
+
+    def outcome(parse):
+        try:
+            mesh = readers._obj_assemble(path, *parse(path, data))
+        except MeshtumbleError as exc:
+            return str(exc)
+        return mesh
+
+    fast, lines = outcome(readers._obj_by_tokens), outcome(readers._obj_by_lines)
+    if isinstance(lines, str):
+        assert isinstance(fast, str)
+        return
+    assert not isinstance(fast, str), fast
+    np.testing.assert_array_equal(fast.triangles, lines.triangles)
+    assert fast.body_names == lines.body_names and fast.warnings == lines.warnings
+    if fast.body_of_triangle is not None:
+        np.testing.assert_array_equal(fast.body_of_triangle, lines.body_of_triangle)

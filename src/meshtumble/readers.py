@@ -10,8 +10,8 @@ suffix     reader
 ========== ===================================================================================
 ``.stl``   :func:`read_stl`: binary (float32, memory-mapped) or ASCII (float64, vectorised),
            told apart by size and content; ASCII ``solid`` blocks are bodies
-``.obj``   :func:`read_obj`: native; relative (negative) indices, ``v/vt/vn`` forms,
-           polygons fan-triangulated, ``o``/``g`` names as bodies
+``.obj``   :func:`read_obj`: native, vectorised; relative (negative) indices, ``v/vt/vn``
+           forms, polygons fan-triangulated, ``o``/``g`` names as bodies
 ``.3mf``   :func:`read_3mf`: native; ``<model unit>``, build-item and component transforms,
            object names as bodies; zip bombs refused before anything is decompressed
 ``.glb``   :func:`read_gltf`: through trimesh; metres; node transforms applied; node names
@@ -32,6 +32,7 @@ import struct
 import warnings
 import zipfile
 from collections.abc import Callable, Iterable
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -395,6 +396,7 @@ _CHUNK = 1 << 20
 #: threads for the ASCII parser's big steps (numpy releases the GIL in its loops)
 _THREADS = max(1, min(4, os.cpu_count() or 1))
 _PARALLEL_MIN = 1 << 18
+_NUMBER_BLOCK = 1 << 17
 
 
 def _ascii_tokens(data: bytes) -> tuple[np.ndarray, np.ndarray, bool]:
@@ -408,8 +410,6 @@ def _ascii_tokens(data: bytes) -> tuple[np.ndarray, np.ndarray, bool]:
     text = np.frombuffer(data, dtype=np.uint8)
     chunks = list(range(0, len(text), _CHUNK))
     if _THREADS > 1 and len(text) >= 4 * _CHUNK:
-        from concurrent.futures import ThreadPoolExecutor
-
         cuts = np.linspace(0, len(chunks), _THREADS + 1).astype(int).tolist()
         pieces = [chunks[a:b] for a, b in zip(cuts[:-1], cuts[1:]) if b > a]
         with ThreadPoolExecutor(max_workers=len(pieces)) as pool:
@@ -581,17 +581,18 @@ def _parse_ascii_stl_fast(path: Path, data: bytes) -> MeshData:
     n = len(facet_starts)
     if n == 0 and not markers:
         raise _Slow
-    for column, word in _FACET_KEYWORD_COLUMNS:
-        columns = facet_starts[:, column]
-        if not np.array_equal(facet_ends[:, column] - columns, np.broadcast_to(len(word), (n,))):
-            raise _Slow
-        keys = _words(text, columns) | np.uint64(0x2020202020202020)
-        keys &= _LENGTH_MASKS[len(word)]
-        if not (keys == np.uint64(_KEY[word])).all():
-            raise _Slow
     vertex_starts = facet_starts[:, _VERTEX_COLUMNS].ravel()
     vertex_ends = facet_ends[:, _VERTEX_COLUMNS].ravel()
-    triangles, bad = _parse_numbers(data, vertex_starts, vertex_ends)
+    if n >= _PARALLEL_MIN // 9 and _THREADS > 1:  # the keywords on a thread of their own
+        with ThreadPoolExecutor(max_workers=1) as pool:
+            keywords = pool.submit(_facet_keywords_match, text, facet_starts, facet_ends)
+            triangles, bad = _parse_numbers(data, vertex_starts, vertex_ends)
+            if not keywords.result():
+                raise _Slow
+    else:
+        if not _facet_keywords_match(text, facet_starts, facet_ends):
+            raise _Slow
+        triangles, bad = _parse_numbers(data, vertex_starts, vertex_ends)
     if bad is not None:
         shown = data[vertex_starts[bad]: vertex_ends[bad]].decode("utf-8", "replace")
         shown = repr(shown if len(shown) <= 40 else shown[:37] + "...")
@@ -604,6 +605,21 @@ def _parse_ascii_stl_fast(path: Path, data: bytes) -> MeshData:
         counts = np.diff(np.append(body_starts, n))
         body = np.repeat(np.arange(len(body_starts)), counts)
     return _finish(path, triangles.reshape(-1, 3, 3), None, body_names, body)
+
+
+def _facet_keywords_match(text: np.ndarray, facet_starts: np.ndarray, facet_ends: np.ndarray) -> bool:
+    """Whether the 9 keyword columns of facets (n, 21) of token offsets hold their keywords
+    (any case), compared as 8-byte words."""
+    n = len(facet_starts)
+    for column, word in _FACET_KEYWORD_COLUMNS:
+        columns = facet_starts[:, column]
+        if not np.array_equal(facet_ends[:, column] - columns, np.broadcast_to(len(word), (n,))):
+            return False
+        keys = _words(text, columns) | np.uint64(0x2020202020202020)
+        keys &= _LENGTH_MASKS[len(word)]
+        if not (keys == np.uint64(_KEY[word])).all():
+            return False
+    return True
 
 
 def _words(text: np.ndarray, offsets: np.ndarray) -> np.ndarray:
@@ -630,18 +646,25 @@ _MAX_WIDTH = 31
 
 
 def _parse_numbers(data: bytes, starts: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, int | None]:
-    """:func:`_parse_numbers_serial` on up to :data:`_THREADS` slices at once (numpy releases
-    the GIL in its loops)."""
+    """:func:`_parse_numbers_serial` on blocks of :data:`_NUMBER_BLOCK` tokens (small enough for
+    every temporary to stay in cache), on up to :data:`_THREADS` threads (numpy releases the GIL
+    in its loops)."""
     k = len(starts)
-    if _THREADS == 1 or k < _PARALLEL_MIN:
+    if k <= _NUMBER_BLOCK:
         return _parse_numbers_serial(data, starts, ends)
-    from concurrent.futures import ThreadPoolExecutor
+    cuts = list(range(0, k, _NUMBER_BLOCK)) + [k]
+    blocks = list(zip(cuts[:-1], cuts[1:]))
 
-    cuts = np.linspace(0, k, _THREADS + 1).astype(int).tolist()
-    with ThreadPoolExecutor(max_workers=_THREADS) as pool:
-        parts = list(pool.map(lambda ab: _parse_numbers_serial(data, starts[ab[0]:ab[1]], ends[ab[0]:ab[1]]),
-                              zip(cuts[:-1], cuts[1:])))
-    for a, (_, bad) in zip(cuts[:-1], parts):
+    def parse(block):
+        a, b = block
+        return _parse_numbers_serial(data, starts[a:b], ends[a:b])
+
+    if _THREADS > 1 and k >= _PARALLEL_MIN:
+        with ThreadPoolExecutor(max_workers=_THREADS) as pool:
+            parts = list(pool.map(parse, blocks))
+    else:
+        parts = [parse(block) for block in blocks]
+    for (a, _), (_, bad) in zip(blocks, parts):
         if bad is not None:
             return np.empty(0), a + bad
     return np.concatenate([values for values, _ in parts]), None
@@ -683,13 +706,18 @@ def _parse_numbers_serial(data: bytes, starts: np.ndarray, ends: np.ndarray) -> 
             if len(pending) == 0:
                 break
             group = chars[pending] if len(pending) != len(rows) else chars
-            numbers, ok = _parse_layout(group, negative)
-            values[rows[pending[ok]]] = numbers[ok]
-            sample_ok = bool(ok[0])
-            pending = pending[~ok]
-            if not sample_ok:  # the row the layout was taken from does not fit it: strtod
+            numbers, matched, exact = _parse_layout(group, negative)
+            if matched.all() and exact.all():
+                values[rows[pending]] = numbers
+                pending = pending[:0]
+                break
+            done = matched & exact
+            values[rows[pending[done]]] = numbers[done]
+            leftovers.append(rows[pending[matched & ~exact]])  # e.g. 1e-30: strtod
+            if not matched[0]:  # the row the layout was taken from does not fit it: strtod
                 leftovers.append(rows[pending[:1]])
-                pending = pending[1:]
+                matched[0] = True
+            pending = pending[~matched]
         leftovers.append(rows[pending])
     if leftovers:
         rows = np.sort(np.concatenate(leftovers))
@@ -700,9 +728,10 @@ def _parse_numbers_serial(data: bytes, starts: np.ndarray, ends: np.ndarray) -> 
     return values, None
 
 
-def _parse_layout(chars: np.ndarray, negative: int) -> tuple[np.ndarray, np.ndarray]:
+def _parse_layout(chars: np.ndarray, negative: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Numbers (k,) float64 of the rows of ``chars`` (k, length) uint8 that have the layout of
-    the first row, and which rows (k,) bool have it (and are exact on the fast path)."""
+    the first row; which rows (k,) bool have it; which of those (k,) bool are exact (Clinger's
+    fast path applies: the others are for ``strtod``)."""
     k, length = chars.shape
     sample = chars[0].tobytes().lower()
     dot = sample.find(b".")
@@ -710,10 +739,10 @@ def _parse_layout(chars: np.ndarray, negative: int) -> tuple[np.ndarray, np.ndar
     end_mantissa = e_at if e_at >= 0 else length
     none = np.zeros(k, dtype=bool)
     if dot > end_mantissa:
-        return np.empty(k), none
+        return np.empty(k), none, none
     columns = [j for j in range(negative, end_mantissa) if j != dot]
     if not 1 <= len(columns) <= 15:
-        return np.empty(k), none
+        return np.empty(k), none, none
     ok = np.ones(k, dtype=bool)
     if dot >= 0:
         ok &= chars[:, dot] == 46
@@ -731,7 +760,7 @@ def _parse_layout(chars: np.ndarray, negative: int) -> tuple[np.ndarray, np.ndar
     if e_at >= 0:
         exponent_chars = chars[:, e_at + 1:]
         if exponent_chars.shape[1] == 0 or exponent_chars.shape[1] > 5:
-            return np.empty(k), none
+            return np.empty(k), none, none
         sign = exponent_chars[:, 0]
         signed = (sign == 43) | (sign == 45)
         exponent_digits = exponent_chars - np.uint8(48)
@@ -744,19 +773,21 @@ def _parse_layout(chars: np.ndarray, negative: int) -> tuple[np.ndarray, np.ndar
         for column in range(exponent_digits.shape[1]):
             exponent *= 10
             exponent += exponent_digits[:, column]
-        shift = np.where(sign == 45, -exponent, exponent) + shift
-        ok &= np.abs(shift) <= 22
-        scale = _POW10[np.minimum(np.abs(shift), 22)]
-        numbers = np.where(shift >= 0, mantissa * scale, mantissa / scale)
-    elif shift == 0:
-        numbers = mantissa
+        np.negative(exponent, out=exponent, where=sign == 45)
+        exponent += shift
+        magnitude = np.abs(exponent)
+        exact = magnitude <= 22
+        scale = _POW10[np.minimum(magnitude, 22)]
+        numbers = np.multiply(mantissa, scale, out=mantissa, where=exponent >= 0)
+        np.divide(mantissa, scale, out=numbers, where=exponent < 0)
     elif shift >= -22:
-        numbers = mantissa / _POW10[-shift]
+        numbers = mantissa / _POW10[-shift] if shift else mantissa
+        exact = np.ones(k, dtype=bool)
     else:
-        return np.empty(k), none
+        return np.empty(k), ok, np.zeros(k, dtype=bool)
     if negative:
         np.negative(numbers, out=numbers)
-    return numbers, ok
+    return numbers, ok, exact
 
 
 def _parse_strtod(data: bytes, starts, ends, values: np.ndarray, rows: np.ndarray) -> int | None:
@@ -791,6 +822,7 @@ def _parse_ascii_stl_careful(path: Path, data: bytes) -> MeshData:
     markers = np.flatnonzero((classes == _SOLID) | (classes == _ENDSOLID)).tolist()
     names = _name_tokens(data, markers, starts, ends)
     name_of = {t for tokens in names.values() for t in tokens}
+    classes, starts, ends = classes.tobytes(), starts.tolist(), ends.tolist()  # fast to index
     keyword = {code: word.decode() for word, code in _KEYWORDS.items()}
 
     def fail(token: int | None, message: str):
@@ -801,7 +833,7 @@ def _parse_ascii_stl_careful(path: Path, data: bytes) -> MeshData:
         text = data[starts[token]: ends[token]].decode("utf-8", "replace")
         return repr(text if len(text) <= 40 else text[:37] + "...")
 
-    tokens = [t for t in range(len(classes)) if t not in name_of]
+    tokens = [t for t in range(len(classes)) if t not in name_of] if name_of else range(len(classes))
     coordinates: list[float] = []
     body_names: list[str] = []
     body_starts: list[int] = []
@@ -896,9 +928,9 @@ def _line_of(data: bytes, offset: int) -> int:
 
 
 def read_obj(path: str | os.PathLike) -> MeshData:
-    """Read a Wavefront OBJ: ``v`` and ``f`` lines, natively (trimesh resolves relative indices
-    against the final vertex count, not the count at the face, and so gets ``f -3 -2 -1``
-    wrong when vertices follow).
+    """Read a Wavefront OBJ: ``v`` and ``f`` statements, natively and vectorised (trimesh
+    resolves relative indices against the final vertex count, not the count at the face, and so
+    gets ``f -3 -2 -1`` wrong when vertices follow).
 
     * ``v x y z [w]`` (extra values such as vertex colours ignored), float64;
     * ``f`` with ``i``, ``i/t``, ``i//n`` or ``i/t/n`` corners, 1-based, or negative: relative
@@ -922,6 +954,107 @@ def read_obj(path: str | os.PathLike) -> MeshData:
     data = _read_bytes(path)
     if b"\0" in data:
         raise MeshtumbleError(f"{path}: not an OBJ: binary data")
+    if b"\\" in data:  # line continuations: line by line
+        parsed = _obj_by_lines(path, data)
+    else:
+        parsed = _obj_by_tokens(path, data)
+    return _obj_assemble(path, *parsed)
+
+
+def _obj_by_tokens(path: Path, data: bytes):
+    """The vectorised OBJ parser: tokens by numpy (:func:`_ascii_tokens`), statements by the
+    first token of each line, coordinates and indices by :func:`_parse_numbers`."""
+    text = np.frombuffer(data, dtype=np.uint8)
+    starts, ends, is_text = _ascii_tokens(data)
+    if not is_text:
+        raise MeshtumbleError(f"{path}: not an OBJ: binary data")
+    newline = 10 if b"\n" in data or b"\r" not in data else 13  # old Mac files: CR only
+    breaks = np.flatnonzero(text == newline)
+    line_of = np.searchsorted(breaks, starts)  # 0-based line of each token
+    count = len(starts)
+    if count == 0:
+        return np.empty((0, 3)), np.empty(0, np.int64), np.empty(0, np.int64), np.empty(0, np.int64), \
+            np.empty(0, np.int64), np.empty(0, np.int64), [], 0
+    is_first = np.empty(count, dtype=bool)
+    is_first[0] = True
+    np.not_equal(line_of[1:], line_of[:-1], out=is_first[1:])
+    firsts = np.flatnonzero(is_first)
+    per_line = np.diff(np.append(firsts, count))
+    one = (ends[firsts] - starts[firsts]) == 1
+    head = text[starts[firsts]]
+    vertex = one & (head == ord("v"))
+    face = one & (head == ord("f"))
+    group = one & ((head == ord("o")) | (head == ord("g"))) & (per_line > 1)
+    # vertices: the 3 tokens after 'v'
+    v_first, v_count = firsts[vertex], per_line[vertex]
+    if (v_count < 4).any():
+        at = int(np.flatnonzero(v_count < 4)[0])
+        raise MeshtumbleError(f"{path}: malformed OBJ at line {int(line_of[v_first[at]]) + 1}: a "
+                              f"vertex with {int(v_count[at]) - 1} coordinates")
+    coordinate = (v_first[:, None] + np.arange(1, 4)).ravel()
+    values, bad = _parse_numbers(data, starts[coordinate], ends[coordinate])
+    if bad is not None:
+        token = int(coordinate[bad])
+        raise MeshtumbleError(f"{path}: malformed OBJ at line {int(line_of[token]) + 1}: "
+                              f"{_shown(data, starts[token], ends[token])} is not a number")
+    vertices = values.reshape(-1, 3)
+    # faces: the corner tokens after 'f'; their vertex index is what comes before any '/'
+    f_first, f_count = firsts[face], per_line[face] - 1
+    short = f_count < 3
+    short_faces = int(np.count_nonzero(short))
+    f_first, sizes = f_first[~short], f_count[~short].astype(np.int64)
+    face_line = line_of[f_first]
+    offsets = np.cumsum(sizes) - sizes
+    corner = np.repeat(f_first + 1 - offsets, sizes) + np.arange(int(sizes.sum()))
+    indices = _obj_corner_indices(path, data, text, starts[corner], ends[corner], line_of[corner])
+    # vertices before each face (for relative indices); the body of each face
+    vertex_lines = line_of[v_first]
+    face_base = np.searchsorted(vertex_lines, face_line)
+    g_first = firsts[group]
+    bodies: dict[str, int] = {}
+    group_body = []
+    face_group = np.searchsorted(line_of[g_first], face_line) - 1  # -1: before any o/g
+    if (face_group < 0).any():
+        bodies[""] = 0
+    for first, n in zip(g_first.tolist(), per_line[group].tolist()):
+        name = " ".join(data[starts[t]: ends[t]].decode("utf-8", "replace")
+                        for t in range(first + 1, first + n))
+        group_body.append(bodies.setdefault(name, len(bodies)))
+    lookup = np.array(group_body + [bodies.get("", -1)], dtype=np.int64)
+    face_body = lookup[face_group]  # index -1: the last entry, the unnamed body
+    names = [name for name, _ in sorted(bodies.items(), key=lambda item: item[1])]
+    return vertices, indices, sizes, face_line + 1, face_base, face_body, names, short_faces
+
+
+def _shown(data: bytes, start, end) -> str:
+    text = data[int(start): int(end)].decode("utf-8", "replace")
+    return repr(text if len(text) <= 40 else text[:37] + "...")
+
+
+def _obj_corner_indices(path, data, text, starts, ends, lines) -> np.ndarray:
+    """The vertex index (k,) int64 of each face corner token ``i``, ``i/t``, ``i//n``, ``i/t/n``."""
+    if len(starts) == 0:
+        return np.empty(0, dtype=np.int64)
+    width = int(min((ends - starts).max(), 24))
+    chars = _window_keys(text, starts, width)
+    chars[np.arange(width) >= (ends - starts)[:, None]] = 0
+    slash = chars == ord("/")
+    has = slash.any(axis=1)
+    stop = np.where(has, starts + slash.argmax(axis=1), ends)
+    digit = (chars >= ord("0")) & (chars <= ord("9"))
+    sign = (chars[:, 0] == ord("-")) | (chars[:, 0] == ord("+"))
+    inside = np.arange(width) < (stop - starts)[:, None]
+    ok = (digit | ~inside).all(axis=1) | (sign & (digit | ~inside)[:, 1:].all(axis=1))
+    ok &= (stop - starts) > sign  # at least one digit
+    values, bad = _parse_numbers(data, starts, stop) if ok.all() else (None, int(np.flatnonzero(~ok)[0]))
+    if bad is not None:
+        raise MeshtumbleError(f"{path}: malformed OBJ at line {int(lines[bad]) + 1}: face corner "
+                              f"{_shown(data, starts[bad], ends[bad])} is not a vertex index")
+    return values.astype(np.int64)
+
+
+def _obj_by_lines(path: Path, data: bytes):
+    """The line-by-line OBJ parser (Python), for files with line continuations."""
     vertex_lines: list[bytes] = []
     vertex_numbers: list[int] = []
     face_tokens: list[bytes] = []
@@ -933,6 +1066,7 @@ def read_obj(path: str | os.PathLike) -> MeshData:
     body = -1
     short_faces = 0
     for number, line in _obj_lines(data):
+        line = line.lstrip()
         head = line[:2]
         if head == b"v " or head == b"v\t":
             vertex_lines.append(line)
@@ -951,41 +1085,43 @@ def read_obj(path: str | os.PathLike) -> MeshData:
             face_body.append(body)
         elif head in (b"o ", b"g ", b"o\t", b"g\t"):
             name = " ".join(line[2:].decode("utf-8", "replace").split())
-            body = bodies.setdefault(name, len(bodies))
-        elif head[:1] in (b" ", b"\t"):  # indented statement: rare, read it the slow way
-            stripped = line.lstrip()
-            if stripped[:2] in (b"v ", b"v\t"):
-                vertex_lines.append(stripped)
-                vertex_numbers.append(number)
-            elif stripped[:2] in (b"f ", b"f\t", b"o ", b"g ", b"o\t", b"g\t"):
-                raise MeshtumbleError(f"{path}: malformed OBJ at line {number}: an indented "
-                                      f"'{stripped[:1].decode()}' statement is not supported")
+            if name:
+                body = bodies.setdefault(name, len(bodies))
     vertices = _obj_vertices(path, vertex_lines, vertex_numbers)
-    notes = [f"ignored {_plural(short_faces, 'face')} of fewer than 3 corners"] if short_faces else []
-    if not face_sizes:
-        return _finish(path, np.empty((0, 3, 3)), None, warnings_=notes)
     sizes = np.array(face_sizes, dtype=np.int64)
-    indices = _obj_indices(path, face_tokens, sizes, face_lines)
-    base = np.repeat(np.array(face_base, dtype=np.int64), sizes)
+    indices = _obj_indices(path, face_tokens, sizes, face_lines) if face_sizes else np.empty(0, np.int64)
+    names = [name for name, _ in sorted(bodies.items(), key=lambda item: item[1])]
+    return (vertices, indices, sizes, np.array(face_lines, dtype=np.int64),
+            np.array(face_base, dtype=np.int64), np.array(face_body, dtype=np.int64), names, short_faces)
+
+
+def _obj_assemble(path, vertices, indices, sizes, face_lines, face_base, face_body, names, short_faces):
+    """Resolve (relative) indices, fan-triangulate, and gather the corners (n, 3, 3) float64."""
+    notes = [f"ignored {_plural(short_faces, 'face')} of fewer than 3 corners"] if short_faces else []
+    if len(sizes) == 0:
+        return _finish(path, np.empty((0, 3, 3)), None, warnings_=notes)
+    base = np.repeat(face_base, sizes)
     resolved = np.where(indices < 0, base + indices, indices - 1)
     bad = (indices == 0) | (resolved < 0) | (resolved >= len(vertices))
     if bad.any():
         at = int(np.flatnonzero(bad)[0])
         face = int(np.searchsorted(np.cumsum(sizes), at, side="right"))
         raise MeshtumbleError(
-            f"{path}: malformed OBJ at line {face_lines[face]}: vertex index {int(indices[at])} "
-            f"out of range ({face_base[face]} vertices defined before this face, "
+            f"{path}: malformed OBJ at line {int(face_lines[face])}: vertex index {int(indices[at])} "
+            f"out of range ({int(face_base[face])} vertices defined before this face, "
             f"{len(vertices)} in all)"
         )
     # fan triangulation: polygon (c0 .. ck-1) -> (c0, ci, ci+1) for i = 1 .. k-2
     per_face = sizes - 2
-    first = np.concatenate([[0], np.cumsum(sizes)[:-1]])
-    face_of = np.repeat(np.arange(len(sizes)), per_face)
-    step = np.arange(int(per_face.sum())) - np.repeat(np.cumsum(per_face) - per_face, per_face) + 1
-    a = first[face_of]
-    corners = np.stack([resolved[a], resolved[a + step], resolved[a + step + 1]], axis=1)
-    names = [name for name, _ in sorted(bodies.items(), key=lambda item: item[1])]
-    body_of = np.repeat(np.array(face_body, dtype=np.int64), per_face)
+    first = np.cumsum(sizes) - sizes
+    if (per_face == 1).all():
+        corners = resolved.reshape(-1, 3)
+    else:
+        face_of = np.repeat(np.arange(len(sizes)), per_face)
+        step = np.arange(int(per_face.sum())) - np.repeat(np.cumsum(per_face) - per_face, per_face) + 1
+        a = first[face_of]
+        corners = np.stack([resolved[a], resolved[a + step], resolved[a + step + 1]], axis=1)
+    body_of = np.repeat(face_body, per_face)
     return _finish(path, vertices[corners], None, names, body_of, notes)
 
 
