@@ -245,6 +245,13 @@ def test_ascii_stl_without_solid_line_and_all_on_one_line(tmp_path):
     np.testing.assert_array_equal(read_mesh(write(tmp_path, "c.stl", one_line.encode())).triangles, plain)
 
 
+def test_ascii_stl_and_obj_with_a_byte_order_mark(tmp_path):
+    stl = b"\xef\xbb\xbf" + ascii_stl([("cube", CUBE)])
+    np.testing.assert_array_equal(read_mesh(write(tmp_path, "bom.stl", stl)).triangles, CUBE)
+    obj = "\ufeff" + OBJ_CUBE + "\n" + "\n".join(f"f {a + 1} {b + 1} {c + 1}" for a, b, c in CUBE_FACES)
+    np.testing.assert_array_equal(read_mesh(write(tmp_path, "bom.obj", obj.encode())).triangles, CUBE)
+
+
 def test_ascii_stl_empty_solid(tmp_path):
     mesh = read_mesh(write(tmp_path, "e.stl", b"solid empty\nendsolid empty\n"))
     assert mesh.triangles.shape == (0, 3, 3)
@@ -278,9 +285,16 @@ def test_ascii_stl_not_a_number(tmp_path):
     assert f"at line {line}: 'zero' is not a number (for vertex" in message
 
 
-def test_ascii_stl_number_glued_to_garbage(tmp_path):
-    data = ascii_stl([("cube", CUBE)]).replace(b"vertex 1 0 0", b"vertex 1-2 0 0", 1)
-    assert "'1-2' is not a number" in _malformed(tmp_path, data)
+@pytest.mark.parametrize("token", ["1-2", "1_000", "0x1p3", "1e", "1.2.3", "--1", "1,5", "nan(1)"])
+def test_ascii_stl_number_glued_to_garbage(tmp_path, token):
+    data = ascii_stl([("cube", CUBE)]).replace(b"vertex 1 0 0", f"vertex {token} 0 0".encode(), 1)
+    assert f"{token!r} is not a number" in _malformed(tmp_path, data)
+
+
+def test_ascii_stl_nan_and_inf_are_numbers(tmp_path):
+    data = ascii_stl([("cube", CUBE)]).replace(b"vertex 1 0 0", b"vertex NaN -inf +Infinity", 1)
+    mesh = read_mesh(write(tmp_path, "n.stl", data))
+    assert np.isnan(mesh.triangles).sum() == 1 and np.isinf(mesh.triangles).sum() == 2
 
 
 @pytest.mark.parametrize(
@@ -860,3 +874,20 @@ def test_hypothesis_obj_vectorised_parser_agrees_with_the_line_parser(text):
     assert fast.body_names == lines.body_names and fast.warnings == lines.warnings
     if fast.body_of_triangle is not None:
         np.testing.assert_array_equal(fast.body_of_triangle, lines.body_of_triangle)
+
+
+def test_3mf_component_in_another_model_part(tmp_path):
+    # production extension: a component whose object lives in another model part (p:path)
+    production = "http://schemas.microsoft.com/3dmanufacturing/production/2015/06"
+    other = (f'<model unit="centimeter" xmlns="{NS}"><resources><object id="1" name="leaf" type="model">'
+             f'{mesh_xml(CUBE_VERTICES, CUBE_FACES)}</object></resources><build/></model>')
+    root = (f'<model unit="millimeter" xmlns="{NS}" xmlns:p="{production}"><resources>'
+            '<object id="7" name="holder" type="model"><components>'
+            '<component objectid="1" p:path="/3D/Objects/other.model" transform="3 0 0 0 3 0 0 0 3 0 0 0"/>'
+            '</components></object></resources><build><item objectid="7"/></build></model>')
+    path = three_mf(tmp_path, root)
+    with zipfile.ZipFile(path, "a") as archive:
+        archive.writestr("3D/Objects/other.model", other)
+    mesh = read_mesh(path)
+    assert mesh.unit == "mm"  # the root part's unit
+    assert volume(mesh.triangles) == pytest.approx(27.0)

@@ -384,8 +384,13 @@ class _Slow(Exception):
     """The vectorised ASCII parser declines; the careful one decides (and explains)."""
 
 
+_BOM = b"\xef\xbb\xbf"
+
+
 def _parse_ascii_stl(path: Path, data: bytes) -> MeshData:
     """Triangles (n, 3, 3) float64 of ASCII STL text; see :func:`read_stl`."""
+    if data.startswith(_BOM):  # a UTF-8 byte-order mark: blanked (offsets, lines unchanged)
+        data = b"   " + data[3:]
     try:
         return _parse_ascii_stl_fast(path, data)
     except _Slow:
@@ -794,15 +799,11 @@ def _parse_strtod(data: bytes, starts, ends, values: np.ndarray, rows: np.ndarra
     """Parse the tokens ``rows`` with numpy's ``strtod`` into ``values``; the first row (index
     into ``values``) that is not a number, or ``None``."""
     tokens = [data[a:b] for a, b in zip(starts.tolist(), ends.tolist())]
-    try:
-        values[rows] = np.array(tokens, dtype=np.bytes_).astype(np.float64)
-        return None
-    except ValueError:
-        pass
+    match = _NUMBER.fullmatch  # what a number is (strtod alone would take 1_000 too)
     for row, token in zip(rows.tolist(), tokens):
-        if _NUMBER.fullmatch(token) is None:
+        if match(token) is None:
             return row
-        values[row] = float(token)
+    values[rows] = np.array(tokens, dtype=np.bytes_).astype(np.float64)
     return None
 
 
@@ -954,6 +955,8 @@ def read_obj(path: str | os.PathLike) -> MeshData:
     data = _read_bytes(path)
     if b"\0" in data:
         raise MeshtumbleError(f"{path}: not an OBJ: binary data")
+    if data.startswith(_BOM):  # a UTF-8 byte-order mark: blanked (offsets, lines unchanged)
+        data = b"   " + data[3:]
     if b"\\" in data:  # line continuations: line by line
         parsed = _obj_by_lines(path, data)
     else:
