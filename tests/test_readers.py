@@ -742,13 +742,24 @@ def test_glb_non_triangle_primitives_are_ignored_with_a_warning(tmp_path, capsys
     assert not [r for r in caplog.records if r.name.startswith("trimesh")]
 
 
-def test_glb_damaged_is_one_line(tmp_path, capsys, caplog):
-    path = write(tmp_path, "bad.glb", b"glTF\x02\0\0\0garbage")
+@pytest.mark.parametrize(
+    "name, data, expected",
+    [
+        ("bad.glb", b"glTF\x02\0\0\0garbage", "cannot read as GLB: "),
+        ("bad.ply", b"ply\nformat ascii 1.0\nelement vertex 3\nend_header\n1 2\n", "cannot read as PLY"),
+        ("bad.off", b"OFF\n3 1 0\n0 0 0\n1 0\n", "cannot read as OFF"),
+        ("bad.gltf", b'{"asset": {"version": "2.0"}, "buffers": [{"uri": "gone.bin", "byteLength": 8}]}',
+         "the file 'gone.bin' it refers to is missing"),
+    ],
+)
+def test_trimesh_failures_are_one_line_and_quiet(tmp_path, capsys, caplog, name, data, expected):
+    path = write(tmp_path, name, data)
     with caplog.at_level(logging.DEBUG), warnings.catch_warnings():
         warnings.simplefilter("error")
         with pytest.raises(MeshtumbleError) as info:
             read_mesh(path)
-    assert str(info.value).startswith(f"{path}: cannot read as GLB: ") and "\n" not in str(info.value)
+    assert str(info.value).startswith(f"{path}: ") and "\n" not in str(info.value)
+    assert expected in str(info.value)
     captured = capsys.readouterr()
     assert captured.out == "" and captured.err == ""
     assert not [r for r in caplog.records if r.name.startswith("trimesh")]
@@ -765,18 +776,6 @@ def test_ply_and_off(tmp_path):
         mesh = read_mesh(write(tmp_path, name, text.encode()))
         assert mesh.unit is None and mesh.triangles.dtype == np.float64
         np.testing.assert_array_equal(mesh.triangles, CUBE)
-
-
-def test_ply_damaged_is_one_line_and_quiet(tmp_path, capsys, caplog):
-    path = write(tmp_path, "bad.ply", b"ply\nformat ascii 1.0\nelement vertex 3\nend_header\n1 2\n")
-    with caplog.at_level(logging.DEBUG), warnings.catch_warnings():
-        warnings.simplefilter("error")
-        with pytest.raises(MeshtumbleError) as info:
-            read_mesh(path)
-    assert str(info.value).startswith(f"{path}: cannot read as PLY") and "\n" not in str(info.value)
-    captured = capsys.readouterr()
-    assert captured.out == "" and captured.err == ""
-    assert not [r for r in caplog.records if r.name.startswith("trimesh")]
 
 
 # ------------------------------------------------------------------------------------------

@@ -1511,9 +1511,15 @@ def _pieces(path, pieces, names, unit, warnings_) -> MeshData:
     return _finish(path, np.concatenate(pieces), unit, names, body, warnings_)
 
 
-def _load_trimesh(path: Path, file_type: str):
-    import trimesh
+def _import_trimesh():
+    """trimesh, imported quietly (it logs at import time)."""
+    with _quiet():
+        import trimesh
+    return trimesh
 
+
+def _load_trimesh(path: Path, file_type: str):
+    trimesh = _import_trimesh()
     with _quiet():
         try:
             return trimesh.load(str(path), file_type=file_type, process=False)
@@ -1528,7 +1534,7 @@ def _load_trimesh(path: Path, file_type: str):
 def _scene_triangles(path: Path, file_type: str):
     """Triangle corners (n_i, 3, 3) float64 per mesh node of what trimesh loads, each placed by
     its node's global transform; the node names; warnings (geometry that is not triangles)."""
-    import trimesh
+    trimesh = _import_trimesh()
 
     loaded = _load_trimesh(path, file_type)
     warnings_: list[str] = []
