@@ -10,6 +10,7 @@ import tracemalloc
 import warnings
 import zipfile
 from pathlib import Path
+from unittest import mock
 
 import numpy as np
 import pytest
@@ -219,12 +220,27 @@ def test_ascii_stl_numbers_are_correctly_rounded(tmp_path):
     np.testing.assert_array_equal(mesh.triangles, soup + 0.0)
 
 
-def test_ascii_stl_several_solids_are_named_bodies(tmp_path):
-    data = ascii_stl([("Part One", CUBE), ("second", CUBE[:4] + 5.0)])
-    mesh = read_mesh(write(tmp_path, "two.stl", data))
-    assert mesh.body_names == ("Part One", "second")
-    np.testing.assert_array_equal(mesh.body_of_triangle, [0] * 12 + [1] * 4)
-    np.testing.assert_array_equal(mesh.triangles, np.concatenate([CUBE, CUBE[:4] + 5.0]))
+@pytest.mark.parametrize("piece", [1 << 20, 100, 1])
+def test_ascii_stl_several_solids_are_named_bodies(tmp_path, piece):
+    data = ascii_stl([("Part One", CUBE), ("second", CUBE[:4] + 5.0), ("third", CUBE + 9.0)])
+    data = data.replace(b"endsolid second\n", b"")  # endsolid is optional
+    with mock.patch.object(readers, "_PIECE", piece):
+        mesh = read_mesh(write(tmp_path, "two.stl", data))
+    assert mesh.body_names == ("Part One", "second", "third")
+    np.testing.assert_array_equal(mesh.body_of_triangle, [0] * 12 + [1] * 4 + [2] * 12)
+    np.testing.assert_array_equal(mesh.triangles, np.concatenate([CUBE, CUBE[:4] + 5.0, CUBE + 9.0]))
+
+
+@pytest.mark.parametrize("piece", [1 << 20, 100])
+def test_ascii_stl_errors_are_the_same_in_pieces(tmp_path, piece):
+    data = ascii_stl([("a", CUBE), ("b", CUBE)]).replace(b"vertex 0 1 1", b"vertex 0 1 one")
+    with mock.patch.object(readers, "_PIECE", piece):
+        message = _malformed(tmp_path, data)
+    line = data.split(b"one")[0].count(b"\n") + 1
+    assert f"at line {line}: 'one' is not a number (for vertex" in message
+    facets_outside = ascii_stl([("a", CUBE)]) + ascii_stl([("", CUBE)]).split(b"\n", 1)[1]
+    with mock.patch.object(readers, "_PIECE", piece):
+        assert "facet outside a 'solid'" in _malformed(tmp_path, facets_outside)
 
 
 def test_ascii_stl_crlf_tabs_upper_case_and_no_endsolid(tmp_path):
@@ -371,6 +387,9 @@ def test_hypothesis_ascii_dialects_give_the_same_triangles(tmp_path, case):
     np.testing.assert_array_equal(mesh.triangles, soup + 0.0)
     careful = readers._parse_ascii_stl_careful(Path("h.stl"), data)
     np.testing.assert_array_equal(careful.triangles, mesh.triangles)
+    with mock.patch.object(readers, "_PIECE", 50):  # many pieces, as in a big file
+        np.testing.assert_array_equal(readers._parse_ascii_stl(Path("h.stl"), data).triangles,
+                                      mesh.triangles)
 
 
 @st.composite
@@ -410,6 +429,10 @@ def test_hypothesis_garbage_raises_only_meshtumble_error(tmp_path, data):
         careful = readers._parse_ascii_stl_careful(path, data)
         np.testing.assert_array_equal(careful.triangles, mesh.triangles)
         assert careful.body_names == mesh.body_names
+        with mock.patch.object(readers, "_PIECE", 60):  # cut into many pieces: the same
+            pieces = readers._parse_ascii_stl(path, data)
+        np.testing.assert_array_equal(pieces.triangles, mesh.triangles)
+        assert pieces.body_names == mesh.body_names
 
 
 # ------------------------------------------------------------------------------------------

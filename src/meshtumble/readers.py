@@ -439,11 +439,11 @@ def _token_edges(text: np.ndarray, chunks: list[int]) -> tuple[list[np.ndarray],
     for a in chunks:
         chunk = text[a: a + _CHUNK]
         blank = chunk <= 32
-        if is_text:
-            spacing = np.subtract(chunk, 9, dtype=np.uint8) < 5  # \t \n \v \f \r
-            spacing |= chunk == 32
-            is_text = not (np.any(blank & ~spacing) or np.any(chunk == 127))
-        found = np.flatnonzero(blank[1:] != blank[:-1]) + (a + 1)
+        if is_text:  # no byte 0-8, 14-31 or 127
+            control = np.subtract(chunk, 14, dtype=np.uint8) < 18
+            control |= chunk < 9
+            is_text = not (control.any() or (chunk == 127).any())
+        found = (blank[1:] != blank[:-1]).nonzero()[0] + (a + 1)
         if blank[0] != previous:
             found = np.concatenate([[a], found])
         edges.append(found)
@@ -462,9 +462,14 @@ def _window_keys(text: np.ndarray, starts: np.ndarray, width: int) -> np.ndarray
     out = np.zeros((len(starts), span), dtype=np.uint8)
     inner = starts <= len(text) - span
     if len(text) >= span:
-        view = np.ndarray(shape=(len(text) - span + 1, words), dtype="<u8", buffer=text,
-                          strides=(1, 8))
-        out.view("<u8")[inner] = view[starts[inner]]
+        view = np.ndarray(shape=(len(text) - 7,), dtype="<u8", buffer=text, strides=(1,))
+        packed = out.view("<u8")
+        every = inner.all()
+        for word in range(words):  # one 1-D gather a word: faster than a 2-D fancy index
+            if every:
+                packed[:, word] = view[starts + 8 * word]
+            else:
+                packed[inner, word] = view[starts[inner] + 8 * word]
     for row in np.flatnonzero(~inner).tolist():
         piece = text[starts[row]: starts[row] + span]
         out[row, : len(piece)] = piece
@@ -513,19 +518,92 @@ def _name_text(data: bytes, starts, ends, tokens: list[int]) -> str:
     return " ".join(data[starts[t]: ends[t]].decode("utf-8", "replace") for t in tokens)
 
 
+#: the ASCII STL parser works through pieces of about this many bytes, cut before a 'facet'
+_PIECE = 1 << 20
+_FACET_START = re.compile(rb"(?<=\s)facet(?=\s)", re.IGNORECASE)
+
+
 def _parse_ascii_stl_fast(path: Path, data: bytes) -> MeshData:
     """The vectorised parser. Raises :class:`_Slow` on anything it does not accept, for
     :func:`_parse_ascii_stl_careful` to accept or explain.
 
-    Tokens by numpy (:func:`_ascii_tokens`); the few ``solid``/``endsolid`` markers (and their
-    names) found among the tokens of 5 or 8 characters; between them, facets of exactly 21
-    tokens, whose 9 keyword columns are compared with the keywords as 8-byte words (any case),
-    whose 3 normal tokens are skipped and whose 9 vertex numbers go to :func:`_parse_numbers`.
+    The text is cut into pieces of about :data:`_PIECE` bytes just before a ``facet`` keyword,
+    parsed by :func:`_parse_piece` on up to :data:`_THREADS` threads (every temporary of a
+    piece stays in cache); the ``solid``/``endsolid`` blocks are then checked across pieces.
     """
-    starts, ends, is_text = _ascii_tokens(data)
-    if not is_text:
+    bounds = [0]
+    while bounds[-1] + _PIECE < len(data):
+        found = _FACET_START.search(data, bounds[-1] + _PIECE)
+        if found is None:
+            break
+        bounds.append(found.start())
+    bounds.append(len(data))
+    pieces = list(zip(bounds[:-1], bounds[1:]))
+    if len(pieces) > 1 and _THREADS > 1:
+        with ThreadPoolExecutor(max_workers=_THREADS) as pool:
+            results = list(pool.map(lambda ab: _parse_piece(data, *ab), pieces))
+    else:
+        results = [_parse_piece(data, a, b) for a, b in pieces]
+    if any(result is None for result in results):
         raise _Slow
-    text = np.frombuffer(data, dtype=np.uint8)
+    # the blocks, across pieces: 'solid' opens one (endsolid optional), no facet outside one
+    body_names: list[str] = []
+    body_starts: list[int] = []
+    total = 0
+    inside, previous_end, any_marker = False, 0, False
+    for _, markers, facets, _ in results:
+        for is_solid, facet, name in markers:
+            facet += total
+            any_marker = True
+            if is_solid:
+                if not inside and facet != previous_end:
+                    raise _Slow  # facets outside a block
+                body_names.append(name)
+                body_starts.append(facet)
+                inside = True
+            elif not inside:
+                raise _Slow  # 'endsolid' without 'solid'
+            else:
+                inside, previous_end = False, facet
+        total += facets
+    if any_marker and not inside and previous_end != total:
+        raise _Slow  # facets after the last 'endsolid'
+    if not any_marker and total == 0:
+        raise _Slow  # neither facets nor solids: not an STL
+    for _, _, _, bad in results:
+        if bad is not None:
+            offset, text, vertex, axis = bad
+            raise MeshtumbleError(
+                f"{path}: malformed ASCII STL at line {_line_of(data, offset)}: {text} is not a "
+                f"number (for vertex {vertex}'s {axis})"
+            )
+    values = [result[0] for result in results]
+    triangles = np.concatenate(values).reshape(-1, 3, 3) if len(values) > 1 else values[0].reshape(-1, 3, 3)
+    body = None
+    if len(body_starts) > 1:
+        counts = np.diff(np.append(body_starts, total))
+        body = np.repeat(np.arange(len(body_starts)), counts)
+    return _finish(path, triangles, None, body_names, body)
+
+
+def _parse_piece(data: bytes, a: int, b: int):
+    """Parse ``data[a:b]``, whole facets and ``solid``/``endsolid`` lines.
+
+    Returns ``None`` if the piece is not plain facets between markers (for the careful parser to
+    explain), else ``(coordinates (9m,) float64, markers [(is solid, facet index in the piece,
+    name)], m facets, bad)`` where ``bad`` is ``None`` or ``(offset in data, the token as
+    shown, vertex 1-3, axis)`` of the first coordinate that is not a number.
+
+    Tokens by numpy (:func:`_ascii_tokens`); the few markers (and their names) found among the
+    tokens of 5 or 8 characters; between them, facets of exactly 21 tokens, whose 9 keyword
+    columns are compared with the keywords as 8-byte words (any case), whose 3 normal tokens are
+    skipped and whose 9 vertex numbers go to :func:`_parse_numbers_serial`.
+    """
+    piece = data[a:b]
+    starts, ends, is_text = _ascii_tokens(piece)
+    if not is_text:
+        return None
+    text = np.frombuffer(piece, dtype=np.uint8)
     count = len(starts)
     # the markers: 'solid' (5 characters) and 'endsolid' (8)
     if count:
@@ -535,81 +613,46 @@ def _parse_ascii_stl_fast(path: Path, data: bytes) -> MeshData:
                                    | ((first == ord("e")) & (lengths == 8)))
         keys = _words(text, starts[candidate]) | np.uint64(0x2020202020202020)
         keys &= _LENGTH_MASKS[lengths[candidate]]
-        del lengths, first
         solid = keys == np.uint64(_KEY[b"solid"])
         endsolid = keys == np.uint64(_KEY[b"endsolid"])
-        markers = candidate[solid | endsolid].tolist()
+        marker_tokens = candidate[solid | endsolid].tolist()
         is_solid = set(candidate[solid].tolist())
     else:
-        markers, is_solid = [], set()
-    names = _name_tokens(data, markers, starts, ends)
-    # blocks of facet tokens: between a marker (and its name) and the next marker
-    ranges: list[tuple[int, int]] = []  # token ranges of facets
-    body_names: list[str] = []
-    body_starts: list[int] = []
+        marker_tokens, is_solid = [], set()
+    names = _name_tokens(piece, marker_tokens, starts, ends)
+    # facet tokens: before the first marker, and between a marker (and its name) and the next
+    ranges: list[tuple[int, int]] = []
+    markers = []
     facets = 0
-    if not markers:
-        ranges.append((0, count))
-    else:
-        if markers[0] != 0:
-            raise _Slow  # facets before the first 'solid'
-        inside = False
-        for index, marker in enumerate(markers):
-            after = (names[marker][-1] + 1) if names[marker] else marker + 1
-            until = markers[index + 1] if index + 1 < len(markers) else count
-            if marker in is_solid:
-                body_names.append(_name_text(data, starts, ends, names[marker]))
-                body_starts.append(facets)
-                inside = True
-            elif not inside:
-                raise _Slow  # 'endsolid' without 'solid'
-            else:
-                inside = False
-            if until > after:
-                if not inside:
-                    raise _Slow  # facets after 'endsolid'
-                ranges.append((after, until))
-                facets += (until - after) // _FACET_TOKENS
-            if (until - after) % _FACET_TOKENS:
-                raise _Slow
-    if any((b - a) % _FACET_TOKENS for a, b in ranges):
-        raise _Slow
+    after = 0
+    for index, marker in enumerate(marker_tokens + [count]):
+        if marker > after:
+            if (marker - after) % _FACET_TOKENS:
+                return None
+            ranges.append((after, marker))
+            facets += (marker - after) // _FACET_TOKENS
+        if marker == count:
+            break
+        markers.append((marker in is_solid, facets, _name_text(piece, starts, ends, names[marker])))
+        after = (names[marker][-1] + 1) if names[marker] else marker + 1
     if len(ranges) == 1:
-        a, b = ranges[0]
-        facet_starts = starts[a:b].reshape(-1, _FACET_TOKENS)
-        facet_ends = ends[a:b].reshape(-1, _FACET_TOKENS)
+        r0, r1 = ranges[0]
+        facet_starts = starts[r0:r1].reshape(-1, _FACET_TOKENS)
+        facet_ends = ends[r0:r1].reshape(-1, _FACET_TOKENS)
     else:
-        facet_starts = np.concatenate([starts[a:b] for a, b in ranges] or [starts[:0]])
-        facet_ends = np.concatenate([ends[a:b] for a, b in ranges] or [ends[:0]])
+        facet_starts = np.concatenate([starts[r0:r1] for r0, r1 in ranges] or [starts[:0]])
+        facet_ends = np.concatenate([ends[r0:r1] for r0, r1 in ranges] or [ends[:0]])
         facet_starts = facet_starts.reshape(-1, _FACET_TOKENS)
         facet_ends = facet_ends.reshape(-1, _FACET_TOKENS)
-    n = len(facet_starts)
-    if n == 0 and not markers:
-        raise _Slow
+    if not _facet_keywords_match(text, facet_starts, facet_ends):
+        return None
     vertex_starts = facet_starts[:, _VERTEX_COLUMNS].ravel()
     vertex_ends = facet_ends[:, _VERTEX_COLUMNS].ravel()
-    if n >= _PARALLEL_MIN // 9 and _THREADS > 1:  # the keywords on a thread of their own
-        with ThreadPoolExecutor(max_workers=1) as pool:
-            keywords = pool.submit(_facet_keywords_match, text, facet_starts, facet_ends)
-            triangles, bad = _parse_numbers(data, vertex_starts, vertex_ends)
-            if not keywords.result():
-                raise _Slow
-    else:
-        if not _facet_keywords_match(text, facet_starts, facet_ends):
-            raise _Slow
-        triangles, bad = _parse_numbers(data, vertex_starts, vertex_ends)
+    values, bad = _parse_numbers_serial(piece, vertex_starts, vertex_ends)
     if bad is not None:
-        shown = data[vertex_starts[bad]: vertex_ends[bad]].decode("utf-8", "replace")
-        shown = repr(shown if len(shown) <= 40 else shown[:37] + "...")
-        raise MeshtumbleError(
-            f"{path}: malformed ASCII STL at line {_line_of(data, int(vertex_starts[bad]))}: "
-            f"{shown} is not a number (for vertex {bad % 9 // 3 + 1}'s {'xyz'[bad % 3]})"
-        )
-    body = None
-    if len(body_starts) > 1:
-        counts = np.diff(np.append(body_starts, n))
-        body = np.repeat(np.arange(len(body_starts)), counts)
-    return _finish(path, triangles.reshape(-1, 3, 3), None, body_names, body)
+        shown = _shown(piece, vertex_starts[bad], vertex_ends[bad])
+        bad = (a + int(vertex_starts[bad]), shown, bad % 9 // 3 + 1, "xyz"[bad % 3])
+    return values, markers, facets, bad
 
 
 def _facet_keywords_match(text: np.ndarray, facet_starts: np.ndarray, facet_ends: np.ndarray) -> bool:
