@@ -17,7 +17,12 @@ and what is expected of it:
   - **MuJoCo**: one body with a free joint and a mesh geom of density 1000, the mesh's
     ``inertia="exact"`` (MuJoCo's exact volumetric integration, which refuses a mesh with
     inconsistent orientation), read back as ``body_mass``, ``body_ipos``, ``body_iquat`` and
-    ``body_inertia``; the tensor is rebuilt from the principal moments and ``iquat``.
+    ``body_inertia``. Mass, volume and centre of mass are held to 1e-9, the principal moments to
+    1e-9 beyond what MuJoCo's frame leaves off its diagonal (Weyl's bound), and so is meshtumble's tensor turned into MuJoCo's principal frame (its diagonal against
+    MuJoCo's moments). What that turned tensor keeps off its diagonal is held only to
+    :data:`MUJOCO_FRAME_TOL`: MuJoCo's Jacobi solver stops its rotations below ~1.4e-6 rad, so
+    its ``iquat`` is that coarse (measured on the corpus: up to ~1e-7 of the largest moment).
+    The products of inertia are therefore held to 1e-9 by trimesh alone.
 
   The reference values are computed by those programs at test time; nothing here is a number
   produced by meshtumble.
@@ -26,8 +31,8 @@ and what is expected of it:
   whose message contains ``<cause>`` (``not closed`` for holes and cracks, ``encloses no volume``
   for two-sided or flat surfaces).
 
-What MuJoCo is given, and why (its mesh compiler keeps vertices as float32 and stops its Jacobi
-eigen-solver on an absolute threshold of 1e-12):
+What MuJoCo is given, and why (its mesh compiler keeps vertices as float32, and its Jacobi
+eigen-solver also stops on an absolute threshold of 1e-12):
 
 * a binary STL whose winding trimesh found consistent and outward is given as it is; anything
   else (ASCII STL, other formats, winding repaired by trimesh) as a binary STL written here from
