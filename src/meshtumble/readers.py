@@ -1608,7 +1608,8 @@ def _corners(mesh, transform: np.ndarray) -> np.ndarray:
     vertices = np.asarray(mesh.vertices, dtype=np.float64)
     faces = np.asarray(mesh.faces, dtype=np.int64)
     if not np.array_equal(transform, np.eye(4)):
-        vertices = vertices @ transform[:3, :3].T + transform[:3, 3]
+        with np.errstate(invalid="ignore", over="ignore"):  # non-finite corners: refused later
+            vertices = vertices @ transform[:3, :3].T + transform[:3, 3]
         if np.linalg.det(transform[:3, :3]) < 0:
             faces = faces[:, [0, 2, 1]]
     return vertices[faces]
