@@ -305,7 +305,7 @@ def _checked_part(
     integrals = sums.integrals
     volume = integrals.volume
 
-    closure = mesh.closure_from_sums(
+    closure = topology.closure_from_sums(
         vertices, faces, integrals.area, sums.vector_area, volume, reference,
         balanced=balanced, bounds=(low, high), loose=loose,
     )
@@ -504,8 +504,8 @@ def _left_open(vertices, faces, loose, low, high) -> np.ndarray:
     """The unpaired edges that stay unpaired across T-junctions."""
     if loose is None:
         loose = topology.unbalanced_edges(faces, len(vertices))
-    tolerance = mesh.T_JUNCTION_TOLERANCE * float(np.linalg.norm(high - low))
-    return mesh.cancel_directed_edges(mesh.split_t_junctions(vertices, loose, tolerance), len(vertices))
+    tolerance = topology.T_JUNCTION_TOLERANCE * float(np.linalg.norm(high - low))
+    return topology.cancel_directed_edges(topology.split_t_junctions(vertices, loose, tolerance), len(vertices))
 
 
 # ------------------------------------------------------------------------------------------

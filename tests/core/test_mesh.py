@@ -1,9 +1,10 @@
-"""Tests of meshtumble.core.mesh: welding, bodies, degenerate faces, the closed-surface test."""
+"""Tests of meshtumble.core.mesh (welding, bodies, degenerate faces) with the closed-surface test of
+meshtumble.core.topology and the winding numbers of meshtumble.core.nesting on the same meshes."""
 
 import numpy as np
 import pytest
 
-from meshtumble.core import mesh
+from meshtumble.core import mesh, nesting, topology
 from meshtumble.core.triangles import face_integrals
 
 # a unit cube [0, 1]³, faces wound counter-clockwise seen from outside
@@ -48,7 +49,7 @@ def analyse(soup):
     vertices, faces = welded.vertices, welded.faces
     reference = 0.5 * (vertices.min(0) + vertices.max(0))
     sums = face_integrals(vertices, reference, faces=faces)
-    closure = mesh.closure_from_sums(
+    closure = topology.closure_from_sums(
         vertices, faces, sums.integrals.area, sums.vector_area, sums.integrals.volume, reference
     )
     return vertices, faces, closure
@@ -168,15 +169,15 @@ def test_part_radius_is_the_farthest_vertex_or_one():
 
 def test_closed_cube_passes_the_fast_test():
     vertices, faces, closure = analyse(cube_soup())
-    assert mesh.edges_balanced(faces, len(vertices))
+    assert not topology.unbalanced_vertices(faces, len(vertices)).any()
     assert closure.closed and closure.unpaired_edges == 0 and closure.t_junction_edges == 0
     assert closure.vector_area_residual < 1e-15
 
 
 def test_cube_with_a_missing_face_is_open_and_says_how_open():
     vertices, faces, closure = analyse(cube_soup()[1:])
-    assert not mesh.edges_balanced(faces, len(vertices))
-    assert len(mesh.unbalanced_edges(faces, len(vertices))) == 3
+    assert topology.unbalanced_vertices(faces, len(vertices)).any()
+    assert len(topology.unbalanced_edges(faces, len(vertices))) == 3
     assert not closure.closed
     assert closure.unpaired_edges == 3
     assert closure.vector_area_residual == pytest.approx(0.5 / 5.5)
@@ -185,7 +186,7 @@ def test_cube_with_a_missing_face_is_open_and_says_how_open():
 def test_t_junction_cube_is_closed():
     soup = t_junction_cube_soup()
     vertices, faces, closure = analyse(soup)
-    assert not mesh.edges_balanced(faces, len(vertices))  # edges are not shared vertex to vertex
+    assert topology.unbalanced_vertices(faces, len(vertices)).any()  # edges are not shared vertex to vertex
     assert closure.closed
     assert closure.t_junction_edges > 0 and closure.unpaired_edges == 0
     assert closure.vector_area_residual < 1e-15 and closure.origin_dependence < 1e-15
@@ -223,7 +224,7 @@ def test_flipped_face_inside_a_body_is_not_closed():
 
 
 def test_winding_numbers_inside_and_outside():
-    w = mesh.winding_numbers(np.array([[0.5, 0.5, 0.5], [2.0, 0.5, 0.5]]), cube_soup())
+    w = nesting.winding_numbers(np.array([[0.5, 0.5, 0.5], [2.0, 0.5, 0.5]]), cube_soup())
     np.testing.assert_allclose(w, [1.0, 0.0], atol=1e-12)
 
 
@@ -234,7 +235,9 @@ def test_nesting_depth_of_a_cavity():
     welded = mesh.weld(soup)
     vertices, faces = welded.vertices, welded.faces
     count, labels = mesh.face_components(faces, len(vertices))
-    depths = mesh.nesting_depths(vertices, faces, labels, count)
+    volumes = mesh.body_sums(labels, count, np.einsum(
+        "ij,ij->i", vertices[faces[:, 0]], np.cross(vertices[faces[:, 1]], vertices[faces[:, 2]]))) / 6
+    depths = nesting.body_nesting(vertices, faces, labels, count, volumes).depth
     by_face = depths[labels]
     assert by_face[0] == 0 and by_face[12] == 1 and by_face[24] == 0
 
@@ -301,5 +304,5 @@ def test_closure_from_sums_matches_per_face_cross_products():
     reference = 0.5 * (vertices.min(0) + vertices.max(0))
     volume = np.einsum("fi,fi->f", a - reference, doubled).sum() / 6
     area = 0.5 * np.linalg.norm(doubled, axis=1).sum()
-    got = mesh.closure_from_sums(vertices, faces, area, 0.5 * doubled.sum(axis=0), volume, reference)
+    got = topology.closure_from_sums(vertices, faces, area, 0.5 * doubled.sum(axis=0), volume, reference)
     assert got == expected

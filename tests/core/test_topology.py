@@ -23,7 +23,7 @@ CUBE_FACES = np.array(
 
 def brute_unbalanced(faces, n):
     """Every directed edge counted: the ones left after cancelling u→v against v→u."""
-    return mesh.cancel_directed_edges(mesh.directed_edges(faces), n)
+    return topology.cancel_directed_edges(topology.directed_edges(faces), n)
 
 
 def as_set(edges):

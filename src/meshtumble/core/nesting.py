@@ -142,12 +142,44 @@ def body_nesting(
     return Nesting(parent, depth, intersecting)
 
 
+def half_solid_angles(r: np.ndarray) -> np.ndarray:
+    """Half the signed solid angle of triangles seen from the origin: (..., 3, 3) corners in, (...,) out.
+
+    Van Oosterom & Strackee (1983): tan(Ω/2) = a·(b × c) / (|a||b||c| + (a·b)|c| + (b·c)|a| + (c·a)|b|);
+    positive for a triangle counter-clockwise seen from the origin's far side (i.e. the origin
+    inside a counter-clockwise closed surface). Summed over a closed surface and divided by 2π:
+    the winding number.
+    """
+    length = np.sqrt(np.einsum("...ci,...ci->...c", r, r))
+    a, b, c = r[..., 0, :], r[..., 1, :], r[..., 2, :]
+    numerator = np.einsum("...i,...i->...", a, np.cross(b, c))
+    denominator = (length[..., 0] * length[..., 1] * length[..., 2]
+                   + np.einsum("...i,...i->...", a, b) * length[..., 2]
+                   + np.einsum("...i,...i->...", b, c) * length[..., 0]
+                   + np.einsum("...i,...i->...", c, a) * length[..., 1])
+    return np.arctan2(numerator, denominator)
+
+
+def winding_numbers(points: np.ndarray, triangles: np.ndarray, chunk: int = 1 << 18) -> np.ndarray:
+    """Winding number (P,) of each point with respect to a closed surface given as (F, 3, 3).
+
+    Sum of signed solid angles over 4π (:func:`half_solid_angles`): ≈ ±1 inside, ≈ 0 outside.
+    """
+    points = np.atleast_2d(points)
+    total = np.zeros(len(points))
+    step = max(1, chunk // max(1, len(points)))
+    for first in range(0, len(triangles), step):
+        r = triangles[None, first : first + step] - points[:, None, None, :]  # (P, f, 3, 3)
+        total += half_solid_angles(r).sum(axis=1)
+    return total / (2.0 * np.pi)
+
+
 def _pair_windings(points, outer, vertices, faces, order, starts, chunk: int = 1 << 20) -> np.ndarray:
     """Winding numbers (K, S) of the sample points (K, S, 3) of pair k about body ``outer[k]``.
 
     All pairs in one vectorised pass (in chunks of about ``chunk`` point–triangle terms): the
-    signed solid angle of every triangle of the outer body seen from every sample point (Van
-    Oosterom & Strackee 1983), summed per point with ``bincount``.
+    signed solid angle of every triangle of the outer body seen from every sample point
+    (:func:`half_solid_angles`), summed per point with ``bincount``.
     """
     n_pairs, samples = points.shape[:2]
     counts = (starts[outer + 1] - starts[outer]) * samples  # terms of each pair
@@ -164,14 +196,7 @@ def _pair_windings(points, outer, vertices, faces, order, starts, chunk: int = 1
         sample = rank // np.repeat(n_faces, n_faces * samples)
         face = order[starts[outer[pair_of]] + rank % np.repeat(n_faces, n_faces * samples)]
         r = vertices[faces[face]] - points[pair_of, sample][:, None, :]  # (E, 3, 3)
-        length = np.sqrt(np.einsum("eci,eci->ec", r, r))
-        a, b, c = r[:, 0], r[:, 1], r[:, 2]
-        numerator = np.einsum("ei,ei->e", a, np.cross(b, c))
-        denominator = (length[:, 0] * length[:, 1] * length[:, 2]
-                       + np.einsum("ei,ei->e", a, b) * length[:, 2]
-                       + np.einsum("ei,ei->e", b, c) * length[:, 0]
-                       + np.einsum("ei,ei->e", c, a) * length[:, 1])
-        total += np.bincount(pair_of * samples + sample, weights=np.arctan2(numerator, denominator),
+        total += np.bincount(pair_of * samples + sample, weights=half_solid_angles(r),
                              minlength=n_pairs * samples)
         first = last
     return (total / (2.0 * np.pi)).reshape(n_pairs, samples)

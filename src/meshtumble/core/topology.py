@@ -16,11 +16,52 @@ import numpy as np
 from scipy import sparse
 from scipy.sparse import csgraph
 
-from .mesh import cancel_directed_edges, directed_edges
+from .mesh import bounding_box
+
+#: relative tolerance of the integral closure tests (vector-area residual, origin dependence)
+CLOSURE_TOLERANCE = 1e-6
+
+#: a T-junction vertex may lie this far (relative to the mesh's bounding-box diagonal) off the edge
+T_JUNCTION_TOLERANCE = 1e-6
+
+#: above this many unbalanced edges the surface is reported open without looking for T-junctions
+MAX_T_JUNCTION_EDGES = 200_000
 
 # random vertex weights below 2**26: a vertex's signed sum of neighbour weights is an integer far
 # below 2**53, so float64 bincount sums it exactly
 _WEIGHT_BITS = 26
+
+
+def directed_edges(faces: np.ndarray) -> np.ndarray:
+    """The three directed edges a→b, b→c, c→a of every face: (3F, 2) int64."""
+    faces = np.asarray(faces, dtype=np.int64)
+    return np.stack([faces.ravel(), faces[:, [1, 2, 0]].ravel()], axis=1)
+
+
+def cancel_directed_edges(edges: np.ndarray, n_vertices: int) -> np.ndarray:
+    """The directed edges left over when each u→v cancels one v→u.
+
+    Parameters
+    ----------
+    edges : (E, 2) int array, directed edges (start, end)
+    n_vertices : int
+
+    Returns
+    -------
+    (E', 2) int64 array; an edge used k more times one way than the other appears k times.
+    Self-edges u→u (from degenerate faces) cancel.
+    """
+    edges = np.asarray(edges, dtype=np.int64).reshape(-1, 2)
+    start, end = edges[:, 0], edges[:, 1]
+    key = np.minimum(start, end) * np.int64(n_vertices) + np.maximum(start, end)
+    sign = np.sign(end - start)
+    keys, inverse = np.unique(key, return_inverse=True)
+    net = np.bincount(inverse, weights=sign, minlength=len(keys)).astype(np.int64)
+    left = np.flatnonzero(net)
+    low, high = keys[left] // n_vertices, keys[left] % n_vertices
+    forward = net[left] > 0
+    kept = np.stack([np.where(forward, low, high), np.where(forward, high, low)], axis=1)
+    return np.repeat(kept, np.abs(net[left]), axis=0)
 
 
 def unbalanced_vertices(faces: np.ndarray, n_vertices: int, seed: int = 0) -> np.ndarray:
@@ -340,3 +381,161 @@ def openings(vertices: np.ndarray, edges: np.ndarray) -> Openings:
         nearest = min(float(np.sqrt(((points[loop != k][:, None] - points[loop == k][None]) ** 2).sum(-1)).min())
                       for k in range(n_loops))
     return Openings(len(edges), int(n_loops), widest, nearest)
+
+
+def split_t_junctions(
+    vertices: np.ndarray, edges: np.ndarray, tolerance: float
+) -> np.ndarray:
+    """Split each directed edge at the edge endpoints that lie on it (T-junction vertices).
+
+    Parameters
+    ----------
+    vertices : (V, 3) float array
+    edges : (E, 2) int array, directed edges (typically :func:`unbalanced_edges`)
+    tolerance : float
+        Largest distance (length) from a vertex to the edge for it to count as lying on it.
+
+    Returns
+    -------
+    (E', 2) int64 array of directed sub-edges. At a T-junction the long edge A→B on one side is
+    cut into A→M, M→B, which then cancel the short edges B→M, M→A of the other side.
+    """
+    from scipy.spatial import cKDTree
+
+    if len(edges) == 0:
+        return np.empty((0, 2), dtype=np.int64)
+    ends = np.unique(edges)
+    tree = cKDTree(vertices[ends])
+    a = vertices[edges[:, 0]]
+    b = vertices[edges[:, 1]]
+    half = 0.5 * np.linalg.norm(b - a, axis=1)
+    candidates = tree.query_ball_point(0.5 * (a + b), half + tolerance)
+    lengths = np.fromiter((len(c) for c in candidates), dtype=np.int64, count=len(edges))
+    edge_of = np.repeat(np.arange(len(edges)), lengths)
+    if len(edge_of) == 0:
+        return np.asarray(edges, dtype=np.int64)
+    point = ends[np.concatenate([np.asarray(c, dtype=np.int64) for c in candidates if c])]
+    direction = b[edge_of] - a[edge_of]
+    length2 = np.einsum("ij,ij->i", direction, direction)
+    offset = vertices[point] - a[edge_of]
+    t = np.einsum("ij,ij->i", offset, direction) / np.where(length2 > 0, length2, 1.0)
+    distance2 = np.einsum("ij,ij->i", offset, offset) - t * t * length2
+    interior = (
+        (point != edges[edge_of, 0])
+        & (point != edges[edge_of, 1])
+        & (t > 0.0)
+        & (t < 1.0)
+        & (distance2 <= tolerance * tolerance)
+    )
+    edge_of, point, t = edge_of[interior], point[interior], t[interior]
+    # the chain of each edge: start (t=0), interior points by t, end (t=1)
+    n = len(edges)
+    chain_edge = np.concatenate([np.arange(n), edge_of, np.arange(n)])
+    chain_t = np.concatenate([np.zeros(n), t, np.ones(n)])
+    chain_point = np.concatenate([edges[:, 0], point, edges[:, 1]])
+    order = np.lexsort((chain_t, chain_edge))
+    chain_edge, chain_point = chain_edge[order], chain_point[order]
+    same_edge = chain_edge[1:] == chain_edge[:-1]
+    return np.stack([chain_point[:-1][same_edge], chain_point[1:][same_edge]], axis=1)
+
+
+@dataclass(frozen=True)
+class Closure:
+    """Outcome of :func:`closure_from_sums`.
+
+    Attributes
+    ----------
+    closed : bool
+        Edges pair up (directly or across T-junctions) and both integral residuals are below
+        :data:`CLOSURE_TOLERANCE`.
+    unpaired_edges : int
+        Directed edges with no partner after splitting at T-junctions (0 when closed).
+    t_junction_edges : int
+        Edges that needed splitting at T-junctions (0 for a conforming mesh).
+    vector_area_residual : float
+        |Σ nᵢ Aᵢ| / Σ Aᵢ, dimensionless; 0 for a closed surface.
+    origin_dependence : float
+        Largest relative change of the volume when the integration origin moves anywhere in the
+        bounding box: |Σ nᵢ Aᵢ| · R / (3 |V|), dimensionless (R: farthest box corner from the
+        reference point). For zero volume: 0 if Σ nᵢ Aᵢ = 0, else ``inf``.
+    """
+
+    closed: bool
+    unpaired_edges: int
+    t_junction_edges: int
+    vector_area_residual: float
+    origin_dependence: float
+
+
+def closure_from_sums(
+    vertices: np.ndarray,
+    faces: np.ndarray,
+    area: float,
+    vector_area: np.ndarray,
+    volume: float,
+    reference: np.ndarray,
+    tolerance: float = CLOSURE_TOLERANCE,
+    *,
+    balanced: bool | None = None,
+    bounds: tuple[np.ndarray, np.ndarray] | None = None,
+    loose: np.ndarray | None = None,
+) -> Closure:
+    """Decide whether an indexed surface is closed, accepting T-junctions.
+
+    Two tests, both required:
+
+    * combinatorial — every directed edge is cancelled by an opposite one, after cutting edges
+      at vertices lying on them (so a T-junction, where one long edge meets two short ones, is
+      fine). Fast path: :func:`unbalanced_vertices`; only if that finds some are edges sorted.
+    * integral — the vector area Σ nᵢAᵢ vanishes, and so the volume does not depend on the
+      integration origin (V(o) = V(0) − o·Σ nᵢAᵢ / 3, the two residuals are one test in two
+      scales). Alone it would accept an open tube (its two holes cancel); together with the
+      edge test it catches mistakes in the T-junction cutting.
+
+    Parameters
+    ----------
+    vertices : (V, 3) float array, length
+    faces : (F, 3) int array
+    area : float
+        Σ Aᵢ, length² (e.g. from ``core.triangles.face_integrals``).
+    vector_area : (3,) float array
+        Σ nᵢ Aᵢ, length².
+    volume : float
+        Signed enclosed volume, length³.
+    reference : (3,) float array
+        The origin used for ``volume`` (the bounding-box centre).
+    tolerance : float
+        Relative tolerance of the integral test.
+    balanced : bool, optional
+        Whether every directed edge is balanced, if already known.
+    bounds : ((3,), (3,)) float arrays, optional
+        The :func:`bounding_box` of ``vertices``, if already known.
+    loose : (E, 2) int array, optional
+        The :func:`unbalanced_edges`, if already known.
+    """
+    vector_area = float(np.linalg.norm(vector_area))
+    residual = vector_area / area if area > 0 else float("inf")
+    low, high = bounding_box(vertices) if bounds is None else bounds
+    reach = float(np.linalg.norm(np.maximum(high - reference, reference - low)))
+    if volume:
+        origin_dependence = vector_area * reach / (3.0 * abs(volume))
+    else:  # no volume to compare with (refused elsewhere); only a nonzero Σ nA counts here
+        origin_dependence = 0.0 if vector_area == 0 else float("inf")
+    integral_ok = residual <= tolerance and origin_dependence <= tolerance
+
+    n_vertices = len(vertices)
+    if balanced is None:
+        balanced = not unbalanced_vertices(faces, n_vertices).any()
+    if balanced:
+        return Closure(integral_ok, 0, 0, residual, origin_dependence)
+    if loose is None:
+        loose = unbalanced_edges(faces, n_vertices)
+    if len(loose) > MAX_T_JUNCTION_EDGES:
+        return Closure(False, len(loose), 0, residual, origin_dependence)
+    diagonal = float(np.linalg.norm(high - low))
+    pieces = split_t_junctions(vertices, loose, T_JUNCTION_TOLERANCE * diagonal)
+    left = cancel_directed_edges(pieces, n_vertices)
+    t_junction_edges = len(loose) if len(left) == 0 else 0
+    return Closure(
+        integral_ok and len(left) == 0, len(left), t_junction_edges, residual, origin_dependence
+    )
