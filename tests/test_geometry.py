@@ -1,6 +1,7 @@
 """Tests of the geometry stage: the T-handle, loading, the checks, writing."""
 
 import builtins
+import json
 import errno
 import os
 import struct
@@ -504,3 +505,21 @@ def test_gltf_is_in_metres_by_its_specification(tmp_path):
     assert part.integrals.volume == pytest.approx(0.006, rel=1e-6)  # glTF stores float32
     forced = load_part(path, units="mm")
     assert forced.units_source == "option" and "declares its lengths in m" in " ".join(forced.warnings)
+
+
+def test_a_draco_compressed_gltf_is_refused_for_what_it_is(tmp_path):
+    """Draco-compressed meshes (KHR_draco_mesh_compression) are not decoded: refused, not read as
+    empty triangles ("encloses no volume" before)."""
+    path = tmp_path / "box.glb"
+    trimesh.creation.box().export(path)
+    data = bytearray(path.read_bytes())
+    length = struct.unpack_from("<I", data, 12)[0]
+    document = json.loads(data[20 : 20 + length])
+    document["extensionsUsed"] = ["KHR_draco_mesh_compression"]
+    text = json.dumps(document).encode()
+    text += b" " * (-len(text) % 4)
+    rest = data[20 + length :]
+    glb = b"glTF" + struct.pack("<II", 2, 20 + len(text) + len(rest)) + struct.pack("<I4s", len(text), b"JSON")
+    path.write_bytes(glb + text + rest)
+    message = refusal(path)
+    assert "compressed (KHR_draco_mesh_compression)" in message and "cannot decode" in message

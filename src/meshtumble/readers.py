@@ -28,6 +28,7 @@ import logging
 import mmap
 import os
 import re
+import stat
 import struct
 import warnings
 import zipfile
@@ -45,6 +46,7 @@ __all__ = [
     "READERS",
     "register",
     "read_mesh",
+    "check_regular_file",
     "read_stl",
     "read_obj",
     "read_3mf",
@@ -129,16 +131,42 @@ def read_mesh(path: str | os.PathLike) -> MeshData:
     path = Path(path)
     suffix = path.suffix.lower()
     reader = READERS.get(suffix)
+    check_regular_file(path, "mesh file")  # before anything opens it: a FIFO would block
     if reader is None:
         known = ", ".join(sorted(READERS))
         raise MeshtumbleError(
             f"{path}: unknown mesh format {suffix or '(no extension)'!r} (known: {known})"
         )
-    if not path.exists():
-        raise MeshtumbleError(f"{path}: no such file")
-    if path.is_dir():
-        raise MeshtumbleError(f"{path}: is a directory, not a mesh file")
     return reader(path)
+
+
+#: what :func:`check_regular_file` calls a file of each kind that is not a regular file
+_KINDS = ((stat.S_ISDIR, "a directory"), (stat.S_ISFIFO, "a FIFO"), (stat.S_ISCHR, "a character device"),
+          (stat.S_ISBLK, "a block device"), (stat.S_ISSOCK, "a socket"))
+
+
+def check_regular_file(path: str | os.PathLike, what: str = "file", max_bytes: int | None = None) -> int:
+    """The size of ``path`` if it is a regular file (through symbolic links), else a refusal.
+
+    Checked with :func:`os.stat` before anything opens the file, so that a FIFO (which would
+    block the open), a device (``/dev/zero`` never ends), a socket, a directory or a loop of
+    symbolic links is refused at once, in words that say which. ``max_bytes``: refuse a larger
+    file (e.g. a config) before reading it.
+    """
+    try:
+        info = os.stat(path)
+    except FileNotFoundError:
+        reason = "a broken symbolic link" if os.path.islink(path) else "no such file"
+        raise MeshtumbleError(f"{path}: {reason}") from None
+    except OSError as exc:  # ELOOP: too many levels of symbolic links; EACCES; ENAMETOOLONG
+        raise MeshtumbleError(f"{path}: {(exc.strerror or str(exc)).lower()}") from None
+    if not stat.S_ISREG(info.st_mode):
+        kind = next((name for test, name in _KINDS if test(info.st_mode)), "not a regular file")
+        raise MeshtumbleError(f"{path}: is {kind}, not a regular {what}")
+    if max_bytes is not None and info.st_size > max_bytes:
+        raise MeshtumbleError(f"{path}: {info.st_size / 1e6:.4g} MB, larger than the {max_bytes / 1e6:.4g} MB "
+                              f"a {what} may be")
+    return info.st_size
 
 
 # ------------------------------------------------------------------------------------------
@@ -1615,8 +1643,15 @@ def _corners(mesh, transform: np.ndarray) -> np.ndarray:
     return vertices[faces]
 
 
+#: glTF extensions that compress mesh data, which trimesh (and so meshtumble) does not decode
+_GLTF_COMPRESSION = frozenset({"KHR_draco_mesh_compression", "EXT_meshopt_compression"})
+
+
 def _gltf_skipped_primitives(path: Path) -> dict[str, int]:
-    """Primitives of a glTF's meshes that are not triangles, counted by kind (from its JSON)."""
+    """Primitives of a glTF's meshes that are not triangles, counted by kind (from its JSON).
+
+    Refuses a file whose meshes are compressed (:data:`_GLTF_COMPRESSION`): read without
+    decoding, they would give empty or wrong triangles."""
     import json
 
     try:
@@ -1633,6 +1668,11 @@ def _gltf_skipped_primitives(path: Path) -> dict[str, int]:
                 document = json.loads(head + stream.read())
     except (OSError, ValueError, RecursionError):
         return {}  # trimesh will say what is wrong
+    used = document.get("extensionsUsed", []) if isinstance(document, dict) else []
+    compressed = sorted(_GLTF_COMPRESSION & set(used if isinstance(used, list) else []))
+    if compressed:
+        raise MeshtumbleError(f"{path}: its meshes are compressed ({', '.join(compressed)}), which "
+                              f"meshtumble cannot decode; export the glTF without mesh compression")
     skipped: dict[str, int] = {}
     meshes = document.get("meshes", []) if isinstance(document, dict) else []
     for mesh in meshes if isinstance(meshes, list) else []:
