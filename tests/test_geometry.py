@@ -464,7 +464,7 @@ def test_a_two_sided_sheet_encloses_no_volume(tmp_path):
 def test_non_manifold_edge_is_accepted_and_warned(tmp_path):
     soup = np.concatenate([cube_soup(size=10.0), cube_soup(offset=(10.0, 10.0, 0.0), size=10.0)])
     part = load_part(write(tmp_path / "touching.stl", soup), units="mm")
-    assert part.closed and "1 non-manifold edges" in " ".join(part.warnings)
+    assert part.closed and "1 non-manifold edge " in " ".join(part.warnings)
     assert part.integrals.volume == pytest.approx(2e-6, rel=1e-12)
 
 

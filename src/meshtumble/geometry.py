@@ -284,7 +284,7 @@ def _checked_part(
             shift = float(np.abs(vertices[moved] - vertices[mapping[moved]]).max())
             reintegrate = shift > SOUP_INTEGRALS_STAND * diagonal
             faces = mapping[faces]
-            warnings.append(f"welded {len(moved)} vertices lying within {tolerance / unit_m:.1e} {units} "
+            warnings.append(f"welded {len(moved)} vert{'ex' if len(moved) == 1 else 'ices'} lying within {tolerance / unit_m:.1e} {units} "
                             f"of another ({weld_tol:g} of the part's size; --weld-tol)")
             # only edges at flagged vertices can be unbalanced, before or after merging them
             loose = topology.unbalanced_edges(faces, n_vertices, flagged)
@@ -368,13 +368,14 @@ def _checked_part(
         warnings.append(f"{overlapping} of {bodies} bodies lie inside a body wound the same way: "
                         f"overlapping solids, their common volume counted twice (--union merges them)")
     if len(nesting.intersecting):
-        warnings.append(f"{len(nesting.intersecting)} pairs of bodies intersect: their common volume "
-                        f"is counted twice (--union merges them)")
+        pairs = len(nesting.intersecting)
+        warnings.append(f"{pairs} pair{'s' * (pairs != 1)} of bodies intersect{'s' * (pairs == 1)}: "
+                        f"their common volume is counted twice (--union merges them)")
     if bodies > 1:
         warnings.append(f"{bodies} separate bodies; their mass properties are summed")
     crowded = topology.non_manifold_edges(faces, n_vertices)
     if crowded and closure.closed:
-        warnings.append(f"{crowded} non-manifold edges (shared by more than two faces); accepted, "
+        warnings.append(f"{crowded} non-manifold edge{'s' * (crowded != 1)} (shared by more than two faces); accepted, "
                         f"as every edge is matched by one running the other way")
 
     volume = float(body_volumes.sum())
