@@ -100,17 +100,17 @@ def test_missing_reference_file(t_handle, tmp_path):
 
 
 def test_unreadable_reference_file_is_refused(t_handle, tmp_path, monkeypatch):
-    import builtins
     import errno
+    import os
 
     path = write(tmp_path, '[center_of_gravity_inertia]\nIxx = "0.299"\n')
-    real_open = builtins.open
+    real_open = os.open
 
-    def denied(file, *args, **kwargs):
+    def denied(file, *args, **kwargs):  # the loader opens with os.open (O_NONBLOCK)
         if str(file) == str(path):
             raise PermissionError(errno.EACCES, "Permission denied", str(file))
         return real_open(file, *args, **kwargs)
 
-    monkeypatch.setattr(builtins, "open", denied)
+    monkeypatch.setattr(os, "open", denied)
     with pytest.raises(MeshtumbleError, match="cannot read: Permission denied"):
         compare(t_handle, path)

@@ -38,6 +38,18 @@ from .errors import MeshtumbleError
 from .massprops import Analysis, displayed_tensor
 from .units import INERTIA_KG_M2, LENGTH_M, MASS_KG
 
+#: largest config or comparison file read (bytes); checked before reading
+MAX_TOML_BYTES = 1_000_000
+
+#: the tables of a comparison file and their keys
+_SECTIONS = {
+    "units": ("length", "mass", "inertia", "products"),
+    "general": ("mass", "area", "volume", "center_of_gravity"),
+    "center_of_gravity_inertia": ("Ixx", "Iyy", "Izz", "Ixy", "Iyz", "Ixz"),
+    "global_inertia": ("Ixx", "Iyy", "Izz", "Ixy", "Iyz", "Ixz"),
+    "principal": ("I1", "I2", "I3", "Rx", "Ry", "Rz"),
+}
+
 _TENSOR_KEYS = {"Ixx": (0, 0), "Iyy": (1, 1), "Izz": (2, 2), "Ixy": (0, 1), "Iyz": (1, 2), "Ixz": (0, 2)}
 
 
@@ -98,17 +110,26 @@ def load_reference(path: str | os.PathLike | Traversable) -> dict:
         with as_file(path) as real:
             return load_reference(real)
     path = Path(path)
+    from .readers import check_regular_file  # a FIFO, device, socket, directory or loop refused
+
+    check_regular_file(path, "TOML file", MAX_TOML_BYTES)
     try:
-        with open(path, "rb") as f:
-            return tomllib.load(f)
+        # O_NONBLOCK: should the path have become a FIFO since the check, the open cannot block
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+        with open(fd, "rb") as f:
+            raw = f.read(MAX_TOML_BYTES + 1)
     except FileNotFoundError:
         raise MeshtumbleError(f"{path}: no such file") from None
     except IsADirectoryError:
         raise MeshtumbleError(f"{path}: is a directory, not a TOML file") from None
     except OSError as exc:
         raise MeshtumbleError(f"{path}: cannot read: {exc.strerror or exc}") from None
+    if len(raw) > MAX_TOML_BYTES:
+        raise MeshtumbleError(f"{path}: larger than the {MAX_TOML_BYTES / 1e6:.4g} MB a TOML file may be")
+    try:
+        return tomllib.loads(raw.decode("utf-8"))
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise MeshtumbleError(f"{path}: not valid TOML ({str(exc).splitlines()[0]})") from None
+        raise MeshtumbleError(f"{path}: not valid TOML ({str(exc).splitlines()[0][:120]})") from None
 
 
 def compare(analysis: Analysis, path: str | os.PathLike | Traversable) -> list[Comparison]:
@@ -118,9 +139,13 @@ def compare(analysis: Analysis, path: str | os.PathLike | Traversable) -> list[C
     """
     data = load_reference(path)
     path = Path(path) if isinstance(path, (str, os.PathLike)) else path
-    for key in ("units", "general", "center_of_gravity_inertia", "global_inertia", "principal"):
+    from .options import refuse_unknown_keys
+
+    refuse_unknown_keys(data, _SECTIONS, f"{path}")
+    for key in _SECTIONS:
         if not isinstance(data.get(key, {}), dict):
             raise MeshtumbleError(f"{path}: {key} must be a table ([{key}])")
+        refuse_unknown_keys(data.get(key, {}), _SECTIONS[key], f"{path}: [{key}]")
     units = data.get("units", {})
     length = _unit(units, "length", LENGTH_M, "mm", path)
     mass_unit = _unit(units, "mass", MASS_KG, "kg", path)

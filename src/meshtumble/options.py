@@ -6,6 +6,7 @@ Import-light (no numpy) so that the command line can show the defaults in ``--he
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass, fields
 
 from .errors import MeshtumbleError
@@ -34,6 +35,97 @@ def check_symmetry_tol(value: float | None) -> float:
 
 #: bytes held per output sample (ω, q, diagnostics, CSV buffers), to refuse runs that cannot fit
 BYTES_PER_SAMPLE = 400
+#: bytes held per flip time the exact solution lists (the times and their temporaries)
+BYTES_PER_FLIP = 32
+#: bytes manifold3d and the mesh checks hold per segment of a built-in shape (measured: 0.54 GB at
+#: 65536 segments of the T-handle, 2.75 GB at 400000)
+BYTES_PER_SEGMENT = 8_500
+#: bytes per triangle of a mesh (corners, welding, edges, integrals)
+BYTES_PER_TRIANGLE = 600
+#: fraction of the available memory (MemAvailable) a run may plan to use
+MEMORY_FRACTION = 0.5
+
+#: largest |rate| (rad/s) of --spin, --perturb and --omega: far beyond any physical part (a steel
+#: rotor bursts below 1e4 rad/s), so that I·ω², ω·t and the elliptic constants stay finite
+MAX_RATE = 1e9
+#: --duration and --dt (s): the longest run and shortest step whose arithmetic stays finite
+MAX_DURATION, MIN_DT = 1e12, 1e-12
+#: --rtol of dop853: below 1e-15 DOP853 cannot step (round-off); above 0.1 it means nothing
+RTOL_RANGE = (1e-15, 0.1)
+#: --segments of a built-in shape: 3 at least; above 65536 manifold3d merges the extra vertices
+#: (the triangle count stops growing) while memory and time keep growing
+SEGMENTS_RANGE = (3, 65536)
+#: largest number of output samples considered at all, before memory is looked at
+MAX_SAMPLES = 10**12
+
+
+def fmt(value) -> str:
+    """A number for a message: 4 significant digits (never 300 digits of a huge float)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return repr(value)
+    if isinstance(value, int) and abs(value) < 10**7:
+        return str(value)
+    return f"{value:.4g}"
+
+
+def _number(name: str, value, what: str = "a number") -> float:
+    """``value`` as a finite float, or a one-line refusal naming ``name`` (bools and text too)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise MeshtumbleError(f"{name} {value!r}: expected {what}")
+    try:
+        number = float(value)
+    except OverflowError:  # an int too large for a float
+        raise MeshtumbleError(f"{name} {fmt(value)}: too large") from None
+    if not math.isfinite(number):
+        raise MeshtumbleError(f"{name} {value!r}: must be finite")
+    return number
+
+
+def check_range(name: str, value, low: float | None, high: float | None, unit: str = "",
+                *, open_low: bool = False) -> float:
+    """``value`` as a float if finite and within [low, high] (``(low`` with ``open_low``)."""
+    number = _number(name, value)
+    too_low = low is not None and (number <= low if open_low else number < low)
+    if too_low or (high is not None and number > high):
+        lo = "(" if open_low else "["
+        span = (f"in {lo}{fmt(low)}, {fmt(high)}]" if low is not None and high is not None
+                else f"above {fmt(low)}" if low is not None else f"at most {fmt(high)}")
+        raise MeshtumbleError(f"{name} {fmt(number)}{unit}: must be {span}{unit}")
+    return number
+
+
+def check_segments(value, where: str = "--segments") -> int:
+    """A built-in shape's ``segments``: a whole number in :data:`SEGMENTS_RANGE`."""
+    low, high = SEGMENTS_RANGE
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise MeshtumbleError(f"{where} {_short(value)}: expected a whole number of segments")
+    value = int(value)
+    if not low <= value <= high:
+        raise MeshtumbleError(f"{where} {fmt(value)}: must be in [{low}, {high}]")
+    check_memory(f"{where} {value}", estimate_memory(segments=value))
+    return value
+
+
+def estimate_memory(*, samples: int = 0, flips: float = 0, segments: int = 0, triangles: int = 0) -> float:
+    """Bytes a run needs: its output samples, the flip times the exact solution lists (they grow
+    with spin × duration), a built-in shape's segments and a mesh's triangles."""
+    return (samples * BYTES_PER_SAMPLE + flips * BYTES_PER_FLIP + segments * BYTES_PER_SEGMENT
+            + triangles * BYTES_PER_TRIANGLE)
+
+
+def check_memory(what: str, needed: float) -> None:
+    """Refuse ``what`` when ``needed`` bytes exceed :data:`MEMORY_FRACTION` of the available memory."""
+    available = available_memory()
+    if available is not None and needed > available * MEMORY_FRACTION:
+        raise MeshtumbleError(
+            f"{what}: needs about {needed / 1e9:.4g} GB, more than {MEMORY_FRACTION:.0%} of the "
+            f"{available / 1e9:.4g} GB available"
+        )
+
+
+def check_density(value) -> float:
+    """A density in kg/m³: finite and positive (the mass check in massprops catches the rest)."""
+    return check_range("--density", value, 0.0, None, " kg/m³", open_low=True)
 
 
 @dataclass(frozen=True)
@@ -60,28 +152,35 @@ class RunOptions:
         return int(math.floor(self.duration / self.dt * (1 + 1e-12))) + 1
 
     def check(self) -> "RunOptions":
-        """Refuse impossible options with one line each, before any work is done."""
-        if self.method not in METHODS:
+        """Refuse impossible options with one line each, before any work is done.
+
+        The same checks whether the values come from the command line or a ``--config``
+        (:func:`read_run_config` reads them into these fields)."""
+        if not isinstance(self.method, str) or self.method not in METHODS:
             raise MeshtumbleError(f"--method {self.method!r}: choose from {', '.join(METHODS)}")
-        if self.omega is None and self.axis not in AXES:
+        if self.omega is None and (not isinstance(self.axis, str) or self.axis not in AXES):
             raise MeshtumbleError(f"--axis {self.axis!r}: choose from {', '.join(AXES)}")
-        for name, value in (("--dt", self.dt), ("--duration", self.duration)):
-            if not (math.isfinite(value) and value > 0):
-                raise MeshtumbleError(f"{name} {value!r}: must be a positive number of seconds")
-        if self.dt > self.duration:
-            raise MeshtumbleError(f"--dt {self.dt} s is longer than --duration {self.duration} s")
-        for name, value in (("--spin", self.spin), ("--perturb", self.perturb), ("--rtol", self.rtol)):
-            if not math.isfinite(value):
-                raise MeshtumbleError(f"{name} {value!r}: must be finite")
-        if self.omega is not None and not all(math.isfinite(w) for w in self.omega):
-            raise MeshtumbleError(f"--omega {','.join(map(str, self.omega))}: components must be finite numbers")
-        needed = self.samples * BYTES_PER_SAMPLE
-        available = available_memory()
-        if available is not None and needed > available / 2:
-            raise MeshtumbleError(
-                f"{self.samples} samples (--duration {self.duration} s at --dt {self.dt} s) need about "
-                f"{needed / 1e9:.1f} GB, more than half of the {available / 1e9:.1f} GB free"
-            )
+        dt = check_range("--dt", self.dt, 0.0, None, " s", open_low=True)
+        duration = check_range("--duration", self.duration, 0.0, MAX_DURATION, " s", open_low=True)
+        if dt < MIN_DT:
+            raise MeshtumbleError(f"--dt {fmt(dt)} s: must be at least {fmt(MIN_DT)} s")
+        if dt > duration:
+            raise MeshtumbleError(f"--dt {fmt(dt)} s is longer than --duration {fmt(duration)} s")
+        for name, value in (("--spin", self.spin), ("--perturb", self.perturb)):
+            check_range(name, value, -MAX_RATE, MAX_RATE, " rad/s")
+        check_range("--rtol", self.rtol, RTOL_RANGE[0], RTOL_RANGE[1])
+        if self.omega is not None:
+            if not isinstance(self.omega, (tuple, list)) or len(self.omega) != 3:
+                raise MeshtumbleError(f"--omega {self.omega!r}: expected three numbers wx,wy,wz in rad/s")
+            for w in self.omega:
+                check_range("--omega component", w, -MAX_RATE, MAX_RATE, " rad/s")
+        ratio = duration / dt
+        if not ratio <= MAX_SAMPLES:
+            raise MeshtumbleError(f"--duration {fmt(duration)} s at --dt {fmt(dt)} s: {fmt(ratio)} samples, "
+                                  f"more than the {fmt(MAX_SAMPLES)} considered")
+        samples = self.samples
+        check_memory(f"{samples} samples (--duration {fmt(duration)} s at --dt {fmt(dt)} s)",
+                     estimate_memory(samples=samples))
         return self
 
 
@@ -101,6 +200,28 @@ def available_memory() -> int | None:
 _NUMBER_FIELDS = ("spin", "perturb", "duration", "dt", "rtol")
 _TEXT_FIELDS = ("axis", "method")
 
+#: the keys a config.toml may hold, by table (what :func:`meshtumble.runs.run_config` writes)
+CONFIG_KEYS = {
+    "": ("meshtumble_version", "part", "material", "mass_properties", "simulation"),
+    "part": ("source", "name", "units", "segments", "sha256"),
+    "material": ("name", "density_kg_m3"),
+    "mass_properties": ("mass_kg", "centroid_m", "principal_moments_kg_m2", "principal_axes", "symmetry",
+                        "symmetry_tolerance"),
+    "simulation": ("axis", "spin", "perturb", "omega", "duration", "dt", "method", "rtol",
+                   "omega0_part_rad_s", "samples"),
+}
+
+
+def refuse_unknown_keys(table: dict, known, where: str) -> None:
+    """Refuse the first key of ``table`` not in ``known``, suggesting the nearest known one."""
+    import difflib
+
+    for key in table:
+        if key not in known:
+            near = difflib.get_close_matches(key, list(known), n=1, cutoff=0.5)
+            hint = f" (did you mean {near[0]!r}?)" if near else f" (known: {', '.join(known)})"
+            raise MeshtumbleError(f"{where}: unknown key {key!r}{hint}")
+
 
 @dataclass(frozen=True)
 class RunConfig:
@@ -109,6 +230,10 @@ class RunConfig:
     ``options`` holds only the :class:`RunOptions` fields the file sets; ``principal_moments``
     are the recorded ones (kg·m², ascending), to tell whether the part still is the same;
     ``symmetry_tol`` the recorded ``--symmetry-tol`` (None in configs older than it).
+    ``part`` is the source as the file names it, resolved against the config's folder when it
+    is a relative path that exists there (configs before 0.x stored it relative to where the
+    first run started; ``notes`` says so); ``sha256`` the part file's recorded content hash
+    (None for a built-in shape or an older config).
     """
 
     part: str
@@ -119,6 +244,8 @@ class RunConfig:
     options: dict
     principal_moments: tuple[float, ...] | None
     symmetry_tol: float | None = None
+    sha256: str | None = None
+    notes: tuple[str, ...] = ()
 
 
 def _table(data: dict, key: str, path) -> dict:
@@ -131,57 +258,113 @@ def _table(data: dict, key: str, path) -> dict:
 def _typed(table: dict, key: str, kinds, what: str, where: str):
     value = table.get(key)
     if value is not None and (isinstance(value, bool) or not isinstance(value, kinds)):
-        raise MeshtumbleError(f"{where} {key} = {value!r}: expected {what}")
+        raise MeshtumbleError(f"{where} {key} = {_short(value)}: expected {what}")
     return value
+
+
+def _short(value) -> str:
+    """``repr(value)``, cut to 60 characters for a message."""
+    text = fmt(value) if isinstance(value, (int, float)) and not isinstance(value, bool) else repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
 
 
 #: RunOptions' defaults by field, for the command line's help
 DEFAULTS = {f.name: f.default for f in fields(RunOptions)}
 
 
+def _in(where: str, check, *args):
+    """``check(*args)`` with its refusal prefixed by ``where`` (the file and table)."""
+    try:
+        return check(*args)
+    except MeshtumbleError as exc:
+        raise MeshtumbleError(f"{where} {exc}") from None
+
+
 def read_run_config(path) -> RunConfig:
-    """Read and check ``config.toml`` as :func:`run_config` writes it; refusals name the file."""
+    """Read and check ``config.toml`` as :func:`run_config` writes it; refusals name the file.
+
+    Every value gets the checks the command line's gets (:meth:`RunOptions.check`,
+    :func:`check_segments`, :func:`check_density`); unknown keys are refused with the nearest
+    known one suggested."""
+    import os
+
     from .compare import load_reference  # the TOML loader with one-line refusals
 
     data = load_reference(path)
+    refuse_unknown_keys(data, CONFIG_KEYS[""], f"{path}")
     part, material, sim = (_table(data, key, path) for key in ("part", "material", "simulation"))
+    mass_properties = _table(data, "mass_properties", path)
+    for key, table in (("part", part), ("material", material), ("simulation", sim),
+                       ("mass_properties", mass_properties)):
+        refuse_unknown_keys(table, CONFIG_KEYS[key], f"{path}: [{key}]")
     number = (int, float)
     source = _typed(part, "source", str, "a file name or built-in shape", f"{path}: [part]")
     if source is None:
         raise MeshtumbleError(f"{path}: [part] source is missing")
+    sha256 = _typed(part, "sha256", str, "a sha256 hex digest", f"{path}: [part]")
+    if sha256 is not None and (len(sha256) != 64 or any(c not in "0123456789abcdef" for c in sha256)):
+        raise MeshtumbleError(f"{path}: [part] sha256 = {_short(sha256)}: expected 64 hex digits")
     density = _typed(material, "density_kg_m3", number, "a density in kg/m³", f"{path}: [material]")
     if density is None:
         raise MeshtumbleError(f"{path}: [material] density_kg_m3 is missing")
+    density = _in(f"{path}: [material]", check_density, density)
+    where = f"{path}: [simulation]"
     options = {}
     for key in _NUMBER_FIELDS:
-        options[key] = _typed(sim, key, number, "a number", f"{path}: [simulation]")
+        options[key] = _typed(sim, key, number, "a number", where)
     for key in _TEXT_FIELDS:
-        options[key] = _typed(sim, key, str, "a name", f"{path}: [simulation]")
-    omega = _typed(sim, "omega", list, "a list wx, wy, wz", f"{path}: [simulation]")
+        options[key] = _typed(sim, key, str, "a name", where)
+    omega = _typed(sim, "omega", list, "a list wx, wy, wz", where)
     if omega is not None:
         if len(omega) != 3 or any(isinstance(w, bool) or not isinstance(w, number) for w in omega):
-            raise MeshtumbleError(f"{path}: [simulation] omega = {omega!r}: expected three numbers (rad/s)")
-        options["omega"] = tuple(float(w) for w in omega)
-    mass_properties = _table(data, "mass_properties", path)
+            raise MeshtumbleError(f"{where} omega = {_short(omega)}: expected three numbers (rad/s)")
+        options["omega"] = tuple(_in(where, _number, "omega", w) for w in omega)
+    options = {k: (_in(where, _number, k, v) if k in _NUMBER_FIELDS else v)
+               for k, v in options.items() if v is not None}
+    _in(f"{path}:", lambda: RunOptions(**options).check())  # the command line's checks
     moments = _typed(mass_properties, "principal_moments_kg_m2", list, "three moments",
                      f"{path}: [mass_properties]")
+    if moments is not None:
+        if (len(moments) != 3 or any(isinstance(m, bool) or not isinstance(m, number) for m in moments)
+                or not all(math.isfinite(m) and m > 0 for m in moments)):
+            raise MeshtumbleError(f"{path}: [mass_properties] principal_moments_kg_m2 = {_short(moments)}: "
+                                  f"expected three positive numbers (kg·m²)")
+        moments = tuple(float(m) for m in moments)
     symmetry_tol = _typed(mass_properties, "symmetry_tolerance", number, "a relative tolerance",
                           f"{path}: [mass_properties]")
     if symmetry_tol is not None:
-        try:
-            symmetry_tol = check_symmetry_tol(symmetry_tol)
-        except MeshtumbleError as exc:
-            raise MeshtumbleError(f"{path}: [mass_properties] {exc}") from None
+        symmetry_tol = _in(f"{path}: [mass_properties]", check_symmetry_tol, symmetry_tol)
+    segments = _typed(part, "segments", int, "a whole number", f"{path}: [part]")
+    if segments is not None:
+        segments = _in(f"{path}: [part]", check_segments, segments, "segments")
+    notes = []
+    if not os.path.isabs(source) and not _is_shape_name(source):
+        beside = os.path.join(os.path.dirname(os.path.abspath(path)), source)
+        if os.path.lexists(beside):
+            notes.append(f"{path}: [part] source {source!r} is relative (a config from an earlier meshtumble); "
+                         f"read as {beside}, relative to the config's folder")
+            source = beside
+        else:
+            notes.append(f"{path}: [part] source {source!r} is relative and not in the config's folder; "
+                         f"read relative to the current folder")
     return RunConfig(
         part=source,
         units=_typed(part, "units", str, "a length unit", f"{path}: [part]"),
-        segments=_typed(part, "segments", int, "a whole number", f"{path}: [part]"),
+        segments=segments,
         material=_typed(material, "name", str, "a material name", f"{path}: [material]"),
-        density_kg_m3=float(density),
-        options={k: (float(v) if k in _NUMBER_FIELDS else v) for k, v in options.items() if v is not None},
-        principal_moments=tuple(moments) if moments else None,
+        density_kg_m3=density,
+        options=options,
+        principal_moments=moments,
         symmetry_tol=symmetry_tol,
+        sha256=sha256,
+        notes=tuple(notes),
     )
+
+
+def _is_shape_name(source: str) -> bool:
+    from .shapes import SHAPES
+
+    return source.strip().lower() in SHAPES
 
 
 def parse_omega(text: str) -> tuple[float, float, float]:

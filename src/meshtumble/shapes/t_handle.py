@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from importlib.resources import files
 
 import numpy as np
@@ -49,10 +50,12 @@ def build_t_handle(
         from ..geometry import DEFAULT_SEGMENTS
 
         segments = DEFAULT_SEGMENTS
-    if not (diameter > 0 and stem_length > 0 and bar_length > 0):
-        raise MeshtumbleError("t-handle: diameter and lengths must be positive")
-    if segments < 3:
-        raise MeshtumbleError(f"t-handle: needs at least 3 segments, got {segments}")
+    from ..options import check_segments
+
+    if not all(isinstance(x, (int, float)) and math.isfinite(x) and x > 0
+               for x in (diameter, stem_length, bar_length)):
+        raise MeshtumbleError("t-handle: diameter and lengths must be positive finite numbers")
+    check_segments(segments, "t-handle: segments")  # a whole number in range, memory bounded
     radius = diameter / 2
     stem = manifold3d.Manifold.cylinder(stem_length, radius, radius, segments).rotate([0, 90, 0])
     bar = manifold3d.Manifold.cylinder(bar_length, radius, radius, segments, center=True)
