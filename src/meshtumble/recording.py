@@ -1,9 +1,10 @@
 """Write a tumbling run to a Rerun ``.rrd`` file (mesh, attitude, plots and layout in one file).
 
 Everything is sent column-wise: one ``send_columns`` call per quantity, one row per sample,
-no decimation of the attitude or of the plotted series. The file is written to a temporary
-name in the target folder, completed (footer) and then published under its final name; an
-existing file is never overwritten.
+no decimation of the attitude or of the plotted series. Rerun encodes the recording (footer
+included) into memory; the bytes are written by Python to a temporary name in the target folder
+and then published under its final name, so a full disk is one error naming the file, never a
+hang in Rerun's file sink; an existing file is never overwritten.
 
 Entity layout of :func:`write_recording`::
 
@@ -326,23 +327,48 @@ def _rerun_forced_on() -> Iterator[None]:
                 os.environ["RERUN"] = saved
 
 
+#: longest wait for Rerun to finish encoding a recording in memory before it is written, s
+FLUSH_TIMEOUT_S = 120.0
+
+
 def _write(path, *, recording_id: str, recording_name: str, blueprint, log) -> Path:
-    """Open a file sink (with ``blueprint``) on a temporary name, run ``log(rec)``, publish."""
+    """Encode the recording (with ``blueprint``) in memory, then write it to a temporary file and publish.
+
+    Rerun's own file sink writes from a thread of its own: on a full disk it logs, and its
+    disconnect can wait forever. Here Rerun only encodes, into a binary stream in memory
+    (its flush bounded by :data:`FLUSH_TIMEOUT_S`); the bytes, footer included, are written by
+    Python, so a failed write is an ``OSError`` naming the file (see
+    :func:`meshtumble.outputs.atomic_output`) and nothing is left.
+    """
     import rerun as rr
 
     final = Path(path)
-    with atomic_output(final) as tmp, _rerun_forced_on():
-        rec = rr.RecordingStream(APPLICATION_ID, recording_id=str(recording_id))
-        if not rec.is_enabled():
-            raise MeshtumbleError(f"{final}: Rerun logging is disabled and could not be enabled")
+    with atomic_output(final) as tmp:
+        with _rerun_forced_on():
+            rec = rr.RecordingStream(APPLICATION_ID, recording_id=str(recording_id))
         try:
+            if not rec.is_enabled():
+                raise MeshtumbleError(f"{final}: Rerun logging is disabled and could not be enabled")
             rec.set_log_time_enabled(False)  # wall-clock column: ~16 % of the file, unused
             rec.set_log_tick_enabled(False)
-            rec.save(tmp, default_blueprint=blueprint)
+            with _rerun_forced_on():
+                stream = rec.binary_stream()
+                rec.send_blueprint(blueprint, make_active=False, make_default=True)
             rec.send_recording_name(recording_name)
             log(rec)
+            try:
+                data = stream.read(flush=True, flush_timeout_sec=FLUSH_TIMEOUT_S)
+            except Exception as exc:  # Rerun raises its own error types on a timeout
+                raise MeshtumbleError(f"{final}: Rerun did not finish encoding the recording "
+                                      f"({str(exc).splitlines()[0] if str(exc) else type(exc).__name__})") from None
         finally:
-            rec.disconnect()  # writes the footer; the file is incomplete before it
+            rec.disconnect()
+        if not data:
+            raise MeshtumbleError(f"{final}: Rerun encoded nothing")
+        with open(tmp, "wb") as stream_file:
+            stream_file.write(data)
+            stream_file.flush()
+            os.fsync(stream_file.fileno())  # a full disk or quota shows here, not after publishing
     return final
 
 

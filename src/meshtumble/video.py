@@ -12,8 +12,13 @@ matplotlib and imageio-ffmpeg are imported inside the functions.
 
 from __future__ import annotations
 
+import errno
 import os
+import subprocess
+import tempfile
 from collections.abc import Callable
+from contextlib import contextmanager
+from fractions import Fraction
 from pathlib import Path
 
 import numpy as np
@@ -73,8 +78,6 @@ def render_video(
     pathlib.Path
         ``path``, once complete.
     """
-    import imageio_ffmpeg
-
     width, height = (int(s) for s in size)
     if width <= 0 or height <= 0 or width % 2 or height % 2:
         raise ValueError(f"size: width and height must be positive and even, got {size}")
@@ -101,23 +104,72 @@ def render_video(
     vertices, faces = decimate(vertices, faces, max_triangles)
 
     with atomic_output(path) as tmp:
-        writer = imageio_ffmpeg.write_frames(
-            str(tmp),
-            (width, height),
-            fps=fps,
-            codec="libx264",
-            pix_fmt_out="yuv420p",
-            macro_block_size=2,  # never rescale: the size asked is the size written
-            ffmpeg_log_level="error",
-        )
-        writer.send(None)
-        try:
-            frames = _frames(vertices, faces, frame_times, q_frames, momentum_frames, width, height)
-            for frame in frames:
-                writer.send(frame)
-        finally:
-            writer.close()
+        with _ffmpeg_writer(tmp, path, width, height, fps) as send:
+            for frame in _frames(vertices, faces, frame_times, q_frames, momentum_frames, width, height):
+                send(frame)
     return Path(path)
+
+
+#: longest wait for ffmpeg to finish the file once the last frame is sent, s
+FFMPEG_TIMEOUT_S = 120.0
+
+
+@contextmanager
+def _ffmpeg_writer(tmp: Path, shown, width: int, height: int, fps: float):
+    """Yield ``send(frame)`` feeding RGB frames to an ffmpeg child that writes H.264 to ``tmp``.
+
+    ffmpeg's exit status is checked (imageio-ffmpeg's writer ignores it: a full disk while
+    writing the trailer left a truncated file that looked complete), its error message becomes
+    an ``OSError`` naming ``shown``, and the child is always stopped before this returns, also
+    on Ctrl-C or SIGTERM (it runs in a session of its own so a terminal's Ctrl-C reaches us only).
+    """
+    import imageio_ffmpeg
+
+    command = [
+        imageio_ffmpeg.get_ffmpeg_exe(), "-y", "-hide_banner",
+        "-f", "rawvideo", "-vcodec", "rawvideo", "-s", f"{width}x{height}", "-pix_fmt", "rgb24",
+        "-r", str(Fraction(fps).limit_denominator()), "-i", "-",
+        "-an", "-vcodec", "libx264", "-pix_fmt", "yuv420p", "-crf", "25", "-v", "error", str(tmp),
+    ]
+    with tempfile.TemporaryFile() as log:
+        child = subprocess.Popen(command, stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=log,
+                                 start_new_session=True)
+        try:
+            def send(frame: np.ndarray) -> None:
+                try:
+                    child.stdin.write(np.ascontiguousarray(frame, dtype=np.uint8).tobytes())
+                except BrokenPipeError:  # ffmpeg stopped early: its own message says why
+                    child.wait(timeout=FFMPEG_TIMEOUT_S)
+                    _raise_ffmpeg_error(child, log, shown)
+
+            yield send
+            child.stdin.close()
+            try:
+                child.wait(timeout=FFMPEG_TIMEOUT_S)
+            except subprocess.TimeoutExpired:
+                raise OSError(errno.ETIMEDOUT, f"ffmpeg did not finish within {FFMPEG_TIMEOUT_S:g} s") from None
+            if child.returncode != 0:
+                _raise_ffmpeg_error(child, log, shown)
+        finally:
+            if child.poll() is None:
+                child.kill()
+                child.wait()
+            if child.stdin and not child.stdin.closed:
+                try:
+                    child.stdin.close()
+                except OSError:
+                    pass
+
+
+def _raise_ffmpeg_error(child: subprocess.Popen, log, shown) -> None:
+    """Raise an ``OSError`` with ffmpeg's last error line (``No space left on device``...)."""
+    log.seek(0)
+    lines = [line.strip() for line in log.read().decode("utf-8", "replace").splitlines() if line.strip()]
+    reasons = [line.rsplit(": ", 1)[-1] for line in lines]
+    if any("No space left on device" in line for line in lines):
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), str(shown))
+    reason = reasons[-1] if reasons else f"ffmpeg exited with code {child.returncode}"
+    raise OSError(errno.EIO, f"ffmpeg failed: {reason}", str(shown))
 
 
 def frame_times_s(start_s: float, end_s: float, fps: float) -> np.ndarray:

@@ -3,14 +3,27 @@
 One module per subcommand, each with ``HELP``, ``add_args(parser)`` and ``run(args) -> int``.
 Heavy libraries (trimesh, scipy, matplotlib, rerun) are imported inside ``run`` so that
 ``meshtumble --help`` stays fast.
+
+:func:`main` runs a subcommand so that it fails in one line: a refusal or a failed write is
+``meshtumble: error: ...`` with exit code 2; SIGINT, SIGTERM and SIGHUP remove what the run had
+half-written and exit with 128 + the signal number; a closed pipe on standard output
+(``meshtumble materials --json | head -1``) ends quietly with 141 (128 + SIGPIPE), as a command
+killed by SIGPIPE does; warnings of the libraries underneath (matplotlib, numpy, trimesh...)
+are not shown (``python -W`` or ``PYTHONWARNINGS`` brings them back).
 """
 
 from __future__ import annotations
 
 import argparse
+import errno
 import importlib
 import json
+import logging
+import os
+import signal
 import sys
+import warnings
+from contextlib import contextmanager
 
 from .. import __version__
 from ..errors import MeshtumbleError
@@ -65,30 +78,127 @@ def _refuse(exc: Exception, as_json: bool) -> int:
     ``<file>: <reason>``; the stages have already removed anything half-written.
     """
     if isinstance(exc, OSError):
-        message = f"{exc.filename}: {exc.strerror}" if exc.filename and exc.strerror else f"cannot write: {exc}"
+        if exc.filename and exc.strerror:
+            message = f"{exc.filename}: {exc.strerror}"
+        elif _stdout_failed(exc):
+            message = f"standard output: cannot write ({exc.strerror or exc})"
+            as_json = False  # the JSON would go where the error is
+        else:
+            message = f"cannot write: {exc}"
     else:
         message = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
     if as_json:
-        print(json.dumps({"error": message}))
-    else:
-        print(f"meshtumble: error: {message}", file=sys.stderr)
+        try:
+            print(json.dumps({"error": message}), flush=True)
+            return 2
+        except OSError:
+            pass
+    print(f"meshtumble: error: {message}", file=sys.stderr)
     return 2
+
+
+def _stdout_failed(exc: OSError) -> bool:
+    """Whether ``exc`` (no file name) came from printing: raised in a ``meshtumble.cli`` module
+    itself (files are written by the stages, which name them), or standard output still fails."""
+    tb = exc.__traceback__
+    while tb is not None and tb.tb_next is not None:
+        tb = tb.tb_next
+    printed = tb is not None and os.path.dirname(tb.tb_frame.f_code.co_filename) == os.path.dirname(__file__)
+    try:
+        _flush_stdout()
+    except OSError as again:
+        printed = printed or again.errno == exc.errno
+    if printed:
+        _drop_stdout()
+    return printed
+
+
+def _drop_stdout() -> None:
+    """Point standard output at /dev/null, so that the interpreter's last flush cannot fail."""
+    try:
+        fd = sys.stdout.fileno()
+    except (AttributeError, OSError, ValueError):  # replaced (pytest's capture) or closed
+        return
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, fd)
+        os.close(devnull)
+    except OSError:
+        pass
+
+
+#: exit code of a command whose reader closed the pipe (128 + SIGPIPE)
+BROKEN_PIPE_EXIT = 128 + 13
+
+
+@contextmanager
+def _quiet_libraries():
+    """No warning of the libraries underneath reaches the terminal (unless ``-W`` asks for them),
+    and their log records have a handler that drops them (no ``lastResort`` on stderr)."""
+    root = logging.getLogger()
+    handler = logging.NullHandler()
+    root.addHandler(handler)
+    try:
+        with warnings.catch_warnings():
+            if not sys.warnoptions:
+                warnings.simplefilter("ignore")
+            yield
+    finally:
+        root.removeHandler(handler)
 
 
 def main(argv: list[str] | None = None) -> int:
     """Run the command line with ``argv`` (default ``sys.argv[1:]``); return the exit code."""
+    from ..outputs import handle_signals
+
+    try:
+        with _quiet_libraries(), handle_signals():
+            try:
+                return _main(argv)
+            except KeyboardInterrupt as exc:  # SIGINT, SIGTERM or SIGHUP: already cleaned up
+                signum = getattr(exc, "signum", signal.SIGINT)
+                what = "interrupted" if signum == signal.SIGINT else f"stopped by {signal.Signals(signum).name}"
+                print(f"meshtumble: {what}", file=sys.stderr)
+                return 128 + signum
+    except BrokenPipeError:  # the reader of our output has gone (| head): stop quietly
+        _drop_stdout()
+        return BROKEN_PIPE_EXIT
+
+
+def _main(argv: list[str] | None) -> int:
     parser = build_parser()
     try:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # --help, --version, or a usage error already printed in one line
+        _flush_stdout()
         return int(exc.code or 0)
     if not hasattr(args, "_run"):
         parser.print_help()
+        _flush_stdout()
         return 2
     try:
-        return int(args._run(args) or 0)
-    except (MeshtumbleError, OSError) as exc:
+        code = int(args._run(args) or 0)
+    except BrokenPipeError:
+        raise
+    except OSError as exc:
+        if exc.errno == errno.EPIPE:
+            raise BrokenPipeError(*exc.args) from None
         return _refuse(exc, getattr(args, "json", False))
-    except KeyboardInterrupt:
-        print("meshtumble: interrupted", file=sys.stderr)
-        return 130
+    except MeshtumbleError as exc:
+        return _refuse(exc, getattr(args, "json", False))
+    try:  # here, not at exit, so that a failed write is reported
+        _flush_stdout()
+    except BrokenPipeError:
+        raise
+    except OSError as exc:
+        if exc.errno == errno.EPIPE:
+            raise BrokenPipeError(*exc.args) from None
+        _drop_stdout()
+        print(f"meshtumble: error: standard output: cannot write ({exc.strerror or exc})", file=sys.stderr)
+        return 2
+    return code
+
+
+def _flush_stdout() -> None:
+    if sys.stdout is not None:
+        sys.stdout.flush()

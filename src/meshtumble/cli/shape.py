@@ -23,6 +23,8 @@ def run(args: argparse.Namespace) -> int:
     from ..geometry import load_part, write_stl
     from ..shapes import SHAPES
 
+    if not args.out.strip():
+        raise MeshtumbleError(f"--out {args.out!r}: empty file name (e.g. --out {args.name.strip() or 'part'}.stl)")
     if args.name.strip().lower() not in SHAPES:
         raise MeshtumbleError(f"unknown shape {args.name!r} (built-in: {', '.join(SHAPES)})")
     part = load_part(args.name, units=args.units, segments=args.segments)

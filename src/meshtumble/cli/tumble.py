@@ -35,10 +35,9 @@ def add_args(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from ..compare import compare
-    from ..outputs import RunFolder, check_writable_dir, run_folder_name
+    from ..outputs import check_writable_dir
     from ..report import analysis_report, comparison_report
     from ..options import RunOptions
-    from ..runs import simulate_part, timed, write_run
     from .common import load_analysis
 
     if args.material is None and args.density is None:
@@ -58,25 +57,7 @@ def run(args: argparse.Namespace) -> int:
             reference = None
     comparisons = compare(analysis, reference) if reference is not None else None
 
-    runs = {}
-    for axis, opts in options.items():
-        sim, wall = timed(simulate_part, analysis, opts)
-        path, summary = write_run(out, analysis, opts, sim, wall_s=wall, record=not args.no_record,
-                                  video=args.video, plot_format=args.plot_format)
-        runs[axis] = (sim, path, summary)
-
-    combined = None
-    if not args.no_record:
-        from ..recording import write_combined_recording
-        from ..runs import recording_arrays
-
-        with RunFolder(out, run_folder_name(analysis.part.name, "study")) as folder:
-            write_combined_recording(folder.tmp / "tumble.rrd",
-                                     [{**recording_arrays(analysis, sim), "name": f"{axis} axis"}
-                                      for axis, (sim, _, _) in runs.items()],
-                                     recording_id=folder.name)
-        combined = folder.path / "tumble.rrd"
-
+    runs, combined = _write_study(out, analysis, options, args)
     if args.json:
         print(json.dumps({"analysis": analysis.to_dict(),
                           "comparison_agrees": None if comparisons is None else all(c.agrees for c in comparisons),
@@ -93,6 +74,43 @@ def run(args: argparse.Namespace) -> int:
                 print(f"  meshtumble replay {shlex.quote(str(path))}    # {axis} axis")
             print(f"  meshtumble replay {shlex.quote(str(combined))}    # all three side by side")
     return 0 if comparisons is None or all(c.agrees for c in comparisons) else 1
+
+
+def _write_study(out, analysis, options: dict, args) -> tuple[dict, object]:
+    """The three run folders and the study's combined recording, all or nothing: if one step
+    fails (a full disk, SIGTERM), the folders this study already published are removed too."""
+    import shutil
+
+    from ..outputs import RunFolder, run_folder_name, uninterrupted
+    from ..runs import simulate_part, timed, write_run
+
+    runs, published = {}, []
+    try:
+        for axis, opts in options.items():
+            sim, wall = timed(simulate_part, analysis, opts)
+            path, summary = write_run(out, analysis, opts, sim, wall_s=wall, record=not args.no_record,
+                                      video=args.video, plot_format=args.plot_format)
+            published.append(path)
+            runs[axis] = (sim, path, summary)
+
+        combined = None
+        if not args.no_record:
+            from ..recording import write_combined_recording
+            from ..runs import recording_arrays
+
+            with RunFolder(out, run_folder_name(analysis.part.name, "study")) as folder:
+                write_combined_recording(folder.tmp / "tumble.rrd",
+                                         [{**recording_arrays(analysis, sim), "name": f"{axis} axis"}
+                                          for axis, (sim, _, _) in runs.items()],
+                                         recording_id=folder.name)
+            published.append(folder.path)
+            combined = folder.path / "tumble.rrd"
+    except BaseException:
+        with uninterrupted():
+            for path in published:
+                shutil.rmtree(path, ignore_errors=True)
+        raise
+    return runs, combined
 
 
 def study_table(runs: dict) -> str:
