@@ -270,14 +270,19 @@ def simulate(principal_moments, principal_axes, omega0_part, t, method: str = "e
     omega0 = axes @ omega0_part
 
     solution = rigidbody.TorqueFreeSolution(moments, omega0, q0_principal)
+    check_cost(solution, t, method, omega0)
     if method == "exact":
         omega, q = solution.evaluate(t, progress=progress)
     elif method == "splitting":
         omega, q = integrators.splitting(moments, omega0, t, q0_principal, step=step,
                                          progress=progress, order=(0, 1, 2))
     else:
-        omega, q = integrators.integrate(method, moments, omega0, t, q0_principal, step=step,
-                                         rtol=rtol, atol=atol, progress=progress)
+        try:
+            omega, q = integrators.integrate(method, moments, omega0, t, q0_principal, step=step,
+                                             rtol=rtol, atol=atol, progress=progress)
+        except RuntimeError as exc:  # DOP853 could not step (spacing below round-off)
+            raise MeshtumbleError(f"--method {method}: {str(exc).splitlines()[0]}; "
+                                  f"use a lower --spin or another --method") from None
 
     omega_part = omega @ axes
     q_part = quat.multiply(q, axes_quat)
@@ -326,6 +331,42 @@ def simulate(principal_moments, principal_axes, omega0_part, t, method: str = "e
         flip_times_s=flip_times, step_s=None if method in ("exact", "dop853") else step,
         symmetry=symmetry, symmetry_tolerance=float(symmetry_tol), precession_rate_rad_s=precession,
     )
+
+
+#: most radians a DOP853 run may turn: its work grows with the angle (measured ~0.8 ms per radian
+#: at rtol 1e-12, so about 3 minutes); the exact method costs the same at any spin
+MAX_DOP853_RADIANS = 2e5
+
+
+def check_cost(solution, t: np.ndarray, method: str, omega0: np.ndarray) -> None:
+    """Refuse a run whose memory or work would exceed the limits, before doing it.
+
+    Memory: the samples, and for the exact method the flip times it lists, which grow with
+    spin × duration (the interval 2K/λ between flips shrinks as the spin grows), through
+    :func:`meshtumble.options.estimate_memory`. Work: DOP853's steps grow with the angle turned.
+    """
+    from .options import check_memory, estimate_memory, fmt
+
+    span = float(t.max() - t.min())
+    flips = 0.0
+    if method == "exact":
+        interval = float(solution.half_period[0])
+        if np.isfinite(interval) and interval > 0:
+            flips = span / interval
+        elif interval == 0:
+            flips = np.inf
+    needed = estimate_memory(samples=t.size, flips=flips)
+    what = (f"{t.size} samples and {fmt(flips)} flips (spin × duration: {fmt(span)} s at "
+            f"{fmt(float(np.linalg.norm(omega0)))} rad/s)" if flips else f"{t.size} samples")
+    if not np.isfinite(needed):
+        raise MeshtumbleError(f"{what}: too many to list")
+    check_memory(what, needed)
+    if method == "dop853":
+        angle = float(np.linalg.norm(omega0)) * span
+        if angle > MAX_DOP853_RADIANS:
+            raise MeshtumbleError(f"--method dop853 at {fmt(float(np.linalg.norm(omega0)))} rad/s for {fmt(span)} s "
+                                  f"turns {fmt(angle)} rad, more than the {fmt(MAX_DOP853_RADIANS)} rad it may "
+                                  f"(its work grows with the angle); use --method exact or a shorter --duration")
 
 
 def _sign_changes(t: np.ndarray, values: np.ndarray) -> np.ndarray:

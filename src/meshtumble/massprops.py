@@ -119,7 +119,9 @@ def analyze(part: Part, material: Material, symmetry_tol: float | None = None) -
         ``I1 + I2 < I3`` beyond round-off, see :func:`~meshtumble.core.inertia.physical_violation`):
         a closed surface that intersects itself encloses regions of negative signed volume.
     """
-    properties = properties_from_integrals(part.integrals, material.density)
+    with np.errstate(all="ignore"):  # under- and overflow are refused just below
+        properties = properties_from_integrals(part.integrals, material.density)
+    check_finite_properties(part, material, properties)
     violation = physical_violation(properties.principal_moments)
     if violation is not None:
         where = part.source if part.source != "built-in" else part.name
@@ -139,6 +141,29 @@ def analyze(part: Part, material: Material, symmetry_tol: float | None = None) -
     exact = exact_solid(part)
     return Analysis(part=part, material=material, properties=properties, exact=exact,
                     symmetry=symmetry, symmetry_tolerance=tolerance)
+
+
+#: mass properties must lie within these magnitudes (kg, kg·m²): far beyond any part, far from
+#: where products and squares of them under- or overflow
+FINITE_RANGE = (1e-150, 1e150)
+
+
+def check_finite_properties(part: Part, material: Material, properties: MassProperties) -> None:
+    """Refuse a density that makes the mass or the moments of inertia underflow or overflow."""
+    from .options import fmt
+
+    low, high = FINITE_RANGE
+    arrays = (properties.principal_moments, properties.inertia_centroid, properties.inertia_origin,
+              properties.centroid, properties.radii_of_gyration)
+    finite = all(np.all(np.isfinite(x)) for x in arrays)
+    moments = np.abs(properties.principal_moments)
+    if finite and low <= properties.mass <= high and np.all(moments <= high) and np.all(moments >= low ** 2):
+        return
+    where = part.source if part.source != "built-in" else part.name
+    raise MeshtumbleError(
+        f"{where}: density {fmt(float(material.density))} kg/m³ gives a mass of {fmt(float(properties.mass))} kg "
+        f"(volume {fmt(float(properties.volume))} m³), outside [{fmt(low)}, {fmt(high)}] kg: "
+        f"check the density and its unit")
 
 
 def products_sign(convention: str) -> float:

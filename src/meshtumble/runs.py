@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import functools
+import hashlib
 import json
 import os
 import time
@@ -38,7 +40,48 @@ def simulate_part(analysis: Analysis, options: RunOptions, progress=None):
         at = float(t[np.argmin(finite)])
         raise MeshtumbleError(f"--method {options.method} diverged (the state overflowed) at t = {at:g} s; "
                               f"use a smaller --dt or another --method")
+    check_finite_summary(sim.summary(), f"--method {options.method}")
     return sim
+
+
+def check_finite_summary(summary: dict, what: str) -> None:
+    """Refuse a run any of whose diagnostics left the finite range (no inf or NaN is ever written)."""
+    def bad(value):
+        if isinstance(value, float):
+            return not np.isfinite(value)
+        if isinstance(value, (list, tuple)):
+            return any(bad(v) for v in value)
+        return False
+
+    for key, value in summary.items():
+        if bad(value):
+            raise MeshtumbleError(f"{what}: {key} is not finite ({value}); the run left the range of "
+                                  f"floating point (lower --spin)")
+
+
+def file_sha256(path: str | os.PathLike) -> str:
+    """The sha256 hex digest of a file's content (read in 1 MiB pieces)."""
+    path = os.path.abspath(path)
+    info = os.stat(path)
+    return _sha256(path, info.st_size, info.st_mtime_ns)
+
+
+@functools.lru_cache(maxsize=8)
+def _sha256(path: str, size: int, mtime_ns: int) -> str:
+    digest = hashlib.sha256()
+    with open(path, "rb") as f:
+        for piece in iter(lambda: f.read(1 << 20), b""):
+            digest.update(piece)
+    return digest.hexdigest()
+
+
+def part_record(part) -> dict:
+    """The ``[part]`` table of a config: a file as its resolved absolute path and content hash
+    (so that a re-run from any folder reads the same file, and knows if it changed)."""
+    record = {"name": part.name, "units": part.units, "segments": part.segments}
+    if part.source == "built-in":
+        return {"source": part.name, **record}
+    return {"source": str(Path(part.source).resolve()), "sha256": file_sha256(part.source), **record}
 
 
 def run_config(analysis: Analysis, options: RunOptions, omega0: np.ndarray) -> dict:
@@ -46,8 +89,7 @@ def run_config(analysis: Analysis, options: RunOptions, omega0: np.ndarray) -> d
     part, p = analysis.part, analysis.properties
     return {
         "meshtumble_version": __version__,
-        "part": {"source": part.source if part.source != "built-in" else part.name, "name": part.name,
-                 "units": part.units, "segments": part.segments},
+        "part": part_record(part),
         "material": {"name": analysis.material.name, "density_kg_m3": analysis.material.density},
         "mass_properties": {
             "mass_kg": p.mass, "centroid_m": p.centroid,
@@ -87,7 +129,7 @@ def write_run(out: str | os.PathLike, analysis: Analysis, options: RunOptions, s
             from .video import render_video
 
             render_video(d / "tumble.mp4", **video_arrays(analysis, sim))
-        write_text(d / "summary.json", json.dumps(summary, indent=2) + "\n")
+        write_text(d / "summary.json", json.dumps(summary, indent=2, allow_nan=False) + "\n")
     return run.path, summary
 
 

@@ -40,7 +40,8 @@ def test_run_folder_holds_every_file_with_the_right_columns_and_rows(capsys, tmp
     q = np.array(q_rows[1:], dtype=float)
     np.testing.assert_allclose(np.linalg.norm(q[:, 1:], axis=1), 1.0, atol=1e-12)
     np.testing.assert_allclose(q[:, 0], np.arange(2001) * 1e-3, atol=1e-12)
-    summary = json.loads(out)
+    summary = json.loads(out, parse_constant=pytest.fail)
+    assert summary.pop("run_folder") == str(folder.resolve())  # --json says where, absolutely
     assert summary == json.loads((folder / "summary.json").read_text())
     for key in ("method", "principal_moments_kg_m2", "omega0_rad_s", "energy_J", "angular_momentum_kg_m2_s",
                 "nearest_axis", "stable", "flip_interval_s", "flips", "max_rel_energy_error",

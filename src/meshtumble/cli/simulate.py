@@ -6,6 +6,7 @@ import argparse
 import json
 import math
 import sys
+from pathlib import Path
 
 from ..names import AXES, METHODS
 from ..options import DEFAULTS
@@ -34,6 +35,9 @@ def add_args(parser: argparse.ArgumentParser) -> None:
     add_part_args(parser, part_required=False)
     parser.add_argument("--config", default=None,
                         help="re-run the config.toml of an earlier run (options given as well override it)")
+    parser.add_argument("--allow-changed-part", action="store_true",
+                        help="with --config: run even if the part file's content changed since the run "
+                             "(its sha256 differs from the recorded one)")
     parser.add_argument("--axis", choices=AXES, help="spin axis: min | intermediate | max principal axis, "
                                                      f"or x | y | z of the part (default {DEFAULTS['axis']})")
     parser.add_argument("--spin", type=float, help=f"spin rate about --axis, rad/s (default {DEFAULTS['spin']:g})")
@@ -83,9 +87,12 @@ def options_from_args(args: argparse.Namespace):
     settings = {}
     if args.config:
         config = read_run_config(args.config)
+        for note in config.notes:
+            print(f"meshtumble: note: {note}", file=sys.stderr)
         if args.part is None:
             args.part, args.units = config.part, args.units or config.units
             args.segments = config.segments if args.segments is None else args.segments
+            args._recorded_sha256 = config.sha256
         if args.material is None and args.density is None:
             args.material, args.density = _material_of_config(config)
         settings = dict(config.options)
@@ -112,6 +119,29 @@ def _material_of_config(config) -> tuple[str | None, str | None]:
     except MeshtumbleError:
         pass
     return None, f"{config.density_kg_m3!r} kg/m^3"
+
+
+def refuse_if_part_file_changed(args: argparse.Namespace) -> None:
+    """On ``--config``, refuse a part file whose content hash differs from the recorded one
+    (unless ``--allow-changed-part``), before anything is loaded or written."""
+    from ..errors import MeshtumbleError
+    from ..readers import check_regular_file
+    from ..runs import file_sha256
+
+    recorded = getattr(args, "_recorded_sha256", None)
+    if recorded is None:
+        return
+    check_regular_file(args.part, "mesh file")
+    try:
+        ours = file_sha256(args.part)
+    except OSError as exc:
+        raise MeshtumbleError(f"{args.part}: cannot read: {exc.strerror or exc}") from None
+    if ours != recorded:
+        message = (f"{args.config}: the part {args.part} changed since the run (sha256 {ours[:12]}…, "
+                   f"recorded {recorded[:12]}…)")
+        if not args.allow_changed_part:
+            raise MeshtumbleError(message + "; --allow-changed-part runs it anyway")
+        print(f"meshtumble: warning: {message}; running it as --allow-changed-part asks", file=sys.stderr)
 
 
 def warn_if_part_changed(args: argparse.Namespace, analysis) -> None:
@@ -164,11 +194,15 @@ def run(args: argparse.Namespace) -> int:
     from .common import load_analysis
 
     options = options_from_args(args)
+    refuse_if_part_file_changed(args)
     check_writable_dir(args.out)
     analysis = load_analysis(args)
     warn_if_part_changed(args, analysis)
     sim, wall = timed(simulate_part, analysis, options, progress=progress_bar())
     path, summary = write_run(args.out, analysis, options, sim, wall_s=wall, record=not args.no_record,
                               video=args.video, plot_format=args.plot_format)
-    print(json.dumps(summary, indent=2) if args.json else human_summary(path, summary))
+    if args.json:
+        print(json.dumps({**summary, "run_folder": str(Path(path).resolve())}, indent=2, allow_nan=False))
+    else:
+        print(human_summary(path, summary))
     return 0
