@@ -185,15 +185,39 @@ class RunOptions:
 
 
 def available_memory() -> int | None:
-    """Bytes of memory available to a new allocation (Linux ``MemAvailable``), or None if unknown."""
+    """Bytes of memory available to a new allocation, or None if unknown: Linux ``MemAvailable``,
+    or less when an address-space limit (``ulimit -v``, RLIMIT_AS) leaves less room."""
+    available = None
     try:
         with open("/proc/meminfo", encoding="ascii") as meminfo:
             for line in meminfo:
                 if line.startswith("MemAvailable:"):
+                    available = int(line.split()[1]) * 1024
+                    break
+    except (OSError, ValueError, IndexError):
+        pass
+    try:
+        import resource
+
+        limit = resource.getrlimit(resource.RLIMIT_AS)[0]
+        if limit != resource.RLIM_INFINITY:
+            room = max(0, limit - _address_space_used())
+            available = room if available is None else min(available, room)
+    except (ImportError, OSError, ValueError):
+        pass
+    return available
+
+
+def _address_space_used() -> int:
+    """Bytes of address space this process already uses (``VmSize``), 0 if unknown."""
+    try:
+        with open("/proc/self/status", encoding="ascii") as status:
+            for line in status:
+                if line.startswith("VmSize:"):
                     return int(line.split()[1]) * 1024
     except (OSError, ValueError, IndexError):
         pass
-    return None
+    return 0
 
 
 #: fields of RunOptions by the type a config file must give them
