@@ -327,6 +327,28 @@ def _rerun_forced_on() -> Iterator[None]:
                 os.environ["RERUN"] = saved
 
 
+def import_rerun():
+    """``import rerun``, with Rerun's own log lines (Rust, on stderr) off unless ``RUST_LOG`` asks.
+
+    Rerun reads ``RUST_LOG`` once, when its bindings are first imported; its warnings
+    (a stream dropped on Ctrl-C, a sink that could not write) would be a second, unformatted
+    line after meshtumble's own message, which says what happened.
+    """
+    import sys
+
+    if "rerun_bindings" in sys.modules or "RUST_LOG" in os.environ:
+        import rerun
+
+        return rerun
+    with _env_lock:
+        os.environ["RUST_LOG"] = "off"
+        try:
+            import rerun
+        finally:
+            os.environ.pop("RUST_LOG", None)
+    return rerun
+
+
 #: longest wait for Rerun to finish encoding a recording in memory before it is written, s
 FLUSH_TIMEOUT_S = 120.0
 
@@ -340,12 +362,15 @@ def _write(path, *, recording_id: str, recording_name: str, blueprint, log) -> P
     Python, so a failed write is an ``OSError`` naming the file (see
     :func:`meshtumble.outputs.atomic_output`) and nothing is left.
     """
-    import rerun as rr
+    rr = import_rerun()
+
+    from .outputs import uninterrupted
 
     final = Path(path)
     with atomic_output(final) as tmp:
-        with _rerun_forced_on():
+        with _rerun_forced_on(), uninterrupted():  # a signal inside the constructor breaks its __del__
             rec = rr.RecordingStream(APPLICATION_ID, recording_id=str(recording_id))
+        stream = data = None
         try:
             if not rec.is_enabled():
                 raise MeshtumbleError(f"{final}: Rerun logging is disabled and could not be enabled")
@@ -362,7 +387,13 @@ def _write(path, *, recording_id: str, recording_name: str, blueprint, log) -> P
                 raise MeshtumbleError(f"{final}: Rerun did not finish encoding the recording "
                                       f"({str(exc).splitlines()[0] if str(exc) else type(exc).__name__})") from None
         finally:
-            rec.disconnect()
+            with uninterrupted():
+                if stream is not None and data is None:  # failed or interrupted: drain what Rerun holds,
+                    try:  # or it warns on stderr that it drops it
+                        stream.read(flush=True, flush_timeout_sec=5.0)
+                    except Exception:
+                        pass
+                rec.disconnect()
         if not data:
             raise MeshtumbleError(f"{final}: Rerun encoded nothing")
         with open(tmp, "wb") as stream_file:
@@ -539,6 +570,7 @@ def _send_series(
 
 def _blueprint(spatial_origin: str, runs: list[_RunViews]):
     """3D view beside (one run) or above (several runs) the time series; time panel on sim_time."""
+    import_rerun()
     import rerun.blueprint as rrb
 
     def plot_column(views: _RunViews):

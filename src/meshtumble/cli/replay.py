@@ -72,6 +72,9 @@ def validate_recording(path: Path) -> Path:
     Cheap: reads the header and the footer's manifest, not the data. A file without a footer
     (truncated, or still being written) is refused.
     """
+    from ..recording import import_rerun
+
+    import_rerun()
     from rerun.chunk import RrdReader
 
     if not path.is_file():
