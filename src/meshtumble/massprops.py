@@ -143,6 +143,8 @@ def analyze(part: Part, material: Material, symmetry_tol: float | None = None) -
                     symmetry=symmetry, symmetry_tolerance=tolerance)
 
 
+#: a part's volume above this (m³; the Earth's is 1e21) means its coordinates are not lengths
+MAX_VOLUME_M3 = 1e30
 #: mass properties must lie within these magnitudes (kg, kg·m²): far beyond any part, far from
 #: where products and squares of them under- or overflow
 FINITE_RANGE = (1e-150, 1e150)
@@ -160,6 +162,11 @@ def check_finite_properties(part: Part, material: Material, properties: MassProp
     if finite and low <= properties.mass <= high and np.all(moments <= high) and np.all(moments >= low ** 2):
         return
     where = part.source if part.source != "built-in" else part.name
+    volume = float(properties.volume)
+    if not (np.isfinite(volume) and volume <= MAX_VOLUME_M3) or not np.isfinite(properties.inertia_centroid).all() \
+            and np.isfinite(properties.mass):
+        raise MeshtumbleError(f"{where}: volume {fmt(volume)} m³, its moments of inertia out of the floating-point "
+                              f"range: coordinates too large to use; check --units")
     raise MeshtumbleError(
         f"{where}: density {fmt(float(material.density))} kg/m³ gives a mass of {fmt(float(properties.mass))} kg "
         f"(volume {fmt(float(properties.volume))} m³), outside [{fmt(low)}, {fmt(high)}] kg: "
