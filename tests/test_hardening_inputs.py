@@ -334,3 +334,20 @@ def test_unknown_keys_in_compare_files_are_refused(capsys, tmp_path, text, messa
     line = refused(capsys, tmp_path, "analyze", "t-handle", "--segments", "24", "--material", "titanium",
                    "--compare", path, message=message)
     assert line.startswith(f"meshtumble: error: {path}")
+
+
+def test_a_3mf_that_would_inflate_beyond_the_memory_there_is_is_refused_before_inflating(tmp_path, monkeypatch):
+    import zipfile
+
+    from meshtumble import readers
+
+    path = tmp_path / "big.3mf"
+    with zipfile.ZipFile(path, "w", zipfile.ZIP_STORED) as archive:  # ratio 1: not a bomb by ratio
+        archive.writestr("3D/3dmodel.model", b" " * 2_000_000)
+    monkeypatch.setattr(opts, "available_memory", lambda: 4_000_000)
+    inflated = []
+    monkeypatch.setattr(readers, "_read_3mf_package", lambda *a: inflated.append(a))
+    with pytest.raises(MeshtumbleError, match=r"big\.3mf: zip members expanding to 0\.002 GB: needs about "
+                                              r"0\.006 GB, more than 50% of the 0\.004 GB available"):
+        read_mesh(path)
+    assert not inflated

@@ -1291,6 +1291,8 @@ THREEMF_UNITS = {"micron": "um", "millimeter": "mm", "centimeter": "cm", "inch":
 ZIP_MAX_BYTES = 2 << 30
 #: ... or a member that expands more than this many times
 ZIP_MAX_RATIO = 1000
+#: bytes of memory reading a 3MF takes per byte its members expand to (the XML text, its parse)
+ZIP_MEMORY_FACTOR = 3
 _MAX_DEPTH = 32
 _MODEL_RELATIONSHIP = "http://schemas.microsoft.com/3dmanufacturing/2013/01/3dmodel"
 _PRODUCTION_PATH = "{http://schemas.microsoft.com/3dmanufacturing/production/2015/06}path"
@@ -1351,6 +1353,9 @@ def _refuse_zip_bomb(path: Path, archive: zipfile.ZipFile) -> None:
             f"{path}: refused: the zip members would expand to {total / 2**30:.1f} GiB "
             f"(more than {ZIP_MAX_BYTES / 2**30:.0f} GiB; a zip bomb?)"
         )
+    from .options import check_memory  # and within the memory there is (before inflating)
+
+    check_memory(f"{path}: zip members expanding to {total / 1e9:.4g} GB", total * ZIP_MEMORY_FACTOR)
 
 
 @dataclass
