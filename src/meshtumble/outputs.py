@@ -227,8 +227,18 @@ def sweep_stale_temporaries(folder: str | os.PathLike) -> list[Path]:
 # --------------------------------------------------------------------------------------------
 
 
-def _reason(exc: OSError) -> str:
-    return exc.strerror or str(exc) or type(exc).__name__
+def _reason(exc: OSError, path: str | os.PathLike | None = None) -> str:
+    """Why ``exc`` happened, in words; a short write without an errno (numpy's ``tofile``:
+    "4092 requested and 326 written") on a full file system is called what it is."""
+    if exc.strerror:
+        return exc.strerror
+    if path is not None:
+        try:
+            if shutil.disk_usage(Path(path).parent).free == 0:
+                return f"{os.strerror(28)} ({exc})"
+        except OSError:
+            pass
+    return str(exc) or type(exc).__name__
 
 
 @contextmanager
@@ -237,7 +247,7 @@ def writing(path: str | os.PathLike) -> Iterator[None]:
     try:
         yield
     except OSError as exc:
-        raise MeshtumbleError(f"{display_path(path)}: {_reason(exc)}; nothing was kept") from None
+        raise MeshtumbleError(f"{display_path(path)}: {_reason(exc, path)}; nothing was kept") from None
 
 
 def check_writable_dir(out: str | os.PathLike, create: bool = False, option: str = "--out") -> Path:
