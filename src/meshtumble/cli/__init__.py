@@ -47,7 +47,7 @@ class _Parser(argparse.ArgumentParser):
     """An argument parser whose errors are one line (``meshtumble: error: ...``) and exit 2."""
 
     def error(self, message: str):
-        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+        self.exit(2, f"{self.prog}: error: {_one_line(message)} (see {self.prog} --help)\n")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -72,7 +72,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _refuse(exc: Exception, as_json: bool) -> int:
-    """Print a refusal in one line (JSON with ``--json``); exit code 2.
+    """Print a refusal in one line on stderr (and as JSON on stdout with ``--json``); exit code 2.
 
     An ``OSError`` (disk full, permission denied…) that reaches here is reported as
     ``<file>: <reason>``; the stages have already removed anything half-written.
@@ -87,14 +87,19 @@ def _refuse(exc: Exception, as_json: bool) -> int:
             message = f"cannot write: {exc}"
     else:
         message = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-    if as_json:
+    message = _one_line(message)
+    if as_json:  # for the program reading stdout; the one line on stderr is for the person
         try:
             print(json.dumps({"error": message}), flush=True)
-            return 2
         except OSError:
             pass
     print(f"meshtumble: error: {message}", file=sys.stderr)
     return 2
+
+
+def _one_line(text: str) -> str:
+    """``text`` with line breaks shown as ``\\n`` (an argument may hold one)."""
+    return text.replace("\r", "\\r").replace("\n", "\\n")
 
 
 def _stdout_failed(exc: OSError) -> bool:
@@ -173,8 +178,8 @@ def _main(argv: list[str] | None) -> int:
         _flush_stdout()
         return int(exc.code or 0)
     if not hasattr(args, "_run"):
-        parser.print_help()
-        _flush_stdout()
+        print(f"meshtumble: error: no command given: one of {', '.join(SUBCOMMANDS)} "
+              f"(see meshtumble --help)", file=sys.stderr)
         return 2
     try:
         code = int(args._run(args) or 0)
