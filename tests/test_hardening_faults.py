@@ -420,3 +420,18 @@ def test_strict_json_of_a_run_summary(capsys, tmp_path):
         raise ValueError(f"{name} in JSON")
 
     json.loads(out, parse_constant=no_constants)
+
+
+def test_a_signal_during_a_c_extension_import_is_still_a_clean_stop(capsys, monkeypatch):
+    """A signal landing inside a C extension's init comes out as ImportError caused by it."""
+    import meshtumble.cli.materials as materials
+
+    def import_interrupted(args):
+        try:
+            raise outputs.Interrupted(signal.SIGTERM)
+        except outputs.Interrupted as exc:
+            raise ImportError("initialization failed") from exc
+
+    monkeypatch.setattr(materials, "run", import_interrupted)
+    code, out, err = run(capsys, "materials")
+    assert code == 143 and one_line(err) == "meshtumble: stopped by SIGTERM"

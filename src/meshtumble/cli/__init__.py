@@ -160,14 +160,29 @@ def main(argv: list[str] | None = None) -> int:
         with _quiet_libraries(), handle_signals():
             try:
                 return _main(argv)
-            except KeyboardInterrupt as exc:  # SIGINT, SIGTERM or SIGHUP: already cleaned up
-                signum = getattr(exc, "signum", signal.SIGINT)
+            except BaseException as exc:  # SIGINT, SIGTERM or SIGHUP: already cleaned up
+                interrupt = _interrupt_in(exc)
+                if interrupt is None:
+                    raise
+                signum = getattr(interrupt, "signum", signal.SIGINT)
                 what = "interrupted" if signum == signal.SIGINT else f"stopped by {signal.Signals(signum).name}"
                 print(f"meshtumble: {what}", file=sys.stderr)
                 return 128 + signum
     except BrokenPipeError:  # the reader of our output has gone (| head): stop quietly
         _drop_stdout()
         return BROKEN_PIPE_EXIT
+
+
+def _interrupt_in(exc: BaseException) -> KeyboardInterrupt | None:
+    """The stop signal's ``KeyboardInterrupt`` behind ``exc``, if any: a signal that lands while
+    a C extension is imported comes out as ``ImportError: initialization failed`` caused by it."""
+    seen = set()
+    while exc is not None and id(exc) not in seen:
+        if isinstance(exc, KeyboardInterrupt):
+            return exc
+        seen.add(id(exc))
+        exc = exc.__cause__ or exc.__context__
+    return None
 
 
 def _main(argv: list[str] | None) -> int:
