@@ -147,6 +147,15 @@ def test_spin_times_duration_is_bounded_by_the_flip_times_it_would_list(capsys, 
     assert "GB, more than 50% of the 4 GB available" in line
 
 
+def test_a_fast_stable_spin_lists_no_flips_and_is_not_refused_for_them(capsys, tmp_path, monkeypatch):
+    monkeypatch.setattr(opts, "available_memory", lambda: 4_000_000_000)
+    code, out, err = run(capsys, *SIM, "--spin", "1e9", "--axis", "max", "--duration", "1", "--no-record",
+                         "--out", tmp_path / "out", "--json")
+    assert code == 0, err
+    summary = strict_json(out)
+    assert summary["stable"] and summary["flips"] == 0
+
+
 def test_memory_estimate_counts_samples_flips_segments_and_triangles():
     one = opts.estimate_memory(samples=1)
     assert one == opts.BYTES_PER_SAMPLE

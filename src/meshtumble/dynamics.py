@@ -270,7 +270,11 @@ def simulate(principal_moments, principal_axes, omega0_part, t, method: str = "e
     omega0 = axes @ omega0_part
 
     solution = rigidbody.TorqueFreeSolution(moments, omega0, q0_principal)
-    check_cost(solution, t, method, omega0)
+    l0 = moments * omega0
+    # the exact method lists the flip times when L(0) is nearest the intermediate axis
+    lists_flips = method == "exact" and symmetry == "asymmetric" and bool(np.any(l0)) and \
+        int(np.argmax(np.abs(l0))) == 1
+    check_cost(solution, t, method, omega0, lists_flips)
     if method == "exact":
         omega, q = solution.evaluate(t, progress=progress)
     elif method == "splitting":
@@ -338,7 +342,7 @@ def simulate(principal_moments, principal_axes, omega0_part, t, method: str = "e
 MAX_DOP853_RADIANS = 2e5
 
 
-def check_cost(solution, t: np.ndarray, method: str, omega0: np.ndarray) -> None:
+def check_cost(solution, t: np.ndarray, method: str, omega0: np.ndarray, lists_flips: bool = True) -> None:
     """Refuse a run whose memory or work would exceed the limits, before doing it.
 
     Memory: the samples, and for the exact method the flip times it lists, which grow with
@@ -349,7 +353,7 @@ def check_cost(solution, t: np.ndarray, method: str, omega0: np.ndarray) -> None
 
     span = float(t.max() - t.min())
     flips = 0.0
-    if method == "exact":
+    if method == "exact" and lists_flips:
         interval = float(solution.half_period[0])
         if np.isfinite(interval) and interval > 0:
             flips = span / interval
