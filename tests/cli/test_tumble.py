@@ -66,3 +66,12 @@ def test_tumble_of_a_cube_calls_no_axis_unstable(capsys, tmp_path):
     assert code == 0 and "Symmetry         spherical" in out and "spherical part: every axis is principal" in out
     rows = [line.split() for line in out.splitlines() if line.split()[:1] in (["min"], ["max"], ["intermediate"])]
     assert len(rows) == 3 and all(row[1] == "yes" and row[2] == "0" for row in rows)  # stable, 0 flips
+
+
+def test_tumble_of_the_t_handle_in_another_material_is_not_compared_with_titanium(capsys, tmp_path):
+    """The shipped Inventor values are the titanium T-handle's: steel would 'disagree' (exit 1)."""
+    code = main(["tumble", "--material", "steel", "--duration", "0.05", "--no-record", "--out", str(tmp_path)])
+    out, err = capsys.readouterr()
+    assert code == 0 and "Comparison with Inventor" not in out
+    assert err.strip() == ("meshtumble: note: no comparison with Inventor (its values are for titanium, "
+                           "not Steel); --compare FILE gives yours")

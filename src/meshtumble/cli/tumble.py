@@ -19,6 +19,8 @@ from .simulate import RUN_OPTION_ARGS, add_run_args, given_run_options
 HELP = "the article's study: mass properties, then min / max / intermediate-axis runs, recorded"
 
 STUDY_AXES = ("min", "max", "intermediate")
+#: the article's material, which the shipped Inventor values of a built-in shape are for
+STUDY_MATERIAL = "titanium"
 
 
 def add_args(parser: argparse.ArgumentParser) -> None:
@@ -41,7 +43,7 @@ def run(args: argparse.Namespace) -> int:
     from .common import load_analysis
 
     if args.material is None and args.density is None:
-        args.material = "titanium"
+        args.material = STUDY_MATERIAL
     given = given_run_options(args, [name for name in RUN_OPTION_ARGS if name != "axis"])
     options = {axis: RunOptions(axis=axis, **given).check() for axis in STUDY_AXES}
     out = check_writable_dir(args.out)
@@ -54,6 +56,11 @@ def run(args: argparse.Namespace) -> int:
         if reference is not None and not reference.is_file():
             # a broken installation: say so rather than skip the comparison silently
             print(f"meshtumble: note: {reference} not found; no comparison with Inventor", file=sys.stderr)
+            reference = None
+        elif reference is not None and not _is_study_material(analysis.material):
+            # the shipped values are the titanium part's: another material cannot agree with them
+            print(f"meshtumble: note: no comparison with Inventor (its values are for {STUDY_MATERIAL}, "
+                  f"not {analysis.material.name}); --compare FILE gives yours", file=sys.stderr)
             reference = None
     comparisons = compare(analysis, reference) if reference is not None else None
 
@@ -74,6 +81,12 @@ def run(args: argparse.Namespace) -> int:
                 print(f"  meshtumble replay {shlex.quote(str(path))}    # {axis} axis")
             print(f"  meshtumble replay {shlex.quote(str(combined))}    # all three side by side")
     return 0 if comparisons is None or all(c.agrees for c in comparisons) else 1
+
+
+def _is_study_material(material) -> bool:
+    from ..materials import find_material
+
+    return material.density == find_material(STUDY_MATERIAL).density
 
 
 def _write_study(out, analysis, options: dict, args) -> tuple[dict, object]:
