@@ -435,3 +435,19 @@ def test_a_signal_during_a_c_extension_import_is_still_a_clean_stop(capsys, monk
     monkeypatch.setattr(materials, "run", import_interrupted)
     code, out, err = run(capsys, "materials")
     assert code == 143 and one_line(err) == "meshtumble: stopped by SIGTERM"
+
+
+def test_rerun_not_finishing_its_encoding_is_one_line_not_a_hang(capsys, tmp_path, monkeypatch):
+    import rerun
+
+    def timed_out(self, *, flush=True, flush_timeout_sec=None):
+        assert flush_timeout_sec is not None and flush_timeout_sec < 1e6  # the flush is bounded
+        raise RuntimeError("flush timed out\nsecond line")
+
+    monkeypatch.setattr(rerun.BinaryStream, "read", timed_out)
+    out = tmp_path / "out"
+    code, _, err = run(capsys, *ARTICLE, "--duration", "0.1", "--out", str(out))
+    assert code == 2
+    line = one_line(err)
+    assert "tumble.rrd: Rerun did not finish encoding the recording (flush timed out)" in line
+    assert not out.exists()
