@@ -523,3 +523,18 @@ def test_a_draco_compressed_gltf_is_refused_for_what_it_is(tmp_path):
     path.write_bytes(glb + text + rest)
     message = refusal(path)
     assert "compressed (KHR_draco_mesh_compression)" in message and "cannot decode" in message
+
+
+def test_a_loop_of_symbolic_links_is_called_what_it_is(tmp_path):
+    (tmp_path / "a.stl").symlink_to(tmp_path / "b.stl")
+    (tmp_path / "b.stl").symlink_to(tmp_path / "a.stl")
+    assert "too many levels of symbolic links" in refusal(tmp_path / "a.stl")
+    (tmp_path / "gone.stl").symlink_to(tmp_path / "nowhere.stl")
+    assert "broken symbolic link" in refusal(tmp_path / "gone.stl")
+    assert "no such file (and not a built-in shape" in refusal(tmp_path / "absent.stl")
+
+
+def test_finite_but_astronomical_coordinates_are_refused_as_too_large(tmp_path):
+    path = write_obj(tmp_path / "huge.obj", cube_soup(size=1e300))
+    message = refusal(path, units="mm")
+    assert "too large for a part" in message and "1e+297 m" in message and "NaN" not in message

@@ -43,6 +43,10 @@ DEFAULT_SEGMENTS = 512
 #: the soup standing (they change by less than that, relatively)
 SOUP_INTEGRALS_STAND = 1e-12
 
+#: largest |coordinate| (m) of a part: the second moments grow as length⁵, and 1e60⁵ stays far
+#: inside float64's range (1e308), whatever the density
+MAX_COORDINATE_M = 1e60
+
 #: length unit of a mesh file that declares none, when none is given
 DEFAULT_UNITS = "mm"
 
@@ -181,13 +185,9 @@ def load_part(
                              units=DEFAULT_UNITS if units is None else units)
 
     path = Path(text)
-    if not path.exists():
-        known = ", ".join(SHAPES)
-        reason = "a broken symbolic link" if path.is_symlink() else "no such file"
-        raise MeshtumbleError(f"{text}: {reason} (and not a built-in shape: {known})")
-    if path.is_dir():
-        raise MeshtumbleError(f"{text}: is a directory, not a mesh file")
-    data = read_mesh(path)
+    if not os.path.lexists(path):
+        raise MeshtumbleError(f"{text}: no such file (and not a built-in shape: {', '.join(SHAPES)})")
+    data = read_mesh(path)  # refuses what is not a regular file (a loop of links, a FIFO...) first
     soup = data.triangles
     if len(soup) == 0:
         raise MeshtumbleError(f"{text}: contains no triangles")
@@ -206,8 +206,10 @@ def load_part(
     vertices = welded.vertices.astype(np.float64)  # the one float32 -> float64 conversion
     vertices *= scale
     bounds = mesh.bounding_box(vertices)
-    if not (np.isfinite(bounds[0]).all() and np.isfinite(bounds[1]).all()):
-        raise MeshtumbleError(f"{text}: coordinates too large to use in metres")
+    largest = float(np.max(np.abs(bounds)))
+    if not largest <= MAX_COORDINATE_M:
+        raise MeshtumbleError(f"{text}: coordinates up to {largest:.4g} m in {units}: too large for a "
+                              f"part (its mass-property integrals would overflow); check --units")
     reference = 0.5 * (bounds[0] + bounds[1])
     # the surface integrals straight from the soup (sequential reads, no gather: its corners,
     # scaled, are bitwise those of vertices[faces]), on a second thread while this one finds
