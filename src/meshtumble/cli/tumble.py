@@ -48,23 +48,25 @@ def run(args: argparse.Namespace) -> int:
     options = {axis: RunOptions(axis=axis, **given).check() for axis in STUDY_AXES}
     out = check_writable_dir(args.out)
     analysis = load_analysis(args)
-    reference = args.compare
+    reference, notes = args.compare, []
     if reference is None:  # a built-in shape's own Inventor values (package data), if it has them
         from ..shapes import reference_for
 
         reference = reference_for(analysis.part)
         if reference is not None and not reference.is_file():
             # a broken installation: say so rather than skip the comparison silently
-            print(f"meshtumble: note: {reference} not found; no comparison with Inventor", file=sys.stderr)
+            notes.append(f"{reference} not found; no comparison with Inventor")
             reference = None
         elif reference is not None and not _is_study_material(analysis.material):
             # the shipped values are the titanium part's: another material cannot agree with them
-            print(f"meshtumble: note: no comparison with Inventor (its values are for {STUDY_MATERIAL}, "
-                  f"not {analysis.material.name}); --compare FILE gives yours", file=sys.stderr)
+            notes.append(f"no comparison with Inventor (its values are for {STUDY_MATERIAL}, "
+                         f"not {analysis.material.name}); --compare FILE gives yours")
             reference = None
     comparisons = compare(analysis, reference) if reference is not None else None
 
     runs, combined = _write_study(out, analysis, options, args)
+    for note in notes:  # after the study: a refusal is its one line alone
+        print(f"meshtumble: note: {note}", file=sys.stderr)
     if args.json:
         print(json.dumps({"analysis": analysis.to_dict(),
                           "comparison_agrees": None if comparisons is None else all(c.agrees for c in comparisons),
