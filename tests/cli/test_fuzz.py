@@ -140,6 +140,9 @@ PARTS = ["t-handle", "part.stl", "", "missing.stl", "零件.stl", "/dev/null", "
          "T-Handle", "x" * 300]
 DENSITIES = ["2.7 g/cm^3", "2700 kg/m^3", "0.163 lb/in^3", "1e-320 kg/m^3", "nan g/cc", "-1 kg/m^3",
              "1e308 lb/in^3", "inf kg/m^3", "2.7", "", "2.7 parsecs", "0 g/cm^3"]
+#: --config and --compare: special files, missing files, files of the wrong kind
+CONFIGS = ["", "/dev/zero", "/dev/null", "missing.toml", "garbage.stl", ".", "part.stl", "empty-run", "零件.toml",
+           "bad.toml"]
 INTS = ["3", "4", "64", "2", "0", "-1", "65536", "100000000", "1e3", "", "9" * 50, "nan", "٣"]
 
 floats = st.sampled_from(NUMBERS)
@@ -165,11 +168,11 @@ def one_hostile(draw, head, valid: dict, hostile: dict, flags=()):
     hostile one: a refusal must name that option, and the valid rest must run."""
     argv = list(draw(head))
     target = draw(st.sampled_from([None, *sorted(hostile)]))
-    for name, values in valid.items():
+    for name in [*valid, *(name for name in hostile if name not in valid)]:
         if name == target:
             argv += [name, draw(st.sampled_from(hostile[name]))]
-        elif draw(st.booleans()):
-            argv += [name, draw(st.sampled_from(values))]
+        elif name in valid and draw(st.booleans()):
+            argv += [name, draw(st.sampled_from(valid[name]))]
     argv += [name for name in flags if draw(st.booleans())]
     return argv
 
@@ -185,7 +188,8 @@ analyze_argv = one_hostile(
     {**PART_VALID, "--symmetry-tol": ["1e-6", "0"], "--report-units": ["kg-cm2", "lb-in2", "g-mm2"],
      "--products": ["tensor", "positive"], "--density": ["4.5 g/cm^3", "0.163 lb/in^3"]},
     {**PART_HOSTILE, "--symmetry-tol": NUMBERS, "--report-units": ["", "kg-m3", "零"],
-     "--products": ["negative", ""], "--density": DENSITIES, "--material": TEXT},
+     "--products": ["negative", ""], "--density": DENSITIES, "--material": TEXT,
+     "--compare": CONFIGS},
     flags=("--json", "--union"),
 )
 
@@ -202,7 +206,7 @@ simulate_argv = one_hostile(
      "--symmetry-tol": ["1e-6", "0"], "--duration": ["0.1", "0.05"], **RUN_VALID, **PART_VALID},
     {"--axis": ["", "w", "MIN"], "--spin": NUMBERS, "--perturb": NUMBERS, "--symmetry-tol": NUMBERS,
      "--omega": ["nan,0,0", "1e308,1e308,1e308", "", "1,2", "a,b,c", "0,0,0", "5e-324,0,0", "1e9,0,0",
-                 "١,٢,٣", "1,2,3,4", "inf,0,0", "1e10,1,1"],
+                 "١,٢,٣", "1,2,3,4", "inf,0,0", "1e10,1,1"], "--config": CONFIGS,
      "--material": TEXT, "--density": DENSITIES, **RUN_HOSTILE, **PART_HOSTILE},
     flags=("--json",),
 )
@@ -240,7 +244,7 @@ junk_argv = st.lists(st.sampled_from(TEXT + NUMBERS + ["--help", "--version", "a
 # The checks
 # --------------------------------------------------------------------------------------------
 
-INPUTS = {"part.stl", "garbage.stl", "empty.stl", "garbage.rrd", "empty-run"}
+INPUTS = {"part.stl", "garbage.stl", "empty.stl", "garbage.rrd", "empty-run", "bad.toml"}
 
 
 def make_workdir() -> Path:
@@ -250,6 +254,8 @@ def make_workdir() -> Path:
     (cwd / "empty.stl").write_bytes(b"")
     (cwd / "garbage.rrd").write_bytes(b"RRF2" + bytes(64))
     (cwd / "empty-run").mkdir()
+    (cwd / "bad.toml").write_text('[part]\nsource = "part.stl"\n[mass_properties]\nprincipal_moments_kg_m2 = ["a", "b"]\n'
+                                  '[simulation]\nduraton = 1e308\n')
     return cwd
 
 
