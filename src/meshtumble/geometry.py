@@ -27,7 +27,7 @@ from scipy.sparse import csgraph
 
 from .core import mesh, topology
 from .core import nesting as nest
-from .options import WELD_TOLERANCE
+from .options import WELD_TOLERANCE, check_memory
 from .core.triangles import SurfaceIntegrals, face_integrals
 from .errors import MeshtumbleError
 from .outputs import atomic_output
@@ -46,6 +46,11 @@ SOUP_INTEGRALS_STAND = 1e-12
 #: largest |coordinate| (m) of a part: the second moments grow as length⁵, and 1e60⁵ stays far
 #: inside float64's range (1e308), whatever the density
 MAX_COORDINATE_M = 1e60
+
+#: peak memory of loading a mesh file and checking it, per byte of the file, with a margin
+#: (measured: a 100 MB binary STL of 2M triangles peaks at 4.1× its size, a 64 MB ASCII STL at
+#: 2.6×); a file that would need more than the memory available is refused before it is read
+LOAD_BYTES_PER_FILE_BYTE = 6
 
 #: length unit of a mesh file that declares none, when none is given
 DEFAULT_UNITS = "mm"
@@ -187,6 +192,11 @@ def load_part(
     path = Path(text)
     if not os.path.lexists(path):
         raise MeshtumbleError(f"{text}: no such file (and not a built-in shape: {', '.join(SHAPES)})")
+    try:
+        size = os.stat(path).st_size
+    except OSError:
+        size = 0  # read_mesh says what is wrong with it
+    check_memory(text, LOAD_BYTES_PER_FILE_BYTE * size)  # before anything is read
     data = read_mesh(path)  # refuses what is not a regular file (a loop of links, a FIFO...) first
     soup = data.triangles
     if len(soup) == 0:
