@@ -913,3 +913,24 @@ def test_3mf_component_in_another_model_part(tmp_path):
     mesh = read_mesh(path)
     assert mesh.unit == "mm"  # the root part's unit
     assert volume(mesh.triangles) == pytest.approx(27.0)
+
+
+def test_ascii_stl_with_float64_repr_digits_is_exact_and_checked(tmp_path):
+    """17-significant-digit numbers (what repr and %.16e write) are beyond the fast path: each must
+    still equal Python's own float() of its text (correctly rounded, the reference), in a file large
+    enough for the block parser; a malformed one among them is refused with its line."""
+    rng = np.random.default_rng(3)
+    corners = rng.normal(0.0, 50.0, size=(3000, 3, 3))
+    texts = [[[f"{v:.16e}" for v in corner] for corner in triangle] for triangle in corners]
+    lines = ["solid exact"]
+    for triangle in texts:
+        lines += ["facet normal 0 0 0", "outer loop"] + [f"vertex {' '.join(c)}" for c in triangle]
+        lines += ["endloop", "endfacet"]
+    path = tmp_path / "exact.stl"
+    path.write_text("\n".join(lines + ["endsolid exact", ""]))
+    expected = np.array([[[float(t) for t in c] for c in triangle] for triangle in texts])
+    assert np.array_equal(read_mesh(path).triangles, expected)
+    lines[5] = lines[5].replace("e+", "x+", 1) if "e+" in lines[5] else lines[5].replace("e-", "x-", 1)
+    path.write_text("\n".join(lines + ["endsolid exact", ""]))
+    with pytest.raises(MeshtumbleError, match="line 6"):
+        read_mesh(path)

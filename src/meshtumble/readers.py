@@ -789,7 +789,12 @@ def _parse_numbers_serial(data: bytes, starts: np.ndarray, ends: np.ndarray) -> 
                 break
             done = matched & exact
             values[rows[pending[done]]] = numbers[done]
-            leftovers.append(rows[pending[matched & ~exact]])  # e.g. 1e-30: strtod
+            inexact = matched & ~exact  # e.g. 17 digits, 1e-30: numbers of the layout, for strtod
+            if inexact.any():
+                # already checked to be numbers by their layout: numpy's conversion (correctly
+                # rounded, as strtod) straight from the fixed-width characters, no token list
+                width = np.ascontiguousarray(group[inexact]).view(f"S{length}").ravel()
+                values[rows[pending[inexact]]] = width.astype(np.float64)
             if not matched[0]:  # the row the layout was taken from does not fit it: strtod
                 leftovers.append(rows[pending[:1]])
                 matched[0] = True
@@ -802,6 +807,21 @@ def _parse_numbers_serial(data: bytes, starts: np.ndarray, ends: np.ndarray) -> 
             if bad is not None:
                 return values, bad
     return values, None
+
+
+def _exponent_ok(exponent_chars: np.ndarray) -> np.ndarray:
+    """Rows (k,) of exponent characters (k, w) that are an exponent: optional sign, 1–4 digits."""
+    k, width = exponent_chars.shape
+    if width == 0 or width > 5:
+        return np.zeros(k, dtype=bool)
+    sign = exponent_chars[:, 0]
+    signed = (sign == 43) | (sign == 45)
+    digits = exponent_chars - np.uint8(48)
+    digits[:, 0][signed] = 0
+    ok = (digits < 10).all(axis=1)
+    if width == 1:
+        ok &= ~signed
+    return ok
 
 
 def _parse_layout(chars: np.ndarray, negative: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -817,8 +837,11 @@ def _parse_layout(chars: np.ndarray, negative: int) -> tuple[np.ndarray, np.ndar
     if dot > end_mantissa:
         return np.empty(k), none, none
     columns = [j for j in range(negative, end_mantissa) if j != dot]
-    if not 1 <= len(columns) <= 15:
+    if not columns:
         return np.empty(k), none, none
+    # more than 15 digits (float64's repr writes up to 17): the layout is still checked, and the
+    # rows that have it are numbers, but not exact by the fast path (for strtod)
+    long_mantissa = len(columns) > 15
     ok = np.ones(k, dtype=bool)
     if dot >= 0:
         ok &= chars[:, dot] == 46
@@ -828,6 +851,10 @@ def _parse_layout(chars: np.ndarray, negative: int) -> tuple[np.ndarray, np.ndar
     digits -= np.uint8(48)
     if (digits >= 10).any():
         ok &= (digits < 10).all(axis=1)
+    if long_mantissa:
+        if e_at >= 0:
+            ok &= _exponent_ok(chars[:, e_at + 1:])
+        return np.empty(k), ok, np.zeros(k, dtype=bool)
     mantissa = digits[:, 0].astype(np.float64)
     for column in range(1, len(columns)):  # below 10**15 < 2**53: exact
         mantissa *= 10.0
