@@ -101,13 +101,14 @@ def uv_sphere(n_lon: int, n_lat: int, radius: float, noise: float = 0.0, centre=
     return np.concatenate([caps[0], *(q.reshape(-1, 3, 3) for q in quads), caps[1]])
 
 
-def write_binary_stl(path: Path, triangles) -> int:
+def write_binary_stl(path: Path, triangles, header: bytes = b"meshtumble benchmark") -> int:
+    """Write ``triangles`` (n, 3, 3) as a binary STL (float32, zero normals); return n."""
     import numpy as np
 
     records = np.zeros(len(triangles), dtype=[("n", "<f4", 3), ("v", "<f4", (3, 3)), ("a", "<u2")])
     records["v"] = triangles
     with open(path, "wb") as stream:
-        stream.write(b"meshtumble benchmark".ljust(80, b" "))
+        stream.write(header.ljust(80, b" "))
         stream.write(np.uint32(len(triangles)).tobytes())
         records.tofile(stream)
     return len(triangles)

@@ -100,12 +100,9 @@ def write_sphere(path: Path, segments: int, kind: str) -> int:
             stream.writelines(block.format(*row) for row in rows)
             stream.write("endsolid sphere\n")
     else:
-        records = np.zeros(len(faces), dtype=[("n", "<f4", 3), ("v", "<f4", (3, 3)), ("a", "<u2")])
-        records["v"] = corners
-        with open(path, "wb") as stream:
-            stream.write(b"solid meshtumble benchmark sphere".ljust(80, b" "))
-            stream.write(np.uint32(len(faces)).tobytes())
-            records.tofile(stream)
+        from bench_analyze import write_binary_stl  # benchmarks/ is on sys.path when run as a script
+
+        write_binary_stl(path, corners, header=b"solid meshtumble benchmark sphere")  # binary, yet 'solid'
     return len(faces)
 
 

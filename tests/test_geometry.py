@@ -19,24 +19,11 @@ from meshtumble.core import triangles
 from meshtumble.errors import MeshtumbleError
 from meshtumble.geometry import Part, build_t_handle, load_part, write_stl
 
+from cubes import cube_soup
 from meshcompare import assert_same_solid
 
 REPO = Path(__file__).resolve().parents[1]
 COMMITTED_STL = REPO / "shapes" / "t_handle.stl"
-
-# the unit cube [0, 1]³, counter-clockwise seen from outside (as in tests/core/test_mesh.py)
-CUBE_VERTICES = np.array(
-    [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]], float
-)
-CUBE_FACES = np.array(
-    [[0, 2, 1], [0, 3, 2], [4, 5, 6], [4, 6, 7], [0, 1, 5], [0, 5, 4],
-     [2, 3, 7], [2, 7, 6], [1, 2, 6], [1, 6, 5], [3, 0, 4], [3, 4, 7]]
-)
-
-
-def cube_soup(offset=(0.0, 0.0, 0.0), size=1.0):
-    return (CUBE_VERTICES * size + np.asarray(offset))[CUBE_FACES]
-
 
 def t_junction_cube_soup():
     """The unit cube with its top face cut at its edge midpoints: the sides meet it in T-junctions."""

@@ -10,13 +10,7 @@ import pytest
 from meshtumble.cli import main
 from meshtumble.readers import STL_RECORD
 
-CUBE_VERTICES = np.array(
-    [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]], float
-)
-CUBE_FACES = np.array(
-    [[0, 2, 1], [0, 3, 2], [4, 5, 6], [4, 6, 7], [0, 1, 5], [0, 5, 4],
-     [2, 3, 7], [2, 7, 6], [1, 2, 6], [1, 6, 5], [3, 0, 4], [3, 4, 7]]
-)
+from cubes import CUBE_FACES, CUBE_VERTICES
 
 
 def write_stl(path, soup):
