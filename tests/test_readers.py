@@ -934,3 +934,18 @@ def test_ascii_stl_with_float64_repr_digits_is_exact_and_checked(tmp_path):
     path.write_text("\n".join(lines + ["endsolid exact", ""]))
     with pytest.raises(MeshtumbleError, match="line 6"):
         read_mesh(path)
+
+
+def test_obj_comments_after_statements_are_ignored_and_line_numbers_kept(tmp_path):
+    """`f 1 3 2 # bottom` (exporters write such comments) reads as `f 1 3 2`; an error further
+    down still names its own line."""
+    body = ["v 0 0 0", "v 1 0 0 # x", "v 0 1 0", "v 0 0 1", "# a whole-line comment",
+            "f 1 3 2 # bottom", "f 1 2 4", "f 2 3 4  #", "f 3 1 4"]
+    plain = [line.split("#")[0] for line in body]
+    (tmp_path / "commented.obj").write_text("\n".join(body) + "\n")
+    (tmp_path / "plain.obj").write_text("\n".join(plain) + "\n")
+    assert np.array_equal(read_mesh(tmp_path / "commented.obj").triangles,
+                          read_mesh(tmp_path / "plain.obj").triangles)
+    (tmp_path / "bad.obj").write_text("\n".join(body + ["f 1 2 x # broken"]) + "\n")
+    with pytest.raises(MeshtumbleError, match="line 10"):
+        read_mesh(tmp_path / "bad.obj")

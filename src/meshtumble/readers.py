@@ -1055,11 +1055,17 @@ def read_obj(path: str | os.PathLike) -> MeshData:
         raise MeshtumbleError(f"{path}: not an OBJ: binary data")
     if data.startswith(_BOM):  # a UTF-8 byte-order mark: blanked (offsets, lines unchanged)
         data = b"   " + data[3:]
+    if b"#" in data:  # comments, whole lines or after a statement ("f 1 2 3 # lid"): blanked
+        data = _OBJ_COMMENT.sub(lambda m: b" " * len(m.group()), data)
     if b"\\" in data:  # line continuations: line by line
         parsed = _obj_by_lines(path, data)
     else:
         parsed = _obj_by_tokens(path, data)
     return _obj_assemble(path, *parsed)
+
+
+#: an OBJ comment: from ``#`` to the end of its line
+_OBJ_COMMENT = re.compile(rb"#[^\r\n]*")
 
 
 def _obj_by_tokens(path: Path, data: bytes):
