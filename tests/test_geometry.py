@@ -537,3 +537,24 @@ def test_a_file_too_big_for_the_memory_is_refused_before_it_is_read(tmp_path, mo
     monkeypatch.setattr(geometry, "read_mesh", lambda p: pytest.fail("read before the memory check"))
     message = refusal(path)
     assert "needs about 0.001441 GB, more than 50% of the 0.001 GB available" in message  # 6 × 240084 B
+
+
+def test_solids_touching_at_a_vertex_are_not_silently_one_body(tmp_path):
+    """A 4 mm cube in the corner of a 10 mm cube, sharing that corner vertex: the weld makes them
+    one body (χ = V − F/2 = 3, which no closed manifold has), so their overlap cannot be judged:
+    the volume counted (1064 mm³) comes with a warning saying so, never silently."""
+    soup = np.concatenate([cube_soup(size=10.0), cube_soup(size=4.0)])
+    part = load_part(write(tmp_path / "corner.stl", soup), units="mm")
+    assert part.integrals.volume == pytest.approx(1064e-9, rel=1e-12)
+    assert any("solids touch at an edge or a vertex" in w for w in part.warnings)
+    # a lone cube, a torus-like genus, a hollow part: no such warning
+    assert not any("touch" in w for w in load_part(write(tmp_path / "c.stl", cube_soup()), units="mm").warnings)
+
+
+def test_an_inside_out_copy_beside_a_body_is_reversed_not_called_empty(tmp_path):
+    """Two disjoint equal cubes, the second inside out: together they sum to zero volume, but each
+    encloses 1000 mm³; the second is reversed (2000 mm³), not refused as 'encloses no volume'."""
+    soup = np.concatenate([cube_soup(size=10.0), cube_soup(offset=(20, 0, 0), size=10.0)[:, ::-1]])
+    part = load_part(write(tmp_path / "pair.stl", soup), units="mm")
+    assert part.integrals.volume == pytest.approx(2000e-9, rel=1e-12)
+    assert "reversed the winding of 1 of 2 bodies" in part.warnings

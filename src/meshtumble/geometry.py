@@ -322,7 +322,12 @@ def _checked_part(
         balanced=balanced, bounds=(low, high), loose=loose,
     )
     extent = float((high - low).max())
-    flat = abs(volume) <= 1e-9 * integrals.area * extent
+    if bodies > 1:
+        body_volumes = mesh.body_sums(labels, bodies, sums.tetra_volumes) / 6.0
+    else:
+        body_volumes = np.array([volume])
+    # flat when the bodies together enclose nothing (an inside-out copy of a body does not)
+    flat = float(np.abs(body_volumes).sum()) <= 1e-9 * integrals.area * extent
     if closure.unpaired_edges == 0 and flat:
         raise MeshtumbleError(
             f"{where}: encloses no volume ({volume / unit_m**3:.3g} {units}³ for "
@@ -347,10 +352,6 @@ def _checked_part(
     if closure.t_junction_edges:
         warnings.append(f"closed across T-junctions ({closure.t_junction_edges} edges split)")
 
-    if bodies > 1:
-        body_volumes = mesh.body_sums(labels, bodies, sums.tetra_volumes) / 6.0
-    else:
-        body_volumes = np.array([volume])
     nesting = nest.body_nesting(vertices, faces, labels, bodies, body_volumes)
     windings = nest.interpret_windings(body_volumes, nesting.parent)
     if union and (windings.overlapping.any() or len(nesting.intersecting)):
@@ -389,6 +390,12 @@ def _checked_part(
     if crowded and closure.closed:
         warnings.append(f"{crowded} non-manifold edge{'s' * (crowded != 1)} (shared by more than two faces); accepted, "
                         f"as every edge is matched by one running the other way")
+    touching = crowded + (topology.pinched_bodies(faces, labels, bodies, n_vertices)
+                          if closure.closed and not closure.t_junction_edges else 0)
+    if touching:
+        warnings.append("solids touch at an edge or a vertex, so they are taken as one body: whether they "
+                        "overlap and which way each is wound is not checked; the mass properties are right "
+                        "only if they do not overlap and all face outwards")
 
     volume = float(body_volumes.sum())
     if not volume > 1e-12 * diagonal**3:

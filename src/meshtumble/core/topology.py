@@ -244,6 +244,26 @@ def non_manifold_edges(faces: np.ndarray, n_vertices: int) -> int:
     return int(np.count_nonzero(repeated & np.concatenate([[True], ~repeated[:-1]])))
 
 
+def pinched_bodies(faces: np.ndarray, labels: np.ndarray, count: int, n_vertices: int) -> int:
+    """Bodies of a closed, balanced surface whose Euler characteristic no closed manifold has.
+
+    With every edge shared by two faces, E = 3F/2 and χ = V − F/2; a closed orientable surface
+    has χ = 2 − 2g: even and at most 2. Two solids sharing just a vertex make one body with
+    χ = 3, so a larger or odd χ means solids pinched together at vertices. (Edges shared by
+    more than two faces are :func:`non_manifold_edges`.) Faces naming a vertex twice are left out.
+    """
+    faces = np.asarray(faces, dtype=np.int64)
+    proper = (faces[:, 0] != faces[:, 1]) & (faces[:, 1] != faces[:, 2]) & (faces[:, 2] != faces[:, 0])
+    faces, labels = faces[proper], np.asarray(labels)[proper]
+    body_of_vertex = np.full(n_vertices, -1, dtype=np.int64)
+    body_of_vertex[faces.ravel()] = np.repeat(labels, 3)
+    used = body_of_vertex[body_of_vertex >= 0]
+    vertices_per_body = np.bincount(used, minlength=count)
+    faces_per_body = np.bincount(labels, minlength=count)
+    doubled_chi = 2 * vertices_per_body - faces_per_body  # 2χ
+    return int(np.count_nonzero((doubled_chi > 4) | (doubled_chi % 4 != 0)))
+
+
 @dataclass(frozen=True)
 class Orientation:
     """Outcome of :func:`orient_consistently`.
