@@ -252,14 +252,19 @@ def pinched_bodies(faces: np.ndarray, labels: np.ndarray, count: int, n_vertices
     χ = 3, so a larger or odd χ means solids pinched together at vertices. (Edges shared by
     more than two faces are :func:`non_manifold_edges`.) Faces naming a vertex twice are left out.
     """
-    faces = np.asarray(faces, dtype=np.int64)
+    faces = np.asarray(faces)
     proper = (faces[:, 0] != faces[:, 1]) & (faces[:, 1] != faces[:, 2]) & (faces[:, 2] != faces[:, 0])
-    faces, labels = faces[proper], np.asarray(labels)[proper]
-    body_of_vertex = np.full(n_vertices, -1, dtype=np.int64)
-    body_of_vertex[faces.ravel()] = np.repeat(labels, 3)
-    used = body_of_vertex[body_of_vertex >= 0]
-    vertices_per_body = np.bincount(used, minlength=count)
-    faces_per_body = np.bincount(labels, minlength=count)
+    if count == 1:  # no per-face labels needed: which vertices the proper faces use
+        used = np.zeros(n_vertices, dtype=bool)
+        used[(faces if proper.all() else faces[proper]).ravel()] = True
+        vertices_per_body = np.array([np.count_nonzero(used)])
+        faces_per_body = np.array([np.count_nonzero(proper)])
+    else:
+        faces, labels = faces[proper], np.asarray(labels)[proper]
+        body_of_vertex = np.full(n_vertices, -1, dtype=np.int64)
+        body_of_vertex[faces.ravel()] = np.repeat(labels, 3)
+        vertices_per_body = np.bincount(body_of_vertex[body_of_vertex >= 0], minlength=count)
+        faces_per_body = np.bincount(labels, minlength=count)
     doubled_chi = 2 * vertices_per_body - faces_per_body  # 2χ
     return int(np.count_nonzero((doubled_chi > 4) | (doubled_chi % 4 != 0)))
 
