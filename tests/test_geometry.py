@@ -558,3 +558,16 @@ def test_an_inside_out_copy_beside_a_body_is_reversed_not_called_empty(tmp_path)
     part = load_part(write(tmp_path / "pair.stl", soup), units="mm")
     assert part.integrals.volume == pytest.approx(2000e-9, rel=1e-12)
     assert "reversed the winding of 1 of 2 bodies" in part.warnings
+
+
+def test_a_triangle_written_twice_is_ignored_not_called_a_hole(tmp_path):
+    """A 10 mm cube with one triangle repeated (same corners, same way round): the copy is
+    dropped with a warning and the cube is 1000 mm³; a triangle repeated the other way round
+    cancels itself and needs nothing."""
+    soup = cube_soup(size=10.0)
+    part = load_part(write(tmp_path / "twice.stl", np.concatenate([soup, soup[3:4]])), units="mm")
+    assert part.integrals.volume == pytest.approx(1000e-9, rel=1e-12)
+    assert "ignored 1 repeated triangle (the same corners, the same way round, as another)" in part.warnings
+    assert not any("zero-area" in w for w in part.warnings)
+    rolled = np.concatenate([soup, soup[3:4][:, [1, 2, 0]]])  # the same triangle from another corner
+    assert load_part(write(tmp_path / "rolled.stl", rolled), units="mm").integrals.volume == pytest.approx(1e-6, rel=1e-12)

@@ -283,6 +283,7 @@ def _checked_part(
     balanced = not flagged.any()
     loose = None
     reintegrate = False  # once true, face_pass no longer describes ``faces``
+    n_repeated = 0  # repeated faces, turned into zero-area ones below
     if not balanced:
         loose = topology.unbalanced_edges(faces, n_vertices, flagged)
         tolerance = weld_tol * diagonal
@@ -300,6 +301,16 @@ def _checked_part(
                             f"of another ({weld_tol:g} of the part's size; --weld-tol)")
             # only edges at flagged vertices can be unbalanced, before or after merging them
             loose = topology.unbalanced_edges(faces, n_vertices, flagged)
+        if len(loose):
+            repeated = _repeated_faces(faces, flagged)
+            if len(repeated):
+                n_repeated = len(repeated)
+                faces = faces.copy()
+                faces[repeated] = faces[repeated][:, :1]  # a vertex thrice: dropped as zero-area
+                reintegrate = True  # the soup counted them twice
+                warnings.append(f"ignored {len(repeated)} repeated triangle{'s' * (len(repeated) != 1)} "
+                                f"(the same corners, the same way round, as another)")
+                loose = topology.unbalanced_edges(faces, n_vertices, flagged)
         if len(loose) and _has_misoriented_edges(loose, n_vertices):
             oriented = topology.orient_consistently(faces, n_vertices)
             if oriented.flipped:
@@ -406,7 +417,9 @@ def _checked_part(
     n_degenerate = int(np.count_nonzero(degenerate))
     if n_degenerate:
         faces = faces[~degenerate]
-        warnings.append(f"ignored {n_degenerate} zero-area triangle{'s' * (n_degenerate != 1)}")
+        zero_area = n_degenerate - n_repeated  # the repeated ones are already told
+        if zero_area:
+            warnings.append(f"ignored {zero_area} zero-area triangle{'s' * (zero_area != 1)}")
     if units_source == "default":
         warnings.extend(_implausible_size(extent, units))
 
@@ -511,6 +524,21 @@ def _join_bodies(faces, labels, bodies, moved, targets, n_vertices):
                               shape=(bodies, bodies))
     count, joined = csgraph.connected_components(links, directed=False)
     return int(count), joined[labels].astype(labels.dtype)
+
+
+def _repeated_faces(faces: np.ndarray, flagged: np.ndarray) -> np.ndarray:
+    """Indices of faces that repeat an earlier face (same corners, same cyclic order), among the
+    faces with two corners at vertices of unbalanced edges (a repeated face unbalances its edges)."""
+    candidates = np.flatnonzero(flagged[faces].sum(axis=1) >= 2)
+    if len(candidates) < 2:
+        return np.empty(0, dtype=np.int64)
+    f = faces[candidates]
+    first = np.argmin(f, axis=1)  # rotate each so that its smallest vertex comes first
+    rotated = f[np.arange(len(f))[:, None], (first[:, None] + np.arange(3)) % 3]
+    _, keep = np.unique(rotated, axis=0, return_index=True)
+    repeated = np.ones(len(f), dtype=bool)
+    repeated[keep] = False
+    return candidates[repeated]
 
 
 def _has_misoriented_edges(loose: np.ndarray, n_vertices: int) -> bool:
