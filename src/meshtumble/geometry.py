@@ -529,7 +529,7 @@ def _join_bodies(faces, labels, bodies, moved, targets, n_vertices):
 def _repeated_faces(faces: np.ndarray, flagged: np.ndarray) -> np.ndarray:
     """Indices of faces that repeat an earlier face (same corners, same cyclic order), among the
     faces with two corners at vertices of unbalanced edges (a repeated face unbalances its edges)."""
-    candidates = np.flatnonzero(flagged[faces].sum(axis=1) >= 2)
+    candidates = topology.faces_at(faces, flagged)
     if len(candidates) < 2:
         return np.empty(0, dtype=np.int64)
     f = faces[candidates]

@@ -86,6 +86,12 @@ def unbalanced_vertices(faces: np.ndarray, n_vertices: int, seed: int = 0) -> np
     return np.bincount(faces.ravel(), weights=around.ravel(), minlength=n_vertices) != 0
 
 
+def faces_at(faces: np.ndarray, flagged: np.ndarray) -> np.ndarray:
+    """Indices of the faces with at least two corners at ``flagged`` vertices (V,) bool: the only
+    faces that can hold an edge between two of them (an unbalanced edge, say)."""
+    return np.flatnonzero(flagged[faces].sum(axis=1) >= 2)
+
+
 def unbalanced_edges(faces: np.ndarray, n_vertices: int, flagged: np.ndarray | None = None) -> np.ndarray:
     """The directed edges (E, 2) of ``faces`` left when each u→v cancels one v→u.
 
@@ -96,7 +102,7 @@ def unbalanced_edges(faces: np.ndarray, n_vertices: int, flagged: np.ndarray | N
     if flagged is None:
         flagged = unbalanced_vertices(faces, n_vertices)
     faces = np.asarray(faces, dtype=np.int64)
-    edges = directed_edges(faces[flagged[faces].sum(axis=1) >= 2])
+    edges = directed_edges(faces[faces_at(faces, flagged)])
     return cancel_directed_edges(edges[flagged[edges[:, 0]] & flagged[edges[:, 1]]], n_vertices)
 
 
