@@ -88,12 +88,21 @@ def uv_sphere(n_lon: int, n_lat: int, radius: float, noise: float = 0.0, centre=
 
     theta = np.linspace(0.0, np.pi, n_lat + 1)[1:-1]
     phi = np.linspace(0.0, 2 * np.pi, n_lon, endpoint=False)
-    ring = radius * np.stack([np.sin(theta)[:, None] * np.cos(phi), np.sin(theta)[:, None] * np.sin(phi),
-                              np.broadcast_to(np.cos(theta)[:, None], (len(theta), n_lon))], axis=-1)
+    ring = radius * np.stack(
+        [
+            np.sin(theta)[:, None] * np.cos(phi),
+            np.sin(theta)[:, None] * np.sin(phi),
+            np.broadcast_to(np.cos(theta)[:, None], (len(theta), n_lon)),
+        ],
+        axis=-1,
+    )
     ring += np.asarray(centre)
     after = np.roll(np.arange(n_lon), -1)
     upper, lower = ring[:-1], ring[1:]
-    quads = [np.stack([upper, lower, lower[:, after]], axis=2), np.stack([upper, lower[:, after], upper[:, after]], axis=2)]
+    quads = [
+        np.stack([upper, lower, lower[:, after]], axis=2),
+        np.stack([upper, lower[:, after], upper[:, after]], axis=2),
+    ]
     fan = noise * np.stack([np.cos(phi), np.sin(phi), np.zeros(n_lon)], axis=1)
     north = fan + np.asarray(centre) + [0.0, 0.0, radius]
     south = fan + np.asarray(centre) - [0.0, 0.0, radius]
@@ -154,7 +163,9 @@ def run(worker: str, path: Path, repeat: int) -> dict:
         start = time.perf_counter()
         out = subprocess.run(
             [sys.executable, "-c", code, str(path), str(DENSITY)],
-            check=True, capture_output=True, text=True,
+            check=True,
+            capture_output=True,
+            text=True,
         )
         whole = time.perf_counter() - start
         runs.append(json.loads(out.stdout.strip().splitlines()[-1]) | {"whole": whole})
@@ -177,25 +188,35 @@ def main() -> None:
         with tempfile.TemporaryDirectory() as directory:
             path = Path(directory) / f"{case}.stl"
             # in a child process: ru_maxrss survives fork + exec, so the parent must stay small
-            triangles = int(subprocess.run(
-                [sys.executable, __file__, "--write", case, str(path)],
-                check=True, capture_output=True, text=True,
-            ).stdout)
-            print(f"{case}: {path.name}, {triangles:,} triangles, {path.stat().st_size / 1e6:.1f} MB, "
-                  f"best of {args.repeat}, each in a fresh process")
+            triangles = int(
+                subprocess.run(
+                    [sys.executable, __file__, "--write", case, str(path)],
+                    check=True,
+                    capture_output=True,
+                    text=True,
+                ).stdout
+            )
+            print(
+                f"{case}: {path.name}, {triangles:,} triangles, {path.stat().st_size / 1e6:.1f} MB, "
+                f"best of {args.repeat}, each in a fresh process"
+            )
             workers = ["floor", "meshtumble", "trimesh"] if case == "pole" else ["meshtumble", "trimesh"]
             results = {name: run(name, path, args.repeat) for name in workers}
         for name, r in results.items():
             volume = "" if math.isnan(r["volume"]) else f"   volume {r['volume']:.9g} m³"
-            print(f"  {name:10s} {r['seconds']:7.3f} s in process, {r['whole']:7.3f} s whole   "
-                  f"peak RSS {r['peak_mb']:6.0f} MB{volume}")
+            print(
+                f"  {name:10s} {r['seconds']:7.3f} s in process, {r['whole']:7.3f} s whole   "
+                f"peak RSS {r['peak_mb']:6.0f} MB{volume}"
+            )
         ours, theirs = results["meshtumble"], results["trimesh"]
         ratio, whole = theirs["seconds"] / ours["seconds"], theirs["whole"] / ours["whole"]
         goal = GOALS[case]
         verdict = "" if goal is None else f" (goal ≥ {goal:g}×: {'met' if min(ratio, whole) >= goal else 'NOT met'})"
         memory = ours["peak_mb"] / theirs["peak_mb"]
-        line = (f"  meshtumble is {ratio:.1f}× faster than trimesh in process, {whole:.1f}× as whole "
-                f"processes{verdict}; {memory:.2f}× its peak memory")
+        line = (
+            f"  meshtumble is {ratio:.1f}× faster than trimesh in process, {whole:.1f}× as whole "
+            f"processes{verdict}; {memory:.2f}× its peak memory"
+        )
         if "floor" in results:
             line += f"; {ours['seconds'] / results['floor']['seconds']:.1f}× the raw read"
         print(line)

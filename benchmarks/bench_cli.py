@@ -35,8 +35,8 @@ def in_process_recording_cost(duration: float, repeat: int) -> tuple[float, floa
     from meshtumble.geometry import load_part
     from meshtumble.massprops import analyze
     from meshtumble.materials import find_material
-    from meshtumble.recording import write_recording
     from meshtumble.options import RunOptions
+    from meshtumble.recording import write_recording
     from meshtumble.runs import recording_arrays, simulate_part, timed, write_run
 
     analysis = analyze(load_part("t-handle"), find_material("titanium"))
@@ -63,22 +63,28 @@ def main() -> None:
 
     python = best_wall([sys.executable, "-c", "pass"], 3 * args.repeat)
     help_s = best_wall([*EXE, "--help"], 3 * args.repeat)
-    print(f"meshtumble --help        {help_s:.3f} s   python -c pass {python:.3f} s   "
-          f"ratio {help_s / python:.2f}   goal < 0.2 s: {'met' if help_s < 0.2 else 'MISSED'}")
+    print(
+        f"meshtumble --help        {help_s:.3f} s   python -c pass {python:.3f} s   "
+        f"ratio {help_s / python:.2f}   goal < 0.2 s: {'met' if help_s < 0.2 else 'MISSED'}"
+    )
 
     with tempfile.TemporaryDirectory() as out:
         common = [*EXE, "simulate", "t-handle", "--material", "titanium", "--axis", "intermediate", "--out", out]
         bare = best_wall([*common, "--no-record"], args.repeat)
         recorded = best_wall(common, args.repeat)
     print(f"simulate --no-record     {bare:.3f} s   goal < 3 s: {'met' if bare < 3 else 'MISSED'}")
-    print(f"simulate (with .rrd)     {recorded:.3f} s   adds {100 * (recorded / bare - 1):.0f} % "
-          f"(goal ≤ 50 %: {'met' if recorded <= 1.5 * bare else 'MISSED'})")
+    print(
+        f"simulate (with .rrd)     {recorded:.3f} s   adds {100 * (recorded / bare - 1):.0f} % "
+        f"(goal ≤ 50 %: {'met' if recorded <= 1.5 * bare else 'MISSED'})"
+    )
 
     for duration in (20.0, 200.0):
         sim_s, files_s, record_s, size = in_process_recording_cost(duration, args.repeat)
         samples = int(round(duration / 1e-3)) + 1
-        print(f"{samples:>7} samples: simulate {sim_s:.3f} s, CSV+plots+config {files_s:.3f} s, "
-              f"recording {record_s:.3f} s ({record_s / files_s:.2f}× the files), {size / 1e6:.1f} MB")
+        print(
+            f"{samples:>7} samples: simulate {sim_s:.3f} s, CSV+plots+config {files_s:.3f} s, "
+            f"recording {record_s:.3f} s ({record_s / files_s:.2f}× the files), {size / 1e6:.1f} MB"
+        )
     print("(200k-sample goals: recording < 1 s and < 15 MB)")
 
 

@@ -24,9 +24,7 @@ DT, END = 1e-3, 20.0
 def t_handle_derivs(x, inertia):
     """The article's re-written Euler equations (as printed in the second form, correct)."""
     i1, i2, i3 = inertia
-    return np.array([(i2 - i3) / i1 * x[1] * x[2],
-                     (i3 - i1) / i2 * x[2] * x[0],
-                     (i1 - i2) / i3 * x[0] * x[1]])
+    return np.array([(i2 - i3) / i1 * x[1] * x[2], (i3 - i1) / i2 * x[2] * x[0], (i1 - i2) / i3 * x[0] * x[1]])
 
 
 def forward_euler(f, x, dt, inertia):
@@ -37,10 +35,7 @@ def forward_euler(f, x, dt, inertia):
 
 def quaternion_rates(q, w):
     """½ Ξ(q) ω with the article's row-2 typo corrected (physics.md §2)."""
-    xi = np.array([[-q[1], -q[2], -q[3]],
-                   [q[0], -q[3], q[2]],
-                   [q[3], q[0], -q[1]],
-                   [-q[2], q[1], q[0]]])
+    xi = np.array([[-q[1], -q[2], -q[3]], [q[0], -q[3], q[2]], [q[3], q[0], -q[1]], [-q[2], q[1], q[0]]])
     return 0.5 * xi.dot(w)
 
 
@@ -84,8 +79,7 @@ def main() -> None:
     # every contender timed the same way: best of REPEAT
     article_s, (_, article_omega, _) = timed(lambda: rotation_sim(MOMENTS, OMEGA0, DT, END), REPEAT)
     exact_s, (exact_omega, _) = timed(lambda: rigidbody.exact_solution(MOMENTS, OMEGA0, t), REPEAT)
-    dop_s, (dop_omega, _) = timed(lambda: integrators.dop853(MOMENTS, OMEGA0, t, rtol=1e-12,
-                                                            atol=1e-14), REPEAT)
+    dop_s, (dop_omega, _) = timed(lambda: integrators.dop853(MOMENTS, OMEGA0, t, rtol=1e-12, atol=1e-14), REPEAT)
     # An independent check of the exact solution's accuracy: DOP853 at its tightest.
     ref_omega, _ = integrators.dop853(MOMENTS, OMEGA0, t, rtol=2.5e-14, atol=1e-16)
 
@@ -103,17 +97,17 @@ def main() -> None:
     solution = rigidbody.TorqueFreeSolution(MOMENTS, OMEGA0)
     direct_s, (direct_omega, direct_q) = timed(lambda: solution.evaluate(t, method="direct"), REPEAT)
     _, exact_q = rigidbody.exact_solution(MOMENTS, OMEGA0, t)
-    print(f"{'exact, direct path':<22}{direct_s / n * 1e6:>12.3f}{article_s / direct_s:>11.1f}×"
-          f"{np.abs(direct_omega - exact_omega).max():>18.2e}  (vs exact; max |Δq| "
-          f"{np.abs(direct_q - exact_q).max():.1e})")
+    print(
+        f"{'exact, direct path':<22}{direct_s / n * 1e6:>12.3f}{article_s / direct_s:>11.1f}×"
+        f"{np.abs(direct_omega - exact_omega).max():>18.2e}  (vs exact; max |Δq| "
+        f"{np.abs(direct_q - exact_q).max():.1e})"
+    )
     speedup = article_s / exact_s
-    print(f"goal exact ≥ 20× faster than the article loop: {'met' if speedup >= 20 else 'MISSED'}"
-          f" ({speedup:.0f}×)")
+    print(f"goal exact ≥ 20× faster than the article loop: {'met' if speedup >= 20 else 'MISSED'} ({speedup:.0f}×)")
 
     t_long = np.linspace(0.0, 1e4, 10**6)
     long_s, _ = timed(lambda: rigidbody.exact_solution(MOMENTS, OMEGA0, t_long), REPEAT)
-    print(f"exact, 1e6 samples over 1e4 s: {long_s:.3f} s (goal < 1 s: "
-          f"{'met' if long_s < 1 else 'MISSED'})")
+    print(f"exact, 1e6 samples over 1e4 s: {long_s:.3f} s (goal < 1 s: {'met' if long_s < 1 else 'MISSED'})")
 
     rng = np.random.default_rng(0)
     omega0 = np.array(OMEGA0) + 0.05 * rng.normal(size=(10**4, 3))
@@ -122,8 +116,10 @@ def main() -> None:
     # faults, ~1 s on this VM; later calls reuse the pages): both are printed.
     first_s, _ = timed(lambda: rigidbody.exact_solution(MOMENTS, omega0, t_many))
     many_s, _ = timed(lambda: rigidbody.exact_solution(MOMENTS, omega0, t_many), REPEAT)
-    print(f"exact, 1e4 initial conditions x 1e3 samples: {many_s:.3f} s best of {REPEAT}, "
-          f"{first_s:.3f} s first call (goal < 2 s: {'met' if many_s < 2 else 'MISSED'})")
+    print(
+        f"exact, 1e4 initial conditions x 1e3 samples: {many_s:.3f} s best of {REPEAT}, "
+        f"{first_s:.3f} s first call (goal < 2 s: {'met' if many_s < 2 else 'MISSED'})"
+    )
     print(f"load average {os.getloadavg()[0]:.2f} at the end")
 
 

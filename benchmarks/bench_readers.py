@@ -86,14 +86,16 @@ def write_sphere(path: Path, segments: int, kind: str) -> int:
     if kind == "obj":
         with open(path, "w") as stream:
             stream.write("o sphere\n")
-            stream.writelines("v %.9g %.9g %.9g\n" % tuple(v) for v in vertices.tolist())
-            stream.writelines("f %d//%d %d//%d %d//%d\n" % (a, a, b, b, c, c)
-                              for a, b, c in (faces + 1).tolist())
+            stream.writelines(f"v {x:.9g} {y:.9g} {z:.9g}\n" for x, y, z in vertices.tolist())
+            stream.writelines(f"f {a}//{a} {b}//{b} {c}//{c}\n" for a, b, c in (faces + 1).tolist())
     elif kind == "ascii":
         normals = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
         normals /= np.linalg.norm(normals, axis=1, keepdims=True)
-        block = ("  facet normal {:.6e} {:.6e} {:.6e}\n    outer loop\n"
-                 + "      vertex {:.9e} {:.9e} {:.9e}\n" * 3 + "    endloop\n  endfacet\n")
+        block = (
+            "  facet normal {:.6e} {:.6e} {:.6e}\n    outer loop\n"
+            + "      vertex {:.9e} {:.9e} {:.9e}\n" * 3
+            + "    endloop\n  endfacet\n"
+        )
         rows = np.concatenate([normals, corners.reshape(-1, 9)], axis=1).tolist()
         with open(path, "w") as stream:
             stream.write("solid sphere\n")
@@ -147,16 +149,23 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as directory:
         for kind, segments, workers, goal in (
             ("ascii", args.ascii_segments, ("meshtumble", "trimesh"), "goal: much faster"),
-            ("binary", args.binary_segments, ("meshtumble", "today", "trimesh"),
-             "goal: as fast as today's"),
-            ("obj", args.ascii_segments, ("meshtumble", "trimesh"), "positive indices: trimesh "
-             "gets relative ones wrong"),
+            ("binary", args.binary_segments, ("meshtumble", "today", "trimesh"), "goal: as fast as today's"),
+            (
+                "obj",
+                args.ascii_segments,
+                ("meshtumble", "trimesh"),
+                "positive indices: trimesh gets relative ones wrong",
+            ),
         ):
             path = Path(directory) / f"sphere_{kind}.{'obj' if kind == 'obj' else 'stl'}"
-            triangles = int(subprocess.run(
-                [sys.executable, __file__, "--write", str(path), str(segments), kind],
-                check=True, capture_output=True, text=True,
-            ).stdout)
+            triangles = int(
+                subprocess.run(
+                    [sys.executable, __file__, "--write", str(path), str(segments), kind],
+                    check=True,
+                    capture_output=True,
+                    text=True,
+                ).stdout
+            )
             results = {name: run(name, path, args.repeat) for name in workers}
             report("OBJ" if kind == "obj" else f"{kind} STL", path, triangles, results, goal)
             path.unlink()

@@ -115,18 +115,15 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as folder:
         for n in args.samples:
             run = synthetic_run(n)
-            rrd = lambda i: write_recording(  # noqa: E731
+            rrd = lambda i, n=n, run=run: write_recording(  # noqa: E731
                 Path(folder) / f"r{n}_{i}.rrd", recording_id=f"bench-{n}-{i}", **run
             )
-            csv = lambda i: save_csv(Path(folder) / f"r{n}_{i}.csv", run)  # noqa: E731
+            csv = lambda i, n=n, run=run: save_csv(Path(folder) / f"r{n}_{i}.csv", run)  # noqa: E731
             t_rrd = best_of(args.repeat, rrd)
             t_csv = best_of(args.repeat, csv)
             mb_rrd = (Path(folder) / f"r{n}_0.rrd").stat().st_size / 1e6
             mb_csv = (Path(folder) / f"r{n}_0.csv").stat().st_size / 1e6
-            print(
-                f"{n:>8} {t_rrd:>8.3f} {t_csv:>8.3f} {t_rrd / t_csv:>8.2f} "
-                f"{mb_rrd:>8.2f} {mb_csv:>8.2f}"
-            )
+            print(f"{n:>8} {t_rrd:>8.3f} {t_csv:>8.3f} {t_rrd / t_csv:>8.2f} {mb_rrd:>8.2f} {mb_csv:>8.2f}")
     print(f"mesh: {len(run['faces'])} triangles; times are the best of {args.repeat} runs")
 
 

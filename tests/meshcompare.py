@@ -18,8 +18,9 @@ def canonical_triangles(triangles: np.ndarray) -> np.ndarray:
     first = np.zeros(len(t), dtype=np.int64)
     for k in (1, 2):
         a, b = t[np.arange(len(t)), first], t[:, k]
-        smaller = (b[:, 0] < a[:, 0]) | ((b[:, 0] == a[:, 0]) & (
-            (b[:, 1] < a[:, 1]) | ((b[:, 1] == a[:, 1]) & (b[:, 2] < a[:, 2]))))
+        smaller = (b[:, 0] < a[:, 0]) | (
+            (b[:, 0] == a[:, 0]) & ((b[:, 1] < a[:, 1]) | ((b[:, 1] == a[:, 1]) & (b[:, 2] < a[:, 2])))
+        )
         first = np.where(smaller, k, first)
     rotation = (first[:, None] + np.arange(3)[None, :]) % 3
     rotated = t[np.arange(len(t))[:, None], rotation]

@@ -12,10 +12,20 @@ from meshtumble.massprops import analyze
 from meshtumble.materials import find_material
 
 
-@pytest.mark.parametrize("value, tolerance", [
-    ("0.299", 0.0005), ("0.2990", 0.00005), ("0", 0.5), ("0.000", 0.0005), (0.001, 0.0005),
-    ("1.5e-3", 0.00005), ("12", 0.5), ("1.20E+2", 0.5), (47, 0.5),
-])
+@pytest.mark.parametrize(
+    "value, tolerance",
+    [
+        ("0.299", 0.0005),
+        ("0.2990", 0.00005),
+        ("0", 0.5),
+        ("0.000", 0.0005),
+        (0.001, 0.0005),
+        ("1.5e-3", 0.00005),
+        ("12", 0.5),
+        ("1.20E+2", 0.5),
+        (47, 0.5),
+    ],
+)
 def test_half_a_unit_in_the_last_printed_digit(value, tolerance, tmp_path):
     assert _printed(value, "x", tmp_path)[2] == pytest.approx(tolerance)
 
@@ -50,10 +60,13 @@ def test_one_digit_off_disagrees(t_handle, tmp_path):
 
 def test_units_are_converted(t_handle, tmp_path):
     p = t_handle.properties
-    path = write(tmp_path, f'[units]\nlength = "in"\nmass = "lb"\n[general]\n'
-                           f'mass = "{p.mass / 0.45359237:.6f}"\nvolume = "{p.volume / 0.0254**3:.6f}"\n'
-                           f'center_of_gravity = ["{p.centroid[0] / 0.0254:.6f}", "0.000000", "0.000000"]\n'
-                           f'[center_of_gravity_inertia]\nIzz = "{p.inertia_centroid[2, 2] / (0.45359237 * 0.0254**2):.8f}"\n')
+    path = write(
+        tmp_path,
+        f'[units]\nlength = "in"\nmass = "lb"\n[general]\n'
+        f'mass = "{p.mass / 0.45359237:.6f}"\nvolume = "{p.volume / 0.0254**3:.6f}"\n'
+        f'center_of_gravity = ["{p.centroid[0] / 0.0254:.6f}", "0.000000", "0.000000"]\n'
+        f'[center_of_gravity_inertia]\nIzz = "{p.inertia_centroid[2, 2] / (0.45359237 * 0.0254**2):.8f}"\n',
+    )
     rows = compare(t_handle, path)
     assert len(rows) == 6 and all(r.agrees for r in rows), [(r.quantity, r.printed, r.ours) for r in rows]
     assert rows[-1].unit == "lb-in2"
@@ -77,15 +90,18 @@ def test_positive_products_flip_the_sign(tmp_path):
     assert not compare(result, write(tmp_path, text.format("positive", ixy)))[0].agrees
 
 
-@pytest.mark.parametrize("text, message", [
-    ("this is = not toml [", "not valid TOML"),
-    ('[units]\nlength = "furlong"\n[center_of_gravity_inertia]\nIxx = "1"\n', "length"),
-    ("[center_of_gravity_inertia]\nIqq = 1\n", "Iqq"),
-    ('[general]\ncenter_of_gravity = ["1", "2"]\n', "three"),
-    ("[units]\n", "no values"),
-    ('units = "mm"\n', "units must be a table"),
-    ("global_inertia = 3\n", "global_inertia must be a table"),
-])
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("this is = not toml [", "not valid TOML"),
+        ('[units]\nlength = "furlong"\n[center_of_gravity_inertia]\nIxx = "1"\n', "length"),
+        ("[center_of_gravity_inertia]\nIqq = 1\n", "Iqq"),
+        ('[general]\ncenter_of_gravity = ["1", "2"]\n', "three"),
+        ("[units]\n", "no values"),
+        ('units = "mm"\n', "units must be a table"),
+        ("global_inertia = 3\n", "global_inertia must be a table"),
+    ],
+)
 def test_bad_reference_files_are_refused_naming_the_file(t_handle, tmp_path, text, message):
     path = write(tmp_path, text)
     with pytest.raises(MeshtumbleError, match=message) as info:

@@ -18,7 +18,8 @@ and what is expected of it:
     ``inertia="exact"`` (MuJoCo's exact volumetric integration, which refuses a mesh with
     inconsistent orientation), read back as ``body_mass``, ``body_ipos``, ``body_iquat`` and
     ``body_inertia``. Mass, volume and centre of mass are held to 1e-9, the principal moments to
-    1e-9 beyond what MuJoCo's frame leaves off its diagonal (Weyl's bound), and so is meshtumble's tensor turned into MuJoCo's principal frame (its diagonal against
+    1e-9 beyond what MuJoCo's frame leaves off its diagonal (Weyl's bound), and so is meshtumble's tensor
+    turned into MuJoCo's principal frame (its diagonal against
     MuJoCo's moments). What that turned tensor keeps off its diagonal is held only to
     :data:`MUJOCO_FRAME_TOL`: MuJoCo's Jacobi solver stops its rotations below ~1.4e-6 rad, so
     its ``iquat`` is that coarse (measured on the corpus: up to ~1e-7 of the largest moment).
@@ -103,8 +104,12 @@ def _winding_numbers(points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
         a, b, c = (triangles[:, k] - point for k in range(3))
         la, lb, lc = (np.linalg.norm(v, axis=1) for v in (a, b, c))
         det = np.einsum("ij,ij->i", a, np.cross(b, c))
-        div = (la * lb * lc + np.einsum("ij,ij->i", a, b) * lc + np.einsum("ij,ij->i", b, c) * la
-               + np.einsum("ij,ij->i", c, a) * lb)
+        div = (
+            la * lb * lc
+            + np.einsum("ij,ij->i", a, b) * lc
+            + np.einsum("ij,ij->i", b, c) * la
+            + np.einsum("ij,ij->i", c, a) * lb
+        )
         numbers[i] = np.arctan2(det, div).sum() / (2 * np.pi)
     return numbers
 
@@ -155,7 +160,7 @@ def trimesh_repaired(path: Path):
     return repaired, changed
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def trimesh_reference(path: Path, units: str) -> dict | None:
     """trimesh's mass properties in SI, or None where trimesh sees no watertight volume."""
     import trimesh
@@ -177,10 +182,9 @@ def trimesh_verdict(path: Path) -> str:
     """A short word on what trimesh thinks of the file (for ids and the survey)."""
     try:
         mesh, changed = trimesh_repaired(path)
-    except Exception as exc:  # noqa: BLE001 - a third-party reader
+    except Exception as exc:
         return f"unreadable: {type(exc).__name__}: {exc}".splitlines()[0]
-    return (f"watertight={mesh.is_watertight} volume={mesh.is_volume} "
-            f"winding_fixed={changed}")
+    return f"watertight={mesh.is_watertight} volume={mesh.is_volume} winding_fixed={changed}"
 
 
 # ------------------------------------------------------------------------------------------
@@ -298,7 +302,8 @@ def differences(properties, reference: dict, extent: float) -> dict[str, float]:
     out["frame_off_diagonal"] = float(np.max(np.abs(off))) / scale
     moments = np.sort(reference["moments"])
     out["principal_moments"] = max(
-        0.0, float(np.max(np.abs(properties.principal_moments - moments))) / scale - residual)
+        0.0, float(np.max(np.abs(properties.principal_moments - moments))) / scale - residual
+    )
     return out
 
 
@@ -307,7 +312,8 @@ def assert_agrees(properties, reference: dict, extent: float, who: str) -> None:
     bounds = {k: MUJOCO_FRAME_TOL if k == "frame_off_diagonal" else RTOL for k in diffs}
     bad = {k: v for k, v in diffs.items() if not v <= bounds[k]}
     assert not bad, f"meshtumble differs from {who}: " + ", ".join(
-        f"{k} {v:.2e} (bound {bounds[k]:g})" for k, v in bad.items())
+        f"{k} {v:.2e} (bound {bounds[k]:g})" for k, v in bad.items()
+    )
 
 
 def part_extent(part) -> float:
@@ -329,7 +335,7 @@ def _id(row: dict) -> str:
 def _trimesh_sees_volume(row: dict) -> bool:
     try:
         return trimesh_reference(CORPUS / row["file"], row["units"]) is not None
-    except Exception:  # noqa: BLE001 - trimesh cannot read it: no trimesh reference
+    except Exception:
         return False
 
 
@@ -348,8 +354,7 @@ def test_sources_describe_every_file():
         assert row["licence"] in LICENCES, row
         assert row["units"] in LENGTH_M, row
         assert len(row["commit"]) == 40 and int(row["commit"], 16) >= 0, row
-        assert row["expect"] == "closed" or (row["expect"].startswith("open:")
-                                              and len(row["expect"]) > 5), row
+        assert row["expect"] == "closed" or (row["expect"].startswith("open:") and len(row["expect"]) > 5), row
     assert sum((CORPUS / f).stat().st_size for f in files) < 5_000_000
     assert len(CLOSED) >= 20 and len(OPEN) >= 4
 

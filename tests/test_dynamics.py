@@ -21,10 +21,8 @@ AXES = np.eye(3)[[2, 0, 1]]
 def test_initial_omega_part_and_principal_axes():
     np.testing.assert_allclose(dynamics.initial_omega(MOMENTS, AXES, "x"), [4.0, 0.1, 0.1])
     # "intermediate" is the part x axis for the T-handle
-    np.testing.assert_allclose(dynamics.initial_omega(MOMENTS, AXES, "intermediate"),
-                               [4.0, 0.1, 0.1])
-    np.testing.assert_allclose(dynamics.initial_omega(MOMENTS, AXES, "min", spin=2, perturb=0),
-                               [0.0, 0.0, 2.0])
+    np.testing.assert_allclose(dynamics.initial_omega(MOMENTS, AXES, "intermediate"), [4.0, 0.1, 0.1])
+    np.testing.assert_allclose(dynamics.initial_omega(MOMENTS, AXES, "min", spin=2, perturb=0), [0.0, 0.0, 2.0])
     with pytest.raises(MeshtumbleError):
         dynamics.initial_omega(MOMENTS, AXES, "w")
     with pytest.raises(MeshtumbleError):
@@ -66,12 +64,12 @@ def test_part_frame_conventions_with_rotated_axes():
     # inertial angular momentum from the part-frame inertia tensor and part-frame attitude
     inertia_part = axes.T @ np.diag(moments) @ axes
     inertial = quat.rotate(sim.q_part, sim.omega_part @ inertia_part)
-    np.testing.assert_allclose(inertial, np.tile(inertia_part @ omega0_part, (t.size, 1)),
-                               atol=1e-13)
+    np.testing.assert_allclose(inertial, np.tile(inertia_part @ omega0_part, (t.size, 1)), atol=1e-13)
     np.testing.assert_allclose(inertial, sim.angular_momentum_inertial, atol=1e-13)
     # the same body described directly in principal axes
-    omega_p, q_p = rigidbody.exact_solution(moments, axes @ omega0_part, t,
-                                            q0=quat.conjugate(quat.from_rotation_matrix(axes)))
+    omega_p, _q_p = rigidbody.exact_solution(
+        moments, axes @ omega0_part, t, q0=quat.conjugate(quat.from_rotation_matrix(axes))
+    )
     np.testing.assert_allclose(sim.omega_principal, omega_p, atol=1e-13)
 
 
@@ -89,14 +87,27 @@ def test_methods_agree_with_exact(method):
 def test_summary_is_json_ready_and_diagnostics_are_small_for_exact():
     seen = []
     t = np.linspace(0, 100, 1001)
-    sim = dynamics.simulate(MOMENTS, AXES, dynamics.initial_omega(MOMENTS, AXES, "x"), t,
-                            progress=seen.append)
+    sim = dynamics.simulate(MOMENTS, AXES, dynamics.initial_omega(MOMENTS, AXES, "x"), t, progress=seen.append)
     summary = sim.summary()
     assert set(summary) == {
-        "method", "principal_moments_kg_m2", "omega0_rad_s", "energy_J",
-        "angular_momentum_kg_m2_s", "nearest_axis", "stable", "flip_interval_s", "flips",
-        "max_rel_energy_error", "max_rel_momentum_error", "max_momentum_angle_rad", "samples",
-        "duration_s", "dt_s", "symmetry", "precession_rate_rad_s"}
+        "method",
+        "principal_moments_kg_m2",
+        "omega0_rad_s",
+        "energy_J",
+        "angular_momentum_kg_m2_s",
+        "nearest_axis",
+        "stable",
+        "flip_interval_s",
+        "flips",
+        "max_rel_energy_error",
+        "max_rel_momentum_error",
+        "max_momentum_angle_rad",
+        "samples",
+        "duration_s",
+        "dt_s",
+        "symmetry",
+        "precession_rate_rad_s",
+    }
     assert summary["symmetry"] == "asymmetric" and summary["precession_rate_rad_s"] is None
     json.dumps(summary)
     assert summary["samples"] == 1001 and summary["dt_s"] == pytest.approx(0.1)
@@ -111,8 +122,7 @@ def test_summary_is_json_ready_and_diagnostics_are_small_for_exact():
 
 def test_euler_drift_shows_in_the_diagnostics():
     t = np.arange(1, 20001) * 1e-3
-    sim = dynamics.simulate(MOMENTS, AXES, dynamics.initial_omega(MOMENTS, AXES, "x"), t,
-                            method="euler")
+    sim = dynamics.simulate(MOMENTS, AXES, dynamics.initial_omega(MOMENTS, AXES, "x"), t, method="euler")
     summary = sim.summary()
     assert summary["max_rel_energy_error"] > 1e-2
     assert summary["dt_s"] == pytest.approx(1e-3)
@@ -217,8 +227,9 @@ def test_symmetric_special_starts_give_no_nan(omega0, method):
     assert sim.precession_rate_rad_s == pytest.approx((1.94 - 1.0) / 1.0 * omega0[2], abs=1e-7)
     if omega0[2] == 0:  # in the plane: no precession, ω constant (the 1e-8 no longer makes it flip)
         # the splitting's sub-rotations about single axes leave it only to O(step²): 1.3e-5 rad/s
-        np.testing.assert_allclose(sim.omega_part, np.tile(omega0, (t.size, 1)),
-                                   atol=1e-4 if method == "splitting" else 1e-9)
+        np.testing.assert_allclose(
+            sim.omega_part, np.tile(omega0, (t.size, 1)), atol=1e-4 if method == "splitting" else 1e-9
+        )
 
 
 def test_symmetry_tolerance_is_checked():

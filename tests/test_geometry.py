@@ -1,8 +1,8 @@
 """Tests of the geometry stage: the T-handle, loading, the checks, writing."""
 
 import builtins
-import json
 import errno
+import json
 import os
 import struct
 import tempfile
@@ -10,32 +10,38 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import trimesh
+from cubes import cube_soup
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from meshcompare import assert_same_solid
 
-import trimesh
 from meshtumble import geometry
 from meshtumble.core import triangles
 from meshtumble.errors import MeshtumbleError
 from meshtumble.geometry import Part, build_t_handle, load_part, write_stl
 
-from cubes import cube_soup
-from meshcompare import assert_same_solid
-
 REPO = Path(__file__).resolve().parents[1]
 COMMITTED_STL = REPO / "shapes" / "t_handle.stl"
+
 
 def t_junction_cube_soup():
     """The unit cube with its top face cut at its edge midpoints: the sides meet it in T-junctions."""
     sides = [t for t in cube_soup() if not np.all(t[:, 2] == 1.0)]
     c = np.array([[0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]], dtype=float)
     m = 0.5 * (c + np.roll(c, -1, axis=0))
-    top = [(c[0], m[0], m[3]), (c[1], m[1], m[0]), (c[2], m[2], m[1]), (c[3], m[3], m[2]),
-           (m[0], m[1], m[2]), (m[0], m[2], m[3])]
+    top = [
+        (c[0], m[0], m[3]),
+        (c[1], m[1], m[0]),
+        (c[2], m[2], m[1]),
+        (c[3], m[3], m[2]),
+        (m[0], m[1], m[2]),
+        (m[0], m[2], m[3]),
+    ]
     return np.concatenate([np.array(sides), np.array(top)])
 
 
-def stl_bytes(soup, header=b"test".ljust(80, b" ")):
+def stl_bytes(soup, header=b"test" + b" " * 76):
     soup = np.asarray(soup, dtype=np.float32)
     records = np.zeros(len(soup), dtype=geometry.STL_RECORD)
     records["corners"] = soup
@@ -360,12 +366,15 @@ def test_scene_transforms_are_applied(tmp_path):
 # --- the integrals handed over by load_part -----------------------------------------------------
 
 
-@pytest.mark.parametrize("soup, expected_volume", [
-    (cube_soup(size=2.0), 8.0),
-    (cube_soup()[:, ::-1], 1.0),  # all bodies reversed: the integrals are negated
-    (np.concatenate([cube_soup(), cube_soup(offset=(3, 0, 0), size=2)[:, ::-1]]), 9.0),  # mixed
-    (np.concatenate([cube_soup(size=3), cube_soup(offset=(1, 1, 1))[:, ::-1]]), 26.0),  # cavity
-])
+@pytest.mark.parametrize(
+    "soup, expected_volume",
+    [
+        (cube_soup(size=2.0), 8.0),
+        (cube_soup()[:, ::-1], 1.0),  # all bodies reversed: the integrals are negated
+        (np.concatenate([cube_soup(), cube_soup(offset=(3, 0, 0), size=2)[:, ::-1]]), 9.0),  # mixed
+        (np.concatenate([cube_soup(size=3), cube_soup(offset=(1, 1, 1))[:, ::-1]]), 26.0),  # cavity
+    ],
+)
 def test_handed_over_integrals_match_a_fresh_computation(tmp_path, soup, expected_volume):
     import dataclasses
 
@@ -381,8 +390,12 @@ def test_handed_over_integrals_match_a_fresh_computation(tmp_path, soup, expecte
     from meshtumble.materials import Material
 
     props = analyze(part, Material("x", 2700.0, "test")).properties
-    np.testing.assert_allclose(props.inertia_centroid, soup_props.inertia_centroid, rtol=0,
-                               atol=1e-11 * np.abs(soup_props.inertia_centroid).max())
+    np.testing.assert_allclose(
+        props.inertia_centroid,
+        soup_props.inertia_centroid,
+        rtol=0,
+        atol=1e-11 * np.abs(soup_props.inertia_centroid).max(),
+    )
     np.testing.assert_allclose(props.centroid, soup_props.centroid, rtol=0, atol=1e-12)
 
 
@@ -423,8 +436,8 @@ def test_a_crack_wider_than_the_tolerance_is_refused_with_its_width(tmp_path):
     """A 10 mm cube cut at z = 5 mm into two open boxes 1 µm apart: two rims, 1 µm between them."""
     bottom_box = cube_soup(size=10.0) * [1, 1, 0.5]
     top_box = cube_soup(size=10.0) * [1, 1, 0.5] + [0, 0, 5.001]
-    keep_bottom = ~np.all(bottom_box[:, :, 2] == 5.0, axis=1)   # the lower box without its top
-    keep_top = ~np.all(top_box[:, :, 2] == 5.001, axis=1)       # the upper box without its bottom
+    keep_bottom = ~np.all(bottom_box[:, :, 2] == 5.0, axis=1)  # the lower box without its top
+    keep_top = ~np.all(top_box[:, :, 2] == 5.001, axis=1)  # the upper box without its bottom
     path = write_obj(tmp_path / "cracked.obj", np.concatenate([bottom_box[keep_bottom], top_box[keep_top]]))
     message = refusal(path, units="mm")
     assert "not closed: 8 boundary edges in 2 holes or cracks" in message
@@ -570,4 +583,6 @@ def test_a_triangle_written_twice_is_ignored_not_called_a_hole(tmp_path):
     assert "ignored 1 repeated triangle (the same corners, the same way round, as another)" in part.warnings
     assert not any("zero-area" in w for w in part.warnings)
     rolled = np.concatenate([soup, soup[3:4][:, [1, 2, 0]]])  # the same triangle from another corner
-    assert load_part(write(tmp_path / "rolled.stl", rolled), units="mm").integrals.volume == pytest.approx(1e-6, rel=1e-12)
+    assert load_part(write(tmp_path / "rolled.stl", rolled), units="mm").integrals.volume == pytest.approx(
+        1e-6, rel=1e-12
+    )

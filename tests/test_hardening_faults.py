@@ -61,8 +61,13 @@ def wait_for(folder: Path, pattern: str, limit_s: float = 60.0) -> bool:
 @pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGHUP, signal.SIGINT])
 def test_a_stop_signal_while_writing_removes_the_run_and_exits_128_plus_n(tmp_path, signum):
     out = tmp_path / "out"
-    child = subprocess.Popen(MESHTUMBLE + [*ARTICLE, "--out", str(out)], stdout=subprocess.PIPE,
-                             stderr=subprocess.PIPE, text=True, cwd=tmp_path)
+    child = subprocess.Popen(
+        MESHTUMBLE + [*ARTICLE, "--out", str(out)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        cwd=tmp_path,
+    )
     try:
         assert wait_for(out, ".meshtumble-tmp-*/omega.csv"), "the run never started writing"
         child.send_signal(signum)
@@ -73,8 +78,11 @@ def test_a_stop_signal_while_writing_removes_the_run_and_exits_128_plus_n(tmp_pa
             child.communicate()
     assert child.returncode == 128 + signum
     line = one_line(err)
-    assert line == ("meshtumble: interrupted" if signum == signal.SIGINT
-                    else f"meshtumble: stopped by {signal.Signals(signum).name}")
+    assert line == (
+        "meshtumble: interrupted"
+        if signum == signal.SIGINT
+        else f"meshtumble: stopped by {signal.Signals(signum).name}"
+    )
     assert not out.exists()  # the folder it made for the run is gone too
 
 
@@ -152,8 +160,9 @@ def test_a_later_run_removes_temporaries_whose_owner_is_gone_and_keeps_the_other
 
 def test_kill_9_leaves_a_temporary_that_the_next_run_removes(tmp_path):
     out = tmp_path / "out"
-    child = subprocess.Popen(MESHTUMBLE + [*ARTICLE, "--out", str(out)], stdout=subprocess.DEVNULL,
-                             stderr=subprocess.DEVNULL, cwd=tmp_path)
+    child = subprocess.Popen(
+        MESHTUMBLE + [*ARTICLE, "--out", str(out)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=tmp_path
+    )
     try:
         assert wait_for(out, ".meshtumble-tmp-*/omega.csv")
     finally:
@@ -161,8 +170,13 @@ def test_kill_9_leaves_a_temporary_that_the_next_run_removes(tmp_path):
         child.wait()
     (left,) = out.glob(".meshtumble-tmp-*")
     assert f"-{child.pid}-" in left.name
-    done = subprocess.run(MESHTUMBLE + [*ARTICLE, "--duration", "0.1", "--no-record", "--out", str(out)],
-                          capture_output=True, text=True, cwd=tmp_path, timeout=120)
+    done = subprocess.run(
+        MESHTUMBLE + [*ARTICLE, "--duration", "0.1", "--no-record", "--out", str(out)],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        timeout=120,
+    )
     assert done.returncode == 0, done.stderr
     assert not left.exists() and [p.name.startswith("t-handle_") for p in out.iterdir()] == [True]
 
@@ -285,8 +299,11 @@ def test_a_full_disk_while_ffmpeg_writes_the_video_is_one_line_naming_it(capsys,
 
     # ffmpeg reports a full disk at the trailer and exits 1: imageio-ffmpeg's writer ignored it
     # and a truncated tumble.mp4 was published
-    monkeypatch.setattr(imageio_ffmpeg, "get_ffmpeg_exe", lambda: fake_ffmpeg(
-        tmp_path, "[out#0/mp4 @ 0x1] Error writing trailer: No space left on device", 1))
+    monkeypatch.setattr(
+        imageio_ffmpeg,
+        "get_ffmpeg_exe",
+        lambda: fake_ffmpeg(tmp_path, "[out#0/mp4 @ 0x1] Error writing trailer: No space left on device", 1),
+    )
     out = tmp_path / "out"
     code, _, err = run(capsys, *ARTICLE, "--duration", "0.5", "--no-record", "--video", "--out", str(out))
     assert code == 2
@@ -301,16 +318,19 @@ def test_ffmpeg_failing_for_another_reason_gives_its_reason(tmp_path, monkeypatc
     from meshtumble.errors import MeshtumbleError
     from meshtumble.video import render_video
 
-    monkeypatch.setattr(imageio_ffmpeg, "get_ffmpeg_exe", lambda: fake_ffmpeg(
-        tmp_path, "Unknown encoder: libx264", 1))
+    monkeypatch.setattr(imageio_ffmpeg, "get_ffmpeg_exe", lambda: fake_ffmpeg(tmp_path, "Unknown encoder: libx264", 1))
     vertices = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], float) * 0.01
     faces = np.array([[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]])
     t = np.linspace(0, 0.2, 11)
     q = np.tile([1.0, 0, 0, 0], (11, 1))
-    with pytest.raises(MeshtumbleError, match=r"a\.mp4: ffmpeg failed: libx264; nothing was kept|"
-                                              r"a\.mp4: ffmpeg failed: Unknown encoder: libx264"):
-        render_video(tmp_path / "a.mp4", vertices=vertices, faces=faces, t_s=t, q_wxyz=q,
-                     angular_momentum_world=[0, 0, 1.0])
+    with pytest.raises(
+        MeshtumbleError,
+        match=r"a\.mp4: ffmpeg failed: libx264; nothing was kept|"
+        r"a\.mp4: ffmpeg failed: Unknown encoder: libx264",
+    ):
+        render_video(
+            tmp_path / "a.mp4", vertices=vertices, faces=faces, t_s=t, q_wxyz=q, angular_momentum_world=[0, 0, 1.0]
+        )
     assert sorted(p.name for p in tmp_path.iterdir()) == ["ffmpeg"]
 
 
@@ -335,7 +355,7 @@ def test_a_short_write_without_errno_on_a_full_disk_is_called_a_full_disk(tmp_pa
     from meshtumble.errors import MeshtumbleError
 
     numpy_words = OSError("4092 requested and 326 written")  # numpy's tofile: no errno
-    with pytest.raises(MeshtumbleError, match="x.stl: 4092 requested"):
+    with pytest.raises(MeshtumbleError, match=r"x\.stl: 4092 requested"):
         with outputs.atomic_output(tmp_path / "x.stl"):
             raise numpy_words
     monkeypatch.setattr(shutil, "disk_usage", lambda path: shutil._ntuple_diskusage(1 << 20, 1 << 20, 0))
@@ -350,8 +370,10 @@ def test_a_short_write_without_errno_on_a_full_disk_is_called_a_full_disk(tmp_pa
 # --------------------------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("argv", [["materials", "--json"], ["materials"], ["--help"],
-                                  ["analyze", "t-handle", "--material", "titanium", "--json"]])
+@pytest.mark.parametrize(
+    "argv",
+    [["materials", "--json"], ["materials"], ["--help"], ["analyze", "t-handle", "--material", "titanium", "--json"]],
+)
 def test_a_closed_pipe_ends_quietly_with_141(argv):
     read_end, write_end = os.pipe()
     os.close(read_end)  # the reader (| head -1) has gone before anything is written
@@ -365,8 +387,9 @@ def test_a_closed_pipe_ends_quietly_with_141(argv):
 
 def test_a_full_standard_output_is_one_line():
     with open("/dev/full", "w") as full:
-        child = subprocess.run(MESHTUMBLE + ["materials", "--json"], stdout=full, stderr=subprocess.PIPE,
-                               text=True, timeout=120)
+        child = subprocess.run(
+            MESHTUMBLE + ["materials", "--json"], stdout=full, stderr=subprocess.PIPE, text=True, timeout=120
+        )
     assert child.returncode == 2
     assert one_line(child.stderr) == "meshtumble: error: standard output: cannot write (No space left on device)"
 
@@ -375,23 +398,58 @@ def test_library_warnings_do_not_reach_the_terminal(tmp_path):
     """A part named in CJK: matplotlib warns of missing glyphs for every plot title."""
     part = tmp_path / "零件.stl"
     shutil.copy(ROOT / "shapes" / "t_handle.stl", part)
-    child = subprocess.run(MESHTUMBLE + ["simulate", str(part), "--material", "titanium", "--duration", "0.1",
-                                         "--no-record", "--out", str(tmp_path / "out")],
-                           capture_output=True, text=True, timeout=120, cwd=tmp_path)
+    child = subprocess.run(
+        MESHTUMBLE
+        + [
+            "simulate",
+            str(part),
+            "--material",
+            "titanium",
+            "--duration",
+            "0.1",
+            "--no-record",
+            "--out",
+            str(tmp_path / "out"),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        cwd=tmp_path,
+    )
     assert child.returncode == 0 and child.stderr == ""
-    with_warnings = subprocess.run([sys.executable, "-W", "default", *MESHTUMBLE[1:], "simulate", str(part),
-                                    "--material", "titanium", "--duration", "0.1", "--no-record",
-                                    "--out", str(tmp_path / "out")],
-                                   capture_output=True, text=True, timeout=120, cwd=tmp_path)
+    with_warnings = subprocess.run(
+        [
+            sys.executable,
+            "-W",
+            "default",
+            *MESHTUMBLE[1:],
+            "simulate",
+            str(part),
+            "--material",
+            "titanium",
+            "--duration",
+            "0.1",
+            "--no-record",
+            "--out",
+            str(tmp_path / "out"),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        cwd=tmp_path,
+    )
     assert with_warnings.returncode == 0 and "Glyph" in with_warnings.stderr  # -W brings them back
 
 
-@pytest.mark.parametrize("argv", [
-    ["simulate", "t-handle", "--material", "titanium", "--duration", "0.1", "--no-record", "--out", ""],
-    ["tumble", "--duration", "0.1", "--no-record", "--out", ""],
-    ["tumble", "--duration", "0.1", "--no-record", "--out", "  "],
-    ["shape", "t-handle", "--out", ""],
-])
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["simulate", "t-handle", "--material", "titanium", "--duration", "0.1", "--no-record", "--out", ""],
+        ["tumble", "--duration", "0.1", "--no-record", "--out", ""],
+        ["tumble", "--duration", "0.1", "--no-record", "--out", "  "],
+        ["shape", "t-handle", "--out", ""],
+    ],
+)
 def test_an_empty_out_is_refused(capsys, tmp_path, monkeypatch, argv):
     monkeypatch.chdir(tmp_path)
     code, out, err = run(capsys, *argv)
@@ -404,8 +462,13 @@ def test_json_refusal_on_a_broken_pipe_is_quiet():
     read_end, write_end = os.pipe()
     os.close(read_end)
     try:
-        child = subprocess.run(MESHTUMBLE + ["analyze", "no-such-part.stl", "--material", "steel", "--json"],
-                               stdout=write_end, stderr=subprocess.PIPE, text=True, timeout=120)
+        child = subprocess.run(
+            MESHTUMBLE + ["analyze", "no-such-part.stl", "--material", "steel", "--json"],
+            stdout=write_end,
+            stderr=subprocess.PIPE,
+            text=True,
+            timeout=120,
+        )
     finally:
         os.close(write_end)
     assert child.returncode in (2, 141) and "Traceback" not in child.stderr
@@ -433,7 +496,7 @@ def test_a_signal_during_a_c_extension_import_is_still_a_clean_stop(capsys, monk
             raise ImportError("initialization failed") from exc
 
     monkeypatch.setattr(materials, "run", import_interrupted)
-    code, out, err = run(capsys, "materials")
+    code, _out, err = run(capsys, "materials")
     assert code == 143 and one_line(err) == "meshtumble: stopped by SIGTERM"
 
 

@@ -7,7 +7,6 @@ from __future__ import annotations
 import json
 import os
 import re
-import shutil
 import socket
 import subprocess
 import sys
@@ -94,8 +93,15 @@ def test_dev_zero_as_config_is_refused_without_reading(capsys, tmp_path):
 
 
 def test_fifo_as_part_is_refused_by_the_cli(capsys, tmp_path, specials):
-    refused(capsys, tmp_path, "analyze", specials[".stl"]["a FIFO"], "--material", "steel",
-            message="is a FIFO, not a regular mesh file")
+    refused(
+        capsys,
+        tmp_path,
+        "analyze",
+        specials[".stl"]["a FIFO"],
+        "--material",
+        "steel",
+        message="is a FIFO, not a regular mesh file",
+    )
 
 
 def test_config_larger_than_the_cap_is_refused_before_reading(capsys, tmp_path, monkeypatch):
@@ -119,22 +125,25 @@ def test_check_regular_file_gives_the_size_of_a_regular_file(tmp_path):
 # ------------------------------------------------------------------- 2. bounded costs, one place
 
 
-@pytest.mark.parametrize("extra, message", [
-    (["--dt", "5e-324"], "--dt 4.941e-324 s: must be at least 1e-12 s"),
-    (["--duration", "1e308", "--dt", "1e-10"], "--duration 1e+308 s"),
-    (["--dt", "1e-300"], "--dt 1e-300 s"),
-    (["--duration", "1e11", "--dt", "1e-3"], "samples"),
-    (["--spin", "1e10"], "--spin 1e+10 rad/s: must be in [-1e+09, 1e+09]"),
-    (["--spin=-1e300"], "--spin -1e+300"),
-    (["--perturb", "1e300"], "--perturb 1e+300"),
-    (["--omega", "1e300,0,0"], "--omega component 1e+300"),
-    (["--rtol", "-1"], "--rtol -1: must be in [1e-15, 0.1]"),
-    (["--rtol", "0"], "--rtol 0"),
-    (["--rtol", "10"], "--rtol 10"),
-    (["--rtol", "nan"], "--rtol nan"),
-    (["--segments", "100000000"], "segments 1e+08: must be in [3, 65536]"),
-    (["--segments", "2"], "segments 2: must be in [3, 65536]"),
-])
+@pytest.mark.parametrize(
+    "extra, message",
+    [
+        (["--dt", "5e-324"], "--dt 4.941e-324 s: must be at least 1e-12 s"),
+        (["--duration", "1e308", "--dt", "1e-10"], "--duration 1e+308 s"),
+        (["--dt", "1e-300"], "--dt 1e-300 s"),
+        (["--duration", "1e11", "--dt", "1e-3"], "samples"),
+        (["--spin", "1e10"], "--spin 1e+10 rad/s: must be in [-1e+09, 1e+09]"),
+        (["--spin=-1e300"], "--spin -1e+300"),
+        (["--perturb", "1e300"], "--perturb 1e+300"),
+        (["--omega", "1e300,0,0"], "--omega component 1e+300"),
+        (["--rtol", "-1"], "--rtol -1: must be in [1e-15, 0.1]"),
+        (["--rtol", "0"], "--rtol 0"),
+        (["--rtol", "10"], "--rtol 10"),
+        (["--rtol", "nan"], "--rtol nan"),
+        (["--segments", "100000000"], "segments 1e+08: must be in [3, 65536]"),
+        (["--segments", "2"], "segments 2: must be in [3, 65536]"),
+    ],
+)
 def test_extreme_options_are_refused_with_short_messages(capsys, tmp_path, extra, message):
     line = refused(capsys, tmp_path, *SIM, *extra, message=message)
     assert not re.search(r"\d{12}", line)  # never a line of hundreds of digits
@@ -149,8 +158,20 @@ def test_spin_times_duration_is_bounded_by_the_flip_times_it_would_list(capsys, 
 
 def test_a_fast_stable_spin_lists_no_flips_and_is_not_refused_for_them(capsys, tmp_path, monkeypatch):
     monkeypatch.setattr(opts, "available_memory", lambda: 4_000_000_000)
-    code, out, err = run(capsys, *SIM, "--spin", "1e9", "--axis", "max", "--duration", "1", "--no-record",
-                         "--out", tmp_path / "out", "--json")
+    code, out, err = run(
+        capsys,
+        *SIM,
+        "--spin",
+        "1e9",
+        "--axis",
+        "max",
+        "--duration",
+        "1",
+        "--no-record",
+        "--out",
+        tmp_path / "out",
+        "--json",
+    )
     assert code == 0, err
     summary = strict_json(out)
     assert summary["stable"] and summary["flips"] == 0
@@ -160,8 +181,8 @@ def test_memory_estimate_counts_samples_flips_segments_and_triangles():
     one = opts.estimate_memory(samples=1)
     assert one == opts.BYTES_PER_SAMPLE
     assert opts.estimate_memory(samples=10, flips=5, segments=2, triangles=3) == (
-        10 * opts.BYTES_PER_SAMPLE + 5 * opts.BYTES_PER_FLIP + 2 * opts.BYTES_PER_SEGMENT
-        + 3 * opts.BYTES_PER_TRIANGLE)
+        10 * opts.BYTES_PER_SAMPLE + 5 * opts.BYTES_PER_FLIP + 2 * opts.BYTES_PER_SEGMENT + 3 * opts.BYTES_PER_TRIANGLE
+    )
 
 
 def test_memory_check_names_the_figure_and_the_limit(monkeypatch):
@@ -172,15 +193,27 @@ def test_memory_check_names_the_figure_and_the_limit(monkeypatch):
 
 
 def test_available_memory_respects_an_address_space_limit():
-    code = ("import resource; resource.setrlimit(resource.RLIMIT_AS, (3_000_000_000, resource.RLIM_INFINITY)); "
-            "from meshtumble.options import available_memory; print(available_memory())")
+    code = (
+        "import resource; resource.setrlimit(resource.RLIMIT_AS, (3_000_000_000, resource.RLIM_INFINITY)); "
+        "from meshtumble.options import available_memory; print(available_memory())"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert 0 < int(out) < 3_000_000_000
 
 
 def test_dop853_work_is_bounded(capsys, tmp_path):
-    refused(capsys, tmp_path, *SIM, "--method", "dop853", "--spin", "1e6", "--duration", "1",
-            message="rad, more than the 2e+05 rad it may")
+    refused(
+        capsys,
+        tmp_path,
+        *SIM,
+        "--method",
+        "dop853",
+        "--spin",
+        "1e6",
+        "--duration",
+        "1",
+        message="rad, more than the 2e+05 rad it may",
+    )
 
 
 def test_same_checks_for_config_values(capsys, tmp_path):
@@ -191,10 +224,16 @@ def test_same_checks_for_config_values(capsys, tmp_path):
         "dt tiny": (r"\ndt = .*", "\ndt = 5e-324", "--dt 4.941e-324 s"),
         "spin huge": (r"\nspin = .*", "\nspin = 1e300", "--spin 1e+300"),
         "dt text": (r"\ndt = .*", '\ndt = "fast"', "dt = 'fast': expected a number"),
-        "moments text": (r"principal_moments_kg_m2 = .*", 'principal_moments_kg_m2 = ["a", "b", "c"]',
-                         "principal_moments_kg_m2 = ['a', 'b', 'c']: expected three positive numbers"),
-        "two moments": (r"principal_moments_kg_m2 = .*", "principal_moments_kg_m2 = [1e-6, 2e-6]",
-                        "expected three positive numbers"),
+        "moments text": (
+            r"principal_moments_kg_m2 = .*",
+            'principal_moments_kg_m2 = ["a", "b", "c"]',
+            "principal_moments_kg_m2 = ['a', 'b', 'c']: expected three positive numbers",
+        ),
+        "two moments": (
+            r"principal_moments_kg_m2 = .*",
+            "principal_moments_kg_m2 = [1e-6, 2e-6]",
+            "expected three positive numbers",
+        ),
         "segments huge": (r"\nsegments = .*", "\nsegments = 100000000", "[part] segments 1e+08: must be in"),
         "density": (r"density_kg_m3 = .*", "density_kg_m3 = -1.0", "--density -1 kg/m³"),
     }
@@ -211,7 +250,7 @@ def test_same_checks_for_config_values(capsys, tmp_path):
 
 @pytest.mark.parametrize("density", ["1e-320 kg/m^3", "1e300 kg/m^3"])
 def test_densities_whose_mass_under_or_overflows_are_refused(capsys, tmp_path, density):
-    code, out, err = run(capsys, "analyze", "t-handle", "--segments", "24", "--density", density, "--json")
+    code, out, _err = run(capsys, "analyze", "t-handle", "--segments", "24", "--density", density, "--json")
     assert code == 2
     message = strict_json(out)["error"]
     assert "gives a mass of" in message and "check the density" in message
@@ -225,8 +264,20 @@ def test_analyze_json_is_strict_json(capsys):
 
 @pytest.mark.parametrize("method", ["exact", "splitting", "rk4", "euler"])
 def test_fast_spins_give_finite_json_or_a_refusal(capsys, tmp_path, method):
-    code, out, err = run(capsys, *SIM, "--spin", "1e8", "--duration", "0.05", "--method", method,
-                         "--no-record", "--out", tmp_path / "out", "--json")
+    code, out, _err = run(
+        capsys,
+        *SIM,
+        "--spin",
+        "1e8",
+        "--duration",
+        "0.05",
+        "--method",
+        method,
+        "--no-record",
+        "--out",
+        tmp_path / "out",
+        "--json",
+    )
     data = strict_json(out)
     if code == 0:
         assert all(np.isfinite(data[k]) for k in ("energy_J", "max_rel_energy_error", "max_momentum_angle_rad"))
@@ -242,7 +293,7 @@ def test_a_run_whose_diagnostics_overflow_is_refused_before_writing(capsys, tmp_
 
     real = Simulation.summary
     monkeypatch.setattr(Simulation, "summary", lambda self: {**real(self), "energy_J": float("inf")})
-    code, out, err = run(capsys, *SIM, "--duration", "0.1", "--no-record", "--out", tmp_path / "out")
+    code, _out, err = run(capsys, *SIM, "--duration", "0.1", "--no-record", "--out", tmp_path / "out")
     assert code == 2 and "energy_J is not finite" in err and len(err.strip().splitlines()) == 1
     assert not (tmp_path / "out").exists()
     assert runs.check_finite_summary({"a": 1.0, "b": [1.0, 2.0]}, "x") is None
@@ -255,8 +306,16 @@ def test_dop853_failure_is_one_line(capsys, tmp_path, monkeypatch):
         raise RuntimeError("DOP853 failed: Required step size is less than spacing between numbers.")
 
     monkeypatch.setattr(integrators, "integrate", fail)
-    refused(capsys, tmp_path, *SIM, "--method", "dop853", "--duration", "0.1",
-            message="--method dop853: DOP853 failed: Required step size")
+    refused(
+        capsys,
+        tmp_path,
+        *SIM,
+        "--method",
+        "dop853",
+        "--duration",
+        "0.1",
+        message="--method dop853: DOP853 failed: Required step size",
+    )
 
 
 # ------------------------------------------------------------------- 5. configs that re-run anywhere
@@ -281,8 +340,7 @@ def part_file(tmp_path, capsys):
     return path
 
 
-def test_config_records_the_absolute_path_and_hash_and_reruns_from_anywhere(capsys, tmp_path, part_file,
-                                                                            monkeypatch):
+def test_config_records_the_absolute_path_and_hash_and_reruns_from_anywhere(capsys, tmp_path, part_file, monkeypatch):
     import hashlib
 
     monkeypatch.chdir(part_file.parent)
@@ -304,44 +362,68 @@ def test_a_changed_part_is_refused_unless_allowed(capsys, tmp_path, part_file):
     part_file.write_bytes(b"another header".ljust(80) + data[80:])  # the same solid, other bytes
     line = refused(capsys, tmp_path, "simulate", "--config", config, message="changed since the run")
     assert "--allow-changed-part" in line and str(part_file.resolve()) in line
-    code, _, err = run(capsys, "simulate", "--config", config, "--allow-changed-part", "--no-record",
-                       "--out", tmp_path / "b")
+    code, _, err = run(
+        capsys, "simulate", "--config", config, "--allow-changed-part", "--no-record", "--out", tmp_path / "b"
+    )
     assert code == 0 and "changed since the run" in err  # warned, then run
 
 
-def test_an_old_config_with_a_relative_source_reads_it_beside_the_config(capsys, tmp_path, part_file,
-                                                                        monkeypatch):
+def test_an_old_config_with_a_relative_source_reads_it_beside_the_config(capsys, tmp_path, part_file, monkeypatch):
     config = first_config(capsys, tmp_path, "simulate", part_file, "--material", "steel")
     text = re.sub(r'source = ".*"', 'source = "part.stl"', config.read_text())
     old = part_file.parent / "old.toml"
     old.write_text(re.sub(r"\nsha256 = .*", "", text))  # as an earlier meshtumble wrote it
     monkeypatch.chdir(tmp_path)  # not where part.stl is
-    code, out, err = run(capsys, "simulate", "--config", old, "--no-record", "--out", tmp_path / "o")
+    code, _out, err = run(capsys, "simulate", "--config", old, "--no-record", "--out", tmp_path / "o")
     assert code == 0, err
     assert "relative" in err and str(part_file.parent) in err
 
 
-@pytest.mark.parametrize("table, key, near", [("simulation", "duraton", "duration"),
-                                               ("part", "sorce", "source"),
-                                               ("material", "densty_kg_m3", "density_kg_m3")])
+@pytest.mark.parametrize(
+    "table, key, near",
+    [("simulation", "duraton", "duration"), ("part", "sorce", "source"), ("material", "densty_kg_m3", "density_kg_m3")],
+)
 def test_unknown_config_keys_are_refused_with_the_nearest_one(capsys, tmp_path, table, key, near):
     config = first_config(capsys, tmp_path)
     bad = tmp_path / "bad.toml"
     bad.write_text(config.read_text().replace(f"[{table}]\n", f"[{table}]\n{key} = 1\n"))
-    refused(capsys, tmp_path, "simulate", "--config", bad,
-            message=f"[{table}]: unknown key {key!r} (did you mean {near!r}?)")
+    refused(
+        capsys,
+        tmp_path,
+        "simulate",
+        "--config",
+        bad,
+        message=f"[{table}]: unknown key {key!r} (did you mean {near!r}?)",
+    )
 
 
-@pytest.mark.parametrize("text, message", [
-    ('[genral]\nmass = "0.052"\n', "unknown key 'genral' (did you mean 'general'?)"),
-    ('[general]\nmas = "0.052"\n', "[general]: unknown key 'mas' (did you mean 'mass'?)"),
-    ('[units]\nlenght = "mm"\n[general]\nmass = "0.052"\n', "[units]: unknown key 'lenght' (did you mean 'length'?)"),
-])
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ('[genral]\nmass = "0.052"\n', "unknown key 'genral' (did you mean 'general'?)"),
+        ('[general]\nmas = "0.052"\n', "[general]: unknown key 'mas' (did you mean 'mass'?)"),
+        (
+            '[units]\nlenght = "mm"\n[general]\nmass = "0.052"\n',
+            "[units]: unknown key 'lenght' (did you mean 'length'?)",
+        ),
+    ],
+)
 def test_unknown_keys_in_compare_files_are_refused(capsys, tmp_path, text, message):
     path = tmp_path / "ref.toml"
     path.write_text(text)
-    line = refused(capsys, tmp_path, "analyze", "t-handle", "--segments", "24", "--material", "titanium",
-                   "--compare", path, message=message)
+    line = refused(
+        capsys,
+        tmp_path,
+        "analyze",
+        "t-handle",
+        "--segments",
+        "24",
+        "--material",
+        "titanium",
+        "--compare",
+        path,
+        message=message,
+    )
     assert line.startswith(f"meshtumble: error: {path}")
 
 
@@ -356,7 +438,10 @@ def test_a_3mf_that_would_inflate_beyond_the_memory_there_is_is_refused_before_i
     monkeypatch.setattr(opts, "available_memory", lambda: 4_000_000)
     inflated = []
     monkeypatch.setattr(readers, "_read_3mf_package", lambda *a: inflated.append(a))
-    with pytest.raises(MeshtumbleError, match=r"big\.3mf: zip members expanding to 0\.002 GB: needs about "
-                                              r"0\.006 GB, more than 50% of the 0\.004 GB available"):
+    with pytest.raises(
+        MeshtumbleError,
+        match=r"big\.3mf: zip members expanding to 0\.002 GB: needs about "
+        r"0\.006 GB, more than 50% of the 0\.004 GB available",
+    ):
         read_mesh(path)
     assert not inflated

@@ -34,17 +34,24 @@ def bowtie_prism(right, left, length):
 def write_ascii_stl(path, vertices, faces):
     lines = ["solid bowtie"]
     for triangle in vertices[faces]:
-        lines += ["facet normal 0 0 0", "outer loop",
-                  *(f"vertex {float(x)!r} {float(y)!r} {float(z)!r}" for x, y, z in triangle),
-                  "endloop", "endfacet"]
+        lines += [
+            "facet normal 0 0 0",
+            "outer loop",
+            *(f"vertex {float(x)!r} {float(y)!r} {float(z)!r}" for x, y, z in triangle),
+            "endloop",
+            "endfacet",
+        ]
     path.write_text("\n".join(lines + ["endsolid bowtie"]) + "\n")
     return path
 
 
-@pytest.mark.parametrize("right, left, length, violated", [
-    ((20, 20), (10, 10), 5, "I1 > 0 violated"),          # trimesh: two negative moments
-    ((10, 10), (5, 3), 10, "I1 + I2 ≥ I3 violated"),     # trimesh: positive, but I1 + I2 < I3
-])
+@pytest.mark.parametrize(
+    "right, left, length, violated",
+    [
+        ((20, 20), (10, 10), 5, "I1 > 0 violated"),  # trimesh: two negative moments
+        ((10, 10), (5, 3), 10, "I1 + I2 ≥ I3 violated"),  # trimesh: positive, but I1 + I2 < I3
+    ],
+)
 def test_self_intersecting_surface_is_refused(tmp_path, right, left, length, violated):
     vertices, faces = bowtie_prism(right, left, length)
     # trimesh's integrals (Eberly's, an independent implementation) of the same surface
@@ -75,8 +82,9 @@ def test_a_thin_plate_at_the_triangle_inequality_is_accepted(tmp_path):
     assert i1 + i2 - i3 == pytest.approx(2 * mass * (0.01e-3) ** 2 / 12, rel=1e-3)
 
 
-@pytest.mark.parametrize("source, label", [("default", "(default)"), ("file", "(from the file)"),
-                                           ("option", "(--units)")])
+@pytest.mark.parametrize(
+    "source, label", [("default", "(default)"), ("file", "(from the file)"), ("option", "(--units)")]
+)
 def test_report_and_json_say_where_the_length_unit_came_from(source, label):
     part = dataclasses.replace(load_part("t-handle", segments=16), units_source=source)
     analysis = analyze(part, STEEL)
@@ -86,14 +94,17 @@ def test_report_and_json_say_where_the_length_unit_came_from(source, label):
     assert data["units"] == "mm" and data["units_source"] == source
 
 
-@pytest.mark.parametrize("moments, expected", [
-    ((1.0, 2.0, 3.0), ("asymmetric", None)),
-    ((1.0, 1.0 + 5e-9, 1.94), ("axisymmetric", 2)),       # a torus: the symmetry axis is the max
-    ((2e-3, 1.0, 1.0 + 3e-8), ("axisymmetric", 0)),       # a rod: the symmetry axis is the min
-    ((1.0, 1.0 + 3e-8, 1.0 + 7e-8), ("spherical", None)),  # a cube
-    ((1.0, 1.0 + 2e-6, 1.0 + 2e-6 + 3e-7), ("axisymmetric", 0)),  # a chain: the closer pair is equal
-    ((1.0, 1.0 + 2e-6, 3.0), ("asymmetric", None)),       # 2e-6 apart: beyond the 1e-6 default
-])
+@pytest.mark.parametrize(
+    "moments, expected",
+    [
+        ((1.0, 2.0, 3.0), ("asymmetric", None)),
+        ((1.0, 1.0 + 5e-9, 1.94), ("axisymmetric", 2)),  # a torus: the symmetry axis is the max
+        ((2e-3, 1.0, 1.0 + 3e-8), ("axisymmetric", 0)),  # a rod: the symmetry axis is the min
+        ((1.0, 1.0 + 3e-8, 1.0 + 7e-8), ("spherical", None)),  # a cube
+        ((1.0, 1.0 + 2e-6, 1.0 + 2e-6 + 3e-7), ("axisymmetric", 0)),  # a chain: the closer pair is equal
+        ((1.0, 1.0 + 2e-6, 3.0), ("asymmetric", None)),  # 2e-6 apart: beyond the 1e-6 default
+    ],
+)
 def test_symmetry_within_the_default_tolerance(moments, expected):
     from meshtumble.core.inertia import classify_symmetry
     from meshtumble.options import SYMMETRY_RTOL

@@ -8,9 +8,28 @@ def test_titanium_reproduces_the_article_density():
     assert find_material("titanium").density == 4510.0
 
 
-@pytest.mark.parametrize("name", ["Titanium", "TITANIUM", "ti", "Ti-6Al-4V", "ti64", "aluminum 6061",
-                                  "Aluminium_6061", "stainless", "brass", "copper", "ABS", "pla",
-                                  "nylon", "polycarbonate", "delrin", "water", "steel"])
+@pytest.mark.parametrize(
+    "name",
+    [
+        "Titanium",
+        "TITANIUM",
+        "ti",
+        "Ti-6Al-4V",
+        "ti64",
+        "aluminum 6061",
+        "Aluminium_6061",
+        "stainless",
+        "brass",
+        "copper",
+        "ABS",
+        "pla",
+        "nylon",
+        "polycarbonate",
+        "delrin",
+        "water",
+        "steel",
+    ],
+)
 def test_names_and_aliases_are_case_insensitive(name):
     assert find_material(name) in MATERIALS
 
@@ -25,10 +44,17 @@ def test_unknown_name_suggests_the_closest():
         find_material("titanum")
 
 
-@pytest.mark.parametrize("text, kg_m3", [
-    ("4.51 g/cm^3", 4510.0), ("4510 kg/m^3", 4510.0), ("4.51g/cm³", 4510.0),
-    ("0.163 lb/in^3", 0.163 * 0.45359237 / 0.0254**3), ("1e3 kg/m3", 1000.0), ("62.4 lb/ft^3", 62.4 * 16.01846337396),
-])
+@pytest.mark.parametrize(
+    "text, kg_m3",
+    [
+        ("4.51 g/cm^3", 4510.0),
+        ("4510 kg/m^3", 4510.0),
+        ("4.51g/cm³", 4510.0),
+        ("0.163 lb/in^3", 0.163 * 0.45359237 / 0.0254**3),
+        ("1e3 kg/m3", 1000.0),
+        ("62.4 lb/ft^3", 62.4 * 16.01846337396),
+    ],
+)
 def test_density_with_units(text, kg_m3):
     assert parse_density(text) == pytest.approx(kg_m3, rel=1e-9)
 
@@ -39,10 +65,13 @@ def test_bad_density_is_refused(text):
         parse_density(text)
 
 
-@pytest.mark.parametrize("text, spellings", [
-    ("2.7", "'2.7 g/cm^3' or '2700 kg/m^3'"),     # aluminium, most likely g/cm³
-    ("4510", "'4.51 g/cm^3' or '4510 kg/m^3'"),   # denser than any element in g/cm³: kg/m³
-])
+@pytest.mark.parametrize(
+    "text, spellings",
+    [
+        ("2.7", "'2.7 g/cm^3' or '2700 kg/m^3'"),  # aluminium, most likely g/cm³
+        ("4510", "'4.51 g/cm^3' or '4510 kg/m^3'"),  # denser than any element in g/cm³: kg/m³
+    ],
+)
 def test_a_bare_number_is_refused_with_both_spellings(text, spellings):
     """Today's silent kg/m³ made '--density 2.7' a part 1000 times too light."""
     with pytest.raises(MeshtumbleError) as info:

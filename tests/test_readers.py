@@ -28,8 +28,20 @@ CUBE_VERTICES = np.array(
     [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]], float
 )
 CUBE_FACES = np.array(
-    [[0, 2, 1], [0, 3, 2], [4, 5, 6], [4, 6, 7], [0, 1, 5], [0, 5, 4],
-     [2, 3, 7], [2, 7, 6], [1, 2, 6], [1, 6, 5], [3, 0, 4], [3, 4, 7]]
+    [
+        [0, 2, 1],
+        [0, 3, 2],
+        [4, 5, 6],
+        [4, 6, 7],
+        [0, 1, 5],
+        [0, 5, 4],
+        [2, 3, 7],
+        [2, 7, 6],
+        [1, 2, 6],
+        [1, 6, 5],
+        [3, 0, 4],
+        [3, 4, 7],
+    ]
 )
 CUBE = CUBE_VERTICES[CUBE_FACES]
 
@@ -40,16 +52,22 @@ def volume(triangles: np.ndarray) -> float:
     return float(np.einsum("ij,ij->i", t[:, 0], np.cross(t[:, 1], t[:, 2])).sum() / 6.0)
 
 
-def binary_stl(triangles: np.ndarray, count: int | None = None, header: bytes = b"meshtumble test",
-               trailing: bytes = b"") -> bytes:
+def binary_stl(
+    triangles: np.ndarray, count: int | None = None, header: bytes = b"meshtumble test", trailing: bytes = b""
+) -> bytes:
     records = np.zeros(len(triangles), dtype=STL_RECORD)
     records["corners"] = triangles
     n = len(triangles) if count is None else count
     return header.ljust(80, b" ")[:80] + struct.pack("<I", n) + records.tobytes() + trailing
 
 
-def ascii_stl(blocks: list[tuple[str, np.ndarray]], fmt: str = "{:.17g}", newline: str = "\n",
-              indent: str = "  ", endsolid: bool = True) -> bytes:
+def ascii_stl(
+    blocks: list[tuple[str, np.ndarray]],
+    fmt: str = "{:.17g}",
+    newline: str = "\n",
+    indent: str = "  ",
+    endsolid: bool = True,
+) -> bytes:
     lines = []
     for name, triangles in blocks:
         lines.append(f"solid {name}".rstrip())
@@ -155,9 +173,7 @@ def test_binary_stl_trailing_bytes(tmp_path):
 def test_binary_stl_count_that_disagrees_with_the_size(tmp_path, count):
     mesh = read_mesh(write(tmp_path, "cube.stl", binary_stl(CUBE, count=count)))
     np.testing.assert_array_equal(mesh.triangles, CUBE.astype(np.float32))
-    assert mesh.warnings == (
-        f"binary STL header says {count} triangles; read 12 from the file size",
-    )
+    assert mesh.warnings == (f"binary STL header says {count} triangles; read 12 from the file size",)
 
 
 def test_binary_stl_count_zero_and_trailing_bytes(tmp_path):
@@ -172,8 +188,7 @@ def test_binary_stl_truncated(tmp_path):
     with pytest.raises(MeshtumbleError) as info:
         read_mesh(path)
     assert str(info.value) == (
-        f"{path}: not a valid STL: truncated: header announces 12 triangles (684 bytes) but the "
-        "file has 664"
+        f"{path}: not a valid STL: truncated: header announces 12 triangles (684 bytes) but the file has 664"
     )
 
 
@@ -214,7 +229,7 @@ def test_ascii_stl_numbers_are_correctly_rounded(tmp_path):
     lines = ["solid x"]
     for t in range(len(soup)):
         lines += ["facet normal 0 0 0", "outer loop"]
-        lines += ["vertex " + " ".join(texts[9 * t + 3 * v: 9 * t + 3 * v + 3]) for v in range(3)]
+        lines += ["vertex " + " ".join(texts[9 * t + 3 * v : 9 * t + 3 * v + 3]) for v in range(3)]
         lines += ["endloop", "endfacet"]
     mesh = read_mesh(write(tmp_path, "n.stl", "\n".join(lines).encode()))
     np.testing.assert_array_equal(mesh.triangles, soup + 0.0)
@@ -388,8 +403,7 @@ def test_hypothesis_ascii_dialects_give_the_same_triangles(tmp_path, case):
     careful = readers._parse_ascii_stl_careful(Path("h.stl"), data)
     np.testing.assert_array_equal(careful.triangles, mesh.triangles)
     with mock.patch.object(readers, "_PIECE", 50):  # many pieces, as in a big file
-        np.testing.assert_array_equal(readers._parse_ascii_stl(Path("h.stl"), data).triangles,
-                                      mesh.triangles)
+        np.testing.assert_array_equal(readers._parse_ascii_stl(Path("h.stl"), data).triangles, mesh.triangles)
 
 
 @st.composite
@@ -407,7 +421,7 @@ def garbage(draw):
         for _ in range(draw(st.integers(1, 4))):
             at = draw(st.integers(0, len(data)))
             cut = draw(st.integers(0, 8))
-            data[at: at + cut] = draw(tokens).encode("utf-8", "surrogatepass")
+            data[at : at + cut] = draw(tokens).encode("utf-8", "surrogatepass")
         return bytes(data)
     if kind == 1:  # a stream of tokens
         return b"solid " + " ".join(draw(st.lists(tokens, max_size=60))).encode("utf-8", "surrogatepass")
@@ -456,26 +470,41 @@ def test_obj_negative_indices_match_positive_ones(tmp_path):
 def test_obj_relative_indices_between_vertex_blocks(tmp_path):
     text = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf -3 -2 -1\nv 0 0 5\nv 5 0 5\nv 0 5 5\nf -3 -2 -1\nf 1 -2 -1\n"
     mesh = read_mesh(write(tmp_path, "r.obj", text.encode()))
-    np.testing.assert_array_equal(mesh.triangles, [
-        [[0, 0, 0], [1, 0, 0], [0, 1, 0]],
-        [[0, 0, 5], [5, 0, 5], [0, 5, 5]],
-        [[0, 0, 0], [5, 0, 5], [0, 5, 5]],
-    ])
+    np.testing.assert_array_equal(
+        mesh.triangles,
+        [
+            [[0, 0, 0], [1, 0, 0], [0, 1, 0]],
+            [[0, 0, 5], [5, 0, 5], [0, 5, 5]],
+            [[0, 0, 0], [5, 0, 5], [0, 5, 5]],
+        ],
+    )
 
 
 def test_obj_corner_forms_polygons_and_bodies(tmp_path):
-    text = "\n".join([
-        "# a quad and a pentagon, in two objects",
-        "mtllib x.mtl",
-        "v 0 0 0", "v 1 0 0", "v 1 1 0", "v 0 1 0", "v 0.5 1.5 0 1.0",
-        "vt 0 0", "vn 0 0 1",
-        "o first", "usemtl a", "s off",
-        "f 1/1/1 2/1/1 3/1/1 4/1/1",
-        "g second part",
-        "f 1//1 2//1 3//1 5//1 4//1",
-        "o first",
-        "f 1/1 2/1 3/1",
-    ]) + "\r\n"
+    text = (
+        "\n".join(
+            [
+                "# a quad and a pentagon, in two objects",
+                "mtllib x.mtl",
+                "v 0 0 0",
+                "v 1 0 0",
+                "v 1 1 0",
+                "v 0 1 0",
+                "v 0.5 1.5 0 1.0",
+                "vt 0 0",
+                "vn 0 0 1",
+                "o first",
+                "usemtl a",
+                "s off",
+                "f 1/1/1 2/1/1 3/1/1 4/1/1",
+                "g second part",
+                "f 1//1 2//1 3//1 5//1 4//1",
+                "o first",
+                "f 1/1 2/1 3/1",
+            ]
+        )
+        + "\r\n"
+    )
     mesh = read_mesh(write(tmp_path, "q.obj", text.encode()))
     v = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0.5, 1.5, 0]], float)
     expected = v[[[0, 1, 2], [0, 2, 3], [0, 1, 2], [0, 2, 4], [0, 4, 3], [0, 1, 2]]]
@@ -552,11 +581,11 @@ def test_3mf_unit_transforms_and_names(tmp_path):
         '<object id="2" name="assembly" type="model"><components>'
         '<component objectid="1" transform="1 0 0 0 1 0 0 0 1 10 0 0"/></components></object>'
         '<object id="3" type="support">' + mesh_xml(CUBE_VERTICES, CUBE_FACES) + "</object>"
-        '</resources><build>'
+        "</resources><build>"
         '<item objectid="2" transform="2 0 0 0 2 0 0 0 2 0 0 0"/>'
         '<item objectid="1" transform="0 1 0 -1 0 0 0 0 1 0 0 5"/>'
         '<item objectid="3"/>'
-        '</build></model>'
+        "</build></model>"
     )
     mesh = read_mesh(three_mf(tmp_path, model))
     assert mesh.unit == "in"
@@ -573,22 +602,28 @@ def test_3mf_unit_transforms_and_names(tmp_path):
     assert mesh.warnings == ("ignored 1 build item of type 'support' (not part of the solid)",)
 
 
-@pytest.mark.parametrize("unit, key", [(None, "mm"), ("micron", "um"), ("centimeter", "cm"),
-                                       ("foot", "ft"), ("meter", "m"), ("millimeter", "mm")])
+@pytest.mark.parametrize(
+    "unit, key",
+    [(None, "mm"), ("micron", "um"), ("centimeter", "cm"), ("foot", "ft"), ("meter", "m"), ("millimeter", "mm")],
+)
 def test_3mf_units(tmp_path, unit, key):
     attribute = f' unit="{unit}"' if unit else ""
-    model = (f'<model{attribute} xmlns="{NS}"><resources><object id="1" type="model">'
-             f'{mesh_xml(CUBE_VERTICES, CUBE_FACES)}</object></resources>'
-             '<build><item objectid="1"/></build></model>')
+    model = (
+        f'<model{attribute} xmlns="{NS}"><resources><object id="1" type="model">'
+        f"{mesh_xml(CUBE_VERTICES, CUBE_FACES)}</object></resources>"
+        '<build><item objectid="1"/></build></model>'
+    )
     mesh = read_mesh(three_mf(tmp_path, model))
     assert mesh.unit == key and volume(mesh.triangles) == pytest.approx(1.0)
     assert mesh.body_names == ()
 
 
 def test_3mf_mirror_keeps_the_solid_outward(tmp_path):
-    model = (f'<model xmlns="{NS}"><resources><object id="1" type="model">'
-             f'{mesh_xml(CUBE_VERTICES, CUBE_FACES)}</object></resources>'
-             '<build><item objectid="1" transform="-1 0 0 0 1 0 0 0 1 0 0 0"/></build></model>')
+    model = (
+        f'<model xmlns="{NS}"><resources><object id="1" type="model">'
+        f"{mesh_xml(CUBE_VERTICES, CUBE_FACES)}</object></resources>"
+        '<build><item objectid="1" transform="-1 0 0 0 1 0 0 0 1 0 0 0"/></build></model>'
+    )
     assert volume(read_mesh(three_mf(tmp_path, model)).triangles) == pytest.approx(1.0)
 
 
@@ -596,16 +631,24 @@ def test_3mf_mirror_keeps_the_solid_outward(tmp_path):
     "model, expected",
     [
         (f'<model unit="furlong" xmlns="{NS}"><resources/><build/></model>', "unknown 3MF unit 'furlong'"),
-        (f'<model xmlns="{NS}"><resources/><build><item objectid="9"/></build></model>',
-         "refers to object '9'"),
-        (f'<model xmlns="{NS}"><resources><object id="1">' + mesh_xml(CUBE_VERTICES, [[0, 1, 99]])
-         + '</object></resources><build><item objectid="1"/></build></model>', "index out of range"),
-        (f'<model xmlns="{NS}"><resources><object id="1">' + mesh_xml(CUBE_VERTICES, CUBE_FACES)
-         + '</object></resources><build><item objectid="1" transform="1 0 0"/></build></model>',
-         "malformed 3MF transform"),
-        (f'<model xmlns="{NS}"><resources><object id="1"><components><component objectid="1"/>'
-         '</components></object></resources><build><item objectid="1"/></build></model>',
-         "nest deeper than 32"),
+        (f'<model xmlns="{NS}"><resources/><build><item objectid="9"/></build></model>', "refers to object '9'"),
+        (
+            f'<model xmlns="{NS}"><resources><object id="1">'
+            + mesh_xml(CUBE_VERTICES, [[0, 1, 99]])
+            + '</object></resources><build><item objectid="1"/></build></model>',
+            "index out of range",
+        ),
+        (
+            f'<model xmlns="{NS}"><resources><object id="1">'
+            + mesh_xml(CUBE_VERTICES, CUBE_FACES)
+            + '</object></resources><build><item objectid="1" transform="1 0 0"/></build></model>',
+            "malformed 3MF transform",
+        ),
+        (
+            f'<model xmlns="{NS}"><resources><object id="1"><components><component objectid="1"/>'
+            '</components></object></resources><build><item objectid="1"/></build></model>',
+            "nest deeper than 32",
+        ),
         ('<model xmlns="x"><resources>', "cannot read as 3MF"),
     ],
 )
@@ -620,6 +663,11 @@ def test_3mf_malformed(tmp_path, model, expected):
 def test_3mf_not_a_zip(tmp_path):
     path = write(tmp_path, "x.3mf", b"not a zip at all")
     with pytest.raises(MeshtumbleError, match="not a 3MF \\(zip\\) package"):
+        read_mesh(path)
+
+
+def _refused(path) -> None:
+    with pytest.raises(MeshtumbleError):
         read_mesh(path)
 
 
@@ -650,7 +698,7 @@ def test_3mf_zip_bomb_by_ratio_is_refused_quickly_with_bounded_memory(tmp_path):
     assert time.perf_counter() - started < 1.0
     assert "refused: zip member '3D/3dmodel.model' would expand" in str(info.value)
     assert "zip bomb" in str(info.value)
-    assert _peak_memory_of(lambda: pytest.raises(MeshtumbleError, read_mesh, path)) < 5_000_000
+    assert _peak_memory_of(lambda: _refused(path)) < 5_000_000
 
 
 def test_3mf_zip_bomb_by_declared_size_is_refused(tmp_path):
@@ -659,7 +707,7 @@ def test_3mf_zip_bomb_by_declared_size_is_refused(tmp_path):
     data = bytearray(path.read_bytes())
     entry = data.rfind(b"PK\x01\x02")
     name_length = struct.unpack_from("<H", data, entry + 28)[0]
-    assert data[entry + 46: entry + 46 + name_length] == b"3D/3dmodel.model"
+    assert data[entry + 46 : entry + 46 + name_length] == b"3D/3dmodel.model"
     struct.pack_into("<I", data, entry + 24, 3 << 30)  # uncompressed size
     struct.pack_into("<I", data, entry + 20, 3 << 20)  # compressed size: ratio 1024 -> total wins?
     struct.pack_into("<I", data, entry + 20, 4 << 20)  # ratio 768: below the ratio bound
@@ -740,15 +788,19 @@ def test_glb_non_triangle_primitives_are_ignored_with_a_warning(tmp_path, capsys
             {"buffer": 0, "byteOffset": len(positions) + len(indices), "byteLength": len(lines)},
         ],
         "accessors": [
-            {"bufferView": 0, "componentType": 5126, "count": 8, "type": "VEC3",
-             "min": [0, 0, 0], "max": [1, 1, 1]},
+            {"bufferView": 0, "componentType": 5126, "count": 8, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 1]},
             {"bufferView": 1, "componentType": 5123, "count": 36, "type": "SCALAR"},
             {"bufferView": 2, "componentType": 5123, "count": 4, "type": "SCALAR"},
         ],
         "meshes": [
             {"name": "cube", "primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]},
-            {"name": "wire", "primitives": [{"attributes": {"POSITION": 0}, "indices": 2, "mode": 1},
-                                            {"attributes": {"POSITION": 0}, "mode": 0}]},
+            {
+                "name": "wire",
+                "primitives": [
+                    {"attributes": {"POSITION": 0}, "indices": 2, "mode": 1},
+                    {"attributes": {"POSITION": 0}, "mode": 0},
+                ],
+            },
         ],
         "nodes": [{"name": "solid", "mesh": 0}, {"name": "edges", "mesh": 1, "scale": [2, 2, 2]}],
         "scenes": [{"nodes": [0, 1]}],
@@ -771,8 +823,11 @@ def test_glb_non_triangle_primitives_are_ignored_with_a_warning(tmp_path, capsys
         ("bad.glb", b"glTF\x02\0\0\0garbage", "cannot read as GLB: "),
         ("bad.ply", b"ply\nformat ascii 1.0\nelement vertex 3\nend_header\n1 2\n", "cannot read as PLY"),
         ("bad.off", b"OFF\n3 1 0\n0 0 0\n1 0\n", "cannot read as OFF"),
-        ("bad.gltf", b'{"asset": {"version": "2.0"}, "buffers": [{"uri": "gone.bin", "byteLength": 8}]}',
-         "the file 'gone.bin' it refers to is missing"),
+        (
+            "bad.gltf",
+            b'{"asset": {"version": "2.0"}, "buffers": [{"uri": "gone.bin", "byteLength": 8}]}',
+            "the file 'gone.bin' it refers to is missing",
+        ),
     ],
 )
 def test_trimesh_failures_are_one_line_and_quiet(tmp_path, capsys, caplog, name, data, expected):
@@ -789,12 +844,17 @@ def test_trimesh_failures_are_one_line_and_quiet(tmp_path, capsys, caplog, name,
 
 
 def test_ply_and_off(tmp_path):
-    ply = ("ply\nformat ascii 1.0\nelement vertex 8\nproperty double x\nproperty double y\n"
-           "property double z\nelement face 12\nproperty list uchar int vertex_indices\nend_header\n"
-           + "".join(f"{x:g} {y:g} {z:g}\n" for x, y, z in CUBE_VERTICES)
-           + "".join(f"3 {a} {b} {c}\n" for a, b, c in CUBE_FACES))
-    off = ("OFF\n8 12 0\n" + "".join(f"{x:g} {y:g} {z:g}\n" for x, y, z in CUBE_VERTICES)
-           + "".join(f"3 {a} {b} {c}\n" for a, b, c in CUBE_FACES))
+    ply = (
+        "ply\nformat ascii 1.0\nelement vertex 8\nproperty double x\nproperty double y\n"
+        "property double z\nelement face 12\nproperty list uchar int vertex_indices\nend_header\n"
+        + "".join(f"{x:g} {y:g} {z:g}\n" for x, y, z in CUBE_VERTICES)
+        + "".join(f"3 {a} {b} {c}\n" for a, b, c in CUBE_FACES)
+    )
+    off = (
+        "OFF\n8 12 0\n"
+        + "".join(f"{x:g} {y:g} {z:g}\n" for x, y, z in CUBE_VERTICES)
+        + "".join(f"3 {a} {b} {c}\n" for a, b, c in CUBE_FACES)
+    )
     for name, text in (("cube.PLY", ply), ("cube.off", off)):
         mesh = read_mesh(write(tmp_path, name, text.encode()))
         assert mesh.unit is None and mesh.triangles.dtype == np.float64
@@ -815,9 +875,14 @@ def test_ply_and_off(tmp_path):
         ("negative_indices.obj", 12, 8.0, None, (), np.float64),
         ("cube.glb", 12, 7.9999999205274825, "m", (), np.float64),
         ("featuretype.3MF", 2208, 11.63602947586413, "in", (), np.float64),
-        ("pyramids.3mf", 3276, 195037.70388861024, "mm", ("Pyramid",) * 3
-         + ("Pyramid_labeled_1", "Pyramid_labeled_2", "Pyramid_labeled_3") + ("Composed Part",) * 3,
-         np.float64),
+        (
+            "pyramids.3mf",
+            3276,
+            195037.70388861024,
+            "mm",
+            ("Pyramid",) * 3 + ("Pyramid_labeled_1", "Pyramid_labeled_2", "Pyramid_labeled_3") + ("Composed Part",) * 3,
+            np.float64,
+        ),
     ],
 )
 def test_real_files(name, triangles, expected_volume, unit, bodies, dtype):
@@ -901,12 +966,16 @@ def test_hypothesis_obj_vectorised_parser_agrees_with_the_line_parser(text):
 def test_3mf_component_in_another_model_part(tmp_path):
     # production extension: a component whose object lives in another model part (p:path)
     production = "http://schemas.microsoft.com/3dmanufacturing/production/2015/06"
-    other = (f'<model unit="centimeter" xmlns="{NS}"><resources><object id="1" name="leaf" type="model">'
-             f'{mesh_xml(CUBE_VERTICES, CUBE_FACES)}</object></resources><build/></model>')
-    root = (f'<model unit="millimeter" xmlns="{NS}" xmlns:p="{production}"><resources>'
-            '<object id="7" name="holder" type="model"><components>'
-            '<component objectid="1" p:path="/3D/Objects/other.model" transform="3 0 0 0 3 0 0 0 3 0 0 0"/>'
-            '</components></object></resources><build><item objectid="7"/></build></model>')
+    other = (
+        f'<model unit="centimeter" xmlns="{NS}"><resources><object id="1" name="leaf" type="model">'
+        f"{mesh_xml(CUBE_VERTICES, CUBE_FACES)}</object></resources><build/></model>"
+    )
+    root = (
+        f'<model unit="millimeter" xmlns="{NS}" xmlns:p="{production}"><resources>'
+        '<object id="7" name="holder" type="model"><components>'
+        '<component objectid="1" p:path="/3D/Objects/other.model" transform="3 0 0 0 3 0 0 0 3 0 0 0"/>'
+        '</components></object></resources><build><item objectid="7"/></build></model>'
+    )
     path = three_mf(tmp_path, root)
     with zipfile.ZipFile(path, "a") as archive:
         archive.writestr("3D/Objects/other.model", other)
@@ -939,13 +1008,21 @@ def test_ascii_stl_with_float64_repr_digits_is_exact_and_checked(tmp_path):
 def test_obj_comments_after_statements_are_ignored_and_line_numbers_kept(tmp_path):
     """`f 1 3 2 # bottom` (exporters write such comments) reads as `f 1 3 2`; an error further
     down still names its own line."""
-    body = ["v 0 0 0", "v 1 0 0 # x", "v 0 1 0", "v 0 0 1", "# a whole-line comment",
-            "f 1 3 2 # bottom", "f 1 2 4", "f 2 3 4  #", "f 3 1 4"]
+    body = [
+        "v 0 0 0",
+        "v 1 0 0 # x",
+        "v 0 1 0",
+        "v 0 0 1",
+        "# a whole-line comment",
+        "f 1 3 2 # bottom",
+        "f 1 2 4",
+        "f 2 3 4  #",
+        "f 3 1 4",
+    ]
     plain = [line.split("#")[0] for line in body]
     (tmp_path / "commented.obj").write_text("\n".join(body) + "\n")
     (tmp_path / "plain.obj").write_text("\n".join(plain) + "\n")
-    assert np.array_equal(read_mesh(tmp_path / "commented.obj").triangles,
-                          read_mesh(tmp_path / "plain.obj").triangles)
+    assert np.array_equal(read_mesh(tmp_path / "commented.obj").triangles, read_mesh(tmp_path / "plain.obj").triangles)
     (tmp_path / "bad.obj").write_text("\n".join(body + ["f 1 2 x # broken"]) + "\n")
     with pytest.raises(MeshtumbleError, match="line 10"):
         read_mesh(tmp_path / "bad.obj")

@@ -63,13 +63,7 @@ def uniform_spin(n=500, seed=1):
 
 def read_chunks(path, entity, component, *, static):
     """The chunks of ``path`` holding ``component`` on ``entity``, static or temporal."""
-    return (
-        RrdReader(path)
-        .store()
-        .stream()
-        .filter(content=entity, is_static=static, components=component)
-        .to_chunks()
-    )
+    return RrdReader(path).store().stream().filter(content=entity, is_static=static, components=component).to_chunks()
 
 
 def read_column(path, entity, component):
@@ -137,9 +131,7 @@ def test_quaternion_at_every_sample_scalar_last_float32(recording, spin):
     assert len(times) == len(spin["t_s"])
     np.testing.assert_array_equal(times, np.rint(spin["t_s"] * 1e9).astype(np.int64))
     assert q_xyzw.dtype == np.float64  # pylist of float32 values
-    np.testing.assert_array_equal(
-        q_xyzw.astype(np.float32), spin["q_wxyz"][:, [1, 2, 3, 0]].astype(np.float32)
-    )
+    np.testing.assert_array_equal(q_xyzw.astype(np.float32), spin["q_wxyz"][:, [1, 2, 3, 0]].astype(np.float32))
 
 
 def test_omega_series_equals_input(recording, spin):
@@ -158,9 +150,7 @@ def test_conserved_series_are_lossless_steps(recording, spin, entity, key):
     times, values = read_column(recording, entity, "Scalars:scalars")
     assert len(times) <= len(spin["t_s"])
     at = durations_ns(spin["t_s"]).astype(np.int64)
-    np.testing.assert_array_equal(
-        expand_steps(times, values, at), spin[key].astype(np.float32)
-    )
+    np.testing.assert_array_equal(expand_steps(times, values, at), spin[key].astype(np.float32))
 
 
 def test_errors_and_angular_momentum(recording, spin):
@@ -270,7 +260,9 @@ def test_long_runs_keep_the_error_envelope_exactly(tmp_path, monkeypatch):
         assert errors[:, column].max() == expected.max() and errors[:, column].min() == expected.min()
     at = durations_ns(spin["t_s"]).astype(np.int64)
     index = np.searchsorted(at, times)
-    np.testing.assert_array_equal(errors, np.column_stack([spin["rel_energy_error"], spin["rel_momentum_error"]])[index].astype(np.float32))
+    np.testing.assert_array_equal(
+        errors, np.column_stack([spin["rel_energy_error"], spin["rel_momentum_error"]])[index].astype(np.float32)
+    )
     quaternion_times, _ = read_column(path, "/world/body", "Transform3D:quaternion")
     assert len(quaternion_times) == 2000
 
@@ -297,6 +289,7 @@ def test_simulate_run_folder_recording_matches_its_csv_files(tmp_path, capsys):
     _, omega = read_column(path, "/world/body", "Scalars:scalars")
     np.testing.assert_array_equal(omega.astype(np.float32), omega_csv[:, 1:].astype(np.float32))
     assert {"3D", "TimeSeries"} <= set(blueprint_view_classes(path))
-    verify = subprocess.run([rerun_executable(), "rrd", "verify", str(path)], capture_output=True,
-                            text=True, env=rerun_env(), timeout=60)
+    verify = subprocess.run(
+        [rerun_executable(), "rrd", "verify", str(path)], capture_output=True, text=True, env=rerun_env(), timeout=60
+    )
     assert verify.returncode == 0 and "1 file verified without error" in verify.stdout + verify.stderr

@@ -16,8 +16,17 @@ from meshtumble.errors import MeshtumbleError
 from meshtumble.geometry import Part, load_part
 from meshtumble.massprops import analyze
 from meshtumble.materials import find_material
-from meshtumble.shapes import (SHAPES, BuiltinPart, Parameter, Shape, build_t_handle, exact_solid,
-                               make_part, reference_for, register_shape)
+from meshtumble.shapes import (
+    SHAPES,
+    BuiltinPart,
+    Parameter,
+    Shape,
+    build_t_handle,
+    exact_solid,
+    make_part,
+    reference_for,
+    register_shape,
+)
 
 REPO = Path(__file__).resolve().parents[1]
 TITANIUM = find_material("titanium")
@@ -48,7 +57,7 @@ def test_a_t_handle_of_other_dimensions_is_judged_against_its_own_exact_solid():
     assert analysis.exact.volume == pytest.approx(math.pi * r * r * 0.15 - 8 / 3 * r**3, rel=1e-14)
     errors = analysis.tessellation_error()
     # an inscribed 256-gon loses (2π/256)²/6 = 1.0e-4 of the area of each section: so the volume
-    assert errors["volume"] == pytest.approx(-(2 * math.pi / 256) ** 2 / 6, rel=0.05)
+    assert errors["volume"] == pytest.approx(-((2 * math.pi / 256) ** 2) / 6, rel=0.05)
     assert all(abs(e) < 2e-4 for e in errors.values())
 
 
@@ -96,24 +105,45 @@ def build_box(width=0.02, depth=0.03, height=0.05, segments=None, units="mm"):
     """A box centred on the origin, m; 12 triangles wound outwards."""
     corners = np.array([[x, y, z] for x in (-0.5, 0.5) for y in (-0.5, 0.5) for z in (-0.5, 0.5)])
     vertices = corners * [width, depth, height]
-    faces = np.array([[0, 1, 3], [0, 3, 2], [4, 6, 7], [4, 7, 5], [0, 4, 5], [0, 5, 1],
-                      [2, 3, 7], [2, 7, 6], [0, 2, 6], [0, 6, 4], [1, 5, 7], [1, 7, 3]])
-    return make_part(vertices, faces, shape="box", units=units,
-                     parameters={"width": width, "depth": depth, "height": height})
+    faces = np.array(
+        [
+            [0, 1, 3],
+            [0, 3, 2],
+            [4, 6, 7],
+            [4, 7, 5],
+            [0, 4, 5],
+            [0, 5, 1],
+            [2, 3, 7],
+            [2, 7, 6],
+            [0, 2, 6],
+            [0, 6, 4],
+            [1, 5, 7],
+            [1, 7, 3],
+        ]
+    )
+    return make_part(
+        vertices, faces, shape="box", units=units, parameters={"width": width, "depth": depth, "height": height}
+    )
 
 
 def box_exact(width, depth, height):
     """A box's integrals in closed form: ∫x² dV = w³ d h / 12, etc."""
     volume = width * depth * height
-    return ExactSolid(volume=volume, area=2 * (width * depth + depth * height + width * height),
-                      centroid=np.zeros(3),
-                      second_moments_origin=np.diag([width**2, depth**2, height**2]) * volume / 12)
+    return ExactSolid(
+        volume=volume,
+        area=2 * (width * depth + depth * height + width * height),
+        centroid=np.zeros(3),
+        second_moments_origin=np.diag([width**2, depth**2, height**2]) * volume / 12,
+    )
 
 
 @pytest.fixture
 def box_shape():
-    shape = Shape(build_box, {"width": Parameter(0.02, "m"), "depth": Parameter(0.03, "m"),
-                              "height": Parameter(0.05, "m")}, exact=box_exact)
+    shape = Shape(
+        build_box,
+        {"width": Parameter(0.02, "m"), "depth": Parameter(0.03, "m"), "height": Parameter(0.05, "m")},
+        exact=box_exact,
+    )
     register_shape("Box", shape)
     yield shape
     SHAPES.pop("box")
@@ -125,9 +155,11 @@ def test_a_registered_shape_loads_by_name_and_has_its_exact_solid(box_shape):
     analysis = analyze(part, TITANIUM)
     mass = 0.02 * 0.03 * 0.05 * 4510.0
     # the box's moments m (d² + h²)/12 ... in closed form, which the 12 flat triangles hit exactly
-    np.testing.assert_allclose(analysis.properties.inertia_centroid.diagonal(),
-                               mass / 12 * np.array([0.03**2 + 0.05**2, 0.02**2 + 0.05**2, 0.02**2 + 0.03**2]),
-                               rtol=1e-12)
+    np.testing.assert_allclose(
+        analysis.properties.inertia_centroid.diagonal(),
+        mass / 12 * np.array([0.03**2 + 0.05**2, 0.02**2 + 0.05**2, 0.02**2 + 0.03**2]),
+        rtol=1e-12,
+    )
     assert all(abs(e) < 1e-12 for e in analysis.tessellation_error().values())
     with pytest.raises(MeshtumbleError, match="already registered"):
         register_shape("BOX", box_shape)

@@ -110,5 +110,5 @@ def test_decimation_caps_the_triangle_count():
     vertices, faces = decimate(sphere.vertices, sphere.faces, 2000)
     assert 200 < len(faces) <= 2000
     assert faces.max() < len(vertices)
-    small_v, small_f = decimate(sphere.vertices, sphere.faces, 10**6)
+    _small_v, small_f = decimate(sphere.vertices, sphere.faces, 10**6)
     assert small_f is sphere.faces or np.array_equal(small_f, sphere.faces)

@@ -33,7 +33,6 @@ from importlib.resources import as_file
 from importlib.resources.abc import Traversable
 from pathlib import Path
 
-
 from .errors import MeshtumbleError
 from .massprops import Analysis, displayed_tensor
 from .units import INERTIA_KG_M2, LENGTH_M, MASS_KG
@@ -202,9 +201,16 @@ def compare(analysis: Analysis, path: str | os.PathLike | Traversable) -> list[C
 def comparison_rows(comparisons: list[Comparison]) -> list[dict]:
     """JSON-ready rows of :func:`compare`'s result."""
     return [
-        {"quantity": c.quantity, "unit": c.unit, "inventor": c.printed, "meshtumble": c.ours,
-         "difference": c.difference, "relative": c.relative, "tolerance": c.tolerance,
-         "agrees": c.agrees}
+        {
+            "quantity": c.quantity,
+            "unit": c.unit,
+            "inventor": c.printed,
+            "meshtumble": c.ours,
+            "difference": c.difference,
+            "relative": c.relative,
+            "tolerance": c.tolerance,
+            "agrees": c.agrees,
+        }
         for c in comparisons
     ]
 

@@ -23,20 +23,19 @@ No printing and no file I/O here.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Callable
 
 import numpy as np
 
-from .core import integrators
+from .core import integrators, rigidbody
 from .core import quaternion as quat
-from .core import rigidbody
 from .core.inertia import classify_symmetry, symmetrized_moments
 from .errors import MeshtumbleError
 from .names import AXES, METHODS, PRINCIPAL_NAMES
 from .options import SYMMETRY_RTOL
 
-__all__ = ["AXES", "METHODS", "initial_omega", "simulate", "Simulation"]
+__all__ = ["AXES", "METHODS", "Simulation", "initial_omega", "simulate"]
 
 
 def _check_frame(principal_moments, principal_axes):
@@ -53,8 +52,9 @@ def _check_frame(principal_moments, principal_axes):
     return moments, axes
 
 
-def initial_omega(principal_moments, principal_axes, axis: str = "intermediate",
-                  spin: float = 4.0, perturb: float = 0.1) -> np.ndarray:
+def initial_omega(
+    principal_moments, principal_axes, axis: str = "intermediate", spin: float = 4.0, perturb: float = 0.1
+) -> np.ndarray:
     """The article's initial condition: ``spin`` about one axis, ``perturb`` about the others.
 
     Parameters
@@ -197,8 +197,9 @@ class Simulation:
             "stable": bool(self.stable),
             "flip_interval_s": None if self.flip_interval_s is None else float(self.flip_interval_s),
             "flips": self.flips,
-            "precession_rate_rad_s": (None if self.precession_rate_rad_s is None
-                                      else float(self.precession_rate_rad_s)),
+            "precession_rate_rad_s": (
+                None if self.precession_rate_rad_s is None else float(self.precession_rate_rad_s)
+            ),
             "max_rel_energy_error": float(np.abs(self.rel_energy_error).max()),
             "max_rel_momentum_error": float(np.abs(self.rel_momentum_error).max()),
             "max_momentum_angle_rad": float(self.momentum_angle_rad.max()),
@@ -212,10 +213,19 @@ def _relative(values: np.ndarray, reference: float) -> np.ndarray:
     return values / reference - 1 if reference > 0 else np.zeros_like(values)
 
 
-def simulate(principal_moments, principal_axes, omega0_part, t, method: str = "exact",
-             q0=None, rtol: float = 1e-12, atol: float = 1e-14, step: float | None = None,
-             progress: Callable[[float], None] | None = None,
-             symmetry_tol: float = SYMMETRY_RTOL) -> Simulation:
+def simulate(
+    principal_moments,
+    principal_axes,
+    omega0_part,
+    t,
+    method: str = "exact",
+    q0=None,
+    rtol: float = 1e-12,
+    atol: float = 1e-14,
+    step: float | None = None,
+    progress: Callable[[float], None] | None = None,
+    symmetry_tol: float = SYMMETRY_RTOL,
+) -> Simulation:
     """Torque-free tumbling of a part, sampled at ``t``.
 
     Parameters
@@ -272,21 +282,25 @@ def simulate(principal_moments, principal_axes, omega0_part, t, method: str = "e
     solution = rigidbody.TorqueFreeSolution(moments, omega0, q0_principal)
     l0 = moments * omega0
     # the exact method lists the flip times when L(0) is nearest the intermediate axis
-    lists_flips = method == "exact" and symmetry == "asymmetric" and bool(np.any(l0)) and \
-        int(np.argmax(np.abs(l0))) == 1
+    lists_flips = (
+        method == "exact" and symmetry == "asymmetric" and bool(np.any(l0)) and int(np.argmax(np.abs(l0))) == 1
+    )
     check_cost(solution, t, method, omega0, lists_flips)
     if method == "exact":
         omega, q = solution.evaluate(t, progress=progress)
     elif method == "splitting":
-        omega, q = integrators.splitting(moments, omega0, t, q0_principal, step=step,
-                                         progress=progress, order=(0, 1, 2))
+        omega, q = integrators.splitting(
+            moments, omega0, t, q0_principal, step=step, progress=progress, order=(0, 1, 2)
+        )
     else:
         try:
-            omega, q = integrators.integrate(method, moments, omega0, t, q0_principal, step=step,
-                                             rtol=rtol, atol=atol, progress=progress)
+            omega, q = integrators.integrate(
+                method, moments, omega0, t, q0_principal, step=step, rtol=rtol, atol=atol, progress=progress
+            )
         except RuntimeError as exc:  # DOP853 could not step (spacing below round-off)
-            raise MeshtumbleError(f"--method {method}: {str(exc).splitlines()[0]}; "
-                                  f"use a lower --spin or another --method") from None
+            raise MeshtumbleError(
+                f"--method {method}: {str(exc).splitlines()[0]}; use a lower --spin or another --method"
+            ) from None
 
     omega_part = omega @ axes
     q_part = quat.multiply(q, axes_quat)
@@ -324,16 +338,27 @@ def simulate(principal_moments, principal_axes, omega0_part, t, method: str = "e
         flip_times = _sign_changes(t, omega[:, nearest])
 
     return Simulation(
-        t_s=t, omega_part=omega_part, q_part=q_part, principal_moments=moments,
-        principal_axes=axes, method=method, energy_J=energy, angular_momentum_norm=norm,
+        t_s=t,
+        omega_part=omega_part,
+        q_part=q_part,
+        principal_moments=moments,
+        principal_axes=axes,
+        method=method,
+        energy_J=energy,
+        angular_momentum_norm=norm,
         angular_momentum_inertial=inertial,
         rel_energy_error=_relative(energy, rigidbody.energy(moments, omega0)),
         rel_momentum_error=_relative(norm, float(np.linalg.norm(l0))),
         momentum_angle_rad=angle,
         quaternion_norm_error=np.linalg.norm(q_part, axis=-1) - 1,
-        nearest_axis=nearest_name, stable=bool(stable), flip_interval_s=flip_interval,
-        flip_times_s=flip_times, step_s=None if method in ("exact", "dop853") else step,
-        symmetry=symmetry, symmetry_tolerance=float(symmetry_tol), precession_rate_rad_s=precession,
+        nearest_axis=nearest_name,
+        stable=bool(stable),
+        flip_interval_s=flip_interval,
+        flip_times_s=flip_times,
+        step_s=None if method in ("exact", "dop853") else step,
+        symmetry=symmetry,
+        symmetry_tolerance=float(symmetry_tol),
+        precession_rate_rad_s=precession,
     )
 
 
@@ -360,17 +385,23 @@ def check_cost(solution, t: np.ndarray, method: str, omega0: np.ndarray, lists_f
         elif interval == 0:
             flips = np.inf
     needed = estimate_memory(samples=t.size, flips=flips)
-    what = (f"{t.size} samples and {fmt(flips)} flips (spin × duration: {fmt(span)} s at "
-            f"{fmt(float(np.linalg.norm(omega0)))} rad/s)" if flips else f"{t.size} samples")
+    what = (
+        f"{t.size} samples and {fmt(flips)} flips (spin × duration: {fmt(span)} s at "
+        f"{fmt(float(np.linalg.norm(omega0)))} rad/s)"
+        if flips
+        else f"{t.size} samples"
+    )
     if not np.isfinite(needed):
         raise MeshtumbleError(f"{what}: too many to list")
     check_memory(what, needed)
     if method == "dop853":
         angle = float(np.linalg.norm(omega0)) * span
         if angle > MAX_DOP853_RADIANS:
-            raise MeshtumbleError(f"--method dop853 at {fmt(float(np.linalg.norm(omega0)))} rad/s for {fmt(span)} s "
-                                  f"turns {fmt(angle)} rad, more than the {fmt(MAX_DOP853_RADIANS)} rad it may "
-                                  f"(its work grows with the angle); use --method exact or a shorter --duration")
+            raise MeshtumbleError(
+                f"--method dop853 at {fmt(float(np.linalg.norm(omega0)))} rad/s for {fmt(span)} s "
+                f"turns {fmt(angle)} rad, more than the {fmt(MAX_DOP853_RADIANS)} rad it may "
+                f"(its work grows with the angle); use --method exact or a shorter --duration"
+            )
 
 
 def _sign_changes(t: np.ndarray, values: np.ndarray) -> np.ndarray:

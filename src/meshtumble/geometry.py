@@ -27,9 +27,9 @@ from scipy.sparse import csgraph
 
 from .core import mesh, topology
 from .core import nesting as nest
-from .options import WELD_TOLERANCE, check_memory
 from .core.triangles import SurfaceIntegrals, face_integrals
 from .errors import MeshtumbleError
+from .options import WELD_TOLERANCE, check_memory
 from .outputs import atomic_output
 from .readers import STL_RECORD, read_mesh
 from .units import LENGTH_M, length_scale, length_unit
@@ -54,7 +54,6 @@ LOAD_BYTES_PER_FILE_BYTE = 6
 
 #: length unit of a mesh file that declares none, when none is given
 DEFAULT_UNITS = "mm"
-
 
 
 @dataclass(frozen=True, eq=False)
@@ -186,8 +185,9 @@ def load_part(
 
     shape = SHAPES.get(text.strip().lower())
     if shape is not None:
-        return shape.builder(segments=DEFAULT_SEGMENTS if segments is None else segments,
-                             units=DEFAULT_UNITS if units is None else units)
+        return shape.builder(
+            segments=DEFAULT_SEGMENTS if segments is None else segments, units=DEFAULT_UNITS if units is None else units
+        )
 
     path = Path(text)
     if not os.path.lexists(path):
@@ -218,20 +218,30 @@ def load_part(
     bounds = mesh.bounding_box(vertices)
     largest = float(np.max(np.abs(bounds)))
     if not largest <= MAX_COORDINATE_M:
-        raise MeshtumbleError(f"{text}: coordinates up to {largest:.4g} m in {units}: too large for a "
-                              f"part (its mass-property integrals would overflow); check --units")
+        raise MeshtumbleError(
+            f"{text}: coordinates up to {largest:.4g} m in {units}: too large for a "
+            f"part (its mass-property integrals would overflow); check --units"
+        )
     reference = 0.5 * (bounds[0] + bounds[1])
     # the surface integrals straight from the soup (sequential reads, no gather: its corners,
     # scaled, are bitwise those of vertices[faces]), on a second thread while this one finds
     # the bodies and balances the edges; numpy releases the GIL in its loops
     with ThreadPoolExecutor(max_workers=1) as pool:
-        face_pass = pool.submit(
-            face_integrals, soup, reference, scale=scale, tetra_volumes=True, zero_area=True
-        )
+        face_pass = pool.submit(face_integrals, soup, reference, scale=scale, tetra_volumes=True, zero_area=True)
         return _checked_part(
-            vertices, welded.faces, name=path.stem, source=text, units=units,
-            units_source=units_source, notes=tuple(notes), allow_open=allow_open,
-            face_pass=face_pass.result, weld=welded, bounds=bounds, weld_tol=weld_tol, union=union,
+            vertices,
+            welded.faces,
+            name=path.stem,
+            source=text,
+            units=units,
+            units_source=units_source,
+            notes=tuple(notes),
+            allow_open=allow_open,
+            face_pass=face_pass.result,
+            weld=welded,
+            bounds=bounds,
+            weld_tol=weld_tol,
+            union=union,
         )
 
 
@@ -297,8 +307,11 @@ def _checked_part(
             shift = float(np.abs(vertices[moved] - vertices[mapping[moved]]).max())
             reintegrate = shift > SOUP_INTEGRALS_STAND * diagonal
             faces = mapping[faces]
-            warnings.append(f"welded {len(moved)} vert{'ex' if len(moved) == 1 else 'ices'} lying within {tolerance / unit_m:.1e} {units} "
-                            f"of another ({weld_tol:g} of the part's size; --weld-tol)")
+            warnings.append(
+                f"welded {len(moved)} vert{'ex' if len(moved) == 1 else 'ices'} lying within "
+                f"{tolerance / unit_m:.1e} {units} "
+                f"of another ({weld_tol:g} of the part's size; --weld-tol)"
+            )
             # only edges at flagged vertices can be unbalanced, before or after merging them
             loose = topology.unbalanced_edges(faces, n_vertices, flagged)
         if len(loose):
@@ -308,8 +321,10 @@ def _checked_part(
                 faces = faces.copy()
                 faces[repeated] = faces[repeated][:, :1]  # a vertex thrice: dropped as zero-area
                 reintegrate = True  # the soup counted them twice
-                warnings.append(f"ignored {len(repeated)} repeated triangle{'s' * (len(repeated) != 1)} "
-                                f"(the same corners, the same way round, as another)")
+                warnings.append(
+                    f"ignored {len(repeated)} repeated triangle{'s' * (len(repeated) != 1)} "
+                    f"(the same corners, the same way round, as another)"
+                )
                 loose = topology.unbalanced_edges(faces, n_vertices, flagged)
         if len(loose) and _has_misoriented_edges(loose, n_vertices):
             oriented = topology.orient_consistently(faces, n_vertices)
@@ -329,8 +344,15 @@ def _checked_part(
     volume = integrals.volume
 
     closure = topology.closure_from_sums(
-        vertices, faces, integrals.area, sums.vector_area, volume, reference,
-        balanced=balanced, bounds=(low, high), loose=loose,
+        vertices,
+        faces,
+        integrals.area,
+        sums.vector_area,
+        volume,
+        reference,
+        balanced=balanced,
+        bounds=(low, high),
+        loose=loose,
     )
     extent = float((high - low).max())
     if bodies > 1:
@@ -347,16 +369,17 @@ def _checked_part(
     if not closure.closed:
         if closure.unpaired_edges:
             gaps = topology.openings(vertices, _left_open(vertices, faces, loose, low, high))
-            rims = (f", the nearest rims {gaps.nearest_rims / unit_m:.3g} {units} apart"
-                    if gaps.loops > 1 else "")
+            rims = f", the nearest rims {gaps.nearest_rims / unit_m:.3g} {units} apart" if gaps.loops > 1 else ""
             how_open = (
                 f"{gaps.edges} boundary edges in {gaps.loops} hole{'s' * (gaps.loops != 1)} or "
                 f"crack{'s' * (gaps.loops != 1)}, the widest spanning {gaps.widest / unit_m:.3g} {units}"
                 f"{rims} (welded within {weld_tol * diagonal / unit_m:.1e} {units}; --weld-tol)"
             )
         else:
-            how_open = (f"its edges pair up but its vector area does not vanish (residual "
-                        f"{closure.vector_area_residual:.1e} of the total area)")
+            how_open = (
+                f"its edges pair up but its vector area does not vanish (residual "
+                f"{closure.vector_area_residual:.1e} of the total area)"
+            )
         if not allow_open:
             raise MeshtumbleError(f"{where}: surface is not closed: {how_open}")
         warnings.append(f"the surface is not closed ({how_open}); its mass properties are wrong")
@@ -366,9 +389,22 @@ def _checked_part(
     nesting = nest.body_nesting(vertices, faces, labels, bodies, body_volumes)
     windings = nest.interpret_windings(body_volumes, nesting.parent)
     if union and (windings.overlapping.any() or len(nesting.intersecting)):
-        return _united(vertices, faces, labels, body_volumes, nesting, windings, where=where,
-                       warnings=warnings, name=name, source=source, units=units,
-                       units_source=units_source, segments=segments, weld_tol=weld_tol)
+        return _united(
+            vertices,
+            faces,
+            labels,
+            body_volumes,
+            nesting,
+            windings,
+            where=where,
+            warnings=warnings,
+            name=name,
+            source=source,
+            units=units,
+            units_source=units_source,
+            segments=segments,
+            weld_tol=weld_tol,
+        )
     flip = windings.flip
     inverted = int(np.count_nonzero(flip))
     if inverted:
@@ -381,32 +417,43 @@ def _checked_part(
             faces[flip_faces] = faces[flip_faces][:, [0, 2, 1]]
             integrals = face_integrals(vertices, reference, faces=faces).integrals
         body_volumes = np.where(flip, -body_volumes, body_volumes)
-        warnings.append(f"reversed the winding of {inverted} of {bodies} "
-                        f"bod{'y' if bodies == 1 else 'ies'}")
+        warnings.append(f"reversed the winding of {inverted} of {bodies} bod{'y' if bodies == 1 else 'ies'}")
     cavities = int(np.count_nonzero(windings.cavity))
     if cavities:
-        warnings.append(f"{cavities} of {bodies} bodies are wound against the body enclosing them: "
-                        f"cavities (kept as voids)")
+        warnings.append(
+            f"{cavities} of {bodies} bodies are wound against the body enclosing them: cavities (kept as voids)"
+        )
     overlapping = int(np.count_nonzero(windings.overlapping))
     if overlapping:
-        warnings.append(f"{overlapping} of {bodies} bodies lie inside a body wound the same way: "
-                        f"overlapping solids, their common volume counted twice (--union merges them)")
+        warnings.append(
+            f"{overlapping} of {bodies} bodies lie inside a body wound the same way: "
+            f"overlapping solids, their common volume counted twice (--union merges them)"
+        )
     if len(nesting.intersecting):
         pairs = len(nesting.intersecting)
-        warnings.append(f"{pairs} pair{'s' * (pairs != 1)} of bodies intersect{'s' * (pairs == 1)}: "
-                        f"their common volume is counted twice (--union merges them)")
+        warnings.append(
+            f"{pairs} pair{'s' * (pairs != 1)} of bodies intersect{'s' * (pairs == 1)}: "
+            f"their common volume is counted twice (--union merges them)"
+        )
     if bodies > 1:
         warnings.append(f"{bodies} separate bodies; their mass properties are summed")
     crowded = topology.non_manifold_edges(faces, n_vertices)
     if crowded and closure.closed:
-        warnings.append(f"{crowded} non-manifold edge{'s' * (crowded != 1)} (shared by more than two faces); accepted, "
-                        f"as every edge is matched by one running the other way")
-    touching = crowded + (topology.pinched_bodies(faces, labels, bodies, n_vertices)
-                          if closure.closed and not closure.t_junction_edges else 0)
+        warnings.append(
+            f"{crowded} non-manifold edge{'s' * (crowded != 1)} (shared by more than two faces); accepted, "
+            f"as every edge is matched by one running the other way"
+        )
+    touching = crowded + (
+        topology.pinched_bodies(faces, labels, bodies, n_vertices)
+        if closure.closed and not closure.t_junction_edges
+        else 0
+    )
     if touching:
-        warnings.append("solids touch at an edge or a vertex, so they are taken as one body: whether they "
-                        "overlap and which way each is wound is not checked; the mass properties are right "
-                        "only if they do not overlap and all face outwards")
+        warnings.append(
+            "solids touch at an edge or a vertex, so they are taken as one body: whether they "
+            "overlap and which way each is wound is not checked; the mass properties are right "
+            "only if they do not overlap and all face outwards"
+        )
 
     volume = float(body_volumes.sum())
     if not volume > 1e-12 * diagonal**3:
@@ -464,13 +511,18 @@ def _united(vertices, faces, labels, body_volumes, nesting, windings, *, where, 
         if body_volumes[body] < 0:
             body_faces = body_faces[:, [0, 2, 1]]
         used, local = np.unique(body_faces, return_inverse=True)
-        solid = manifold3d.Manifold(manifold3d.Mesh64(
-            vert_properties=np.ascontiguousarray(vertices[used], dtype=np.float64),
-            tri_verts=np.ascontiguousarray(local.reshape(-1, 3), dtype=np.uint64)))
+        solid = manifold3d.Manifold(
+            manifold3d.Mesh64(
+                vert_properties=np.ascontiguousarray(vertices[used], dtype=np.float64),
+                tri_verts=np.ascontiguousarray(local.reshape(-1, 3), dtype=np.uint64),
+            )
+        )
         status = solid.status()
         if status != manifold3d.Error.NoError:
-            raise MeshtumbleError(f"{where}: cannot --union: body {body + 1} of {count} is not a "
-                                  f"valid solid for manifold3d ({status.name})")
+            raise MeshtumbleError(
+                f"{where}: cannot --union: body {body + 1} of {count} is not a "
+                f"valid solid for manifold3d ({status.name})"
+            )
         regions.append(solid)
 
     def region(body: int):
@@ -492,12 +544,15 @@ def _united(vertices, faces, labels, body_volumes, nesting, windings, *, where, 
     before = float(np.sum(np.abs(body_volumes)))
     result = _checked_part(np.ascontiguousarray(new_vertices), new_faces, **part)
     unit_m = LENGTH_M[result.units]
-    note = (f"united {count} bodies with manifold3d's boolean union (--union): volume "
-            f"{before / unit_m**3:.6g} {result.units}³ counted body by body, "
-            f"{result.integrals.volume / unit_m**3:.6g} {result.units}³ united")
+    note = (
+        f"united {count} bodies with manifold3d's boolean union (--union): volume "
+        f"{before / unit_m**3:.6g} {result.units}³ counted body by body, "
+        f"{result.integrals.volume / unit_m**3:.6g} {result.units}³ united"
+    )
     united_part = dataclasses.replace(result, warnings=(*warnings, note, *result.warnings))
     united_part.__dict__["integrals"] = result.integrals
     return united_part
+
 
 #: with the default unit, a largest extent outside this range (m) is probably another unit
 PLAUSIBLE_EXTENT_M = (0.5e-3, 20.0)
@@ -520,8 +575,9 @@ def _join_bodies(faces, labels, bodies, moved, targets, n_vertices):
         return bodies, labels
     body_of_vertex = np.zeros(n_vertices, dtype=np.int64)
     body_of_vertex[faces.ravel()] = np.repeat(labels, 3)
-    links = sparse.coo_matrix((np.ones(len(moved)), (body_of_vertex[moved], body_of_vertex[targets])),
-                              shape=(bodies, bodies))
+    links = sparse.coo_matrix(
+        (np.ones(len(moved)), (body_of_vertex[moved], body_of_vertex[targets])), shape=(bodies, bodies)
+    )
     count, joined = csgraph.connected_components(links, directed=False)
     return int(count), joined[labels].astype(labels.dtype)
 

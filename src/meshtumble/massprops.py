@@ -71,12 +71,20 @@ class Analysis:
             "part": part.name,
             "units": part.units,
             "units_source": getattr(part, "units_source", None),
-            "material": {"name": self.material.name, "density_kg_m3": self.material.density,
-                         "source": self.material.source},
-            "mesh": {"triangles": int(len(part.faces)), "vertices": int(len(part.vertices)),
-                     "bodies": part.bodies, "closed": part.closed,
-                     "inverted_fixed": part.inverted_fixed, "degenerate": part.degenerate,
-                     "warnings": list(part.warnings)},
+            "material": {
+                "name": self.material.name,
+                "density_kg_m3": self.material.density,
+                "source": self.material.source,
+            },
+            "mesh": {
+                "triangles": int(len(part.faces)),
+                "vertices": int(len(part.vertices)),
+                "bodies": part.bodies,
+                "closed": part.closed,
+                "inverted_fixed": part.inverted_fixed,
+                "degenerate": part.degenerate,
+                "warnings": list(part.warnings),
+            },
             "products_convention": "tensor (Ixy = -∫ x y dm)",
             "volume_m3": p.volume,
             "area_m2": p.area,
@@ -126,21 +134,32 @@ def analyze(part: Part, material: Material, symmetry_tol: float | None = None) -
     if violation is not None:
         where = part.source if part.source != "built-in" else part.name
         moments = ", ".join(f"{m:.6g}" for m in properties.principal_moments)
-        raise MeshtumbleError(f"{where}: not a physically valid solid: principal moments I1, I2, I3 = "
-                              f"{moments} kg·m² ({violation}); the surface probably intersects itself")
+        raise MeshtumbleError(
+            f"{where}: not a physically valid solid: principal moments I1, I2, I3 = "
+            f"{moments} kg·m² ({violation}); the surface probably intersects itself"
+        )
     tolerance = check_symmetry_tol(symmetry_tol)
     symmetry, _ = classify_symmetry(properties.principal_moments, tolerance)
     if symmetry != "asymmetric":
         moments, axes = principal_frame(properties.inertia_centroid, equal_rtol=tolerance)
         inventor_moments, inventor_axes = inventor_principal(moments, axes)
         properties = dataclasses.replace(
-            properties, principal_moments=moments, principal_axes=axes, inventor_moments=inventor_moments,
+            properties,
+            principal_moments=moments,
+            principal_axes=axes,
+            inventor_moments=inventor_moments,
             rotation_to_principal_deg=rotation_to_principal_deg(inventor_axes),
         )
     # a built-in shape's own dimensions (BuiltinPart.parameters) give its exact solid
     exact = exact_solid(part)
-    return Analysis(part=part, material=material, properties=properties, exact=exact,
-                    symmetry=symmetry, symmetry_tolerance=tolerance)
+    return Analysis(
+        part=part,
+        material=material,
+        properties=properties,
+        exact=exact,
+        symmetry=symmetry,
+        symmetry_tolerance=tolerance,
+    )
 
 
 #: a part's volume above this (m³; the Earth's is 1e21) means its coordinates are not lengths
@@ -155,22 +174,31 @@ def check_finite_properties(part: Part, material: Material, properties: MassProp
     from .options import fmt
 
     low, high = FINITE_RANGE
-    arrays = (properties.principal_moments, properties.inertia_centroid, properties.inertia_origin,
-              properties.centroid, properties.radii_of_gyration)
+    arrays = (
+        properties.principal_moments,
+        properties.inertia_centroid,
+        properties.inertia_origin,
+        properties.centroid,
+        properties.radii_of_gyration,
+    )
     finite = all(np.all(np.isfinite(x)) for x in arrays)
     moments = np.abs(properties.principal_moments)
-    if finite and low <= properties.mass <= high and np.all(moments <= high) and np.all(moments >= low ** 2):
+    if finite and low <= properties.mass <= high and np.all(moments <= high) and np.all(moments >= low**2):
         return
     where = part.source if part.source != "built-in" else part.name
     volume = float(properties.volume)
-    if not (np.isfinite(volume) and volume <= MAX_VOLUME_M3) or not np.isfinite(properties.inertia_centroid).all() \
-            and np.isfinite(properties.mass):
-        raise MeshtumbleError(f"{where}: volume {fmt(volume)} m³, its moments of inertia out of the floating-point "
-                              f"range: coordinates too large to use; check --units")
+    if not (np.isfinite(volume) and volume <= MAX_VOLUME_M3) or (
+        not np.isfinite(properties.inertia_centroid).all() and np.isfinite(properties.mass)
+    ):
+        raise MeshtumbleError(
+            f"{where}: volume {fmt(volume)} m³, its moments of inertia out of the floating-point "
+            f"range: coordinates too large to use; check --units"
+        )
     raise MeshtumbleError(
         f"{where}: density {fmt(float(material.density))} kg/m³ gives a mass of {fmt(float(properties.mass))} kg "
         f"(volume {fmt(float(properties.volume))} m³), outside [{fmt(low)}, {fmt(high)}] kg: "
-        f"check the density and its unit")
+        f"check the density and its unit"
+    )
 
 
 def products_sign(convention: str) -> float:

@@ -37,8 +37,18 @@ class Material:
 # Chemistry and Physics (97th ed.); polymer values are mid-range datasheet values (MatWeb).
 MATERIALS: tuple[Material, ...] = (
     Material("Titanium", 4510.0, "Autodesk Inventor material library (commercially pure Ti)", ("ti", "titanium cp")),
-    Material("Ti-6Al-4V", 4430.0, "ASM Aerospace Specification Metals, Ti-6Al-4V (Grade 5)", ("ti64", "ti-6-4", "grade 5", "ti6al4v")),
-    Material("Aluminium 6061", 2700.0, "ASM Aerospace Specification Metals, Al 6061-T6", ("aluminum 6061", "al6061", "6061", "aluminium", "aluminum", "al")),
+    Material(
+        "Ti-6Al-4V",
+        4430.0,
+        "ASM Aerospace Specification Metals, Ti-6Al-4V (Grade 5)",
+        ("ti64", "ti-6-4", "grade 5", "ti6al4v"),
+    ),
+    Material(
+        "Aluminium 6061",
+        2700.0,
+        "ASM Aerospace Specification Metals, Al 6061-T6",
+        ("aluminum 6061", "al6061", "6061", "aluminium", "aluminum", "al"),
+    ),
     Material("Steel", 7850.0, "ASM Handbook Vol. 1, carbon steel (AISI 1020)", ("carbon steel", "mild steel", "1020")),
     Material("Stainless steel", 8000.0, "ASM Handbook Vol. 1, AISI 304", ("stainless", "ss304", "304", "aisi 304")),
     Material("Brass", 8500.0, "Copper Development Association, C36000 free-cutting brass", ("c360", "c36000")),
@@ -74,9 +84,7 @@ def find_material(name: str) -> Material:
         close = difflib.get_close_matches(_key(name), list(_BY_NAME), n=len(_BY_NAME), cutoff=0.5)
         names = list(dict.fromkeys(_BY_NAME[c].name for c in close))[:3]
         hint = f"; did you mean {', '.join(names)}?" if names else ""
-        raise MeshtumbleError(
-            f"unknown material {name!r}{hint} (`meshtumble materials` lists them)"
-        ) from None
+        raise MeshtumbleError(f"unknown material {name!r}{hint} (`meshtumble materials` lists them)") from None
 
 
 #: kg/m³ per density unit (keys normalised: lower case, no spaces, no ^, ³ → 3)
@@ -116,13 +124,12 @@ def parse_density(text: str) -> float:
     value, unit = float(match.group(1)), match.group(2)
     if not unit:
         g_cm3 = value if abs(value) < _DENSEST_G_CM3 else value / 1000.0
-        raise MeshtumbleError(f"--density {text!r}: give a unit, e.g. '{g_cm3:g} g/cm^3' "
-                              f"or '{g_cm3 * 1000.0:g} kg/m^3'")
+        raise MeshtumbleError(
+            f"--density {text!r}: give a unit, e.g. '{g_cm3:g} g/cm^3' or '{g_cm3 * 1000.0:g} kg/m^3'"
+        )
     unit = unit.lower().replace(" ", "").replace("^", "").replace("³", "3")
     if unit not in DENSITY_UNITS:
-        raise MeshtumbleError(
-            f"--density {text!r}: unknown unit {match.group(2)!r} (use {', '.join(DENSITY_UNITS)})"
-        )
+        raise MeshtumbleError(f"--density {text!r}: unknown unit {match.group(2)!r} (use {', '.join(DENSITY_UNITS)})")
     density = value * DENSITY_UNITS[unit]
     if not density > 0 or density == float("inf"):
         raise MeshtumbleError(f"--density {text!r}: must be positive and finite")
@@ -141,5 +148,7 @@ def resolve_material(name: str | None, density: str | None) -> Material:
         label = f"{base.name} (density given)" if base else "custom"
         return Material(label, value, f"--density {density}")
     if name is None:
-        raise MeshtumbleError("no material: give --material NAME or --density VALUE (`meshtumble materials` lists them)")
+        raise MeshtumbleError(
+            "no material: give --material NAME or --density VALUE (`meshtumble materials` lists them)"
+        )
     return find_material(name)

@@ -81,15 +81,21 @@ def _number(name: str, value, what: str = "a number") -> float:
     return number
 
 
-def check_range(name: str, value, low: float | None, high: float | None, unit: str = "",
-                *, open_low: bool = False) -> float:
+def check_range(
+    name: str, value, low: float | None, high: float | None, unit: str = "", *, open_low: bool = False
+) -> float:
     """``value`` as a float if finite and within [low, high] (``(low`` with ``open_low``)."""
     number = _number(name, value)
     too_low = low is not None and (number <= low if open_low else number < low)
     if too_low or (high is not None and number > high):
         lo = "(" if open_low else "["
-        span = (f"in {lo}{fmt(low)}, {fmt(high)}]" if low is not None and high is not None
-                else f"above {fmt(low)}" if low is not None else f"at most {fmt(high)}")
+        span = (
+            f"in {lo}{fmt(low)}, {fmt(high)}]"
+            if low is not None and high is not None
+            else f"above {fmt(low)}"
+            if low is not None
+            else f"at most {fmt(high)}"
+        )
         raise MeshtumbleError(f"{name} {fmt(number)}{unit}: must be {span}{unit}")
     return number
 
@@ -109,8 +115,12 @@ def check_segments(value, where: str = "--segments") -> int:
 def estimate_memory(*, samples: int = 0, flips: float = 0, segments: int = 0, triangles: int = 0) -> float:
     """Bytes a run needs: its output samples, the flip times the exact solution lists (they grow
     with spin × duration), a built-in shape's segments and a mesh's triangles."""
-    return (samples * BYTES_PER_SAMPLE + flips * BYTES_PER_FLIP + segments * BYTES_PER_SEGMENT
-            + triangles * BYTES_PER_TRIANGLE)
+    return (
+        samples * BYTES_PER_SAMPLE
+        + flips * BYTES_PER_FLIP
+        + segments * BYTES_PER_SEGMENT
+        + triangles * BYTES_PER_TRIANGLE
+    )
 
 
 def check_memory(what: str, needed: float) -> None:
@@ -151,7 +161,7 @@ class RunOptions:
         """Output samples from t = 0 to the last multiple of dt not beyond the duration."""
         return int(math.floor(self.duration / self.dt * (1 + 1e-12))) + 1
 
-    def check(self) -> "RunOptions":
+    def check(self) -> RunOptions:
         """Refuse impossible options with one line each, before any work is done.
 
         The same checks whether the values come from the command line or a ``--config``
@@ -176,11 +186,14 @@ class RunOptions:
                 check_range("--omega component", w, -MAX_RATE, MAX_RATE, " rad/s")
         ratio = duration / dt
         if not ratio <= MAX_SAMPLES:
-            raise MeshtumbleError(f"--duration {fmt(duration)} s at --dt {fmt(dt)} s: {fmt(ratio)} samples, "
-                                  f"more than the {fmt(MAX_SAMPLES)} considered")
+            raise MeshtumbleError(
+                f"--duration {fmt(duration)} s at --dt {fmt(dt)} s: {fmt(ratio)} samples, "
+                f"more than the {fmt(MAX_SAMPLES)} considered"
+            )
         samples = self.samples
-        check_memory(f"{samples} samples (--duration {fmt(duration)} s at --dt {fmt(dt)} s)",
-                     estimate_memory(samples=samples))
+        check_memory(
+            f"{samples} samples (--duration {fmt(duration)} s at --dt {fmt(dt)} s)", estimate_memory(samples=samples)
+        )
         return self
 
 
@@ -229,10 +242,26 @@ CONFIG_KEYS = {
     "": ("meshtumble_version", "part", "material", "mass_properties", "simulation"),
     "part": ("source", "name", "units", "segments", "sha256"),
     "material": ("name", "density_kg_m3"),
-    "mass_properties": ("mass_kg", "centroid_m", "principal_moments_kg_m2", "principal_axes", "symmetry",
-                        "symmetry_tolerance"),
-    "simulation": ("axis", "spin", "perturb", "omega", "duration", "dt", "method", "rtol",
-                   "omega0_part_rad_s", "samples"),
+    "mass_properties": (
+        "mass_kg",
+        "centroid_m",
+        "principal_moments_kg_m2",
+        "principal_axes",
+        "symmetry",
+        "symmetry_tolerance",
+    ),
+    "simulation": (
+        "axis",
+        "spin",
+        "perturb",
+        "omega",
+        "duration",
+        "dt",
+        "method",
+        "rtol",
+        "omega0_part_rad_s",
+        "samples",
+    ),
 }
 
 
@@ -318,8 +347,12 @@ def read_run_config(path) -> RunConfig:
     refuse_unknown_keys(data, CONFIG_KEYS[""], f"{path}")
     part, material, sim = (_table(data, key, path) for key in ("part", "material", "simulation"))
     mass_properties = _table(data, "mass_properties", path)
-    for key, table in (("part", part), ("material", material), ("simulation", sim),
-                       ("mass_properties", mass_properties)):
+    for key, table in (
+        ("part", part),
+        ("material", material),
+        ("simulation", sim),
+        ("mass_properties", mass_properties),
+    ):
         refuse_unknown_keys(table, CONFIG_KEYS[key], f"{path}: [{key}]")
     number = (int, float)
     source = _typed(part, "source", str, "a file name or built-in shape", f"{path}: [part]")
@@ -343,19 +376,25 @@ def read_run_config(path) -> RunConfig:
         if len(omega) != 3 or any(isinstance(w, bool) or not isinstance(w, number) for w in omega):
             raise MeshtumbleError(f"{where} omega = {_short(omega)}: expected three numbers (rad/s)")
         options["omega"] = tuple(_in(where, _number, "omega", w) for w in omega)
-    options = {k: (_in(where, _number, k, v) if k in _NUMBER_FIELDS else v)
-               for k, v in options.items() if v is not None}
+    options = {
+        k: (_in(where, _number, k, v) if k in _NUMBER_FIELDS else v) for k, v in options.items() if v is not None
+    }
     _in(f"{path}:", lambda: RunOptions(**options).check())  # the command line's checks
-    moments = _typed(mass_properties, "principal_moments_kg_m2", list, "three moments",
-                     f"{path}: [mass_properties]")
+    moments = _typed(mass_properties, "principal_moments_kg_m2", list, "three moments", f"{path}: [mass_properties]")
     if moments is not None:
-        if (len(moments) != 3 or any(isinstance(m, bool) or not isinstance(m, number) for m in moments)
-                or not all(math.isfinite(m) and m > 0 for m in moments)):
-            raise MeshtumbleError(f"{path}: [mass_properties] principal_moments_kg_m2 = {_short(moments)}: "
-                                  f"expected three positive numbers (kg·m²)")
+        if (
+            len(moments) != 3
+            or any(isinstance(m, bool) or not isinstance(m, number) for m in moments)
+            or not all(math.isfinite(m) and m > 0 for m in moments)
+        ):
+            raise MeshtumbleError(
+                f"{path}: [mass_properties] principal_moments_kg_m2 = {_short(moments)}: "
+                f"expected three positive numbers (kg·m²)"
+            )
         moments = tuple(float(m) for m in moments)
-    symmetry_tol = _typed(mass_properties, "symmetry_tolerance", number, "a relative tolerance",
-                          f"{path}: [mass_properties]")
+    symmetry_tol = _typed(
+        mass_properties, "symmetry_tolerance", number, "a relative tolerance", f"{path}: [mass_properties]"
+    )
     if symmetry_tol is not None:
         symmetry_tol = _in(f"{path}: [mass_properties]", check_symmetry_tol, symmetry_tol)
     segments = _typed(part, "segments", int, "a whole number", f"{path}: [part]")
@@ -365,12 +404,16 @@ def read_run_config(path) -> RunConfig:
     if not os.path.isabs(source) and not _is_shape_name(source):
         beside = os.path.join(os.path.dirname(os.path.abspath(path)), source)
         if os.path.lexists(beside):
-            notes.append(f"{path}: [part] source {source!r} is relative (a config from an earlier meshtumble); "
-                         f"read as {beside}, relative to the config's folder")
+            notes.append(
+                f"{path}: [part] source {source!r} is relative (a config from an earlier meshtumble); "
+                f"read as {beside}, relative to the config's folder"
+            )
             source = beside
         else:
-            notes.append(f"{path}: [part] source {source!r} is relative and not in the config's folder; "
-                         f"read relative to the current folder")
+            notes.append(
+                f"{path}: [part] source {source!r} is relative and not in the config's folder; "
+                f"read relative to the current folder"
+            )
     return RunConfig(
         part=source,
         units=_typed(part, "units", str, "a length unit", f"{path}: [part]"),

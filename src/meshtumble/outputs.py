@@ -32,7 +32,6 @@ import numpy as np
 
 from .errors import MeshtumbleError
 
-
 # --------------------------------------------------------------------------------------------
 # Signals: SIGINT, SIGTERM and SIGHUP unwind like Ctrl-C, so every ``with`` block cleans up
 # --------------------------------------------------------------------------------------------
@@ -120,7 +119,9 @@ def uninterrupted() -> Iterator[None]:
 
 TEMP_PREFIX = ".meshtumble-tmp-"
 _HOST = re.sub(r"[^A-Za-z0-9]", "", socket.gethostname())[:16] or "host"
-_TEMP_NAME = re.compile(r"^\.meshtumble-tmp-(?P<host>[A-Za-z0-9]{1,16})-(?P<pid>\d{1,10})-(?P<token>[0-9a-f]{8})(?:\.|$)")
+_TEMP_NAME = re.compile(
+    r"^\.meshtumble-tmp-(?P<host>[A-Za-z0-9]{1,16})-(?P<pid>\d{1,10})-(?P<token>[0-9a-f]{8})(?:\.|$)"
+)
 
 #: this process's temporary folders and files not yet published or removed -> the path they stand for
 _own_temporaries: dict[Path, Path] = {}
@@ -298,7 +299,7 @@ class RunFolder:
         self.tmp: Path | None = None
         self.path: Path | None = None
 
-    def __enter__(self) -> "RunFolder":
+    def __enter__(self) -> RunFolder:
         sweep_stale_temporaries(self.out)
         tmp = self.out / temporary_name(self.name)
         with uninterrupted():
@@ -306,8 +307,9 @@ class RunFolder:
                 os.mkdir(tmp, 0o700)
             except OSError as exc:
                 self._remove_created()
-                raise MeshtumbleError(f"{self.out / self.name}: cannot create the run folder "
-                                      f"({_reason(exc)})") from None
+                raise MeshtumbleError(
+                    f"{self.out / self.name}: cannot create the run folder ({_reason(exc)})"
+                ) from None
             _register(tmp, self.out / self.name)
         self.tmp = tmp
         return self
@@ -320,8 +322,9 @@ class RunFolder:
                     _unregister(self.tmp)
             except OSError as error:
                 self._discard()
-                raise MeshtumbleError(f"{self.out / self.name}: cannot publish the run folder "
-                                      f"({_reason(error)}); nothing was kept") from None
+                raise MeshtumbleError(
+                    f"{self.out / self.name}: cannot publish the run folder ({_reason(error)}); nothing was kept"
+                ) from None
             except BaseException:
                 self._discard()
                 raise
@@ -432,7 +435,9 @@ def _toml_value(value) -> str:
     if isinstance(value, str):
         return json.dumps(value, ensure_ascii=False)  # a TOML basic string is a JSON string
     if isinstance(value, (list, tuple, np.ndarray)):
-        return "[" + ", ".join(_toml_value(v) for v in (value.tolist() if isinstance(value, np.ndarray) else value)) + "]"
+        return (
+            "[" + ", ".join(_toml_value(v) for v in (value.tolist() if isinstance(value, np.ndarray) else value)) + "]"
+        )
     raise TypeError(f"cannot write {type(value).__name__} to TOML")
 
 

@@ -42,17 +42,17 @@ import numpy as np
 from .errors import MeshtumbleError
 
 __all__ = [
-    "MeshData",
     "READERS",
-    "register",
-    "read_mesh",
+    "STL_RECORD",
+    "MeshData",
     "check_regular_file",
-    "read_stl",
-    "read_obj",
     "read_3mf",
     "read_gltf",
+    "read_mesh",
+    "read_obj",
     "read_ply_off",
-    "STL_RECORD",
+    "read_stl",
+    "register",
 ]
 
 
@@ -134,15 +134,18 @@ def read_mesh(path: str | os.PathLike) -> MeshData:
     check_regular_file(path, "mesh file")  # before anything opens it: a FIFO would block
     if reader is None:
         known = ", ".join(sorted(READERS))
-        raise MeshtumbleError(
-            f"{path}: unknown mesh format {suffix or '(no extension)'!r} (known: {known})"
-        )
+        raise MeshtumbleError(f"{path}: unknown mesh format {suffix or '(no extension)'!r} (known: {known})")
     return reader(path)
 
 
 #: what :func:`check_regular_file` calls a file of each kind that is not a regular file
-_KINDS = ((stat.S_ISDIR, "a directory"), (stat.S_ISFIFO, "a FIFO"), (stat.S_ISCHR, "a character device"),
-          (stat.S_ISBLK, "a block device"), (stat.S_ISSOCK, "a socket"))
+_KINDS = (
+    (stat.S_ISDIR, "a directory"),
+    (stat.S_ISFIFO, "a FIFO"),
+    (stat.S_ISCHR, "a character device"),
+    (stat.S_ISBLK, "a block device"),
+    (stat.S_ISSOCK, "a socket"),
+)
 
 
 def check_regular_file(path: str | os.PathLike, what: str = "file", max_bytes: int | None = None) -> int:
@@ -164,8 +167,9 @@ def check_regular_file(path: str | os.PathLike, what: str = "file", max_bytes: i
         kind = next((name for test, name in _KINDS if test(info.st_mode)), "not a regular file")
         raise MeshtumbleError(f"{path}: is {kind}, not a regular {what}")
     if max_bytes is not None and info.st_size > max_bytes:
-        raise MeshtumbleError(f"{path}: {info.st_size / 1e6:.4g} MB, larger than the {max_bytes / 1e6:.4g} MB "
-                              f"a {what} may be")
+        raise MeshtumbleError(
+            f"{path}: {info.st_size / 1e6:.4g} MB, larger than the {max_bytes / 1e6:.4g} MB a {what} may be"
+        )
     return info.st_size
 
 
@@ -250,9 +254,7 @@ def _plural(count: int, word: str, plural: str | None = None) -> str:
 # STL
 
 #: the 50-byte record of a binary STL triangle
-STL_RECORD = np.dtype(
-    [("normal", "<f4", (3,)), ("corners", "<f4", (3, 3)), ("attribute", "<u2")]
-)
+STL_RECORD = np.dtype([("normal", "<f4", (3,)), ("corners", "<f4", (3, 3)), ("attribute", "<u2")])
 _STL_HEADER_BYTES = 84
 _TEXT_SAMPLE = 1 << 16
 #: control characters that never appear in a text file (tab, LF, VT, FF, CR do)
@@ -305,8 +307,7 @@ def read_stl(path: str | os.PathLike) -> MeshData:
             sample = head + stream.read(_TEXT_SAMPLE - len(head))
             if _is_text(sample) or _damaged_ascii_stl(sample):
                 if not _looks_like_ascii_stl(sample):
-                    raise MeshtumbleError(
-                        f"{path}: not an STL: text without 'solid' or 'facet' keywords")
+                    raise MeshtumbleError(f"{path}: not an STL: text without 'solid' or 'facet' keywords")
                 stream.seek(0)
                 return _parse_ascii_stl(path, stream.read())
             if count is None:
@@ -345,18 +346,17 @@ def _binary_stl_mismatched(path: Path, stream, size: int, count: int) -> MeshDat
             f"bytes) but the file has {size}"
         )
     if extra == 0:  # an exact multiple of records: the header's count is wrong
-        note = (f"binary STL header says {count} triangles; read {available} from the file size")
-        return _finish(path, _binary_stl_corners(path, stream, available), None, warnings_=[note],
-                       zeros_done=True)
+        note = f"binary STL header says {count} triangles; read {available} from the file size"
+        return _finish(path, _binary_stl_corners(path, stream, available), None, warnings_=[note], zeros_done=True)
     if count == 0:
-        note = (f"binary STL header says 0 triangles; read {available} from the file size and "
-                f"ignored {_plural(extra, 'trailing byte')}")
-        return _finish(path, _binary_stl_corners(path, stream, available), None, warnings_=[note],
-                       zeros_done=True)
+        note = (
+            f"binary STL header says 0 triangles; read {available} from the file size and "
+            f"ignored {_plural(extra, 'trailing byte')}"
+        )
+        return _finish(path, _binary_stl_corners(path, stream, available), None, warnings_=[note], zeros_done=True)
     trailing = size - expected
     note = f"ignored {_plural(trailing, 'byte')} after the last of the {count} triangles"
-    return _finish(path, _binary_stl_corners(path, stream, count), None, warnings_=[note],
-                   zeros_done=True)
+    return _finish(path, _binary_stl_corners(path, stream, count), None, warnings_=[note], zeros_done=True)
 
 
 def _binary_stl_corners(path: Path, stream, count: int) -> np.ndarray:
@@ -385,8 +385,14 @@ def _binary_stl_corners(path: Path, stream, count: int) -> np.ndarray:
 # token classes
 _OTHER, _SOLID, _ENDSOLID, _FACET, _NORMAL, _OUTER, _LOOP, _VERTEX, _ENDLOOP, _ENDFACET = range(10)
 _KEYWORDS = {
-    b"solid": _SOLID, b"endsolid": _ENDSOLID, b"facet": _FACET, b"normal": _NORMAL,
-    b"outer": _OUTER, b"loop": _LOOP, b"vertex": _VERTEX, b"endloop": _ENDLOOP,
+    b"solid": _SOLID,
+    b"endsolid": _ENDSOLID,
+    b"facet": _FACET,
+    b"normal": _NORMAL,
+    b"outer": _OUTER,
+    b"loop": _LOOP,
+    b"vertex": _VERTEX,
+    b"endloop": _ENDLOOP,
     b"endfacet": _ENDFACET,
 }
 _KEY = {word: int.from_bytes(word.ljust(8, b"\0"), "little") for word in _KEYWORDS}
@@ -401,8 +407,11 @@ _FACET_PATTERN = np.array(
 _FACET_TOKENS = len(_FACET_PATTERN)
 #: (column, keyword) of the 9 keywords of a facet
 _FACET_KEYWORD_COLUMNS = [
-    (column, word) for column, code in enumerate(_FACET_PATTERN.tolist()) if code != _OTHER
-    for word, c in _KEYWORDS.items() if c == code
+    (column, word)
+    for column, code in enumerate(_FACET_PATTERN.tolist())
+    if code != _OTHER
+    for word, c in _KEYWORDS.items()
+    if c == code
 ]
 _VERTEX_COLUMNS = np.array([8, 9, 10, 12, 13, 14, 16, 17, 18])
 _LENGTH_MASKS = np.array([(1 << (8 * k)) - 1 for k in range(8)] + [(1 << 64) - 1], dtype=np.uint64)
@@ -465,7 +474,7 @@ def _token_edges(text: np.ndarray, chunks: list[int]) -> tuple[list[np.ndarray],
     is_text = True
     previous = True if not chunks or chunks[0] == 0 else bool(text[chunks[0] - 1] <= 32)
     for a in chunks:
-        chunk = text[a: a + _CHUNK]
+        chunk = text[a : a + _CHUNK]
         blank = chunk <= 32
         if is_text:  # no byte 0-8, 14-31 or 127
             control = np.subtract(chunk, 14, dtype=np.uint8) < 18
@@ -499,7 +508,7 @@ def _window_keys(text: np.ndarray, starts: np.ndarray, width: int) -> np.ndarray
             else:
                 packed[inner, word] = view[starts[inner] + 8 * word]
     for row in np.flatnonzero(~inner).tolist():
-        piece = text[starts[row]: starts[row] + span]
+        piece = text[starts[row] : starts[row] + span]
         out[row, : len(piece)] = piece
     return out[:, :width] if span != width else out
 
@@ -533,8 +542,8 @@ def _name_tokens(data: bytes, markers: list[int], starts: np.ndarray, ends: np.n
         tokens = []
         j = marker + 1
         while j < count and j not in marker_set:
-            gap = data[ends[j - 1]: starts[j]]
-            if b"\n" in gap or b"\r" in gap or data[starts[j]: ends[j]].lower() == b"facet":
+            gap = data[ends[j - 1] : starts[j]]
+            if b"\n" in gap or b"\r" in gap or data[starts[j] : ends[j]].lower() == b"facet":
                 break
             tokens.append(j)
             j += 1
@@ -543,7 +552,7 @@ def _name_tokens(data: bytes, markers: list[int], starts: np.ndarray, ends: np.n
 
 
 def _name_text(data: bytes, starts, ends, tokens: list[int]) -> str:
-    return " ".join(data[starts[t]: ends[t]].decode("utf-8", "replace") for t in tokens)
+    return " ".join(data[starts[t] : ends[t]].decode("utf-8", "replace") for t in tokens)
 
 
 #: the ASCII STL parser works through pieces of about this many bytes, cut before a 'facet'
@@ -637,8 +646,7 @@ def _parse_piece(data: bytes, a: int, b: int):
     if count:
         lengths = ends - starts
         first = text[starts] | np.uint8(0x20)
-        candidate = np.flatnonzero(((first == ord("s")) & (lengths == 5))
-                                   | ((first == ord("e")) & (lengths == 8)))
+        candidate = np.flatnonzero(((first == ord("s")) & (lengths == 5)) | ((first == ord("e")) & (lengths == 8)))
         keys = _words(text, starts[candidate]) | np.uint64(0x2020202020202020)
         keys &= _LENGTH_MASKS[lengths[candidate]]
         solid = keys == np.uint64(_KEY[b"solid"])
@@ -653,7 +661,7 @@ def _parse_piece(data: bytes, a: int, b: int):
     markers = []
     facets = 0
     after = 0
-    for index, marker in enumerate(marker_tokens + [count]):
+    for marker in [*marker_tokens, count]:
         if marker > after:
             if (marker - after) % _FACET_TOKENS:
                 return None
@@ -703,8 +711,10 @@ def _words(text: np.ndarray, offsets: np.ndarray) -> np.ndarray:
     if len(text) < 8:
         padded = np.zeros(8, dtype=np.uint8)
         padded[: len(text)] = text
-        return np.array([int.from_bytes(padded[o:].tobytes()[:8].ljust(8, b"\0"), "little")
-                         for o in offsets.tolist()], dtype=np.uint64)
+        return np.array(
+            [int.from_bytes(padded[o:].tobytes()[:8].ljust(8, b"\0"), "little") for o in offsets.tolist()],
+            dtype=np.uint64,
+        )
     view = np.ndarray(shape=(len(text) - 7,), dtype="<u8", buffer=text, strides=(1,))
     inner = offsets <= len(text) - 8
     if inner.all():
@@ -712,7 +722,7 @@ def _words(text: np.ndarray, offsets: np.ndarray) -> np.ndarray:
     out = np.zeros(len(offsets), dtype=np.uint64)
     out[inner] = view[offsets[inner]]
     for row in np.flatnonzero(~inner).tolist():
-        out[row] = int.from_bytes(text[offsets[row]:].tobytes().ljust(8, b"\0"), "little")
+        out[row] = int.from_bytes(text[offsets[row] :].tobytes().ljust(8, b"\0"), "little")
     return out
 
 
@@ -853,7 +863,7 @@ def _parse_layout(chars: np.ndarray, negative: int) -> tuple[np.ndarray, np.ndar
         ok &= (digits < 10).all(axis=1)
     if long_mantissa:
         if e_at >= 0:
-            ok &= _exponent_ok(chars[:, e_at + 1:])
+            ok &= _exponent_ok(chars[:, e_at + 1 :])
         return np.empty(k), ok, np.zeros(k, dtype=bool)
     mantissa = digits[:, 0].astype(np.float64)
     for column in range(1, len(columns)):  # below 10**15 < 2**53: exact
@@ -861,7 +871,7 @@ def _parse_layout(chars: np.ndarray, negative: int) -> tuple[np.ndarray, np.ndar
         mantissa += digits[:, column]
     shift = -(end_mantissa - dot - 1 if dot >= 0 else 0)
     if e_at >= 0:
-        exponent_chars = chars[:, e_at + 1:]
+        exponent_chars = chars[:, e_at + 1 :]
         if exponent_chars.shape[1] == 0 or exponent_chars.shape[1] > 5:
             return np.empty(k), none, none
         sign = exponent_chars[:, 0]
@@ -929,7 +939,7 @@ def _parse_ascii_stl_careful(path: Path, data: bytes) -> MeshData:
         raise MeshtumbleError(f"{path}: malformed ASCII STL at {where}: {message}")
 
     def shown(token: int) -> str:
-        text = data[starts[token]: ends[token]].decode("utf-8", "replace")
+        text = data[starts[token] : ends[token]].decode("utf-8", "replace")
         return repr(text if len(text) <= 40 else text[:37] + "...")
 
     tokens = [t for t in range(len(classes)) if t not in name_of] if name_of else range(len(classes))
@@ -955,7 +965,7 @@ def _parse_ascii_stl_careful(path: Path, data: bytes) -> MeshData:
         if i >= len(tokens):
             fail(None, f"file ends inside a facet (expected a number {context})")
         t = tokens[i]
-        text = data[starts[t]: ends[t]]
+        text = data[starts[t] : ends[t]]
         if keep and classes[t] != _OTHER:
             fail(t, f"expected a number {context}, found {shown(t)}")
         if keep:
@@ -996,8 +1006,10 @@ def _parse_ascii_stl_careful(path: Path, data: bytes) -> MeshData:
             if vertices != 3:
                 line = _line_of(data, int(starts[facet_token]))
                 if i < len(tokens) and classes[tokens[i]] != _ENDLOOP:
-                    fail(tokens[i], f"expected 'vertex' or 'endloop' in the facet of line {line}, "
-                                    f"found {shown(tokens[i])}")
+                    fail(
+                        tokens[i],
+                        f"expected 'vertex' or 'endloop' in the facet of line {line}, found {shown(tokens[i])}",
+                    )
                 raise MeshtumbleError(
                     f"{path}: malformed ASCII STL: facet with {vertices} vertices at line {line} "
                     f"(only triangles are allowed)"
@@ -1080,8 +1092,16 @@ def _obj_by_tokens(path: Path, data: bytes):
     line_of = np.searchsorted(breaks, starts)  # 0-based line of each token
     count = len(starts)
     if count == 0:
-        return np.empty((0, 3)), np.empty(0, np.int64), np.empty(0, np.int64), np.empty(0, np.int64), \
-            np.empty(0, np.int64), np.empty(0, np.int64), [], 0
+        return (
+            np.empty((0, 3)),
+            np.empty(0, np.int64),
+            np.empty(0, np.int64),
+            np.empty(0, np.int64),
+            np.empty(0, np.int64),
+            np.empty(0, np.int64),
+            [],
+            0,
+        )
     is_first = np.empty(count, dtype=bool)
     is_first[0] = True
     np.not_equal(line_of[1:], line_of[:-1], out=is_first[1:])
@@ -1096,14 +1116,18 @@ def _obj_by_tokens(path: Path, data: bytes):
     v_first, v_count = firsts[vertex], per_line[vertex]
     if (v_count < 4).any():
         at = int(np.flatnonzero(v_count < 4)[0])
-        raise MeshtumbleError(f"{path}: malformed OBJ at line {int(line_of[v_first[at]]) + 1}: a "
-                              f"vertex with {int(v_count[at]) - 1} coordinates")
+        raise MeshtumbleError(
+            f"{path}: malformed OBJ at line {int(line_of[v_first[at]]) + 1}: a "
+            f"vertex with {int(v_count[at]) - 1} coordinates"
+        )
     coordinate = (v_first[:, None] + np.arange(1, 4)).ravel()
     values, bad = _parse_numbers(data, starts[coordinate], ends[coordinate])
     if bad is not None:
         token = int(coordinate[bad])
-        raise MeshtumbleError(f"{path}: malformed OBJ at line {int(line_of[token]) + 1}: "
-                              f"{_shown(data, starts[token], ends[token])} is not a number")
+        raise MeshtumbleError(
+            f"{path}: malformed OBJ at line {int(line_of[token]) + 1}: "
+            f"{_shown(data, starts[token], ends[token])} is not a number"
+        )
     vertices = values.reshape(-1, 3)
     # faces: the corner tokens after 'f'; their vertex index is what comes before any '/'
     f_first, f_count = firsts[face], per_line[face] - 1
@@ -1124,8 +1148,7 @@ def _obj_by_tokens(path: Path, data: bytes):
     if (face_group < 0).any():
         bodies[""] = 0
     for first, n in zip(g_first.tolist(), per_line[group].tolist()):
-        name = " ".join(data[starts[t]: ends[t]].decode("utf-8", "replace")
-                        for t in range(first + 1, first + n))
+        name = " ".join(data[starts[t] : ends[t]].decode("utf-8", "replace") for t in range(first + 1, first + n))
         group_body.append(bodies.setdefault(name, len(bodies)))
     lookup = np.array(group_body + [bodies.get("", -1)], dtype=np.int64)
     face_body = lookup[face_group]  # index -1: the last entry, the unnamed body
@@ -1134,7 +1157,7 @@ def _obj_by_tokens(path: Path, data: bytes):
 
 
 def _shown(data: bytes, start, end) -> str:
-    text = data[int(start): int(end)].decode("utf-8", "replace")
+    text = data[int(start) : int(end)].decode("utf-8", "replace")
     return repr(text if len(text) <= 40 else text[:37] + "...")
 
 
@@ -1155,8 +1178,10 @@ def _obj_corner_indices(path, data, text, starts, ends, lines) -> np.ndarray:
     ok &= (stop - starts) > sign  # at least one digit
     values, bad = _parse_numbers(data, starts, stop) if ok.all() else (None, int(np.flatnonzero(~ok)[0]))
     if bad is not None:
-        raise MeshtumbleError(f"{path}: malformed OBJ at line {int(lines[bad]) + 1}: face corner "
-                              f"{_shown(data, starts[bad], ends[bad])} is not a vertex index")
+        raise MeshtumbleError(
+            f"{path}: malformed OBJ at line {int(lines[bad]) + 1}: face corner "
+            f"{_shown(data, starts[bad], ends[bad])} is not a vertex index"
+        )
     return values.astype(np.int64)
 
 
@@ -1198,8 +1223,16 @@ def _obj_by_lines(path: Path, data: bytes):
     sizes = np.array(face_sizes, dtype=np.int64)
     indices = _obj_indices(path, face_tokens, sizes, face_lines) if face_sizes else np.empty(0, np.int64)
     names = [name for name, _ in sorted(bodies.items(), key=lambda item: item[1])]
-    return (vertices, indices, sizes, np.array(face_lines, dtype=np.int64),
-            np.array(face_base, dtype=np.int64), np.array(face_body, dtype=np.int64), names, short_faces)
+    return (
+        vertices,
+        indices,
+        sizes,
+        np.array(face_lines, dtype=np.int64),
+        np.array(face_base, dtype=np.int64),
+        np.array(face_body, dtype=np.int64),
+        names,
+        short_faces,
+    )
 
 
 def _obj_assemble(path, vertices, indices, sizes, face_lines, face_base, face_body, names, short_faces):
@@ -1273,8 +1306,7 @@ def _obj_vertices(path: Path, lines: list[bytes], numbers: list[int]) -> np.ndar
     for line, number in zip(lines, numbers):  # extra values (w, colours) or a bad number
         parts = line.split()[1:4]
         if len(parts) < 3:
-            raise MeshtumbleError(f"{path}: malformed OBJ at line {number}: a vertex with "
-                                  f"{len(parts)} coordinates")
+            raise MeshtumbleError(f"{path}: malformed OBJ at line {number}: a vertex with {len(parts)} coordinates")
         rows.append(parts)
     try:
         return np.array(rows, dtype=np.bytes_).astype(np.float64)
@@ -1283,8 +1315,7 @@ def _obj_vertices(path: Path, lines: list[bytes], numbers: list[int]) -> np.ndar
             for part in parts:
                 if _NUMBER.fullmatch(part) is None:
                     raise MeshtumbleError(
-                        f"{path}: malformed OBJ at line {number}: "
-                        f"{part.decode('utf-8', 'replace')!r} is not a number"
+                        f"{path}: malformed OBJ at line {number}: {part.decode('utf-8', 'replace')!r} is not a number"
                     ) from None
         raise
 
@@ -1318,8 +1349,7 @@ def _obj_indices(path: Path, tokens: list[bytes], sizes: np.ndarray, lines: list
 # 3MF
 
 #: 3MF ``<model unit>`` -> a key of :data:`meshtumble.units.LENGTH_M`
-THREEMF_UNITS = {"micron": "um", "millimeter": "mm", "centimeter": "cm", "inch": "in",
-                 "foot": "ft", "meter": "m"}
+THREEMF_UNITS = {"micron": "um", "millimeter": "mm", "centimeter": "cm", "inch": "in", "foot": "ft", "meter": "m"}
 #: refused before anything is decompressed: more than this in all (declared sizes) ...
 ZIP_MAX_BYTES = 2 << 30
 #: ... or a member that expands more than this many times
@@ -1418,8 +1448,7 @@ def _read_3mf_package(path: Path, archive: zipfile.ZipFile) -> MeshData:
     unit = THREEMF_UNITS.get((unit_attribute or "millimeter").strip().lower())
     if unit is None:
         raise MeshtumbleError(
-            f"{path}: unknown 3MF unit {unit_attribute!r} (the specification allows "
-            f"{', '.join(THREEMF_UNITS)})"
+            f"{path}: unknown 3MF unit {unit_attribute!r} (the specification allows {', '.join(THREEMF_UNITS)})"
         )
     pieces, names, bodies = [], [], []
     ignored: dict[str, int] = {}
@@ -1433,8 +1462,10 @@ def _read_3mf_package(path: Path, archive: zipfile.ZipFile) -> MeshData:
         for corners in _place(path, archive, members, parts, part, object_id, transform, 0):
             pieces.append(corners)
             bodies.append(np.full(len(corners), body, dtype=np.int64))
-    notes = [f"ignored {_plural(count, 'build item')} of type {kind!r} (not part of the solid)"
-             for kind, count in sorted(ignored.items())]
+    notes = [
+        f"ignored {_plural(count, 'build item')} of type {kind!r} (not part of the solid)"
+        for kind, count in sorted(ignored.items())
+    ]
     if not pieces:
         return _finish(path, np.empty((0, 3, 3)), unit, warnings_=notes)
     return _finish(path, np.concatenate(pieces), unit, names, np.concatenate(bodies), notes)
@@ -1472,8 +1503,9 @@ def _parse_model_part(path, archive, members, part, parts, build=False):
     unit = None
     items = []
     with archive.open(members[part]) as stream:
-        context = etree.iterparse(stream, events=("start", "end"), resolve_entities=False,
-                                  no_network=True, huge_tree=True)
+        context = etree.iterparse(
+            stream, events=("start", "end"), resolve_entities=False, no_network=True, huge_tree=True
+        )
         for event, element in context:
             tag = element.tag.rsplit("}", 1)[-1]
             if event == "start":
@@ -1489,8 +1521,11 @@ def _parse_model_part(path, archive, members, part, parts, build=False):
                 components = element.find("{*}components")
                 if components is not None:
                     found.components = [
-                        ((c.get(_PRODUCTION_PATH) or "").strip("/").lower() or part,
-                         c.get("objectid"), _transform(path, c.get("transform")))
+                        (
+                            (c.get(_PRODUCTION_PATH) or "").strip("/").lower() or part,
+                            c.get("objectid"),
+                            _transform(path, c.get("transform")),
+                        )
                         for c in components.iter("{*}component")
                     ]
                 objects[object_id] = found
@@ -1507,16 +1542,15 @@ def _read_3mf_mesh(path: Path, mesh) -> tuple[np.ndarray, np.ndarray]:
     triangles = mesh.find("{*}triangles")
     try:
         coordinates = " ".join(
-            f"{v.attrib['x']} {v.attrib['y']} {v.attrib['z']}" for v in
-            (vertices.iter("{*}vertex") if vertices is not None else ())
+            f"{v.attrib['x']} {v.attrib['y']} {v.attrib['z']}"
+            for v in (vertices.iter("{*}vertex") if vertices is not None else ())
         )
         corners = " ".join(
-            f"{t.attrib['v1']} {t.attrib['v2']} {t.attrib['v3']}" for t in
-            (triangles.iter("{*}triangle") if triangles is not None else ())
+            f"{t.attrib['v1']} {t.attrib['v2']} {t.attrib['v3']}"
+            for t in (triangles.iter("{*}triangle") if triangles is not None else ())
         )
     except KeyError as exc:
-        raise MeshtumbleError(f"{path}: malformed 3MF mesh: a vertex or triangle without "
-                              f"{exc.args[0]!r}") from None
+        raise MeshtumbleError(f"{path}: malformed 3MF mesh: a vertex or triangle without {exc.args[0]!r}") from None
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("error")
@@ -1526,8 +1560,7 @@ def _read_3mf_mesh(path: Path, mesh) -> tuple[np.ndarray, np.ndarray]:
         raise MeshtumbleError(f"{path}: malformed 3MF mesh: a coordinate or index is not a number") from None
     xyz, faces = xyz.reshape(-1, 3), faces.reshape(-1, 3)
     if len(faces) and (faces.min() < 0 or faces.max() >= len(xyz)):
-        raise MeshtumbleError(f"{path}: malformed 3MF mesh: triangle vertex index out of range "
-                              f"({len(xyz)} vertices)")
+        raise MeshtumbleError(f"{path}: malformed 3MF mesh: triangle vertex index out of range ({len(xyz)} vertices)")
     return xyz, faces
 
 
@@ -1555,8 +1588,7 @@ def _place(path, archive, members, parts, part, object_id, transform, depth):
             faces = faces[:, [0, 2, 1]]
         yield placed[faces]
     for child_part, child_id, child_transform in found.components or ():
-        yield from _place(path, archive, members, parts, child_part, child_id,
-                          child_transform @ transform, depth + 1)
+        yield from _place(path, archive, members, parts, child_part, child_id, child_transform @ transform, depth + 1)
 
 
 # ------------------------------------------------------------------------------------------
@@ -1590,8 +1622,10 @@ def read_gltf(path: str | os.PathLike) -> MeshData:
     pieces, names, warnings_ = _scene_triangles(path, path.suffix.lower().lstrip("."))
     if skipped:
         kinds = ", ".join(f"{count} {kind}" for kind, count in sorted(skipped.items()))
-        warnings_.append(f"ignored {_plural(sum(skipped.values()), 'primitive')} that "
-                         f"{'is' if sum(skipped.values()) == 1 else 'are'} not triangles ({kinds})")
+        warnings_.append(
+            f"ignored {_plural(sum(skipped.values()), 'primitive')} that "
+            f"{'is' if sum(skipped.values()) == 1 else 'are'} not triangles ({kinds})"
+        )
     return _pieces(path, pieces, names, "m", warnings_)
 
 
@@ -1634,8 +1668,9 @@ def _load_trimesh(path: Path, file_type: str):
             return trimesh.load(str(path), file_type=file_type, process=False)
         except FileNotFoundError as exc:  # a .gltf's buffer or image file
             missing = exc.filename or (exc.args[0] if exc.args else "?")
-            raise MeshtumbleError(f"{path}: cannot read as {file_type.upper()}: the file "
-                                  f"{missing!r} it refers to is missing") from None
+            raise MeshtumbleError(
+                f"{path}: cannot read as {file_type.upper()}: the file {missing!r} it refers to is missing"
+            ) from None
         except Exception as exc:  # a third-party parser: any failure means "cannot read this file"
             raise MeshtumbleError(f"{path}: cannot read as {file_type.upper()}: {_first_line(exc)}") from None
 
@@ -1709,12 +1744,14 @@ def _gltf_skipped_primitives(path: Path) -> dict[str, int]:
     used = document.get("extensionsUsed", []) if isinstance(document, dict) else []
     compressed = sorted(_GLTF_COMPRESSION & set(used if isinstance(used, list) else []))
     if compressed:
-        raise MeshtumbleError(f"{path}: its meshes are compressed ({', '.join(compressed)}), which "
-                              f"meshtumble cannot decode; export the glTF without mesh compression")
+        raise MeshtumbleError(
+            f"{path}: its meshes are compressed ({', '.join(compressed)}), which "
+            f"meshtumble cannot decode; export the glTF without mesh compression"
+        )
     skipped: dict[str, int] = {}
     meshes = document.get("meshes", []) if isinstance(document, dict) else []
     for mesh in meshes if isinstance(meshes, list) else []:
-        for primitive in (mesh.get("primitives", []) if isinstance(mesh, dict) else []):
+        for primitive in mesh.get("primitives", []) if isinstance(mesh, dict) else []:
             mode = primitive.get("mode", 4) if isinstance(primitive, dict) else 4
             if mode not in _GLTF_TRIANGLE_MODES:
                 kind = _GLTF_MODE_NAMES.get(mode, f"mode {mode}")

@@ -139,16 +139,10 @@ class TumbleRun:
             energy=_array(self.energy, "energy", (n,), np.float64),
             momentum=_array(self.momentum, "momentum", (n,), np.float64),
             rel_energy_error=_array(self.rel_energy_error, "rel_energy_error", (n,), np.float64),
-            rel_momentum_error=_array(
-                self.rel_momentum_error, "rel_momentum_error", (n,), np.float64
-            ),
-            angular_momentum_world=_array(
-                self.angular_momentum_world, "angular_momentum_world", (n, 3), np.float64
-            ),
+            rel_momentum_error=_array(self.rel_momentum_error, "rel_momentum_error", (n,), np.float64),
+            angular_momentum_world=_array(self.angular_momentum_world, "angular_momentum_world", (n, 3), np.float64),
             principal_axes=_array(self.principal_axes, "principal_axes", (3, 3), np.float64),
-            principal_moments=_array(
-                self.principal_moments, "principal_moments", (3,), np.float64
-            ),
+            principal_moments=_array(self.principal_moments, "principal_moments", (3,), np.float64),
             name=str(self.name),
             color=self.color,
         )
@@ -156,9 +150,7 @@ class TumbleRun:
 
 def _array(value: Any, name: str, shape: tuple[int | None, ...], dtype: Any) -> np.ndarray:
     array = np.asarray(value, dtype=dtype)
-    if array.ndim != len(shape) or any(
-        want is not None and got != want for got, want in zip(array.shape, shape)
-    ):
+    if array.ndim != len(shape) or any(want is not None and got != want for got, want in zip(array.shape, shape)):
         wanted = "(" + ", ".join("N" if s is None else str(s) for s in shape) + ")"
         raise ValueError(f"{name}: expected shape {wanted}, got {array.shape}")
     if array.dtype.kind == "f" and not np.all(np.isfinite(array)):
@@ -384,8 +376,10 @@ def _write(path, *, recording_id: str, recording_name: str, blueprint, log) -> P
             try:
                 data = stream.read(flush=True, flush_timeout_sec=FLUSH_TIMEOUT_S)
             except Exception as exc:  # Rerun raises its own error types on a timeout
-                raise MeshtumbleError(f"{final}: Rerun did not finish encoding the recording "
-                                      f"({str(exc).splitlines()[0] if str(exc) else type(exc).__name__})") from None
+                raise MeshtumbleError(
+                    f"{final}: Rerun did not finish encoding the recording "
+                    f"({str(exc).splitlines()[0] if str(exc) else type(exc).__name__})"
+                ) from None
         finally:
             with uninterrupted():
                 if stream is not None and data is None:  # failed or interrupted: drain what Rerun holds,
@@ -453,8 +447,11 @@ def _log_run(rec, run: TumbleRun, views: _RunViews, *, offset) -> None:
 
     if offset is not None:
         rec.log(world, rr.Transform3D(translation=offset), static=True)
-        rec.log(f"{world}/label", rr.Points3D([[0.0, 0.0, 1.8 * radius]], labels=[run.name],
-                                              radii=0.0, show_labels=True), static=True)
+        rec.log(
+            f"{world}/label",
+            rr.Points3D([[0.0, 0.0, 1.8 * radius]], labels=[run.name], radii=0.0, show_labels=True),
+            static=True,
+        )
 
     # Static, in the body frame.
     rec.log(f"{body}/mesh", _mesh(rr, run.vertices, run.faces, run.color), static=True)
@@ -464,19 +461,16 @@ def _log_run(rec, run: TumbleRun, views: _RunViews, *, offset) -> None:
         rr.Arrows3D(
             vectors=(1.25 * radius * run.principal_axes).astype(np.float32),
             colors=_AXIS_COLORS[ranks],
-            labels=None if offset is not None else [
-                f"{PRINCIPAL_NAMES[rank]}: {moment:.4g} kg·m²"
-                for rank, moment in zip(ranks, run.principal_moments)
-            ],
+            labels=None
+            if offset is not None
+            else [f"{PRINCIPAL_NAMES[rank]}: {moment:.4g} kg·m²" for rank, moment in zip(ranks, run.principal_moments)],
             radii=0.015 * radius,
         ),
         static=True,
     )
     rec.log(
         f"{body}/polhode",
-        rr.LineStrips3D(
-            [_polhode(run.omega_body, 1.3 * radius)], colors=[_POLHODE_COLOR], radii=0.006 * radius
-        ),
+        rr.LineStrips3D([_polhode(run.omega_body, 1.3 * radius)], colors=[_POLHODE_COLOR], radii=0.006 * radius),
         static=True,
     )
 
@@ -508,12 +502,8 @@ def _log_run(rec, run: TumbleRun, views: _RunViews, *, offset) -> None:
         rr.Arrows3D.columns(vectors=arrow[rows]),
     )
 
-    _send_series(
-        rec, run.t_s, views.energy, run.energy, ["kinetic energy (J)"], [_E_COLOR], steps=True
-    )
-    _send_series(
-        rec, run.t_s, views.momentum, run.momentum, ["|L| (kg·m²/s)"], [_L_COLOR], steps=True
-    )
+    _send_series(rec, run.t_s, views.energy, run.energy, ["kinetic energy (J)"], [_E_COLOR], steps=True)
+    _send_series(rec, run.t_s, views.momentum, run.momentum, ["|L| (kg·m²/s)"], [_L_COLOR], steps=True)
     errors = np.column_stack([run.rel_energy_error, run.rel_momentum_error])
     _send_series(
         rec,
@@ -581,10 +571,16 @@ def _blueprint(spatial_origin: str, runs: list[_RunViews]):
             return rrb.Vertical(omega, errors, name=views.label)
         return rrb.Vertical(
             omega,
-            rrb.TimeSeriesView(origin=views.energy, name=f"kinetic energy (J){suffix}",
-                               axis_y=rrb.ScalarAxis(range=(0.0, views.energy_top))),
-            rrb.TimeSeriesView(origin=views.momentum, name=f"|L| (kg·m²/s){suffix}",
-                               axis_y=rrb.ScalarAxis(range=(0.0, views.momentum_top))),
+            rrb.TimeSeriesView(
+                origin=views.energy,
+                name=f"kinetic energy (J){suffix}",
+                axis_y=rrb.ScalarAxis(range=(0.0, views.energy_top)),
+            ),
+            rrb.TimeSeriesView(
+                origin=views.momentum,
+                name=f"|L| (kg·m²/s){suffix}",
+                axis_y=rrb.ScalarAxis(range=(0.0, views.momentum_top)),
+            ),
             errors,
             name=views.label,
         )
@@ -593,9 +589,7 @@ def _blueprint(spatial_origin: str, runs: list[_RunViews]):
     if len(runs) == 1:
         layout = rrb.Horizontal(spatial, plot_column(runs[0]), column_shares=[3, 2])
     else:
-        layout = rrb.Vertical(
-            spatial, rrb.Horizontal(*[plot_column(v) for v in runs]), row_shares=[3, 2]
-        )
+        layout = rrb.Vertical(spatial, rrb.Horizontal(*[plot_column(v) for v in runs]), row_shares=[3, 2])
     return rrb.Blueprint(
         layout,
         rrb.TimePanel(timeline=TIMELINE, state="expanded"),
@@ -617,9 +611,7 @@ def _time_column(t_s: np.ndarray):
 
 def durations_ns(t_s: np.ndarray) -> np.ndarray:
     """Seconds (float) to ``timedelta64[ns]``, rounded to the nearest nanosecond."""
-    return np.rint(np.asarray(t_s, dtype=np.float64) * 1e9).astype(np.int64).astype(
-        "timedelta64[ns]"
-    )
+    return np.rint(np.asarray(t_s, dtype=np.float64) * 1e9).astype(np.int64).astype("timedelta64[ns]")
 
 
 def _change_rows(values: np.ndarray) -> np.ndarray:
@@ -668,9 +660,7 @@ def vertex_normals(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
     for corner in range(3):
         np.add.at(normals, f[:, corner], face_normals)
     length = np.linalg.norm(normals, axis=1, keepdims=True)
-    return np.divide(normals, length, out=np.zeros_like(normals), where=length > 0).astype(
-        np.float32
-    )
+    return np.divide(normals, length, out=np.zeros_like(normals), where=length > 0).astype(np.float32)
 
 
 def _mesh(rr, vertices: np.ndarray, faces: np.ndarray, color):

@@ -64,15 +64,21 @@ def analysis_report(analysis: Analysis, report_units: str = "kg-cm2", products: 
         f"  Mass             {_num(p.mass / to_mass)} {mass_unit}",
         f"  Area             {_num(p.area / to_len**2)} {length}²",
         f"  Volume           {_num(p.volume / to_len**3)} {length}³",
-        "  Center of Gravity  " + "   ".join(f"{a} {_num(c / to_len, scale=size / to_len)} {length}"
-                                            for a, c in zip("XYZ", p.centroid)),
+        "  Center of Gravity  "
+        + "   ".join(f"{a} {_num(c / to_len, scale=size / to_len)} {length}" for a, c in zip("XYZ", p.centroid)),
         "",
         f"Principal moments about the center of gravity ({iu})",
         "  " + "   ".join(f"I{k} {_num(m / inertia_scale)}" for k, m in enumerate(p.inventor_moments, 1)),
-        "  Rotation to Principal  " + "   ".join(f"{a} {_num(d, 4, scale=1e3)} deg" for a, d in zip(("Rx", "Ry", "Rz"), p.rotation_to_principal_deg)),
+        "  Rotation to Principal  "
+        + "   ".join(
+            f"{a} {_num(d, 4, scale=1e3)} deg" for a, d in zip(("Rx", "Ry", "Rz"), p.rotation_to_principal_deg)
+        ),
         "  (I1, I2, I3: principal axes nearest part x, y, z; R = Rz·Ry·Rx about the fixed part axes)",
-        "  Ascending        " + "   ".join(_num(m / inertia_scale) for m in p.principal_moments)
-        + f" {iu};  radii of gyration " + "   ".join(_num(k / to_len, 5) for k in p.radii_of_gyration) + f" {length}",
+        "  Ascending        "
+        + "   ".join(_num(m / inertia_scale) for m in p.principal_moments)
+        + f" {iu};  radii of gyration "
+        + "   ".join(_num(k / to_len, 5) for k in p.radii_of_gyration)
+        + f" {length}",
     ]
     lines += symmetry_lines(analysis)
     for title, tensor in (("Center of Gravity", p.inertia_centroid), ("Global (part origin)", p.inertia_origin)):
@@ -83,12 +89,16 @@ def analysis_report(analysis: Analysis, report_units: str = "kg-cm2", products: 
             f"Inertial properties, {title} ({iu}; {PRODUCTS_LABEL[products]})",
             f"  Ixx {_num(shown[0, 0], scale=scale)}",
             f"  Iyx {_num(shown[1, 0], scale=scale)}   Iyy {_num(shown[1, 1], scale=scale)}",
-            f"  Izx {_num(shown[2, 0], scale=scale)}   Izy {_num(shown[2, 1], scale=scale)}   Izz {_num(shown[2, 2], scale=scale)}",
+            f"  Izx {_num(shown[2, 0], scale=scale)}   Izy {_num(shown[2, 1], scale=scale)}   "
+            f"Izz {_num(shown[2, 2], scale=scale)}",
         ]
     errors = analysis.tessellation_error()
     if errors:
-        lines += ["", "Tessellation error against the exact solid (relative): "
-                  + ", ".join(f"{k} {v:+.2e}" for k, v in errors.items())]
+        lines += [
+            "",
+            "Tessellation error against the exact solid (relative): "
+            + ", ".join(f"{k} {v:+.2e}" for k, v in errors.items()),
+        ]
     return "\n".join(lines)
 
 
@@ -98,14 +108,18 @@ def symmetry_lines(analysis: Analysis) -> list[str]:
     if analysis.symmetry == "asymmetric":
         return [f"  Symmetry         asymmetric (no two principal moments equal within {tol}, relative)"]
     if analysis.symmetry == "spherical":
-        return [f"  Symmetry         spherical: the three principal moments are equal within {tol} (relative);",
-                "                   every axis is principal (shown: the part axes), so the axes are arbitrary;",
-                "                   torque-free, ω stays constant in the body frame: never unstable, no flips"]
-    return [f"  Symmetry         axisymmetric: two principal moments are equal within {tol} (relative);",
-            "                   the axes in the plane of the equal moments are arbitrary (shown: nearest the part axes);",
-            "                   spun off the symmetry axis, ω precesses about it (free precession, neutrally stable,",
-            "                   never unstable, no flips) at Ω = (I_s − I_p)/I_p · ω_s in the body frame",
-            "                   (I_s about the symmetry axis, I_p the equal pair, ω_s the spin along the symmetry axis)"]
+        return [
+            f"  Symmetry         spherical: the three principal moments are equal within {tol} (relative);",
+            "                   every axis is principal (shown: the part axes), so the axes are arbitrary;",
+            "                   torque-free, ω stays constant in the body frame: never unstable, no flips",
+        ]
+    return [
+        f"  Symmetry         axisymmetric: two principal moments are equal within {tol} (relative);",
+        "                   the axes in the plane of the equal moments are arbitrary (shown: nearest the part axes);",
+        "                   spun off the symmetry axis, ω precesses about it (free precession, neutrally stable,",
+        "                   never unstable, no flips) at Ω = (I_s − I_p)/I_p · ω_s in the body frame",
+        "                   (I_s about the symmetry axis, I_p the equal pair, ω_s the spin along the symmetry axis)",
+    ]
 
 
 def comparison_report(comparisons: list[Comparison]) -> str:
@@ -114,12 +128,18 @@ def comparison_report(comparisons: list[Comparison]) -> str:
     scales: dict[str, float] = {}
     for c in comparisons:  # round-off is judged against the largest value of the same unit
         scales[c.unit] = max(scales.get(c.unit, 0.0), abs(c.ours))
-    lines = ["", "Comparison with Inventor iProperties (agree: within half a unit of the last printed digit)",
-             f"  {'quantity':<{width}}  {'Inventor':>12}  {'meshtumble':>14}  {'rel. diff':>10}  unit"]
+    lines = [
+        "",
+        "Comparison with Inventor iProperties (agree: within half a unit of the last printed digit)",
+        f"  {'quantity':<{width}}  {'Inventor':>12}  {'meshtumble':>14}  {'rel. diff':>10}  unit",
+    ]
     for c in comparisons:
         rel = f"{c.relative:+.2e}" if c.relative is not None else "—"
         mark = "agrees" if c.agrees else "DISAGREES"
-        lines.append(f"  {c.quantity:<{width}}  {c.printed:>12}  {_num(c.ours, 7, scale=scales[c.unit]):>14}  {rel:>10}  {c.unit:<8} {mark} (±{_num(c.tolerance, 2)})")
+        lines.append(
+            f"  {c.quantity:<{width}}  {c.printed:>12}  {_num(c.ours, 7, scale=scales[c.unit]):>14}  {rel:>10}  "
+            f"{c.unit:<8} {mark} (±{_num(c.tolerance, 2)})"
+        )
     agreed = sum(c.agrees for c in comparisons)
     lines.append(f"  {agreed} of {len(comparisons)} agree")
     return "\n".join(lines)

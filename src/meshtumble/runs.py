@@ -18,6 +18,7 @@ from .massprops import Analysis
 from .options import RunOptions
 from .outputs import RunFolder, plot_series, run_folder_name, to_toml, write_csv, write_text
 
+
 def simulate_part(analysis: Analysis, options: RunOptions, progress=None):
     """Simulate the part's torque-free motion; returns the dynamics stage's ``Simulation``.
 
@@ -33,19 +34,30 @@ def simulate_part(analysis: Analysis, options: RunOptions, progress=None):
         omega0 = initial_omega(p.principal_moments, p.principal_axes, options.axis, options.spin, options.perturb)
     t = np.arange(options.samples) * options.dt
     with np.errstate(over="ignore", invalid="ignore"):  # divergence is reported below, once
-        sim = simulate(p.principal_moments, p.principal_axes, omega0, t, method=options.method,
-                       rtol=options.rtol, progress=progress, symmetry_tol=analysis.symmetry_tolerance)
+        sim = simulate(
+            p.principal_moments,
+            p.principal_axes,
+            omega0,
+            t,
+            method=options.method,
+            rtol=options.rtol,
+            progress=progress,
+            symmetry_tol=analysis.symmetry_tolerance,
+        )
     finite = np.isfinite(sim.omega_part).all(axis=1) & np.isfinite(sim.q_part).all(axis=1)
     if not finite.all():
         at = float(t[np.argmin(finite)])
-        raise MeshtumbleError(f"--method {options.method} diverged (the state overflowed) at t = {at:g} s; "
-                              f"use a smaller --dt or another --method")
+        raise MeshtumbleError(
+            f"--method {options.method} diverged (the state overflowed) at t = {at:g} s; "
+            f"use a smaller --dt or another --method"
+        )
     check_finite_summary(sim.summary(), f"--method {options.method}")
     return sim
 
 
 def check_finite_summary(summary: dict, what: str) -> None:
     """Refuse a run any of whose diagnostics left the finite range (no inf or NaN is ever written)."""
+
     def bad(value):
         if isinstance(value, float):
             return not np.isfinite(value)
@@ -55,8 +67,9 @@ def check_finite_summary(summary: dict, what: str) -> None:
 
     for key, value in summary.items():
         if bad(value):
-            raise MeshtumbleError(f"{what}: {key} is not finite ({value}); the run left the range of "
-                                  f"floating point (lower --spin)")
+            raise MeshtumbleError(
+                f"{what}: {key} is not finite ({value}); the run left the range of floating point (lower --spin)"
+            )
 
 
 def file_sha256(path: str | os.PathLike) -> str:
@@ -92,19 +105,32 @@ def run_config(analysis: Analysis, options: RunOptions, omega0: np.ndarray) -> d
         "part": part_record(part),
         "material": {"name": analysis.material.name, "density_kg_m3": analysis.material.density},
         "mass_properties": {
-            "mass_kg": p.mass, "centroid_m": p.centroid,
+            "mass_kg": p.mass,
+            "centroid_m": p.centroid,
             "principal_moments_kg_m2": p.principal_moments,
             "principal_axes": p.principal_axes,
-            "symmetry": analysis.symmetry, "symmetry_tolerance": analysis.symmetry_tolerance,
+            "symmetry": analysis.symmetry,
+            "symmetry_tolerance": analysis.symmetry_tolerance,
         },
-        "simulation": {**{k: v for k, v in asdict(options).items() if v is not None},
-                       "omega0_part_rad_s": omega0, "samples": options.samples},
+        "simulation": {
+            **{k: v for k, v in asdict(options).items() if v is not None},
+            "omega0_part_rad_s": omega0,
+            "samples": options.samples,
+        },
     }
 
 
-def write_run(out: str | os.PathLike, analysis: Analysis, options: RunOptions, sim, *,
-              wall_s: float, record: bool = True, video: bool = False,
-              plot_format: str = "png") -> tuple[Path, dict]:
+def write_run(
+    out: str | os.PathLike,
+    analysis: Analysis,
+    options: RunOptions,
+    sim,
+    *,
+    wall_s: float,
+    record: bool = True,
+    video: bool = False,
+    plot_format: str = "png",
+) -> tuple[Path, dict]:
     """Write the run folder; returns its final path and the summary written in it.
 
     Nothing is left behind on failure."""
@@ -112,15 +138,32 @@ def write_run(out: str | os.PathLike, analysis: Analysis, options: RunOptions, s
     t = sim.t_s
     with RunFolder(out, run_folder_name(analysis.part.name, options.label)) as run:
         d = run.tmp
-        write_text(d / "config.toml", to_toml(run_config(analysis, options, sim.omega_part[0]),
-                                              header="meshtumble simulate --config config.toml re-runs this"))
+        write_text(
+            d / "config.toml",
+            to_toml(
+                run_config(analysis, options, sim.omega_part[0]),
+                header="meshtumble simulate --config config.toml re-runs this",
+            ),
+        )
         write_csv(d / "omega.csv", ["t_s", "wx_rad_s", "wy_rad_s", "wz_rad_s"], np.column_stack([t, sim.omega_part]))
         write_csv(d / "quaternion.csv", ["t_s", "qw", "qx", "qy", "qz"], np.column_stack([t, sim.q_part]))
         title = f"{analysis.part.name} ({analysis.material.name}), {options.label} axis, {options.method}"
-        plot_series(d / f"omega.{plot_format}", t, sim.omega_part, ["ωx", "ωy", "ωz"],
-                    f"Body angular velocity, part axes — {title}", "ω (rad/s)")
-        plot_series(d / f"quaternion.{plot_format}", t, sim.q_part, ["qw", "qx", "qy", "qz"],
-                    f"Attitude quaternion, part to inertial — {title}", "quaternion component (1)")
+        plot_series(
+            d / f"omega.{plot_format}",
+            t,
+            sim.omega_part,
+            ["ωx", "ωy", "ωz"],
+            f"Body angular velocity, part axes — {title}",
+            "ω (rad/s)",
+        )
+        plot_series(
+            d / f"quaternion.{plot_format}",
+            t,
+            sim.q_part,
+            ["qw", "qx", "qy", "qz"],
+            f"Attitude quaternion, part to inertial — {title}",
+            "quaternion component (1)",
+        )
         if record:
             from .recording import write_recording
 
@@ -141,17 +184,32 @@ def body_mesh(analysis: Analysis) -> tuple[np.ndarray, np.ndarray]:
 def recording_arrays(analysis: Analysis, sim) -> dict:
     vertices, faces = body_mesh(analysis)
     p = analysis.properties
-    return dict(vertices=vertices, faces=faces, t_s=sim.t_s, q_wxyz=sim.q_part, omega_body=sim.omega_part,
-                energy=sim.energy_J, momentum=sim.angular_momentum_norm, rel_energy_error=sim.rel_energy_error,
-                rel_momentum_error=sim.rel_momentum_error, angular_momentum_world=sim.angular_momentum_inertial,
-                principal_axes=p.principal_axes, principal_moments=p.principal_moments,
-                name=analysis.part.name)
+    return dict(
+        vertices=vertices,
+        faces=faces,
+        t_s=sim.t_s,
+        q_wxyz=sim.q_part,
+        omega_body=sim.omega_part,
+        energy=sim.energy_J,
+        momentum=sim.angular_momentum_norm,
+        rel_energy_error=sim.rel_energy_error,
+        rel_momentum_error=sim.rel_momentum_error,
+        angular_momentum_world=sim.angular_momentum_inertial,
+        principal_axes=p.principal_axes,
+        principal_moments=p.principal_moments,
+        name=analysis.part.name,
+    )
 
 
 def video_arrays(analysis: Analysis, sim) -> dict:
     vertices, faces = body_mesh(analysis)
-    return dict(vertices=vertices, faces=faces, t_s=sim.t_s, q_wxyz=sim.q_part,
-                angular_momentum_world=sim.angular_momentum_inertial)
+    return dict(
+        vertices=vertices,
+        faces=faces,
+        t_s=sim.t_s,
+        q_wxyz=sim.q_part,
+        angular_momentum_world=sim.angular_momentum_inertial,
+    )
 
 
 def timed(fn, *args, **kwargs):

@@ -46,8 +46,7 @@ class ReportUnits:
 
     def line(self, part_units: str) -> str:
         """One line saying which units a report uses, e.g. ``Units: mass lb, length in, inertia lb·in²``."""
-        return (f"Units: mass {self.mass}, length {self.length_for(part_units)}, "
-                f"inertia {inertia_label(self.inertia)}")
+        return f"Units: mass {self.mass}, length {self.length_for(part_units)}, inertia {inertia_label(self.inertia)}"
 
 
 #: ``--report-units`` choices, each a consistent set named after its inertia unit. kg-cm2 is

@@ -98,9 +98,7 @@ def render_video(
     momentum = np.asarray(angular_momentum_world, dtype=np.float64)
     if momentum.ndim == 1:
         momentum = np.broadcast_to(momentum, (len(t_s), 3))
-    momentum_frames = np.column_stack(
-        [np.interp(frame_times, t_s, momentum[:, axis]) for axis in range(3)]
-    )
+    momentum_frames = np.column_stack([np.interp(frame_times, t_s, momentum[:, axis]) for axis in range(3)])
     vertices, faces = decimate(vertices, faces, max_triangles)
 
     with atomic_output(path) as tmp:
@@ -126,15 +124,38 @@ def _ffmpeg_writer(tmp: Path, shown, width: int, height: int, fps: float):
     import imageio_ffmpeg
 
     command = [
-        imageio_ffmpeg.get_ffmpeg_exe(), "-y", "-hide_banner",
-        "-f", "rawvideo", "-vcodec", "rawvideo", "-s", f"{width}x{height}", "-pix_fmt", "rgb24",
-        "-r", str(Fraction(fps).limit_denominator()), "-i", "-",
-        "-an", "-vcodec", "libx264", "-pix_fmt", "yuv420p", "-crf", "25", "-v", "error", str(tmp),
+        imageio_ffmpeg.get_ffmpeg_exe(),
+        "-y",
+        "-hide_banner",
+        "-f",
+        "rawvideo",
+        "-vcodec",
+        "rawvideo",
+        "-s",
+        f"{width}x{height}",
+        "-pix_fmt",
+        "rgb24",
+        "-r",
+        str(Fraction(fps).limit_denominator()),
+        "-i",
+        "-",
+        "-an",
+        "-vcodec",
+        "libx264",
+        "-pix_fmt",
+        "yuv420p",
+        "-crf",
+        "25",
+        "-v",
+        "error",
+        str(tmp),
     ]
     with tempfile.TemporaryFile() as log:
-        child = subprocess.Popen(command, stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=log,
-                                 start_new_session=True)
+        child = subprocess.Popen(
+            command, stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=log, start_new_session=True
+        )
         try:
+
             def send(frame: np.ndarray) -> None:
                 try:
                     child.stdin.write(np.ascontiguousarray(frame, dtype=np.uint8).tobytes())
@@ -236,11 +257,7 @@ def decimate(vertices: np.ndarray, faces: np.ndarray, max_triangles: int):
         np.add.at(centres, cluster, vertices)
         centres /= counts[:, None]
         merged = cluster[faces]
-        keep = (
-            (merged[:, 0] != merged[:, 1])
-            & (merged[:, 1] != merged[:, 2])
-            & (merged[:, 0] != merged[:, 2])
-        )
+        keep = (merged[:, 0] != merged[:, 1]) & (merged[:, 1] != merged[:, 2]) & (merged[:, 0] != merged[:, 2])
         merged = np.unique(np.sort(merged[keep], axis=1), axis=0, return_index=True)[1]
         new_faces = cluster[faces][keep][np.sort(merged)]
         if len(new_faces) <= max_triangles:

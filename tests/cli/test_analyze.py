@@ -32,15 +32,29 @@ def test_json_is_si_and_matches_the_exact_solid_to_1e_4(capsys):
     code, out, _ = run(capsys, "analyze", "t-handle", "--material", "titanium", "--json")
     assert code == 0
     data = json.loads(out)
-    for key in ("file", "units", "material", "mesh", "volume_m3", "area_m2", "mass_kg", "centroid_m",
-                "inertia_centroid_kg_m2", "inertia_origin_kg_m2", "principal_moments_kg_m2",
-                "principal_axes", "rotation_to_principal_deg"):
+    for key in (
+        "file",
+        "units",
+        "material",
+        "mesh",
+        "volume_m3",
+        "area_m2",
+        "mass_kg",
+        "centroid_m",
+        "inertia_centroid_kg_m2",
+        "inertia_origin_kg_m2",
+        "principal_moments_kg_m2",
+        "principal_axes",
+        "rotation_to_principal_deg",
+    ):
         assert key in data
     for key in ("triangles", "bodies", "closed", "inverted_fixed", "warnings"):
         assert key in data["mesh"]
     assert data["material"] == {"name": "Titanium", "density_kg_m3": 4510.0, "source": data["material"]["source"]}
     exact = t_handle_exact()  # closed form, independent of the mesh
-    np.testing.assert_allclose(np.diag(data["inertia_centroid_kg_m2"]), exact.inertia_centroid(4510.0).diagonal(), rtol=1e-4)
+    np.testing.assert_allclose(
+        np.diag(data["inertia_centroid_kg_m2"]), exact.inertia_centroid(4510.0).diagonal(), rtol=1e-4
+    )
     assert data["volume_m3"] == pytest.approx(exact.volume, rel=1e-4)
     assert data["area_m2"] == pytest.approx(exact.area, rel=1e-4)
     assert data["mass_kg"] == pytest.approx(exact.volume * 4510.0, rel=1e-4)
@@ -59,7 +73,9 @@ def test_disagreeing_value_exits_1(capsys, tmp_path):
 
 
 def test_report_units_and_products_label(capsys):
-    code, out, _ = run(capsys, "analyze", "t-handle", "--material", "ti", "--report-units", "lb-in2", "--products", "positive")
+    code, out, _ = run(
+        capsys, "analyze", "t-handle", "--material", "ti", "--report-units", "lb-in2", "--products", "positive"
+    )
     assert code == 0 and "lb·in²" in out and "+∫ x y dm" in out
 
 
@@ -104,14 +120,20 @@ def test_part_line_and_json_say_where_the_length_unit_came_from(capsys, tmp_path
     assert data["units"] == "mm" and data["units_source"] == "default"
 
 
-@pytest.mark.parametrize("argv, message", [
-    (["analyze", "missing.stl", "--material", "titanium"], "missing.stl"),
-    (["analyze", "t-handle", "--material", "unobtainium"], "unknown material"),
-    (["analyze", "t-handle"], "no material"),
-    (["analyze", "t-handle", "--density", "-4 g/cm^3"], "--density"),
-    (["analyze", "t-handle", "--density", "2.7"], "--density '2.7': give a unit, e.g. '2.7 g/cm^3' or '2700 kg/m^3'"),
-    (["analyze", "t-handle", "--report-units", "lb-ft2", "--material", "ti"], "--report-units"),
-])
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["analyze", "missing.stl", "--material", "titanium"], "missing.stl"),
+        (["analyze", "t-handle", "--material", "unobtainium"], "unknown material"),
+        (["analyze", "t-handle"], "no material"),
+        (["analyze", "t-handle", "--density", "-4 g/cm^3"], "--density"),
+        (
+            ["analyze", "t-handle", "--density", "2.7"],
+            "--density '2.7': give a unit, e.g. '2.7 g/cm^3' or '2700 kg/m^3'",
+        ),
+        (["analyze", "t-handle", "--report-units", "lb-ft2", "--material", "ti"], "--report-units"),
+    ],
+)
 def test_refusals_are_one_line_exit_2(capsys, argv, message):
     code, out, err = run(capsys, *argv)
     assert code == 2 and out == ""
@@ -119,14 +141,16 @@ def test_refusals_are_one_line_exit_2(capsys, argv, message):
 
 
 def test_errors_are_json_with_json(capsys):
-    code, out, err = run(capsys, "analyze", "missing.stl", "--material", "titanium", "--json")
+    code, out, _err = run(capsys, "analyze", "missing.stl", "--material", "titanium", "--json")
     assert code == 2 and "missing.stl" in json.loads(out)["error"]
 
 
 def test_cli_import_is_light():
-    code = ("import sys, meshtumble.cli as c; c.build_parser(); "
-            "heavy = [m for m in ('trimesh', 'scipy', 'rerun', 'matplotlib') if m in sys.modules]; "
-            "print(heavy); sys.exit(bool(heavy))")
+    code = (
+        "import sys, meshtumble.cli as c; c.build_parser(); "
+        "heavy = [m for m in ('trimesh', 'scipy', 'rerun', 'matplotlib') if m in sys.modules]; "
+        "print(heavy); sys.exit(bool(heavy))"
+    )
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert result.returncode == 0, result.stdout + result.stderr
 
@@ -142,10 +166,11 @@ def tessellated(kind, path):
     import trimesh
     from scipy.spatial.transform import Rotation
 
-    shape = {"torus": lambda: trimesh.creation.torus(major_radius=20, minor_radius=5, major_sections=128,
-                                                     minor_sections=64),
-             "rod": lambda: trimesh.creation.cylinder(radius=2, height=100, sections=128),
-             "cube": lambda: trimesh.creation.box(extents=(10, 10, 10))}[kind]()
+    shape = {
+        "torus": lambda: trimesh.creation.torus(major_radius=20, minor_radius=5, major_sections=128, minor_sections=64),
+        "rod": lambda: trimesh.creation.cylinder(radius=2, height=100, sections=128),
+        "cube": lambda: trimesh.creation.box(extents=(10, 10, 10)),
+    }[kind]()
     turn = np.eye(4)
     turn[:3, :3] = Rotation.from_euler("xyz", [17, 29, 41], degrees=True).as_matrix()
     shape.apply_transform(turn)
@@ -153,8 +178,7 @@ def tessellated(kind, path):
     return str(path)
 
 
-@pytest.mark.parametrize("kind, symmetry", [("torus", "axisymmetric"), ("rod", "axisymmetric"),
-                                            ("cube", "spherical")])
+@pytest.mark.parametrize("kind, symmetry", [("torus", "axisymmetric"), ("rod", "axisymmetric"), ("cube", "spherical")])
 def test_symmetric_parts_are_said_to_be_so(capsys, tmp_path, kind, symmetry):
     path = tessellated(kind, tmp_path / f"{kind}.stl")
     code, out, _ = run(capsys, "analyze", path, "--material", "steel", "--json")
@@ -175,8 +199,11 @@ def test_the_t_handle_is_asymmetric_and_a_bad_symmetry_tol_is_refused(capsys):
     assert json.loads(out)["symmetry"] == "asymmetric"
     for value, shown in (("-1e-6", "-1e-06"), ("0.5", "0.5"), ("nan", "nan")):
         code, out, err = run(capsys, "analyze", "t-handle", "--material", "titanium", f"--symmetry-tol={value}")
-        assert code == 2 and out == "" and err.strip() == (
-            f"meshtumble: error: --symmetry-tol {shown}: must be a relative tolerance in [0, 0.1]")
+        assert (
+            code == 2
+            and out == ""
+            and err.strip() == (f"meshtumble: error: --symmetry-tol {shown}: must be a relative tolerance in [0, 0.1]")
+        )
 
 
 def test_a_torus_gets_axes_nearest_the_part_axes_in_its_equal_moment_plane(capsys, tmp_path):
@@ -185,7 +212,7 @@ def test_a_torus_gets_axes_nearest_the_part_axes_in_its_equal_moment_plane(capsy
 
     path = tmp_path / "torus.stl"
     trimesh.creation.torus(major_radius=20, minor_radius=5, major_sections=96, minor_sections=48).export(path)
-    code, out, _ = run(capsys, "analyze", str(path), "--material", "steel", "--json")
+    _code, out, _ = run(capsys, "analyze", str(path), "--material", "steel", "--json")
     data = json.loads(out)
     np.testing.assert_allclose(np.abs(data["principal_axes"]), np.eye(3), atol=1e-12)
     np.testing.assert_allclose(data["rotation_to_principal_deg"], 0.0, atol=1e-9)

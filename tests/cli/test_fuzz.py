@@ -87,16 +87,27 @@ class Worker:
         env = {**os.environ, "MPLBACKEND": "Agg", "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1"}
         env.pop("DISPLAY", None)
         env.pop("WAYLAND_DISPLAY", None)
-        self.process = subprocess.Popen([sys.executable, "-c", WORKER], stdin=subprocess.PIPE,
-                                        stdout=subprocess.PIPE, text=True, env=env, preexec_fn=_limit_memory)
+        self.process = subprocess.Popen(
+            [sys.executable, "-c", WORKER],
+            stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
+            text=True,
+            env=env,
+            preexec_fn=_limit_memory,
+        )
         ready = self.process.stdout.readline()
         assert json.loads(ready) == {"ready": True}, ready
 
     def run(self, argv: list[str], cwd: Path) -> dict:
         logs = Path(tempfile.mkdtemp(prefix="fuzz-logs-"))
         try:
-            case = {"argv": argv, "cwd": str(cwd), "stdout": str(logs / "out"), "stderr": str(logs / "err"),
-                    "timeout": TIME_LIMIT_S}
+            case = {
+                "argv": argv,
+                "cwd": str(cwd),
+                "stdout": str(logs / "out"),
+                "stderr": str(logs / "err"),
+                "timeout": TIME_LIMIT_S,
+            }
             self.process.stdin.write(json.dumps(case) + "\n")
             self.process.stdin.flush()
             reply = json.loads(self.process.stdout.readline())
@@ -127,22 +138,108 @@ def worker():
 # --------------------------------------------------------------------------------------------
 
 #: numbers at and past the float limits, and text that is not a number
-NUMBERS = ["0", "-0", "1", "-1", "0.5", "4", "0.1", "1e-3", "1e308", "-1e308", "1.7976931348623157e308",
-           "1.8e308", "5e-324", "-5e-324", "2.2250738585072014e-308", "1e-300", "1e300", "1e10", "1e-10",
-           "nan", "NaN", "-nan", "inf", "-inf", "Infinity", "", " ", "1e", "0x10", "1_000", "١", "零", "½",
-           "∞", "9" * 400, "--", "-1e-320"]
-TEXT = ["", " ", "零件", "é", "\u202e", "x" * 300, "-", "t-handle", "T-HANDLE", "steel", "titanium", "pla",
-        "al6061", "unobtainium", "\t", "a\nb", "../..", "/"]
+NUMBERS = [
+    "0",
+    "-0",
+    "1",
+    "-1",
+    "0.5",
+    "4",
+    "0.1",
+    "1e-3",
+    "1e308",
+    "-1e308",
+    "1.7976931348623157e308",
+    "1.8e308",
+    "5e-324",
+    "-5e-324",
+    "2.2250738585072014e-308",
+    "1e-300",
+    "1e300",
+    "1e10",
+    "1e-10",
+    "nan",
+    "NaN",
+    "-nan",
+    "inf",
+    "-inf",
+    "Infinity",
+    "",
+    " ",
+    "1e",
+    "0x10",
+    "1_000",
+    "١",
+    "零",
+    "½",
+    "∞",
+    "9" * 400,
+    "--",
+    "-1e-320",
+]
+TEXT = [
+    "",
+    " ",
+    "零件",
+    "é",
+    "\u202e",
+    "x" * 300,
+    "-",
+    "t-handle",
+    "T-HANDLE",
+    "steel",
+    "titanium",
+    "pla",
+    "al6061",
+    "unobtainium",
+    "\t",
+    "a\nb",
+    "../..",
+    "/",
+]
 #: durations that stay cheap when accepted (a valid 20 s run is tested elsewhere)
 DURATIONS = ["0.1", "0.05", "0", "-0", "-1", "nan", "inf", "-inf", "1e308", "5e-324", "1e-300", "", "x", "١"]
 STEPS = ["0.01", "0.001", "0.025", "5e-324", "1e-300", "1e-10", "0", "-0.001", "nan", "inf", "1e308", "1", ""]
-PARTS = ["t-handle", "part.stl", "", "missing.stl", "零件.stl", "/dev/null", ".", "garbage.stl", "empty.stl",
-         "T-Handle", "x" * 300]
-DENSITIES = ["2.7 g/cm^3", "2700 kg/m^3", "0.163 lb/in^3", "1e-320 kg/m^3", "nan g/cc", "-1 kg/m^3",
-             "1e308 lb/in^3", "inf kg/m^3", "2.7", "", "2.7 parsecs", "0 g/cm^3"]
+PARTS = [
+    "t-handle",
+    "part.stl",
+    "",
+    "missing.stl",
+    "零件.stl",
+    "/dev/null",
+    ".",
+    "garbage.stl",
+    "empty.stl",
+    "T-Handle",
+    "x" * 300,
+]
+DENSITIES = [
+    "2.7 g/cm^3",
+    "2700 kg/m^3",
+    "0.163 lb/in^3",
+    "1e-320 kg/m^3",
+    "nan g/cc",
+    "-1 kg/m^3",
+    "1e308 lb/in^3",
+    "inf kg/m^3",
+    "2.7",
+    "",
+    "2.7 parsecs",
+    "0 g/cm^3",
+]
 #: --config and --compare: special files, missing files, files of the wrong kind
-CONFIGS = ["", "/dev/zero", "/dev/null", "missing.toml", "garbage.stl", ".", "part.stl", "empty-run", "零件.toml",
-           "bad.toml"]
+CONFIGS = [
+    "",
+    "/dev/zero",
+    "/dev/null",
+    "missing.toml",
+    "garbage.stl",
+    ".",
+    "part.stl",
+    "empty-run",
+    "零件.toml",
+    "bad.toml",
+]
 INTS = ["3", "4", "64", "2", "0", "-1", "65536", "100000000", "1e3", "", "9" * 50, "nan", "٣"]
 
 floats = st.sampled_from(NUMBERS)
@@ -182,38 +279,99 @@ PART_VALID = {"--units": ["mm", "cm"], "--segments": ["16", "32"], "--weld-tol":
 PART_HOSTILE = {"--units": UNITS, "--segments": INTS, "--weld-tol": NUMBERS}
 
 analyze_argv = one_hostile(
-    st.tuples(st.just("analyze"), st.sampled_from(PARTS),
-              st.sampled_from([("--material", "titanium"), ("--material", "steel"), ("--density", "2.7 g/cm^3")])
-              ).map(lambda t: [t[0], t[1], *t[2]]),
-    {**PART_VALID, "--symmetry-tol": ["1e-6", "0"], "--report-units": ["kg-cm2", "lb-in2", "g-mm2"],
-     "--products": ["tensor", "positive"], "--density": ["4.5 g/cm^3", "0.163 lb/in^3"]},
-    {**PART_HOSTILE, "--symmetry-tol": NUMBERS, "--report-units": ["", "kg-m3", "零"],
-     "--products": ["negative", ""], "--density": DENSITIES, "--material": TEXT,
-     "--compare": CONFIGS},
+    st.tuples(
+        st.just("analyze"),
+        st.sampled_from(PARTS),
+        st.sampled_from([("--material", "titanium"), ("--material", "steel"), ("--density", "2.7 g/cm^3")]),
+    ).map(lambda t: [t[0], t[1], *t[2]]),
+    {
+        **PART_VALID,
+        "--symmetry-tol": ["1e-6", "0"],
+        "--report-units": ["kg-cm2", "lb-in2", "g-mm2"],
+        "--products": ["tensor", "positive"],
+        "--density": ["4.5 g/cm^3", "0.163 lb/in^3"],
+    },
+    {
+        **PART_HOSTILE,
+        "--symmetry-tol": NUMBERS,
+        "--report-units": ["", "kg-m3", "零"],
+        "--products": ["negative", ""],
+        "--density": DENSITIES,
+        "--material": TEXT,
+        "--compare": CONFIGS,
+    },
     flags=("--json", "--union"),
 )
 
-RUN_VALID = {"--dt": ["0.01", "0.025", "0.005"], "--method": ["exact", "splitting", "rk4", "dop853", "euler"],
-             "--rtol": ["1e-9", "1e-6"], "--out": ["o", "sub/dir", "零件"], "--plot-format": ["png", "jpg"]}
-RUN_HOSTILE = {"--duration": DURATIONS + NUMBERS, "--dt": STEPS + NUMBERS, "--method": ["", "RK4", "leapfrog"],
-               "--rtol": NUMBERS, "--out": ["", " ", "/dev/null/x", "/proc/x"], "--plot-format": ["svg", ""]}
+RUN_VALID = {
+    "--dt": ["0.01", "0.025", "0.005"],
+    "--method": ["exact", "splitting", "rk4", "dop853", "euler"],
+    "--rtol": ["1e-9", "1e-6"],
+    "--out": ["o", "sub/dir", "零件"],
+    "--plot-format": ["png", "jpg"],
+}
+RUN_HOSTILE = {
+    "--duration": DURATIONS + NUMBERS,
+    "--dt": STEPS + NUMBERS,
+    "--method": ["", "RK4", "leapfrog"],
+    "--rtol": NUMBERS,
+    "--out": ["", " ", "/dev/null/x", "/proc/x"],
+    "--plot-format": ["svg", ""],
+}
 
 simulate_argv = one_hostile(
-    st.sampled_from([["simulate", "t-handle", "--material", "titanium", "--duration", "0.1"],
-                     ["simulate", "part.stl", "--density", "4.5 g/cm^3", "--duration", "0.05"],
-                     ["simulate", "t-handle", "--material", "titanium", "--duration", "0.1", "--no-record"]]),
-    {"--axis": ["min", "intermediate", "max", "x", "z"], "--spin": ["4", "0.5", "10"], "--perturb": ["0.1", "0"],
-     "--symmetry-tol": ["1e-6", "0"], "--duration": ["0.1", "0.05"], **RUN_VALID, **PART_VALID},
-    {"--axis": ["", "w", "MIN"], "--spin": NUMBERS, "--perturb": NUMBERS, "--symmetry-tol": NUMBERS,
-     "--omega": ["nan,0,0", "1e308,1e308,1e308", "", "1,2", "a,b,c", "0,0,0", "5e-324,0,0", "1e9,0,0",
-                 "١,٢,٣", "1,2,3,4", "inf,0,0", "1e10,1,1"], "--config": CONFIGS,
-     "--material": TEXT, "--density": DENSITIES, **RUN_HOSTILE, **PART_HOSTILE},
+    st.sampled_from(
+        [
+            ["simulate", "t-handle", "--material", "titanium", "--duration", "0.1"],
+            ["simulate", "part.stl", "--density", "4.5 g/cm^3", "--duration", "0.05"],
+            ["simulate", "t-handle", "--material", "titanium", "--duration", "0.1", "--no-record"],
+        ]
+    ),
+    {
+        "--axis": ["min", "intermediate", "max", "x", "z"],
+        "--spin": ["4", "0.5", "10"],
+        "--perturb": ["0.1", "0"],
+        "--symmetry-tol": ["1e-6", "0"],
+        "--duration": ["0.1", "0.05"],
+        **RUN_VALID,
+        **PART_VALID,
+    },
+    {
+        "--axis": ["", "w", "MIN"],
+        "--spin": NUMBERS,
+        "--perturb": NUMBERS,
+        "--symmetry-tol": NUMBERS,
+        "--omega": [
+            "nan,0,0",
+            "1e308,1e308,1e308",
+            "",
+            "1,2",
+            "a,b,c",
+            "0,0,0",
+            "5e-324,0,0",
+            "1e9,0,0",
+            "١,٢,٣",
+            "1,2,3,4",
+            "inf,0,0",
+            "1e10,1,1",
+        ],
+        "--config": CONFIGS,
+        "--material": TEXT,
+        "--density": DENSITIES,
+        **RUN_HOSTILE,
+        **PART_HOSTILE,
+    },
     flags=("--json",),
 )
 
 tumble_argv = one_hostile(
-    st.sampled_from([["tumble", "--duration", "0.05", "--no-record"], ["tumble", "part.stl", "--duration", "0.05"],
-                     ["tumble", "--material", "steel", "--duration", "0.05", "--no-record"]]),
+    st.sampled_from(
+        [
+            ["tumble", "--duration", "0.05", "--no-record"],
+            ["tumble", "part.stl", "--duration", "0.05"],
+            ["tumble", "--material", "steel", "--duration", "0.05", "--no-record"],
+        ]
+    ),
     {"--spin": ["4", "1"], "--perturb": ["0.1"], **RUN_VALID},
     {"--spin": NUMBERS, "--perturb": NUMBERS, "--density": DENSITIES, **RUN_HOSTILE},
     flags=("--json",),
@@ -222,22 +380,29 @@ tumble_argv = one_hostile(
 shape_argv = one_hostile(
     st.sampled_from([["shape", "t-handle", "--out", "s.stl"], ["shape", "t-handle", "--out", "sub/s.stl"]]),
     {"--segments": ["8", "64"], "--units": ["mm", "in", "m"]},
-    {"--segments": INTS, "--units": ["", "km", "零"],
-     "--out": ["", "dir/", "/dev/null", "x" * 300 + ".stl", " ", "/proc/s.stl"]},
-) | concat(st.just(["shape"]), st.sampled_from(["", "T-HANDLE", "sphere", "零件", "x" * 300]).map(lambda v: [v]),
-           st.just(["--out", "s.stl"]))
-
-materials_argv = concat(st.just(["materials"]), flag("--json"),
-                        st.lists(texts, max_size=2))
-
-replay_argv = concat(
-    st.just(["replay"]), st.sampled_from(["missing.rrd", "", ".", "/dev/null", "garbage.rrd", "empty-run", "零件.rrd"])
-    .map(lambda v: [v]),
-    flag("--web"), option("--port", st.sampled_from(["0", "-1", "65536", "9" * 30, "nan", "80", ""])),
+    {
+        "--segments": INTS,
+        "--units": ["", "km", "零"],
+        "--out": ["", "dir/", "/dev/null", "x" * 300 + ".stl", " ", "/proc/s.stl"],
+    },
+) | concat(
+    st.just(["shape"]),
+    st.sampled_from(["", "T-HANDLE", "sphere", "零件", "x" * 300]).map(lambda v: [v]),
+    st.just(["--out", "s.stl"]),
 )
 
-junk_argv = st.lists(st.sampled_from(TEXT + NUMBERS + ["--help", "--version", "analyze", "--json", "-h"]),
-                     min_size=0, max_size=4)
+materials_argv = concat(st.just(["materials"]), flag("--json"), st.lists(texts, max_size=2))
+
+replay_argv = concat(
+    st.just(["replay"]),
+    st.sampled_from(["missing.rrd", "", ".", "/dev/null", "garbage.rrd", "empty-run", "零件.rrd"]).map(lambda v: [v]),
+    flag("--web"),
+    option("--port", st.sampled_from(["0", "-1", "65536", "9" * 30, "nan", "80", ""])),
+)
+
+junk_argv = st.lists(
+    st.sampled_from(TEXT + NUMBERS + ["--help", "--version", "analyze", "--json", "-h"]), min_size=0, max_size=4
+)
 
 
 # --------------------------------------------------------------------------------------------
@@ -254,8 +419,10 @@ def make_workdir() -> Path:
     (cwd / "empty.stl").write_bytes(b"")
     (cwd / "garbage.rrd").write_bytes(b"RRF2" + bytes(64))
     (cwd / "empty-run").mkdir()
-    (cwd / "bad.toml").write_text('[part]\nsource = "part.stl"\n[mass_properties]\nprincipal_moments_kg_m2 = ["a", "b"]\n'
-                                  '[simulation]\nduraton = 1e308\n')
+    (cwd / "bad.toml").write_text(
+        '[part]\nsource = "part.stl"\n[mass_properties]\nprincipal_moments_kg_m2 = ["a", "b"]\n'
+        "[simulation]\nduraton = 1e308\n"
+    )
     return cwd
 
 
@@ -277,9 +444,19 @@ def check(worker: Worker, argv: list[str]) -> dict:
         code, out, err = result["status"], result["stdout"], result["stderr"]
         if os.environ.get("MESHTUMBLE_FUZZ_LOG"):  # what the cases were and how they ended
             with open(os.environ["MESHTUMBLE_FUZZ_LOG"], "a", encoding="utf-8") as log:
-                log.write(json.dumps({"argv": argv, "exit": code, "wall_s": round(result["wall"], 2),
-                                      "maxrss_mib": result["maxrss"] >> 20,
-                                      "stderr": err.strip().splitlines()[-1:] }, ensure_ascii=False) + "\n")
+                log.write(
+                    json.dumps(
+                        {
+                            "argv": argv,
+                            "exit": code,
+                            "wall_s": round(result["wall"], 2),
+                            "maxrss_mib": result["maxrss"] >> 20,
+                            "stderr": err.strip().splitlines()[-1:],
+                        },
+                        ensure_ascii=False,
+                    )
+                    + "\n"
+                )
         shown = f"argv={argv!r}\nexit {code}\nstderr:\n{err[-3000:]}"
         assert "Traceback" not in err, shown
         assert code in (0, 2), shown
@@ -324,8 +501,14 @@ def check_outputs(argv: list[str], out: str, cwd: Path, shown: str) -> None:
 def fuzz(examples: int):
     """Derandomised (the same cases on every run), no deadline (the time limit is the child's)."""
     examples *= int(os.environ.get("MESHTUMBLE_FUZZ_SCALE", "1"))  # a longer search, off CI
-    return settings(max_examples=examples, derandomize=True, deadline=None, database=None, print_blob=False,
-                    suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+    return settings(
+        max_examples=examples,
+        derandomize=True,
+        deadline=None,
+        database=None,
+        print_blob=False,
+        suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow],
+    )
 
 
 @fuzz(10)

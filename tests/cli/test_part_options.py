@@ -6,11 +6,10 @@ import struct
 
 import numpy as np
 import pytest
+from cubes import CUBE_FACES, CUBE_VERTICES
 
 from meshtumble.cli import main
 from meshtumble.readers import STL_RECORD
-
-from cubes import CUBE_FACES, CUBE_VERTICES
 
 
 def write_stl(path, soup):

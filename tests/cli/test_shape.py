@@ -3,11 +3,10 @@
 from pathlib import Path
 
 import numpy as np
+from meshcompare import assert_same_solid
 
 from meshtumble.cli import main
 from meshtumble.geometry import load_part
-
-from meshcompare import assert_same_solid
 
 COMMITTED = Path(__file__).resolve().parents[2] / "shapes" / "t_handle.stl"
 

@@ -31,8 +31,20 @@ def test_tumble_with_no_arguments_runs_the_article_study(capsys, tmp_path, monke
 
 
 def test_simulate_video_has_the_expected_frames_and_size(capsys, tmp_path):
-    code = main(["simulate", "t-handle", "--material", "titanium", "--duration", "1", "--out", str(tmp_path),
-                 "--no-record", "--video"])
+    code = main(
+        [
+            "simulate",
+            "t-handle",
+            "--material",
+            "titanium",
+            "--duration",
+            "1",
+            "--out",
+            str(tmp_path),
+            "--no-record",
+            "--video",
+        ]
+    )
     assert code == 0, capsys.readouterr().err
     (folder,) = tmp_path.iterdir()
     frames = list(iio.imiter(folder / "tumble.mp4"))
@@ -51,17 +63,40 @@ def test_tumble_of_a_cube_calls_no_axis_unstable(capsys, tmp_path):
     turn[:3, :3] = Rotation.from_euler("xyz", [17, 29, 41], degrees=True).as_matrix()
     cube.apply_transform(turn)
     cube.export(tmp_path / "cube.stl")
-    code = main(["tumble", str(tmp_path / "cube.stl"), "--material", "steel", "--duration", "2", "--no-record",
-                 "--out", str(tmp_path / "out"), "--json"])
+    code = main(
+        [
+            "tumble",
+            str(tmp_path / "cube.stl"),
+            "--material",
+            "steel",
+            "--duration",
+            "2",
+            "--no-record",
+            "--out",
+            str(tmp_path / "out"),
+            "--json",
+        ]
+    )
     out, err = capsys.readouterr()
     assert code == 0, err
     data = json.loads(out)
     assert data["analysis"]["symmetry"] == "spherical"
-    for axis, summary in data["runs"].items():
+    for summary in data["runs"].values():
         assert summary["symmetry"] == "spherical" and summary["stable"] and summary["flips"] == 0
         assert summary["flip_interval_s"] is None and summary["precession_rate_rad_s"] == 0.0
-    code = main(["tumble", str(tmp_path / "cube.stl"), "--material", "steel", "--duration", "2", "--no-record",
-                 "--out", str(tmp_path / "out2")])
+    code = main(
+        [
+            "tumble",
+            str(tmp_path / "cube.stl"),
+            "--material",
+            "steel",
+            "--duration",
+            "2",
+            "--no-record",
+            "--out",
+            str(tmp_path / "out2"),
+        ]
+    )
     out = capsys.readouterr().out
     assert code == 0 and "Symmetry         spherical" in out and "spherical part: every axis is principal" in out
     rows = [line.split() for line in out.splitlines() if line.split()[:1] in (["min"], ["max"], ["intermediate"])]
@@ -73,5 +108,7 @@ def test_tumble_of_the_t_handle_in_another_material_is_not_compared_with_titaniu
     code = main(["tumble", "--material", "steel", "--duration", "0.05", "--no-record", "--out", str(tmp_path)])
     out, err = capsys.readouterr()
     assert code == 0 and "Comparison with Inventor" not in out
-    assert err.strip() == ("meshtumble: note: no comparison with Inventor (its values are for titanium, "
-                           "not Steel); --compare FILE gives yours")
+    assert err.strip() == (
+        "meshtumble: note: no comparison with Inventor (its values are for titanium, "
+        "not Steel); --compare FILE gives yours"
+    )

@@ -19,11 +19,14 @@ def final_error(method, dt, horizon=2.0, moments=ARTICLE, omega0=INTERMEDIATE_RU
     return max(np.abs(omega - omega_exact).max(), np.abs(q - q_exact).max())
 
 
-@pytest.mark.parametrize("method,order,steps", [
-    ("euler", 1, (2e-4, 1e-4, 5e-5)),
-    ("splitting", 2, (2e-2, 1e-2, 5e-3)),
-    ("rk4", 4, (2e-2, 1e-2, 5e-3)),
-])
+@pytest.mark.parametrize(
+    "method,order,steps",
+    [
+        ("euler", 1, (2e-4, 1e-4, 5e-5)),
+        ("splitting", 2, (2e-2, 1e-2, 5e-3)),
+        ("rk4", 4, (2e-2, 1e-2, 5e-3)),
+    ],
+)
 def test_convergence_order(method, order, steps):
     errors = [final_error(method, dt) for dt in steps]
     observed = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
@@ -130,8 +133,11 @@ def test_step_smaller_than_output_spacing_and_progress():
 
 def test_special_states_stay_finite():
     t = np.linspace(0, 5, 51)
-    for moments, omega0 in (((2.0, 2.0, 2.0), (1.0, 0.5, 0.3)), ((1.0, 2.0, 3.0), (0.0, 0.0, 0.0)),
-                            ((1.0, 2.0, 3.0), (0.0, 1.5, 0.0))):
+    for moments, omega0 in (
+        ((2.0, 2.0, 2.0), (1.0, 0.5, 0.3)),
+        ((1.0, 2.0, 3.0), (0.0, 0.0, 0.0)),
+        ((1.0, 2.0, 3.0), (0.0, 1.5, 0.0)),
+    ):
         for method in ig.METHODS:
             omega, q = ig.integrate(method, moments, omega0, t, step=0.01)
             assert np.all(np.isfinite(omega)) and np.all(np.isfinite(q))

@@ -14,12 +14,18 @@ CUBE_VERTICES = np.array(
 )
 CUBE_FACES = np.array(
     [
-        [0, 2, 1], [0, 3, 2],  # z = 0, normal −z
-        [4, 5, 6], [4, 6, 7],  # z = 1, normal +z
-        [0, 1, 5], [0, 5, 4],  # y = 0
-        [2, 3, 7], [2, 7, 6],  # y = 1
-        [1, 2, 6], [1, 6, 5],  # x = 1
-        [3, 0, 4], [3, 4, 7],  # x = 0
+        [0, 2, 1],
+        [0, 3, 2],  # z = 0, normal −z
+        [4, 5, 6],
+        [4, 6, 7],  # z = 1, normal +z
+        [0, 1, 5],
+        [0, 5, 4],  # y = 0
+        [2, 3, 7],
+        [2, 7, 6],  # y = 1
+        [1, 2, 6],
+        [1, 6, 5],  # x = 1
+        [3, 0, 4],
+        [3, 4, 7],  # x = 0
     ]
 )
 
@@ -37,8 +43,12 @@ def t_junction_cube_soup():
     c = np.array([[0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]], dtype=float)
     m = 0.5 * (c + np.roll(c, -1, axis=0))  # m[i] between c[i] and c[i+1]
     top = [
-        (c[0], m[0], m[3]), (c[1], m[1], m[0]), (c[2], m[2], m[1]), (c[3], m[3], m[2]),
-        (m[0], m[1], m[2]), (m[0], m[2], m[3]),
+        (c[0], m[0], m[3]),
+        (c[1], m[1], m[0]),
+        (c[2], m[2], m[1]),
+        (c[3], m[3], m[2]),
+        (m[0], m[1], m[2]),
+        (m[0], m[2], m[3]),
     ]
     return np.concatenate([np.array(soup), np.array(top)])
 
@@ -194,7 +204,7 @@ def test_t_junction_cube_is_closed():
 
 def test_t_junction_cube_with_a_hole_is_open():
     soup = t_junction_cube_soup()
-    vertices, faces, closure = analyse(soup[:-1])  # drop one triangle of the top's diamond
+    _vertices, _faces, closure = analyse(soup[:-1])  # drop one triangle of the top's diamond
     assert not closure.closed and closure.unpaired_edges == 3
 
 
@@ -208,7 +218,7 @@ def test_open_tube_is_refused_although_its_vector_area_vanishes():
     for i in range(n):
         j = (i + 1) % n
         soup += [(low[i], low[j], high[j]), (low[i], high[j], high[i])]
-    vertices, faces, closure = analyse(np.array(soup))
+    _vertices, _faces, closure = analyse(np.array(soup))
     assert closure.vector_area_residual < 1e-12
     assert not closure.closed and closure.unpaired_edges == 2 * n
 
@@ -229,14 +239,18 @@ def test_winding_numbers_inside_and_outside():
 
 
 def test_nesting_depth_of_a_cavity():
-    soup = np.concatenate(
-        [cube_soup(size=3), cube_soup(offset=(1, 1, 1))[:, ::-1], cube_soup(offset=(5, 0, 0))]
-    )
+    soup = np.concatenate([cube_soup(size=3), cube_soup(offset=(1, 1, 1))[:, ::-1], cube_soup(offset=(5, 0, 0))])
     welded = mesh.weld(soup)
     vertices, faces = welded.vertices, welded.faces
     count, labels = mesh.face_components(faces, len(vertices))
-    volumes = mesh.body_sums(labels, count, np.einsum(
-        "ij,ij->i", vertices[faces[:, 0]], np.cross(vertices[faces[:, 1]], vertices[faces[:, 2]]))) / 6
+    volumes = (
+        mesh.body_sums(
+            labels,
+            count,
+            np.einsum("ij,ij->i", vertices[faces[:, 0]], np.cross(vertices[faces[:, 1]], vertices[faces[:, 2]])),
+        )
+        / 6
+    )
     depths = nesting.body_nesting(vertices, faces, labels, count, volumes).depth
     by_face = depths[labels]
     assert by_face[0] == 0 and by_face[12] == 1 and by_face[24] == 0

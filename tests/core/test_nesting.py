@@ -5,10 +5,9 @@ point-in-box check for a grid of bodies.
 """
 
 import numpy as np
+from cubes import CUBE_FACES, CUBE_VERTICES
 
 from meshtumble.core import nesting
-
-from cubes import CUBE_FACES, CUBE_VERTICES
 
 
 def cubes(placements):

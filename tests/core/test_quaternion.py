@@ -18,9 +18,7 @@ def unit_quaternions(draw_vector):
     return q / np.linalg.norm(q)
 
 
-quaternions = arrays(float, 4, elements=finite).filter(lambda q: np.linalg.norm(q) > 1e-3).map(
-    unit_quaternions
-)
+quaternions = arrays(float, 4, elements=finite).filter(lambda q: np.linalg.norm(q) > 1e-3).map(unit_quaternions)
 
 
 def to_scipy(q):

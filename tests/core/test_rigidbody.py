@@ -33,8 +33,7 @@ def reference(moments, omega0, t, q0=(1.0, 0.0, 0.0, 0.0), rtol=1e-13):
             0.5 * (-c * w1 + b * w2 + a * w3),
         ]
 
-    sol = solve_ivp(rhs, (0.0, t[-1]), [*omega0, *q0], method="DOP853", t_eval=t,
-                    rtol=rtol, atol=1e-15)
+    sol = solve_ivp(rhs, (0.0, t[-1]), [*omega0, *q0], method="DOP853", t_eval=t, rtol=rtol, atol=1e-15)
     assert sol.success
     return sol.y[:3].T, sol.y[3:].T
 
@@ -60,11 +59,9 @@ def test_article_experiments_match_dop853(moments, axis):
 
 def test_article_table_values():
     """physics.md §5: k² and L²/2E for the printed moments."""
-    for axis, (ratio, k2) in {"x": (0.299049, 0.99929), "y": (0.407898, 5.9e-4),
-                              "z": (0.116933, 1.9e-3)}.items():
+    for axis, (ratio, k2) in {"x": (0.299049, 0.99929), "y": (0.407898, 5.9e-4), "z": (0.116933, 1.9e-3)}.items():
         sol = rb.TorqueFreeSolution(T_HANDLE_PRINTED, ARTICLE_RUNS[axis])
-        assert sol.angular_momentum_norm[0] ** 2 / (2 * sol.energy[0]) / KG_CM2 == pytest.approx(
-            ratio, abs=1e-6)
+        assert sol.angular_momentum_norm[0] ** 2 / (2 * sol.energy[0]) / KG_CM2 == pytest.approx(ratio, abs=1e-6)
         assert sol.modulus_squared[0] == pytest.approx(k2, rel=2e-2)
 
 
@@ -88,8 +85,9 @@ def test_intermediate_axis_flip_interval_converged_moments():
     sol, times = flip_times(T_HANDLE, ARTICLE_RUNS["x"], 30.0)
     assert sol.half_period[0] == pytest.approx(3.842360, abs=1e-6)
     ref_omega, _ = reference(T_HANDLE, ARTICLE_RUNS["x"], times)
-    rate = 4.0 * np.sqrt((0.4084842 - 0.2994311) * (0.2994311 - 0.1155443)
-                         / (0.4084842 * 0.1155443)) * 4.0  # ≈ |ω_x'| at a flip (order of)
+    rate = (
+        4.0 * np.sqrt((0.4084842 - 0.2994311) * (0.2994311 - 0.1155443) / (0.4084842 * 0.1155443)) * 4.0
+    )  # ≈ |ω_x'| at a flip (order of)
     assert np.abs(ref_omega[:, 0]).max() / rate < 1e-6  # the flip times are right to < 1 µs
     t = np.linspace(0, 30, 30001)
     omega, _ = rb.exact_solution(T_HANDLE, ARTICLE_RUNS["x"], t)
@@ -231,8 +229,7 @@ def test_near_separatrix_on_both_sides():
     for w3_side in (w3 * (1 + 1e-6), w3 * (1 - 1e-6)):
         sol = rb.TorqueFreeSolution(moments, (w1, w2, w3_side))
         assert 0 < sol.complementary_modulus_squared[0] < 1e-5
-        assert_matches_reference(np.array(moments), (w1, w2, w3_side), np.linspace(0, 3, 301),
-                                 1e-10, 1e-10)
+        assert_matches_reference(np.array(moments), (w1, w2, w3_side), np.linspace(0, 3, 301), 1e-10, 1e-10)
 
 
 # ---------------------------------------------------------------- uniform-grid fast path
@@ -303,7 +300,7 @@ def test_fast_path_tight_at_small_times():
     """Where t carries little rounding, the two paths agree to a few 1e-14 in ω and q."""
     for axis in sorted(ARTICLE_RUNS):
         sol = rb.TorqueFreeSolution(T_HANDLE, ARTICLE_RUNS[axis])
-        t = np.arange(20001) * 2.0 ** -10  # exactly representable samples, 0 … 19.5 s
+        t = np.arange(20001) * 2.0**-10  # exactly representable samples, 0 … 19.5 s
         omega, q = sol.evaluate(t)
         omega_d, q_d = sol.evaluate(t, method="direct")
         assert np.abs(omega - omega_d).max() <= 2e-14 * 4.0
@@ -314,13 +311,13 @@ def test_fast_path_does_not_accumulate_over_ten_thousand_seconds():
     """Exact anchors every block: the difference stays at the rounding of t (and ν t), with no
     growth over 1e4 s, and the invariants hold to round-off."""
     sol = rb.TorqueFreeSolution(T_HANDLE, ARTICLE_RUNS["x"], quat.normalize([1.0, 0.2, -0.3, 0.1]))
-    t = np.arange(2 ** 20) * (1e4 / 2 ** 20)
+    t = np.arange(2**20) * (1e4 / 2**20)
     omega, q = sol.evaluate(t)
-    omega_d, q_d = sol.evaluate(t, method="direct")
+    _omega_d, q_d = sol.evaluate(t, method="direct")
     diff = np.abs(q - q_d).max(axis=-1)
     ulp_phase = np.spacing(sol.energy[0] * 2 / sol.angular_momentum_norm[0] * t[-1])
     assert diff.max() <= 8 * ulp_phase + 1e-13
-    head, tail = diff[: t.size // 100].max(), diff[-t.size // 100:].max()
+    head, tail = diff[: t.size // 100].max(), diff[-t.size // 100 :].max()
     assert tail <= 8 * ulp_phase and head <= 1e-13
     l_inertial = rb.inertial_angular_momentum(T_HANDLE, omega, q)
     l0 = rb.inertial_angular_momentum(T_HANDLE, omega[0], q[0])
@@ -331,10 +328,10 @@ def test_fast_path_does_not_accumulate_over_ten_thousand_seconds():
 def test_fast_path_batched_mixed_regimes_and_threads():
     """Bodies on the fast path, on the direct path (step too coarse), stationary and on the
     separatrix, in one batch: each row equals its own direct evaluation."""
-    moments = np.array([T_HANDLE, T_HANDLE_PRINTED, (1.0, 2.0, 3.0), SEPARATRIX[0],
-                        (2.0, 2.0, 3.0), T_HANDLE])
-    omega0 = np.array([ARTICLE_RUNS["x"], ARTICLE_RUNS["y"], (0.0, 1.5, 0.0), SEPARATRIX[1],
-                       (1.0, 0.5, 0.3), (400.0, 10.0, 10.0)])  # last: λ·dt ≈ 5, direct
+    moments = np.array([T_HANDLE, T_HANDLE_PRINTED, (1.0, 2.0, 3.0), SEPARATRIX[0], (2.0, 2.0, 3.0), T_HANDLE])
+    omega0 = np.array(
+        [ARTICLE_RUNS["x"], ARTICLE_RUNS["y"], (0.0, 1.5, 0.0), SEPARATRIX[1], (1.0, 0.5, 0.3), (400.0, 10.0, 10.0)]
+    )  # last: λ·dt ≈ 5, direct
     q0 = quat.normalize(np.random.default_rng(5).normal(size=(6, 4)))
     t = np.linspace(-2.0, 8.0, 1001)
     sol = rb.TorqueFreeSolution(moments, omega0, q0)
@@ -368,8 +365,7 @@ def test_fast_path_many_bodies_and_long_chunks():
 
 
 @settings(max_examples=60, deadline=None)
-@given(bodies(), st.integers(64, 3000), st.floats(1e-4, 0.4), st.floats(-1e3, 1e3),
-       st.booleans())
+@given(bodies(), st.integers(64, 3000), st.floats(1e-4, 0.4), st.floats(-1e3, 1e3), st.booleans())
 def test_random_bodies_fast_path_matches_direct(body, n, step, t0, backwards):
     moments, omega0 = body
     assume(np.linalg.norm(omega0) > 1e-3)
@@ -381,16 +377,21 @@ def test_random_bodies_fast_path_matches_direct(body, n, step, t0, backwards):
 
 
 @settings(max_examples=60, deadline=None)
-@given(st.lists(st.floats(0.1, 3.0), min_size=3, max_size=3, unique=True),
-       st.integers(2, 14), st.booleans(), st.floats(0.05, 1.0), st.floats(0.1, 3.0),
-       st.floats(1e-3, 0.2))
+@given(
+    st.lists(st.floats(0.1, 3.0), min_size=3, max_size=3, unique=True),
+    st.integers(2, 14),
+    st.booleans(),
+    st.floats(0.05, 1.0),
+    st.floats(0.1, 3.0),
+    st.floats(1e-3, 0.2),
+)
 def test_near_separatrix_fast_path_matches_direct(moments, digits, above, w1, w2, step):
     """L² − 2E·I_mid = ±10^-digits (relative), on both sides of the separatrix.
 
     Below k'² ~ 1e-15 scipy's ellipj itself carries ~1e-12 near u = K/2 (both paths call it,
     at different arguments), hence the looser bound there."""
     i1, i2, i3 = sorted(moments)
-    gap = 10.0 ** -digits * (1 if above else -1)
+    gap = 10.0**-digits * (1 if above else -1)
     # I3 (I3 − I2) ω3² = I1 (I2 − I1) ω1² (1 + gap)
     w3 = np.sqrt(i1 * (i2 - i1) * w1 * w1 * (1 + gap) / (i3 * (i3 - i2)))
     sol = rb.TorqueFreeSolution((i1, i2, i3), (w1, w2, w3))
@@ -400,9 +401,17 @@ def test_near_separatrix_fast_path_matches_direct(moments, digits, above, w1, w2
     assert_fast_matches_direct((i1, i2, i3), (w1, w2, w3), t, rel=rel, require_fast=False)
 
 
-@pytest.mark.parametrize("moments", [(1.0, 1.0 + 1e-6, 3.0), (1.0, 1.0 + 1e-12, 3.0),
-                                     (1.0, 3.0 - 1e-6, 3.0), (1.0, 3.0 - 1e-12, 3.0),
-                                     (2.0, 2.0, 3.0), (3.0, 2.0, 2.0)])
+@pytest.mark.parametrize(
+    "moments",
+    [
+        (1.0, 1.0 + 1e-6, 3.0),
+        (1.0, 1.0 + 1e-12, 3.0),
+        (1.0, 3.0 - 1e-6, 3.0),
+        (1.0, 3.0 - 1e-12, 3.0),
+        (2.0, 2.0, 3.0),
+        (3.0, 2.0, 2.0),
+    ],
+)
 @pytest.mark.parametrize("omega0", [(1.0, 2.0, 3.0), (3.0, 0.2, -0.1), (0.1, -0.2, 3.0)])
 def test_near_symmetric_fast_path_matches_direct(moments, omega0):
     """k → 0 (I1 ≈ I2 about the max axis) and ρ → ∞ (I2 ≈ I3), where reach shrinks and the

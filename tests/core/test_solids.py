@@ -16,20 +16,32 @@ def test_matches_the_published_converged_values():
     assert e.volume * 1e9 == pytest.approx(11447.6391, abs=1e-4)  # mm³
     assert e.volume * TITANIUM == pytest.approx(0.05162885, abs=1e-8)  # kg
     assert e.centroid[0] * 1e3 == pytest.approx(8.511664, abs=1e-6)  # mm
-    np.testing.assert_allclose(e.inertia_centroid(TITANIUM).diagonal() * 1e4,  # kg·cm²
-                               [0.2994311, 0.4084842, 0.1155443], atol=1e-7)
+    np.testing.assert_allclose(
+        e.inertia_centroid(TITANIUM).diagonal() * 1e4,  # kg·cm²
+        [0.2994311, 0.4084842, 0.1155443],
+        atol=1e-7,
+    )
     np.testing.assert_allclose(e.inertia_centroid(TITANIUM) - np.diag(e.inertia_centroid(TITANIUM).diagonal()), 0.0)
 
 
 def test_overlap_integrals_by_quadrature():
     """The half Steinmetz solid's integrals, by scipy's tplquad instead of the closed form."""
     r = 0.005
+
     # region: -r<y<r, 0<x<s, -s<z<s with s = sqrt(r²-y²)
     def quad(f):
-        return integrate.tplquad(lambda z, x, y: f(x, y, z), -r, r,
-                                 0, lambda y: np.sqrt(r * r - y * y),
-                                 lambda y, x: -np.sqrt(r * r - y * y), lambda y, x: np.sqrt(r * r - y * y),
-                                 epsabs=0, epsrel=1e-11)[0]
+        return integrate.tplquad(
+            lambda z, x, y: f(x, y, z),
+            -r,
+            r,
+            0,
+            lambda y: np.sqrt(r * r - y * y),
+            lambda y, x: -np.sqrt(r * r - y * y),
+            lambda y, x: np.sqrt(r * r - y * y),
+            epsabs=0,
+            epsrel=1e-11,
+        )[0]
+
     big = t_handle_exact(diameter=2 * r, stem_length=0.050, bar_length=0.100)
     disk = np.pi * r * r
     # union = bar + stem − overlap: recover the overlap from the closed form and compare

@@ -6,13 +6,12 @@ closed-form geometry of cubes.
 
 import numpy as np
 import pytest
+from cubes import CUBE_FACES, CUBE_VERTICES
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.sparse.csgraph import connected_components
 
 from meshtumble.core import mesh, topology
-
-from cubes import CUBE_FACES, CUBE_VERTICES
 
 
 def brute_unbalanced(faces, n):
@@ -36,8 +35,10 @@ def test_a_missing_face_flags_exactly_its_corners():
 
 
 @settings(max_examples=60, deadline=None)
-@given(st.lists(st.tuples(st.integers(0, 11), st.sampled_from(["drop", "flip", "dup", "rename"])),
-                max_size=6), st.integers(0, 2**31))
+@given(
+    st.lists(st.tuples(st.integers(0, 11), st.sampled_from(["drop", "flip", "dup", "rename"])), max_size=6),
+    st.integers(0, 2**31),
+)
 def test_unbalanced_edges_match_counting_every_edge(edits, seed):
     faces = CUBE_FACES.copy()
     for face, edit in edits:
@@ -100,9 +101,18 @@ def test_orientation_is_made_consistent_keeping_the_majority(flipped):
     result = topology.orient_consistently(faces, 8)
     assert result.flipped == min(len(flipped), 12 - len(flipped))
     assert len(brute_unbalanced(result.faces, 8)) == 0
-    volume = mesh.body_sums(np.zeros(12, int), 1, np.einsum(
-        "ij,ij->i", CUBE_VERTICES[result.faces[:, 0]],
-        np.cross(CUBE_VERTICES[result.faces[:, 1]], CUBE_VERTICES[result.faces[:, 2]])))[0] / 6
+    volume = (
+        mesh.body_sums(
+            np.zeros(12, int),
+            1,
+            np.einsum(
+                "ij,ij->i",
+                CUBE_VERTICES[result.faces[:, 0]],
+                np.cross(CUBE_VERTICES[result.faces[:, 1]], CUBE_VERTICES[result.faces[:, 2]]),
+            ),
+        )[0]
+        / 6
+    )
     assert volume == pytest.approx(1.0 if len(flipped) < 6 else -1.0)
 
 
@@ -125,7 +135,7 @@ def test_openings_of_a_hole_and_of_a_crack():
     lower = CUBE_VERTICES * [1, 1, 0.5]
     upper = CUBE_VERTICES * [1, 1, 0.5] + [0, 0, 0.5 + gap]
     bottom = CUBE_FACES[[0, 1, 4, 5, 6, 7, 8, 9, 10, 11]]  # without the top
-    top = CUBE_FACES[[2, 3, 4, 5, 6, 7, 8, 9, 10, 11]]     # without the bottom
+    top = CUBE_FACES[[2, 3, 4, 5, 6, 7, 8, 9, 10, 11]]  # without the bottom
     vertices = np.vstack([lower, upper])
     faces = np.vstack([bottom, top + 8])
     crack = topology.openings(vertices, brute_unbalanced(faces, 16))

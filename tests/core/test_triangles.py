@@ -52,7 +52,9 @@ def test_box_closed_form():
     assert p.area == pytest.approx(2 * (0.02 * 0.03 + 0.02 * 0.05 + 0.03 * 0.05), rel=1e-14)
     assert p.mass == pytest.approx(DENSITY * volume, rel=1e-14)
     np.testing.assert_allclose(p.centroid, 0.0, atol=1e-17)
-    np.testing.assert_allclose(p.inertia_centroid, box_inertia(extents, p.mass), rtol=0, atol=1e-12 * p.inertia_centroid.max())
+    np.testing.assert_allclose(
+        p.inertia_centroid, box_inertia(extents, p.mass), rtol=0, atol=1e-12 * p.inertia_centroid.max()
+    )
     np.testing.assert_allclose(p.principal_moments, np.sort(np.diag(box_inertia(extents, p.mass))), rtol=1e-13)
 
 
@@ -93,10 +95,13 @@ CYLINDER_MASS = DENSITY * np.pi * RADIUS**2 * HEIGHT
 SPHERE_MASS = DENSITY * 4 / 3 * np.pi * RADIUS**3
 
 
-@pytest.mark.parametrize("maker, mass, moments", [
-    (cylinder, CYLINDER_MASS, CYLINDER_MASS * np.array([(3 * RADIUS**2 + HEIGHT**2) / 12] * 2 + [RADIUS**2 / 2])),
-    (sphere, SPHERE_MASS, np.full(3, 0.4 * SPHERE_MASS * RADIUS**2)),
-])
+@pytest.mark.parametrize(
+    "maker, mass, moments",
+    [
+        (cylinder, CYLINDER_MASS, CYLINDER_MASS * np.array([(3 * RADIUS**2 + HEIGHT**2) / 12] * 2 + [RADIUS**2 / 2])),
+        (sphere, SPHERE_MASS, np.full(3, 0.4 * SPHERE_MASS * RADIUS**2)),
+    ],
+)
 def test_cylinder_and_sphere_converge_to_closed_form(maker, mass, moments):
     errors = []
     for n in (16, 64, 256):  # segments around the axis / the equator
@@ -112,8 +117,9 @@ def test_far_from_origin_keeps_every_digit():
     tri = box_triangles((0.02, 0.03, 0.05)) @ rotation((0.2, 0.4, 0.6)).T
     near = mass_properties(tri, DENSITY)
     far = mass_properties(tri + np.array([10.0, -10.0, 10.0]), DENSITY)  # 1e4 mm away
-    np.testing.assert_allclose(far.inertia_centroid, near.inertia_centroid, rtol=0,
-                               atol=1e-9 * np.abs(near.inertia_centroid).max())
+    np.testing.assert_allclose(
+        far.inertia_centroid, near.inertia_centroid, rtol=0, atol=1e-9 * np.abs(near.inertia_centroid).max()
+    )
     np.testing.assert_allclose(far.principal_moments, near.principal_moments, rtol=1e-9)
 
 
@@ -122,11 +128,11 @@ def test_indexed_mesh_gives_the_same_as_the_soup():
     vertices = (mesh.vertices * [1.0, 1.5, 2.0]) @ rotation((0.3, 0.2, 0.1)).T + [0.1, 0.2, 0.3]
     soup = mass_properties(vertices[mesh.faces], DENSITY)
     reference = vertices[mesh.faces[0, 0]]
-    indexed = properties_from_integrals(
-        face_integrals(vertices, reference, faces=mesh.faces).integrals, DENSITY
-    )
+    indexed = properties_from_integrals(face_integrals(vertices, reference, faces=mesh.faces).integrals, DENSITY)
     for key, value in soup.to_dict().items():
-        np.testing.assert_allclose(indexed.to_dict()[key], value, rtol=1e-11, atol=1e-11 * np.abs(value).max(), err_msg=key)
+        np.testing.assert_allclose(
+            indexed.to_dict()[key], value, rtol=1e-11, atol=1e-11 * np.abs(value).max(), err_msg=key
+        )
 
 
 def test_inverted_winding_gives_negative_volume():
@@ -177,9 +183,15 @@ def test_two_disjoint_bodies_add(e1, e2, ang):
     both = mass_properties(np.concatenate([b1, b2]), DENSITY)
     assert both.mass == pytest.approx(p1.mass + p2.mass, rel=1e-12)
     assert both.area == pytest.approx(p1.area + p2.area, rel=1e-12)
-    np.testing.assert_allclose(both.centroid, (p1.mass * p1.centroid + p2.mass * p2.centroid) / both.mass, rtol=0, atol=1e-10 * 0.3)
-    np.testing.assert_allclose(both.inertia_origin, p1.inertia_origin + p2.inertia_origin, rtol=0,
-                               atol=1e-10 * np.abs(both.inertia_origin).max())
+    np.testing.assert_allclose(
+        both.centroid, (p1.mass * p1.centroid + p2.mass * p2.centroid) / both.mass, rtol=0, atol=1e-10 * 0.3
+    )
+    np.testing.assert_allclose(
+        both.inertia_origin,
+        p1.inertia_origin + p2.inertia_origin,
+        rtol=0,
+        atol=1e-10 * np.abs(both.inertia_origin).max(),
+    )
 
 
 @settings(max_examples=40, deadline=None)
@@ -194,7 +206,9 @@ def test_parallel_axis_between_origin_and_centroid(extents, ang, offset):
     direct = inertia_from_second_moments(DENSITY * second)
     scale = np.abs(direct).max()
     np.testing.assert_allclose(p.inertia_origin, direct, rtol=0, atol=1e-10 * scale)
-    np.testing.assert_allclose(parallel_axis(p.inertia_centroid, p.mass, p.centroid), direct, rtol=0, atol=1e-10 * scale)
+    np.testing.assert_allclose(
+        parallel_axis(p.inertia_centroid, p.mass, p.centroid), direct, rtol=0, atol=1e-10 * scale
+    )
 
 
 def test_face_pass_of_a_float32_soup_equals_the_indexed_mesh_scaled():
@@ -223,10 +237,10 @@ def test_face_pass_of_a_float32_soup_equals_the_indexed_mesh_scaled():
     a, b, c = (metres[faces[:, k]] for k in range(3))
     doubled = np.cross(b - a, c - a)
     np.testing.assert_allclose(from_soup.vector_area, 0.5 * doubled.sum(axis=0), rtol=0, atol=1e-18)
-    np.testing.assert_allclose(from_soup.tetra_volumes / 6, np.einsum("fi,fi->f", a - reference, doubled) / 6, rtol=1e-12)
-    p = properties_from_integrals(
-        face_integrals(metres, metres[faces[0, 0]], faces=faces).integrals, DENSITY
+    np.testing.assert_allclose(
+        from_soup.tetra_volumes / 6, np.einsum("fi,fi->f", a - reference, doubled) / 6, rtol=1e-12
     )
+    p = properties_from_integrals(face_integrals(metres, metres[faces[0, 0]], faces=faces).integrals, DENSITY)
     assert from_soup.integrals.volume == pytest.approx(p.volume, rel=1e-13)
     assert from_soup.integrals.area == pytest.approx(p.area, rel=1e-13)
 

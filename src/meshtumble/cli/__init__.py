@@ -193,8 +193,10 @@ def _main(argv: list[str] | None) -> int:
         _flush_stdout()
         return int(exc.code or 0)
     if not hasattr(args, "_run"):
-        print(f"meshtumble: error: no command given: one of {', '.join(SUBCOMMANDS)} "
-              f"(see meshtumble --help)", file=sys.stderr)
+        print(
+            f"meshtumble: error: no command given: one of {', '.join(SUBCOMMANDS)} (see meshtumble --help)",
+            file=sys.stderr,
+        )
         return 2
     try:
         code = int(args._run(args) or 0)

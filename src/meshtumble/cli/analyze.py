@@ -14,8 +14,12 @@ def add_args(parser: argparse.ArgumentParser) -> None:
     add_part_args(parser)
     add_report_args(parser)
     parser.add_argument("--json", action="store_true", help="print a JSON object (SI units) instead of the report")
-    parser.add_argument("--compare", metavar="FILE", default=None,
-                        help="TOML file of values read off Inventor's iProperties; exit 1 if any disagrees")
+    parser.add_argument(
+        "--compare",
+        metavar="FILE",
+        default=None,
+        help="TOML file of values read off Inventor's iProperties; exit 1 if any disagrees",
+    )
 
 
 def run(args: argparse.Namespace) -> int:

@@ -7,7 +7,6 @@ import argparse
 from ..options import SYMMETRY_RTOL, WELD_TOLERANCE
 from ..units import LENGTH_M, REPORT_UNITS
 
-
 #: what PART and --units mean when not given
 DEFAULT_PART, DEFAULT_UNITS = "t-handle", "mm"
 
@@ -20,25 +19,39 @@ def add_part_args(parser: argparse.ArgumentParser, part_required: bool = True) -
     :func:`load_analysis` fills in :data:`DEFAULT_PART` and :data:`DEFAULT_UNITS`.
     """
     parser.add_argument(
-        "part", nargs=None if part_required else "?", default=None,
+        "part",
+        nargs=None if part_required else "?",
+        default=None,
         help="a mesh file (STL, OBJ, PLY, OFF, GLB, 3MF) or a built-in shape name"
-             + ("" if part_required else f" (default: {DEFAULT_PART})"),
+        + ("" if part_required else f" (default: {DEFAULT_PART})"),
     )
-    parser.add_argument("--units", choices=list(LENGTH_M), default=None,
-                        help=f"length unit of the mesh file (default: the unit the file declares, "
-                             f"3MF's or glTF's metres, else {DEFAULT_UNITS})")
-    parser.add_argument("--segments", type=int, default=None,
-                        help="segments around each cylinder of a built-in shape")
-    parser.add_argument("--weld-tol", type=_fraction, default=None, metavar="FRACTION",
-                        help=f"merge the ends of unpaired edges closer than this fraction of the part's "
-                             f"bounding-box diagonal (default {WELD_TOLERANCE:g}; 0 welds only "
-                             f"identical points)")
-    parser.add_argument("--union", action="store_true", default=None,
-                        help="merge overlapping solids with a boolean union (manifold3d) instead of "
-                             "counting their common volume twice")
+    parser.add_argument(
+        "--units",
+        choices=list(LENGTH_M),
+        default=None,
+        help=f"length unit of the mesh file (default: the unit the file declares, "
+        f"3MF's or glTF's metres, else {DEFAULT_UNITS})",
+    )
+    parser.add_argument("--segments", type=int, default=None, help="segments around each cylinder of a built-in shape")
+    parser.add_argument(
+        "--weld-tol",
+        type=_fraction,
+        default=None,
+        metavar="FRACTION",
+        help=f"merge the ends of unpaired edges closer than this fraction of the part's "
+        f"bounding-box diagonal (default {WELD_TOLERANCE:g}; 0 welds only "
+        f"identical points)",
+    )
+    parser.add_argument(
+        "--union",
+        action="store_true",
+        default=None,
+        help="merge overlapping solids with a boolean union (manifold3d) instead of counting their common volume twice",
+    )
     parser.add_argument("--material", default=None, help="material name (`meshtumble materials` lists them)")
-    parser.add_argument("--density", default=None,
-                        help="density with units, e.g. '4.51 g/cm^3', '4510 kg/m^3', '0.163 lb/in^3'")
+    parser.add_argument(
+        "--density", default=None, help="density with units, e.g. '4.51 g/cm^3', '4510 kg/m^3', '0.163 lb/in^3'"
+    )
 
 
 def _fraction(text: str) -> float:
@@ -54,20 +67,29 @@ def _fraction(text: str) -> float:
 
 def add_report_args(parser: argparse.ArgumentParser) -> None:
     """``--report-units``, ``--products`` and ``--symmetry-tol``."""
-    parser.add_argument("--report-units", choices=list(REPORT_UNITS), default="kg-cm2",
-                        help="units of the report, named by their inertia unit: kg-cm2 (default, as the "
-                             "article and Inventor: kg, lengths in the part's unit), kg-mm2 (kg, mm), "
-                             "g-mm2 (g, mm), kg-m2 (kg, m), lb-in2 (lb, in)")
-    parser.add_argument("--products", choices=["tensor", "positive"], default="tensor",
-                        help="sign convention of products of inertia in the report: tensor (Ixy = -∫xy dm, "
-                             "default) or positive (+∫xy dm, as SolidWorks shows them)")
-    parser.add_argument("--symmetry-tol", type=float, default=None, metavar="RTOL",
-                        help=SYMMETRY_TOL_HELP)
+    parser.add_argument(
+        "--report-units",
+        choices=list(REPORT_UNITS),
+        default="kg-cm2",
+        help="units of the report, named by their inertia unit: kg-cm2 (default, as the "
+        "article and Inventor: kg, lengths in the part's unit), kg-mm2 (kg, mm), "
+        "g-mm2 (g, mm), kg-m2 (kg, m), lb-in2 (lb, in)",
+    )
+    parser.add_argument(
+        "--products",
+        choices=["tensor", "positive"],
+        default="tensor",
+        help="sign convention of products of inertia in the report: tensor (Ixy = -∫xy dm, "
+        "default) or positive (+∫xy dm, as SolidWorks shows them)",
+    )
+    parser.add_argument("--symmetry-tol", type=float, default=None, metavar="RTOL", help=SYMMETRY_TOL_HELP)
 
 
 #: help of ``--symmetry-tol`` (analyze and tumble through add_report_args; simulate adds it itself)
-SYMMETRY_TOL_HELP = (f"principal moments equal within this relative tolerance make the part axisymmetric "
-                     f"or spherical: free precession, no flips (default {SYMMETRY_RTOL:g})")
+SYMMETRY_TOL_HELP = (
+    f"principal moments equal within this relative tolerance make the part axisymmetric "
+    f"or spherical: free precession, no flips (default {SYMMETRY_RTOL:g})"
+)
 
 
 def load_analysis(args: argparse.Namespace):
@@ -80,6 +102,11 @@ def load_analysis(args: argparse.Namespace):
     symmetry_tol = check_symmetry_tol(getattr(args, "symmetry_tol", None))  # before any work
     material = resolve_material(args.material, args.density)
     # units None lets load_part take a unit the file declares (else its default, mm) and say so
-    part = load_part(args.part or DEFAULT_PART, units=args.units, segments=args.segments,
-                     weld_tol=getattr(args, "weld_tol", None), union=bool(getattr(args, "union", False)))
+    part = load_part(
+        args.part or DEFAULT_PART,
+        units=args.units,
+        segments=args.segments,
+        weld_tol=getattr(args, "weld_tol", None),
+        union=bool(getattr(args, "union", False)),
+    )
     return analyze(part, material, symmetry_tol=symmetry_tol)

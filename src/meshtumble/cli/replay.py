@@ -32,9 +32,7 @@ def add_args(parser) -> None:
         action="store_true",
         help="serve the web viewer on 127.0.0.1 (works without a display); Ctrl-C stops it",
     )
-    parser.add_argument(
-        "--port", type=int, default=9090, metavar="P", help="web viewer HTTP port (default 9090)"
-    )
+    parser.add_argument("--port", type=int, default=9090, metavar="P", help="web viewer HTTP port (default 9090)")
 
 
 def run(args) -> int:

@@ -14,8 +14,9 @@ def add_args(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("name", help="built-in shape (meshtumble.shapes.SHAPES): t-handle")
     parser.add_argument("--out", required=True, help="STL file to write (never overwritten)")
     parser.add_argument("--segments", type=int, default=None, help="segments around each cylinder")
-    parser.add_argument("--units", choices=list(LENGTH_M), default="mm",
-                        help="length unit of the written coordinates (default: mm)")
+    parser.add_argument(
+        "--units", choices=list(LENGTH_M), default="mm", help="length unit of the written coordinates (default: mm)"
+    )
 
 
 def run(args: argparse.Namespace) -> int:

@@ -19,10 +19,16 @@ def add_run_args(parser: argparse.ArgumentParser) -> None:
     """Options shared with ``meshtumble tumble``: output folder, method, recording, video, plots."""
 
     parser.add_argument("--duration", type=float, help=f"simulated time, s (default {DEFAULTS['duration']:g})")
-    parser.add_argument("--dt", type=float, help="output sample spacing, s (the step of fixed-step methods; "
-                                                 f"default {DEFAULTS['dt']:g})")
-    parser.add_argument("--method", choices=METHODS, help=f"{', '.join(METHODS)} (default {DEFAULTS['method']}: "
-                                                          "Jacobi elliptic; euler is the article's)")
+    parser.add_argument(
+        "--dt",
+        type=float,
+        help=f"output sample spacing, s (the step of fixed-step methods; default {DEFAULTS['dt']:g})",
+    )
+    parser.add_argument(
+        "--method",
+        choices=METHODS,
+        help=f"{', '.join(METHODS)} (default {DEFAULTS['method']}: Jacobi elliptic; euler is the article's)",
+    )
     parser.add_argument("--rtol", type=float, help=f"relative tolerance of dop853 (default {DEFAULTS['rtol']:g})")
     parser.add_argument("--out", default="outputs", help="folder in which the run folder is made (default outputs/)")
     parser.add_argument("--plot-format", choices=["png", "jpg"], default="png", help="format of the plots")
@@ -33,16 +39,25 @@ def add_run_args(parser: argparse.ArgumentParser) -> None:
 
 def add_args(parser: argparse.ArgumentParser) -> None:
     add_part_args(parser, part_required=False)
-    parser.add_argument("--config", default=None,
-                        help="re-run the config.toml of an earlier run (options given as well override it)")
-    parser.add_argument("--allow-changed-part", action="store_true",
-                        help="with --config: run even if the part file's content changed since the run "
-                             "(its sha256 differs from the recorded one)")
-    parser.add_argument("--axis", choices=AXES, help="spin axis: min | intermediate | max principal axis, "
-                                                     f"or x | y | z of the part (default {DEFAULTS['axis']})")
+    parser.add_argument(
+        "--config", default=None, help="re-run the config.toml of an earlier run (options given as well override it)"
+    )
+    parser.add_argument(
+        "--allow-changed-part",
+        action="store_true",
+        help="with --config: run even if the part file's content changed since the run "
+        "(its sha256 differs from the recorded one)",
+    )
+    parser.add_argument(
+        "--axis",
+        choices=AXES,
+        help="spin axis: min | intermediate | max principal axis, "
+        f"or x | y | z of the part (default {DEFAULTS['axis']})",
+    )
     parser.add_argument("--spin", type=float, help=f"spin rate about --axis, rad/s (default {DEFAULTS['spin']:g})")
-    parser.add_argument("--perturb", type=float,
-                        help=f"rate about each of the other two axes, rad/s (default {DEFAULTS['perturb']:g})")
+    parser.add_argument(
+        "--perturb", type=float, help=f"rate about each of the other two axes, rad/s (default {DEFAULTS['perturb']:g})"
+    )
     parser.add_argument("--omega", default=None, help="explicit initial ω 'wx,wy,wz' in part axes, rad/s")
     parser.add_argument("--symmetry-tol", type=float, default=None, metavar="RTOL", help=SYMMETRY_TOL_HELP)
     add_run_args(parser)
@@ -137,8 +152,10 @@ def refuse_if_part_file_changed(args: argparse.Namespace) -> None:
     except OSError as exc:
         raise MeshtumbleError(f"{args.part}: cannot read: {exc.strerror or exc}") from None
     if ours != recorded:
-        message = (f"{args.config}: the part {args.part} changed since the run (sha256 {ours[:12]}…, "
-                   f"recorded {recorded[:12]}…)")
+        message = (
+            f"{args.config}: the part {args.part} changed since the run (sha256 {ours[:12]}…, "
+            f"recorded {recorded[:12]}…)"
+        )
         if not args.allow_changed_part:
             raise MeshtumbleError(message + "; --allow-changed-part runs it anyway")
         print(f"meshtumble: warning: {message}; running it as --allow-changed-part asks", file=sys.stderr)
@@ -154,38 +171,46 @@ def warn_if_part_changed(args: argparse.Namespace, analysis) -> None:
     ours = analysis.properties.principal_moments
     change = float(np.max(np.abs(np.asarray(recorded, dtype=float) / ours - 1)))
     if change > 1e-9:
-        print(f"meshtumble: warning: {args.config}: principal moments differ from the recorded ones "
-              f"by {change:.1e} (relative): the part, its units, segments or material changed", file=sys.stderr)
+        print(
+            f"meshtumble: warning: {args.config}: principal moments differ from the recorded ones "
+            f"by {change:.1e} (relative): the part, its units, segments or material changed",
+            file=sys.stderr,
+        )
 
 
 def spin_verdict(summary: dict) -> str:
     """The run's verdict in words: stability and flips, or free precession for a symmetric part."""
     symmetry = summary.get("symmetry", "asymmetric")
     if symmetry == "spherical":
-        return ("spherical part (three equal moments): ω stays constant in the body frame, "
-                "no precession, no flips")
+        return "spherical part (three equal moments): ω stays constant in the body frame, no precession, no flips"
     if symmetry == "axisymmetric":
         rate = summary["precession_rate_rad_s"]
         period = f", period {2 * math.pi / abs(rate):.6g} s" if rate else ""
-        return (f"axisymmetric part, L(0) nearest the {summary['nearest_axis']}: free precession, "
-                f"neutrally stable, no flips; ω precesses about the symmetry axis at "
-                f"Ω = (I_s − I_p)/I_p·ω_s = {rate:.6g} rad/s (body frame{period}); "
-                f"axes in the equal-moment plane are arbitrary")
+        return (
+            f"axisymmetric part, L(0) nearest the {summary['nearest_axis']}: free precession, "
+            f"neutrally stable, no flips; ω precesses about the symmetry axis at "
+            f"Ω = (I_s − I_p)/I_p·ω_s = {rate:.6g} rad/s (body frame{period}); "
+            f"axes in the equal-moment plane are arbitrary"
+        )
     flips, interval = summary["flips"], summary["flip_interval_s"]
-    return (f"nearest the {summary['nearest_axis']} axis: {'stable' if summary['stable'] else 'unstable'}"
-            + (f", flips every {interval:.6f} s (predicted 2K/λ), {flips} seen" if interval else f", {flips} flips"))
+    return f"nearest the {summary['nearest_axis']} axis: {'stable' if summary['stable'] else 'unstable'}" + (
+        f", flips every {interval:.6f} s (predicted 2K/λ), {flips} seen" if interval else f", {flips} flips"
+    )
 
 
 def human_summary(path, summary: dict) -> str:
-    return "\n".join([
-        f"run folder      {path}",
-        f"method          {summary['method']}, {summary['samples']} samples, {summary['duration_s']} s at "
-        f"{summary['dt_s']} s, {summary['wall_s']:.3f} s wall",
-        f"spin            {spin_verdict(summary)}",
-        f"energy          {summary['energy_J']:.9g} J, max relative error {summary['max_rel_energy_error']:.2e}",
-        f"|L|             {summary['angular_momentum_kg_m2_s']:.9g} kg·m²/s, max relative error "
-        f"{summary['max_rel_momentum_error']:.2e}, max drift of its direction {summary['max_momentum_angle_rad']:.2e} rad",
-    ])
+    return "\n".join(
+        [
+            f"run folder      {path}",
+            f"method          {summary['method']}, {summary['samples']} samples, {summary['duration_s']} s at "
+            f"{summary['dt_s']} s, {summary['wall_s']:.3f} s wall",
+            f"spin            {spin_verdict(summary)}",
+            f"energy          {summary['energy_J']:.9g} J, max relative error {summary['max_rel_energy_error']:.2e}",
+            f"|L|             {summary['angular_momentum_kg_m2_s']:.9g} kg·m²/s, max relative error "
+            f"{summary['max_rel_momentum_error']:.2e}, "
+            f"max drift of its direction {summary['max_momentum_angle_rad']:.2e} rad",
+        ]
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -199,8 +224,16 @@ def run(args: argparse.Namespace) -> int:
     analysis = load_analysis(args)
     warn_if_part_changed(args, analysis)
     sim, wall = timed(simulate_part, analysis, options, progress=progress_bar())
-    path, summary = write_run(args.out, analysis, options, sim, wall_s=wall, record=not args.no_record,
-                              video=args.video, plot_format=args.plot_format)
+    path, summary = write_run(
+        args.out,
+        analysis,
+        options,
+        sim,
+        wall_s=wall,
+        record=not args.no_record,
+        video=args.video,
+        plot_format=args.plot_format,
+    )
     if args.json:
         print(json.dumps({**summary, "run_folder": str(Path(path).resolve())}, indent=2, allow_nan=False))
     else:

@@ -27,19 +27,24 @@ def add_args(parser: argparse.ArgumentParser) -> None:
     add_part_args(parser, part_required=False)
     add_report_args(parser)
     parser.add_argument("--spin", type=float, help=f"spin rate about each axis, rad/s (default {DEFAULTS['spin']:g})")
-    parser.add_argument("--perturb", type=float,
-                        help=f"rate about the other two axes, rad/s (default {DEFAULTS['perturb']:g})")
-    parser.add_argument("--compare", metavar="FILE", default=None,
-                        help="Inventor iProperties TOML (default for a built-in shape of its default "
-                             "dimensions: its values shipped with meshtumble, e.g. the article's T-handle)")
+    parser.add_argument(
+        "--perturb", type=float, help=f"rate about the other two axes, rad/s (default {DEFAULTS['perturb']:g})"
+    )
+    parser.add_argument(
+        "--compare",
+        metavar="FILE",
+        default=None,
+        help="Inventor iProperties TOML (default for a built-in shape of its default "
+        "dimensions: its values shipped with meshtumble, e.g. the article's T-handle)",
+    )
     add_run_args(parser)
 
 
 def run(args: argparse.Namespace) -> int:
     from ..compare import compare
+    from ..options import RunOptions
     from ..outputs import check_writable_dir
     from ..report import analysis_report, comparison_report
-    from ..options import RunOptions
     from .common import load_analysis
 
     if args.material is None and args.density is None:
@@ -59,8 +64,10 @@ def run(args: argparse.Namespace) -> int:
             reference = None
         elif reference is not None and not _is_study_material(analysis.material):
             # the shipped values are the titanium part's: another material cannot agree with them
-            notes.append(f"no comparison with Inventor (its values are for {STUDY_MATERIAL}, "
-                         f"not {analysis.material.name}); --compare FILE gives yours")
+            notes.append(
+                f"no comparison with Inventor (its values are for {STUDY_MATERIAL}, "
+                f"not {analysis.material.name}); --compare FILE gives yours"
+            )
             reference = None
     comparisons = compare(analysis, reference) if reference is not None else None
 
@@ -68,10 +75,17 @@ def run(args: argparse.Namespace) -> int:
     for note in notes:  # after the study: a refusal is its one line alone
         print(f"meshtumble: note: {note}", file=sys.stderr)
     if args.json:
-        print(json.dumps({"analysis": analysis.to_dict(),
-                          "comparison_agrees": None if comparisons is None else all(c.agrees for c in comparisons),
-                          "runs": {axis: {"folder": str(path), **summary} for axis, (_, path, summary) in runs.items()},
-                          "combined_recording": str(combined) if combined else None}, indent=2))
+        print(
+            json.dumps(
+                {
+                    "analysis": analysis.to_dict(),
+                    "comparison_agrees": None if comparisons is None else all(c.agrees for c in comparisons),
+                    "runs": {axis: {"folder": str(path), **summary} for axis, (_, path, summary) in runs.items()},
+                    "combined_recording": str(combined) if combined else None,
+                },
+                indent=2,
+            )
+        )
     else:
         print(analysis_report(analysis, args.report_units, args.products))
         if comparisons is not None:
@@ -103,8 +117,16 @@ def _write_study(out, analysis, options: dict, args) -> tuple[dict, object]:
     try:
         for axis, opts in options.items():
             sim, wall = timed(simulate_part, analysis, opts)
-            path, summary = write_run(out, analysis, opts, sim, wall_s=wall, record=not args.no_record,
-                                      video=args.video, plot_format=args.plot_format)
+            path, summary = write_run(
+                out,
+                analysis,
+                opts,
+                sim,
+                wall_s=wall,
+                record=not args.no_record,
+                video=args.video,
+                plot_format=args.plot_format,
+            )
             published.append(path)
             runs[axis] = (sim, path, summary)
 
@@ -114,10 +136,11 @@ def _write_study(out, analysis, options: dict, args) -> tuple[dict, object]:
             from ..runs import recording_arrays
 
             with RunFolder(out, run_folder_name(analysis.part.name, "study")) as folder:
-                write_combined_recording(folder.tmp / "tumble.rrd",
-                                         [{**recording_arrays(analysis, sim), "name": f"{axis} axis"}
-                                          for axis, (sim, _, _) in runs.items()],
-                                         recording_id=folder.name)
+                write_combined_recording(
+                    folder.tmp / "tumble.rrd",
+                    [{**recording_arrays(analysis, sim), "name": f"{axis} axis"} for axis, (sim, _, _) in runs.items()],
+                    recording_id=folder.name,
+                )
             published.append(folder.path)
             combined = folder.path / "tumble.rrd"
     except BaseException:
@@ -131,7 +154,10 @@ def _write_study(out, analysis, options: dict, args) -> tuple[dict, object]:
 def study_table(runs: dict) -> str:
     """The three runs side by side; a symmetric part shows its free-precession rate Ω instead
     of a flip interval (and says that its axes in the equal-moment plane are arbitrary)."""
-    lines = ["", f"  {'axis':<13} {'stable':<7} {'flips':>5} {'flip interval':>15} {'max energy error':>17}  run folder"]
+    lines = [
+        "",
+        f"  {'axis':<13} {'stable':<7} {'flips':>5} {'flip interval':>15} {'max energy error':>17}  run folder",
+    ]
     symmetries = set()
     for axis, (_, path, s) in runs.items():
         symmetry = s.get("symmetry", "asymmetric")
@@ -142,11 +168,15 @@ def study_table(runs: dict) -> str:
             interval = f"Ω {s['precession_rate_rad_s']:.4g} rad/s"
         else:
             interval = "—"
-        lines.append(f"  {axis:<13} {'yes' if s['stable'] else 'no':<7} {s['flips']:>5} {interval:>15} "
-                     f"{s['max_rel_energy_error']:>17.2e}  {path}")
+        lines.append(
+            f"  {axis:<13} {'yes' if s['stable'] else 'no':<7} {s['flips']:>5} {interval:>15} "
+            f"{s['max_rel_energy_error']:>17.2e}  {path}"
+        )
     if "axisymmetric" in symmetries:
-        lines.append("  axisymmetric part: free precession of ω about the symmetry axis at Ω (body frame) "
-                     "instead of flips; the two axes of the equal-moment plane are arbitrary")
+        lines.append(
+            "  axisymmetric part: free precession of ω about the symmetry axis at Ω (body frame) "
+            "instead of flips; the two axes of the equal-moment plane are arbitrary"
+        )
     elif "spherical" in symmetries:
         lines.append("  spherical part: every axis is principal, ω stays constant in the body frame, no flips")
     return "\n".join(lines)

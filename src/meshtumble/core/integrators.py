@@ -31,14 +31,14 @@ Fixed-step inner loops use plain Python floats for one body (50–70× faster th
 from __future__ import annotations
 
 import math
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
 from . import quaternion as quat
 
-__all__ = ["euler", "rk4", "splitting", "dop853", "integrate", "METHODS"]
+__all__ = ["METHODS", "dop853", "euler", "integrate", "rk4", "splitting"]
 
 Progress = Callable[[float], None] | None
 
@@ -104,8 +104,12 @@ def _run_fixed(make_step, moments, omega0, t, q0, step, progress, **options):
 
 def _quaternion_rates(a, b, c, d, w1, w2, w3):
     """``½ Ξ(q) ω`` (physics.md §2, the article's matrix with its row-2 typo fixed)."""
-    return (0.5 * (-b * w1 - c * w2 - d * w3), 0.5 * (a * w1 - d * w2 + c * w3),
-            0.5 * (d * w1 + a * w2 - b * w3), 0.5 * (-c * w1 + b * w2 + a * w3))
+    return (
+        0.5 * (-b * w1 - c * w2 - d * w3),
+        0.5 * (a * w1 - d * w2 + c * w3),
+        0.5 * (d * w1 + a * w2 - b * w3),
+        0.5 * (-c * w1 + b * w2 + a * w3),
+    )
 
 
 def _state_rates(k1, k2, k3, w1, w2, w3, a, b, c, d):
@@ -137,9 +141,7 @@ def _rk4_step_factory(i1, i2, i3, fns):
         s2 = rates(*[x + 0.5 * h * k for x, k in zip(state, s1)])
         s3 = rates(*[x + 0.5 * h * k for x, k in zip(state, s2)])
         s4 = rates(*[x + h * k for x, k in zip(state, s3)])
-        w1, w2, w3, a, b, c, d = [
-            x + h / 6 * (p + 2 * r + 2 * s + u) for x, p, r, s, u in zip(state, s1, s2, s3, s4)
-        ]
+        w1, w2, w3, a, b, c, d = [x + h / 6 * (p + 2 * r + 2 * s + u) for x, p, r, s, u in zip(state, s1, s2, s3, s4)]
         norm = sqrt(a * a + b * b + c * c + d * d)
         return w1, w2, w3, a / norm, b / norm, c / norm, d / norm
 
@@ -161,13 +163,19 @@ def _splitting_step_factory(i1, i2, i3, fns, order=(2, 0, 1)):
         ct, st = cos(theta), sin(theta)
         ch, sh = cos(0.5 * theta), sin(0.5 * theta)
         if axis == 0:
-            return ((m1, ct * m2 + st * m3, ct * m3 - st * m2),
-                    (a * ch - b * sh, a * sh + b * ch, c * ch + d * sh, d * ch - c * sh))
+            return (
+                (m1, ct * m2 + st * m3, ct * m3 - st * m2),
+                (a * ch - b * sh, a * sh + b * ch, c * ch + d * sh, d * ch - c * sh),
+            )
         if axis == 1:
-            return ((ct * m1 - st * m3, m2, st * m1 + ct * m3),
-                    (a * ch - c * sh, b * ch - d * sh, a * sh + c * ch, b * sh + d * ch))
-        return ((ct * m1 + st * m2, ct * m2 - st * m1, m3),
-                (a * ch - d * sh, b * ch + c * sh, c * ch - b * sh, a * sh + d * ch))
+            return (
+                (ct * m1 - st * m3, m2, st * m1 + ct * m3),
+                (a * ch - c * sh, b * ch - d * sh, a * sh + c * ch, b * sh + d * ch),
+            )
+        return (
+            (ct * m1 + st * m2, ct * m2 - st * m1, m3),
+            (a * ch - d * sh, b * ch + c * sh, c * ch - b * sh, a * sh + d * ch),
+        )
 
     def advance(state, h):
         w1, w2, w3, a, b, c, d = state
@@ -213,16 +221,16 @@ def rk4(moments, omega0, t, q0=None, step=None, progress: Progress = None):
     return _run_fixed(_rk4_step_factory, moments, omega0, t, q0, step, progress)
 
 
-def splitting(moments, omega0, t, q0=None, step=None, progress: Progress = None,
-              order: tuple[int, int, int] = (2, 0, 1)):
+def splitting(
+    moments, omega0, t, q0=None, step=None, progress: Progress = None, order: tuple[int, int, int] = (2, 0, 1)
+):
     """Strang Lie–Poisson splitting with exact principal-axis rotations.
 
     Arguments and returns as in :func:`euler`, plus ``order = (outer, middle, inner)``: the axis
     indices of the sub-rotations, applied outer(h/2) middle(h/2) inner(h) middle(h/2) outer(h/2).
     The default (2, 0, 1) is z-x-y-x-z in the frame of ``moments``.
     """
-    return _run_fixed(_splitting_step_factory, moments, omega0, t, q0, step, progress,
-                      order=tuple(order))
+    return _run_fixed(_splitting_step_factory, moments, omega0, t, q0, step, progress, order=tuple(order))
 
 
 def dop853(moments, omega0, t, q0=None, rtol=1e-12, atol=1e-14, progress: Progress = None):
@@ -242,8 +250,7 @@ def dop853(moments, omega0, t, q0=None, rtol=1e-12, atol=1e-14, progress: Progre
 
         y0 = np.concatenate((omega0[body], q0[body]))
         if t[-1] > 0:
-            sol = solve_ivp(rhs, (0.0, t[-1]), y0, method="DOP853", t_eval=t, rtol=rtol,
-                            atol=atol)
+            sol = solve_ivp(rhs, (0.0, t[-1]), y0, method="DOP853", t_eval=t, rtol=rtol, atol=atol)
             if not sol.success:
                 raise RuntimeError(f"DOP853 failed: {sol.message}")
             y = sol.y.T
@@ -260,8 +267,9 @@ def dop853(moments, omega0, t, q0=None, rtol=1e-12, atol=1e-14, progress: Progre
 METHODS = {"euler": euler, "rk4": rk4, "splitting": splitting, "dop853": dop853}
 
 
-def integrate(method: str, moments, omega0, t, q0=None, *, step=None, rtol=1e-12, atol=1e-14,
-              progress: Progress = None):
+def integrate(
+    method: str, moments, omega0, t, q0=None, *, step=None, rtol=1e-12, atol=1e-14, progress: Progress = None
+):
     """Dispatch to one of :data:`METHODS` by name with the options that method takes."""
     if method == "dop853":
         return dop853(moments, omega0, t, q0, rtol=rtol, atol=atol, progress=progress)

@@ -280,9 +280,7 @@ def _mismatched_labels(
         return np.unique(np.concatenate(bad)) if bad else np.empty(0, dtype=np.int64)
     point_rows, vertex_rows = _rows(points), _rows(vertices)
     bad = [
-        labels[first : first + chunk][
-            vertex_rows[labels[first : first + chunk]] != point_rows[first : first + chunk]
-        ]
+        labels[first : first + chunk][vertex_rows[labels[first : first + chunk]] != point_rows[first : first + chunk]]
         for first in range(0, len(labels), chunk)
     ]
     return np.unique(np.concatenate(bad))
@@ -293,9 +291,7 @@ def _split_collisions(points, vertices, labels, colliding):
     in_collision = np.zeros(len(vertices), dtype=bool)
     in_collision[colliding] = True
     members = np.flatnonzero(in_collision[labels])
-    distinct, first, inverse = np.unique(
-        points[members], axis=0, return_index=True, return_inverse=True
-    )
+    distinct, first, inverse = np.unique(points[members], axis=0, return_index=True, return_inverse=True)
     old_label = labels[members[first]]
     # the first distinct point of each old label keeps it; the others get fresh labels
     by_label = np.argsort(old_label, kind="stable")
@@ -396,9 +392,7 @@ def face_components(
             (np.broadcast_to(np.float64(1.0), indices.shape), indices, starts.astype(np.int32)),
             shape=(n_vertices, n_vertices),
         )
-        reached = csgraph.breadth_first_order(
-            cycles, int(faces[0, 0]), directed=True, return_predecessors=False
-        )
+        reached = csgraph.breadth_first_order(cycles, int(faces[0, 0]), directed=True, return_predecessors=False)
         del cycles, indices
         if len(reached) == np.count_nonzero(np.diff(starts)):
             return 1, np.zeros(n_faces, dtype=np.int32)

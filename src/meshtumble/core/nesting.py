@@ -17,7 +17,6 @@ from dataclasses import dataclass
 import numpy as np
 
 
-
 @dataclass(frozen=True)
 class Nesting:
     """Outcome of :func:`body_nesting`.
@@ -101,11 +100,7 @@ def body_nesting(
     near = cKDTree(centre).query_ball_point(centre, radius + radius.max() + 1e-300)
     outer = np.repeat(np.arange(count), [len(n) for n in near])
     inner = np.concatenate([np.asarray(n, dtype=np.int64) for n in near])
-    overlap = (
-        (outer != inner)
-        & np.all(low[inner] <= high[outer], axis=1)
-        & np.all(high[inner] >= low[outer], axis=1)
-    )
+    overlap = (outer != inner) & np.all(low[inner] <= high[outer], axis=1) & np.all(high[inner] >= low[outer], axis=1)
     outer, inner = outer[overlap], inner[overlap]
     inside_box = np.all(low[inner] >= low[outer], axis=1) & np.all(high[inner] <= high[outer], axis=1)
     # a pair whose outer box lies inside the inner one is looked at the other way round only
@@ -130,8 +125,9 @@ def body_nesting(
     # a body nested in another is not also "crossing" it (a sample on a shared plane may say so)
     if len(pairs) and len(intersecting):
         nested = set(map(tuple, np.sort(pairs, axis=1).tolist()))
-        intersecting = np.array([p for p in intersecting.tolist() if tuple(p) not in nested],
-                                dtype=np.int64).reshape(-1, 2)
+        intersecting = np.array([p for p in intersecting.tolist() if tuple(p) not in nested], dtype=np.int64).reshape(
+            -1, 2
+        )
     if len(pairs):
         depth = np.bincount(pairs[:, 0], minlength=count).astype(np.int64)
         # the innermost container: the smallest enclosed volume
@@ -153,10 +149,12 @@ def half_solid_angles(r: np.ndarray) -> np.ndarray:
     length = np.sqrt(np.einsum("...ci,...ci->...c", r, r))
     a, b, c = r[..., 0, :], r[..., 1, :], r[..., 2, :]
     numerator = np.einsum("...i,...i->...", a, np.cross(b, c))
-    denominator = (length[..., 0] * length[..., 1] * length[..., 2]
-                   + np.einsum("...i,...i->...", a, b) * length[..., 2]
-                   + np.einsum("...i,...i->...", b, c) * length[..., 0]
-                   + np.einsum("...i,...i->...", c, a) * length[..., 1])
+    denominator = (
+        length[..., 0] * length[..., 1] * length[..., 2]
+        + np.einsum("...i,...i->...", a, b) * length[..., 2]
+        + np.einsum("...i,...i->...", b, c) * length[..., 0]
+        + np.einsum("...i,...i->...", c, a) * length[..., 1]
+    )
     return np.arctan2(numerator, denominator)
 
 
@@ -196,8 +194,7 @@ def _pair_windings(points, outer, vertices, faces, order, starts, chunk: int = 1
         sample = rank // np.repeat(n_faces, n_faces * samples)
         face = order[starts[outer[pair_of]] + rank % np.repeat(n_faces, n_faces * samples)]
         r = vertices[faces[face]] - points[pair_of, sample][:, None, :]  # (E, 3, 3)
-        total += np.bincount(pair_of * samples + sample, weights=half_solid_angles(r),
-                             minlength=n_pairs * samples)
+        total += np.bincount(pair_of * samples + sample, weights=half_solid_angles(r), minlength=n_pairs * samples)
         first = last
     return (total / (2.0 * np.pi)).reshape(n_pairs, samples)
 

@@ -14,15 +14,15 @@ from __future__ import annotations
 import numpy as np
 
 __all__ = [
-    "multiply",
     "conjugate",
-    "normalize",
-    "to_rotation_matrix",
-    "from_rotation_matrix",
     "from_axis_angle",
+    "from_rotation_matrix",
     "from_rotation_vector",
-    "rotate",
     "identity",
+    "multiply",
+    "normalize",
+    "rotate",
+    "to_rotation_matrix",
 ]
 
 
@@ -119,17 +119,36 @@ def from_rotation_matrix(matrix: np.ndarray) -> np.ndarray:
     candidates = np.stack(
         (
             np.stack(
-                (1 + trace, m[..., 2, 1] - m[..., 1, 2], m[..., 0, 2] - m[..., 2, 0],
-                 m[..., 1, 0] - m[..., 0, 1]), axis=-1),
+                (1 + trace, m[..., 2, 1] - m[..., 1, 2], m[..., 0, 2] - m[..., 2, 0], m[..., 1, 0] - m[..., 0, 1]),
+                axis=-1,
+            ),
             np.stack(
-                (m[..., 2, 1] - m[..., 1, 2], 1 + 2 * m[..., 0, 0] - trace,
-                 m[..., 0, 1] + m[..., 1, 0], m[..., 0, 2] + m[..., 2, 0]), axis=-1),
+                (
+                    m[..., 2, 1] - m[..., 1, 2],
+                    1 + 2 * m[..., 0, 0] - trace,
+                    m[..., 0, 1] + m[..., 1, 0],
+                    m[..., 0, 2] + m[..., 2, 0],
+                ),
+                axis=-1,
+            ),
             np.stack(
-                (m[..., 0, 2] - m[..., 2, 0], m[..., 0, 1] + m[..., 1, 0],
-                 1 + 2 * m[..., 1, 1] - trace, m[..., 1, 2] + m[..., 2, 1]), axis=-1),
+                (
+                    m[..., 0, 2] - m[..., 2, 0],
+                    m[..., 0, 1] + m[..., 1, 0],
+                    1 + 2 * m[..., 1, 1] - trace,
+                    m[..., 1, 2] + m[..., 2, 1],
+                ),
+                axis=-1,
+            ),
             np.stack(
-                (m[..., 1, 0] - m[..., 0, 1], m[..., 0, 2] + m[..., 2, 0],
-                 m[..., 1, 2] + m[..., 2, 1], 1 + 2 * m[..., 2, 2] - trace), axis=-1),
+                (
+                    m[..., 1, 0] - m[..., 0, 1],
+                    m[..., 0, 2] + m[..., 2, 0],
+                    m[..., 1, 2] + m[..., 2, 1],
+                    1 + 2 * m[..., 2, 2] - trace,
+                ),
+                axis=-1,
+            ),
         ),
         axis=-2,
     )

@@ -49,9 +49,9 @@ factor (≈ 40 for the article's intermediate-axis case) applies to any method.
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 from scipy import special
@@ -59,12 +59,12 @@ from scipy import special
 from . import quaternion as quat
 
 __all__ = [
-    "energy",
-    "angular_momentum_norm",
-    "inertial_angular_momentum",
-    "euler_rates",
     "TorqueFreeSolution",
+    "angular_momentum_norm",
+    "energy",
+    "euler_rates",
     "exact_solution",
+    "inertial_angular_momentum",
 ]
 
 
@@ -128,9 +128,7 @@ def euler_rates(moments: np.ndarray, omega: np.ndarray) -> np.ndarray:
     """
     i1, i2, i3 = np.moveaxis(np.asarray(moments, dtype=float), -1, 0)
     w1, w2, w3 = np.moveaxis(np.asarray(omega, dtype=float), -1, 0)
-    return np.stack(
-        ((i2 - i3) / i1 * w2 * w3, (i3 - i1) / i2 * w3 * w1, (i1 - i2) / i3 * w1 * w2), axis=-1
-    )
+    return np.stack(((i2 - i3) / i1 * w2 * w3, (i3 - i1) / i2 * w3 * w1, (i1 - i2) / i3 * w1 * w2), axis=-1)
 
 
 # Proper signed permutations used to build the working frame (rows map old axes to new).
@@ -166,7 +164,7 @@ def _uniform_tasks(group: _Group, halves: np.ndarray, n_times: int) -> list:
     tasks = []
     rows = max(1, _UNIFORM_CHUNK_ELEMENTS // n_times)
     for start in range(0, group.index.size, rows):
-        half = int(halves[start:start + rows].min())
+        half = int(halves[start : start + rows].min())
         block = 2 * half + 1
         n_blocks = -(-n_times // block)
         per_chunk = -(-_UNIFORM_CHUNK_ELEMENTS // (rows * block))  # blocks per chunk
@@ -203,9 +201,7 @@ class TorqueFreeSolution:
     def __init__(self, moments, omega0, q0=None):
         moments = np.asarray(moments, dtype=float)
         omega0 = np.asarray(omega0, dtype=float)
-        self._batched = moments.ndim == 2 or omega0.ndim == 2 or (
-            q0 is not None and np.ndim(q0) == 2
-        )
+        self._batched = moments.ndim == 2 or omega0.ndim == 2 or (q0 is not None and np.ndim(q0) == 2)
         shape = np.broadcast_shapes(moments.shape, omega0.shape)
         if shape[-1] != 3 or len(shape) > 2:
             raise ValueError(f"moments and omega0 must have shape (3,) or (B, 3), got {shape}")
@@ -235,7 +231,7 @@ class TorqueFreeSolution:
         sorted_moments = np.take_along_axis(self.moments, order, axis=1)
         w = np.einsum("bij,bj->bi", perm, self.omega0)
         i1, i2, i3 = sorted_moments.T
-        w1, w2, w3 = w.T
+        w1, _w2, w3 = w.T
         # L² − 2E·I_mid from non-negative pieces: > 0 circulates the max axis, < 0 the min axis.
         separatrix_gap = i3 * w3 * w3 * (i3 - i2) - i1 * w1 * w1 * (i2 - i1)
         about_min = separatrix_gap < 0
@@ -252,13 +248,9 @@ class TorqueFreeSolution:
 
         self._perm = perm
         self._perm_quat = quat.from_rotation_matrix(perm)
-        self.regime = np.where(
-            stationary, "stationary", np.where(separatrix, "separatrix", "circulating")
-        )
+        self.regime = np.where(stationary, "stationary", np.where(separatrix, "separatrix", "circulating"))
         #: index (into the caller's axes) of the axis L circulates; -1 when not circulating
-        self.circulated_axis = np.where(
-            stationary | separatrix, -1, np.where(about_min, order[:, 0], order[:, 2])
-        )
+        self.circulated_axis = np.where(stationary | separatrix, -1, np.where(about_min, order[:, 0], order[:, 2]))
         self.energy = energy(self.moments, self.omega0)
         self.angular_momentum_norm = angular_momentum_norm(self.moments, self.omega0)
 
@@ -318,8 +310,7 @@ class TorqueFreeSolution:
         # 1 (ellipj: NaN), which shifts sn's period when k'² is below ~1e-16.
         m = np.minimum(np.where(mc < 0.5, 1.0 - mc, m), 1.0)
         # Initial amplitude φ0: cos φ0 = ω1/a1, sin φ0 = σ ω2/a2 (scaled to avoid 0/0).
-        phi0 = np.arctan2(sigma * w2 * np.sqrt(j2 * (j3 - j2) * sigma),
-                          w1 * np.sqrt(j1 * (j3 - j1) * sigma))
+        phi0 = np.arctan2(sigma * w2 * np.sqrt(j2 * (j3 - j2) * sigma), w1 * np.sqrt(j1 * (j3 - j1) * sigma))
         s0, c0 = np.sin(phi0), np.cos(phi0)
         big_k = special.elliprf(0.0, mc, 1.0)
         # elliprf overflows for subnormal k'²; there K = ln(4/k') to all digits
@@ -335,10 +326,25 @@ class TorqueFreeSolution:
         # τ = twist/α = σ J2 a2 / (J1 a1 L), finite as a1 → 0
         tau = sigma * j2 / (j1 * ell) * np.sqrt(j1 * (j3 - j1) / (j2 * (j3 - j2)))
         constants = dict(
-            sigma=sigma, a1=a1, a2=a2, a3=a3, lam=lam, m=m, mc=mc, K=big_k, u0=u0,
-            ell=ell, nu=two_e / ell, c=cc, alpha=np.where(has_twist, alpha, 1.0), beta=beta,
+            sigma=sigma,
+            a1=a1,
+            a2=a2,
+            a3=a3,
+            lam=lam,
+            m=m,
+            mc=mc,
+            K=big_k,
+            u0=u0,
+            ell=ell,
+            nu=two_e / ell,
+            c=cc,
+            alpha=np.where(has_twist, alpha, 1.0),
+            beta=beta,
             beta_over_alpha=np.where(has_twist, beta / alpha, 0.0),
-            tau=np.where(has_twist, tau, 0.0), j1=j1, j2=j2, j3=j3,
+            tau=np.where(has_twist, tau, 0.0),
+            j1=j1,
+            j2=j2,
+            j3=j3,
         )
         constants["half_period"] = 2 * big_k / lam
         # P(K) (see _twist_integral), by doubling where R_J would lose digits
@@ -346,12 +352,12 @@ class TorqueFreeSolution:
         p_k = ratio / 3 * special.elliprj(0.0, mc, 1.0, 1.0 + ratio)
         fix = (mc < _RJ_SAFE_DN2) & (ratio > 0) & np.isfinite(big_k)
         if np.any(fix):
-            p_k[fix] = _third_kind_by_doubling(big_k[fix], m[fix], mc[fix], ratio[fix],
-                                               big_k[fix])
+            p_k[fix] = _third_kind_by_doubling(big_k[fix], m[fix], mc[fix], ratio[fix], big_k[fix])
         constants["P_K"] = p_k
         # G over one period of dn, 2·G(K): sn = 1, cn = 0, dn = k'.
         constants["G_period"] = 2 * _twist_integral(
-            constants, big_k, np.ones_like(big_k), np.zeros_like(big_k), np.sqrt(mc))
+            constants, big_k, np.ones_like(big_k), np.zeros_like(big_k), np.sqrt(mc)
+        )
         return constants
 
     # ------------------------------------------------------------------ evaluation
@@ -383,13 +389,20 @@ class TorqueFreeSolution:
         half = 0.5 * phi
         cz, sz = np.cos(half), np.sin(half)
         rotated = np.stack(
-            (cz * bp[..., 0] - sz * bp[..., 3], cz * bp[..., 1] - sz * bp[..., 2],
-             cz * bp[..., 2] + sz * bp[..., 1], cz * bp[..., 3] + sz * bp[..., 0]), axis=-1)
+            (
+                cz * bp[..., 0] - sz * bp[..., 3],
+                cz * bp[..., 1] - sz * bp[..., 2],
+                cz * bp[..., 2] + sz * bp[..., 1],
+                cz * bp[..., 3] + sz * bp[..., 0],
+            ),
+            axis=-1,
+        )
         omega_out[...] = np.einsum("bji,bnj->bni", c["perm"], omega_work)
         q_out[...] = quat.multiply(c["c0"][:, None, :], rotated)
 
-    def evaluate(self, t, progress: Callable[[float], None] | None = None,
-                 workers: int | None = None, *, method: str = "auto"):
+    def evaluate(
+        self, t, progress: Callable[[float], None] | None = None, workers: int | None = None, *, method: str = "auto"
+    ):
         """Angular velocity and attitude at the times ``t``.
 
         Parameters
@@ -554,18 +567,26 @@ def _uniform_constants(c: dict) -> dict:
     basis = np.eye(4)[None, :, :]
     rows = quat.multiply(c["c0"][:, None, :], quat.multiply(basis, c["p"][:, None, :]))
     jn1, jn2 = jn[:, 0, None], jn[:, 1, None]
-    q_matrix = np.stack((rows[:, 0], rows[:, 3], jn2 * rows[:, 1], jn1 * rows[:, 1],
-                         jn2 * rows[:, 2], -jn1 * rows[:, 2]), axis=1)
+    q_matrix = np.stack(
+        (rows[:, 0], rows[:, 3], jn2 * rows[:, 1], jn1 * rows[:, 1], jn2 * rows[:, 2], -jn1 * rows[:, 2]), axis=1
+    )
     # Largest |λ·v| the addition formulas take (see _evaluate_uniform).
     with np.errstate(divide="ignore"):
-        reach = np.minimum(1.2, np.minimum(
-            3.0 / np.sqrt(1 + rho), 3.0 / (root_rho * np.sqrt((c["m"] + rho) / (1 + rho)))))
+        reach = np.minimum(
+            1.2, np.minimum(3.0 / np.sqrt(1 + rho), 3.0 / (root_rho * np.sqrt((c["m"] + rho) / (1 + rho))))
+        )
     return dict(
-        rho=rho, one_p_rho=1 + rho, root_1p_rho=np.sqrt(1 + rho), corr_q=root_rho * big_r,
+        rho=rho,
+        one_p_rho=1 + rho,
+        root_1p_rho=np.sqrt(1 + rho),
+        corr_q=root_rho * big_r,
         half_psi=-0.5 * c["tau"] * c["ell"] / np.sqrt(1 + rho),
         half_corr=-0.5 * c["tau"] * c["ell"] ** 2 / c["c"] * corr_scale,
-        pi_coeff=c["tau"] * c["ell"] ** 2 / c["c"], reach=reach,
-        omega_matrix=scale[:, :, None] * c["perm"], jn=jn, q_matrix=q_matrix,
+        pi_coeff=c["tau"] * c["ell"] ** 2 / c["c"],
+        reach=reach,
+        omega_matrix=scale[:, :, None] * c["perm"],
+        jn=jn,
+        q_matrix=q_matrix,
     )
 
 
@@ -619,7 +640,7 @@ def _evaluate_uniform(c: dict, t: np.ndarray, dt: float, half: int, omega_out, q
     s2, c2, d2, _ = special.ellipj(v, c["m"])
     d2 = np.sqrt(c2 * c2 + c["mc"] * s2 * s2)
     rho = c["rho"]
-    p2 = rho / 3 * s2 ** 3 * special.elliprj(c2 * c2, d2 * d2, 1.0, 1.0 + rho * s2 * s2)
+    p2 = rho / 3 * s2**3 * special.elliprj(c2 * c2, d2 * d2, 1.0, 1.0 + rho * s2 * s2)
     h = c["nu"] * steps + (c["tau"] * c["c"]) * v - c["pi_coeff"] * p2
 
     def odd(x):
@@ -742,10 +763,9 @@ def _twist_integral(c: dict, r, sn, cn, dn):
     """
     alpha, beta, ell, cc = c["alpha"], c["beta"], c["ell"], c["c"]
     ratio = c["beta_over_alpha"]
-    amplitude_part = np.sqrt(alpha / (alpha + beta)) * np.arctan2(
-        np.sqrt(alpha + beta) * sn, np.sqrt(alpha) * cn)
+    amplitude_part = np.sqrt(alpha / (alpha + beta)) * np.arctan2(np.sqrt(alpha + beta) * sn, np.sqrt(alpha) * cn)
     third_kind = ratio * special.elliprj(cn * cn, dn * dn, 1.0, 1.0 + ratio * sn * sn)
-    third_kind = sn ** 3 * third_kind  # 3·P(r)
+    third_kind = sn**3 * third_kind  # 3·P(r)
     # scipy's elliprj loses digits when two arguments are small (cn², dn² → 0 near r = ±K close
     # to the separatrix: P off by ~1e-12 at k'² = 1e-5, 1e-9 at 1e-8); redo those by doubling.
     fix = (dn * dn < _RJ_SAFE_DN2) & (ratio > 0) & np.isfinite(r)
@@ -757,8 +777,9 @@ def _twist_integral(c: dict, r, sn, cn, dn):
             return np.broadcast_to(x, shape)[pick]
 
         third_kind = np.array(np.broadcast_to(third_kind, shape))
-        third_kind[pick] = 3 * _third_kind_accurate(take(r), take(c["m"]), take(c["mc"]),
-                                                    take(ratio), take(c["K"]), take(c["P_K"]))
+        third_kind[pick] = 3 * _third_kind_accurate(
+            take(r), take(c["m"]), take(c["mc"]), take(ratio), take(c["K"]), take(c["P_K"])
+        )
     return ell * amplitude_part - cc * r + (ell * ell / (3 * cc)) * third_kind
 
 
@@ -784,15 +805,17 @@ def _third_kind_accurate(r, m, mc, rho, big_k, p_k):
     p = np.empty_like(r)
     rho_e = rho[easy]
     s_e, c_e, d_e = s_w[easy], c_w[easy], d_w[easy]
-    p[easy] = rho_e / 3 * s_e ** 3 * special.elliprj(c_e * c_e, d_e * d_e, 1.0,
-                                                     1.0 + rho_e * s_e * s_e)
+    p[easy] = rho_e / 3 * s_e**3 * special.elliprj(c_e * c_e, d_e * d_e, 1.0, 1.0 + rho_e * s_e * s_e)
     if np.any(hard):
         p[hard] = _third_kind_by_doubling(w[hard], m[hard], mc[hard], rho[hard], big_k[hard])
     # beyond K/2, reflect: P(r) = P(K) − P(w) − (√ρ/R) atan(√ρ R sn w cd w / (1 + ρ))
     rho_f = rho[far]
     big_r = np.sqrt((m[far] + rho_f) * (1 + rho_f))
-    p[far] = p_k[far] - p[far] - np.sqrt(rho_f) / big_r * np.arctan(
-        np.sqrt(rho_f) * big_r * s_w[far] * c_w[far] / (d_w[far] * (1 + rho_f)))
+    p[far] = (
+        p_k[far]
+        - p[far]
+        - np.sqrt(rho_f) / big_r * np.arctan(np.sqrt(rho_f) * big_r * s_w[far] * c_w[far] / (d_w[far] * (1 + rho_f)))
+    )
     return np.copysign(p, r)
 
 
@@ -813,17 +836,16 @@ def _third_kind_by_doubling(r, m, mc, rho, big_k):
     kappa, q_scale = np.sqrt(rho) / big_r, np.sqrt(rho) * big_r
     s, c, d, _ = special.ellipj(np.ldexp(r, -level.astype(int)), m)
     d = np.sqrt(c * c + mc * s * s)
-    p = rho / 3 * s ** 3 * special.elliprj(c * c, d * d, 1.0, 1.0 + rho * s * s)
+    p = rho / 3 * s**3 * special.elliprj(c * c, d * d, 1.0, 1.0 + rho * s * s)
     while np.any(level > 0):
         act = level > 0
         level[act] -= 1
         s_half = s[act]
-        s2, c2, d2 = _jacobi(np.ldexp(r[act], -level[act].astype(int)), m[act], mc[act],
-                             big_k[act])
+        s2, c2, d2 = _jacobi(np.ldexp(r[act], -level[act].astype(int)), m[act], mc[act], big_k[act])
         rho_a = rho[act]
         p[act] = 2 * p[act] + kappa[act] * np.arctan2(
-            q_scale[act] * s_half * s_half * s2,
-            1 + rho_a * s2 * s2 - rho_a * s_half * s_half * c2 * d2)
+            q_scale[act] * s_half * s_half * s2, 1 + rho_a * s2 * s2 - rho_a * s_half * s_half * c2 * d2
+        )
         s[act] = s2
     return p
 

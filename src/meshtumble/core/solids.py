@@ -32,8 +32,11 @@ class ExactSolid:
 T_HANDLE_DIAMETER, T_HANDLE_STEM_LENGTH, T_HANDLE_BAR_LENGTH = 0.010, 0.050, 0.100
 
 
-def t_handle_exact(diameter: float = T_HANDLE_DIAMETER, stem_length: float = T_HANDLE_STEM_LENGTH,
-                   bar_length: float = T_HANDLE_BAR_LENGTH) -> ExactSolid:
+def t_handle_exact(
+    diameter: float = T_HANDLE_DIAMETER,
+    stem_length: float = T_HANDLE_STEM_LENGTH,
+    bar_length: float = T_HANDLE_BAR_LENGTH,
+) -> ExactSolid:
     """The exact T-handle: a crossbar along z (|z| ≤ bar_length/2) ∪ a stem along +x (0 ≤ x ≤ stem_length).
 
     Both cylinders have radius r = diameter/2 and axes through the origin. Their overlap H, for

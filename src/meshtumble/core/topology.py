@@ -188,9 +188,7 @@ def close_groups(points: np.ndarray, tolerance: float) -> np.ndarray:
     gap = points[i] - points[j]
     close = np.einsum("ij,ij->i", gap, gap) <= tolerance * tolerance
     joined = np.unique(pair_of[close])
-    graph = sparse.coo_matrix(
-        (np.ones(len(joined)), (a[joined], b[joined])), shape=(n_cells, n_cells)
-    )
+    graph = sparse.coo_matrix((np.ones(len(joined)), (a[joined], b[joined])), shape=(n_cells, n_cells))
     return csgraph.connected_components(graph, directed=False)[1][cell_of].astype(np.int64)
 
 
@@ -332,7 +330,7 @@ def orient_consistently(faces: np.ndarray, n_vertices: int) -> Orientation:
     rows = np.concatenate([face_a, face_b, np.full(n_surfaces, top)])
     cols = np.concatenate([face_b, face_a, roots])
     graph = sparse.csr_matrix((np.ones(len(rows)), (rows, cols)), shape=(n_faces + 1, n_faces + 1))
-    reached, predecessors = csgraph.breadth_first_order(graph, top, directed=True)
+    _reached, predecessors = csgraph.breadth_first_order(graph, top, directed=True)
     parent = predecessors[:n_faces].astype(np.int64)
     is_root = parent == top
     parent[is_root] = np.flatnonzero(is_root)
@@ -409,14 +407,14 @@ def openings(vertices: np.ndarray, edges: np.ndarray) -> Openings:
     other = loop[index] != loop[:, None]
     nearest = float(np.where(other, distance, np.inf).min())
     if not np.isfinite(nearest):
-        nearest = min(float(np.sqrt(((points[loop != k][:, None] - points[loop == k][None]) ** 2).sum(-1)).min())
-                      for k in range(n_loops))
+        nearest = min(
+            float(np.sqrt(((points[loop != k][:, None] - points[loop == k][None]) ** 2).sum(-1)).min())
+            for k in range(n_loops)
+        )
     return Openings(len(edges), int(n_loops), widest, nearest)
 
 
-def split_t_junctions(
-    vertices: np.ndarray, edges: np.ndarray, tolerance: float
-) -> np.ndarray:
+def split_t_junctions(vertices: np.ndarray, edges: np.ndarray, tolerance: float) -> np.ndarray:
     """Split each directed edge at the edge endpoints that lie on it (T-junction vertices).
 
     Parameters
@@ -567,6 +565,4 @@ def closure_from_sums(
     pieces = split_t_junctions(vertices, loose, T_JUNCTION_TOLERANCE * diagonal)
     left = cancel_directed_edges(pieces, n_vertices)
     t_junction_edges = len(loose) if len(left) == 0 else 0
-    return Closure(
-        integral_ok and len(left) == 0, len(left), t_junction_edges, residual, origin_dependence
-    )
+    return Closure(integral_ok and len(left) == 0, len(left), t_junction_edges, residual, origin_dependence)

@@ -77,10 +77,7 @@ class MassProperties:
 
     def to_dict(self) -> dict:
         """Plain Python types (lists and floats), ready for JSON."""
-        return {
-            k: (v.tolist() if isinstance(v, np.ndarray) else float(v))
-            for k, v in asdict(self).items()
-        }
+        return {k: (v.tolist() if isinstance(v, np.ndarray) else float(v)) for k, v in asdict(self).items()}
 
 
 #: faces per step of :func:`face_integrals`: its dozen (3, n) float64 temporaries fit the L2 cache
@@ -111,7 +108,7 @@ class SurfaceIntegrals:
     first: np.ndarray
     second: np.ndarray
 
-    def reversed(self) -> "SurfaceIntegrals":
+    def reversed(self) -> SurfaceIntegrals:
         """The same surface wound the other way: every volume integral changes sign (exactly)."""
         return SurfaceIntegrals(self.reference, self.area, -self.volume, -self.first, -self.second)
 
@@ -186,8 +183,14 @@ def face_integrals(
         stop = min(n, start + chunk)
         m = stop - start
         if buffers is None or m != buffers[0].shape[-1]:
-            buffers = (np.empty((3, 4, m)), np.empty((2, 5, m)), np.empty((3, m)), np.empty((3, m)),
-                       np.empty(m), np.empty((3, 4, m)))
+            buffers = (
+                np.empty((3, 4, m)),
+                np.empty((2, 5, m)),
+                np.empty((3, m)),
+                np.empty((3, m)),
+                np.empty(m),
+                np.empty((3, 4, m)),
+            )
         rows, edges, d, tmp, det, weighted = buffers
         tri = corners[start:stop] if faces is None else np.take(corners, faces[start:stop], axis=0)
         corner_rows = rows[:, :3]  # (xyz, corner, face)
@@ -220,8 +223,11 @@ def face_integrals(
         np.multiply(rows, det, out=weighted)
         second += weighted.reshape(3, 4 * m) @ rows.reshape(3, 4 * m).T
     integrals = SurfaceIntegrals(
-        reference=reference.copy(), area=0.5 * area, volume=volume / 6.0,
-        first=first / 24.0, second=second / 120.0,
+        reference=reference.copy(),
+        area=0.5 * area,
+        volume=volume / 6.0,
+        first=first / 24.0,
+        second=second / 120.0,
     )
     return FacePass(integrals, 0.5 * vector, det_all, zero_all)
 

@@ -31,8 +31,18 @@ from ..errors import MeshtumbleError
 from ._base import BuiltinPart, Parameter, Shape, as_builtin, make_part
 from .t_handle import T_HANDLE, build_t_handle
 
-__all__ = ["SHAPES", "BuiltinPart", "Parameter", "Shape", "as_builtin", "build_t_handle", "exact_solid",
-           "make_part", "reference_for", "register_shape"]
+__all__ = [
+    "SHAPES",
+    "BuiltinPart",
+    "Parameter",
+    "Shape",
+    "as_builtin",
+    "build_t_handle",
+    "exact_solid",
+    "make_part",
+    "reference_for",
+    "register_shape",
+]
 
 #: built-in shape name (lower case) → :class:`Shape`
 SHAPES: dict[str, Shape] = {}

@@ -16,9 +16,9 @@ from __future__ import annotations
 
 import dataclasses
 import os
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from importlib.resources.abc import Traversable
-from typing import Callable, Mapping
 
 import numpy as np
 
@@ -108,8 +108,15 @@ def as_builtin(part: Part, shape: str, parameters: Mapping[str, float]) -> Built
     return built
 
 
-def make_part(vertices: np.ndarray, faces: np.ndarray, *, shape: str, parameters: Mapping[str, float],
-              units: str = "mm", segments: int | None = None) -> BuiltinPart:
+def make_part(
+    vertices: np.ndarray,
+    faces: np.ndarray,
+    *,
+    shape: str,
+    parameters: Mapping[str, float],
+    units: str = "mm",
+    segments: int | None = None,
+) -> BuiltinPart:
     """A checked :class:`BuiltinPart` from a builder's surface, for :func:`register_shape` users.
 
     Parameters
@@ -133,7 +140,12 @@ def make_part(vertices: np.ndarray, faces: np.ndarray, *, shape: str, parameters
     """
     from ..geometry import _checked_part  # lazily: geometry imports this package lazily too
 
-    part = _checked_part(np.asarray(vertices, dtype=np.float64), np.asarray(faces, dtype=np.int64),
-                         name=shape, source="built-in", units=length_unit(units),
-                         segments=None if segments is None else int(segments))
+    part = _checked_part(
+        np.asarray(vertices, dtype=np.float64),
+        np.asarray(faces, dtype=np.int64),
+        name=shape,
+        source="built-in",
+        units=length_unit(units),
+        segments=None if segments is None else int(segments),
+    )
     return as_builtin(part, shape, parameters)

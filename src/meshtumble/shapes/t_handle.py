@@ -52,8 +52,7 @@ def build_t_handle(
         segments = DEFAULT_SEGMENTS
     from ..options import check_segments
 
-    if not all(isinstance(x, (int, float)) and math.isfinite(x) and x > 0
-               for x in (diameter, stem_length, bar_length)):
+    if not all(isinstance(x, (int, float)) and math.isfinite(x) and x > 0 for x in (diameter, stem_length, bar_length)):
         raise MeshtumbleError("t-handle: diameter and lengths must be positive finite numbers")
     check_segments(segments, "t-handle: segments")  # a whole number in range, memory bounded
     radius = diameter / 2
