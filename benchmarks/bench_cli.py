@@ -47,7 +47,7 @@ def in_process_recording_cost(duration: float, repeat: int) -> tuple[float, floa
         sim, wall = timed(simulate_part, analysis, options)
         sim_s = min(sim_s, wall)
         with tempfile.TemporaryDirectory() as out:
-            _, wall = timed(write_run, out, analysis, options, sim, wall_s=0.0, record=False)
+            _, wall = timed(write_run, out, analysis, options, sim, wall=0.0, record=False)
             files_s = min(files_s, wall)
             path = Path(out) / "tumble.rrd"
             _, wall = timed(write_recording, path, **recording_arrays(analysis, sim), recording_id="bench")

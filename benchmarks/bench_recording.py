@@ -62,19 +62,19 @@ def synthetic_run(n: int, dt_s: float = 1e-3, seed: int = 0) -> dict:
     axis = np.column_stack([np.cos(0.7 * t), np.sin(0.7 * t), 0.3 + 0.2 * np.sin(0.1 * t)])
     axis /= np.linalg.norm(axis, axis=1, keepdims=True)
     angle = 8.0 * t
-    q_wxyz = np.column_stack([np.cos(angle / 2), axis * np.sin(angle / 2)[:, None]])
+    q_part = np.column_stack([np.cos(angle / 2), axis * np.sin(angle / 2)[:, None]])
     vertices, faces = box_mesh()
     return dict(
         vertices=vertices,
         faces=faces,
-        t_s=t,
-        q_wxyz=q_wxyz,
-        omega_body=omega,
+        t=t,
+        q_part=q_part,
+        omega_part=omega,
         energy=energy0 * (1 + drift[:, 0]),
-        momentum=momentum0 * (1 + drift[:, 1]),
+        angular_momentum_norm=momentum0 * (1 + drift[:, 1]),
         rel_energy_error=drift[:, 0],
         rel_momentum_error=drift[:, 1],
-        angular_momentum_world=np.array([0.0, 0.0, momentum0]) * (1 + drift[:, 1:2]),
+        angular_momentum_inertial=np.array([0.0, 0.0, momentum0]) * (1 + drift[:, 1:2]),
         principal_axes=np.eye(3),
         principal_moments=moments,
     )
@@ -83,14 +83,14 @@ def synthetic_run(n: int, dt_s: float = 1e-3, seed: int = 0) -> dict:
 def save_csv(path: Path, run: dict) -> None:
     """The baseline: every per-sample array of ``run`` in one CSV file."""
     columns = [
-        run["t_s"][:, None],
-        run["q_wxyz"],
-        run["omega_body"],
+        run["t"][:, None],
+        run["q_part"],
+        run["omega_part"],
         run["energy"][:, None],
-        run["momentum"][:, None],
+        run["angular_momentum_norm"][:, None],
         run["rel_energy_error"][:, None],
         run["rel_momentum_error"][:, None],
-        run["angular_momentum_world"],
+        run["angular_momentum_inertial"],
     ]
     np.savetxt(path, np.hstack(columns), delimiter=",", fmt="%.17g")
 

@@ -34,13 +34,13 @@ def test_intermediate_axis_run_flips_every_3_857445_s():
     omega0 = dynamics.initial_omega(MOMENTS, AXES, "x")
     sim = dynamics.simulate(MOMENTS, AXES, omega0, t)
     assert sim.nearest_axis == "intermediate" and not sim.stable
-    assert sim.flip_interval_s == pytest.approx(3.857445, abs=1e-6)
-    assert sim.flip_times_s[0] == pytest.approx(2.256, abs=1e-3)
-    np.testing.assert_allclose(np.diff(sim.flip_times_s), 3.857445, atol=1e-6)
+    assert sim.flip_interval == pytest.approx(3.857445, abs=1e-6)
+    assert sim.flip_times[0] == pytest.approx(2.256, abs=1e-3)
+    np.testing.assert_allclose(np.diff(sim.flip_times), 3.857445, atol=1e-6)
     # the flips are the sign changes of ω_x seen in the samples
     assert np.count_nonzero(np.diff(np.sign(sim.omega_part[:, 0]))) == sim.flips == 10
     steppers = dynamics.simulate(MOMENTS, AXES, omega0, t, method="rk4", step=1e-3)
-    np.testing.assert_allclose(steppers.flip_times_s, sim.flip_times_s, atol=2e-4)
+    np.testing.assert_allclose(steppers.flip_times, sim.flip_times, atol=2e-4)
 
 
 @pytest.mark.parametrize("axis,nearest", [("y", "max"), ("z", "min")])
@@ -48,7 +48,7 @@ def test_min_and_max_runs_are_stable(axis, nearest):
     t = np.linspace(0, 40, 4001)
     sim = dynamics.simulate(MOMENTS, AXES, dynamics.initial_omega(MOMENTS, AXES, axis), t)
     assert sim.nearest_axis == nearest and sim.stable
-    assert sim.flip_interval_s is None and sim.flips == 0
+    assert sim.flip_interval is None and sim.flips == 0
 
 
 def test_part_frame_conventions_with_rotated_axes():
@@ -163,12 +163,12 @@ def test_noise_in_equal_moments_made_the_torus_unstable_and_no_longer_does():
     assert not strict.stable and strict.flips > 0  # what the strict I1 < I2 < I3 classifier said
     sim = dynamics.simulate(TORUS, np.eye(3), omega0, t)
     assert sim.symmetry == "axisymmetric" and sim.stable
-    assert sim.flip_interval_s is None and sim.flips == 0
+    assert sim.flip_interval is None and sim.flips == 0
     assert sim.nearest_axis == "equal-moment plane"
     # Ω = (I3 − I1)/I1 · ω3 (physics.md §10), with I1 the mean of the equal pair
     i1, i3 = TORUS[:2].mean(), TORUS[2]
     expected = (i3 - i1) / i1 * omega0[2]
-    assert sim.precession_rate_rad_s == pytest.approx(expected, rel=1e-12)
+    assert sim.precession_rate == pytest.approx(expected, rel=1e-12)
     summary = sim.summary()
     assert summary["symmetry"] == "axisymmetric" and summary["flip_interval_s"] is None
     assert summary["precession_rate_rad_s"] == pytest.approx(expected, rel=1e-12)
@@ -185,7 +185,7 @@ def rod_phase_error(method, step):
     sim = dynamics.simulate(ROD, np.eye(3), omega0, t, method=method, step=step)
     i_s, i_p = ROD[0], ROD[1:].mean()
     expected = (i_s - i_p) / i_p * 0.5
-    assert sim.symmetry == "axisymmetric" and sim.precession_rate_rad_s == pytest.approx(expected, rel=1e-12)
+    assert sim.symmetry == "axisymmetric" and sim.precession_rate == pytest.approx(expected, rel=1e-12)
     assert expected < 0 and sim.stable and sim.flips == 0 and sim.nearest_axis == "equal-moment plane"
     angle = precession_angle(sim.omega_principal, 0)
     return np.abs(angle - angle[0] - expected * t).max()
@@ -209,8 +209,8 @@ def test_a_cube_is_spherical_and_its_omega_stays_constant():
     for method in ("exact", "rk4"):
         sim = dynamics.simulate(cube, np.eye(3), omega0, t, method=method)
         assert sim.symmetry == "spherical" and sim.nearest_axis == "any"
-        assert sim.stable and sim.flips == 0 and sim.flip_interval_s is None
-        assert sim.precession_rate_rad_s == 0.0
+        assert sim.stable and sim.flips == 0 and sim.flip_interval is None
+        assert sim.precession_rate == 0.0
         np.testing.assert_allclose(sim.omega_part, np.tile(omega0, (t.size, 1)), atol=1e-12)
 
 
@@ -224,7 +224,7 @@ def test_symmetric_special_starts_give_no_nan(omega0, method):
     summary = sim.summary()
     assert all(v is None or np.isfinite(v) for v in summary.values() if isinstance(v, (float, type(None))))
     assert sim.stable and sim.flips == 0
-    assert sim.precession_rate_rad_s == pytest.approx((1.94 - 1.0) / 1.0 * omega0[2], abs=1e-7)
+    assert sim.precession_rate == pytest.approx((1.94 - 1.0) / 1.0 * omega0[2], abs=1e-7)
     if omega0[2] == 0:  # in the plane: no precession, ω constant (the 1e-8 no longer makes it flip)
         # the splitting's sub-rotations about single axes leave it only to O(step²): 1.3e-5 rad/s
         np.testing.assert_allclose(

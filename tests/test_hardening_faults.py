@@ -329,7 +329,7 @@ def test_ffmpeg_failing_for_another_reason_gives_its_reason(tmp_path, monkeypatc
         r"a\.mp4: ffmpeg failed: Unknown encoder: libx264",
     ):
         render_video(
-            tmp_path / "a.mp4", vertices=vertices, faces=faces, t_s=t, q_wxyz=q, angular_momentum_world=[0, 0, 1.0]
+            tmp_path / "a.mp4", vertices=vertices, faces=faces, t=t, q_part=q, angular_momentum_inertial=[0, 0, 1.0]
         )
     assert sorted(p.name for p in tmp_path.iterdir()) == ["ffmpeg"]
 

@@ -18,4 +18,4 @@ def test_readme_python_examples_run(monkeypatch, capsys):
     out = capsys.readouterr().out
     assert "Ixx at CoG 0.299" in out and "True" in out
     assert namespace["sim"].flips == 5
-    assert namespace["sim"].flip_interval_s == pytest.approx(3.8424, abs=1e-3)
+    assert namespace["sim"].flip_interval == pytest.approx(3.8424, abs=1e-3)

@@ -44,18 +44,18 @@ def uniform_spin(n=500, seed=1):
     q = np.column_stack([np.cos(angle / 2), 0 * t, 0 * t, np.sin(angle / 2)])
     omega = np.column_stack([1e-3 * np.sin(7 * t), 1e-3 * np.cos(5 * t), SPIN_RAD_S + 0 * t])
     energy = 0.5 * (omega**2 @ moments)
-    momentum = np.linalg.norm(omega * moments, axis=1)
+    angular_momentum_norm = np.linalg.norm(omega * moments, axis=1)
     return dict(
         vertices=vertices,
         faces=faces,
-        t_s=t,
-        q_wxyz=q,
-        omega_body=omega,
+        t=t,
+        q_part=q,
+        omega_part=omega,
         energy=energy,
-        momentum=momentum,
+        angular_momentum_norm=angular_momentum_norm,
         rel_energy_error=energy / energy[0] - 1,
-        rel_momentum_error=momentum / momentum[0] - 1,
-        angular_momentum_world=np.tile([0.0, 0.0, moments[2] * SPIN_RAD_S], (n, 1)),
+        rel_momentum_error=angular_momentum_norm / angular_momentum_norm[0] - 1,
+        angular_momentum_inertial=np.tile([0.0, 0.0, moments[2] * SPIN_RAD_S], (n, 1)),
         principal_axes=np.eye(3),
         principal_moments=moments,
     )
@@ -128,28 +128,28 @@ def test_mesh_is_static_with_its_counts(recording, spin):
 
 def test_quaternion_at_every_sample_scalar_last_float32(recording, spin):
     times, q_xyzw = read_column(recording, "/world/body", "Transform3D:quaternion")
-    assert len(times) == len(spin["t_s"])
-    np.testing.assert_array_equal(times, np.rint(spin["t_s"] * 1e9).astype(np.int64))
+    assert len(times) == len(spin["t"])
+    np.testing.assert_array_equal(times, np.rint(spin["t"] * 1e9).astype(np.int64))
     assert q_xyzw.dtype == np.float64  # pylist of float32 values
-    np.testing.assert_array_equal(q_xyzw.astype(np.float32), spin["q_wxyz"][:, [1, 2, 3, 0]].astype(np.float32))
+    np.testing.assert_array_equal(q_xyzw.astype(np.float32), spin["q_part"][:, [1, 2, 3, 0]].astype(np.float32))
 
 
 def test_omega_series_equals_input(recording, spin):
     times, omega = read_column(recording, "/world/body", "Scalars:scalars")
-    np.testing.assert_array_equal(times, durations_ns(spin["t_s"]).astype(np.int64))
-    np.testing.assert_array_equal(omega, spin["omega_body"].astype(np.float32))
+    np.testing.assert_array_equal(times, durations_ns(spin["t"]).astype(np.int64))
+    np.testing.assert_array_equal(omega, spin["omega_part"].astype(np.float32))
     names = read_static(recording, "/world/body", "SeriesLines:names")
     assert list(names) == ["ω_x", "ω_y", "ω_z"]
 
 
 @pytest.mark.parametrize(
     "entity, key",
-    [("/plots/energy", "energy"), ("/plots/momentum", "momentum")],
+    [("/plots/energy", "energy"), ("/plots/momentum", "angular_momentum_norm")],
 )
 def test_conserved_series_are_lossless_steps(recording, spin, entity, key):
     times, values = read_column(recording, entity, "Scalars:scalars")
-    assert len(times) <= len(spin["t_s"])
-    at = durations_ns(spin["t_s"]).astype(np.int64)
+    assert len(times) <= len(spin["t"])
+    at = durations_ns(spin["t"]).astype(np.int64)
     np.testing.assert_array_equal(expand_steps(times, values, at), spin[key].astype(np.float32))
 
 
@@ -158,10 +158,10 @@ def test_errors_and_angular_momentum(recording, spin):
     expected = np.column_stack([spin["rel_energy_error"], spin["rel_momentum_error"]])
     np.testing.assert_array_equal(errors, expected.astype(np.float32))
     times, arrows = read_column(recording, "/world/angular_momentum", "Arrows3D:vectors")
-    at = durations_ns(spin["t_s"]).astype(np.int64)
+    at = durations_ns(spin["t"]).astype(np.int64)
     shown = expand_steps(times, arrows, at)
     # drawn along L, scaled to the part's size (0.1 m box: arrow of 0.1-0.2 m)
-    direction = spin["angular_momentum_world"] / np.linalg.norm(spin["angular_momentum_world"][0])
+    direction = spin["angular_momentum_inertial"] / np.linalg.norm(spin["angular_momentum_inertial"][0])
     length = np.linalg.norm(shown, axis=1)
     np.testing.assert_allclose(shown / length[:, None], direction, atol=1e-6)
     assert np.all((0.05 < length) & (length < 0.2))
@@ -197,7 +197,7 @@ def test_rerun_off_in_environment_still_writes_the_file(tmp_path, spin, monkeypa
     path = write_recording(tmp_path / "off.rrd", recording_id="off", **spin)
     assert os.environ["RERUN"] == "off"  # restored
     times, _ = read_column(path, "/world/body", "Transform3D:quaternion")
-    assert len(times) == len(spin["t_s"])
+    assert len(times) == len(spin["t"])
     assert blueprint_view_classes(path)
 
 
@@ -216,8 +216,8 @@ def test_missing_folder_is_a_one_line_refusal(tmp_path, spin):
 
 
 def test_bad_shapes_are_refused_before_writing(tmp_path, spin):
-    spin["omega_body"] = spin["omega_body"][:-1]
-    with pytest.raises(ValueError, match="omega_body"):
+    spin["omega_part"] = spin["omega_part"][:-1]
+    with pytest.raises(ValueError, match="omega_part"):
         write_recording(tmp_path / "bad.rrd", recording_id="x", **spin)
     assert not list(tmp_path.iterdir())
 
@@ -230,7 +230,7 @@ def test_combined_recording_places_runs_side_by_side(tmp_path):
     for name, run in zip(["min", "intermediate", "max"], runs):
         times, q = read_column(path, f"/world/{name}/body", "Transform3D:quaternion")
         assert len(times) == 200
-        np.testing.assert_array_equal(q, run["q_wxyz"][:, [1, 2, 3, 0]].astype(np.float32))
+        np.testing.assert_array_equal(q, run["q_part"][:, [1, 2, 3, 0]].astype(np.float32))
         offsets.append(read_static(path, f"/world/{name}", "Transform3D:translation")[0])
         read_column(path, f"/plots/{name}/errors", "Scalars:scalars")
         assert list(read_static(path, f"/world/{name}/label", "Points3D:labels")) == [name]
@@ -258,7 +258,7 @@ def test_long_runs_keep_the_error_envelope_exactly(tmp_path, monkeypatch):
     for column, key in enumerate(("rel_energy_error", "rel_momentum_error")):
         expected = spin[key].astype(np.float32)
         assert errors[:, column].max() == expected.max() and errors[:, column].min() == expected.min()
-    at = durations_ns(spin["t_s"]).astype(np.int64)
+    at = durations_ns(spin["t"]).astype(np.int64)
     index = np.searchsorted(at, times)
     np.testing.assert_array_equal(
         errors, np.column_stack([spin["rel_energy_error"], spin["rel_momentum_error"]])[index].astype(np.float32)

@@ -8,7 +8,7 @@ import pytest
 
 from meshtumble.core.quaternion import to_rotation_matrix
 from meshtumble.errors import MeshtumbleError
-from meshtumble.video import decimate, frame_times_s, render_video, slerp
+from meshtumble.video import decimate, render_video, sample_frame_times, slerp
 
 
 def box():
@@ -26,8 +26,8 @@ def read_frames(path):
         return [frame for frame in reader]
 
 
-def spin_about_z(t_s, rate_rad_s=3.0):
-    angle = rate_rad_s * np.asarray(t_s)
+def spin_about_z(t, rate_rad_s=3.0):
+    angle = rate_rad_s * np.asarray(t)
     return np.column_stack([np.cos(angle / 2), 0 * angle, 0 * angle, np.sin(angle / 2)])
 
 
@@ -39,9 +39,9 @@ def test_video_has_one_frame_per_exact_frame_time_and_the_asked_size(tmp_path):
         tmp_path / "tumble.mp4",
         vertices=vertices,
         faces=faces,
-        t_s=t,
-        q_wxyz=spin_about_z(t),
-        angular_momentum_world=[0, 0, 1e-4],
+        t=t,
+        q_part=spin_about_z(t),
+        angular_momentum_inertial=[0, 0, 1e-4],
         fps=fps,
         size=size,
     )
@@ -63,14 +63,14 @@ def test_callable_attitude_and_no_overwrite(tmp_path):
 
     path = tmp_path / "clip.mp4"
     render_video(
-        path, vertices=vertices, faces=faces, t_s=[0.0, 0.25], q_wxyz=spin_about_z([0, 0.25]),
-        angular_momentum_world=[0, 0, 1.0], fps=8, size=(64, 48), attitude=attitude,
+        path, vertices=vertices, faces=faces, t=[0.0, 0.25], q_part=spin_about_z([0, 0.25]),
+        angular_momentum_inertial=[0, 0, 1.0], fps=8, size=(64, 48), attitude=attitude,
     )  # fmt: skip
     np.testing.assert_allclose(asked[0], np.arange(3) / 8)
     with pytest.raises(MeshtumbleError, match="already exists"):
         render_video(
-            path, vertices=vertices, faces=faces, t_s=[0.0, 0.25],
-            q_wxyz=spin_about_z([0, 0.25]), angular_momentum_world=[0, 0, 1.0], size=(64, 48),
+            path, vertices=vertices, faces=faces, t=[0.0, 0.25],
+            q_part=spin_about_z([0, 0.25]), angular_momentum_inertial=[0, 0, 1.0], size=(64, 48),
         )  # fmt: skip
 
 
@@ -78,15 +78,15 @@ def test_odd_size_is_refused(tmp_path):
     vertices, faces = box()
     with pytest.raises(ValueError, match="even"):
         render_video(
-            tmp_path / "x.mp4", vertices=vertices, faces=faces, t_s=[0, 1],
-            q_wxyz=spin_about_z([0, 1]), angular_momentum_world=[0, 0, 1], size=(65, 48),
+            tmp_path / "x.mp4", vertices=vertices, faces=faces, t=[0, 1],
+            q_part=spin_about_z([0, 1]), angular_momentum_inertial=[0, 0, 1], size=(65, 48),
         )  # fmt: skip
 
 
 def test_frame_times_include_the_end_when_whole():
-    np.testing.assert_allclose(frame_times_s(0.0, 1.0, 24), np.arange(25) / 24)
-    assert len(frame_times_s(2.0, 2.99, 24)) == 24  # floor(0.99 * 24) + 1
-    assert len(frame_times_s(0.0, 0.0, 24)) == 1
+    np.testing.assert_allclose(sample_frame_times(0.0, 1.0, 24), np.arange(25) / 24)
+    assert len(sample_frame_times(2.0, 2.99, 24)) == 24  # floor(0.99 * 24) + 1
+    assert len(sample_frame_times(0.0, 0.0, 24)) == 1
 
 
 def test_slerp_recovers_a_uniform_spin_between_samples():

@@ -147,32 +147,32 @@ class Simulation:
         None for an asymmetric one.
     """
 
-    t_s: np.ndarray
+    t: np.ndarray
     omega_part: np.ndarray
     q_part: np.ndarray
     principal_moments: np.ndarray
     principal_axes: np.ndarray
     method: str
-    energy_J: np.ndarray
+    energy: np.ndarray
     angular_momentum_norm: np.ndarray
     angular_momentum_inertial: np.ndarray
     rel_energy_error: np.ndarray
     rel_momentum_error: np.ndarray
-    momentum_angle_rad: np.ndarray
+    momentum_angle: np.ndarray
     quaternion_norm_error: np.ndarray
     nearest_axis: str
     stable: bool
-    flip_interval_s: float | None
-    flip_times_s: np.ndarray = field(repr=False)
-    step_s: float | None = None
+    flip_interval: float | None
+    flip_times: np.ndarray = field(repr=False)
+    step: float | None = None
     symmetry: str = "asymmetric"
     symmetry_tolerance: float = SYMMETRY_RTOL
-    precession_rate_rad_s: float | None = None
+    precession_rate: float | None = None
 
     @property
     def flips(self) -> int:
         """Number of flips seen in the run."""
-        return int(self.flip_times_s.size)
+        return int(self.flip_times.size)
 
     @property
     def omega_principal(self) -> np.ndarray:
@@ -181,28 +181,26 @@ class Simulation:
 
     def summary(self) -> dict:
         """JSON-ready digest of the run (Python scalars and lists only)."""
-        t = self.t_s
-        if self.step_s is not None:
-            dt = float(self.step_s)
+        t = self.t
+        if self.step is not None:
+            dt = float(self.step)
         else:
             dt = float(np.median(np.diff(t))) if t.size > 1 else 0.0
         return {
             "method": self.method,
             "principal_moments_kg_m2": [float(x) for x in self.principal_moments],
             "omega0_rad_s": [float(x) for x in self.omega_part[0]],
-            "energy_J": float(self.energy_J[0]),
+            "energy_J": float(self.energy[0]),
             "angular_momentum_kg_m2_s": float(self.angular_momentum_norm[0]),
             "symmetry": self.symmetry,
             "nearest_axis": self.nearest_axis,
             "stable": bool(self.stable),
-            "flip_interval_s": None if self.flip_interval_s is None else float(self.flip_interval_s),
+            "flip_interval_s": None if self.flip_interval is None else float(self.flip_interval),
             "flips": self.flips,
-            "precession_rate_rad_s": (
-                None if self.precession_rate_rad_s is None else float(self.precession_rate_rad_s)
-            ),
+            "precession_rate_rad_s": (None if self.precession_rate is None else float(self.precession_rate)),
             "max_rel_energy_error": float(np.abs(self.rel_energy_error).max()),
             "max_rel_momentum_error": float(np.abs(self.rel_momentum_error).max()),
-            "max_momentum_angle_rad": float(self.momentum_angle_rad.max()),
+            "max_momentum_angle_rad": float(self.momentum_angle.max()),
             "samples": int(t.size),
             "duration_s": float(t[-1] - t[0]) if t.size else 0.0,
             "dt_s": dt,
@@ -338,27 +336,27 @@ def simulate(
         flip_times = _sign_changes(t, omega[:, nearest])
 
     return Simulation(
-        t_s=t,
+        t=t,
         omega_part=omega_part,
         q_part=q_part,
         principal_moments=moments,
         principal_axes=axes,
         method=method,
-        energy_J=energy,
+        energy=energy,
         angular_momentum_norm=norm,
         angular_momentum_inertial=inertial,
         rel_energy_error=_relative(energy, rigidbody.energy(moments, omega0)),
         rel_momentum_error=_relative(norm, float(np.linalg.norm(l0))),
-        momentum_angle_rad=angle,
+        momentum_angle=angle,
         quaternion_norm_error=np.linalg.norm(q_part, axis=-1) - 1,
         nearest_axis=nearest_name,
         stable=bool(stable),
-        flip_interval_s=flip_interval,
-        flip_times_s=flip_times,
-        step_s=None if method in ("exact", "dop853") else step,
+        flip_interval=flip_interval,
+        flip_times=flip_times,
+        step=None if method in ("exact", "dop853") else step,
         symmetry=symmetry,
         symmetry_tolerance=float(symmetry_tol),
-        precession_rate_rad_s=precession,
+        precession_rate=precession,
     )
 
 

@@ -45,7 +45,7 @@ SOUP_INTEGRALS_STAND = 1e-12
 
 #: largest |coordinate| (m) of a part: the second moments grow as length⁵, and 1e60⁵ stays far
 #: inside float64's range (1e308), whatever the density
-MAX_COORDINATE_M = 1e60
+MAX_COORDINATE = 1e60
 
 #: peak memory of loading a mesh file and checking it, per byte of the file, with a margin
 #: (measured: a 100 MB binary STL of 2M triangles peaks at 4.1× its size, a 64 MB ASCII STL at
@@ -217,7 +217,7 @@ def load_part(
     vertices *= scale
     bounds = mesh.bounding_box(vertices)
     largest = float(np.max(np.abs(bounds)))
-    if not largest <= MAX_COORDINATE_M:
+    if not largest <= MAX_COORDINATE:
         raise MeshtumbleError(
             f"{text}: coordinates up to {largest:.4g} m in {units}: too large for a "
             f"part (its mass-property integrals would overflow); check --units"
@@ -285,7 +285,7 @@ def _checked_part(
     low, high = mesh.bounding_box(vertices) if bounds is None else bounds
     reference = 0.5 * (low + high)
     diagonal = float(np.linalg.norm(high - low))
-    unit_m = LENGTH_M[units]
+    unit_length = LENGTH_M[units]
     n_vertices = len(vertices)
     corners, starts = (weld.corners, weld.starts) if weld is not None else (None, None)
     bodies, labels = mesh.face_components(faces, n_vertices, corners, starts)
@@ -309,7 +309,7 @@ def _checked_part(
             faces = mapping[faces]
             warnings.append(
                 f"welded {len(moved)} vert{'ex' if len(moved) == 1 else 'ices'} lying within "
-                f"{tolerance / unit_m:.1e} {units} "
+                f"{tolerance / unit_length:.1e} {units} "
                 f"of another ({weld_tol:g} of the part's size; --weld-tol)"
             )
             # only edges at flagged vertices can be unbalanced, before or after merging them
@@ -363,17 +363,17 @@ def _checked_part(
     flat = float(np.abs(body_volumes).sum()) <= 1e-9 * integrals.area * extent
     if closure.unpaired_edges == 0 and flat:
         raise MeshtumbleError(
-            f"{where}: encloses no volume ({volume / unit_m**3:.3g} {units}³ for "
-            f"{integrals.area / unit_m**2:.3g} {units}² of surface: a two-sided surface, or sheets)"
+            f"{where}: encloses no volume ({volume / unit_length**3:.3g} {units}³ for "
+            f"{integrals.area / unit_length**2:.3g} {units}² of surface: a two-sided surface, or sheets)"
         )
     if not closure.closed:
         if closure.unpaired_edges:
             gaps = topology.openings(vertices, _left_open(vertices, faces, loose, low, high))
-            rims = f", the nearest rims {gaps.nearest_rims / unit_m:.3g} {units} apart" if gaps.loops > 1 else ""
+            rims = f", the nearest rims {gaps.nearest_rims / unit_length:.3g} {units} apart" if gaps.loops > 1 else ""
             how_open = (
                 f"{gaps.edges} boundary edges in {gaps.loops} hole{'s' * (gaps.loops != 1)} or "
-                f"crack{'s' * (gaps.loops != 1)}, the widest spanning {gaps.widest / unit_m:.3g} {units}"
-                f"{rims} (welded within {weld_tol * diagonal / unit_m:.1e} {units}; --weld-tol)"
+                f"crack{'s' * (gaps.loops != 1)}, the widest spanning {gaps.widest / unit_length:.3g} {units}"
+                f"{rims} (welded within {weld_tol * diagonal / unit_length:.1e} {units}; --weld-tol)"
             )
         else:
             how_open = (
@@ -457,7 +457,7 @@ def _checked_part(
 
     volume = float(body_volumes.sum())
     if not volume > 1e-12 * diagonal**3:
-        raise MeshtumbleError(f"{where}: encloses no volume ({volume / unit_m**3:.3g} {units}³)")
+        raise MeshtumbleError(f"{where}: encloses no volume ({volume / unit_length**3:.3g} {units}³)")
 
     # zero-area faces add exactly nothing to the integrals, which therefore stand without them
     degenerate = mesh.repeated_vertex_faces(faces) | sums.zero_area
@@ -543,11 +543,11 @@ def _united(vertices, faces, labels, body_volumes, nesting, windings, *, where, 
     new_faces = np.asarray(merged.tri_verts, dtype=np.int64)
     before = float(np.sum(np.abs(body_volumes)))
     result = _checked_part(np.ascontiguousarray(new_vertices), new_faces, **part)
-    unit_m = LENGTH_M[result.units]
+    unit_length = LENGTH_M[result.units]
     note = (
         f"united {count} bodies with manifold3d's boolean union (--union): volume "
-        f"{before / unit_m**3:.6g} {result.units}³ counted body by body, "
-        f"{result.integrals.volume / unit_m**3:.6g} {result.units}³ united"
+        f"{before / unit_length**3:.6g} {result.units}³ counted body by body, "
+        f"{result.integrals.volume / unit_length**3:.6g} {result.units}³ united"
     )
     united_part = dataclasses.replace(result, warnings=(*warnings, note, *result.warnings))
     united_part.__dict__["integrals"] = result.integrals
@@ -555,15 +555,15 @@ def _united(vertices, faces, labels, body_volumes, nesting, windings, *, where, 
 
 
 #: with the default unit, a largest extent outside this range (m) is probably another unit
-PLAUSIBLE_EXTENT_M = (0.5e-3, 20.0)
+PLAUSIBLE_EXTENT = (0.5e-3, 20.0)
 
 
 def _implausible_size(extent: float, units: str) -> list[str]:
     """A warning when a part read in the default unit is implausibly small or large."""
     shown = f"{extent / LENGTH_M[units]:.3g} {units}"
-    if extent < PLAUSIBLE_EXTENT_M[0]:
+    if extent < PLAUSIBLE_EXTENT[0]:
         return [f"the part is only {shown} across: is it in metres? pass --units m"]
-    if extent > PLAUSIBLE_EXTENT_M[1]:
+    if extent > PLAUSIBLE_EXTENT[1]:
         return [f"the part is {shown} across: is it in micrometres? pass --units um"]
     return []
 

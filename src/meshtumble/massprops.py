@@ -163,7 +163,7 @@ def analyze(part: Part, material: Material, symmetry_tol: float | None = None) -
 
 
 #: a part's volume above this (m³; the Earth's is 1e21) means its coordinates are not lengths
-MAX_VOLUME_M3 = 1e30
+MAX_VOLUME = 1e30
 #: mass properties must lie within these magnitudes (kg, kg·m²): far beyond any part, far from
 #: where products and squares of them under- or overflow
 FINITE_RANGE = (1e-150, 1e150)
@@ -187,7 +187,7 @@ def check_finite_properties(part: Part, material: Material, properties: MassProp
         return
     where = part.source if part.source != "built-in" else part.name
     volume = float(properties.volume)
-    if not (np.isfinite(volume) and volume <= MAX_VOLUME_M3) or (
+    if not (np.isfinite(volume) and volume <= MAX_VOLUME) or (
         not np.isfinite(properties.inertia_centroid).all() and np.isfinite(properties.mass)
     ):
         raise MeshtumbleError(

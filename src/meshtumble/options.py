@@ -293,7 +293,7 @@ class RunConfig:
     units: str | None
     segments: int | None
     material: str | None
-    density_kg_m3: float
+    density: float
     options: dict
     principal_moments: tuple[float, ...] | None
     symmetry_tol: float | None = None
@@ -419,7 +419,7 @@ def read_run_config(path) -> RunConfig:
         units=_typed(part, "units", str, "a length unit", f"{path}: [part]"),
         segments=segments,
         material=_typed(material, "name", str, "a material name", f"{path}: [material]"),
-        density_kg_m3=density,
+        density=density,
         options=options,
         principal_moments=moments,
         symmetry_tol=symmetry_tol,

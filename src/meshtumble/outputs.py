@@ -465,7 +465,7 @@ def write_csv(path: Path, header: list[str], columns: np.ndarray) -> Path:
     return path
 
 
-def plot_series(path: Path, t_s: np.ndarray, series: np.ndarray, labels: list[str], title: str, ylabel: str) -> Path:
+def plot_series(path: Path, t: np.ndarray, series: np.ndarray, labels: list[str], title: str, ylabel: str) -> Path:
     """A titled line plot of ``series`` (N, k) against time, with units and a legend."""
     import matplotlib
 
@@ -475,8 +475,8 @@ def plot_series(path: Path, t_s: np.ndarray, series: np.ndarray, labels: list[st
     fig = Figure(figsize=(9, 4.5), dpi=120, layout="constrained")
     ax = fig.add_subplot()
     for column, label in zip(np.asarray(series).T, labels):
-        ax.plot(t_s, column, label=label, linewidth=1.0)
-    ax.set(title=title, xlabel="time t (s)", ylabel=ylabel, xlim=(t_s[0], t_s[-1]))
+        ax.plot(t, column, label=label, linewidth=1.0)
+    ax.set(title=title, xlabel="time t (s)", ylabel=ylabel, xlim=(t[0], t[-1]))
     ax.grid(True, alpha=0.3)
     ax.legend(loc="upper right")
     with writing(path):

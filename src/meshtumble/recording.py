@@ -105,14 +105,14 @@ class TumbleRun:
 
     vertices: Any
     faces: Any
-    t_s: Any
-    q_wxyz: Any
-    omega_body: Any
+    t: Any
+    q_part: Any
+    omega_part: Any
     energy: Any
-    momentum: Any
+    angular_momentum_norm: Any
     rel_energy_error: Any
     rel_momentum_error: Any
-    angular_momentum_world: Any
+    angular_momentum_inertial: Any
     principal_axes: Any
     principal_moments: Any
     name: str = "part"
@@ -122,25 +122,27 @@ class TumbleRun:
         """A copy with arrays of the documented shapes and dtypes; ``ValueError`` otherwise."""
         vertices = _array(self.vertices, "vertices", (None, 3), np.float64)
         faces = _array(self.faces, "faces", (None, 3), np.int64)
-        t_s = _array(self.t_s, "t_s", (None,), np.float64)
-        n = len(t_s)
+        t = _array(self.t, "t_s", (None,), np.float64)
+        n = len(t)
         if n == 0:
             raise ValueError("t_s: no samples")
-        if np.any(np.diff(t_s) < 0):
+        if np.any(np.diff(t) < 0):
             raise ValueError("t_s: times must be non-decreasing")
         if len(faces) and (faces.min() < 0 or faces.max() >= len(vertices)):
             raise ValueError("faces: index out of range of vertices")
         return TumbleRun(
             vertices=vertices,
             faces=faces,
-            t_s=t_s,
-            q_wxyz=_array(self.q_wxyz, "q_wxyz", (n, 4), np.float64),
-            omega_body=_array(self.omega_body, "omega_body", (n, 3), np.float64),
+            t=t,
+            q_part=_array(self.q_part, "q_part", (n, 4), np.float64),
+            omega_part=_array(self.omega_part, "omega_part", (n, 3), np.float64),
             energy=_array(self.energy, "energy", (n,), np.float64),
-            momentum=_array(self.momentum, "momentum", (n,), np.float64),
+            angular_momentum_norm=_array(self.angular_momentum_norm, "momentum", (n,), np.float64),
             rel_energy_error=_array(self.rel_energy_error, "rel_energy_error", (n,), np.float64),
             rel_momentum_error=_array(self.rel_momentum_error, "rel_momentum_error", (n,), np.float64),
-            angular_momentum_world=_array(self.angular_momentum_world, "angular_momentum_world", (n, 3), np.float64),
+            angular_momentum_inertial=_array(
+                self.angular_momentum_inertial, "angular_momentum_inertial", (n, 3), np.float64
+            ),
             principal_axes=_array(self.principal_axes, "principal_axes", (3, 3), np.float64),
             principal_moments=_array(self.principal_moments, "principal_moments", (3,), np.float64),
             name=str(self.name),
@@ -168,14 +170,14 @@ def write_recording(
     *,
     vertices,
     faces,
-    t_s,
-    q_wxyz,
-    omega_body,
+    t,
+    q_part,
+    omega_part,
     energy,
-    momentum,
+    angular_momentum_norm,
     rel_energy_error,
     rel_momentum_error,
-    angular_momentum_world,
+    angular_momentum_inertial,
     principal_axes,
     principal_moments,
     recording_id: str,
@@ -212,14 +214,14 @@ def write_recording(
     run = TumbleRun(
         vertices=vertices,
         faces=faces,
-        t_s=t_s,
-        q_wxyz=q_wxyz,
-        omega_body=omega_body,
+        t=t,
+        q_part=q_part,
+        omega_part=omega_part,
         energy=energy,
-        momentum=momentum,
+        angular_momentum_norm=angular_momentum_norm,
         rel_energy_error=rel_energy_error,
         rel_momentum_error=rel_momentum_error,
-        angular_momentum_world=angular_momentum_world,
+        angular_momentum_inertial=angular_momentum_inertial,
         principal_axes=principal_axes,
         principal_moments=principal_moments,
         name=name,
@@ -342,7 +344,7 @@ def import_rerun():
 
 
 #: longest wait for Rerun to finish encoding a recording in memory before it is written, s
-FLUSH_TIMEOUT_S = 120.0
+FLUSH_TIMEOUT = 120.0
 
 
 def _write(path, *, recording_id: str, recording_name: str, blueprint, log) -> Path:
@@ -374,7 +376,7 @@ def _write(path, *, recording_id: str, recording_name: str, blueprint, log) -> P
             rec.send_recording_name(recording_name)
             log(rec)
             try:
-                data = stream.read(flush=True, flush_timeout_sec=FLUSH_TIMEOUT_S)
+                data = stream.read(flush=True, flush_timeout_sec=FLUSH_TIMEOUT)
             except Exception as exc:  # Rerun raises its own error types on a timeout
                 raise MeshtumbleError(
                     f"{final}: Rerun did not finish encoding the recording "
@@ -405,7 +407,7 @@ class _RunViews:
     world: str
     omega: str
     energy: str
-    momentum: str
+    angular_momentum_norm: str
     errors: str
     energy_top: float
     momentum_top: float
@@ -419,10 +421,10 @@ class _RunViews:
             world=world,
             omega=f"{world}/body",
             energy=f"{plots}/energy",
-            momentum=f"{plots}/momentum",
+            angular_momentum_norm=f"{plots}/momentum",
             errors=f"{plots}/errors",
             energy_top=1.5 * float(np.max(np.abs(run.energy))) or 1.0,
-            momentum_top=1.5 * float(np.max(np.abs(run.momentum))) or 1.0,
+            momentum_top=1.5 * float(np.max(np.abs(run.angular_momentum_norm))) or 1.0,
         )
 
 
@@ -470,17 +472,17 @@ def _log_run(rec, run: TumbleRun, views: _RunViews, *, offset) -> None:
     )
     rec.log(
         f"{body}/polhode",
-        rr.LineStrips3D([_polhode(run.omega_body, 1.3 * radius)], colors=[_POLHODE_COLOR], radii=0.006 * radius),
+        rr.LineStrips3D([_polhode(run.omega_part, 1.3 * radius)], colors=[_POLHODE_COLOR], radii=0.006 * radius),
         static=True,
     )
 
     # Every sample.
-    q_xyzw = np.ascontiguousarray(run.q_wxyz[:, [1, 2, 3, 0]], dtype=np.float32)
+    q_xyzw = np.ascontiguousarray(run.q_part[:, [1, 2, 3, 0]], dtype=np.float32)
     _send_series(
         rec,
-        run.t_s,
+        run.t,
         views.omega,
-        run.omega_body,
+        run.omega_part,
         ["ω_x", "ω_y", "ω_z"],
         _AXIS_COLORS,
         with_columns=rr.Transform3D.columns(quaternion=q_xyzw),
@@ -488,8 +490,8 @@ def _log_run(rec, run: TumbleRun, views: _RunViews, *, offset) -> None:
 
     # L is constant for a free body, so at float32 it rarely changes: log it where it does
     # (the viewer shows the latest value, so this is exact), not 200k identical rows.
-    momentum_scale = 1.6 * radius / max(float(np.linalg.norm(run.angular_momentum_world[0])), 1e-300)
-    arrow = (run.angular_momentum_world * momentum_scale).astype(np.float32)
+    momentum_scale = 1.6 * radius / max(float(np.linalg.norm(run.angular_momentum_inertial[0])), 1e-300)
+    arrow = (run.angular_momentum_inertial * momentum_scale).astype(np.float32)
     rows = _change_rows(arrow)
     rec.log(
         f"{world}/angular_momentum",
@@ -498,16 +500,18 @@ def _log_run(rec, run: TumbleRun, views: _RunViews, *, offset) -> None:
     )
     rec.send_columns(
         f"{world}/angular_momentum",
-        [_time_column(run.t_s[rows])],
+        [_time_column(run.t[rows])],
         rr.Arrows3D.columns(vectors=arrow[rows]),
     )
 
-    _send_series(rec, run.t_s, views.energy, run.energy, ["kinetic energy (J)"], [_E_COLOR], steps=True)
-    _send_series(rec, run.t_s, views.momentum, run.momentum, ["|L| (kg·m²/s)"], [_L_COLOR], steps=True)
+    _send_series(rec, run.t, views.energy, run.energy, ["kinetic energy (J)"], [_E_COLOR], steps=True)
+    _send_series(
+        rec, run.t, views.angular_momentum_norm, run.angular_momentum_norm, ["|L| (kg·m²/s)"], [_L_COLOR], steps=True
+    )
     errors = np.column_stack([run.rel_energy_error, run.rel_momentum_error])
     _send_series(
         rec,
-        run.t_s,
+        run.t,
         views.errors,
         errors,
         ["relative energy error", "relative |L| error"],
@@ -518,7 +522,7 @@ def _log_run(rec, run: TumbleRun, views: _RunViews, *, offset) -> None:
 
 def _send_series(
     rec,
-    t_s: np.ndarray,
+    t: np.ndarray,
     entity: str,
     values: np.ndarray,
     names,
@@ -553,7 +557,7 @@ def _send_series(
     )
     rec.send_columns(
         entity,
-        [_time_column(t_s[rows])],
+        [_time_column(t[rows])],
         [*rr.Scalars.columns(scalars=values32[rows]), *with_columns],
     )
 
@@ -577,7 +581,7 @@ def _blueprint(spatial_origin: str, runs: list[_RunViews]):
                 axis_y=rrb.ScalarAxis(range=(0.0, views.energy_top)),
             ),
             rrb.TimeSeriesView(
-                origin=views.momentum,
+                origin=views.angular_momentum_norm,
                 name=f"|L| (kg·m²/s){suffix}",
                 axis_y=rrb.ScalarAxis(range=(0.0, views.momentum_top)),
             ),
@@ -602,16 +606,16 @@ def _blueprint(spatial_origin: str, runs: list[_RunViews]):
 # --------------------------------------------------------------------------------------------
 
 
-def _time_column(t_s: np.ndarray):
+def _time_column(t: np.ndarray):
     """``sim_time`` column from seconds, via integer nanoseconds (Rerun truncates float input)."""
     import rerun as rr
 
-    return rr.TimeColumn(TIMELINE, duration=durations_ns(t_s))
+    return rr.TimeColumn(TIMELINE, duration=durations_ns(t))
 
 
-def durations_ns(t_s: np.ndarray) -> np.ndarray:
+def durations_ns(t: np.ndarray) -> np.ndarray:
     """Seconds (float) to ``timedelta64[ns]``, rounded to the nearest nanosecond."""
-    return np.rint(np.asarray(t_s, dtype=np.float64) * 1e9).astype(np.int64).astype("timedelta64[ns]")
+    return np.rint(np.asarray(t, dtype=np.float64) * 1e9).astype(np.int64).astype("timedelta64[ns]")
 
 
 def _change_rows(values: np.ndarray) -> np.ndarray:
@@ -677,16 +681,16 @@ def _mesh(rr, vertices: np.ndarray, faces: np.ndarray, color):
     )
 
 
-def _polhode(omega_body: np.ndarray, length: float) -> np.ndarray:
+def _polhode(omega_part: np.ndarray, length: float) -> np.ndarray:
     """Tip of omega in the body frame, scaled so its largest magnitude is ``length`` (m).
 
     Thinned by a stride to at most :data:`MAX_POLHODE_POINTS` points (last point kept).
     """
-    stride = max(1, -(-len(omega_body) // MAX_POLHODE_POINTS))
-    points = omega_body[::stride]
-    if (len(omega_body) - 1) % stride:
-        points = np.vstack([points, omega_body[-1:]])
-    peak = float(np.linalg.norm(omega_body, axis=1).max())
+    stride = max(1, -(-len(omega_part) // MAX_POLHODE_POINTS))
+    points = omega_part[::stride]
+    if (len(omega_part) - 1) % stride:
+        points = np.vstack([points, omega_part[-1:]])
+    peak = float(np.linalg.norm(omega_part, axis=1).max())
     return (points * (length / peak if peak > 0 else 1.0)).astype(np.float32)
 
 

@@ -126,7 +126,7 @@ def write_run(
     options: RunOptions,
     sim,
     *,
-    wall_s: float,
+    wall: float,
     record: bool = True,
     video: bool = False,
     plot_format: str = "png",
@@ -134,8 +134,8 @@ def write_run(
     """Write the run folder; returns its final path and the summary written in it.
 
     Nothing is left behind on failure."""
-    summary = {**sim.summary(), "dt_s": options.dt, "wall_s": wall_s}
-    t = sim.t_s
+    summary = {**sim.summary(), "dt_s": options.dt, "wall_s": wall}
+    t = sim.t
     with RunFolder(out, run_folder_name(analysis.part.name, options.label)) as run:
         d = run.tmp
         write_text(
@@ -187,14 +187,14 @@ def recording_arrays(analysis: Analysis, sim) -> dict:
     return dict(
         vertices=vertices,
         faces=faces,
-        t_s=sim.t_s,
-        q_wxyz=sim.q_part,
-        omega_body=sim.omega_part,
-        energy=sim.energy_J,
-        momentum=sim.angular_momentum_norm,
+        t=sim.t,
+        q_part=sim.q_part,
+        omega_part=sim.omega_part,
+        energy=sim.energy,
+        angular_momentum_norm=sim.angular_momentum_norm,
         rel_energy_error=sim.rel_energy_error,
         rel_momentum_error=sim.rel_momentum_error,
-        angular_momentum_world=sim.angular_momentum_inertial,
+        angular_momentum_inertial=sim.angular_momentum_inertial,
         principal_axes=p.principal_axes,
         principal_moments=p.principal_moments,
         name=analysis.part.name,
@@ -206,9 +206,9 @@ def video_arrays(analysis: Analysis, sim) -> dict:
     return dict(
         vertices=vertices,
         faces=faces,
-        t_s=sim.t_s,
-        q_wxyz=sim.q_part,
-        angular_momentum_world=sim.angular_momentum_inertial,
+        t=sim.t,
+        q_part=sim.q_part,
+        angular_momentum_inertial=sim.angular_momentum_inertial,
     )
 
 

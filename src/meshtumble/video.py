@@ -39,9 +39,9 @@ def render_video(
     *,
     vertices,
     faces,
-    t_s,
-    q_wxyz,
-    angular_momentum_world,
+    t,
+    q_part,
+    angular_momentum_inertial,
     fps: float = 24,
     size: tuple[int, int] = (640, 480),
     max_triangles: int = 3000,
@@ -85,20 +85,20 @@ def render_video(
         raise ValueError(f"fps: must be positive, got {fps}")
     vertices = np.asarray(vertices, dtype=np.float64)
     faces = np.asarray(faces, dtype=np.int64)
-    t_s = np.asarray(t_s, dtype=np.float64)
-    q_wxyz = np.asarray(q_wxyz, dtype=np.float64)
-    if len(t_s) == 0 or q_wxyz.shape != (len(t_s), 4):
-        raise ValueError(f"q_wxyz: expected shape ({len(t_s)}, 4), got {q_wxyz.shape}")
-    if np.any(np.diff(t_s) < 0):
+    t = np.asarray(t, dtype=np.float64)
+    q_part = np.asarray(q_part, dtype=np.float64)
+    if len(t) == 0 or q_part.shape != (len(t), 4):
+        raise ValueError(f"q_part: expected shape ({len(t)}, 4), got {q_part.shape}")
+    if np.any(np.diff(t) < 0):
         raise ValueError("t_s: times must be non-decreasing")
 
-    frame_times = frame_times_s(t_s[0], t_s[-1], fps)
-    q_frames = attitude(frame_times) if attitude is not None else slerp(t_s, q_wxyz, frame_times)
+    frame_times = sample_frame_times(t[0], t[-1], fps)
+    q_frames = attitude(frame_times) if attitude is not None else slerp(t, q_part, frame_times)
     q_frames = np.asarray(q_frames, dtype=np.float64).reshape(len(frame_times), 4)
-    momentum = np.asarray(angular_momentum_world, dtype=np.float64)
+    momentum = np.asarray(angular_momentum_inertial, dtype=np.float64)
     if momentum.ndim == 1:
-        momentum = np.broadcast_to(momentum, (len(t_s), 3))
-    momentum_frames = np.column_stack([np.interp(frame_times, t_s, momentum[:, axis]) for axis in range(3)])
+        momentum = np.broadcast_to(momentum, (len(t), 3))
+    momentum_frames = np.column_stack([np.interp(frame_times, t, momentum[:, axis]) for axis in range(3)])
     vertices, faces = decimate(vertices, faces, max_triangles)
 
     with atomic_output(path) as tmp:
@@ -109,7 +109,7 @@ def render_video(
 
 
 #: longest wait for ffmpeg to finish the file once the last frame is sent, s
-FFMPEG_TIMEOUT_S = 120.0
+FFMPEG_TIMEOUT = 120.0
 
 
 @contextmanager
@@ -160,15 +160,15 @@ def _ffmpeg_writer(tmp: Path, shown, width: int, height: int, fps: float):
                 try:
                     child.stdin.write(np.ascontiguousarray(frame, dtype=np.uint8).tobytes())
                 except BrokenPipeError:  # ffmpeg stopped early: its own message says why
-                    child.wait(timeout=FFMPEG_TIMEOUT_S)
+                    child.wait(timeout=FFMPEG_TIMEOUT)
                     _raise_ffmpeg_error(child, log, shown)
 
             yield send
             child.stdin.close()
             try:
-                child.wait(timeout=FFMPEG_TIMEOUT_S)
+                child.wait(timeout=FFMPEG_TIMEOUT)
             except subprocess.TimeoutExpired:
-                raise OSError(errno.ETIMEDOUT, f"ffmpeg did not finish within {FFMPEG_TIMEOUT_S:g} s") from None
+                raise OSError(errno.ETIMEDOUT, f"ffmpeg did not finish within {FFMPEG_TIMEOUT:g} s") from None
             if child.returncode != 0:
                 _raise_ffmpeg_error(child, log, shown)
         finally:
@@ -193,16 +193,16 @@ def _raise_ffmpeg_error(child: subprocess.Popen, log, shown) -> None:
     raise OSError(errno.EIO, f"ffmpeg failed: {reason}", str(shown))
 
 
-def frame_times_s(start_s: float, end_s: float, fps: float) -> np.ndarray:
+def sample_frame_times(start: float, end: float, fps: float) -> np.ndarray:
     """``start_s + k / fps`` for ``k = 0 .. floor((end_s - start_s) * fps)`` (s).
 
     A relative tolerance of 1e-9 keeps a frame that falls on ``end_s`` up to rounding.
     """
-    count = int(np.floor((end_s - start_s) * fps * (1 + 1e-9) + 1e-9)) + 1
-    return start_s + np.arange(count) / fps
+    count = int(np.floor((end - start) * fps * (1 + 1e-9) + 1e-9)) + 1
+    return start + np.arange(count) / fps
 
 
-def slerp(t_s: np.ndarray, q_wxyz: np.ndarray, at_s: np.ndarray) -> np.ndarray:
+def slerp(t: np.ndarray, q_part: np.ndarray, at: np.ndarray) -> np.ndarray:
     """Unit quaternions at times ``at_s`` by slerp between the two samples around each time.
 
     Parameters
@@ -218,13 +218,13 @@ def slerp(t_s: np.ndarray, q_wxyz: np.ndarray, at_s: np.ndarray) -> np.ndarray:
     -------
     (K, 4) float
     """
-    q = q_wxyz / np.linalg.norm(q_wxyz, axis=1, keepdims=True)
-    if len(t_s) == 1:
-        return np.repeat(q, len(at_s), axis=0)
-    at_s = np.clip(at_s, t_s[0], t_s[-1])
-    i = np.clip(np.searchsorted(t_s, at_s, side="right") - 1, 0, len(t_s) - 2)
-    span = t_s[i + 1] - t_s[i]
-    u = np.divide(at_s - t_s[i], span, out=np.zeros_like(at_s), where=span > 0)[:, None]
+    q = q_part / np.linalg.norm(q_part, axis=1, keepdims=True)
+    if len(t) == 1:
+        return np.repeat(q, len(at), axis=0)
+    at = np.clip(at, t[0], t[-1])
+    i = np.clip(np.searchsorted(t, at, side="right") - 1, 0, len(t) - 2)
+    span = t[i + 1] - t[i]
+    u = np.divide(at - t[i], span, out=np.zeros_like(at), where=span > 0)[:, None]
     q0, q1 = q[i], q[i + 1]
     dot = np.sum(q0 * q1, axis=1, keepdims=True)
     q1 = np.where(dot < 0, -q1, q1)

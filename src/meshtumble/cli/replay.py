@@ -209,11 +209,11 @@ def _supervise(command: list[str]) -> int:
     return 0
 
 
-def _stop(child: subprocess.Popen, grace_s: float = 5.0) -> None:
+def _stop(child: subprocess.Popen, grace: float = 5.0) -> None:
     if child.poll() is None:
         child.terminate()
     try:
-        child.wait(timeout=grace_s)
+        child.wait(timeout=grace)
     except subprocess.TimeoutExpired:
         child.kill()
         child.wait()

@@ -129,11 +129,11 @@ def _material_of_config(config) -> tuple[str | None, str | None]:
     from ..materials import find_material
 
     try:
-        if config.material and find_material(config.material).density == config.density_kg_m3:
+        if config.material and find_material(config.material).density == config.density:
             return config.material, None
     except MeshtumbleError:
         pass
-    return None, f"{config.density_kg_m3!r} kg/m^3"
+    return None, f"{config.density!r} kg/m^3"
 
 
 def refuse_if_part_file_changed(args: argparse.Namespace) -> None:
@@ -229,7 +229,7 @@ def run(args: argparse.Namespace) -> int:
         analysis,
         options,
         sim,
-        wall_s=wall,
+        wall=wall,
         record=not args.no_record,
         video=args.video,
         plot_format=args.plot_format,

@@ -122,7 +122,7 @@ def _write_study(out, analysis, options: dict, args) -> tuple[dict, object]:
                 analysis,
                 opts,
                 sim,
-                wall_s=wall,
+                wall=wall,
                 record=not args.no_record,
                 video=args.video,
                 plot_format=args.plot_format,
