@@ -131,8 +131,10 @@ class Simulation:
         3.857445 s from t ≈ 2.256 s; the meshed built-in T-handle flips every 3.8424 s from
         t ≈ 2.247 s. Exact to round-off for ``method="exact"``, linearly interpolated between
         samples otherwise.
-    step_s : float or None
-        The fixed step used, if any.
+    step : float or None
+        The fixed step used, if any, s.
+    dt : float or None
+        The sample spacing the caller asked for, s (reported as ``dt_s``).
     symmetry : {"asymmetric", "axisymmetric", "spherical"}
         Of the moments, within ``symmetry_tolerance``.
     symmetry_tolerance : float
@@ -165,6 +167,7 @@ class Simulation:
     flip_interval: float | None
     flip_times: np.ndarray = field(repr=False)
     step: float | None = None
+    dt: float | None = None
     symmetry: str = "asymmetric"
     symmetry_tolerance: float = SYMMETRY_RTOL
     precession_rate: float | None = None
@@ -182,7 +185,9 @@ class Simulation:
     def summary(self) -> dict:
         """JSON-ready digest of the run (Python scalars and lists only)."""
         t = self.t
-        if self.step is not None:
+        if self.dt is not None:
+            dt = float(self.dt)
+        elif self.step is not None:
             dt = float(self.step)
         else:
             dt = float(np.median(np.diff(t))) if t.size > 1 else 0.0
@@ -221,6 +226,7 @@ def simulate(
     rtol: float = 1e-12,
     atol: float = 1e-14,
     step: float | None = None,
+    dt: float | None = None,
     progress: Callable[[float], None] | None = None,
     symmetry_tol: float = SYMMETRY_RTOL,
 ) -> Simulation:
@@ -246,6 +252,9 @@ def simulate(
         Tolerances for ``dop853``.
     step : float, optional
         Fixed step for ``splitting``, ``rk4`` and ``euler``, s; default the sample spacing.
+    dt : float, optional
+        The sample spacing the caller chose, s (``summary()["dt_s"]``); default the fixed step
+        if any, else the median spacing of ``t``.
     progress : callable(fraction), optional
         Called with the completed fraction, for a progress bar.
     symmetry_tol : float
@@ -354,6 +363,7 @@ def simulate(
         flip_interval=flip_interval,
         flip_times=flip_times,
         step=None if method in ("exact", "dop853") else step,
+        dt=None if dt is None else float(dt),
         symmetry=symmetry,
         symmetry_tolerance=float(symmetry_tol),
         precession_rate=precession,

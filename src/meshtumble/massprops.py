@@ -20,6 +20,7 @@ from .errors import MeshtumbleError
 from .geometry import Part
 from .materials import Material
 from .options import SYMMETRY_RTOL, check_symmetry_tol
+from .requests import PartSpec
 from .shapes import exact_solid
 
 
@@ -211,3 +212,17 @@ def displayed_tensor(inertia: np.ndarray, convention: str) -> np.ndarray:
     shown = inertia * products_sign(convention)
     np.fill_diagonal(shown, inertia.diagonal())
     return shown
+
+
+def analyze_part(spec: PartSpec, material: Material, symmetry_tol: float | None = None) -> Analysis:
+    """Load the part ``spec`` names and compute its mass properties: the analysis stage's one
+    entry point (``analyze``, ``simulate`` and ``tumble`` all start here).
+
+    The symmetry tolerance is checked before any work is done.
+    """
+    from .geometry import load_part
+
+    check_symmetry_tol(symmetry_tol)
+    # units None lets load_part take a unit the file declares (else its default, mm) and say so
+    part = load_part(spec.source, units=spec.units, segments=spec.segments, weld_tol=spec.weld_tol, union=spec.union)
+    return analyze(part, material, symmetry_tol=symmetry_tol)

@@ -41,6 +41,7 @@ def simulate_part(analysis: Analysis, options: RunOptions, progress=None):
             t,
             method=options.method,
             rtol=options.rtol,
+            dt=options.dt,
             progress=progress,
             symmetry_tol=analysis.symmetry_tolerance,
         )
@@ -134,7 +135,7 @@ def write_run(
     """Write the run folder; returns its final path and the summary written in it.
 
     Nothing is left behind on failure."""
-    summary = {**sim.summary(), "dt_s": options.dt, "wall_s": wall}
+    summary = {**sim.summary(), "wall_s": wall}
     t = sim.t
     with RunFolder(out, run_folder_name(analysis.part.name, options.label)) as run:
         d = run.tmp

@@ -5,10 +5,12 @@ from __future__ import annotations
 import argparse
 
 from ..options import SYMMETRY_RTOL, WELD_TOLERANCE
-from ..units import LENGTH_M, REPORT_UNITS
 
 #: what PART and --units mean when not given
-DEFAULT_PART, DEFAULT_UNITS = "t-handle", "mm"
+from ..requests import DEFAULT_PART
+from ..units import LENGTH_M, REPORT_UNITS
+
+DEFAULT_UNITS = "mm"
 
 
 def add_part_args(parser: argparse.ArgumentParser, part_required: bool = True) -> None:
@@ -92,21 +94,24 @@ SYMMETRY_TOL_HELP = (
 )
 
 
-def load_analysis(args: argparse.Namespace):
-    """Load the part named by ``args`` and compute its mass properties."""
-    from ..geometry import load_part
-    from ..massprops import analyze
-    from ..materials import resolve_material
-    from ..options import check_symmetry_tol
+def part_spec(args: argparse.Namespace):
+    """The :class:`~meshtumble.requests.PartSpec` the part arguments ask for."""
+    from ..requests import PartSpec
 
-    symmetry_tol = check_symmetry_tol(getattr(args, "symmetry_tol", None))  # before any work
-    material = resolve_material(args.material, args.density)
-    # units None lets load_part take a unit the file declares (else its default, mm) and say so
-    part = load_part(
-        args.part or DEFAULT_PART,
+    return PartSpec(
+        source=args.part or DEFAULT_PART,
         units=args.units,
         segments=args.segments,
         weld_tol=getattr(args, "weld_tol", None),
         union=bool(getattr(args, "union", False)),
     )
-    return analyze(part, material, symmetry_tol=symmetry_tol)
+
+
+def load_analysis(args: argparse.Namespace):
+    """Load the part named by ``args`` and compute its mass properties."""
+    from ..massprops import analyze_part
+    from ..materials import resolve_material
+    from ..options import check_symmetry_tol
+
+    symmetry_tol = check_symmetry_tol(getattr(args, "symmetry_tol", None))  # before any work
+    return analyze_part(part_spec(args), resolve_material(args.material, args.density), symmetry_tol)

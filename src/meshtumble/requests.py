@@ -1,0 +1,61 @@
+"""What a caller asks of the stages, typed once at the edge (the CLI builds these from argparse).
+
+No stage sees an ``argparse.Namespace``: a command turns its arguments into these requests (and
+into :class:`meshtumble.options.RunOptions` and :class:`meshtumble.materials.Material`) and calls
+one stage entry point. Import-light: no numpy here.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+#: the part when none is named: the article's built-in T-handle
+DEFAULT_PART = "t-handle"
+
+
+@dataclass(frozen=True)
+class PartSpec:
+    """Which part to load, and how (:func:`meshtumble.geometry.load_part`'s arguments).
+
+    Attributes
+    ----------
+    source : str
+        A mesh file's path or a built-in shape's name.
+    units : str or None
+        Length unit of the file; None: the unit the file declares, else the default (mm).
+    segments : int or None
+        Segments around each cylinder of a built-in shape; None: its default.
+    weld_tol : float or None
+        Fraction of the bounding-box diagonal within which unpaired edge ends are merged;
+        None: the default (:data:`meshtumble.options.WELD_TOLERANCE`).
+    union : bool
+        Merge overlapping solids with a boolean union.
+    """
+
+    source: str = DEFAULT_PART
+    units: str | None = None
+    segments: int | None = None
+    weld_tol: float | None = None
+    union: bool = False
+
+
+@dataclass(frozen=True)
+class OutputSpec:
+    """Where and what a run writes.
+
+    Attributes
+    ----------
+    folder : str
+        The folder in which the run folder is made.
+    record : bool
+        Write the Rerun recording ``tumble.rrd``.
+    video : bool
+        Render ``tumble.mp4``.
+    plot_format : {"png", "jpg"}
+        Format of the plots.
+    """
+
+    folder: str = "outputs"
+    record: bool = True
+    video: bool = False
+    plot_format: str = "png"
