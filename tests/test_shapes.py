@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from meshtumble.compare import compare, load_reference
+from meshtumble.compare import compare
 from meshtumble.core.solids import ExactSolid, t_handle_exact
 from meshtumble.errors import MeshtumbleError
 from meshtumble.geometry import Part, load_part
@@ -27,6 +27,7 @@ from meshtumble.shapes import (
     reference_for,
     register_shape,
 )
+from meshtumble.tomlfile import read_toml
 
 REPO = Path(__file__).resolve().parents[1]
 TITANIUM = find_material("titanium")
@@ -42,7 +43,7 @@ def test_the_t_handle_entry():
     assert all(p.unit == "m" for p in entry.parameters.values())
     assert entry.exact is t_handle_exact
     # the Inventor values ship as package data: the article's printed moments (physics.md §1)
-    values = load_reference(entry.reference)["center_of_gravity_inertia"]
+    values = read_toml(entry.reference)["center_of_gravity_inertia"]
     assert (values["Ixx"], values["Iyy"], values["Izz"]) == ("0.299", "0.408", "0.116")
 
 

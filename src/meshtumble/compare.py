@@ -26,19 +26,15 @@ value agrees when meshtumble's differs from it by at most half a unit in its las
 from __future__ import annotations
 
 import os
-import tomllib
 from dataclasses import dataclass
 from decimal import Decimal, InvalidOperation
-from importlib.resources import as_file
 from importlib.resources.abc import Traversable
 from pathlib import Path
 
 from .errors import MeshtumbleError
 from .massprops import Analysis, displayed_tensor
+from .tomlfile import read_toml
 from .units import INERTIA_KG_M2, LENGTH_M, MASS_KG
-
-#: largest config or comparison file read (bytes); checked before reading
-MAX_TOML_BYTES = 1_000_000
 
 #: the tables of a comparison file and their keys
 _SECTIONS = {
@@ -102,41 +98,12 @@ def _unit(table: dict, key: str, choices: dict, default: str, path: Path) -> str
     return unit
 
 
-def load_reference(path: str | os.PathLike | Traversable) -> dict:
-    """Parse the TOML file (a path, or package data as an :mod:`importlib.resources` Traversable);
-    refusals name the file."""
-    if not isinstance(path, (str, os.PathLike)):  # package data, e.g. SHAPES["t-handle"].reference
-        with as_file(path) as real:
-            return load_reference(real)
-    path = Path(path)
-    from .readers import check_regular_file  # a FIFO, device, socket, directory or loop refused
-
-    check_regular_file(path, "TOML file", MAX_TOML_BYTES)
-    try:
-        # O_NONBLOCK: should the path have become a FIFO since the check, the open cannot block
-        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
-        with open(fd, "rb") as f:
-            raw = f.read(MAX_TOML_BYTES + 1)
-    except FileNotFoundError:
-        raise MeshtumbleError(f"{path}: no such file") from None
-    except IsADirectoryError:
-        raise MeshtumbleError(f"{path}: is a directory, not a TOML file") from None
-    except OSError as exc:
-        raise MeshtumbleError(f"{path}: cannot read: {exc.strerror or exc}") from None
-    if len(raw) > MAX_TOML_BYTES:
-        raise MeshtumbleError(f"{path}: larger than the {MAX_TOML_BYTES / 1e6:.4g} MB a TOML file may be")
-    try:
-        return tomllib.loads(raw.decode("utf-8"))
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise MeshtumbleError(f"{path}: not valid TOML ({str(exc).splitlines()[0][:120]})") from None
-
-
 def compare(analysis: Analysis, path: str | os.PathLike | Traversable) -> list[Comparison]:
     """Compare ``analysis`` with the iProperties values in the TOML file at ``path``.
 
     ``path`` may be package data, e.g. ``meshtumble.shapes.SHAPES["t-handle"].reference``.
     """
-    data = load_reference(path)
+    data = read_toml(path)
     path = Path(path) if isinstance(path, (str, os.PathLike)) else path
     from .options import refuse_unknown_keys
 
@@ -215,4 +182,4 @@ def comparison_rows(comparisons: list[Comparison]) -> list[dict]:
     ]
 
 
-__all__ = ["Comparison", "compare", "comparison_rows", "load_reference"]
+__all__ = ["Comparison", "compare", "comparison_rows"]

@@ -341,9 +341,9 @@ def read_run_config(path) -> RunConfig:
     known one suggested."""
     import os
 
-    from .compare import load_reference  # the TOML loader with one-line refusals
+    from .tomlfile import read_toml
 
-    data = load_reference(path)
+    data = read_toml(path)
     refuse_unknown_keys(data, CONFIG_KEYS[""], f"{path}")
     part, material, sim = (_table(data, key, path) for key in ("part", "material", "simulation"))
     mass_properties = _table(data, "mass_properties", path)

@@ -14,8 +14,6 @@ out; :func:`uninterrupted` defers them over a step that must not be cut in two (
 
 from __future__ import annotations
 
-import json
-import math
 import os
 import re
 import secrets
@@ -23,7 +21,7 @@ import shutil
 import signal
 import socket
 import threading
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterator
 from contextlib import contextmanager
 from datetime import datetime
 from pathlib import Path
@@ -418,37 +416,6 @@ def atomic_output(path: str | os.PathLike[str], *, overwrite: bool = False) -> I
         with uninterrupted():
             tmp.unlink(missing_ok=True)
             _unregister(tmp)
-
-
-def _toml_value(value) -> str:
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, (int, np.integer)):
-        return str(int(value))
-    if isinstance(value, (float, np.floating)):
-        value = float(value)
-        if math.isnan(value):
-            return "nan"
-        if math.isinf(value):
-            return "inf" if value > 0 else "-inf"
-        return repr(value)
-    if isinstance(value, str):
-        return json.dumps(value, ensure_ascii=False)  # a TOML basic string is a JSON string
-    if isinstance(value, (list, tuple, np.ndarray)):
-        return (
-            "[" + ", ".join(_toml_value(v) for v in (value.tolist() if isinstance(value, np.ndarray) else value)) + "]"
-        )
-    raise TypeError(f"cannot write {type(value).__name__} to TOML")
-
-
-def to_toml(data: Mapping, header: str = "") -> str:
-    """A small TOML writer: scalars and arrays first, then one level of ``[tables]``."""
-    lines = [f"# {line}" for line in header.splitlines()]
-    tables = {k: v for k, v in data.items() if isinstance(v, Mapping)}
-    lines += [f"{k} = {_toml_value(v)}" for k, v in data.items() if k not in tables and v is not None]
-    for name, table in tables.items():
-        lines += ["", f"[{name}]"] + [f"{k} = {_toml_value(v)}" for k, v in table.items() if v is not None]
-    return "\n".join(lines) + "\n"
 
 
 def write_text(path: Path, text: str) -> Path:

@@ -16,7 +16,8 @@ from . import __version__
 from .errors import MeshtumbleError
 from .massprops import Analysis
 from .options import RunOptions
-from .outputs import RunFolder, plot_series, run_folder_name, to_toml, write_csv, write_text
+from .outputs import RunFolder, plot_series, run_folder_name, write_csv, write_text
+from .tomlfile import to_toml
 
 
 def simulate_part(analysis: Analysis, options: RunOptions, progress=None):
