@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 
 from meshtumble.cli import main
-from meshtumble.cli.replay import free_port
 from meshtumble.recording import write_recording
+from meshtumble.replay import free_port
 
 STARTUP_LIMIT_S = 60  # generous: a noisy 2-core machine
 

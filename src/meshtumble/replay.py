@@ -1,0 +1,212 @@
+"""Replaying a recording: find and check a ``.rrd``, start the Rerun viewer, supervise it.
+
+The viewer is the ``rerun`` binary shipped in the rerun-sdk wheel, started as a child
+process (never ``rr.spawn``, which blocks and drops data without a display). Rerun's
+analytics are off for the child (``CI=1``, which the binary honours without writing its
+analytics config under the home folder). ``meshtumble replay`` (:mod:`meshtumble.cli.replay`)
+is the command line over these functions.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import socket
+import subprocess
+import sys
+import warnings
+from pathlib import Path
+from urllib.parse import quote
+
+from .errors import MeshtumbleError
+
+#: the recording a run folder holds
+RUN_RECORDING = "tumble.rrd"
+
+
+def resolve_target(target: Path) -> Path:
+    """The ``.rrd`` file named by ``target``: the file itself, or ``<folder>/tumble.rrd``."""
+    if target.is_dir():
+        recording = target / RUN_RECORDING
+        if not recording.is_file():
+            raise MeshtumbleError(f"{target}: run folder has no {RUN_RECORDING}")
+        return recording
+    return target
+
+
+def validate_recording(path: Path) -> Path:
+    """Refuse, in one line, a path that is not a complete Rerun recording; return it otherwise.
+
+    Cheap: reads the header and the footer's manifest, not the data. A file without a footer
+    (truncated, or still being written) is refused.
+    """
+    from .recording import import_rerun
+
+    import_rerun()
+    from rerun.chunk import RrdReader
+
+    if not path.is_file():
+        raise MeshtumbleError(f"{path}: no such file")
+    try:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            reader = RrdReader(path)
+            recordings = reader.recordings()
+            if recordings:
+                reader.store()  # needs the footer's manifest
+    except (RuntimeError, ValueError, OSError) as exc:
+        reason = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise MeshtumbleError(f"{path}: not a valid Rerun recording ({reason})") from None
+    if any("no footer" in str(w.message) for w in caught):
+        raise MeshtumbleError(f"{path}: incomplete Rerun recording (no footer; truncated?)")
+    if not recordings:
+        raise MeshtumbleError(f"{path}: Rerun file holds no recording")
+    return path
+
+
+def has_display() -> bool:
+    """Whether a native window can be opened (X11 or Wayland)."""
+    return any(os.environ.get(name) for name in ("DISPLAY", "WAYLAND_DISPLAY", "WAYLAND_SOCKET"))
+
+
+def rerun_executable() -> str:
+    """Path of the ``rerun`` binary shipped in rerun-sdk.
+
+    The native binary inside the ``rerun_cli`` package is preferred over the ``rerun`` script
+    next to ``sys.executable``: that script is a Python wrapper, and ending it by its pid
+    would leave the viewer running.
+    """
+    candidates = []
+    try:
+        import rerun_cli
+
+        candidates.append(Path(rerun_cli.__file__).parent / "rerun")
+    except ImportError:
+        pass
+    candidates.append(Path(sys.executable).parent / "rerun")
+    for candidate in candidates:
+        if candidate.is_file() and os.access(candidate, os.X_OK):
+            return str(candidate)
+    raise MeshtumbleError("rerun viewer binary not found (is rerun-sdk installed?)")
+
+
+def rerun_env() -> dict[str, str]:
+    """Environment for the rerun binary: ours, with its analytics disabled."""
+    env = dict(os.environ)
+    env["CI"] = env.get("CI") or "1"  # re_analytics stays off (and writes nothing) on CI
+    env.pop("FORCE_RERUN_ANALYTICS", None)
+    env.setdefault("RUST_LOG", "warn")  # the viewer's start-up INFO lines only repeat our URL
+    return env
+
+
+def free_port(host: str = "127.0.0.1") -> int:
+    """A TCP port free on ``host`` right now."""
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as sock:
+        sock.bind((host, 0))
+        return sock.getsockname()[1]
+
+
+def port_is_free(port: int, host: str = "127.0.0.1") -> bool:
+    """Whether ``port`` on ``host`` can be bound right now (checked before starting the viewer)."""
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as sock:
+        try:
+            sock.bind((host, port))
+        except OSError:
+            return False
+    return True
+
+
+def web_command(recording: Path, *, web_port: int, grpc_port: int) -> list[str]:
+    """Command line serving ``recording`` to the web viewer, on loopback only."""
+    return [
+        rerun_executable(),
+        "--serve-web",
+        "--bind",
+        "127.0.0.1",
+        "--web-viewer-port",
+        str(web_port),
+        "--port",
+        str(grpc_port),
+        str(recording),
+    ]
+
+
+def serve_web(recording: Path, *, web_port: int) -> int:
+    """Serve ``recording`` on http://127.0.0.1:web_port until interrupted."""
+    if not 0 < web_port < 65536:
+        raise MeshtumbleError(f"--port {web_port}: not a TCP port (1-65535)")
+    if not port_is_free(web_port):
+        raise MeshtumbleError(f"--port {web_port}: already in use on 127.0.0.1; choose another --port")
+    grpc_port = free_port()
+    while grpc_port == web_port:
+        grpc_port = free_port()
+    proxy = quote(f"rerun+http://127.0.0.1:{grpc_port}/proxy", safe="")
+    print(f"meshtumble: web viewer at http://127.0.0.1:{web_port}/?url={proxy} (Ctrl-C stops)")
+    sys.stdout.flush()
+    return supervise(web_command(recording, web_port=web_port, grpc_port=grpc_port))
+
+
+def supervise(command: list[str]) -> int:
+    """Run ``command`` until it ends or we are interrupted (Ctrl-C: 130, SIGTERM: 0).
+
+    The child is always stopped before we return; on Linux it is also told to stop if this
+    process dies abruptly.
+    """
+    stopped_by = {}
+
+    def on_sigterm(signum, frame):
+        stopped_by["signal"] = signum
+        raise KeyboardInterrupt
+
+    previous = None
+    if _in_main_thread():
+        previous = signal.signal(signal.SIGTERM, on_sigterm)
+    try:
+        child = subprocess.Popen(command, env=rerun_env(), preexec_fn=_parent_death_signal())
+        try:
+            code = child.wait()
+        except KeyboardInterrupt:
+            _stop(child)
+            if stopped_by.get("signal") == signal.SIGTERM:
+                return 0
+            print("meshtumble: viewer stopped", file=sys.stderr)
+            return 130
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+    if code != 0:
+        raise MeshtumbleError(f"rerun viewer exited with code {code}")
+    return 0
+
+
+def _stop(child: subprocess.Popen, grace: float = 5.0) -> None:
+    if child.poll() is None:
+        child.terminate()
+    try:
+        child.wait(timeout=grace)
+    except subprocess.TimeoutExpired:
+        child.kill()
+        child.wait()
+
+
+def _in_main_thread() -> bool:
+    import threading
+
+    return threading.current_thread() is threading.main_thread()
+
+
+def _parent_death_signal():
+    """A ``preexec_fn`` asking Linux to SIGTERM the child if we die (``None`` elsewhere).
+
+    libc is loaded here, in the parent: the function run in the forked child only calls it.
+    """
+    if not sys.platform.startswith("linux"):
+        return None
+    import ctypes
+
+    try:
+        prctl = ctypes.CDLL(None, use_errno=True).prctl
+    except (OSError, AttributeError):
+        return None
+    PR_SET_PDEATHSIG = 1
+    return lambda: prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
