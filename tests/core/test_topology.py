@@ -1,4 +1,4 @@
-"""Edges that do not pair up, welding within a tolerance, orientation, non-manifold edges, openings.
+"""Edges that do not pair up, orientation, non-manifold edges, openings (the weld: test_weld.py).
 
 References: brute force (every pair of points, every directed edge counted with ``np.unique``) and
 closed-form geometry of cubes.
@@ -9,7 +9,6 @@ import pytest
 from cubes import CUBE_FACES, CUBE_VERTICES
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from scipy.sparse.csgraph import connected_components
 
 from meshtumble.core import mesh, topology
 
@@ -52,46 +51,6 @@ def test_unbalanced_edges_match_counting_every_edge(edits, seed):
             faces[face % len(faces), 0] = (faces[face % len(faces), 0] + 1) % 8
     got = topology.unbalanced_edges(faces, 8, topology.unbalanced_vertices(faces, 8, seed=seed))
     assert as_set(got) == as_set(brute_unbalanced(faces, 8))
-
-
-def brute_groups(points, tolerance):
-    d = np.linalg.norm(points[:, None] - points[None], axis=-1) <= tolerance
-    return connected_components(d.astype(np.int8), directed=False)[1]
-
-
-def same_partition(a, b):
-    return len(set(zip(a, b))) == len(set(a)) == len(set(b))
-
-
-@settings(max_examples=80, deadline=None)
-@given(st.integers(2, 80), st.floats(1e-6, 1e-1), st.integers(0, 2**31), st.sampled_from([1.0, 1e3, -7.5e4]))
-def test_close_groups_are_the_components_of_the_distance_graph(n, tolerance, seed, shift):
-    rng = np.random.default_rng(seed)
-    points = rng.random((n, 3)) * rng.choice([tolerance, 10 * tolerance, 1.0])
-    near = points[: n // 2] + rng.normal(0.0, tolerance / 3, (n // 2, 3))
-    points = np.vstack([points, near, np.repeat(points[:1], 5, axis=0) + 1e-18])
-    reference = brute_groups(points, tolerance)
-    assert same_partition(topology.close_groups(points, tolerance), reference)
-    # where no pair sits within round-off of the tolerance, the groups do not depend on position
-    d = np.linalg.norm(points[:, None] - points[None], axis=-1)
-    if not np.any(np.abs(d - tolerance) < 1e-9 * (1 + abs(shift))):
-        assert same_partition(topology.close_groups(points + shift, tolerance), reference)
-
-
-def test_close_groups_straddling_a_cell_and_a_dense_cluster():
-    tolerance = 1e-3
-    # two points 0.9 tolerance apart on either side of every cell boundary, and 500 points 1e-15 apart
-    a = np.array([[0.5e-3 - 0.45e-3, 0.0, 0.0], [0.5e-3 + 0.45e-3, 0.0, 0.0]])
-    cluster = np.array([[1.0, 1.0, 1.0]]) + 1e-15 * np.arange(500)[:, None]
-    groups = topology.close_groups(np.vstack([a, cluster]), tolerance)
-    assert groups[0] == groups[1] and len(set(groups[2:])) == 1 and groups[0] != groups[2]
-
-
-def test_merge_within_maps_each_group_to_its_lowest_vertex():
-    vertices = np.array([[0, 0, 0], [1, 0, 0], [1e-12, 0, 0], [1 + 2e-12, 0, 0], [5, 5, 5]], float)
-    mapping = topology.merge_within(vertices, [0, 1, 2, 3], 1e-11)
-    assert mapping.tolist() == [0, 1, 0, 1, 4]
-    assert topology.merge_within(vertices, [0, 1, 4], 1e-11) is None
 
 
 @pytest.mark.parametrize("flipped", [[0], [1, 4, 7], list(range(7))])
