@@ -1,7 +1,33 @@
+"""meshtumble.materials: the library (names, aliases, sources), ``--density`` with units, and the
+choice of material from ``--material`` and ``--density``."""
+
+import re
+
 import pytest
 
 from meshtumble.errors import MeshtumbleError
-from meshtumble.materials import MATERIALS, find_material, parse_density, resolve_material
+from meshtumble.materials import DENSITY_UNITS, MATERIALS, find_material, parse_density, resolve_material
+
+INCH = 0.0254  # m, exact (1959 international yard and pound agreement)
+FOOT = 12 * INCH  # m
+POUND = 0.45359237  # kg, exact
+GRAM = 1e-3  # kg
+CM3 = ML = 1e-6  # m³ (1 mL = 1 cm³)
+LITRE = 1e-3  # m³
+MM3 = 1e-9  # m³
+
+#: kg/m³ per density unit, by hand from the definitions above
+BY_HAND = {
+    "kg/m3": 1.0,
+    "g/cm3": GRAM / CM3,
+    "g/cc": GRAM / CM3,
+    "g/ml": GRAM / ML,
+    "kg/l": 1.0 / LITRE,
+    "g/mm3": GRAM / MM3,
+    "kg/mm3": 1.0 / MM3,
+    "lb/in3": POUND / INCH**3,
+    "lb/ft3": POUND / FOOT**3,
+}
 
 
 def test_titanium_reproduces_the_article_density():
@@ -50,9 +76,9 @@ def test_unknown_name_suggests_the_closest():
         ("4.51 g/cm^3", 4510.0),
         ("4510 kg/m^3", 4510.0),
         ("4.51g/cm³", 4510.0),
-        ("0.163 lb/in^3", 0.163 * 0.45359237 / 0.0254**3),
+        ("0.163 lb/in^3", 0.163 * POUND / INCH**3),
         ("1e3 kg/m3", 1000.0),
-        ("62.4 lb/ft^3", 62.4 * 16.01846337396),
+        ("62.4 lb/ft^3", 62.4 * 16.01846337396),  # NIST SP 811 B.8: 1 lb/ft³ = 16.01846 kg/m³
     ],
 )
 def test_density_with_units(text, kg_m3):
@@ -92,3 +118,89 @@ def test_density_overrides_the_library_value_and_a_material_is_required():
     assert resolve_material(None, "1000 kg/m^3").name == "custom"
     with pytest.raises(MeshtumbleError, match="no material"):
         resolve_material(None, None)
+
+
+def test_every_density_unit_is_its_hand_conversion():
+    assert set(DENSITY_UNITS) == set(BY_HAND)
+    for unit, factor in BY_HAND.items():
+        assert DENSITY_UNITS[unit] == pytest.approx(factor, rel=1e-14), unit
+
+
+def test_the_imperial_factors_are_the_published_ones():
+    # NIST SP 811, appendix B.8: lb/in³ = 2.767 990 E+04 kg/m³, lb/ft³ = 1.601 846 E+01 kg/m³
+    assert DENSITY_UNITS["lb/in3"] == pytest.approx(2.767990e4, abs=0.005)
+    assert DENSITY_UNITS["lb/ft3"] == pytest.approx(1.601846e1, abs=5e-6)
+
+
+@pytest.mark.parametrize("unit", list(BY_HAND))
+def test_each_density_unit_is_parsed_in_its_spellings(unit):
+    mass, volume = unit.split("/")
+    spellings = {unit, f"{mass} / {volume}", unit.upper()}
+    if volume.endswith("3"):  # a cubed length: also written ^3 and ³
+        spellings |= {f"{mass}/{volume[:-1]}^3", f"{mass}/{volume[:-1]}³"}
+    for spelling in spellings:
+        assert parse_density(f"2.5 {spelling}") == pytest.approx(2.5 * BY_HAND[unit], rel=1e-14), spelling
+        assert parse_density(f"2.5{spelling}") == pytest.approx(2.5 * BY_HAND[unit], rel=1e-14), spelling
+
+
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("4.51 furlongs", "unknown unit 'furlongs'"),
+        ("abc", "expected a number and a unit"),
+        ("-3 g/cm^3", "must be positive and finite"),
+        ("1e999 kg/m^3", "must be positive and finite"),
+        ("1e308 kg/mm^3", "must be positive and finite"),  # finite number, infinite density
+    ],
+)
+def test_density_refusals_say_why(text, message):
+    with pytest.raises(MeshtumbleError) as info:
+        parse_density(text)
+    assert str(info.value).startswith(f"--density {text!r}: ") and message in str(info.value)
+
+
+@pytest.mark.parametrize(
+    "name, density",
+    [
+        ("Titanium", 4510.0),  # Inventor's library; reproduces the article's iProperties (physics.md §1: 4.51 g/cm³)
+        ("Ti-6Al-4V", 4430.0),  # ASM Aerospace Specification Metals: 4.43 g/cm³
+        ("Aluminium 6061", 2700.0),  # ASM Aerospace Specification Metals, 6061-T6: 2.70 g/cm³
+        ("Stainless steel", 8000.0),  # ASM Handbook, AISI 304: 8.00 g/cm³
+        ("Copper", 8960.0),  # CRC Handbook: 8.96 g/cm³
+        ("Water", 998.2),  # CRC Handbook, water at 20 °C: 0.99820 g/cm³
+    ],
+)
+def test_library_densities_are_their_published_values(name, density):
+    material = find_material(name)
+    assert material.name == name and material.density == pytest.approx(density, abs=0.05)
+
+
+def test_every_name_and_alias_finds_its_own_material():
+    for material in MATERIALS:
+        for name in (material.name, *material.aliases):
+            assert find_material(name) is material, name
+            assert find_material(f"  {name.upper()}  ".replace(" ", "_", 1)) is material, name
+
+
+def test_unknown_names_far_from_any_are_refused_without_a_guess():
+    with pytest.raises(MeshtumbleError) as info:
+        find_material("zzzzzzzz")
+    assert "did you mean" not in str(info.value) and "meshtumble materials" in str(info.value)
+
+
+def test_resolve_material_refusals():
+    with pytest.raises(MeshtumbleError, match="unknown material 'unobtainium'"):
+        resolve_material("unobtainium", None)
+    with pytest.raises(MeshtumbleError, match="unknown material 'unobtainium'"):
+        resolve_material("unobtainium", "1 g/cm^3")  # a density does not excuse an unknown name
+    with pytest.raises(MeshtumbleError, match=re.escape("--density '2.7': give a unit")):
+        resolve_material("titanium", "2.7")
+    with pytest.raises(MeshtumbleError, match="no material: give --material NAME or --density VALUE"):
+        resolve_material(None, None)
+
+
+def test_resolve_material_names_what_was_given():
+    given = resolve_material("titanium", "0.163 lb/in^3")
+    assert given.name == "Titanium (density given)" and given.source == "--density 0.163 lb/in^3"
+    assert given.density == pytest.approx(0.163 * POUND / INCH**3, rel=1e-14)
+    assert resolve_material("steel", None) is find_material("steel")

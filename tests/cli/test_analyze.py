@@ -155,11 +155,6 @@ def test_cli_import_is_light():
     assert result.returncode == 0, result.stdout + result.stderr
 
 
-def test_materials_command(capsys):
-    code, out, _ = run(capsys, "materials")
-    assert code == 0 and "Titanium" in out and "4510" in out
-
-
 def tessellated(kind, path):
     """A torus, rod or cube turned off the part axes and written as STL: float32 corners leave
     its equal principal moments unequal by 1e-10..1e-7 (physics.md §10), mm."""
