@@ -430,14 +430,14 @@ def test_unknown_keys_in_compare_files_are_refused(capsys, tmp_path, text, messa
 def test_a_3mf_that_would_inflate_beyond_the_memory_there_is_is_refused_before_inflating(tmp_path, monkeypatch):
     import zipfile
 
-    from meshtumble import readers
+    from meshtumble.readers import threemf
 
     path = tmp_path / "big.3mf"
     with zipfile.ZipFile(path, "w", zipfile.ZIP_STORED) as archive:  # ratio 1: not a bomb by ratio
         archive.writestr("3D/3dmodel.model", b" " * 2_000_000)
     monkeypatch.setattr(opts, "available_memory", lambda: 4_000_000)
     inflated = []
-    monkeypatch.setattr(readers, "_read_3mf_package", lambda *a: inflated.append(a))
+    monkeypatch.setattr(threemf, "_read_3mf_package", lambda *a: inflated.append(a))
     with pytest.raises(
         MeshtumbleError,
         match=r"big\.3mf: zip members expanding to 0\.002 GB: needs about "

@@ -1,0 +1,236 @@
+"""What every reader shares: :class:`MeshData`, the regular-file check, and the small helpers that
+give each reader's result its invariants and each refusal its one line."""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import os
+import re
+import stat
+import warnings
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import MeshtumbleError
+
+
+@dataclass(frozen=True)
+class MeshData:
+    """What a mesh file holds: its triangle corners in its own unit, and what it says of them.
+
+    Attributes
+    ----------
+    triangles : (n, 3, 3) float32 or float64 array, file unit
+        Corners of each triangle, in the order the file gives them (its winding kept).
+        float32 for binary STL (the file's own precision), float64 otherwise. C-contiguous;
+        ``-0.0`` is turned into ``0.0`` (so equal points have equal bits).
+    unit : str or None
+        Length unit the file *declares* (a key of :data:`meshtumble.units.LENGTH_M`): 3MF's
+        ``<model unit>``, ``"m"`` for glTF; ``None`` when the format carries none.
+    body_names : tuple of str
+        Names of the solids/objects when the file has several (ASCII STL ``solid`` blocks, OBJ
+        ``o``/``g`` groups, 3MF build objects, glTF nodes); empty otherwise.
+    body_of_triangle : (n,) int64 array or None
+        Index into ``body_names`` of each triangle; ``None`` when ``body_names`` is empty.
+    warnings : tuple of str
+        Sentences for the user about what was read past or repaired.
+    """
+
+    triangles: np.ndarray
+    unit: str | None
+    body_names: tuple[str, ...] = ()
+    body_of_triangle: np.ndarray | None = None
+    warnings: tuple[str, ...] = ()
+
+
+#: what :func:`check_regular_file` calls a file of each kind that is not a regular file
+_KINDS = (
+    (stat.S_ISDIR, "a directory"),
+    (stat.S_ISFIFO, "a FIFO"),
+    (stat.S_ISCHR, "a character device"),
+    (stat.S_ISBLK, "a block device"),
+    (stat.S_ISSOCK, "a socket"),
+)
+
+
+def check_regular_file(path: str | os.PathLike, what: str = "file", max_bytes: int | None = None) -> int:
+    """The size of ``path`` if it is a regular file (through symbolic links), else a refusal.
+
+    Checked with :func:`os.stat` before anything opens the file, so that a FIFO (which would
+    block the open), a device (``/dev/zero`` never ends), a socket, a directory or a loop of
+    symbolic links is refused at once, in words that say which. ``max_bytes``: refuse a larger
+    file (e.g. a config) before reading it.
+    """
+    try:
+        info = os.stat(path)
+    except FileNotFoundError:
+        reason = "a broken symbolic link" if os.path.islink(path) else "no such file"
+        raise MeshtumbleError(f"{path}: {reason}") from None
+    except OSError as exc:  # ELOOP: too many levels of symbolic links; EACCES; ENAMETOOLONG
+        raise MeshtumbleError(f"{path}: {(exc.strerror or str(exc)).lower()}") from None
+    if not stat.S_ISREG(info.st_mode):
+        kind = next((name for test, name in _KINDS if test(info.st_mode)), "not a regular file")
+        raise MeshtumbleError(f"{path}: is {kind}, not a regular {what}")
+    if max_bytes is not None and info.st_size > max_bytes:
+        raise MeshtumbleError(
+            f"{path}: {info.st_size / 1e6:.4g} MB, larger than the {max_bytes / 1e6:.4g} MB a {what} may be"
+        )
+    return info.st_size
+
+
+def finish(
+    path: Path,
+    triangles: np.ndarray,
+    unit: str | None,
+    names: list[str] | tuple[str, ...] = (),
+    body: np.ndarray | None = None,
+    warnings_: list[str] | tuple[str, ...] = (),
+    *,
+    zeros_done: bool = False,
+) -> MeshData:
+    """A :class:`MeshData` with the invariants every reader promises (contiguous, no -0.0).
+
+    Bodies are kept only when there are two or more of them; ``body`` (n,) indexes ``names``.
+    Names of bodies without a triangle are dropped (and ``body`` renumbered).
+    """
+    dtype = np.float32 if triangles.dtype == np.float32 else np.float64
+    triangles = np.ascontiguousarray(triangles, dtype=dtype).reshape(-1, 3, 3)
+    if not zeros_done:
+        triangles += dtype(0.0)  # -0.0 -> 0.0
+    names = tuple(names)
+    if body is not None and len(names) > 0:
+        body = np.asarray(body, dtype=np.int64)
+        used = np.unique(body)
+        if len(used) != len(names):
+            remap = np.full(len(names), -1, dtype=np.int64)
+            remap[used] = np.arange(len(used))
+            body = remap[body]
+            names = tuple(names[i] for i in used)
+    if body is None or len(names) < 2:
+        names, body = (), None
+    return MeshData(triangles, unit, names, body, tuple(warnings_))
+
+
+def finish_pieces(
+    path: Path,
+    pieces: list[np.ndarray],
+    unit: str | None,
+    names: list[str],
+    warnings_: list[str],
+    piece_body: list[int] | None = None,
+) -> MeshData:
+    """:func:`finish` of triangle corners given as pieces (n_i, 3, 3), piece ``i`` in body
+    ``piece_body[i]`` (default: body ``i``) of ``names``."""
+    if not pieces:
+        return finish(path, np.empty((0, 3, 3)), unit, warnings_=warnings_)
+    piece_body = range(len(pieces)) if piece_body is None else piece_body
+    body = np.concatenate([np.full(len(p), b, dtype=np.int64) for p, b in zip(pieces, piece_body)])
+    return finish(path, np.concatenate(pieces), unit, names, body, warnings_)
+
+
+def bodies_from_starts(starts: list[int], total: int) -> np.ndarray | None:
+    """Body (n,) int64 of each of ``total`` triangles when body ``i`` begins at triangle
+    ``starts[i]``; ``None`` for fewer than two bodies."""
+    if len(starts) < 2:
+        return None
+    return np.repeat(np.arange(len(starts)), np.diff(np.append(starts, total)))
+
+
+def place(vertices: np.ndarray, faces: np.ndarray, linear: np.ndarray, offset: np.ndarray) -> np.ndarray:
+    """Corners (F, 3, 3) float64 of ``faces`` (F, 3) of ``vertices`` (V, 3) moved to
+    ``vertices @ linear + offset`` (``linear`` (3, 3) acting on row vectors); a ``linear`` that
+    mirrors (negative determinant) reverses the winding, so the triangles still face out."""
+    if np.array_equal(linear, np.eye(3)) and not np.any(offset):
+        placed = vertices
+    else:
+        with np.errstate(invalid="ignore", over="ignore"):  # non-finite corners: refused later
+            placed = vertices @ linear + offset
+    if np.linalg.det(linear) < 0:
+        faces = faces[:, [0, 2, 1]]
+    return placed[faces]
+
+
+def file_size(path: Path) -> int:
+    """The size of ``path`` in bytes, or a one-line refusal."""
+    try:
+        return path.stat().st_size
+    except OSError as exc:
+        raise MeshtumbleError(f"{path}: cannot read: {exc.strerror or exc}") from None
+
+
+def read_bytes(path: Path) -> bytes:
+    """The bytes of ``path``, or a one-line refusal."""
+    try:
+        return path.read_bytes()
+    except OSError as exc:
+        raise MeshtumbleError(f"{path}: cannot read: {exc.strerror or exc}") from None
+
+
+#: a UTF-8 byte-order mark
+BOM = b"\xef\xbb\xbf"
+
+
+def blank_bom(data: bytes) -> bytes:
+    """``data`` with a leading UTF-8 byte-order mark blanked (offsets, lines unchanged)."""
+    return b"   " + data[3:] if data.startswith(BOM) else data
+
+
+def fromstring(text: bytes | str, dtype) -> np.ndarray | None:
+    """Whitespace-separated numbers of ``text`` as a (k,) array of ``dtype``; ``None`` if numpy
+    finds anything that is not one (it would warn and stop)."""
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            return np.fromstring(text, dtype=dtype, sep=" ")
+    except (ValueError, DeprecationWarning):
+        return None
+
+
+#: control characters that never appear in a text file (tab, LF, VT, FF, CR do)
+NOT_TEXT = re.compile(rb"[\x00-\x08\x0e-\x1f\x7f]")
+
+#: what a number is in a text mesh file (strtod alone would take ``1_000`` too)
+NUMBER = re.compile(rb"[+-]?(?:\d+\.?\d*|\.\d+)(?:e[+-]?\d+)?|[+-]?(?:nan|inf|infinity)", re.I)
+
+
+def shown(data: bytes, start, end) -> str:
+    """The token ``data[start:end]`` as quoted in a refusal (cut at 40 characters)."""
+    text = data[int(start) : int(end)].decode("utf-8", "replace")
+    return repr(text if len(text) <= 40 else text[:37] + "...")
+
+
+def line_of(data: bytes, offset: int) -> int:
+    """1-based line number of byte ``offset`` (LF, CRLF or lone-CR line endings)."""
+    head = data[:offset]
+    return head.count(b"\n") + 1 if b"\n" in data else head.count(b"\r") + 1
+
+
+@contextlib.contextmanager
+def quiet():
+    """Silence Python warnings and trimesh's logger (restored afterwards)."""
+    logger = logging.getLogger("trimesh")
+    level, propagate = logger.level, logger.propagate
+    logger.setLevel(logging.CRITICAL + 1)
+    logger.propagate = False
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            with np.errstate(all="ignore"):
+                yield
+    finally:
+        logger.setLevel(level)
+        logger.propagate = propagate
+
+
+def first_line(exc: BaseException) -> str:
+    """The first line of an exception's message (its type's name if it has none)."""
+    text = str(exc).strip()
+    return text.splitlines()[0] if text else type(exc).__name__
+
+
+def plural(count: int, word: str, plural: str | None = None) -> str:
+    """``"1 face"``, ``"2 faces"``."""
+    return f"{count} {word if count == 1 else (plural or word + 's')}"

@@ -1,0 +1,74 @@
+"""Formats read through trimesh: loading it quietly, and the triangles of what it loads (each mesh
+node placed by its global transform, named by its node)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import MeshtumbleError
+from ._common import MeshData, finish_pieces, first_line, place, plural, quiet
+
+
+def read_scene(path: Path, unit: str | None, warnings_: tuple[str, ...] = ()) -> MeshData:
+    """What trimesh loads of ``path`` (its suffix says the format), one body per mesh node;
+    ``unit`` is the one the format declares; ``warnings_`` follow trimesh's."""
+    pieces, names, notes = _scene_triangles(path, path.suffix.lower().lstrip("."))
+    return finish_pieces(path, pieces, unit, names, [*notes, *warnings_])
+
+
+def _import_trimesh():
+    """trimesh, imported quietly (it logs at import time)."""
+    with quiet():
+        import trimesh
+    return trimesh
+
+
+def _load_trimesh(path: Path, file_type: str):
+    trimesh = _import_trimesh()
+    with quiet():
+        try:
+            return trimesh.load(str(path), file_type=file_type, process=False)
+        except FileNotFoundError as exc:  # a .gltf's buffer or image file
+            missing = exc.filename or (exc.args[0] if exc.args else "?")
+            raise MeshtumbleError(
+                f"{path}: cannot read as {file_type.upper()}: the file {missing!r} it refers to is missing"
+            ) from None
+        except Exception as exc:  # a third-party parser: any failure means "cannot read this file"
+            raise MeshtumbleError(f"{path}: cannot read as {file_type.upper()}: {first_line(exc)}") from None
+
+
+def _scene_triangles(path: Path, file_type: str):
+    """Triangle corners (n_i, 3, 3) float64 per mesh node of what trimesh loads, each placed by
+    its node's global transform; the node names; warnings (geometry that is not triangles)."""
+    trimesh = _import_trimesh()
+
+    loaded = _load_trimesh(path, file_type)
+    warnings_: list[str] = []
+    if isinstance(loaded, trimesh.Trimesh):
+        return [_corners(loaded, np.eye(4))], [path.stem], warnings_
+    if not isinstance(loaded, trimesh.Scene):
+        return [], [], [f"no triangles: trimesh read a {type(loaded).__name__}"]
+    pieces, names = [], []
+    other = 0
+    for node in loaded.graph.nodes_geometry:
+        transform, geometry = loaded.graph[node]
+        mesh = loaded.geometry.get(geometry)
+        if not isinstance(mesh, trimesh.Trimesh):
+            other += 1
+            continue
+        if len(mesh.faces) == 0:
+            continue
+        pieces.append(_corners(mesh, np.asarray(transform, dtype=np.float64)))
+        names.append(str(node))
+    if other and file_type not in ("glb", "gltf"):  # glTF counts its own, by primitive
+        warnings_.append(f"ignored {plural(other, 'node')} that hold no triangles")
+    return pieces, names, warnings_
+
+
+def _corners(mesh, transform: np.ndarray) -> np.ndarray:
+    """(F, 3, 3) float64 corners of a trimesh mesh placed by a (4, 4) column-vector transform;
+    winding reversed if the transform mirrors."""
+    vertices = np.asarray(mesh.vertices, dtype=np.float64)
+    return place(vertices, np.asarray(mesh.faces, dtype=np.int64), transform[:3, :3].T, transform[:3, 3])
