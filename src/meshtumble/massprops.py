@@ -22,6 +22,7 @@ from .materials import Material
 from .options import SYMMETRY_RTOL, check_symmetry_tol
 from .requests import PartSpec
 from .shapes import exact_solid
+from .units import PRODUCTS
 
 
 @dataclass(frozen=True)
@@ -203,8 +204,9 @@ def check_finite_properties(part: Part, material: Material, properties: MassProp
 
 
 def products_sign(convention: str) -> float:
-    """Factor turning tensor-convention products into ``convention`` ("tensor" or "positive")."""
-    return {"tensor": 1.0, "positive": -1.0}[convention]
+    """Factor turning tensor-convention products into ``convention`` (a key of
+    :data:`meshtumble.units.PRODUCTS`)."""
+    return PRODUCTS[convention][0]
 
 
 def displayed_tensor(inertia: np.ndarray, convention: str) -> np.ndarray:

@@ -7,6 +7,7 @@ import re
 from dataclasses import dataclass
 
 from .errors import MeshtumbleError
+from .units import LENGTH_M, MASS_KG
 
 
 @dataclass(frozen=True)
@@ -96,8 +97,8 @@ DENSITY_UNITS = {
     "kg/l": 1000.0,
     "g/mm3": 1e6,
     "kg/mm3": 1e9,
-    "lb/in3": 0.45359237 / 0.0254**3,
-    "lb/ft3": 0.45359237 / 0.3048**3,
+    "lb/in3": MASS_KG["lb"] / LENGTH_M["in"] ** 3,
+    "lb/ft3": MASS_KG["lb"] / LENGTH_M["ft"] ** 3,
 }
 
 _DENSITY = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)\s*$")

@@ -6,12 +6,19 @@ import numpy as np
 
 from .compare import Comparison
 from .massprops import Analysis, displayed_tensor
-from .units import INERTIA_KG_M2, LENGTH_M, MASS_KG, REPORT_UNITS, inertia_label
+from .units import (
+    DEFAULT_PRODUCTS,
+    DEFAULT_REPORT_UNITS,
+    INERTIA_KG_M2,
+    LENGTH_M,
+    MASS_KG,
+    PRODUCTS,
+    REPORT_UNITS,
+    inertia_label,
+)
 
-PRODUCTS_LABEL = {
-    "tensor": "products in the tensor convention, Ixy = -∫ x y dm",
-    "positive": "products as the positive integral, Ixy = +∫ x y dm (SolidWorks style)",
-}
+#: how the report names each products convention (from :data:`meshtumble.units.PRODUCTS`)
+PRODUCTS_LABEL = {name: label for name, (_, label) in PRODUCTS.items()}
 
 #: how the Part line says where the part's length unit came from (``Part.units_source``)
 UNITS_SOURCE_LABEL = {"file": "(from the file)", "option": "(--units)", "default": "(default)"}
@@ -27,7 +34,9 @@ def _num(value: float, digits: int = 6, scale: float = 0.0) -> str:
     return f"{value:.{digits}g}"
 
 
-def analysis_report(analysis: Analysis, report_units: str = "kg-cm2", products: str = "tensor") -> str:
+def analysis_report(
+    analysis: Analysis, report_units: str = DEFAULT_REPORT_UNITS, products: str = DEFAULT_PRODUCTS
+) -> str:
     """The report of ``meshtumble analyze`` as text.
 
     Parameters
@@ -36,8 +45,9 @@ def analysis_report(analysis: Analysis, report_units: str = "kg-cm2", products: 
     report_units : str
         A key of :data:`meshtumble.units.REPORT_UNITS`: the mass, length and inertia units of
         the report (kg-cm2 keeps lengths in the part's own unit); the report names them.
-    products : {"tensor", "positive"}
-        Sign convention of the printed products of inertia.
+    products : str
+        A key of :data:`meshtumble.units.PRODUCTS`: the sign convention of the printed products
+        of inertia.
     """
     part, mat, p = analysis.part, analysis.material, analysis.properties
     units = REPORT_UNITS[report_units]

@@ -1,4 +1,9 @@
-"""Unit conversions used at the edges (loading, CLI, reports). Everything inside is SI."""
+"""Unit conversions and conventions used at the edges (loading, CLI, reports). Everything inside is SI.
+
+The one home of the length, mass and inertia factors, the default length unit of a mesh file
+(:data:`DEFAULT_UNITS`), the report unit sets (:data:`REPORT_UNITS`) and the sign conventions of
+products of inertia (:data:`PRODUCTS`). Import-light (no numpy): the command line's help uses them.
+"""
 
 from __future__ import annotations
 
@@ -9,17 +14,28 @@ from .errors import MeshtumbleError
 #: metres per length unit accepted by ``--units``
 LENGTH_M = {"um": 1e-6, "mm": 1e-3, "cm": 1e-2, "m": 1.0, "in": 0.0254, "ft": 0.3048}
 
+#: the length unit of a mesh file that declares none, when ``--units`` is not given
+DEFAULT_UNITS = "mm"
+
+#: kg per mass unit
+MASS_KG = {"kg": 1.0, "g": 1e-3, "lb": 0.45359237}
+
 #: kg·m² per unit of moment of inertia accepted by ``--report-units``
 INERTIA_KG_M2 = {
     "kg-mm2": 1e-6,
     "kg-cm2": 1e-4,
     "kg-m2": 1.0,
     "g-mm2": 1e-9,
-    "lb-in2": 0.45359237 * 0.0254**2,
+    "lb-in2": MASS_KG["lb"] * LENGTH_M["in"] ** 2,
 }
 
-#: kg per mass unit
-MASS_KG = {"kg": 1.0, "g": 1e-3, "lb": 0.45359237}
+#: sign conventions of the printed products of inertia (``--products``), the default first: name →
+#: (factor turning tensor-convention products, Ixy = -∫ x y dm, into it; how a report names it)
+PRODUCTS = {
+    "tensor": (1.0, "products in the tensor convention, Ixy = -∫ x y dm"),
+    "positive": (-1.0, "products as the positive integral, Ixy = +∫ x y dm (SolidWorks style)"),
+}
+DEFAULT_PRODUCTS = next(iter(PRODUCTS))
 
 
 @dataclass(frozen=True)
@@ -59,6 +75,8 @@ REPORT_UNITS = {
     "kg-m2": ReportUnits("kg", "m", "kg-m2"),
     "lb-in2": ReportUnits("lb", "in", "lb-in2"),
 }
+#: the report units when ``--report-units`` is not given: Inventor's and the article's
+DEFAULT_REPORT_UNITS = next(iter(REPORT_UNITS))
 
 
 def inertia_label(unit: str) -> str:
