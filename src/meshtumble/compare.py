@@ -34,7 +34,7 @@ from pathlib import Path
 from .errors import MeshtumbleError
 from .massprops import Analysis, displayed_tensor
 from .tomlfile import read_toml
-from .units import INERTIA_KG_M2, LENGTH_M, MASS_KG
+from .units import DEFAULT_PRODUCTS, DEFAULT_UNITS, INERTIA_KG_M2, LENGTH_M, MASS_KG, PRODUCTS
 
 #: the tables of a comparison file and their keys
 _SECTIONS = {
@@ -105,7 +105,7 @@ def compare(analysis: Analysis, path: str | os.PathLike | Traversable) -> list[C
     """
     data = read_toml(path)
     path = Path(path) if isinstance(path, (str, os.PathLike)) else path
-    from .options import refuse_unknown_keys
+    from .config import refuse_unknown_keys
 
     refuse_unknown_keys(data, _SECTIONS, f"{path}")
     for key in _SECTIONS:
@@ -113,12 +113,12 @@ def compare(analysis: Analysis, path: str | os.PathLike | Traversable) -> list[C
             raise MeshtumbleError(f"{path}: {key} must be a table ([{key}])")
         refuse_unknown_keys(data.get(key, {}), _SECTIONS[key], f"{path}: [{key}]")
     units = data.get("units", {})
-    length = _unit(units, "length", LENGTH_M, "mm", path)
+    length = _unit(units, "length", LENGTH_M, DEFAULT_UNITS, path)
     mass_unit = _unit(units, "mass", MASS_KG, "kg", path)
     default_inertia = f"{mass_unit}-{length}2"
     inertia_units = {**INERTIA_KG_M2, default_inertia: MASS_KG[mass_unit] * LENGTH_M[length] ** 2}
     inertia_unit = _unit(units, "inertia", inertia_units, default_inertia, path)
-    products = _unit(units, "products", {"tensor": 0, "positive": 0}, "tensor", path)
+    products = _unit(units, "products", PRODUCTS, DEFAULT_PRODUCTS, path)
     to_length, to_mass, to_inertia = LENGTH_M[length], MASS_KG[mass_unit], inertia_units[inertia_unit]
     p = analysis.properties
 
@@ -183,3 +183,37 @@ def comparison_rows(comparisons: list[Comparison]) -> list[dict]:
 
 
 __all__ = ["Comparison", "compare", "comparison_rows"]
+
+
+def study_reference(analysis: Analysis, path: str | os.PathLike | None = None) -> tuple[object | None, list[str]]:
+    """The Inventor values ``meshtumble tumble`` compares ``analysis`` with, and notes on why none.
+
+    ``path`` (``--compare``) if given; else a built-in shape's own values (package data) when it
+    was built with the default dimensions and the material is the study's
+    (:data:`meshtumble.requests.STUDY_MATERIAL`, which the shipped values are for).
+
+    Returns
+    -------
+    reference : path, Traversable or None
+        The TOML file to compare with, or None.
+    notes : list of str
+        Why a shipped reference is not used (missing from the installation, another material).
+    """
+    if path is not None:
+        return path, []
+    from .materials import find_material
+    from .requests import STUDY_MATERIAL
+    from .shapes import reference_for
+
+    reference = reference_for(analysis.part)
+    if reference is None:
+        return None, []
+    if not reference.is_file():  # a broken installation: say so rather than skip the comparison silently
+        return None, [f"{reference} not found; no comparison with Inventor"]
+    if analysis.material.density != find_material(STUDY_MATERIAL).density:
+        # the shipped values are the study material's part: another material cannot agree with them
+        return None, [
+            f"no comparison with Inventor (its values are for {STUDY_MATERIAL}, "
+            f"not {analysis.material.name}); --compare FILE gives yours"
+        ]
+    return reference, []

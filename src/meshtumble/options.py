@@ -1,5 +1,9 @@
-"""What to simulate: run options checked before any work, and earlier runs' config files.
+"""What to simulate: :class:`RunOptions` and the checks every input gets before any work.
 
+Range checks with one-line refusals (:func:`check_range`, :func:`check_segments`,
+:func:`check_density`, :func:`check_symmetry_tol`), the run-cost estimate and the memory refusal
+(:func:`estimate_memory`, :func:`check_memory`, :func:`available_memory`), and the defaults
+(:data:`DEFAULTS`). Reading an earlier run's ``config.toml`` is :mod:`meshtumble.config`.
 Import-light (no numpy) so that the command line can show the defaults in ``--help``.
 """
 
@@ -66,6 +70,12 @@ def fmt(value) -> str:
     if isinstance(value, int) and abs(value) < 10**7:
         return str(value)
     return f"{value:.4g}"
+
+
+def _short(value) -> str:
+    """``repr(value)``, cut to 60 characters for a message."""
+    text = fmt(value) if isinstance(value, (int, float)) and not isinstance(value, bool) else repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
 
 
 def _number(name: str, value, what: str = "a number") -> float:
@@ -197,6 +207,10 @@ class RunOptions:
         return self
 
 
+#: RunOptions' defaults by field, for the command line's help
+DEFAULTS = {f.name: f.default for f in fields(RunOptions)}
+
+
 def available_memory() -> int | None:
     """Bytes of memory available to a new allocation, or None if unknown: Linux ``MemAvailable``,
     or less when an address-space limit (``ulimit -v``, RLIMIT_AS) leaves less room."""
@@ -233,207 +247,6 @@ def _address_space_used() -> int:
     return 0
 
 
-#: fields of RunOptions by the type a config file must give them
-_NUMBER_FIELDS = ("spin", "perturb", "duration", "dt", "rtol")
-_TEXT_FIELDS = ("axis", "method")
-
-#: the keys a config.toml may hold, by table (what :func:`meshtumble.runs.run_config` writes)
-CONFIG_KEYS = {
-    "": ("meshtumble_version", "part", "material", "mass_properties", "simulation"),
-    "part": ("source", "name", "units", "segments", "sha256"),
-    "material": ("name", "density_kg_m3"),
-    "mass_properties": (
-        "mass_kg",
-        "centroid_m",
-        "principal_moments_kg_m2",
-        "principal_axes",
-        "symmetry",
-        "symmetry_tolerance",
-    ),
-    "simulation": (
-        "axis",
-        "spin",
-        "perturb",
-        "omega",
-        "duration",
-        "dt",
-        "method",
-        "rtol",
-        "omega0_part_rad_s",
-        "samples",
-    ),
-}
-
-
-def refuse_unknown_keys(table: dict, known, where: str) -> None:
-    """Refuse the first key of ``table`` not in ``known``, suggesting the nearest known one."""
-    import difflib
-
-    for key in table:
-        if key not in known:
-            near = difflib.get_close_matches(key, list(known), n=1, cutoff=0.5)
-            hint = f" (did you mean {near[0]!r}?)" if near else f" (known: {', '.join(known)})"
-            raise MeshtumbleError(f"{where}: unknown key {key!r}{hint}")
-
-
-@dataclass(frozen=True)
-class RunConfig:
-    """A ``config.toml`` of an earlier run, checked: what to load and what to simulate.
-
-    ``options`` holds only the :class:`RunOptions` fields the file sets; ``principal_moments``
-    are the recorded ones (kg·m², ascending), to tell whether the part still is the same;
-    ``symmetry_tol`` the recorded ``--symmetry-tol`` (None in configs older than it).
-    ``part`` is the source as the file names it, resolved against the config's folder when it
-    is a relative path that exists there (configs before 0.x stored it relative to where the
-    first run started; ``notes`` says so); ``sha256`` the part file's recorded content hash
-    (None for a built-in shape or an older config).
-    """
-
-    part: str
-    units: str | None
-    segments: int | None
-    material: str | None
-    density: float
-    options: dict
-    principal_moments: tuple[float, ...] | None
-    symmetry_tol: float | None = None
-    sha256: str | None = None
-    notes: tuple[str, ...] = ()
-
-
-def _table(data: dict, key: str, path) -> dict:
-    value = data.get(key, {})
-    if not isinstance(value, dict):
-        raise MeshtumbleError(f"{path}: [{key}] must be a table")
-    return value
-
-
-def _typed(table: dict, key: str, kinds, what: str, where: str):
-    value = table.get(key)
-    if value is not None and (isinstance(value, bool) or not isinstance(value, kinds)):
-        raise MeshtumbleError(f"{where} {key} = {_short(value)}: expected {what}")
-    return value
-
-
-def _short(value) -> str:
-    """``repr(value)``, cut to 60 characters for a message."""
-    text = fmt(value) if isinstance(value, (int, float)) and not isinstance(value, bool) else repr(value)
-    return text if len(text) <= 60 else text[:57] + "..."
-
-
-#: RunOptions' defaults by field, for the command line's help
-DEFAULTS = {f.name: f.default for f in fields(RunOptions)}
-
-
-def _in(where: str, check, *args):
-    """``check(*args)`` with its refusal prefixed by ``where`` (the file and table)."""
-    try:
-        return check(*args)
-    except MeshtumbleError as exc:
-        raise MeshtumbleError(f"{where} {exc}") from None
-
-
-def read_run_config(path) -> RunConfig:
-    """Read and check ``config.toml`` as :func:`run_config` writes it; refusals name the file.
-
-    Every value gets the checks the command line's gets (:meth:`RunOptions.check`,
-    :func:`check_segments`, :func:`check_density`); unknown keys are refused with the nearest
-    known one suggested."""
-    import os
-
-    from .tomlfile import read_toml
-
-    data = read_toml(path)
-    refuse_unknown_keys(data, CONFIG_KEYS[""], f"{path}")
-    part, material, sim = (_table(data, key, path) for key in ("part", "material", "simulation"))
-    mass_properties = _table(data, "mass_properties", path)
-    for key, table in (
-        ("part", part),
-        ("material", material),
-        ("simulation", sim),
-        ("mass_properties", mass_properties),
-    ):
-        refuse_unknown_keys(table, CONFIG_KEYS[key], f"{path}: [{key}]")
-    number = (int, float)
-    source = _typed(part, "source", str, "a file name or built-in shape", f"{path}: [part]")
-    if source is None:
-        raise MeshtumbleError(f"{path}: [part] source is missing")
-    sha256 = _typed(part, "sha256", str, "a sha256 hex digest", f"{path}: [part]")
-    if sha256 is not None and (len(sha256) != 64 or any(c not in "0123456789abcdef" for c in sha256)):
-        raise MeshtumbleError(f"{path}: [part] sha256 = {_short(sha256)}: expected 64 hex digits")
-    density = _typed(material, "density_kg_m3", number, "a density in kg/m³", f"{path}: [material]")
-    if density is None:
-        raise MeshtumbleError(f"{path}: [material] density_kg_m3 is missing")
-    density = _in(f"{path}: [material]", check_density, density)
-    where = f"{path}: [simulation]"
-    options = {}
-    for key in _NUMBER_FIELDS:
-        options[key] = _typed(sim, key, number, "a number", where)
-    for key in _TEXT_FIELDS:
-        options[key] = _typed(sim, key, str, "a name", where)
-    omega = _typed(sim, "omega", list, "a list wx, wy, wz", where)
-    if omega is not None:
-        if len(omega) != 3 or any(isinstance(w, bool) or not isinstance(w, number) for w in omega):
-            raise MeshtumbleError(f"{where} omega = {_short(omega)}: expected three numbers (rad/s)")
-        options["omega"] = tuple(_in(where, _number, "omega", w) for w in omega)
-    options = {
-        k: (_in(where, _number, k, v) if k in _NUMBER_FIELDS else v) for k, v in options.items() if v is not None
-    }
-    _in(f"{path}:", lambda: RunOptions(**options).check())  # the command line's checks
-    moments = _typed(mass_properties, "principal_moments_kg_m2", list, "three moments", f"{path}: [mass_properties]")
-    if moments is not None:
-        if (
-            len(moments) != 3
-            or any(isinstance(m, bool) or not isinstance(m, number) for m in moments)
-            or not all(math.isfinite(m) and m > 0 for m in moments)
-        ):
-            raise MeshtumbleError(
-                f"{path}: [mass_properties] principal_moments_kg_m2 = {_short(moments)}: "
-                f"expected three positive numbers (kg·m²)"
-            )
-        moments = tuple(float(m) for m in moments)
-    symmetry_tol = _typed(
-        mass_properties, "symmetry_tolerance", number, "a relative tolerance", f"{path}: [mass_properties]"
-    )
-    if symmetry_tol is not None:
-        symmetry_tol = _in(f"{path}: [mass_properties]", check_symmetry_tol, symmetry_tol)
-    segments = _typed(part, "segments", int, "a whole number", f"{path}: [part]")
-    if segments is not None:
-        segments = _in(f"{path}: [part]", check_segments, segments, "segments")
-    notes = []
-    if not os.path.isabs(source) and not _is_shape_name(source):
-        beside = os.path.join(os.path.dirname(os.path.abspath(path)), source)
-        if os.path.lexists(beside):
-            notes.append(
-                f"{path}: [part] source {source!r} is relative (a config from an earlier meshtumble); "
-                f"read as {beside}, relative to the config's folder"
-            )
-            source = beside
-        else:
-            notes.append(
-                f"{path}: [part] source {source!r} is relative and not in the config's folder; "
-                f"read relative to the current folder"
-            )
-    return RunConfig(
-        part=source,
-        units=_typed(part, "units", str, "a length unit", f"{path}: [part]"),
-        segments=segments,
-        material=_typed(material, "name", str, "a material name", f"{path}: [material]"),
-        density=density,
-        options=options,
-        principal_moments=moments,
-        symmetry_tol=symmetry_tol,
-        sha256=sha256,
-        notes=tuple(notes),
-    )
-
-
-def _is_shape_name(source: str) -> bool:
-    from .shapes import SHAPES
-
-    return source.strip().lower() in SHAPES
-
-
 def parse_omega(text: str) -> tuple[float, float, float]:
     """``"wx,wy,wz"`` in rad/s; refuses anything but three finite numbers."""
     try:
@@ -443,3 +256,30 @@ def parse_omega(text: str) -> tuple[float, float, float]:
     if len(values) != 3 or not all(math.isfinite(v) for v in values):
         raise MeshtumbleError(f"--omega {text!r}: expected three finite numbers wx,wy,wz in rad/s")
     return values  # type: ignore[return-value]
+
+
+#: names that moved to :mod:`meshtumble.config`, importable from here for compatibility only
+_MOVED_TO_CONFIG = ("CONFIG_KEYS", "RunConfig", "read_run_config", "refuse_unknown_keys")
+
+
+def __getattr__(name: str):
+    if name in _MOVED_TO_CONFIG:
+        from . import config
+
+        return getattr(config, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def study_options(given: dict | None = None, axes: tuple[str, ...] | None = None) -> dict[str, RunOptions]:
+    """The checked :class:`RunOptions` of each run of the article's study, by spin axis.
+
+    Parameters
+    ----------
+    given : dict, optional
+        RunOptions fields other than ``axis`` and ``omega`` (rad/s, s), the same for every run.
+    axes : tuple of str, optional
+        The spin axes, in order; default :data:`meshtumble.requests.STUDY_AXES`.
+    """
+    from .requests import STUDY_AXES
+
+    return {axis: RunOptions(**{**(given or {}), "axis": axis}).check() for axis in axes or STUDY_AXES}

@@ -9,8 +9,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-#: the part when none is named: the article's built-in T-handle
+#: the part when none is named: the article's built-in T-handle (a name of meshtumble.shapes.SHAPES)
 DEFAULT_PART = "t-handle"
+
+#: the spin axes of the article's study (``meshtumble tumble``), in the order it runs them
+STUDY_AXES = ("min", "max", "intermediate")
+#: the article's material, which the study uses unless told otherwise and which the shipped
+#: Inventor values of a built-in shape are for
+STUDY_MATERIAL = "titanium"
 
 
 @dataclass(frozen=True)
@@ -22,7 +28,8 @@ class PartSpec:
     source : str
         A mesh file's path or a built-in shape's name.
     units : str or None
-        Length unit of the file; None: the unit the file declares, else the default (mm).
+        Length unit of the file; None: the unit the file declares, else
+        :data:`meshtumble.units.DEFAULT_UNITS`.
     segments : int or None
         Segments around each cylinder of a built-in shape; None: its default.
     weld_tol : float or None

@@ -1,16 +1,14 @@
-"""Options shared by the subcommands that take a part and a material."""
+"""Options shared by the subcommands that take a part and a material, and their conversion into
+typed requests (:class:`~meshtumble.requests.PartSpec`, a material, a symmetry tolerance)."""
 
 from __future__ import annotations
 
 import argparse
+import sys
 
 from ..options import SYMMETRY_RTOL, WELD_TOLERANCE
-
-#: what PART and --units mean when not given
-from ..requests import DEFAULT_PART
-from ..units import LENGTH_M, REPORT_UNITS
-
-DEFAULT_UNITS = "mm"
+from ..requests import DEFAULT_PART, PartSpec
+from ..units import DEFAULT_PRODUCTS, DEFAULT_REPORT_UNITS, DEFAULT_UNITS, LENGTH_M, PRODUCTS, REPORT_UNITS
 
 
 def add_part_args(parser: argparse.ArgumentParser, part_required: bool = True) -> None:
@@ -18,7 +16,7 @@ def add_part_args(parser: argparse.ArgumentParser, part_required: bool = True) -
 
     Their defaults are ``None`` so that a value given on the command line can be told from
     one left out (``simulate --config`` lets the former override the config);
-    :func:`load_analysis` fills in :data:`DEFAULT_PART` and :data:`DEFAULT_UNITS`.
+    :func:`part_spec` fills in :data:`~meshtumble.requests.DEFAULT_PART`.
     """
     parser.add_argument(
         "part",
@@ -67,26 +65,6 @@ def _fraction(text: str) -> float:
     return value
 
 
-def add_report_args(parser: argparse.ArgumentParser) -> None:
-    """``--report-units``, ``--products`` and ``--symmetry-tol``."""
-    parser.add_argument(
-        "--report-units",
-        choices=list(REPORT_UNITS),
-        default="kg-cm2",
-        help="units of the report, named by their inertia unit: kg-cm2 (default, as the "
-        "article and Inventor: kg, lengths in the part's unit), kg-mm2 (kg, mm), "
-        "g-mm2 (g, mm), kg-m2 (kg, m), lb-in2 (lb, in)",
-    )
-    parser.add_argument(
-        "--products",
-        choices=["tensor", "positive"],
-        default="tensor",
-        help="sign convention of products of inertia in the report: tensor (Ixy = -∫xy dm, "
-        "default) or positive (+∫xy dm, as SolidWorks shows them)",
-    )
-    parser.add_argument("--symmetry-tol", type=float, default=None, metavar="RTOL", help=SYMMETRY_TOL_HELP)
-
-
 #: help of ``--symmetry-tol`` (analyze and tumble through add_report_args; simulate adds it itself)
 SYMMETRY_TOL_HELP = (
     f"principal moments equal within this relative tolerance make the part axisymmetric "
@@ -94,10 +72,33 @@ SYMMETRY_TOL_HELP = (
 )
 
 
-def part_spec(args: argparse.Namespace):
-    """The :class:`~meshtumble.requests.PartSpec` the part arguments ask for."""
-    from ..requests import PartSpec
+def add_symmetry_arg(parser: argparse.ArgumentParser) -> None:
+    """``--symmetry-tol``."""
+    parser.add_argument("--symmetry-tol", type=float, default=None, metavar="RTOL", help=SYMMETRY_TOL_HELP)
 
+
+def add_report_args(parser: argparse.ArgumentParser) -> None:
+    """``--report-units``, ``--products`` and ``--symmetry-tol``."""
+    parser.add_argument(
+        "--report-units",
+        choices=list(REPORT_UNITS),
+        default=DEFAULT_REPORT_UNITS,
+        help="units of the report, named by their inertia unit: kg-cm2 (default, as the "
+        "article and Inventor: kg, lengths in the part's unit), kg-mm2 (kg, mm), "
+        "g-mm2 (g, mm), kg-m2 (kg, m), lb-in2 (lb, in)",
+    )
+    parser.add_argument(
+        "--products",
+        choices=list(PRODUCTS),
+        default=DEFAULT_PRODUCTS,
+        help="sign convention of products of inertia in the report: tensor (Ixy = -∫xy dm, "
+        "default) or positive (+∫xy dm, as SolidWorks shows them)",
+    )
+    add_symmetry_arg(parser)
+
+
+def part_spec(args: argparse.Namespace) -> PartSpec:
+    """The :class:`~meshtumble.requests.PartSpec` the part arguments ask for."""
     return PartSpec(
         source=args.part or DEFAULT_PART,
         units=args.units,
@@ -107,11 +108,23 @@ def part_spec(args: argparse.Namespace):
     )
 
 
-def load_analysis(args: argparse.Namespace):
-    """Load the part named by ``args`` and compute its mass properties."""
+def load_analysis(args: argparse.Namespace, default_material: str | None = None):
+    """The part named by ``args`` and its mass properties (``massprops.analyze_part``).
+
+    The arguments are converted once (part spec, symmetry tolerance, then material, each refused
+    in one line before any work) and the analysis stage is called once. ``default_material`` is
+    the material when neither ``--material`` nor ``--density`` is given.
+    """
     from ..massprops import analyze_part
     from ..materials import resolve_material
     from ..options import check_symmetry_tol
 
     symmetry_tol = check_symmetry_tol(getattr(args, "symmetry_tol", None))  # before any work
-    return analyze_part(part_spec(args), resolve_material(args.material, args.density), symmetry_tol)
+    name = default_material if args.material is None and args.density is None else args.material
+    return analyze_part(part_spec(args), resolve_material(name, args.density), symmetry_tol)
+
+
+def print_notes(kind: str, messages) -> None:
+    """Each of ``messages`` as ``meshtumble: <kind>: <message>`` on standard error."""
+    for message in messages:
+        print(f"meshtumble: {kind}: {message}", file=sys.stderr)

@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 from pathlib import Path
 
 from ..names import AXES, METHODS
 from ..options import DEFAULTS
-from .common import SYMMETRY_TOL_HELP, add_part_args
+from ..summaries import human_summary, spin_verdict  # noqa: F401 (compatibility only: they lived here)
+from .common import add_part_args, add_symmetry_arg, print_notes
 
 HELP = "simulate a part's torque-free tumbling and write a run folder (CSV, plots, recording)"
 
@@ -59,7 +59,7 @@ def add_args(parser: argparse.ArgumentParser) -> None:
         "--perturb", type=float, help=f"rate about each of the other two axes, rad/s (default {DEFAULTS['perturb']:g})"
     )
     parser.add_argument("--omega", default=None, help="explicit initial ω 'wx,wy,wz' in part axes, rad/s")
-    parser.add_argument("--symmetry-tol", type=float, default=None, metavar="RTOL", help=SYMMETRY_TOL_HELP)
+    add_symmetry_arg(parser)
     add_run_args(parser)
 
 
@@ -86,153 +86,72 @@ def progress_bar():
 RUN_OPTION_ARGS = ("axis", "spin", "perturb", "duration", "dt", "method", "rtol")
 
 
-def given_run_options(args: argparse.Namespace, names) -> dict:
-    """The RunOptions fields among ``names`` that the command line gave (not left at None)."""
-    return {name: getattr(args, name) for name in names if getattr(args, name, None) is not None}
+def given_run_options(args: argparse.Namespace, names=RUN_OPTION_ARGS) -> dict:
+    """The RunOptions fields among ``names`` that the command line gave (not left at None), with
+    ``omega`` as three numbers when ``--omega`` was given."""
+    given = {name: getattr(args, name) for name in names if getattr(args, name, None) is not None}
+    if getattr(args, "omega", None):
+        from ..options import parse_omega
+
+        given["omega"] = parse_omega(args.omega)
+    return given
 
 
-def options_from_args(args: argparse.Namespace):
-    """RunOptions from the command line, on top of ``--config`` if given.
+def run_request(args: argparse.Namespace):
+    """The typed :class:`~meshtumble.config.RunRequest` of the command line, on top of ``--config``.
 
-    A config sets the part, the material and every simulation option; anything given on the
-    command line as well overrides it (``--config c.toml --method rk4`` re-runs with RK4).
+    Converted once: the config is read (its notes printed) and merged with what was given by
+    :func:`meshtumble.config.run_request`, which checks every value.
     """
-    from ..options import RunOptions, parse_omega, read_run_config
+    from ..config import read_run_config, run_request
 
-    settings = {}
+    config = None
     if args.config:
         config = read_run_config(args.config)
-        for note in config.notes:
-            print(f"meshtumble: note: {note}", file=sys.stderr)
-        if args.part is None:
-            args.part, args.units = config.part, args.units or config.units
-            args.segments = config.segments if args.segments is None else args.segments
-            args._recorded_sha256 = config.sha256
-        if args.material is None and args.density is None:
-            args.material, args.density = _material_of_config(config)
-        settings = dict(config.options)
-        args._recorded_moments = config.principal_moments
-        if args.symmetry_tol is None:
-            args.symmetry_tol = config.symmetry_tol
-    given = given_run_options(args, RUN_OPTION_ARGS)
-    if args.omega:
-        given["omega"] = parse_omega(args.omega)
-    elif "axis" in given:
-        settings.pop("omega", None)  # an axis on the command line replaces the config's ω vector
-    return RunOptions(**{**settings, **given}).check()
-
-
-def _material_of_config(config) -> tuple[str | None, str | None]:
-    """(--material, --density) that reproduce a config's material: the library name if its
-    density is the library's, else the recorded density."""
-    from ..errors import MeshtumbleError
-    from ..materials import find_material
-
-    try:
-        if config.material and find_material(config.material).density == config.density:
-            return config.material, None
-    except MeshtumbleError:
-        pass
-    return None, f"{config.density!r} kg/m^3"
-
-
-def refuse_if_part_file_changed(args: argparse.Namespace) -> None:
-    """On ``--config``, refuse a part file whose content hash differs from the recorded one
-    (unless ``--allow-changed-part``), before anything is loaded or written."""
-    from ..errors import MeshtumbleError
-    from ..readers import check_regular_file
-    from ..runs import file_sha256
-
-    recorded = getattr(args, "_recorded_sha256", None)
-    if recorded is None:
-        return
-    check_regular_file(args.part, "mesh file")
-    try:
-        ours = file_sha256(args.part)
-    except OSError as exc:
-        raise MeshtumbleError(f"{args.part}: cannot read: {exc.strerror or exc}") from None
-    if ours != recorded:
-        message = (
-            f"{args.config}: the part {args.part} changed since the run (sha256 {ours[:12]}…, "
-            f"recorded {recorded[:12]}…)"
-        )
-        if not args.allow_changed_part:
-            raise MeshtumbleError(message + "; --allow-changed-part runs it anyway")
-        print(f"meshtumble: warning: {message}; running it as --allow-changed-part asks", file=sys.stderr)
-
-
-def warn_if_part_changed(args: argparse.Namespace, analysis) -> None:
-    """On ``--config``, say so if the part's principal moments differ from the recorded ones."""
-    import numpy as np
-
-    recorded = getattr(args, "_recorded_moments", None)
-    if recorded is None:
-        return
-    ours = analysis.properties.principal_moments
-    change = float(np.max(np.abs(np.asarray(recorded, dtype=float) / ours - 1)))
-    if change > 1e-9:
-        print(
-            f"meshtumble: warning: {args.config}: principal moments differ from the recorded ones "
-            f"by {change:.1e} (relative): the part, its units, segments or material changed",
-            file=sys.stderr,
-        )
-
-
-def spin_verdict(summary: dict) -> str:
-    """The run's verdict in words: stability and flips, or free precession for a symmetric part."""
-    symmetry = summary.get("symmetry", "asymmetric")
-    if symmetry == "spherical":
-        return "spherical part (three equal moments): ω stays constant in the body frame, no precession, no flips"
-    if symmetry == "axisymmetric":
-        rate = summary["precession_rate_rad_s"]
-        period = f", period {2 * math.pi / abs(rate):.6g} s" if rate else ""
-        return (
-            f"axisymmetric part, L(0) nearest the {summary['nearest_axis']}: free precession, "
-            f"neutrally stable, no flips; ω precesses about the symmetry axis at "
-            f"Ω = (I_s − I_p)/I_p·ω_s = {rate:.6g} rad/s (body frame{period}); "
-            f"axes in the equal-moment plane are arbitrary"
-        )
-    flips, interval = summary["flips"], summary["flip_interval_s"]
-    return f"nearest the {summary['nearest_axis']} axis: {'stable' if summary['stable'] else 'unstable'}" + (
-        f", flips every {interval:.6f} s (predicted 2K/λ), {flips} seen" if interval else f", {flips} flips"
+        print_notes("note", config.notes)
+    return run_request(
+        config,
+        source=args.part,
+        units=args.units,
+        segments=args.segments,
+        weld_tol=args.weld_tol,
+        union=bool(args.union),
+        material=args.material,
+        density=args.density,
+        options=given_run_options(args),
+        symmetry_tol=args.symmetry_tol,
     )
 
 
-def human_summary(path, summary: dict) -> str:
-    return "\n".join(
-        [
-            f"run folder      {path}",
-            f"method          {summary['method']}, {summary['samples']} samples, {summary['duration_s']} s at "
-            f"{summary['dt_s']} s, {summary['wall_s']:.3f} s wall",
-            f"spin            {spin_verdict(summary)}",
-            f"energy          {summary['energy_J']:.9g} J, max relative error {summary['max_rel_energy_error']:.2e}",
-            f"|L|             {summary['angular_momentum_kg_m2_s']:.9g} kg·m²/s, max relative error "
-            f"{summary['max_rel_momentum_error']:.2e}, "
-            f"max drift of its direction {summary['max_momentum_angle_rad']:.2e} rad",
-        ]
-    )
+def output_spec(args: argparse.Namespace):
+    """The :class:`~meshtumble.requests.OutputSpec` of ``--out``, ``--no-record``, ``--video``, ``--plot-format``."""
+    from ..requests import OutputSpec
+
+    return OutputSpec(folder=args.out, record=not args.no_record, video=args.video, plot_format=args.plot_format)
 
 
 def run(args: argparse.Namespace) -> int:
+    from ..config import check_part_file, moments_changed
+    from ..massprops import analyze_part
     from ..outputs import check_writable_dir
     from ..runs import simulate_part, timed, write_run
-    from .common import load_analysis
 
-    options = options_from_args(args)
-    refuse_if_part_file_changed(args)
-    check_writable_dir(args.out)
-    analysis = load_analysis(args)
-    warn_if_part_changed(args, analysis)
-    sim, wall = timed(simulate_part, analysis, options, progress=progress_bar())
+    request = run_request(args)
+    print_notes("warning", check_part_file(request, allow_changed=args.allow_changed_part))
+    output = output_spec(args)
+    check_writable_dir(output.folder)
+    analysis = analyze_part(request.part, request.material, request.symmetry_tol)
+    print_notes("warning", moments_changed(request, analysis.properties.principal_moments))
+    sim, wall = timed(simulate_part, analysis, request.options, progress=progress_bar())
     path, summary = write_run(
-        args.out,
+        output.folder,
         analysis,
-        options,
+        request.options,
         sim,
         wall=wall,
-        record=not args.no_record,
-        video=args.video,
-        plot_format=args.plot_format,
+        record=output.record,
+        video=output.video,
+        plot_format=output.plot_format,
     )
     if args.json:
         print(json.dumps({**summary, "run_folder": str(Path(path).resolve())}, indent=2, allow_nan=False))

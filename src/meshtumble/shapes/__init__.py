@@ -28,6 +28,7 @@ from pathlib import Path
 
 from ..core.solids import ExactSolid
 from ..errors import MeshtumbleError
+from ..units import DEFAULT_UNITS, length_unit
 from ._base import BuiltinPart, Parameter, Shape, as_builtin, make_part
 from .t_handle import T_HANDLE, build_t_handle
 
@@ -37,6 +38,7 @@ __all__ = [
     "Parameter",
     "Shape",
     "as_builtin",
+    "build_shape",
     "build_t_handle",
     "exact_solid",
     "make_part",
@@ -70,6 +72,35 @@ def register_shape(name: str, shape: Shape, *, replace: bool = False) -> Shape:
         raise MeshtumbleError(f"shape {name!r} is already registered (replace=True replaces it)")
     SHAPES[key] = shape
     return shape
+
+
+def build_shape(name: str, *, segments: int | None = None, units: str | None = None) -> BuiltinPart:
+    """The registered shape ``name`` (case-insensitive) built with its default dimensions.
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`SHAPES`.
+    segments : int, optional
+        Tessellation (default :data:`meshtumble.geometry.DEFAULT_SEGMENTS`).
+    units : str, optional
+        The unit its reports and STL use (default :data:`meshtumble.units.DEFAULT_UNITS`); the
+        part itself is in metres whatever it is.
+
+    Raises
+    ------
+    MeshtumbleError
+        An unknown name (listing the built-in ones), an unknown unit, or segments out of range.
+    """
+    from ..geometry import DEFAULT_SEGMENTS
+
+    shape = SHAPES.get(_key(name))
+    if shape is None:
+        raise MeshtumbleError(f"unknown shape {name!r} (built-in: {', '.join(SHAPES)})")
+    return shape.builder(
+        segments=DEFAULT_SEGMENTS if segments is None else segments,
+        units=DEFAULT_UNITS if units is None else length_unit(units),
+    )
 
 
 def _built_from(part) -> tuple[Shape, dict[str, float]] | None:

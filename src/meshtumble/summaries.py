@@ -1,0 +1,114 @@
+"""What a run and a study say in words: the lines ``simulate`` and ``tumble`` print.
+
+Each function takes the run summaries (the dicts written as ``summary.json``, keys with unit
+suffixes) and returns text; nothing is printed here.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from pathlib import Path
+
+
+def spin_verdict(summary: Mapping) -> str:
+    """The run's verdict in words: stability and flips, or free precession for a symmetric part.
+
+    Parameters
+    ----------
+    summary : mapping
+        A run's summary (``summary.json``): ``symmetry``, ``nearest_axis``, ``stable``, ``flips``,
+        ``flip_interval_s`` (s, or None), ``precession_rate_rad_s`` (rad/s, axisymmetric parts).
+
+    Returns
+    -------
+    str
+        One line.
+    """
+    symmetry = summary.get("symmetry", "asymmetric")
+    if symmetry == "spherical":
+        return "spherical part (three equal moments): ω stays constant in the body frame, no precession, no flips"
+    if symmetry == "axisymmetric":
+        rate = summary["precession_rate_rad_s"]
+        period = f", period {2 * math.pi / abs(rate):.6g} s" if rate else ""
+        return (
+            f"axisymmetric part, L(0) nearest the {summary['nearest_axis']}: free precession, "
+            f"neutrally stable, no flips; ω precesses about the symmetry axis at "
+            f"Ω = (I_s − I_p)/I_p·ω_s = {rate:.6g} rad/s (body frame{period}); "
+            f"axes in the equal-moment plane are arbitrary"
+        )
+    flips, interval = summary["flips"], summary["flip_interval_s"]
+    return f"nearest the {summary['nearest_axis']} axis: {'stable' if summary['stable'] else 'unstable'}" + (
+        f", flips every {interval:.6f} s (predicted 2K/λ), {flips} seen" if interval else f", {flips} flips"
+    )
+
+
+def human_summary(path: str | Path, summary: Mapping) -> str:
+    """What ``meshtumble simulate`` prints of a run: its folder, method, verdict, energy and |L|.
+
+    Parameters
+    ----------
+    path : str or Path
+        The run folder.
+    summary : mapping
+        The run's summary (``summary.json``, with ``wall_s``).
+
+    Returns
+    -------
+    str
+        Five lines.
+    """
+    return "\n".join(
+        [
+            f"run folder      {path}",
+            f"method          {summary['method']}, {summary['samples']} samples, {summary['duration_s']} s at "
+            f"{summary['dt_s']} s, {summary['wall_s']:.3f} s wall",
+            f"spin            {spin_verdict(summary)}",
+            f"energy          {summary['energy_J']:.9g} J, max relative error {summary['max_rel_energy_error']:.2e}",
+            f"|L|             {summary['angular_momentum_kg_m2_s']:.9g} kg·m²/s, max relative error "
+            f"{summary['max_rel_momentum_error']:.2e}, "
+            f"max drift of its direction {summary['max_momentum_angle_rad']:.2e} rad",
+        ]
+    )
+
+
+def study_table(runs: Mapping[str, tuple[str | Path, Mapping]]) -> str:
+    """The study's runs side by side; a symmetric part shows its free-precession rate Ω instead
+    of a flip interval (and says that its axes in the equal-moment plane are arbitrary).
+
+    Parameters
+    ----------
+    runs : mapping
+        Spin axis → (run folder, run summary), in the order to show.
+
+    Returns
+    -------
+    str
+        The table, starting with an empty line.
+    """
+    lines = [
+        "",
+        f"  {'axis':<13} {'stable':<7} {'flips':>5} {'flip interval':>15} {'max energy error':>17}  run folder",
+    ]
+    symmetries = set()
+    for axis, (path, s) in runs.items():
+        symmetry = s.get("symmetry", "asymmetric")
+        symmetries.add(symmetry)
+        if s["flip_interval_s"]:
+            interval = f"{s['flip_interval_s']:.6f} s"
+        elif symmetry == "axisymmetric":
+            interval = f"Ω {s['precession_rate_rad_s']:.4g} rad/s"
+        else:
+            interval = "—"
+        lines.append(
+            f"  {axis:<13} {'yes' if s['stable'] else 'no':<7} {s['flips']:>5} {interval:>15} "
+            f"{s['max_rel_energy_error']:>17.2e}  {path}"
+        )
+    if "axisymmetric" in symmetries:
+        lines.append(
+            "  axisymmetric part: free precession of ω about the symmetry axis at Ω (body frame) "
+            "instead of flips; the two axes of the equal-moment plane are arbitrary"
+        )
+    elif "spherical" in symmetries:
+        lines.append("  spherical part: every axis is principal, ω stays constant in the body frame, no flips")
+    return "\n".join(lines)
