@@ -322,12 +322,31 @@ def doubled_area_vectors(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
     return np.cross(v[f[:, 1]] - a, v[f[:, 2]] - a)
 
 
-def part_radius(vertices: np.ndarray) -> float:
-    """Largest distance of a vertex from the origin; 1 for an empty or point mesh (a drawing scale)."""
-    if len(vertices) == 0:
-        return 1.0
-    radius = float(np.sqrt((vertices**2).sum(axis=1).max()))
-    return radius if radius > 0 else 1.0
+def unit_face_normals(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """The unit normal of every face (right-hand rule on its corners), zero for a face of no area.
+
+    Parameters
+    ----------
+    vertices : (V, 3) float
+    faces : (F, 3) int
+
+    Returns
+    -------
+    (F, 3) float64
+        Unit normals (shading, an STL file's facet normals).
+    """
+    normals = doubled_area_vectors(vertices, faces)
+    lengths = np.linalg.norm(normals, axis=1, keepdims=True)
+    return np.divide(normals, lengths, out=np.zeros_like(normals), where=lengths > 0)
+
+
+def __getattr__(name: str):
+    # compat: part_radius, a drawing scale, is meshtumble.outputs.drawing.part_radius (tests/core/test_mesh.py)
+    if name == "part_radius":
+        from ..outputs.drawing import part_radius
+
+        return part_radius
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def repeated_vertex_faces(faces: np.ndarray) -> np.ndarray:
