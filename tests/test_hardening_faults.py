@@ -100,9 +100,9 @@ def test_signals_are_deferred_over_publishing_and_handlers_restored():
 
 
 def test_tumble_interrupted_after_its_first_run_leaves_nothing(capsys, tmp_path, monkeypatch):
-    import meshtumble.runs as runs
+    import meshtumble.writers as writers
 
-    real = runs.write_run
+    real = writers.publish_run
     calls = []
 
     def second_run_interrupted(*args, **kwargs):
@@ -111,7 +111,7 @@ def test_tumble_interrupted_after_its_first_run_leaves_nothing(capsys, tmp_path,
             raise outputs.Interrupted(signal.SIGTERM)
         return real(*args, **kwargs)
 
-    monkeypatch.setattr(runs, "write_run", second_run_interrupted)
+    monkeypatch.setattr(writers, "publish_run", second_run_interrupted)
     code, out, err = run(capsys, "tumble", "--duration", "0.2", "--out", str(tmp_path / "out"), "--no-record")
     assert code == 143 and one_line(err) == "meshtumble: stopped by SIGTERM" and out == ""
     assert everything_under(tmp_path / "out") == []  # the first, complete run is removed too
@@ -129,7 +129,7 @@ def dead_pid() -> int:
 
 
 def fake_temporary(folder: Path, pid: int, name: str = "t-handle_intermediate_x", *, host=None) -> Path:
-    host = host or outputs._HOST
+    host = host or outputs.temporaries._HOST
     path = folder / f"{outputs.TEMP_PREFIX}{host}-{pid}-0123abcd.{name}"
     path.mkdir(parents=True)
     (path / "omega.csv").write_text("t_s\n")
@@ -231,7 +231,7 @@ def assert_refused_naming(err: str, out: Path, file_name: str) -> None:
 
 @pytest.mark.parametrize("file_name", ["config.toml", "omega.csv", "quaternion.csv", "summary.json"])
 def test_a_full_disk_while_writing_a_text_output_is_one_line_naming_it(capsys, tmp_path, monkeypatch, file_name):
-    monkeypatch.setattr(outputs, "open", full_disk_open(300, (file_name,)), raising=False)
+    monkeypatch.setattr(outputs.tables, "open", full_disk_open(300, (file_name,)), raising=False)
     out = tmp_path / "out"
     code, stdout, err = run(capsys, *ARTICLE, "--duration", "0.1", "--no-record", "--out", str(out))
     assert code == 2 and stdout == ""
@@ -255,7 +255,7 @@ def test_a_full_disk_while_writing_a_plot_is_one_line_naming_it(capsys, tmp_path
 
 
 def test_a_full_disk_while_writing_the_recording_is_one_line_and_no_hang(capsys, tmp_path, monkeypatch):
-    import meshtumble.recording as recording
+    import meshtumble.recording.stream as recording  # where the bytes are written
 
     monkeypatch.setattr(recording, "open", full_disk_open(4096, ("tumble.rrd",)), raising=False)
     out = tmp_path / "out"
@@ -267,7 +267,7 @@ def test_a_full_disk_while_writing_the_recording_is_one_line_and_no_hang(capsys,
 
 
 def test_tumble_full_disk_on_its_study_recording_leaves_nothing(capsys, tmp_path, monkeypatch):
-    import meshtumble.recording as recording
+    import meshtumble.recording.stream as recording  # where the bytes are written
 
     real = recording._write
     calls = []

@@ -245,9 +245,9 @@ def test_combined_recording_places_runs_side_by_side(tmp_path):
 def test_long_runs_keep_the_error_envelope_exactly(tmp_path, monkeypatch):
     """Above MAX_ERROR_ROWS samples the error plot keeps each bucket's extremes (not every sample):
     the global extremes and the attitude rows must all survive."""
-    import meshtumble.recording as recording
+    from meshtumble.recording import thin
 
-    monkeypatch.setattr(recording, "MAX_ERROR_ROWS", 100)
+    monkeypatch.setattr(thin, "MAX_ERROR_ROWS", 100)
     spin = uniform_spin(n=2000, seed=3)
     rng = np.random.default_rng(4)
     spin["rel_energy_error"] = rng.normal(scale=1e-15, size=2000)

@@ -1,23 +1,29 @@
-"""A simulation run of a part: the run computed from checked options, its folder written."""
+"""A simulation run of a part: simulated from checked options, recorded once, its folder published.
+
+:func:`run_part` is the stage's entry point (simulate, time, build the
+:class:`meshtumble.record.RunRecord`, publish through :data:`meshtumble.writers.WRITERS`);
+:func:`run_config` is what ``config.toml`` holds. ``write_run`` and ``recording_arrays`` are kept
+only for the CLI until it calls :func:`run_part` and :func:`meshtumble.study.run_study`.
+"""
 
 from __future__ import annotations
 
 import functools
 import hashlib
-import json
 import os
 import time
-from dataclasses import asdict
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
 
-from . import __version__
+from . import __version__, writers
 from .errors import MeshtumbleError
 from .massprops import Analysis
 from .options import RunOptions
-from .outputs import RunFolder, plot_series, run_folder_name, write_csv, write_text
-from .tomlfile import to_toml
+from .outputs import plot_series  # noqa: F401  # compat: tests/cli/test_simulate.py replaces it
+from .record import RunRecord, part_frame_mesh
+from .requests import OutputSpec
 
 
 def simulate_part(analysis: Analysis, options: RunOptions, progress=None):
@@ -122,7 +128,57 @@ def run_config(analysis: Analysis, options: RunOptions, omega0: np.ndarray) -> d
     }
 
 
-def write_run(
+@dataclass(frozen=True)
+class RunResult:
+    """One published run.
+
+    Attributes
+    ----------
+    path : pathlib.Path
+        The published run folder.
+    summary : dict
+        What ``summary.json`` holds (the simulation's digest and ``wall_s``).
+    record : RunRecord
+        The run record every writer consumed.
+    """
+
+    path: Path
+    summary: dict
+    record: RunRecord
+
+
+def run_part(analysis: Analysis, options: RunOptions, output: OutputSpec, progress=None) -> RunResult:
+    """Simulate one run of the part and publish its folder through the selected writers.
+
+    Parameters
+    ----------
+    analysis : meshtumble.massprops.Analysis
+        The part and its mass properties.
+    options : meshtumble.options.RunOptions
+        Checked run options (axis or ω0, method, duration, dt...).
+    output : meshtumble.requests.OutputSpec
+        The folder the run folder is made in, and what is written
+        (:func:`meshtumble.writers.selected_writers`).
+    progress : callable, optional
+        Progress callback of :func:`meshtumble.dynamics.simulate`.
+
+    Returns
+    -------
+    RunResult
+
+    Raises
+    ------
+    MeshtumbleError
+        If the run diverges or leaves the finite range (nothing is written), or a writer fails
+        (nothing is kept).
+    """
+    sim, wall = timed(simulate_part, analysis, options, progress=progress)
+    record = RunRecord.from_run(analysis, options, sim)
+    path, summary = writers.publish_run(record, output, wall=wall)
+    return RunResult(path=path, summary=summary, record=record)
+
+
+def write_run(  # compat: the CLI's call until it uses run_part
     out: str | os.PathLike,
     analysis: Analysis,
     options: RunOptions,
@@ -133,85 +189,14 @@ def write_run(
     video: bool = False,
     plot_format: str = "png",
 ) -> tuple[Path, dict]:
-    """Write the run folder; returns its final path and the summary written in it.
-
-    Nothing is left behind on failure."""
-    summary = {**sim.summary(), "wall_s": wall}
-    t = sim.t
-    with RunFolder(out, run_folder_name(analysis.part.name, options.label)) as run:
-        d = run.tmp
-        write_text(
-            d / "config.toml",
-            to_toml(
-                run_config(analysis, options, sim.omega_part[0]),
-                header="meshtumble simulate --config config.toml re-runs this",
-            ),
-        )
-        write_csv(d / "omega.csv", ["t_s", "wx_rad_s", "wy_rad_s", "wz_rad_s"], np.column_stack([t, sim.omega_part]))
-        write_csv(d / "quaternion.csv", ["t_s", "qw", "qx", "qy", "qz"], np.column_stack([t, sim.q_part]))
-        title = f"{analysis.part.name} ({analysis.material.name}), {options.label} axis, {options.method}"
-        plot_series(
-            d / f"omega.{plot_format}",
-            t,
-            sim.omega_part,
-            ["ωx", "ωy", "ωz"],
-            f"Body angular velocity, part axes — {title}",
-            "ω (rad/s)",
-        )
-        plot_series(
-            d / f"quaternion.{plot_format}",
-            t,
-            sim.q_part,
-            ["qw", "qx", "qy", "qz"],
-            f"Attitude quaternion, part to inertial — {title}",
-            "quaternion component (1)",
-        )
-        if record:
-            from .recording import write_recording
-
-            write_recording(d / "tumble.rrd", **recording_arrays(analysis, sim), recording_id=run.name)
-        if video:
-            from .video import render_video
-
-            render_video(d / "tumble.mp4", **video_arrays(analysis, sim))
-        write_text(d / "summary.json", json.dumps(summary, indent=2, allow_nan=False) + "\n")
-    return run.path, summary
+    """Write the run folder of ``sim``; returns its final path and the summary written in it."""
+    output = OutputSpec(folder=out, record=record, video=video, plot_format=plot_format)
+    return writers.publish_run(RunRecord.from_run(analysis, options, sim), output, wall=wall)
 
 
-def body_mesh(analysis: Analysis) -> tuple[np.ndarray, np.ndarray]:
-    """The part's vertices in the body frame (part axes, centroid at the origin) and faces."""
-    return analysis.part.vertices - analysis.properties.centroid, analysis.part.faces
-
-
-def recording_arrays(analysis: Analysis, sim) -> dict:
-    vertices, faces = body_mesh(analysis)
-    p = analysis.properties
-    return dict(
-        vertices=vertices,
-        faces=faces,
-        t=sim.t,
-        q_part=sim.q_part,
-        omega_part=sim.omega_part,
-        energy=sim.energy,
-        angular_momentum_norm=sim.angular_momentum_norm,
-        rel_energy_error=sim.rel_energy_error,
-        rel_momentum_error=sim.rel_momentum_error,
-        angular_momentum_inertial=sim.angular_momentum_inertial,
-        principal_axes=p.principal_axes,
-        principal_moments=p.principal_moments,
-        name=analysis.part.name,
-    )
-
-
-def video_arrays(analysis: Analysis, sim) -> dict:
-    vertices, faces = body_mesh(analysis)
-    return dict(
-        vertices=vertices,
-        faces=faces,
-        t=sim.t,
-        q_part=sim.q_part,
-        angular_momentum_inertial=sim.angular_momentum_inertial,
-    )
+def recording_arrays(analysis: Analysis, sim) -> dict:  # compat: the CLI's tumble until it uses run_study
+    """The keyword arrays of :func:`meshtumble.recording.write_recording` for ``sim``."""
+    return RunRecord.from_run(analysis, None, sim).motion()
 
 
 def timed(fn, *args, **kwargs):
@@ -219,3 +204,6 @@ def timed(fn, *args, **kwargs):
     start = time.perf_counter()
     result = fn(*args, **kwargs)
     return result, time.perf_counter() - start
+
+
+body_mesh = part_frame_mesh  # compat: the part-frame mesh is meshtumble.record.part_frame_mesh

@@ -1,12 +1,14 @@
 """Render the tumbling part to an MP4 (``tumble.mp4``): matplotlib Agg + imageio-ffmpeg, no display.
 
-Frames are taken at exact frame times ``t_s[0] + k / fps`` for every ``k`` with the time not
-after ``t_s[-1]``, so a clip of duration ``D`` has ``floor(D * fps) + 1`` frames (both ends
+Frames are taken at exact frame times ``t[0] + k / fps`` for every ``k`` with the time not
+after ``t[-1]``, so a clip of duration ``D`` has ``floor(D * fps) + 1`` frames (both ends
 included when ``D * fps`` is whole). The attitude at a frame time is the slerp between the two
 samples around it (or comes from a callable, see :func:`render_video`). Faces are shaded by
-Lambert's law from a light fixed in the world. Meshes with more than ``max_triangles``
+Lambert's law from a light fixed in the inertial frame. Meshes with more than ``max_triangles``
 triangles are decimated for rendering (vertex clustering), which only changes the picture.
 
+:func:`render_run` takes a :class:`meshtumble.record.RunRecord` (checked once, when it was made);
+:func:`render_video` takes keyword arrays, checked by the same functions of :mod:`meshtumble.record`.
 matplotlib and imageio-ffmpeg are imported inside the functions.
 """
 
@@ -23,14 +25,16 @@ from pathlib import Path
 
 import numpy as np
 
-from .core.mesh import doubled_area_vectors, part_radius
+from .core.mesh import unit_face_normals
 from .core.quaternion import to_rotation_matrix
 from .outputs import atomic_output
+from .outputs.drawing import PART_COLOR, part_radius
+from .record import MotionRecord, checked_array, checked_mesh, checked_times
 
-#: light direction in the world frame (towards the light), for Lambert shading
+#: light direction in the inertial frame (towards the light), for Lambert shading
 LIGHT_DIR = np.array([0.4, -0.5, 0.77])
 _AMBIENT = 0.25
-_BASE_RGB = np.array([0.62, 0.66, 0.72])
+_BASE_RGB = np.array(PART_COLOR)
 _VIEW_ELEV_DEG, _VIEW_AZIM_DEG = 22.0, -58.0
 
 
@@ -47,22 +51,22 @@ def render_video(
     max_triangles: int = 3000,
     attitude: Callable[[np.ndarray], np.ndarray] | None = None,
 ) -> Path:
-    """Write an MP4 of the part tumbling, with the world axes and the angular momentum.
+    """Write an MP4 of the part tumbling, with the inertial axes and the angular momentum.
 
     Parameters
     ----------
     path : path-like
         The ``.mp4`` to create; it must not exist (written to a temporary name, then renamed).
     vertices : (V, 3) float, m
-        Mesh vertices in the body frame (centroid at the origin).
+        Mesh vertices in the part frame (centroid at the origin).
     faces : (F, 3) int
         Triangles (outward winding gives the right shading).
-    t_s : (N,) float, s
-        Sample times, increasing.
-    q_wxyz : (N, 4) float
-        Attitude at the samples, body to world, scalar first.
-    angular_momentum_world : (N, 3) or (3,) float, kg m^2/s
-        Angular momentum in the world frame (drawn scaled to the part's size).
+    t : (N,) float, s
+        Sample times, non-decreasing.
+    q_part : (N, 4) float
+        Attitude at the samples, part frame to inertial frame, scalar first.
+    angular_momentum_inertial : (N, 3) or (3,) float, kg m^2/s
+        Angular momentum in the inertial frame (drawn scaled to the part's size).
     fps : float
         Frames per second of the video.
     size : (int, int)
@@ -70,34 +74,58 @@ def render_video(
     max_triangles : int
         Above this many triangles the mesh is decimated for rendering.
     attitude : callable, optional
-        ``attitude(frame_times_s) -> (K, 4)`` body-to-world quaternions (w, x, y, z) at
-        exactly the frame times; when given, it replaces the slerp of ``q_wxyz``.
+        ``attitude(frame_times) -> (K, 4)`` part-to-inertial quaternions (w, x, y, z) at
+        exactly the frame times (s); when given, it replaces the slerp of ``q_part``.
 
     Returns
     -------
     pathlib.Path
         ``path``, once complete.
     """
+    width, height = _checked_settings(fps, size)
+    vertices, faces = checked_mesh(vertices, faces)
+    t = checked_times(t)
+    q_part = checked_array(q_part, "q_part", (len(t), 4), np.float64)
+    momentum = np.asarray(angular_momentum_inertial, dtype=np.float64)
+    if momentum.ndim == 1:
+        momentum = np.broadcast_to(momentum, (len(t), 3))
+    momentum = checked_array(momentum, "angular_momentum_inertial", (len(t), 3), np.float64)
+    return _render(path, vertices, faces, t, q_part, momentum, fps, (width, height), max_triangles, attitude)
+
+
+def render_run(
+    path: str | os.PathLike[str],
+    record: MotionRecord,
+    *,
+    fps: float = 24,
+    size: tuple[int, int] = (640, 480),
+    max_triangles: int = 3000,
+) -> Path:
+    """Write the MP4 of a run whose arrays are checked already (a :class:`meshtumble.record.RunRecord`).
+
+    ``fps``, ``size`` and ``max_triangles`` as in :func:`render_video`.
+    """
+    r = record
+    frame = _checked_settings(fps, size)
+    return _render(path, r.vertices, r.faces, r.t, r.q_part, r.angular_momentum_inertial, fps, frame, max_triangles)
+
+
+def _checked_settings(fps: float, size: tuple[int, int]) -> tuple[int, int]:
+    """``(width, height)`` of the frames; ``ValueError`` for an odd or empty size or a rate <= 0."""
     width, height = (int(s) for s in size)
     if width <= 0 or height <= 0 or width % 2 or height % 2:
         raise ValueError(f"size: width and height must be positive and even, got {size}")
     if fps <= 0:
         raise ValueError(f"fps: must be positive, got {fps}")
-    vertices = np.asarray(vertices, dtype=np.float64)
-    faces = np.asarray(faces, dtype=np.int64)
-    t = np.asarray(t, dtype=np.float64)
-    q_part = np.asarray(q_part, dtype=np.float64)
-    if len(t) == 0 or q_part.shape != (len(t), 4):
-        raise ValueError(f"q_part: expected shape ({len(t)}, 4), got {q_part.shape}")
-    if np.any(np.diff(t) < 0):
-        raise ValueError("t_s: times must be non-decreasing")
+    return width, height
 
+
+def _render(path, vertices, faces, t, q_part, momentum, fps, frame, max_triangles, attitude=None) -> Path:
+    """Render checked arrays (see :func:`render_video`) at ``fps`` in frames of ``frame`` (width, height)."""
+    width, height = frame
     frame_times = sample_frame_times(t[0], t[-1], fps)
     q_frames = attitude(frame_times) if attitude is not None else slerp(t, q_part, frame_times)
     q_frames = np.asarray(q_frames, dtype=np.float64).reshape(len(frame_times), 4)
-    momentum = np.asarray(angular_momentum_inertial, dtype=np.float64)
-    if momentum.ndim == 1:
-        momentum = np.broadcast_to(momentum, (len(t), 3))
     momentum_frames = np.column_stack([np.interp(frame_times, t, momentum[:, axis]) for axis in range(3)])
     vertices, faces = decimate(vertices, faces, max_triangles)
 
@@ -194,25 +222,25 @@ def _raise_ffmpeg_error(child: subprocess.Popen, log, shown) -> None:
 
 
 def sample_frame_times(start: float, end: float, fps: float) -> np.ndarray:
-    """``start_s + k / fps`` for ``k = 0 .. floor((end_s - start_s) * fps)`` (s).
+    """``start + k / fps`` for ``k = 0 .. floor((end - start) * fps)`` (s).
 
-    A relative tolerance of 1e-9 keeps a frame that falls on ``end_s`` up to rounding.
+    A relative tolerance of 1e-9 keeps a frame that falls on ``end`` up to rounding.
     """
     count = int(np.floor((end - start) * fps * (1 + 1e-9) + 1e-9)) + 1
     return start + np.arange(count) / fps
 
 
 def slerp(t: np.ndarray, q_part: np.ndarray, at: np.ndarray) -> np.ndarray:
-    """Unit quaternions at times ``at_s`` by slerp between the two samples around each time.
+    """Unit quaternions at times ``at`` by slerp between the two samples around each time.
 
     Parameters
     ----------
-    t_s : (N,) float, s
+    t : (N,) float, s
         Increasing sample times.
-    q_wxyz : (N, 4) float
+    q_part : (N, 4) float
         Samples (any sign; the shorter arc is taken).
-    at_s : (K,) float, s
-        Times within ``[t_s[0], t_s[-1]]`` (clamped otherwise).
+    at : (K,) float, s
+        Times within ``[t[0], t[-1]]`` (clamped otherwise).
 
     Returns
     -------
@@ -284,29 +312,27 @@ def _frames(vertices, faces, frame_times, q_frames, momentum_frames, width: int,
     axes.view_init(elev=_VIEW_ELEV_DEG, azim=_VIEW_AZIM_DEG)
     axes.set_axis_off()
 
-    for axis, colour in enumerate(("tab:red", "tab:green", "tab:blue")):  # world axes
+    for axis, colour in enumerate(("tab:red", "tab:green", "tab:blue")):  # inertial axes
         tip = np.zeros(3)
         tip[axis] = 1.3 * radius
         axes.quiver(0, 0, 0, *tip, color=colour, linewidth=1.5, arrow_length_ratio=0.08)
         axes.text(*(1.08 * tip), "xyz"[axis], color=colour)
 
     light = LIGHT_DIR / np.linalg.norm(LIGHT_DIR)
-    body_triangles = vertices[faces]  # (F, 3, 3)
-    body_normals = doubled_area_vectors(vertices, faces)
-    lengths = np.linalg.norm(body_normals, axis=1, keepdims=True)
-    body_normals = np.divide(body_normals, lengths, out=np.zeros_like(body_normals), where=lengths > 0)
+    part_triangles = vertices[faces]  # (F, 3, 3)
+    part_normals = unit_face_normals(vertices, faces)
 
-    mesh = Poly3DCollection(body_triangles, linewidths=0, edgecolors="none")
+    mesh = Poly3DCollection(part_triangles, linewidths=0, edgecolors="none")
     axes.add_collection3d(mesh)
     momentum_scale = 1.4 * radius / max(float(np.linalg.norm(momentum_frames[0])), 1e-300)
     arrow = None
-    axes.text2D(0.02, 0.90, "— L (world)", color="goldenrod", transform=axes.transAxes)
+    axes.text2D(0.02, 0.90, "— L (inertial)", color="goldenrod", transform=axes.transAxes)
     clock = axes.text2D(0.02, 0.95, "", transform=axes.transAxes)
 
     for t, q, momentum in zip(frame_times, q_frames, momentum_frames):
         rotation = to_rotation_matrix(q)
-        mesh.set_verts(body_triangles @ rotation.T)
-        lambert = np.clip((body_normals @ rotation.T) @ light, 0, None)
+        mesh.set_verts(part_triangles @ rotation.T)
+        lambert = np.clip((part_normals @ rotation.T) @ light, 0, None)
         mesh.set_facecolor(np.clip(_BASE_RGB * (_AMBIENT + (1 - _AMBIENT) * lambert[:, None]), 0, 1))
         if arrow is not None:
             arrow.remove()

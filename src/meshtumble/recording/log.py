@@ -1,0 +1,188 @@
+"""What one run logs to Rerun: the part, its principal axes, polhode, attitude, ω, L and the plots."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..core.mesh import doubled_area_vectors
+from ..names import PRINCIPAL_NAMES
+from ..outputs.drawing import PART_COLOR, part_radius
+from ..record import MotionRecord
+from . import thin
+from .layout import RunViews
+from .stream import time_column
+
+_AXIS_COLORS = np.array([[230, 60, 60], [60, 190, 60], [60, 110, 230]], dtype=np.uint8)
+_L_COLOR = (250, 200, 40)
+_E_COLOR = (240, 150, 40)
+_POLHODE_COLOR = (200, 90, 220)
+
+
+def log_world(rec, *, axis_length: float) -> None:
+    import rerun as rr
+
+    rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+    rec.log("world", rr.TransformAxes3D(axis_length), static=True)
+
+
+def log_run(rec, run: MotionRecord, views: RunViews, *, offset) -> None:
+    """Log one checked run at the paths of ``views``; ``offset`` (m) shifts it in space.
+
+    A shifted run (one of several side by side) is named by a label above it, and its
+    principal axes are unlabelled to keep the view legible.
+    """
+    import rerun as rr
+
+    radius = part_radius(run.vertices)
+    world = views.world
+    body = f"{world}/body"
+
+    if offset is not None:
+        rec.log(world, rr.Transform3D(translation=offset), static=True)
+        rec.log(
+            f"{world}/label",
+            rr.Points3D([[0.0, 0.0, 1.8 * radius]], labels=[run.name], radii=0.0, show_labels=True),
+            static=True,
+        )
+
+    # Static, in the body frame.
+    rec.log(f"{body}/mesh", _mesh(rr, run.vertices, run.faces, run.color), static=True)
+    ranks = np.argsort(np.argsort(run.principal_moments))  # 0 = min, 1 = intermediate, 2 = max
+    rec.log(
+        f"{body}/principal_axes",
+        rr.Arrows3D(
+            vectors=(1.25 * radius * run.principal_axes).astype(np.float32),
+            colors=_AXIS_COLORS[ranks],
+            labels=None
+            if offset is not None
+            else [f"{PRINCIPAL_NAMES[rank]}: {moment:.4g} kg·m²" for rank, moment in zip(ranks, run.principal_moments)],
+            radii=0.015 * radius,
+        ),
+        static=True,
+    )
+    rec.log(
+        f"{body}/polhode",
+        rr.LineStrips3D([thin.polhode(run.omega_part, 1.3 * radius)], colors=[_POLHODE_COLOR], radii=0.006 * radius),
+        static=True,
+    )
+
+    # Every sample.
+    q_xyzw = np.ascontiguousarray(run.q_part[:, [1, 2, 3, 0]], dtype=np.float32)
+    send_series(
+        rec,
+        run.t,
+        views.omega,
+        run.omega_part,
+        ["ω_x", "ω_y", "ω_z"],
+        _AXIS_COLORS,
+        with_columns=rr.Transform3D.columns(quaternion=q_xyzw),
+    )
+
+    # L is constant for a free body, so at float32 it rarely changes: log it where it does
+    # (the viewer shows the latest value, so this is exact), not 200k identical rows.
+    momentum_scale = 1.6 * radius / max(float(np.linalg.norm(run.angular_momentum_inertial[0])), 1e-300)
+    arrow = (run.angular_momentum_inertial * momentum_scale).astype(np.float32)
+    rows = thin.change_rows(arrow)
+    rec.log(
+        f"{world}/angular_momentum",
+        rr.Arrows3D.from_fields(colors=[_L_COLOR], labels=["L"], radii=0.02 * radius),
+        static=True,
+    )
+    rec.send_columns(
+        f"{world}/angular_momentum",
+        [time_column(run.t[rows])],
+        rr.Arrows3D.columns(vectors=arrow[rows]),
+    )
+
+    send_series(rec, run.t, views.energy, run.energy, ["kinetic energy (J)"], [_E_COLOR], steps=True)
+    send_series(
+        rec, run.t, views.angular_momentum_norm, run.angular_momentum_norm, ["|L| (kg·m²/s)"], [_L_COLOR], steps=True
+    )
+    errors = np.column_stack([run.rel_energy_error, run.rel_momentum_error])
+    send_series(
+        rec,
+        run.t,
+        views.errors,
+        errors,
+        ["relative energy error", "relative |L| error"],
+        [_E_COLOR, _L_COLOR],
+        rows=thin.envelope_rows(errors, thin.MAX_ERROR_ROWS),
+    )
+
+
+def send_series(
+    rec,
+    t: np.ndarray,
+    entity: str,
+    values: np.ndarray,
+    names,
+    colors,
+    *,
+    steps: bool = False,
+    with_columns=(),
+    rows=None,
+) -> None:
+    """One named plot (static names and colours), all samples in one call, at float32 precision.
+
+    float32 (relative 6e-8) is far finer than a plot can show and compresses much better
+    than float64. With ``steps=True`` (for quantities that should stay constant), only the
+    samples where the float32 value changes are sent, drawn as a step-after line: the
+    plotted curve is the same as with every sample, and a conserved quantity costs a few rows.
+    ``with_columns`` (one row per sample, not with ``steps``) are sent in the same rows.
+    ``rows`` (indices) sends only those samples.
+    """
+    import rerun as rr
+
+    values32 = np.asarray(values, dtype=np.float32)
+    if rows is None:
+        rows = thin.change_rows(values32) if steps else slice(None)
+    rec.log(
+        entity,
+        rr.SeriesLines(
+            names=names,
+            colors=colors,
+            interpolation_mode="StepAfter" if steps else None,
+        ),
+        static=True,
+    )
+    rec.send_columns(
+        entity,
+        [time_column(t[rows])],
+        [*rr.Scalars.columns(scalars=values32[rows]), *with_columns],
+    )
+
+
+def vertex_normals(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """Area-weighted unit vertex normals.
+
+    Parameters
+    ----------
+    vertices : (V, 3) float
+    faces : (F, 3) int
+
+    Returns
+    -------
+    (V, 3) float32
+        Unit normals (zero for vertices used by no face).
+    """
+    f = np.asarray(faces, dtype=np.int64)
+    face_normals = doubled_area_vectors(vertices, f)  # length = 2 area
+    normals = np.zeros((len(vertices), 3))
+    for corner in range(3):
+        np.add.at(normals, f[:, corner], face_normals)
+    length = np.linalg.norm(normals, axis=1, keepdims=True)
+    return np.divide(normals, length, out=np.zeros_like(normals), where=length > 0).astype(np.float32)
+
+
+def _mesh(rr, vertices: np.ndarray, faces: np.ndarray, color):
+    colour = np.asarray(PART_COLOR if color is None else color)
+    per_vertex = colour.ndim == 2
+    if per_vertex and len(colour) != len(vertices):
+        raise ValueError(f"color: {len(colour)} vertex colours for {len(vertices)} vertices")
+    return rr.Mesh3D(
+        vertex_positions=vertices.astype(np.float32),
+        triangle_indices=faces.astype(np.uint32),
+        vertex_normals=vertex_normals(vertices, faces),
+        vertex_colors=colour if per_vertex else None,
+        albedo_factor=None if per_vertex else colour,
+    )
