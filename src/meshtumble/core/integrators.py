@@ -30,33 +30,67 @@ Fixed-step inner loops use plain Python floats for one body (50–70× faster th
 
 from __future__ import annotations
 
+import inspect
 import math
 from collections.abc import Callable
+from dataclasses import dataclass
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from . import quaternion as quat
+from .rigidbody import as_bodies
 
-__all__ = ["METHODS", "dop853", "euler", "integrate", "rk4", "splitting"]
+__all__ = [
+    "DOP853_ATOL",
+    "DOP853_RTOL",
+    "METHODS",
+    "TORQUE_FREE",
+    "TorqueFree",
+    "dop853",
+    "euler",
+    "integrate",
+    "rk4",
+    "splitting",
+]
 
 Progress = Callable[[float], None] | None
 
+#: default tolerances of :func:`dop853` (the dynamics stage and ``--rtol`` default to them)
+DOP853_RTOL, DOP853_ATOL = 1e-12, 1e-14
+
+
+@dataclass(frozen=True)
+class TorqueFree:
+    """The torque-free Euler equations ``I ω' = I ω × ω`` in the principal frame: the equations of
+    motion the steppers integrate unless given others.
+
+    The seam for later ones (external torques, dampers): an object with a ``name`` and
+    ``angular_acceleration(i1, i2, i3, fns)`` returning ``rates(t, w1, w2, w3, a, b, c, d) ->
+    (ω1', ω2', ω3')`` in rad/s², where the moments (kg·m²) and the state are plain floats for one
+    body or arrays (B,) for many, and ``fns`` is :mod:`math` or :mod:`numpy` accordingly.
+    """
+
+    name: str = "torque-free"
+
+    def angular_acceleration(self, i1, i2, i3, fns):
+        """``rates(t, ω, q)`` of Euler's equations, ``I1 ω1' = (I2 − I3) ω2 ω3`` and cyclic."""
+        k1, k2, k3 = (i2 - i3) / i1, (i3 - i1) / i2, (i1 - i2) / i3
+
+        def rates(t, w1, w2, w3, a, b, c, d):
+            return k1 * w2 * w3, k2 * w3 * w1, k3 * w1 * w2
+
+        return rates
+
+
+#: the equations of motion by default
+TORQUE_FREE = TorqueFree()
+
 
 def _prepare(moments, omega0, t, q0):
-    moments = np.asarray(moments, dtype=float)
-    omega0 = np.asarray(omega0, dtype=float)
-    batched = moments.ndim == 2 or omega0.ndim == 2 or (q0 is not None and np.ndim(q0) == 2)
-    shape = np.broadcast_shapes(moments.shape, omega0.shape)
-    moments = np.broadcast_to(moments, shape).reshape(-1, 3)
-    omega0 = np.broadcast_to(omega0, shape).reshape(-1, 3)
-    q0 = quat.identity((moments.shape[0],)) if q0 is None else np.asarray(q0, dtype=float)
-    q0 = np.broadcast_to(q0, (moments.shape[0], 4))
+    moments, omega0, q0, batched = as_bodies(moments, omega0, q0)
     t = np.atleast_1d(np.asarray(t, dtype=float))
     if t.ndim != 1 or np.any(np.diff(t) < 0) or t[0] < 0:
         raise ValueError("t must be a 1-D ascending array of times ≥ 0")
-    if np.any(moments <= 0):
-        raise ValueError("principal moments must be positive")
     return moments, omega0, q0, t, batched
 
 
@@ -72,7 +106,7 @@ def _schedule(t: np.ndarray, step: float | None) -> list[tuple[int, float]]:
     return [(int(n), float(g / n) if n else 0.0) for n, g in zip(counts, gaps)]
 
 
-def _run_fixed(make_step, moments, omega0, t, q0, step, progress, **options):
+def _run_fixed(make_step, moments, omega0, t, q0, step, progress, equations=TORQUE_FREE, **options):
     """Drive a fixed-step method; returns (omega (B?, N, 3), q (B?, N, 4))."""
     moments, omega0, q0, t, batched = _prepare(moments, omega0, t, q0)
     schedule = _schedule(t, step)
@@ -85,12 +119,14 @@ def _run_fixed(make_step, moments, omega0, t, q0, step, progress, **options):
         consts = tuple(moments.T.copy())
         state = tuple(np.concatenate((omega0, q0), axis=1).T.copy())
         fns = np
-    advance = make_step(*consts, fns, **options)
+    advance = make_step(*consts, fns, equations, **options)
     samples = []
     report_every = max(1, len(schedule) // 100)
+    time = 0.0
     for index, (count, h) in enumerate(schedule):
         for _ in range(count):
-            state = advance(state, h)
+            state = advance(state, time, h)
+            time += h
         samples.append(state)
         if progress is not None and (index % report_every == 0 or index == len(schedule) - 1):
             progress((index + 1) / len(schedule))
@@ -112,35 +148,37 @@ def _quaternion_rates(a, b, c, d, w1, w2, w3):
     )
 
 
-def _state_rates(k1, k2, k3, w1, w2, w3, a, b, c, d):
-    """Time derivative of (ω, q); ``kᵢ`` are the Euler-equation ratios, e.g. (I2 − I3)/I1."""
-    return (k1 * w2 * w3, k2 * w3 * w1, k3 * w1 * w2, *_quaternion_rates(a, b, c, d, w1, w2, w3))
+def _state_rates(accel):
+    """``rates(t, ω, q)`` of the whole state (ω', q') from the equations' angular acceleration."""
+
+    def rates(t, w1, w2, w3, a, b, c, d):
+        return (*accel(t, w1, w2, w3, a, b, c, d), *_quaternion_rates(a, b, c, d, w1, w2, w3))
+
+    return rates
 
 
-def _euler_step_factory(i1, i2, i3, fns):
-    k1, k2, k3 = (i2 - i3) / i1, (i3 - i1) / i2, (i1 - i2) / i3
+def _euler_step_factory(i1, i2, i3, fns, equations):
+    accel = equations.angular_acceleration(i1, i2, i3, fns)
 
-    def advance(state, h):
+    def advance(state, t, h):
         w1, w2, w3, a, b, c, d = state
-        w1, w2, w3 = w1 + h * k1 * w2 * w3, w2 + h * k2 * w3 * w1, w3 + h * k3 * w1 * w2
+        d1, d2, d3 = accel(t, *state)
+        w1, w2, w3 = w1 + h * d1, w2 + h * d2, w3 + h * d3
         qa, qb, qc, qd = _quaternion_rates(a, b, c, d, w1, w2, w3)  # with the updated ω
         return w1, w2, w3, a + h * qa, b + h * qb, c + h * qc, d + h * qd
 
     return advance
 
 
-def _rk4_step_factory(i1, i2, i3, fns):
-    k1, k2, k3 = (i2 - i3) / i1, (i3 - i1) / i2, (i1 - i2) / i3
+def _rk4_step_factory(i1, i2, i3, fns, equations):
+    rates = _state_rates(equations.angular_acceleration(i1, i2, i3, fns))
     sqrt = fns.sqrt
 
-    def rates(*state):
-        return _state_rates(k1, k2, k3, *state)
-
-    def advance(state, h):
-        s1 = rates(*state)
-        s2 = rates(*[x + 0.5 * h * k for x, k in zip(state, s1)])
-        s3 = rates(*[x + 0.5 * h * k for x, k in zip(state, s2)])
-        s4 = rates(*[x + h * k for x, k in zip(state, s3)])
+    def advance(state, t, h):
+        s1 = rates(t, *state)
+        s2 = rates(t + 0.5 * h, *[x + 0.5 * h * k for x, k in zip(state, s1)])
+        s3 = rates(t + 0.5 * h, *[x + 0.5 * h * k for x, k in zip(state, s2)])
+        s4 = rates(t + h, *[x + h * k for x, k in zip(state, s3)])
         w1, w2, w3, a, b, c, d = [x + h / 6 * (p + 2 * r + 2 * s + u) for x, p, r, s, u in zip(state, s1, s2, s3, s4)]
         norm = sqrt(a * a + b * b + c * c + d * d)
         return w1, w2, w3, a / norm, b / norm, c / norm, d / norm
@@ -148,7 +186,9 @@ def _rk4_step_factory(i1, i2, i3, fns):
     return advance
 
 
-def _splitting_step_factory(i1, i2, i3, fns, order=(2, 0, 1)):
+def _splitting_step_factory(i1, i2, i3, fns, equations, order=(2, 0, 1)):
+    if not isinstance(equations, TorqueFree):
+        raise ValueError(f"splitting integrates the torque-free equations only, not {equations.name}")
     cos, sin = fns.cos, fns.sin
     moments = (i1, i2, i3)
     outer, middle, inner = order
@@ -177,7 +217,7 @@ def _splitting_step_factory(i1, i2, i3, fns, order=(2, 0, 1)):
             (a * ch - d * sh, b * ch + c * sh, c * ch - b * sh, a * sh + d * ch),
         )
 
-    def advance(state, h):
+    def advance(state, t, h):
         w1, w2, w3, a, b, c, d = state
         m, q = (i1 * w1, i2 * w2, i3 * w3), (a, b, c, d)
         half = 0.5 * h
@@ -191,7 +231,7 @@ def _splitting_step_factory(i1, i2, i3, fns, order=(2, 0, 1)):
     return advance
 
 
-def euler(moments, omega0, t, q0=None, step=None, progress: Progress = None):
+def euler(moments, omega0, t, q0=None, step=None, progress: Progress = None, equations=TORQUE_FREE):
     """The article's forward Euler, corrected (see module docstring).
 
     Parameters
@@ -207,33 +247,51 @@ def euler(moments, omega0, t, q0=None, step=None, progress: Progress = None):
     step : float, optional
         Largest step, s; default the smallest output spacing.
     progress : callable(fraction), optional
+    equations : equations of motion, optional
+        What ω' is (:class:`TorqueFree` by default; see it for the interface).
 
     Returns
     -------
     omega : ndarray, shape (N, 3) or (B, N, 3)
     q : ndarray, shape (N, 4) or (B, N, 4)
     """
-    return _run_fixed(_euler_step_factory, moments, omega0, t, q0, step, progress)
+    return _run_fixed(_euler_step_factory, moments, omega0, t, q0, step, progress, equations)
 
 
-def rk4(moments, omega0, t, q0=None, step=None, progress: Progress = None):
+def rk4(moments, omega0, t, q0=None, step=None, progress: Progress = None, equations=TORQUE_FREE):
     """Classical RK4 with renormalised q; arguments and returns as in :func:`euler`."""
-    return _run_fixed(_rk4_step_factory, moments, omega0, t, q0, step, progress)
+    return _run_fixed(_rk4_step_factory, moments, omega0, t, q0, step, progress, equations)
 
 
 def splitting(
-    moments, omega0, t, q0=None, step=None, progress: Progress = None, order: tuple[int, int, int] = (2, 0, 1)
+    moments,
+    omega0,
+    t,
+    q0=None,
+    step=None,
+    progress: Progress = None,
+    order: tuple[int, int, int] = (2, 0, 1),
+    equations=TORQUE_FREE,
 ):
     """Strang Lie–Poisson splitting with exact principal-axis rotations.
 
     Arguments and returns as in :func:`euler`, plus ``order = (outer, middle, inner)``: the axis
     indices of the sub-rotations, applied outer(h/2) middle(h/2) inner(h) middle(h/2) outer(h/2).
-    The default (2, 0, 1) is z-x-y-x-z in the frame of ``moments``.
+    The default (2, 0, 1) is z-x-y-x-z in the frame of ``moments``. Torque-free equations only.
     """
-    return _run_fixed(_splitting_step_factory, moments, omega0, t, q0, step, progress, order=tuple(order))
+    return _run_fixed(_splitting_step_factory, moments, omega0, t, q0, step, progress, equations, order=tuple(order))
 
 
-def dop853(moments, omega0, t, q0=None, rtol=1e-12, atol=1e-14, progress: Progress = None):
+def dop853(
+    moments,
+    omega0,
+    t,
+    q0=None,
+    rtol=DOP853_RTOL,
+    atol=DOP853_ATOL,
+    progress: Progress = None,
+    equations=TORQUE_FREE,
+):
     """scipy DOP853 (adaptive) sampled at ``t``; arguments and returns as in :func:`euler`.
 
     ``rtol`` and ``atol`` are passed to :func:`scipy.integrate.solve_ivp`; q is not renormalised.
@@ -242,11 +300,10 @@ def dop853(moments, omega0, t, q0=None, rtol=1e-12, atol=1e-14, progress: Progre
     omega = np.empty((moments.shape[0], t.size, 3))
     q = np.empty((moments.shape[0], t.size, 4))
     for body in range(moments.shape[0]):
-        i1, i2, i3 = (float(x) for x in moments[body])
-        k1, k2, k3 = (i2 - i3) / i1, (i3 - i1) / i2, (i1 - i2) / i3
+        rates = _state_rates(equations.angular_acceleration(*(float(x) for x in moments[body]), math))
 
-        def rhs(_, y, k1=k1, k2=k2, k3=k3):
-            return _state_rates(k1, k2, k3, *y.tolist())
+        def rhs(time, y, rates=rates):
+            return rates(time, *y.tolist())
 
         y0 = np.concatenate((omega0[body], q0[body]))
         if t[-1] > 0:
@@ -264,17 +321,20 @@ def dop853(moments, omega0, t, q0=None, rtol=1e-12, atol=1e-14, progress: Progre
     return omega, q
 
 
+#: the steppers by name
 METHODS = {"euler": euler, "rk4": rk4, "splitting": splitting, "dop853": dop853}
 
 
-def integrate(
-    method: str, moments, omega0, t, q0=None, *, step=None, rtol=1e-12, atol=1e-14, progress: Progress = None
-):
-    """Dispatch to one of :data:`METHODS` by name with the options that method takes."""
-    if method == "dop853":
-        return dop853(moments, omega0, t, q0, rtol=rtol, atol=atol, progress=progress)
+def integrate(method: str, moments, omega0, t, q0=None, *, progress: Progress = None, **options):
+    """Run one of :data:`METHODS` by name, passing it the ``options`` it takes (others ignored).
+
+    ``options`` are any of ``step`` (fixed-step methods), ``rtol``, ``atol`` (``dop853``),
+    ``order`` (``splitting``) and ``equations``; ``None`` means the method's default.
+    """
     try:
         stepper = METHODS[method]
     except KeyError:
         raise ValueError(f"unknown method {method!r} (choose from {', '.join(METHODS)})") from None
-    return stepper(moments, omega0, t, q0, step=step, progress=progress)
+    takes = inspect.signature(stepper).parameters
+    given = {key: value for key, value in options.items() if key in takes and value is not None}
+    return stepper(moments, omega0, t, q0, progress=progress, **given)
