@@ -6,7 +6,6 @@ import imageio.v2 as imageio
 import numpy as np
 import pytest
 
-from meshtumble.core.quaternion import to_rotation_matrix
 from meshtumble.errors import MeshtumbleError
 from meshtumble.video import decimate, render_video, sample_frame_times, slerp
 
@@ -49,8 +48,63 @@ def test_video_has_one_frame_per_exact_frame_time_and_the_asked_size(tmp_path):
     # frames at k / fps for every k with k / fps <= duration: floor(duration * fps) + 1
     assert len(frames) == int(np.floor(duration_s * fps)) + 1 == 13
     assert frames[0].shape == (size[1], size[0], 3)
-    assert frames[0].std() > 5  # something was drawn
     assert sorted(p.name for p in tmp_path.iterdir()) == ["tumble.mp4"]
+
+
+#: the colours of the inertial axes' arrows in the frames (matplotlib's tab:red, tab:green, tab:blue)
+AXIS_RGB = {"x": (214, 39, 40), "y": (44, 160, 44), "z": (31, 119, 180)}
+
+
+def quarter_turn(axis):
+    """Scalar-first quaternion of a quarter turn about inertial ``axis`` (identity for None)."""
+    if axis is None:
+        return np.array([1.0, 0.0, 0.0, 0.0])
+    q = np.zeros(4)
+    q[0] = q[1 + "xyz".index(axis)] = np.sqrt(0.5)
+    return q
+
+
+def bar_alignment(frame):
+    """|cos| of the angle, in the image, between the drawn bar's long axis and each inertial axis's arrow.
+
+    The bar is the grey (unsaturated, not white) pixels below the text lines; its long axis is
+    the principal direction of those pixels; an axis's direction runs from the bar's centre (the
+    origin, where the arrows start) to the mean of the pixels of its colour.
+    """
+    f = frame.astype(int)
+    rows, cols = np.indices(f.shape[:2])
+    grey = (np.ptp(f, axis=2) < 40) & (f.mean(axis=2) < 200) & (rows > 0.15 * f.shape[0])
+    points = np.column_stack([cols[grey], rows[grey]]).astype(float)
+    centre = points.mean(axis=0)
+    long_axis = np.linalg.eigh(np.cov((points - centre).T))[1][:, -1]
+    alignment = {}
+    for name, rgb in AXIS_RGB.items():
+        near = np.abs(f - rgb).max(axis=2) < 50
+        direction = np.column_stack([cols[near], rows[near]]).mean(axis=0) - centre
+        alignment[name] = abs(direction @ long_axis) / np.linalg.norm(direction)
+    return alignment
+
+
+@pytest.mark.parametrize("turn, along", [(None, "x"), ("z", "y"), ("y", "z")])
+def test_the_part_is_drawn_where_its_attitude_puts_it(tmp_path, turn, along):
+    """A bar along part x, held at identity, a quarter turn about z (x -> y) or about y (x -> -z):
+    its silhouette lies along the arrow of the inertial axis the attitude takes part x to."""
+    corners, faces = box()
+    vertices = corners / [0.1, 0.05, 0.02] * [0.1, 0.012, 0.012]
+    path = render_video(
+        tmp_path / "bar.mp4",
+        vertices=vertices,
+        faces=faces,
+        t=[0.0, 0.1],
+        q_part=np.tile(quarter_turn(turn), (2, 1)),
+        angular_momentum_inertial=[-1.0, -1.0, 0.0],  # its arrow away from the axes'
+        fps=10,
+        size=(320, 240),
+    )
+    (frame, *_) = read_frames(path)
+    alignment = bar_alignment(frame)
+    assert alignment[along] > 0.99, alignment
+    assert all(value < 0.9 for name, value in alignment.items() if name != along), alignment
 
 
 def test_callable_attitude_and_no_overwrite(tmp_path):
@@ -95,12 +149,6 @@ def test_slerp_recovers_a_uniform_spin_between_samples():
     q = spin_about_z(t)
     q[2] *= -1  # same rotation, other sign: slerp must take the short arc
     np.testing.assert_allclose(np.abs(np.sum(slerp(t, q, at) * spin_about_z(at), axis=1)), 1, atol=1e-12)
-
-
-def test_rotation_matrix_of_a_quarter_turn_about_z():
-    """The frames rotate the mesh by ``core.quaternion.to_rotation_matrix``: body to world."""
-    R = to_rotation_matrix(spin_about_z([np.pi / 2], rate_rad_s=1.0))[0]
-    np.testing.assert_allclose(R @ [1, 0, 0], [0, 1, 0], atol=1e-12)
 
 
 def test_decimation_caps_the_triangle_count():
