@@ -153,21 +153,33 @@ def _quiet_libraries():
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Run the command line with ``argv`` (default ``sys.argv[1:]``); return the exit code."""
-    from ..outputs import handle_signals
+    """Run the command line with ``argv`` (default ``sys.argv[1:]``); return the exit code.
 
+    The arguments are parsed before the stop signals are handled (:mod:`meshtumble.outputs`
+    imports numpy), so that ``--help``, ``--version`` and usage errors stay fast.
+    """
     try:
-        with _quiet_libraries(), handle_signals():
+        with _quiet_libraries():
             try:
-                return _main(argv)
-            except BaseException as exc:  # SIGINT, SIGTERM or SIGHUP: already cleaned up
-                interrupt = _interrupt_in(exc)
-                if interrupt is None:
-                    raise
-                signum = getattr(interrupt, "signum", signal.SIGINT)
-                what = "interrupted" if signum == signal.SIGINT else f"stopped by {signal.Signals(signum).name}"
-                print(f"meshtumble: {what}", file=sys.stderr)
-                return 128 + signum
+                args = _parse(argv)
+            except KeyboardInterrupt:  # Ctrl-C while parsing: nothing was written
+                print("meshtumble: interrupted", file=sys.stderr)
+                return 128 + signal.SIGINT
+            if isinstance(args, int):
+                return args
+            from ..outputs import handle_signals
+
+            with handle_signals():
+                try:
+                    return _run(args)
+                except BaseException as exc:  # SIGINT, SIGTERM or SIGHUP: already cleaned up
+                    interrupt = _interrupt_in(exc)
+                    if interrupt is None:
+                        raise
+                    signum = getattr(interrupt, "signum", signal.SIGINT)
+                    what = "interrupted" if signum == signal.SIGINT else f"stopped by {signal.Signals(signum).name}"
+                    print(f"meshtumble: {what}", file=sys.stderr)
+                    return 128 + signum
     except BrokenPipeError:  # the reader of our output has gone (| head): stop quietly
         _drop_stdout()
         return BROKEN_PIPE_EXIT
@@ -185,7 +197,9 @@ def _interrupt_in(exc: BaseException) -> KeyboardInterrupt | None:
     return None
 
 
-def _main(argv: list[str] | None) -> int:
+def _parse(argv: list[str] | None) -> argparse.Namespace | int:
+    """The parsed arguments, or the exit code when there is nothing to run (``--help``,
+    ``--version``, a usage error already printed in one line, no command)."""
     parser = build_parser()
     try:
         args = parser.parse_args(argv)
@@ -198,6 +212,11 @@ def _main(argv: list[str] | None) -> int:
             file=sys.stderr,
         )
         return 2
+    return args
+
+
+def _run(args: argparse.Namespace) -> int:
+    """Run the subcommand ``args`` asks for; refusals and failed writes become one line, exit 2."""
     try:
         code = int(args._run(args) or 0)
     except BrokenPipeError:
