@@ -1,15 +1,17 @@
-"""The mass-properties stage: physical validity of the result, and what the report says of units."""
+"""The mass-properties stage: physical validity of the result, what the report says of units, and
+boxes (offset, sheared, turned) against closed forms derived in the tests."""
 
 import dataclasses
 
 import numpy as np
 import pytest
 import trimesh
+from cubes import CUBE_FACES, CUBE_VERTICES
 
 from meshtumble.errors import MeshtumbleError
 from meshtumble.geometry import load_part
-from meshtumble.massprops import analyze
-from meshtumble.materials import find_material
+from meshtumble.massprops import analyze, displayed_tensor
+from meshtumble.materials import find_material, resolve_material
 from meshtumble.report import analysis_report
 
 STEEL = find_material("steel")
@@ -118,3 +120,100 @@ def test_analysis_of_the_t_handle_is_asymmetric_unless_the_tolerance_is_huge():
     assert analyze(part, STEEL).to_dict()["symmetry_tolerance"] == 1e-6
     with pytest.raises(MeshtumbleError, match="--symmetry-tol"):
         analyze(part, STEEL, symmetry_tol=0.5)
+
+
+# ------------------------------------------------------------------------------------------
+# closed forms: boxes whose corners are whole millimetres (exact in an STL's float32), 1000 kg/m³
+
+
+def box_analysis(path, corners_mm):
+    """The analysis of the unit cube's faces moved to ``corners_mm`` (8, 3), written as binary STL."""
+    trimesh.Trimesh(np.asarray(corners_mm, float), CUBE_FACES, process=False).export(path)
+    return analyze(load_part(path, units="mm"), resolve_material(None, "1000 kg/m^3"))
+
+
+def test_a_box_off_the_origin_obeys_the_parallel_axis_theorem(tmp_path):
+    """A 20 × 30 × 50 mm box with its low corner at (7, −20, 3) mm (centroid (17, −5, 28) mm). About
+    its centroid the tensor is m/12 · diag(b² + c², a² + c², a² + b²); about the origin
+    I_O = I_G + m (|c|² E − c cᵀ), so that the tensor products there are −m cx cy, −m cy cz, −m cx cz."""
+    low, edges = np.array([7.0, -20.0, 3.0]), np.array([20.0, 30.0, 50.0])
+    p = box_analysis(tmp_path / "box.stl", CUBE_VERTICES * edges + low).properties
+    a, b, c = edges * 1e-3  # m
+    mass = 1000.0 * a * b * c
+    centroid = (low + edges / 2) * 1e-3
+    at_cog = mass / 12 * np.diag([b**2 + c**2, a**2 + c**2, a**2 + b**2])
+    cx, cy, cz = centroid
+    at_origin = at_cog + mass * np.array(
+        [
+            [cy**2 + cz**2, -cx * cy, -cx * cz],
+            [-cx * cy, cx**2 + cz**2, -cy * cz],
+            [-cx * cz, -cy * cz, cx**2 + cy**2],
+        ]
+    )
+    assert p.mass == pytest.approx(mass, rel=1e-12) and p.density == 1000.0
+    assert p.volume == pytest.approx(a * b * c, rel=1e-12)
+    assert p.area == pytest.approx(2 * (a * b + b * c + a * c), rel=1e-12)
+    np.testing.assert_allclose(p.centroid, centroid, rtol=1e-12)
+    np.testing.assert_allclose(p.inertia_centroid, at_cog, rtol=1e-10, atol=1e-12 * at_cog.max())
+    np.testing.assert_allclose(p.inertia_origin, at_origin, rtol=1e-10, atol=1e-12 * at_origin.max())
+    assert p.inertia_origin[0, 1] == pytest.approx(-mass * cx * cy, rel=1e-10)
+    assert p.inertia_origin[0, 1] > 0 and p.inertia_origin[1, 2] > 0 > p.inertia_origin[0, 2]  # cy < 0 < cx, cz
+    np.testing.assert_allclose(p.principal_moments, np.sort(np.diag(at_cog)), rtol=1e-10)
+    np.testing.assert_allclose(p.radii_of_gyration, np.sqrt(np.sort(np.diag(at_cog)) / mass), rtol=1e-10)
+    np.testing.assert_allclose(p.inventor_moments, np.diag(at_cog), rtol=1e-10)  # axes nearest x, y, z
+    np.testing.assert_allclose(p.rotation_to_principal_deg, 0.0, atol=1e-6)
+    # ascending: z (a² + b²), y (a² + c²), x (b² + c²); rows are the axes, right-handed
+    np.testing.assert_allclose(np.abs(p.principal_axes), np.eye(3)[[2, 1, 0]], atol=1e-12)
+    assert np.linalg.det(p.principal_axes) == pytest.approx(1.0)
+
+
+def test_the_tensor_convention_on_a_sheared_box(tmp_path):
+    """The box |x| ≤ a/2, |y| ≤ b/2, |z| ≤ c/2 sheared by x → x + s·y (volume kept). With x' = x + s y:
+    ∫x'y' dm = s ∫y² dm = s m b²/12, so the tensor product is Ixy = −∫x'y' dm = −s m b²/12;
+    ∫x'² dm = m (a² + s² b²)/12. The slanted faces have area b c √(1 + s²)."""
+    a, b, c, s = 20.0, 10.0, 8.0, 1.0  # mm, and the shear
+    box = (CUBE_VERTICES - 0.5) * [a, b, c]
+    corners = box + np.outer(box[:, 1], [s, 0, 0])  # whole millimetres
+    p = box_analysis(tmp_path / "sheared.stl", corners).properties
+    a, b, c = a * 1e-3, b * 1e-3, c * 1e-3
+    mass = 1000.0 * a * b * c
+    xx, yy, zz = mass * (a**2 + s**2 * b**2) / 12, mass * b**2 / 12, mass * c**2 / 12  # ∫x'², ∫y², ∫z² dm
+    xy = s * mass * b**2 / 12  # ∫x'y' dm
+    expected = np.array([[yy + zz, -xy, 0.0], [-xy, xx + zz, 0.0], [0.0, 0.0, xx + yy]])
+    assert p.mass == pytest.approx(mass, rel=1e-12)
+    assert p.area == pytest.approx(2 * a * b + 2 * a * c + 2 * b * c * np.sqrt(1 + s**2), rel=1e-12)
+    np.testing.assert_allclose(p.centroid, 0.0, atol=1e-15)
+    np.testing.assert_allclose(p.inertia_centroid, expected, rtol=1e-10, atol=1e-12 * expected.max())
+    assert p.inertia_centroid[0, 1] < 0  # ∫x'y' > 0 for a positive shear: the tensor product is negative
+    np.testing.assert_allclose(p.principal_moments, np.linalg.eigvalsh(expected), rtol=1e-10)
+    shown = displayed_tensor(p.inertia_centroid, "positive")
+    assert shown[0, 1] == pytest.approx(xy, rel=1e-10) and shown[1, 0] == pytest.approx(xy, rel=1e-10)
+    np.testing.assert_array_equal(np.diag(shown), np.diag(p.inertia_centroid))
+    np.testing.assert_array_equal(displayed_tensor(p.inertia_centroid, "tensor"), p.inertia_centroid)
+
+
+def test_a_turned_box_has_the_turned_tensor_and_axes(tmp_path):
+    """A 10 × 20 × 30 mm box turned about z by θ (cos θ = 4/5, sin θ = 3/5): its edges lie along
+    u = (4, 3, 0)/5, v = (−3, 4, 0)/5 and z, so the tensor about the CoG is
+    A u uᵀ + B v vᵀ + C z zᵀ with A = m (b² + c²)/12 ... (A about u), and the principal axes are
+    ±z, ±v, ±u (ascending), right-handed."""
+    u, v, z = np.array([4.0, 3.0, 0.0]) / 5, np.array([-3.0, 4.0, 0.0]) / 5, np.array([0.0, 0.0, 1.0])
+    corners = [(2 * x - 1) * 5 * u + (2 * y - 1) * 10 * v + w * 30 * z for x, y, w in CUBE_VERTICES]
+    p = box_analysis(tmp_path / "turned.stl", np.round(corners)).properties
+    ea, eb, ec = 10e-3, 20e-3, 30e-3
+    mass = 1000.0 * ea * eb * ec
+    moments = mass / 12 * np.array([eb**2 + ec**2, ea**2 + ec**2, ea**2 + eb**2])  # about u, v, z
+    expected = sum(m * np.outer(axis, axis) for m, axis in zip(moments, (u, v, z)))
+    assert expected[0, 1] == pytest.approx(12 * (moments[0] - moments[1]) / 25)  # tensor Ixy = 12 (A − B)/25
+    np.testing.assert_allclose(p.centroid, [0.0, 0.0, 15e-3], atol=1e-15)
+    np.testing.assert_allclose(p.inertia_centroid, expected, rtol=1e-10, atol=1e-12 * expected.max())
+    np.testing.assert_allclose(p.principal_moments, np.sort(moments), rtol=1e-10)
+    for row, axis in zip(p.principal_axes, (z, v, u)):
+        assert abs(row @ axis) == pytest.approx(1.0, abs=1e-12)
+    assert np.linalg.det(p.principal_axes) == pytest.approx(1.0)
+    np.testing.assert_allclose(p.inventor_moments, moments, rtol=1e-10)  # I1 about u, nearest x
+    np.testing.assert_allclose(p.rotation_to_principal_deg, [0.0, 0.0, np.degrees(np.arctan2(3, 4))], atol=1e-9)
+    # and trimesh (Eberly's integrals) agrees on the same mesh
+    reference = trimesh.Trimesh(np.round(corners) * 1e-3, CUBE_FACES, process=False)
+    reference.density = 1000.0
+    np.testing.assert_allclose(p.inertia_centroid, reference.moment_inertia, rtol=1e-9, atol=1e-12 * expected.max())
