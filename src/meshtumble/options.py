@@ -69,7 +69,12 @@ def fmt(value) -> str:
         return repr(value)
     if isinstance(value, int) and abs(value) < 10**7:
         return str(value)
-    return f"{value:.4g}"
+    try:
+        return f"{value:.4g}"
+    except OverflowError:  # an int beyond the floats (--segments 1e400 written out)
+        from decimal import Decimal
+
+        return f"{Decimal(value):.4g}"
 
 
 def _short(value) -> str:
