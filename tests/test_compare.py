@@ -9,6 +9,8 @@ from decimal import ROUND_FLOOR, Decimal
 from pathlib import Path
 
 import pytest
+import trimesh
+from cubes import CUBE_FACES, CUBE_VERTICES
 
 from meshtumble.compare import _printed, compare
 from meshtumble.errors import MeshtumbleError
@@ -77,18 +79,9 @@ def t_handle():
 
 @pytest.fixture(scope="module")
 def box(tmp_path_factory):
-    """The analysis of the box, written as an ASCII STL with exact coordinates (mm)."""
-    a, b, c = EDGES_MM
-    corners = [(x, y, z) for x in (0.0, a) for y in (0.0, b) for z in (0.0, c)]  # index 4x + 2y + z
-    quads = [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)]  # outward
-    lines = ["solid box"]
-    for q in quads:
-        for tri in ((q[0], q[1], q[2]), (q[0], q[2], q[3])):
-            lines += ["facet normal 0 0 0", "outer loop"]
-            lines += [f"vertex {corners[i][0]!r} {corners[i][1]!r} {corners[i][2]!r}" for i in tri]
-            lines += ["endloop", "endfacet"]
+    """The analysis of the box, written as STL (whole millimetres: exact in float32)."""
     path = tmp_path_factory.mktemp("box") / "box.stl"
-    path.write_text("\n".join([*lines, "endsolid box"]) + "\n")
+    trimesh.Trimesh(CUBE_VERTICES * EDGES_MM, CUBE_FACES, process=False).export(path)
     return analyze(load_part(path, units="mm"), resolve_material(None, "1000 kg/m^3"))
 
 

@@ -10,9 +10,17 @@ import numpy as np
 import pytest
 
 from meshtumble.cli import main
-from meshtumble.core.solids import t_handle_exact
 
 IPROPERTIES = str(Path(__file__).resolve().parents[2] / "shapes" / "t_handle.iproperties.toml")
+
+# The T-handle's exact solid, published in physics.md §1 (converged values, checked against the
+# closed-form volume π r² (100 + 50) − (8/3) r³, r = 5 mm), SI; its area by hand: both lateral
+# surfaces less the 4r² of each inside the other, and three end caps
+EXACT_VOLUME = 11447.6391e-9  # m³
+EXACT_MASS = 0.05162885  # kg, titanium at 4510 kg/m³
+EXACT_CENTROID_X = 8.511664e-3  # m
+EXACT_AT_COG = np.array([0.2994311, 0.4084842, 0.1155443]) * 1e-4  # Ixx, Iyy, Izz, kg·m²
+EXACT_AREA = 2 * np.pi * 5e-3 * 150e-3 + 3 * np.pi * 5e-3**2 - 8 * 5e-3**2  # m²
 
 
 def run(capsys, *argv):
@@ -51,13 +59,12 @@ def test_json_is_si_and_matches_the_exact_solid_to_1e_4(capsys):
     for key in ("triangles", "bodies", "closed", "inverted_fixed", "warnings"):
         assert key in data["mesh"]
     assert data["material"] == {"name": "Titanium", "density_kg_m3": 4510.0, "source": data["material"]["source"]}
-    exact = t_handle_exact()  # closed form, independent of the mesh
-    np.testing.assert_allclose(
-        np.diag(data["inertia_centroid_kg_m2"]), exact.inertia_centroid(4510.0).diagonal(), rtol=1e-4
-    )
-    assert data["volume_m3"] == pytest.approx(exact.volume, rel=1e-4)
-    assert data["area_m2"] == pytest.approx(exact.area, rel=1e-4)
-    assert data["mass_kg"] == pytest.approx(exact.volume * 4510.0, rel=1e-4)
+    # the exact solid (published, independent of the mesh); the 512-segment mesh is within 3e-5 of it
+    np.testing.assert_allclose(np.diag(data["inertia_centroid_kg_m2"]), EXACT_AT_COG, rtol=1e-4)
+    assert data["volume_m3"] == pytest.approx(EXACT_VOLUME, rel=1e-4)
+    assert data["area_m2"] == pytest.approx(EXACT_AREA, rel=1e-4)
+    assert data["mass_kg"] == pytest.approx(EXACT_MASS, rel=1e-4)
+    assert data["centroid_m"] == pytest.approx([EXACT_CENTROID_X, 0.0, 0.0], rel=1e-4, abs=1e-15)
     assert all(abs(e) < 1e-4 for e in data["tessellation_error"].values())
     axes = np.array(data["principal_axes"])
     assert np.linalg.det(axes) == pytest.approx(1.0)
@@ -103,13 +110,13 @@ def test_report_units_are_a_consistent_set_and_said_in_one_line(capsys, choice):
     assert code == 0
     inertia = choice.replace("2", "²").replace("-", "·")
     assert f"Units: mass {mass_unit}, length {length_unit}, inertia {inertia}" in out.splitlines()
-    exact = t_handle_exact()  # closed form; the 512-segment mesh is within 3e-5 of it
+    # the exact solid (physics.md §1); the 512-segment mesh is within 3e-5 of it
     mass, unit = _printed(out, "Mass")
-    assert unit == mass_unit and mass == pytest.approx(exact.volume * 4510.0 / kg, rel=1e-4)
+    assert unit == mass_unit and mass == pytest.approx(EXACT_MASS / kg, rel=1e-4)
     volume, unit = _printed(out, "Volume")
-    assert unit == f"{length_unit}³" and volume == pytest.approx(exact.volume / metres**3, rel=1e-4)
+    assert unit == f"{length_unit}³" and volume == pytest.approx(EXACT_VOLUME / metres**3, rel=1e-4)
     cog = re.search(r"Center of Gravity  X (\S+) (\S+)", out)  # in the same length unit
-    assert cog[2] == length_unit and float(cog[1]) == pytest.approx(exact.centroid[0] / metres, rel=1e-4)
+    assert cog[2] == length_unit and float(cog[1]) == pytest.approx(EXACT_CENTROID_X / metres, rel=1e-4)
 
 
 def test_part_line_and_json_say_where_the_length_unit_came_from(capsys, tmp_path):
