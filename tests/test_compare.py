@@ -12,7 +12,7 @@ import pytest
 import trimesh
 from cubes import CUBE_FACES, CUBE_VERTICES
 
-from meshtumble.compare import _printed, compare
+from meshtumble.compare import compare
 from meshtumble.errors import MeshtumbleError
 from meshtumble.geometry import load_part
 from meshtumble.massprops import analyze
@@ -48,30 +48,6 @@ BOX_AT_ORIGIN_KG_MM2 = {
 }
 
 
-@pytest.mark.parametrize(
-    "value, tolerance",
-    [
-        ("0.299", 0.0005),
-        ("0.2990", 0.00005),
-        ("0", 0.5),
-        ("0.000", 0.0005),
-        (0.001, 0.0005),
-        ("1.5e-3", 0.00005),
-        ("12", 0.5),
-        ("1.20E+2", 0.5),
-        (47, 0.5),
-    ],
-)
-def test_half_a_unit_in_the_last_printed_digit(value, tolerance, tmp_path):
-    assert _printed(value, "x", tmp_path)[2] == pytest.approx(tolerance)
-
-
-@pytest.mark.parametrize("value", ["abc", "nan", "inf", True, [1]])
-def test_non_numbers_are_refused(value, tmp_path):
-    with pytest.raises(MeshtumbleError):
-        _printed(value, "x", tmp_path)
-
-
 @pytest.fixture(scope="module")
 def t_handle():
     return analyze(load_part("t-handle"), find_material("titanium"))
@@ -89,6 +65,46 @@ def write(tmp_path, text):
     path = tmp_path / "ip.toml"
     path.write_text(text)
     return path
+
+
+def toml_value(value) -> str:
+    """``value`` as written in a comparison file: a string keeps its digits, a number is bare."""
+    if isinstance(value, str):
+        return f'"{value}"'
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    return repr(value)
+
+
+@pytest.mark.parametrize(
+    "value, tolerance",
+    [
+        ("0.299", 0.0005),
+        ("0.2990", 0.00005),
+        ("0", 0.5),
+        ("0.000", 0.0005),
+        (0.001, 0.0005),  # a plain number counts to its shortest decimal form
+        ("1.5e-3", 0.00005),
+        ("12", 0.5),
+        ("1.20E+2", 0.5),
+        (47, 0.5),
+    ],
+)
+def test_half_a_unit_in_the_last_printed_digit(t_handle, value, tolerance, tmp_path):
+    path = write(tmp_path, f"[center_of_gravity_inertia]\nIxx = {toml_value(value)}\n")
+    (row,) = compare(t_handle, path)
+    assert row.tolerance == pytest.approx(tolerance, rel=1e-12)
+    assert row.printed == (value if isinstance(value, str) else repr(value))
+
+
+@pytest.mark.parametrize("value", ["abc", "nan", "inf", True, [1]])
+def test_non_numbers_are_refused(t_handle, value, tmp_path):
+    written = "[1]" if isinstance(value, list) else toml_value(value)
+    path = write(tmp_path, f"[center_of_gravity_inertia]\nIxx = {written}\n")
+    with pytest.raises(MeshtumbleError) as info:
+        compare(t_handle, path)
+    message = str(info.value)
+    assert message.startswith(f"{path}: Ixx at CoG") and "\n" not in message
 
 
 def by_quantity(analysis, path):
