@@ -21,6 +21,7 @@ from meshtumble.shapes import (
     BuiltinPart,
     Parameter,
     Shape,
+    build_shape,
     build_t_handle,
     exact_solid,
     make_part,
@@ -171,3 +172,14 @@ def test_register_shape_refuses_what_is_not_a_shape():
         register_shape("thing", lambda: None)
     with pytest.raises(MeshtumbleError, match="needs a name"):
         register_shape("  ", SHAPES["t-handle"])
+
+
+def test_build_shape_builds_a_registered_name_and_refuses_others():
+    part = build_shape(" T-Handle ", segments=16, units="in")
+    assert isinstance(part, BuiltinPart) and part.shape == "t-handle" and part.units == "in"
+    np.testing.assert_array_equal(part.vertices, load_part("t-handle", segments=16).vertices)  # metres either way
+    assert build_shape("t-handle").units == "mm"
+    with pytest.raises(MeshtumbleError, match=r"^unknown shape 'sphere' \(built-in: t-handle\)$"):
+        build_shape("sphere")
+    with pytest.raises(MeshtumbleError, match="unknown length unit 'furlong'"):
+        build_shape("t-handle", units="furlong")

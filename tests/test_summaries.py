@@ -1,0 +1,60 @@
+"""meshtumble.summaries: what simulate and tumble print of their runs, from the summaries alone."""
+
+from __future__ import annotations
+
+import math
+
+from meshtumble.summaries import human_summary, spin_verdict, study_table
+
+ASYMMETRIC = {
+    "method": "exact",
+    "samples": 20001,
+    "duration_s": 20.0,
+    "dt_s": 0.001,
+    "wall_s": 0.0421,
+    "symmetry": "asymmetric",
+    "nearest_axis": "intermediate",
+    "stable": False,
+    "flips": 5,
+    "flip_interval_s": 3.912345678,
+    "energy_J": 0.0123456789012,
+    "max_rel_energy_error": 1.5e-15,
+    "angular_momentum_kg_m2_s": 0.00614,
+    "max_rel_momentum_error": 2.5e-15,
+    "max_momentum_angle_rad": 3.5e-15,
+}
+AXISYMMETRIC = {**ASYMMETRIC, "symmetry": "axisymmetric", "flips": 0, "flip_interval_s": None, "stable": True}
+AXISYMMETRIC["precession_rate_rad_s"] = -2.0
+
+
+def test_spin_verdict_of_an_asymmetric_part():
+    assert spin_verdict(ASYMMETRIC) == (
+        "nearest the intermediate axis: unstable, flips every 3.912346 s (predicted 2K/λ), 5 seen"
+    )
+    stable = {**ASYMMETRIC, "stable": True, "flips": 0, "flip_interval_s": None, "nearest_axis": "max"}
+    assert spin_verdict(stable) == "nearest the max axis: stable, 0 flips"
+
+
+def test_spin_verdict_of_symmetric_parts():
+    verdict = spin_verdict(AXISYMMETRIC)
+    assert "free precession" in verdict and "Ω = (I_s − I_p)/I_p·ω_s = -2 rad/s" in verdict
+    assert f"period {2 * math.pi / 2:.6g} s" in verdict
+    assert "no precession" in spin_verdict({**ASYMMETRIC, "symmetry": "spherical"})
+
+
+def test_human_summary_has_five_lines_with_units():
+    lines = human_summary("outputs/run", ASYMMETRIC).splitlines()
+    assert len(lines) == 5 and lines[0] == "run folder      outputs/run"
+    assert lines[1] == "method          exact, 20001 samples, 20.0 s at 0.001 s, 0.042 s wall"
+    assert lines[3] == "energy          0.0123456789 J, max relative error 1.50e-15"
+    assert lines[4].startswith("|L|             0.00614 kg·m²/s, max relative error 2.50e-15")
+
+
+def test_study_table_shows_each_run_and_a_symmetric_parts_precession():
+    table = study_table({"min": ("out/a", ASYMMETRIC), "max": ("out/b", AXISYMMETRIC)}).splitlines()
+    assert table[0] == "" and table[1].split()[:3] == ["axis", "stable", "flips"]
+    assert table[2].split() == ["min", "no", "5", "3.912346", "s", "1.50e-15", "out/a"]
+    assert "Ω -2 rad/s" in table[3] and table[3].endswith("out/b")
+    assert table[4].startswith("  axisymmetric part: free precession")
+    plain = study_table({"min": ("out/a", ASYMMETRIC)}).splitlines()
+    assert len(plain) == 3
