@@ -335,9 +335,13 @@ def unit_face_normals(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
     (F, 3) float64
         Unit normals (shading, an STL file's facet normals).
     """
-    normals = doubled_area_vectors(vertices, faces)
-    lengths = np.linalg.norm(normals, axis=1, keepdims=True)
-    return np.divide(normals, lengths, out=np.zeros_like(normals), where=lengths > 0)
+    return unit_rows(doubled_area_vectors(vertices, faces))
+
+
+def unit_rows(vectors: np.ndarray) -> np.ndarray:
+    """Each row of ``vectors`` (n, 3) divided by its length; a zero row stays zero."""
+    lengths = np.linalg.norm(vectors, axis=1, keepdims=True)
+    return np.divide(vectors, lengths, out=np.zeros_like(vectors), where=lengths > 0)
 
 
 def __getattr__(name: str):

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..core.mesh import doubled_area_vectors
+from ..core.mesh import doubled_area_vectors, unit_rows
 from ..names import PRINCIPAL_NAMES
 from ..outputs.drawing import PART_COLOR, part_radius
 from ..record import MotionRecord
@@ -153,25 +153,16 @@ def send_series(
 
 
 def vertex_normals(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
-    """Area-weighted unit vertex normals.
+    """Unit vertex normals (V, 3) float32: the sum of the adjacent faces' area vectors, normalised.
 
-    Parameters
-    ----------
-    vertices : (V, 3) float
-    faces : (F, 3) int
-
-    Returns
-    -------
-    (V, 3) float32
-        Unit normals (zero for vertices used by no face).
+    ``vertices`` (V, 3) float, ``faces`` (F, 3) int; a vertex of no face gets a zero normal.
     """
     f = np.asarray(faces, dtype=np.int64)
     face_normals = doubled_area_vectors(vertices, f)  # length = 2 area
     normals = np.zeros((len(vertices), 3))
     for corner in range(3):
         np.add.at(normals, f[:, corner], face_normals)
-    length = np.linalg.norm(normals, axis=1, keepdims=True)
-    return np.divide(normals, length, out=np.zeros_like(normals), where=length > 0).astype(np.float32)
+    return unit_rows(normals).astype(np.float32)
 
 
 def _mesh(rr, vertices: np.ndarray, faces: np.ndarray, color):

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Iterable, Mapping
+from dataclasses import fields
 from pathlib import Path
 from typing import Any
 
@@ -82,22 +83,8 @@ def write_recording(
     ValueError
         If an array has the wrong shape or non-finite values.
     """
-    record = MotionRecord(
-        vertices=vertices,
-        faces=faces,
-        t=t,
-        q_part=q_part,
-        omega_part=omega_part,
-        energy=energy,
-        angular_momentum_norm=angular_momentum_norm,
-        rel_energy_error=rel_energy_error,
-        rel_momentum_error=rel_momentum_error,
-        angular_momentum_inertial=angular_momentum_inertial,
-        principal_axes=principal_axes,
-        principal_moments=principal_moments,
-        name=name,
-        color=color,
-    )
+    given = locals()
+    record = MotionRecord(**{field.name: given[field.name] for field in fields(MotionRecord)})
     return record_run(path, record, recording_id=recording_id)
 
 
