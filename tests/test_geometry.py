@@ -19,7 +19,7 @@ from meshcompare import assert_same_solid
 from meshtumble import geometry
 from meshtumble.core import triangles
 from meshtumble.errors import MeshtumbleError
-from meshtumble.geometry import Part, build_t_handle, load_part, write_stl
+from meshtumble.geometry import Part, build_t_handle, load, load_part, surface_integrals, write_stl
 
 REPO = Path(__file__).resolve().parents[1]
 COMMITTED_STL = REPO / "shapes" / "t_handle.stl"
@@ -376,10 +376,9 @@ def test_scene_transforms_are_applied(tmp_path):
     ],
 )
 def test_handed_over_integrals_match_a_fresh_computation(tmp_path, soup, expected_volume):
-    import dataclasses
 
     part = load_part(write(tmp_path / "p.stl", soup), units="m")
-    fresh = dataclasses.replace(part).integrals  # a copy computes its own from vertices and faces
+    fresh = surface_integrals(part.vertices, part.faces)  # computed afresh from vertices and faces
     assert fresh is not part.integrals
     assert part.integrals.volume == pytest.approx(expected_volume, rel=1e-12)
     for key in ("reference", "first", "second"):
@@ -547,7 +546,7 @@ def test_a_file_too_big_for_the_memory_is_refused_before_it_is_read(tmp_path, mo
 
     path = write(tmp_path / "big.stl", np.repeat(cube_soup(), 400, axis=0))  # 4800 triangles, 240 kB
     monkeypatch.setattr(options, "available_memory", lambda: 1_000_000)
-    monkeypatch.setattr(geometry, "read_mesh", lambda p: pytest.fail("read before the memory check"))
+    monkeypatch.setattr(load, "read_mesh", lambda p: pytest.fail("read before the memory check"))
     message = refusal(path)
     assert "needs about 0.001441 GB, more than 50% of the 0.001 GB available" in message  # 6 × 240084 B
 

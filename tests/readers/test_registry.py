@@ -57,6 +57,32 @@ def test_register_a_reader(tmp_path):
         READERS.update(saved)
 
 
+def test_a_registered_format_is_read_by_load_part_with_no_other_change(tmp_path):
+    """The package docstring's example: a format added with register() alone reaches load_part,
+    with its declared unit and its named bodies."""
+    from meshtumble.geometry import load_part
+
+    def read_tri(path):  # one corner "x y z" per line, three lines a triangle, in metres
+        corners = np.loadtxt(path, dtype=np.float64).reshape(-1, 3, 3)
+        body = np.repeat([0, 1], 12)
+        return MeshData(corners, unit="m", body_names=("near", "far"), body_of_triangle=body)
+
+    soup = np.concatenate([CUBE, CUBE + [3.0, 0.0, 0.0]]) * 0.01  # two 10 mm cubes
+    path = tmp_path / "two.tri"
+    np.savetxt(path, soup.reshape(-1, 3))
+    saved = dict(READERS)
+    try:
+        register(".tri", read_tri)
+        part = load_part(path)
+    finally:
+        READERS.clear()
+        READERS.update(saved)
+    assert (part.units, part.units_source, part.bodies) == ("m", "file", 2)
+    assert part.integrals.volume == pytest.approx(2e-6, rel=1e-12)
+    with pytest.raises(MeshtumbleError, match=r"unknown mesh format '\.tri'"):
+        read_mesh(path)  # unregistered again
+
+
 # ------------------------------------------------------------------------------------------
 # real files (tests/data/readers/SOURCES.tsv); expected counts and volumes are trimesh's
 

@@ -1,0 +1,88 @@
+"""The geometry stage: a part (built-in or a mesh file) to a checked, closed triangle mesh in metres.
+
+:func:`load_part` reads a built-in name (:data:`meshtumble.shapes.SHAPES`) or a file
+(:data:`meshtumble.readers.READERS`), converts to metres once, welds the corners, and checks the
+surface before anything is integrated; every refusal is a :class:`~meshtumble.errors.MeshtumbleError`
+with one line ``<path>: <problem>``. Its modules:
+
+* :mod:`.part` — :class:`Part`, the checked surface with its surface integrals;
+* :mod:`.load` — :func:`load_part` and the defaults (:data:`DEFAULT_UNITS`, :data:`DEFAULT_SEGMENTS`);
+* :mod:`.checks` — :func:`~.checks.checked_part`: closed, windings, bodies, degenerate faces;
+* :mod:`.repairs` — welding unpaired edges, repeated triangles, inconsistent winding;
+* :mod:`.union` — ``--union``, overlapping solids merged (manifold3d);
+* here — :func:`write_stl`, a part written as binary STL in its unit
+  (:func:`meshtumble.readers.stl.write_binary_stl` encodes the format).
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+from ..core import mesh
+from ..outputs import atomic_output
+from ..readers import STL_RECORD, read_mesh
+from ..readers.stl import write_binary_stl
+from ..units import LENGTH_M
+from .checks import PLAUSIBLE_EXTENT, checked_part
+from .load import DEFAULT_SEGMENTS, DEFAULT_UNITS, LOAD_BYTES_PER_FILE_BYTE, MAX_COORDINATE, load_part
+from .part import Part, surface_integrals
+from .repairs import SOUP_INTEGRALS_STAND
+
+#: compatibility: the name :mod:`meshtumble.shapes` imports (it will import ``checked_part``)
+_checked_part = checked_part
+
+__all__ = [
+    "DEFAULT_SEGMENTS",
+    "DEFAULT_UNITS",
+    "LOAD_BYTES_PER_FILE_BYTE",
+    "MAX_COORDINATE",
+    "PLAUSIBLE_EXTENT",
+    "SOUP_INTEGRALS_STAND",
+    "STL_RECORD",  # compatibility: its home is meshtumble.readers
+    "Part",
+    "checked_part",
+    "load_part",
+    "read_mesh",  # compatibility: its home is meshtumble.readers
+    "surface_integrals",
+    "write_stl",
+]
+
+
+def __getattr__(name: str):
+    """``build_t_handle``, re-exported lazily from :mod:`meshtumble.shapes` (no import cycle);
+    compatibility only: its home is :mod:`meshtumble.shapes`."""
+    if name == "build_t_handle":
+        from ..shapes import build_t_handle
+
+        return build_t_handle
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def write_stl(path: str | os.PathLike, part: Part, *, overwrite: bool = False) -> Path:
+    """Write ``part`` as a binary STL with coordinates in ``part.units``; return the path.
+
+    STL carries no unit, so coordinates are written in the part's own unit (mm for the
+    built-in T-handle), which is what CAD tools assume and what ``load_part(path,
+    units=part.units)`` reads back. The header names the unit. Written to a temporary file in
+    the same directory, then moved into place (:func:`meshtumble.outputs.atomic_output`); an
+    existing file is refused unless ``overwrite``.
+
+    Parameters
+    ----------
+    path : str or path-like
+    part : Part
+    overwrite : bool
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
+    path = Path(path)
+    with atomic_output(path, overwrite=overwrite) as temporary:  # refuses an existing file first
+        header = f"meshtumble {part.name} units={part.units}".encode("ascii", "replace")
+        normals = mesh.doubled_area_vectors(part.vertices, part.faces)
+        with open(temporary, "wb") as stream:
+            write_binary_stl(stream, part.triangles / LENGTH_M[part.units], normals, header)
+    return path

@@ -1,0 +1,149 @@
+"""Loading a part: a built-in shape by its name in :data:`meshtumble.shapes.SHAPES`, or a mesh file
+through :data:`meshtumble.readers.READERS`, in metres and checked (:func:`load_part`)."""
+
+from __future__ import annotations
+
+import os
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+from ..core import mesh
+from ..core.triangles import face_integrals
+from ..errors import MeshtumbleError
+from ..options import check_memory
+from ..readers import read_mesh
+from ..units import length_scale, length_unit
+from .checks import checked_part
+from .part import Part
+
+#: segments around each cylinder of the built-in T-handle: every central moment of inertia is
+#: within 1e-4 (relative) of the exact solid's (measured: 2.6e-5; 256 segments give 1.05e-4); the
+#: inscribed polygon loses ~(2π/N)²/6 of the area
+DEFAULT_SEGMENTS = 512
+
+#: largest |coordinate| (m) of a part: the second moments grow as length⁵, and 1e60⁵ stays far
+#: inside float64's range (1e308), whatever the density
+MAX_COORDINATE = 1e60
+
+#: peak memory of loading a mesh file and checking it, per byte of the file, with a margin
+#: (measured: a 100 MB binary STL of 2M triangles peaks at 4.1× its size, a 64 MB ASCII STL at
+#: 2.6×); a file that would need more than the memory available is refused before it is read
+LOAD_BYTES_PER_FILE_BYTE = 6
+
+#: length unit of a mesh file that declares none, when none is given (and the report unit of a
+#: built-in shape): the one place it is set
+DEFAULT_UNITS = "mm"
+
+
+def load_part(
+    spec: str | os.PathLike,
+    units: str | None = None,
+    segments: int | None = None,
+    *,
+    allow_open: bool = False,
+    weld_tol: float | None = None,
+    union: bool = False,
+) -> Part:
+    """A built-in shape (name, case-insensitive) or a mesh file, checked and in metres.
+
+    Parameters
+    ----------
+    spec : str or path
+        A key of :data:`meshtumble.shapes.SHAPES` (e.g. ``"t-handle"``) or a path to a file of a
+        suffix in :data:`meshtumble.readers.READERS` (``.stl`` binary or ASCII, ``.obj``,
+        ``.ply``, ``.off``, ``.glb``/``.gltf``, ``.3mf``, and any format registered there).
+    units : str, optional
+        Length unit of the file's coordinates. A unit the file declares (3MF ``unit``, glTF's
+        metres) is used when this is ``None``; an explicit unit that contradicts the file wins,
+        with a warning. Neither: :data:`DEFAULT_UNITS` (mm, what CAD usually writes to STL),
+        with a warning if the part's size is implausible in it. ``Part.units_source`` says which.
+        For a built-in shape only the reporting unit.
+    segments : int, optional
+        Tessellation of a built-in shape (default :data:`DEFAULT_SEGMENTS`); ignored for files.
+    allow_open : bool
+        Keep an open surface (with a warning, ``closed=False``) instead of refusing it. Its mass
+        properties are then meaningless; for inspection only.
+    weld_tol : float, optional
+        Ends of unpaired edges closer than this fraction of the bounding-box diagonal are merged
+        (default :data:`~meshtumble.options.WELD_TOLERANCE`, 1e-10).
+    union : bool
+        Merge overlapping solids with a boolean union (manifold3d) instead of counting their
+        common volume twice.
+
+    Returns
+    -------
+    Part
+        Checked, in metres, with its surface integrals.
+
+    Raises
+    ------
+    MeshtumbleError
+        ``<path>: <problem>`` for anything that cannot give a solid.
+    """
+    if units is not None:
+        length_unit(units)
+    text = os.fspath(spec)
+    from ..shapes import SHAPES  # lazily: the shapes package builds its parts with checked_part
+
+    shape = SHAPES.get(text.strip().lower())
+    if shape is not None:
+        return shape.builder(
+            segments=DEFAULT_SEGMENTS if segments is None else segments, units=DEFAULT_UNITS if units is None else units
+        )
+
+    path = Path(text)
+    if not os.path.lexists(path):
+        raise MeshtumbleError(f"{text}: no such file (and not a built-in shape: {', '.join(SHAPES)})")
+    try:
+        size = os.stat(path).st_size
+    except OSError:
+        size = 0  # read_mesh says what is wrong with it
+    check_memory(text, LOAD_BYTES_PER_FILE_BYTE * size)  # before anything is read
+    data = read_mesh(path)  # refuses what is not a regular file (a loop of links, a FIFO...) first
+    soup = data.triangles
+    if len(soup) == 0:
+        raise MeshtumbleError(f"{text}: contains no triangles")
+    notes = list(data.warnings)
+    if units is None:
+        units, units_source = (data.unit, "file") if data.unit else (DEFAULT_UNITS, "default")
+    else:
+        units_source = "option"
+        if data.unit and data.unit != units:
+            notes.append(f"the file declares its lengths in {data.unit}; read in {units} as --units asks")
+    scale = length_scale(units)
+
+    welded = mesh.weld(soup, overwrite_input=True, signed_zeros=False)
+    if not np.isfinite(welded.vertices).all():
+        raise MeshtumbleError(f"{text}: coordinates contain NaN or infinity")
+    vertices = welded.vertices.astype(np.float64)  # the one float32 -> float64 conversion
+    vertices *= scale
+    bounds = mesh.bounding_box(vertices)
+    largest = float(np.max(np.abs(bounds)))
+    if not largest <= MAX_COORDINATE:
+        raise MeshtumbleError(
+            f"{text}: coordinates up to {largest:.4g} m in {units}: too large for a "
+            f"part (its mass-property integrals would overflow); check --units"
+        )
+    reference = 0.5 * (bounds[0] + bounds[1])
+    # the surface integrals straight from the soup (sequential reads, no gather: its corners,
+    # scaled, are bitwise those of vertices[faces]), on a second thread while this one finds
+    # the bodies and balances the edges; numpy releases the GIL in its loops
+    with ThreadPoolExecutor(max_workers=1) as pool:
+        face_pass = pool.submit(face_integrals, soup, reference, scale=scale, tetra_volumes=True, zero_area=True)
+        return checked_part(
+            vertices,
+            welded.faces,
+            name=path.stem,
+            source=text,
+            units=units,
+            units_source=units_source,
+            notes=tuple(notes),
+            allow_open=allow_open,
+            face_pass=face_pass.result,
+            weld=welded,
+            bounds=bounds,
+            weld_tol=weld_tol,
+            union=union,
+        )

@@ -1,0 +1,89 @@
+"""What the geometry stage hands on: :class:`Part`, a checked closed surface in metres with its
+surface integrals."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import numpy as np
+
+from ..core import mesh
+from ..core.triangles import SurfaceIntegrals, face_integrals
+
+
+def surface_integrals(vertices: np.ndarray, faces: np.ndarray) -> SurfaceIntegrals:
+    """Area, volume, first and second moments of a surface, about its bounding-box centre.
+
+    Parameters
+    ----------
+    vertices : (V, 3) float64 array, m
+    faces : (F, 3) int64 array
+
+    Returns
+    -------
+    SurfaceIntegrals
+        In metres (area m², volume m³, moments m⁴ and m⁵), ``reference`` the bounding-box centre.
+    """
+    low, high = mesh.bounding_box(vertices)
+    return face_integrals(vertices, 0.5 * (low + high), faces=faces).integrals
+
+
+@dataclass(frozen=True, eq=False)
+class Part:
+    """A closed triangle surface in metres, ready to integrate.
+
+    Attributes
+    ----------
+    name : str
+        The built-in shape's name, else the file stem.
+    source : str
+        The path as given, or ``"built-in"``.
+    units : str
+        Length unit of the source (a key of :data:`meshtumble.units.LENGTH_M`); reports print it.
+    units_source : str
+        Where ``units`` came from: ``"file"`` (declared by the file: 3MF ``unit``, glTF metres),
+        ``"option"`` (given by the caller) or ``"default"`` (neither: mm).
+    vertices : (V, 3) float64 array, m
+    faces : (F, 3) int64 array
+        Counter-clockwise seen from outside (winding fixed per body); degenerate faces removed.
+    bodies : int
+        Connected pieces (faces sharing vertices); their mass properties add.
+    inverted_fixed : int
+        Bodies whose winding was reversed.
+    degenerate : int
+        Zero-area triangles dropped.
+    closed : bool
+        Whether the surface passed the closed-surface test (always true unless loaded with
+        ``allow_open=True``).
+    warnings : tuple of str
+        Sentences for the user, e.g. ``"reversed the winding of 1 of 2 bodies"``.
+    segments : int or None
+        Tessellation of a built-in shape (``None`` for a mesh file), so a run can be repeated.
+    integrals : SurfaceIntegrals
+        Area, volume, first and second moments (m) of ``vertices[faces]``, keyword only: the
+        checks sum them on the way (so ``massprops.analyze`` makes no second pass over the
+        faces); :func:`surface_integrals` computes them for other vertices or faces (a
+        ``dataclasses.replace`` that changes the surface must pass its own).
+    """
+
+    name: str
+    source: str
+    units: str
+    vertices: np.ndarray = field(repr=False)
+    faces: np.ndarray = field(repr=False)
+    units_source: str = "default"
+    bodies: int = 1
+    inverted_fixed: int = 0
+    degenerate: int = 0
+    closed: bool = True
+    warnings: tuple[str, ...] = ()
+    segments: int | None = None
+    integrals: SurfaceIntegrals = field(kw_only=True, repr=False)
+
+    @cached_property
+    def triangles(self) -> np.ndarray:
+        """(F, 3, 3) float64 corners in metres, read-only; computed once, then kept."""
+        triangles = self.vertices[self.faces]
+        triangles.setflags(write=False)
+        return triangles
