@@ -54,3 +54,13 @@ def bodies(draw):
     moments = np.array([draw(st.floats(0.1, 3.0)) for _ in range(3)])
     omega0 = np.array([draw(st.floats(-3.0, 3.0)) for _ in range(3)])
     return moments, omega0
+
+
+#: the T-handle's principal frame in the dynamics' convention (ascending z < x < y; rows e_z, e_x,
+#: e_y, right-handed) with the article's printed moments, kg·m²
+PRINCIPAL_MOMENTS = T_HANDLE_PRINTED[[2, 0, 1]]
+PRINCIPAL_AXES = np.eye(3)[[2, 0, 1]]
+#: a torus-like body: I1 = I2 but for 1e-8 of tessellation noise, I3 the symmetry axis, kg·m²
+TORUS = np.array([1.0, 1.0 + 1e-8, 1.94]) * 1e-5
+#: a rod-like body: I2 = I3 but for the noise, I1 the symmetry axis
+ROD = np.array([2e-8, 8.2e-6, 8.2e-6 * (1 + 3e-8)])

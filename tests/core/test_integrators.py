@@ -150,3 +150,40 @@ def test_rejects_bad_input():
         ig.integrate("leapfrog", ARTICLE, INTERMEDIATE_RUN, [1.0])
     with pytest.raises(ValueError):
         ig.rk4(ARTICLE, INTERMEDIATE_RUN, [2.0, 1.0])
+
+
+class Damped:
+    """Euler's equations plus a linear damper ω' = … − c ω: equations of motion the seam admits."""
+
+    name = "damped"
+
+    def __init__(self, c):
+        self.c = c
+
+    def angular_acceleration(self, i1, i2, i3, fns):
+        euler = ig.TORQUE_FREE.angular_acceleration(i1, i2, i3, fns)
+        c = self.c
+
+        def rates(t, w1, w2, w3, a, b, cq, d):
+            d1, d2, d3 = euler(t, w1, w2, w3, a, b, cq, d)
+            return d1 - c * w1, d2 - c * w2, d3 - c * w3
+
+        return rates
+
+
+@pytest.mark.parametrize("method", ["rk4", "dop853", "euler"])
+def test_other_equations_of_motion_are_integrated(method):
+    """A damped sphere: ω(t) = ω0 e^(−ct) (no gyroscopic term), for one body and for a batch."""
+    t = np.linspace(0, 2, 201)
+    omega0 = np.array([1.0, -2.0, 0.5])
+    expected = omega0 * np.exp(-0.7 * t)[:, None]
+    tolerance = {"rk4": 1e-9, "dop853": 1e-9, "euler": 2e-2}[method]
+    omega, _ = ig.integrate(method, [2.0, 2.0, 2.0], omega0, t, step=1e-3, equations=Damped(0.7))
+    np.testing.assert_allclose(omega, expected, atol=tolerance)
+    batch, _ = ig.integrate(method, [[2.0, 2.0, 2.0]] * 2, [omega0, -omega0], t, step=1e-3, equations=Damped(0.7))
+    np.testing.assert_allclose(batch[1], -expected, atol=tolerance)
+
+
+def test_splitting_integrates_the_torque_free_equations_only():
+    with pytest.raises(ValueError, match="torque-free equations only, not damped"):
+        ig.splitting(ARTICLE, INTERMEDIATE_RUN, [1.0], equations=Damped(0.1))

@@ -1,24 +1,6 @@
-"""Dynamics stage: from a part's principal frame and an initial spin to its torque-free tumbling.
-
-Frames. ``principal_axes`` (3, 3) has the unit principal axes, in part coordinates, as ROWS
-(ascending moments, right-handed), so ``A = principal_axes`` maps part to principal components:
-``ω_principal = A ω_part``. The motion is computed in the principal frame and returned in the
-part frame: ``ω_part = Aᵀ ω_principal`` and ``R_part(t) = R(t) A``, so the attitude quaternion
-``q_part`` (scalar first) maps PART-frame vectors, measured from the centroid, to the inertial
-frame, with ``q_part(0) = q0`` (identity by default).
-
-Symmetric parts. Principal moments equal within ``symmetry_tol`` (relative, default 1e-6: the
-tessellation leaves ~1e-8 between the equal moments of a torus, rod or cube) make the part
-axisymmetric or spherical (:func:`meshtumble.core.inertia.classify_symmetry`). :func:`simulate`
-then symmetrises the moments (the equal ones replaced by their mean, a change within the
-tolerance) before any method runs, and gives the symmetric verdict: free precession, never
-"unstable", no flips (physics.md §10). Symmetrising is chosen over evaluating the slightly
-unequal moments so that the motion agrees with that verdict however long the run: with
-I1 < I2 by 1e-8, a spin in the plane of the equal moments is an intermediate-axis spin whose
-"flip" after thousands of seconds is tessellation noise, not physics. The exact solution handles
-equal moments without NaN (k = 0, or ω constant for a sphere or a spin in the equal-moment plane).
-
-No printing and no file I/O here.
+"""Run a dynamics method and build the run's diagnostics: :func:`simulate` and :class:`Simulation`,
+:func:`initial_omega` (the article's initial condition) and :func:`check_cost` (limits checked
+before a run). Frames and the symmetric parts: the package docstring. No printing, no file I/O.
 """
 
 from __future__ import annotations
@@ -28,23 +10,23 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .core import integrators, rigidbody
-from .core import quaternion as quat
-from .core.inertia import classify_symmetry, symmetrized_moments
-from .errors import MeshtumbleError
-from .names import AXES, METHODS, PRINCIPAL_NAMES
-from .options import SYMMETRY_RTOL
+from ..core import quaternion as quat
+from ..core import rigidbody
+from ..core.inertia import classify_symmetry, symmetrized_moments
+from ..core.integrators import DOP853_ATOL, DOP853_RTOL, TORQUE_FREE
+from ..errors import MeshtumbleError
+from ..names import AXES, PRINCIPAL_NAMES
+from ..options import SYMMETRY_RTOL
+from .analysis import analyze, lists_flips
+from .methods import MAX_DOP853_RADIANS, Method, get_method
 
-__all__ = ["AXES", "METHODS", "Simulation", "initial_omega", "simulate"]
+__all__ = ["MAX_DOP853_RADIANS", "Simulation", "check_cost", "check_frame", "initial_omega", "run_exact", "simulate"]
 
 
-def _check_frame(principal_moments, principal_axes):
-    moments = np.asarray(principal_moments, dtype=float)
+def check_frame(principal_moments, principal_axes) -> tuple[np.ndarray, np.ndarray]:
+    """Ascending positive moments (3,) kg·m² and right-handed orthonormal axes (3, 3) as rows, or a refusal."""
+    moments = rigidbody.check_moments(principal_moments, ascending=True, single=True, error=MeshtumbleError)
     axes = np.asarray(principal_axes, dtype=float)
-    if moments.shape != (3,) or not np.all(np.isfinite(moments)) or np.any(moments <= 0):
-        raise MeshtumbleError(f"principal moments must be 3 positive numbers, got {moments}")
-    if np.any(np.diff(moments) < 0):
-        raise MeshtumbleError(f"principal moments must be ascending, got {moments}")
     if axes.shape != (3, 3) or not np.allclose(axes @ axes.T, np.eye(3), atol=1e-9):
         raise MeshtumbleError("principal axes must be a 3x3 matrix of orthonormal rows")
     if np.linalg.det(axes) < 0:
@@ -74,7 +56,7 @@ def initial_omega(
     ndarray, shape (3,)
         ω0 in PART axes, rad/s.
     """
-    _, axes = _check_frame(principal_moments, principal_axes)
+    _, axes = check_frame(principal_moments, principal_axes)
     if axis not in AXES:
         raise MeshtumbleError(f"unknown axis {axis!r} (choose from {', '.join(AXES)})")
     index = AXES.index(axis) % 3
@@ -89,7 +71,7 @@ class Simulation:
 
     Attributes
     ----------
-    t_s : ndarray, shape (N,)
+    t : ndarray, shape (N,)
         Sample times, s.
     omega_part : ndarray, shape (N, 3)
         Body angular velocity in part axes, rad/s.
@@ -101,14 +83,15 @@ class Simulation:
     principal_axes : ndarray, shape (3, 3)
         Rows: principal axes in part coordinates.
     method : str
-    energy_J, angular_momentum_norm : ndarray, shape (N,)
+        The name of its :class:`~meshtumble.dynamics.methods.Method`.
+    energy, angular_momentum_norm : ndarray, shape (N,)
         Kinetic energy (J) and |L| (kg·m²/s) at each sample.
     angular_momentum_inertial : ndarray, shape (N, 3)
         L in the inertial frame, kg·m²/s (constant for an exact solution).
     rel_energy_error, rel_momentum_error : ndarray, shape (N,)
         ``E/E(0) − 1`` and ``|L|/|L(0)| − 1`` (zero when the initial value is zero).
-    momentum_angle_rad : ndarray, shape (N,)
-        Angle between inertial L(t) and L(0).
+    momentum_angle : ndarray, shape (N,)
+        Angle between inertial L(t) and L(0), rad.
     quaternion_norm_error : ndarray, shape (N,)
         ``|q| − 1``.
     nearest_axis : str
@@ -122,10 +105,10 @@ class Simulation:
         that carries the body through 180° flips; also False for a spin exactly about the
         intermediate axis (an unstable equilibrium) or a start on the separatrix. Always True
         for a symmetric part: free precession is neutrally stable.
-    flip_interval_s : float or None
+    flip_interval : float or None
         2K/λ, the time between flips (sign changes of the ω component along the nearest axis),
         when not stable and periodic; None otherwise (always None for a symmetric part).
-    flip_times_s : ndarray, shape (F,)
+    flip_times : ndarray, shape (F,)
         Times within the run where the ω component along the nearest axis changes sign — for the
         article's x-axis run with its PRINTED moments (0.299, 0.408, 0.116) kg·cm², every
         3.857445 s from t ≈ 2.256 s; the meshed built-in T-handle flips every 3.8424 s from
@@ -139,7 +122,7 @@ class Simulation:
         Of the moments, within ``symmetry_tolerance``.
     symmetry_tolerance : float
         Relative.
-    precession_rate_rad_s : float or None
+    precession_rate : float or None
         Axisymmetric part: the body-frame free-precession rate of ω about the symmetry axis
         (physics.md §10), Ω = (I_s − I_p)/I_p · ω_s, with I_s the moment about the symmetry axis
         (the row of ``principal_axes`` whose moment differs), I_p the other two and ω_s the
@@ -223,8 +206,8 @@ def simulate(
     t,
     method: str = "exact",
     q0=None,
-    rtol: float = 1e-12,
-    atol: float = 1e-14,
+    rtol: float = DOP853_RTOL,
+    atol: float = DOP853_ATOL,
     step: float | None = None,
     dt: float | None = None,
     progress: Callable[[float], None] | None = None,
@@ -242,16 +225,17 @@ def simulate(
         Initial angular velocity in part axes, rad/s (see :func:`initial_omega`).
     t : array_like, shape (N,)
         Sample times, s; the initial state holds at t = 0. Ascending and ≥ 0 for the steppers.
-    method : {"exact", "splitting", "rk4", "dop853", "euler"}
-        ``exact`` evaluates the elliptic-function solution directly (no stepping); the others are
-        :mod:`meshtumble.core.integrators`. ``splitting`` uses the sub-rotation order
-        min–mid–max–mid–min (z-x-y-x-z in the T-handle's part axes).
+    method : str
+        A name of :data:`meshtumble.dynamics.methods.METHODS`: ``exact`` evaluates the
+        elliptic-function solution directly (no stepping); ``splitting``, ``rk4``, ``dop853`` and
+        ``euler`` are :mod:`meshtumble.core.integrators` (``splitting`` with the sub-rotation
+        order min–mid–max–mid–min, z-x-y-x-z in the T-handle's part axes).
     q0 : array_like, shape (4,), optional
         Initial part-frame attitude (scalar first); identity by default.
     rtol, atol : float
-        Tolerances for ``dop853``.
+        Tolerances, for the methods that take them (``dop853``).
     step : float, optional
-        Fixed step for ``splitting``, ``rk4`` and ``euler``, s; default the sample spacing.
+        Fixed step, s, for the fixed-step methods; default the sample spacing.
     dt : float, optional
         The sample spacing the caller chose, s (``summary()["dt_s"]``); default the fixed step
         if any, else the median spacing of ``t``.
@@ -259,13 +243,13 @@ def simulate(
         Called with the completed fraction, for a progress bar.
     symmetry_tol : float
         Moments equal within this relative tolerance are made exactly equal (their mean) and
-        the run gets the symmetric verdict (module docstring). 0 keeps them as given.
+        the run gets the symmetric verdict (package docstring). 0 keeps them as given.
 
     Returns
     -------
     Simulation
     """
-    moments, axes = _check_frame(principal_moments, principal_axes)
+    moments, axes = check_frame(principal_moments, principal_axes)
     if not (np.isfinite(symmetry_tol) and 0 <= symmetry_tol < 1):
         raise MeshtumbleError(f"symmetry tolerance must be in [0, 1), got {symmetry_tol!r}")
     symmetry, symmetry_axis = classify_symmetry(moments, symmetry_tol)
@@ -273,12 +257,11 @@ def simulate(
     omega0_part = np.asarray(omega0_part, dtype=float)
     if omega0_part.shape != (3,) or not np.all(np.isfinite(omega0_part)):
         raise MeshtumbleError(f"initial angular velocity must be 3 finite numbers, got {omega0_part}")
-    if method not in METHODS:
-        raise MeshtumbleError(f"unknown method {method!r} (choose from {', '.join(METHODS)})")
+    chosen = get_method(method)
     t = np.atleast_1d(np.asarray(t, dtype=float))
     if t.ndim != 1 or t.size == 0 or not np.all(np.isfinite(t)):
         raise MeshtumbleError("sample times must be a non-empty 1-D array of finite numbers")
-    if method != "exact" and (np.any(np.diff(t) < 0) or t[0] < 0):
+    if not chosen.exact and (np.any(np.diff(t) < 0) or t[0] < 0):
         raise MeshtumbleError(f"method {method!r} needs ascending sample times ≥ 0")
 
     axes_quat = quat.from_rotation_matrix(axes)  # part → principal coordinates
@@ -287,66 +270,27 @@ def simulate(
     omega0 = axes @ omega0_part
 
     solution = rigidbody.TorqueFreeSolution(moments, omega0, q0_principal)
-    l0 = moments * omega0
-    # the exact method lists the flip times when L(0) is nearest the intermediate axis
-    lists_flips = (
-        method == "exact" and symmetry == "asymmetric" and bool(np.any(l0)) and int(np.argmax(np.abs(l0))) == 1
-    )
-    check_cost(solution, t, method, omega0, lists_flips)
-    if method == "exact":
-        omega, q = solution.evaluate(t, progress=progress)
-    elif method == "splitting":
-        omega, q = integrators.splitting(
-            moments, omega0, t, q0_principal, step=step, progress=progress, order=(0, 1, 2)
+    check_cost(solution, t, chosen, omega0, chosen.exact and lists_flips(moments, omega0, symmetry))
+    try:
+        omega, q = chosen.run(
+            moments, omega0, t, q0_principal, equations=TORQUE_FREE, progress=progress, step=step, rtol=rtol, atol=atol
         )
-    else:
-        try:
-            omega, q = integrators.integrate(
-                method, moments, omega0, t, q0_principal, step=step, rtol=rtol, atol=atol, progress=progress
-            )
-        except RuntimeError as exc:  # DOP853 could not step (spacing below round-off)
-            raise MeshtumbleError(
-                f"--method {method}: {str(exc).splitlines()[0]}; use a lower --spin or another --method"
-            ) from None
+    except RuntimeError as exc:  # an integrator could not step (DOP853: spacing below round-off)
+        raise MeshtumbleError(
+            f"--method {method}: {str(exc).splitlines()[0]}; use a lower --spin or another --method"
+        ) from None
 
-    omega_part = omega @ axes
-    q_part = quat.multiply(q, axes_quat)
     energy = rigidbody.energy(moments, omega)
     norm = rigidbody.angular_momentum_norm(moments, omega)
     inertial = rigidbody.inertial_angular_momentum(moments, omega, q)
     l0 = moments * omega0
     inertial0 = quat.rotate(q0_principal, l0)
     angle = np.arctan2(np.linalg.norm(np.cross(inertial, inertial0), axis=-1), inertial @ inertial0)
-
-    precession = None
-    if symmetry == "asymmetric":
-        nearest = int(np.argmax(np.abs(l0))) if np.any(l0) else 2
-        nearest_name = PRINCIPAL_NAMES[nearest]
-        circulated = int(solution.circulated_axis[0])
-        stable = nearest != 1 and (circulated == nearest or solution.regime[0] == "stationary")
-        interval = float(solution.half_period[0])
-        flip_interval = None if stable or not np.isfinite(interval) else interval
-    else:  # free precession (or none): neutrally stable, nothing flips
-        stable, flip_interval = True, None
-        if symmetry == "spherical":
-            nearest_name, precession = "any", 0.0
-        else:
-            s = symmetry_axis
-            plane = [1, 2] if s == 0 else [0, 1]
-            across = float(np.linalg.norm(l0[plane]))
-            nearest_name = "symmetry axis" if abs(l0[s]) >= across else "equal-moment plane"
-            i_s, i_p = moments[s], moments[plane[0]]
-            precession = float((i_s - i_p) / i_p * omega0[s]) + 0.0  # + 0.0: no −0.0
-    if stable:
-        flip_times = np.empty(0)
-    elif method == "exact" and nearest == 1:
-        flip_times = solution.intermediate_axis_zeros(t.max(), t.min())[0]
-    else:
-        flip_times = _sign_changes(t, omega[:, nearest])
-
+    verdict = analyze(moments, omega0, symmetry, symmetry_axis, solution, t, omega, chosen.exact)
+    q_part = quat.multiply(q, axes_quat)
     return Simulation(
         t=t,
-        omega_part=omega_part,
+        omega_part=omega @ axes,
         q_part=q_part,
         principal_moments=moments,
         principal_axes=axes,
@@ -358,35 +302,51 @@ def simulate(
         rel_momentum_error=_relative(norm, float(np.linalg.norm(l0))),
         momentum_angle=angle,
         quaternion_norm_error=np.linalg.norm(q_part, axis=-1) - 1,
-        nearest_axis=nearest_name,
-        stable=bool(stable),
-        flip_interval=flip_interval,
-        flip_times=flip_times,
-        step=None if method in ("exact", "dop853") else step,
+        nearest_axis=verdict.nearest_axis,
+        stable=verdict.stable,
+        flip_interval=verdict.flip_interval,
+        flip_times=verdict.flip_times,
+        step=step if chosen.fixed_step else None,
         dt=None if dt is None else float(dt),
         symmetry=symmetry,
         symmetry_tolerance=float(symmetry_tol),
-        precession_rate=precession,
+        precession_rate=verdict.precession_rate,
     )
 
 
-#: most radians a DOP853 run may turn: its work grows with the angle (measured ~0.8 ms per radian
-#: at rtol 1e-12, so about 3 minutes); the exact method costs the same at any spin
-MAX_DOP853_RADIANS = 2e5
+def run_exact(name, moments, omega0, t, q0, *, equations, progress=None):
+    """The ``exact`` method's runner (:mod:`meshtumble.dynamics.methods`): the elliptic solution at ``t``."""
+    return rigidbody.TorqueFreeSolution(moments, omega0, q0).evaluate(t, progress=progress)
 
 
-def check_cost(solution, t: np.ndarray, method: str, omega0: np.ndarray, lists_flips: bool = True) -> None:
+def check_cost(solution, t: np.ndarray, method: Method | str, omega0: np.ndarray, lists_flips: bool = True) -> None:
     """Refuse a run whose memory or work would exceed the limits, before doing it.
 
-    Memory: the samples, and for the exact method the flip times it lists, which grow with
-    spin × duration (the interval 2K/λ between flips shrinks as the spin grows), through
-    :func:`meshtumble.options.estimate_memory`. Work: DOP853's steps grow with the angle turned.
-    """
-    from .options import check_memory, estimate_memory, fmt
+    Memory: the samples, and for an exact method the flip times it lists (when ``lists_flips``),
+    which grow with spin × duration (the interval 2K/λ between flips shrinks as the spin grows),
+    through :func:`meshtumble.options.estimate_memory`. Work: a method with ``max_radians``
+    (DOP853, whose steps grow with the angle turned) may turn no more.
 
+    Parameters
+    ----------
+    solution : TorqueFreeSolution
+        The exact solution of the run's start (one body).
+    t : ndarray, shape (N,)
+        Sample times, s.
+    method : Method or str
+        The method, or its name.
+    omega0 : ndarray, shape (3,)
+        ω(0), rad/s.
+    lists_flips : bool
+        Whether the run lists its flip times.
+    """
+    from ..options import check_memory, estimate_memory, fmt
+
+    method = get_method(method) if isinstance(method, str) else method
     span = float(t.max() - t.min())
+    spin = float(np.linalg.norm(omega0))
     flips = 0.0
-    if method == "exact" and lists_flips:
+    if method.exact and lists_flips:
         interval = float(solution.half_period[0])
         if np.isfinite(interval) and interval > 0:
             flips = span / interval
@@ -394,28 +354,16 @@ def check_cost(solution, t: np.ndarray, method: str, omega0: np.ndarray, lists_f
             flips = np.inf
     needed = estimate_memory(samples=t.size, flips=flips)
     what = (
-        f"{t.size} samples and {fmt(flips)} flips (spin × duration: {fmt(span)} s at "
-        f"{fmt(float(np.linalg.norm(omega0)))} rad/s)"
+        f"{t.size} samples and {fmt(flips)} flips (spin × duration: {fmt(span)} s at {fmt(spin)} rad/s)"
         if flips
         else f"{t.size} samples"
     )
     if not np.isfinite(needed):
         raise MeshtumbleError(f"{what}: too many to list")
     check_memory(what, needed)
-    if method == "dop853":
-        angle = float(np.linalg.norm(omega0)) * span
-        if angle > MAX_DOP853_RADIANS:
-            raise MeshtumbleError(
-                f"--method dop853 at {fmt(float(np.linalg.norm(omega0)))} rad/s for {fmt(span)} s "
-                f"turns {fmt(angle)} rad, more than the {fmt(MAX_DOP853_RADIANS)} rad it may "
-                f"(its work grows with the angle); use --method exact or a shorter --duration"
-            )
-
-
-def _sign_changes(t: np.ndarray, values: np.ndarray) -> np.ndarray:
-    """Linearly interpolated times where ``values`` changes sign between samples."""
-    order = np.argsort(t, kind="stable")
-    t, values = t[order], values[order]
-    crossing = np.flatnonzero(np.signbit(values[:-1]) != np.signbit(values[1:]))
-    v0, v1 = values[crossing], values[crossing + 1]
-    return t[crossing] + (t[crossing + 1] - t[crossing]) * v0 / (v0 - v1)
+    if method.max_radians is not None and spin * span > method.max_radians:
+        raise MeshtumbleError(
+            f"--method {method.name} at {fmt(spin)} rad/s for {fmt(span)} s "
+            f"turns {fmt(spin * span)} rad, more than the {fmt(method.max_radians)} rad it may "
+            f"(its work grows with the angle); use --method exact or a shorter --duration"
+        )
