@@ -36,8 +36,11 @@ def in_process_recording_cost(duration: float, repeat: int) -> tuple[float, floa
     from meshtumble.massprops import analyze
     from meshtumble.materials import find_material
     from meshtumble.options import RunOptions
-    from meshtumble.recording import write_recording
-    from meshtumble.runs import recording_arrays, simulate_part, timed, write_run
+    from meshtumble.record import RunRecord
+    from meshtumble.recording import record_run
+    from meshtumble.requests import OutputSpec
+    from meshtumble.runs import simulate_part, timed
+    from meshtumble.writers import RECORDING_FILE, publish_run
 
     analysis = analyze(load_part("t-handle"), find_material("titanium"))
     options = RunOptions(axis="intermediate", duration=duration).check()
@@ -46,11 +49,12 @@ def in_process_recording_cost(duration: float, repeat: int) -> tuple[float, floa
     for _ in range(repeat):
         sim, wall = timed(simulate_part, analysis, options)
         sim_s = min(sim_s, wall)
+        record = RunRecord.from_run(analysis, options, sim)
         with tempfile.TemporaryDirectory() as out:
-            _, wall = timed(write_run, out, analysis, options, sim, wall=0.0, record=False)
+            _, wall = timed(publish_run, record, OutputSpec(folder=out, record=False), wall=0.0)
             files_s = min(files_s, wall)
-            path = Path(out) / "tumble.rrd"
-            _, wall = timed(write_recording, path, **recording_arrays(analysis, sim), recording_id="bench")
+            path = Path(out) / RECORDING_FILE
+            _, wall = timed(record_run, path, record, recording_id="bench")
             record_s = min(record_s, wall)
             size = path.stat().st_size
     return sim_s, files_s, record_s, size

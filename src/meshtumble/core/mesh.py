@@ -323,18 +323,8 @@ def doubled_area_vectors(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
 
 
 def unit_face_normals(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
-    """The unit normal of every face (right-hand rule on its corners), zero for a face of no area.
-
-    Parameters
-    ----------
-    vertices : (V, 3) float
-    faces : (F, 3) int
-
-    Returns
-    -------
-    (F, 3) float64
-        Unit normals (shading, an STL file's facet normals).
-    """
+    """Unit normals (F, 3) float64 of ``faces`` (F, 3) int on ``vertices`` (V, 3), by the right-hand
+    rule on their corners; zero for a face of no area (shading, an STL file's facet normals)."""
     return unit_rows(doubled_area_vectors(vertices, faces))
 
 
