@@ -1,9 +1,12 @@
-"""Names the stages accept, kept free of heavy imports so the CLI can offer them in ``--help``."""
+"""Names the stages accept, and the defaults the CLI shows, kept free of heavy imports so the CLI
+can offer them in ``--help``."""
 
 #: principal-axis names, in the ascending order of the moments
 PRINCIPAL_NAMES = ("min", "intermediate", "max")
 #: spin axes: principal axes by moment, or the part's own axes
 AXES = PRINCIPAL_NAMES + ("x", "y", "z")
+#: default relative and absolute tolerances of the DOP853 integrator (``--rtol``)
+DOP853_RTOL, DOP853_ATOL = 1e-12, 1e-14
 
 
 def __getattr__(name: str):

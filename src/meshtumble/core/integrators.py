@@ -38,6 +38,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from ..names import DOP853_ATOL, DOP853_RTOL  # defaults of dop853, defined once (import-light)
 from .rigidbody import as_bodies
 
 __all__ = [
@@ -54,9 +55,6 @@ __all__ = [
 ]
 
 Progress = Callable[[float], None] | None
-
-#: default tolerances of :func:`dop853` (the dynamics stage and ``--rtol`` default to them)
-DOP853_RTOL, DOP853_ATOL = 1e-12, 1e-14
 
 
 @dataclass(frozen=True)

@@ -13,10 +13,10 @@ import numpy as np
 from ..core import quaternion as quat
 from ..core import rigidbody
 from ..core.inertia import classify_symmetry, symmetrized_moments
-from ..core.integrators import DOP853_ATOL, DOP853_RTOL, TORQUE_FREE
+from ..core.integrators import TORQUE_FREE
 from ..errors import MeshtumbleError
-from ..names import AXES, PRINCIPAL_NAMES
-from ..options import SYMMETRY_RTOL
+from ..names import AXES, DOP853_ATOL, DOP853_RTOL, PRINCIPAL_NAMES
+from ..options import DEFAULTS, SYMMETRY_RTOL
 from .analysis import analyze, lists_flips
 from .methods import MAX_DOP853_RADIANS, Method, get_method
 
@@ -35,7 +35,11 @@ def check_frame(principal_moments, principal_axes) -> tuple[np.ndarray, np.ndarr
 
 
 def initial_omega(
-    principal_moments, principal_axes, axis: str = "intermediate", spin: float = 4.0, perturb: float = 0.1
+    principal_moments,
+    principal_axes,
+    axis: str = DEFAULTS["axis"],
+    spin: float = DEFAULTS["spin"],
+    perturb: float = DEFAULTS["perturb"],
 ) -> np.ndarray:
     """The article's initial condition: ``spin`` about one axis, ``perturb`` about the others.
 
@@ -49,7 +53,7 @@ def initial_omega(
         Principal axis (the other two get ``perturb``) or part axis (the other two part axes
         get ``perturb``).
     spin, perturb : float
-        rad/s. The article uses 4 and 0.1.
+        rad/s. The article uses 4 and 0.1 (the defaults, those of ``meshtumble.options.RunOptions``).
 
     Returns
     -------
@@ -217,10 +221,9 @@ def simulate(
 
     Parameters
     ----------
-    principal_moments : array_like, shape (3,)
-        Ascending principal moments, kg·m².
-    principal_axes : array_like, shape (3, 3)
-        Unit principal axes as rows, in part coordinates, right-handed.
+    principal_moments, principal_axes : array_like, shapes (3,) and (3, 3)
+        The part's principal frame, as for :func:`initial_omega` (ascending moments, kg·m²; unit
+        axes as rows in part coordinates, right-handed).
     omega0_part : array_like, shape (3,)
         Initial angular velocity in part axes, rad/s (see :func:`initial_omega`).
     t : array_like, shape (N,)
