@@ -6,7 +6,8 @@ surface before anything is integrated; every refusal is a :class:`~meshtumble.er
 with one line ``<path>: <problem>``. Its modules:
 
 * :mod:`.part` — :class:`Part`, the checked surface with its surface integrals;
-* :mod:`.load` — :func:`load_part` and the defaults (:data:`DEFAULT_UNITS`, :data:`DEFAULT_SEGMENTS`);
+* :mod:`.load` — :func:`load_part` and its defaults (:data:`DEFAULT_SEGMENTS`; :data:`DEFAULT_UNITS`
+  is :data:`meshtumble.units.DEFAULT_UNITS`, re-exported);
 * :mod:`.checks` — :func:`~.checks.checked_part`: closed, windings, bodies, degenerate faces;
 * :mod:`.repairs` — welding unpaired edges, repeated triangles, inconsistent winding;
 * :mod:`.union` — ``--union``, overlapping solids merged (manifold3d);
@@ -23,9 +24,9 @@ from ..core import mesh
 from ..outputs import atomic_output
 from ..readers import STL_RECORD, read_mesh
 from ..readers.stl import write_binary_stl
-from ..units import LENGTH_M
+from ..units import DEFAULT_UNITS, LENGTH_M  # DEFAULT_UNITS: its one home is meshtumble.units
 from .checks import PLAUSIBLE_EXTENT, checked_part
-from .load import DEFAULT_SEGMENTS, DEFAULT_UNITS, LOAD_BYTES_PER_FILE_BYTE, MAX_COORDINATE, load_part
+from .load import DEFAULT_SEGMENTS, LOAD_BYTES_PER_FILE_BYTE, MAX_COORDINATE, load_part
 from .part import Part, surface_integrals
 from .repairs import SOUP_INTEGRALS_STAND
 

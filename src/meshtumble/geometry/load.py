@@ -14,7 +14,7 @@ from ..core.triangles import face_integrals
 from ..errors import MeshtumbleError
 from ..options import check_memory
 from ..readers import read_mesh
-from ..units import length_scale, length_unit
+from ..units import DEFAULT_UNITS, length_scale, length_unit
 from .checks import checked_part
 from .part import Part
 
@@ -31,10 +31,6 @@ MAX_COORDINATE = 1e60
 #: (measured: a 100 MB binary STL of 2M triangles peaks at 4.1× its size, a 64 MB ASCII STL at
 #: 2.6×); a file that would need more than the memory available is refused before it is read
 LOAD_BYTES_PER_FILE_BYTE = 6
-
-#: length unit of a mesh file that declares none, when none is given (and the report unit of a
-#: built-in shape): the one place it is set
-DEFAULT_UNITS = "mm"
 
 
 def load_part(
@@ -57,7 +53,7 @@ def load_part(
     units : str, optional
         Length unit of the file's coordinates. A unit the file declares (3MF ``unit``, glTF's
         metres) is used when this is ``None``; an explicit unit that contradicts the file wins,
-        with a warning. Neither: :data:`DEFAULT_UNITS` (mm, what CAD usually writes to STL),
+        with a warning. Neither: :data:`~meshtumble.units.DEFAULT_UNITS` (mm, what CAD usually writes to STL),
         with a warning if the part's size is implausible in it. ``Part.units_source`` says which.
         For a built-in shape only the reporting unit.
     segments : int, optional
