@@ -13,7 +13,6 @@ import pytest
 from meshtumble.errors import MeshtumbleError
 from meshtumble.recording import write_recording
 from meshtumble.replay import (
-    RUN_RECORDING,
     free_port,
     has_display,
     port_is_free,
@@ -24,6 +23,7 @@ from meshtumble.replay import (
     validate_recording,
     web_command,
 )
+from meshtumble.writers import RECORDING_FILE
 
 
 @pytest.fixture(scope="module")
@@ -32,7 +32,7 @@ def recording(tmp_path_factory):
     t = np.arange(n) * 1e-3
     vertices = np.array([[0, 0, 0], [0.1, 0, 0], [0, 0.1, 0], [0, 0, 0.1]]) - 0.025
     return write_recording(
-        tmp_path_factory.mktemp("run") / RUN_RECORDING,
+        tmp_path_factory.mktemp("run") / RECORDING_FILE,
         vertices=vertices,
         faces=[[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]],
         t=t,
@@ -135,3 +135,10 @@ def test_the_stage_does_not_import_the_command_line():
 
     code = "import sys, meshtumble.replay; sys.exit(any(m.startswith('meshtumble.cli') for m in sys.modules))"
     assert subprocess.run([sys.executable, "-c", code]).returncode == 0
+
+
+def test_the_old_name_of_the_recording_file_still_imports():
+    import meshtumble.cli.replay
+    import meshtumble.replay
+
+    assert meshtumble.replay.RUN_RECORDING == meshtumble.cli.replay.RUN_RECORDING == RECORDING_FILE == "tumble.rrd"

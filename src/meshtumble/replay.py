@@ -20,16 +20,16 @@ from urllib.parse import quote
 
 from .errors import MeshtumbleError
 
-#: the recording a run folder holds
-RUN_RECORDING = "tumble.rrd"
-
 
 def resolve_target(target: Path) -> Path:
-    """The ``.rrd`` file named by ``target``: the file itself, or ``<folder>/tumble.rrd``."""
+    """The ``.rrd`` file named by ``target``: the file itself, or the recording a run folder holds
+    (:data:`meshtumble.writers.RECORDING_FILE`, ``tumble.rrd``)."""
     if target.is_dir():
-        recording = target / RUN_RECORDING
+        from .writers import RECORDING_FILE  # here: the writers import numpy, too heavy for --help
+
+        recording = target / RECORDING_FILE
         if not recording.is_file():
-            raise MeshtumbleError(f"{target}: run folder has no {RUN_RECORDING}")
+            raise MeshtumbleError(f"{target}: run folder has no {RECORDING_FILE}")
         return recording
     return target
 
@@ -210,3 +210,11 @@ def _parent_death_signal():
         return None
     PR_SET_PDEATHSIG = 1
     return lambda: prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
+
+
+def __getattr__(name: str):
+    if name == "RUN_RECORDING":  # compatibility only: the file name is meshtumble.writers.RECORDING_FILE
+        from .writers import RECORDING_FILE
+
+        return RECORDING_FILE
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

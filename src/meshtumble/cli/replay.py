@@ -11,7 +11,6 @@ from pathlib import Path
 
 # re-exported for compatibility only (they lived here): import them from meshtumble.replay
 from ..replay import (  # noqa: F401
-    RUN_RECORDING,
     free_port,
     has_display,
     port_is_free,
@@ -23,6 +22,15 @@ from ..replay import (  # noqa: F401
     validate_recording,
     web_command,
 )
+
+
+def __getattr__(name: str):
+    if name == "RUN_RECORDING":  # compatibility only: the file name is meshtumble.writers.RECORDING_FILE
+        from ..writers import RECORDING_FILE
+
+        return RECORDING_FILE
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 
 HELP = "open a recording (FILE.rrd or a run folder's tumble.rrd) in the Rerun viewer"
 

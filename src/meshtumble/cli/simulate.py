@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from pathlib import Path
 
 from ..names import AXES, METHODS
 from ..options import DEFAULTS
@@ -134,7 +133,7 @@ def run(args: argparse.Namespace) -> int:
     from ..config import check_part_file, moments_changed
     from ..massprops import analyze_part
     from ..outputs import check_writable_dir
-    from ..runs import simulate_part, timed, write_run
+    from ..runs import run_part
 
     request = run_request(args)
     print_notes("warning", check_part_file(request, allow_changed=args.allow_changed_part))
@@ -142,19 +141,9 @@ def run(args: argparse.Namespace) -> int:
     check_writable_dir(output.folder)
     analysis = analyze_part(request.part, request.material, request.symmetry_tol)
     print_notes("warning", moments_changed(request, analysis.properties.principal_moments))
-    sim, wall = timed(simulate_part, analysis, request.options, progress=progress_bar())
-    path, summary = write_run(
-        output.folder,
-        analysis,
-        request.options,
-        sim,
-        wall=wall,
-        record=output.record,
-        video=output.video,
-        plot_format=output.plot_format,
-    )
+    result = run_part(analysis, request.options, output, progress=progress_bar())
     if args.json:
-        print(json.dumps({**summary, "run_folder": str(Path(path).resolve())}, indent=2, allow_nan=False))
+        print(json.dumps({**result.summary, "run_folder": str(result.path.resolve())}, indent=2, allow_nan=False))
     else:
-        print(human_summary(path, summary))
+        print(human_summary(result.path, result.summary))
     return 0

@@ -42,15 +42,18 @@ def run(args: argparse.Namespace) -> int:
     from ..options import study_options
     from ..outputs import check_writable_dir
     from ..report import analysis_report, comparison_report
+    from ..study import run_study
 
     options = study_options(given_run_options(args, [name for name in RUN_OPTION_ARGS if name != "axis"]))
     output = output_spec(args)
-    out = check_writable_dir(output.folder)
+    check_writable_dir(output.folder)
     analysis = load_analysis(args, default_material=STUDY_MATERIAL)
     reference, notes = study_reference(analysis, args.compare)
     comparisons = compare(analysis, reference) if reference is not None else None
 
-    runs, combined = _write_study(out, analysis, options, output)
+    study = run_study(analysis, options, output)
+    runs = {axis: (result.path, result.summary) for axis, result in study.runs.items()}
+    combined = study.combined
     print_notes("note", notes)  # after the study: a refusal is its one line alone
     if args.json:
         print(
@@ -75,50 +78,3 @@ def run(args: argparse.Namespace) -> int:
                 print(f"  meshtumble replay {shlex.quote(str(path))}    # {axis} axis")
             print(f"  meshtumble replay {shlex.quote(str(combined))}    # all three side by side")
     return 0 if comparisons is None or all(c.agrees for c in comparisons) else 1
-
-
-def _write_study(out, analysis, options: dict, output) -> tuple[dict, object]:
-    """The three run folders and the study's combined recording, all or nothing: if one step
-    fails (a full disk, SIGTERM), the folders this study already published are removed too."""
-    import shutil
-
-    from ..outputs import RunFolder, run_folder_name, uninterrupted
-    from ..runs import simulate_part, timed, write_run
-
-    runs, sims, published = {}, {}, []
-    try:
-        for axis, opts in options.items():
-            sim, wall = timed(simulate_part, analysis, opts)
-            path, summary = write_run(
-                out,
-                analysis,
-                opts,
-                sim,
-                wall=wall,
-                record=output.record,
-                video=output.video,
-                plot_format=output.plot_format,
-            )
-            published.append(path)
-            runs[axis] = (path, summary)
-            sims[axis] = sim
-
-        combined = None
-        if output.record:
-            from ..recording import write_combined_recording
-            from ..runs import recording_arrays
-
-            with RunFolder(out, run_folder_name(analysis.part.name, "study")) as folder:
-                write_combined_recording(
-                    folder.tmp / "tumble.rrd",
-                    [{**recording_arrays(analysis, sim), "name": f"{axis} axis"} for axis, sim in sims.items()],
-                    recording_id=folder.name,
-                )
-            published.append(folder.path)
-            combined = folder.path / "tumble.rrd"
-    except BaseException:
-        with uninterrupted():
-            for path in published:
-                shutil.rmtree(path, ignore_errors=True)
-        raise
-    return runs, combined
