@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from cubes import CUBE_FACES, CUBE_VERTICES
 from meshfiles import CUBE, binary_stl, volume, write
 
 from meshtumble.errors import MeshtumbleError
-from meshtumble.readers import read_mesh
+from meshtumble.readers import STL_RECORD, read_mesh
 
 # ------------------------------------------------------------------------------------------
 # binary STL
@@ -76,3 +77,22 @@ def test_binary_stl_too_short(tmp_path):
 def test_binary_stl_empty(tmp_path):
     mesh = read_mesh(write(tmp_path, "none.stl", binary_stl(np.zeros((0, 3, 3)))))
     assert mesh.triangles.shape == (0, 3, 3) and mesh.warnings == ()
+
+
+def test_write_binary_stl_round_trips_corners_normals_and_header(tmp_path):
+    from meshtumble.core.mesh import unit_face_normals
+    from meshtumble.readers.stl import write_binary_stl
+
+    normals = unit_face_normals(CUBE_VERTICES, CUBE_FACES)
+    path = tmp_path / "w.stl"
+    with open(path, "wb") as stream:
+        write_binary_stl(stream, CUBE, normals, b"x" * 100)  # a long header is cut at 80 bytes
+    data = path.read_bytes()
+    assert len(data) == 84 + 50 * 12 and data[:80] == b"x" * 80
+    records = np.frombuffer(data, dtype=STL_RECORD, offset=84)
+    np.testing.assert_array_equal(records["normal"], normals.astype(np.float32))
+    np.testing.assert_array_equal(read_mesh(path).triangles, CUBE.astype(np.float32))
+    with open(path, "wb") as stream:
+        write_binary_stl(stream, CUBE)  # no normals, no header: zeros and spaces
+    data = path.read_bytes()
+    assert data[:80] == b" " * 80 and not np.frombuffer(data, dtype=STL_RECORD, offset=84)["normal"].any()

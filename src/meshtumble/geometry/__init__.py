@@ -83,7 +83,7 @@ def write_stl(path: str | os.PathLike, part: Part, *, overwrite: bool = False) -
     path = Path(path)
     with atomic_output(path, overwrite=overwrite) as temporary:  # refuses an existing file first
         header = f"meshtumble {part.name} units={part.units}".encode("ascii", "replace")
-        normals = mesh.doubled_area_vectors(part.vertices, part.faces)
+        normals = mesh.unit_face_normals(part.vertices, part.faces)
         with open(temporary, "wb") as stream:
             write_binary_stl(stream, part.triangles / LENGTH_M[part.units], normals, header)
     return path

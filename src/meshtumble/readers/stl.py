@@ -156,15 +156,13 @@ def write_binary_stl(
     triangles : (n, 3, 3) float array
         Corners, in the unit the file is to be read in (STL carries none); written as float32.
     normals : (n, 3) float array, optional
-        A vector along each facet's normal, of any length (e.g. its doubled area vector): written
-        normalised; a zero vector, and every normal when ``None``, is written as zero.
+        Unit facet normals (e.g. :func:`meshtumble.core.mesh.unit_face_normals`); zero when ``None``.
     header : bytes
         The 80-byte header's text (cut at 80 bytes, padded with spaces).
     """
     records = np.zeros(len(triangles), dtype=STL_RECORD)
     records["corners"] = triangles
     if normals is not None:
-        lengths = np.linalg.norm(normals, axis=1, keepdims=True)
-        records["normal"] = np.divide(normals, lengths, out=np.zeros_like(normals), where=lengths > 0)
+        records["normal"] = normals
     stream.write(header[:80].ljust(80, b" ") + np.uint32(len(records)).astype("<u4").tobytes())
     records.tofile(stream)
