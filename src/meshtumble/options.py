@@ -13,8 +13,9 @@ import math
 import numbers
 from dataclasses import dataclass, fields
 
+from .dynamics.methods import get_method
 from .errors import MeshtumbleError
-from .names import AXES, METHODS
+from .names import AXES, DOP853_RTOL
 
 #: relative tolerance within which principal moments count as equal (``--symmetry-tol``): above
 #: the ~1e-8 a tessellation leaves between the equal moments of a torus, rod or cube, below the
@@ -164,7 +165,7 @@ class RunOptions:
     duration: float = 20.0
     dt: float = 0.001
     method: str = "exact"
-    rtol: float = 1e-12
+    rtol: float = DOP853_RTOL
 
     @property
     def label(self) -> str:
@@ -181,8 +182,7 @@ class RunOptions:
 
         The same checks whether the values come from the command line or a ``--config``
         (:func:`read_run_config` reads them into these fields)."""
-        if not isinstance(self.method, str) or self.method not in METHODS:
-            raise MeshtumbleError(f"--method {self.method!r}: choose from {', '.join(METHODS)}")
+        get_method(self.method)  # the dynamics registry's one refusal of an unknown name
         if self.omega is None and (not isinstance(self.axis, str) or self.axis not in AXES):
             raise MeshtumbleError(f"--axis {self.axis!r}: choose from {', '.join(AXES)}")
         dt = check_range("--dt", self.dt, 0.0, None, " s", open_low=True)
