@@ -190,7 +190,7 @@ def write_run(  # compat: the CLI's call until it uses run_part
     plot_format: str = "png",
 ) -> tuple[Path, dict]:
     """Write the run folder of ``sim``; returns its final path and the summary written in it."""
-    output = OutputSpec(folder=out, record=record, video=video, plot_format=plot_format)
+    output = OutputSpec(folder=str(out), record=record, video=video, plot_format=plot_format)
     return writers.publish_run(RunRecord.from_run(analysis, options, sim), output, wall=wall)
 
 

@@ -22,6 +22,7 @@ from collections.abc import Callable
 from contextlib import contextmanager
 from fractions import Fraction
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -182,17 +183,19 @@ def _ffmpeg_writer(tmp: Path, shown, width: int, height: int, fps: float):
         child = subprocess.Popen(
             command, stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=log, start_new_session=True
         )
+        stdin = child.stdin
+        assert stdin is not None  # stdin=PIPE
         try:
 
             def send(frame: np.ndarray) -> None:
                 try:
-                    child.stdin.write(np.ascontiguousarray(frame, dtype=np.uint8).tobytes())
+                    stdin.write(np.ascontiguousarray(frame, dtype=np.uint8).tobytes())
                 except BrokenPipeError:  # ffmpeg stopped early: its own message says why
                     child.wait(timeout=FFMPEG_TIMEOUT)
                     _raise_ffmpeg_error(child, log, shown)
 
             yield send
-            child.stdin.close()
+            stdin.close()
             try:
                 child.wait(timeout=FFMPEG_TIMEOUT)
             except subprocess.TimeoutExpired:
@@ -297,12 +300,12 @@ def _frames(vertices, faces, frame_times, q_frames, momentum_frames, width: int,
     """Yield (height, width, 3) uint8 RGB frames, one per frame time."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
-    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # type: ignore[import-untyped]
 
     dpi = 100
     figure = Figure(figsize=(width / dpi, height / dpi), dpi=dpi)
     canvas = FigureCanvasAgg(figure)
-    axes = figure.add_axes((0, 0, 1, 1), projection="3d")
+    axes: Any = figure.add_axes((0, 0, 1, 1), projection="3d")  # an Axes3D
     radius = part_radius(vertices)
     limit = 1.6 * radius
     axes.set_xlim(-limit, limit)

@@ -79,12 +79,19 @@ class RunFolder:
         self.out = check_writable_dir(out, create=True)
         self._created = missing  # folders made for this run: removed again if it fails
         self.name = name
-        self.tmp: Path | None = None
-        self.path: Path | None = None
+        self.tmp = self.out / temporary_name(name)
+        self._path: Path | None = None
+
+    @property
+    def path(self) -> Path:
+        """The published run folder (once the ``with`` block has succeeded)."""
+        if self._path is None:
+            raise RuntimeError(f"{self.out / self.name}: the run folder is not published")
+        return self._path
 
     def __enter__(self) -> RunFolder:
         sweep_stale_temporaries(self.out)
-        tmp = self.out / temporary_name(self.name)
+        tmp = self.tmp
         with uninterrupted():
             try:
                 os.mkdir(tmp, 0o700)
@@ -94,14 +101,13 @@ class RunFolder:
                     f"{self.out / self.name}: cannot create the run folder ({_reason(exc)})"
                 ) from None
             _register(tmp, self.out / self.name)
-        self.tmp = tmp
         return self
 
     def __exit__(self, exc_type, exc, tb) -> None:
         if exc_type is None:
             try:
                 with uninterrupted():
-                    self.path = publish(self.tmp, self.out, self.name)
+                    self._path = publish(self.tmp, self.out, self.name)
                     _unregister(self.tmp)
             except OSError as error:
                 self._discard()

@@ -10,6 +10,7 @@ import signal
 import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
+from typing import Any
 
 from .temporaries import remove_own_temporaries
 
@@ -33,7 +34,7 @@ class Interrupted(KeyboardInterrupt):
         return signal.Signals(self.signum).name
 
 
-_signals = {"depth": 0, "pending": None, "stopping": False}
+_signals: dict[str, Any] = {"depth": 0, "pending": None, "stopping": False}
 
 
 def _on_stop_signal(signum, frame) -> None:

@@ -104,9 +104,9 @@ def owner_is_gone(name: str, mtime: float) -> bool:
 
 def sweep_stale_temporaries(folder: str | os.PathLike) -> list[Path]:
     """Remove the temporaries in ``folder`` whose owner process is gone; returns what was removed."""
-    removed = []
+    removed: list[Path] = []
     try:
-        entries = [e for e in os.scandir(folder) if e.name.startswith(TEMP_PREFIX)]
+        entries = [e for e in os.scandir(os.fspath(folder)) if e.name.startswith(TEMP_PREFIX)]
     except OSError:
         return removed
     for entry in entries:

@@ -68,6 +68,7 @@ def blueprint(spatial_origin: str, runs: list[RunViews]):
         )
 
     spatial = rrb.Spatial3DView(origin=f"/{spatial_origin}", name="tumbling")
+    layout: rrb.Horizontal | rrb.Vertical
     if len(runs) == 1:
         layout = rrb.Horizontal(spatial, plot_column(runs[0]), column_shares=[3, 2])
     else:
