@@ -234,7 +234,9 @@ class RunRequest:
     Attributes
     ----------
     part : PartSpec
+        Which part to load and how.
     material : Material
+        Resolved from the library or a density.
     options : RunOptions
         Checked.
     symmetry_tol : float

@@ -30,6 +30,7 @@ from ..core.solids import ExactSolid
 from ..errors import MeshtumbleError
 from ..units import DEFAULT_UNITS, length_unit
 from ._base import BuiltinPart, Parameter, Shape, as_builtin, make_part
+from .t_handle import NAME as T_HANDLE_NAME
 from .t_handle import T_HANDLE, build_t_handle
 
 __all__ = [
@@ -142,4 +143,4 @@ def reference_for(part) -> Traversable | Path | None:
     return Path(reference) if isinstance(reference, (str, os.PathLike)) else reference
 
 
-register_shape("t-handle", T_HANDLE)
+register_shape(T_HANDLE_NAME, T_HANDLE)

@@ -24,7 +24,7 @@ import numpy as np
 
 from ..core.solids import ExactSolid
 from ..geometry import Part
-from ..units import length_unit
+from ..units import DEFAULT_UNITS, length_unit
 
 
 @dataclass(frozen=True)
@@ -114,7 +114,7 @@ def make_part(
     *,
     shape: str,
     parameters: Mapping[str, float],
-    units: str = "mm",
+    units: str = DEFAULT_UNITS,
     segments: int | None = None,
 ) -> BuiltinPart:
     """A checked :class:`BuiltinPart` from a builder's surface, for :func:`register_shape` users.

@@ -9,6 +9,7 @@ import numpy as np
 
 from ..core.solids import T_HANDLE_BAR_LENGTH, T_HANDLE_DIAMETER, T_HANDLE_STEM_LENGTH, t_handle_exact
 from ..errors import MeshtumbleError
+from ..units import DEFAULT_UNITS
 from ._base import BuiltinPart, Parameter, Shape, make_part
 
 NAME = "t-handle"
@@ -19,7 +20,7 @@ def build_t_handle(
     stem_length: float = T_HANDLE_STEM_LENGTH,
     bar_length: float = T_HANDLE_BAR_LENGTH,
     segments: int | None = None,
-    units: str = "mm",
+    units: str = DEFAULT_UNITS,
 ) -> BuiltinPart:
     """The T-handle of the article (physics.md §1): the union of two solid cylinders.
 
