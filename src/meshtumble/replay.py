@@ -4,7 +4,7 @@ The viewer is the ``rerun`` binary shipped in the rerun-sdk wheel, started as a 
 process (never ``rr.spawn``, which blocks and drops data without a display). Rerun's
 analytics are off for the child (``CI=1``, which the binary honours without writing its
 analytics config under the home folder). ``meshtumble replay`` (:mod:`meshtumble.cli.replay`)
-is the command line over these functions.
+is the command line over these functions; nothing here prints.
 """
 
 from __future__ import annotations
@@ -15,6 +15,7 @@ import socket
 import subprocess
 import sys
 import warnings
+from collections.abc import Callable
 from pathlib import Path
 from urllib.parse import quote
 
@@ -131,8 +132,35 @@ def web_command(recording: Path, *, web_port: int, grpc_port: int) -> list[str]:
     ]
 
 
-def serve_web(recording: Path, *, web_port: int) -> int:
-    """Serve ``recording`` on http://127.0.0.1:web_port until interrupted."""
+def web_url(web_port: int, grpc_port: int) -> str:
+    """The address at which the web viewer on ``web_port`` shows the recording served on ``grpc_port``."""
+    proxy = quote(f"rerun+http://127.0.0.1:{grpc_port}/proxy", safe="")
+    return f"http://127.0.0.1:{web_port}/?url={proxy}"
+
+
+def serve_web(recording: Path, *, web_port: int, announce: Callable[[str], None] | None = None) -> int:
+    """Serve ``recording`` on http://127.0.0.1:web_port until interrupted.
+
+    Parameters
+    ----------
+    recording : Path
+        A checked recording (:func:`validate_recording`).
+    web_port : int
+        The web viewer's HTTP port on 127.0.0.1 (its gRPC port is any free one).
+    announce : callable, optional
+        Called with the viewer's address (:func:`web_url`) once the ports are known, before the
+        viewer starts.
+
+    Returns
+    -------
+    int
+        The exit code of :func:`supervise`.
+
+    Raises
+    ------
+    MeshtumbleError
+        ``web_port`` is not a TCP port or is already in use (before anything starts).
+    """
     if not 0 < web_port < 65536:
         raise MeshtumbleError(f"--port {web_port}: not a TCP port (1-65535)")
     if not port_is_free(web_port):
@@ -140,17 +168,31 @@ def serve_web(recording: Path, *, web_port: int) -> int:
     grpc_port = free_port()
     while grpc_port == web_port:
         grpc_port = free_port()
-    proxy = quote(f"rerun+http://127.0.0.1:{grpc_port}/proxy", safe="")
-    print(f"meshtumble: web viewer at http://127.0.0.1:{web_port}/?url={proxy} (Ctrl-C stops)")
-    sys.stdout.flush()
+    if announce is not None:
+        announce(web_url(web_port, grpc_port))
     return supervise(web_command(recording, web_port=web_port, grpc_port=grpc_port))
 
 
+#: what :func:`supervise` returns when Ctrl-C stopped the viewer (128 + SIGINT)
+STOPPED_BY_CTRL_C = 128 + signal.SIGINT
+
+
 def supervise(command: list[str]) -> int:
-    """Run ``command`` until it ends or we are interrupted (Ctrl-C: 130, SIGTERM: 0).
+    """Run ``command`` (the viewer) until it ends or we are interrupted.
 
     The child is always stopped before we return; on Linux it is also told to stop if this
     process dies abruptly.
+
+    Returns
+    -------
+    int
+        0 when the viewer ended by itself or SIGTERM stopped it, :data:`STOPPED_BY_CTRL_C` after
+        Ctrl-C.
+
+    Raises
+    ------
+    MeshtumbleError
+        The viewer exited with a non-zero code.
     """
     stopped_by = {}
 
@@ -167,10 +209,7 @@ def supervise(command: list[str]) -> int:
             code = child.wait()
         except KeyboardInterrupt:
             _stop(child)
-            if stopped_by.get("signal") == signal.SIGTERM:
-                return 0
-            print("meshtumble: viewer stopped", file=sys.stderr)
-            return 130
+            return 0 if stopped_by.get("signal") == signal.SIGTERM else STOPPED_BY_CTRL_C
     finally:
         if previous is not None:
             signal.signal(signal.SIGTERM, previous)

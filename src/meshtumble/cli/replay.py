@@ -9,8 +9,9 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-# re-exported for compatibility only (they lived here): import them from meshtumble.replay
+# the stage's functions; those run() does not use are re-exported for compatibility only (they lived here)
 from ..replay import (  # noqa: F401
+    STOPPED_BY_CTRL_C,
     free_port,
     has_display,
     port_is_free,
@@ -48,12 +49,20 @@ def add_args(parser) -> None:
 def run(args) -> int:
     recording = validate_recording(resolve_target(Path(args.target)))
     if args.web:
-        return serve_web(recording, web_port=args.port)
-    if not has_display():
+        code = serve_web(recording, web_port=args.port, announce=_announce)
+    elif not has_display():
         print(
             "meshtumble: no display (neither DISPLAY nor WAYLAND_DISPLAY is set); "
             "use --web to serve the viewer on http://127.0.0.1",
             file=sys.stderr,
         )
         return 2
-    return supervise([rerun_executable(), str(recording)])
+    else:
+        code = supervise([rerun_executable(), str(recording)])
+    if code == STOPPED_BY_CTRL_C:
+        print("meshtumble: viewer stopped", file=sys.stderr)
+    return code
+
+
+def _announce(url: str) -> None:
+    print(f"meshtumble: web viewer at {url} (Ctrl-C stops)", flush=True)

@@ -8,7 +8,7 @@ import sys
 
 from ..names import AXES, METHODS
 from ..options import DEFAULTS
-from ..summaries import human_summary, spin_verdict  # noqa: F401 (compatibility only: they lived here)
+from ..summaries import human_summary, spin_verdict  # noqa: F401 (spin_verdict: compatibility only, it lived here)
 from .common import add_part_args, add_symmetry_arg, print_notes
 
 HELP = "simulate a part's torque-free tumbling and write a run folder (CSV, plots, recording)"
@@ -96,7 +96,7 @@ def given_run_options(args: argparse.Namespace, names=RUN_OPTION_ARGS) -> dict:
     return given
 
 
-def run_request(args: argparse.Namespace):
+def request_from_args(args: argparse.Namespace):
     """The typed :class:`~meshtumble.config.RunRequest` of the command line, on top of ``--config``.
 
     Converted once: the config is read (its notes printed) and merged with what was given by
@@ -135,7 +135,7 @@ def run(args: argparse.Namespace) -> int:
     from ..outputs import check_writable_dir
     from ..runs import run_part
 
-    request = run_request(args)
+    request = request_from_args(args)
     print_notes("warning", check_part_file(request, allow_changed=args.allow_changed_part))
     output = output_spec(args)
     check_writable_dir(output.folder)
