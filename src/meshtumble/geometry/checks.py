@@ -109,6 +109,7 @@ def checked_part(
     )
     extent = float((high - low).max())
     if bodies > 1:
+        assert sums.tetra_volumes is not None  # asked for (tetra_volumes=True)
         body_volumes = mesh.body_sums(labels, bodies, sums.tetra_volumes) / 6.0
     else:
         body_volumes = np.array([volume])

@@ -78,9 +78,10 @@ def united(vertices, faces, labels, body_volumes, nesting, windings, *, where, w
                 result = result - region(child)
         return result
 
-    whole = None
-    for body in np.flatnonzero(nesting.parent < 0):
-        whole = region(int(body)) if whole is None else whole + region(int(body))
+    roots = [region(int(root)) for root in np.flatnonzero(nesting.parent < 0)]
+    whole = roots[0]
+    for other in roots[1:]:
+        whole = whole + other
     merged = whole.to_mesh64()
     new_vertices = np.asarray(merged.vert_properties, dtype=np.float64)[:, :3]
     new_faces = np.asarray(merged.tri_verts, dtype=np.int64)

@@ -99,7 +99,7 @@ def finish(
     dtype = np.float32 if triangles.dtype == np.float32 else np.float64
     triangles = np.ascontiguousarray(triangles, dtype=dtype).reshape(-1, 3, 3)
     if not zeros_done:
-        triangles += dtype(0.0)  # -0.0 -> 0.0
+        np.add(triangles, 0.0, out=triangles)  # -0.0 -> 0.0
     names = tuple(names)
     if body is not None and len(names) > 0:
         body = np.asarray(body, dtype=np.int64)
@@ -126,8 +126,8 @@ def finish_pieces(
     ``piece_body[i]`` (default: body ``i``) of ``names``."""
     if not pieces:
         return finish(path, np.empty((0, 3, 3)), unit, warnings_=warnings_)
-    piece_body = range(len(pieces)) if piece_body is None else piece_body
-    body = np.concatenate([np.full(len(p), b, dtype=np.int64) for p, b in zip(pieces, piece_body)])
+    bodies = range(len(pieces)) if piece_body is None else piece_body
+    body = np.concatenate([np.full(len(p), b, dtype=np.int64) for p, b in zip(pieces, bodies)])
     return finish(path, np.concatenate(pieces), unit, names, body, warnings_)
 
 

@@ -62,9 +62,8 @@ def ascii_tokens(data: bytes) -> tuple[np.ndarray, np.ndarray, bool]:
     is_text = all(flag for _, flag in results)
     if len(text) and text[-1] > 32:
         edges.append(np.array([len(text)]))
-    edges = np.concatenate(edges) if edges else np.empty(0, dtype=np.int64)
-    edges = edges.astype(np.int64, copy=False)
-    return edges[0::2], edges[1::2], is_text
+    flat = np.concatenate(edges).astype(np.int64, copy=False) if edges else np.empty(0, dtype=np.int64)
+    return flat[0::2], flat[1::2], is_text
 
 
 def _token_edges(text: np.ndarray, chunks: list[int]) -> tuple[list[np.ndarray], bool]:
@@ -230,7 +229,7 @@ def _exponent(exponent_chars: np.ndarray) -> tuple[np.ndarray, np.ndarray | None
     signed = (sign == 43) | (sign == 45)
     digits = exponent_chars - np.uint8(48)
     digits[:, 0][signed] = 0
-    ok = (digits < 10).all(axis=1)
+    ok = np.asarray((digits < 10).all(axis=1))
     if width == 1:
         ok &= ~signed
     exponent = np.zeros(k, dtype=np.int64)
@@ -279,6 +278,7 @@ def _parse_layout(chars: np.ndarray, negative: int) -> tuple[np.ndarray, np.ndar
         mantissa += digits[:, column]
     shift = -(end_mantissa - dot - 1 if dot >= 0 else 0)
     if e_at >= 0:
+        assert exponent is not None  # read with the layout's 'e' above
         exponent += shift
         magnitude = np.abs(exponent)
         exact = magnitude <= 22

@@ -156,7 +156,7 @@ def _corner_indices(path, data, text, starts, ends, lines) -> np.ndarray:
     ok = (digit | ~inside).all(axis=1) | (sign & (digit | ~inside)[:, 1:].all(axis=1))
     ok &= (stop - starts) > sign  # at least one digit
     values, bad = parse_numbers(data, starts, stop) if ok.all() else (None, int(np.flatnonzero(~ok)[0]))
-    if bad is not None:
+    if values is None or bad is not None:
         raise MeshtumbleError(
             f"{path}: malformed OBJ at line {int(lines[bad]) + 1}: face corner "
             f"{shown(data, starts[bad], ends[bad])} is not a vertex index"

@@ -225,10 +225,11 @@ def _parse_piece(data: bytes, a: int, b: int):
     vertex_starts = facet_starts[:, _VERTEX_COLUMNS].ravel()
     vertex_ends = facet_ends[:, _VERTEX_COLUMNS].ravel()
     values, bad = parse_numbers_serial(piece, vertex_starts, vertex_ends)
+    failure = None
     if bad is not None:
         quoted = shown(piece, vertex_starts[bad], vertex_ends[bad])
-        bad = (a + int(vertex_starts[bad]), quoted, bad % 9 // 3 + 1, "xyz"[bad % 3])
-    return values, markers, facets, bad
+        failure = (a + int(vertex_starts[bad]), quoted, bad % 9 // 3 + 1, "xyz"[bad % 3])
+    return values, markers, facets, failure
 
 
 def _facet_keywords_match(text: np.ndarray, facet_starts: np.ndarray, facet_ends: np.ndarray) -> bool:
@@ -258,7 +259,7 @@ def _parse_careful(path: Path, data: bytes) -> MeshData:
     markers = np.flatnonzero((classes == _SOLID) | (classes == _ENDSOLID)).tolist()
     names = _name_tokens(data, markers, starts, ends)
     name_of = {t for tokens in names.values() for t in tokens}
-    classes, starts, ends = classes.tobytes(), starts.tolist(), ends.tolist()  # fast to index
+    codes, starts, ends = classes.tobytes(), starts.tolist(), ends.tolist()  # fast to index
     keyword = {code: word.decode() for word, code in _KEYWORDS.items()}
 
     def fail(token: int | None, message: str):
@@ -268,7 +269,7 @@ def _parse_careful(path: Path, data: bytes) -> MeshData:
     def quoted(token: int) -> str:
         return shown(data, starts[token], ends[token])
 
-    tokens = [t for t in range(len(classes)) if t not in name_of] if name_of else range(len(classes))
+    tokens = [t for t in range(len(codes)) if t not in name_of] if name_of else range(len(codes))
     coordinates: list[float] = []
     body_names: list[str] = []
     body_starts: list[int] = []
@@ -282,7 +283,7 @@ def _parse_careful(path: Path, data: bytes) -> MeshData:
         if i >= len(tokens):
             fail(None, f"file ends inside a facet (expected '{keyword[code]}' {context})")
         t = tokens[i]
-        if classes[t] != code:
+        if codes[t] != code:
             fail(t, f"expected '{keyword[code]}' {context}, found {quoted(t)}")
         i += 1
 
@@ -292,7 +293,7 @@ def _parse_careful(path: Path, data: bytes) -> MeshData:
             fail(None, f"file ends inside a facet (expected a number {context})")
         t = tokens[i]
         text = data[starts[t] : ends[t]]
-        if keep and classes[t] != _OTHER:
+        if keep and codes[t] != _OTHER:
             fail(t, f"expected a number {context}, found {quoted(t)}")
         if keep:
             if NUMBER.fullmatch(text) is None:
@@ -302,7 +303,7 @@ def _parse_careful(path: Path, data: bytes) -> MeshData:
 
     while i < len(tokens):
         t = tokens[i]
-        code = classes[t]
+        code = codes[t]
         if code == _SOLID:
             body_names.append(_name_text(data, starts, ends, names[t]))
             body_starts.append(facets)
@@ -324,14 +325,14 @@ def _parse_careful(path: Path, data: bytes) -> MeshData:
             expect(_OUTER, "after the facet normal")
             expect(_LOOP, "after 'outer'")
             vertices = 0
-            while i < len(tokens) and classes[tokens[i]] == _VERTEX:
+            while i < len(tokens) and codes[tokens[i]] == _VERTEX:
                 vertices += 1
                 i += 1
                 for axis in "xyz":
                     number(f"for vertex {vertices}'s {axis}", keep=vertices <= 3)
             if vertices != 3:
                 line = line_of(data, int(starts[facet_token]))
-                if i < len(tokens) and classes[tokens[i]] != _ENDLOOP:
+                if i < len(tokens) and codes[tokens[i]] != _ENDLOOP:
                     fail(
                         tokens[i],
                         f"expected 'vertex' or 'endloop' in the facet of line {line}, found {quoted(tokens[i])}",

@@ -116,7 +116,9 @@ def _read_3mf_package(path: Path, archive: zipfile.ZipFile) -> MeshData:
         raise MeshtumbleError(
             f"{path}: unknown 3MF unit {unit_attribute!r} (the specification allows {', '.join(THREEMF_UNITS)})"
         )
-    pieces, names, bodies = [], [], []
+    pieces: list[np.ndarray] = []
+    names: list[str] = []
+    bodies: list[int] = []
     ignored: dict[str, int] = {}
     for part, object_id, transform in items:
         body = len(names)
@@ -242,7 +244,7 @@ def _place(path, archive, members, parts, part, object_id, transform, depth):
     if depth > _MAX_DEPTH:
         raise MeshtumbleError(f"{path}: 3MF components nest deeper than {_MAX_DEPTH} (a cycle?)")
     found = _object(path, archive, members, parts, part, object_id)
-    if found.vertices is not None and len(found.faces):
+    if found.vertices is not None and found.faces is not None and len(found.faces):
         yield place(found.vertices, found.faces, transform[:3, :3], transform[3, :3])
     for child_part, child_id, child_transform in found.components or ():
         yield from _place(path, archive, members, parts, child_part, child_id, child_transform @ transform, depth + 1)
