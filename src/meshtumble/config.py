@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 from .errors import MeshtumbleError
 from .materials import Material, resolve_material
-from .options import RunOptions, _number, _short, check_density, check_segments, check_symmetry_tol
+from .options import RunOptions, check_density, check_number, check_segments, check_symmetry_tol, short_repr
 from .requests import DEFAULT_PART, PartSpec
 
 #: fields of RunOptions by the type a config file must give them
@@ -99,7 +99,7 @@ def _table(data: dict, key: str, path) -> dict:
 def _typed(table: dict, key: str, kinds, what: str, where: str):
     value = table.get(key)
     if value is not None and (isinstance(value, bool) or not isinstance(value, kinds)):
-        raise MeshtumbleError(f"{where} {key} = {_short(value)}: expected {what}")
+        raise MeshtumbleError(f"{where} {key} = {short_repr(value)}: expected {what}")
     return value
 
 
@@ -138,7 +138,7 @@ def read_run_config(path) -> RunConfig:
         raise MeshtumbleError(f"{path}: [part] source is missing")
     sha256 = _typed(part, "sha256", str, "a sha256 hex digest", f"{path}: [part]")
     if sha256 is not None and (len(sha256) != 64 or any(c not in "0123456789abcdef" for c in sha256)):
-        raise MeshtumbleError(f"{path}: [part] sha256 = {_short(sha256)}: expected 64 hex digits")
+        raise MeshtumbleError(f"{path}: [part] sha256 = {short_repr(sha256)}: expected 64 hex digits")
     density = _typed(material, "density_kg_m3", number, "a density in kg/m³", f"{path}: [material]")
     if density is None:
         raise MeshtumbleError(f"{path}: [material] density_kg_m3 is missing")
@@ -152,10 +152,10 @@ def read_run_config(path) -> RunConfig:
     omega = _typed(sim, "omega", list, "a list wx, wy, wz", where)
     if omega is not None:
         if len(omega) != 3 or any(isinstance(w, bool) or not isinstance(w, number) for w in omega):
-            raise MeshtumbleError(f"{where} omega = {_short(omega)}: expected three numbers (rad/s)")
-        options["omega"] = tuple(_in(where, _number, "omega", w) for w in omega)
+            raise MeshtumbleError(f"{where} omega = {short_repr(omega)}: expected three numbers (rad/s)")
+        options["omega"] = tuple(_in(where, check_number, "omega", w) for w in omega)
     options = {
-        k: (_in(where, _number, k, v) if k in _NUMBER_FIELDS else v) for k, v in options.items() if v is not None
+        k: (_in(where, check_number, k, v) if k in _NUMBER_FIELDS else v) for k, v in options.items() if v is not None
     }
     _in(f"{path}:", lambda: RunOptions(**options).check())  # the command line's checks
     moments = _typed(mass_properties, "principal_moments_kg_m2", list, "three moments", f"{path}: [mass_properties]")
@@ -166,7 +166,7 @@ def read_run_config(path) -> RunConfig:
             or not all(math.isfinite(m) and m > 0 for m in moments)
         ):
             raise MeshtumbleError(
-                f"{path}: [mass_properties] principal_moments_kg_m2 = {_short(moments)}: "
+                f"{path}: [mass_properties] principal_moments_kg_m2 = {short_repr(moments)}: "
                 f"expected three positive numbers (kg·m²)"
             )
         moments = tuple(float(m) for m in moments)

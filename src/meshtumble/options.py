@@ -78,13 +78,13 @@ def fmt(value) -> str:
         return f"{Decimal(value):.4g}"
 
 
-def _short(value) -> str:
+def short_repr(value) -> str:
     """``repr(value)``, cut to 60 characters for a message."""
     text = fmt(value) if isinstance(value, (int, float)) and not isinstance(value, bool) else repr(value)
     return text if len(text) <= 60 else text[:57] + "..."
 
 
-def _number(name: str, value, what: str = "a number") -> float:
+def check_number(name: str, value, what: str = "a number") -> float:
     """``value`` as a finite float, or a one-line refusal naming ``name`` (bools and text too)."""
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise MeshtumbleError(f"{name} {value!r}: expected {what}")
@@ -101,7 +101,7 @@ def check_range(
     name: str, value, low: float | None, high: float | None, unit: str = "", *, open_low: bool = False
 ) -> float:
     """``value`` as a float if finite and within [low, high] (``(low`` with ``open_low``)."""
-    number = _number(name, value)
+    number = check_number(name, value)
     too_low = low is not None and (number <= low if open_low else number < low)
     if too_low or (high is not None and number > high):
         lo = "(" if open_low else "["
@@ -120,7 +120,7 @@ def check_segments(value, where: str = "--segments") -> int:
     """A built-in shape's ``segments``: a whole number in :data:`SEGMENTS_RANGE`."""
     low, high = SEGMENTS_RANGE
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
-        raise MeshtumbleError(f"{where} {_short(value)}: expected a whole number of segments")
+        raise MeshtumbleError(f"{where} {short_repr(value)}: expected a whole number of segments")
     value = int(value)
     if not low <= value <= high:
         raise MeshtumbleError(f"{where} {fmt(value)}: must be in [{low}, {high}]")
