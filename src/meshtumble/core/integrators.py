@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import inspect
 import math
+import types
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -109,6 +110,7 @@ def _run_fixed(make_step, moments, omega0, t, q0, step, progress, equations=TORQ
     moments, omega0, q0, t, batched = _prepare(moments, omega0, t, q0)
     schedule = _schedule(t, step)
     single = moments.shape[0] == 1
+    fns: types.ModuleType
     if single:  # plain floats: the fast path for one body
         consts = tuple(float(x) for x in moments[0])
         state = tuple(float(x) for x in np.concatenate((omega0[0], q0[0])))
@@ -320,7 +322,12 @@ def dop853(
 
 
 #: the steppers by name
-METHODS = {"euler": euler, "rk4": rk4, "splitting": splitting, "dop853": dop853}
+METHODS: dict[str, Callable[..., tuple[np.ndarray, np.ndarray]]] = {
+    "euler": euler,
+    "rk4": rk4,
+    "splitting": splitting,
+    "dop853": dop853,
+}
 
 
 def integrate(method: str, moments, omega0, t, q0=None, *, progress: Progress = None, **options):

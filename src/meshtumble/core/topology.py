@@ -123,12 +123,12 @@ def non_manifold_edges(faces: np.ndarray, n_vertices: int) -> int:
     duplicated face). One sort of the 3F/2 low→high edges.
     """
     faces = np.asarray(faces, dtype=np.int64)
-    keys = []
+    parts = []
     for a, b in ((0, 1), (1, 2), (2, 0)):
         start, end = faces[:, a], faces[:, b]
         forward = start < end
-        keys.append(start[forward] * np.int64(n_vertices) + end[forward])
-    keys = np.concatenate(keys)
+        parts.append(start[forward] * np.int64(n_vertices) + end[forward])
+    keys = np.concatenate(parts)
     keys.sort()
     repeated = keys[1:] == keys[:-1]
     if not repeated.any():
@@ -376,19 +376,20 @@ def closure_from_sums(
     loose : (E, 2) int array, optional
         The :func:`unbalanced_edges`, if already known.
     """
-    vector_area = float(np.linalg.norm(vector_area))
-    residual = vector_area / area if area > 0 else float("inf")
+    vector_norm = float(np.linalg.norm(vector_area))
+    residual = vector_norm / area if area > 0 else float("inf")
     low, high = bounding_box(vertices) if bounds is None else bounds
     reach = float(np.linalg.norm(np.maximum(high - reference, reference - low)))
+    origin_dependence: float
     if volume:
-        origin_dependence = vector_area * reach / (3.0 * abs(volume))
+        origin_dependence = vector_norm * reach / (3.0 * abs(volume))
     else:  # no volume to compare with (refused elsewhere); only a nonzero Σ nA counts here
-        origin_dependence = 0.0 if vector_area == 0 else float("inf")
-    integral_ok = residual <= tolerance and origin_dependence <= tolerance
+        origin_dependence = 0.0 if vector_norm == 0 else float("inf")
+    integral_ok = bool(residual <= tolerance and origin_dependence <= tolerance)
 
     n_vertices = len(vertices)
     if balanced is None:
-        balanced = not unbalanced_vertices(faces, n_vertices).any()
+        balanced = not bool(unbalanced_vertices(faces, n_vertices).any())
     if balanced:
         return Closure(integral_ok, 0, 0, residual, origin_dependence)
     if loose is None:

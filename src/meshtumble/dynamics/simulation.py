@@ -16,7 +16,7 @@ from ..core.inertia import classify_symmetry, symmetrized_moments
 from ..core.integrators import TORQUE_FREE
 from ..errors import MeshtumbleError
 from ..names import AXES, DOP853_ATOL, DOP853_RTOL, PRINCIPAL_NAMES
-from ..options import DEFAULTS, SYMMETRY_RTOL
+from ..options import SYMMETRY_RTOL, RunOptions
 from .analysis import analyze, lists_flips
 from .methods import MAX_DOP853_RADIANS, Method, get_method
 
@@ -37,9 +37,9 @@ def check_frame(principal_moments, principal_axes) -> tuple[np.ndarray, np.ndarr
 def initial_omega(
     principal_moments,
     principal_axes,
-    axis: str = DEFAULTS["axis"],
-    spin: float = DEFAULTS["spin"],
-    perturb: float = DEFAULTS["perturb"],
+    axis: str = RunOptions.axis,
+    spin: float = RunOptions.spin,
+    perturb: float = RunOptions.perturb,
 ) -> np.ndarray:
     """The article's initial condition: ``spin`` about one axis, ``perturb`` about the others.
 
@@ -301,7 +301,7 @@ def simulate(
         energy=energy,
         angular_momentum_norm=norm,
         angular_momentum_inertial=inertial,
-        rel_energy_error=_relative(energy, rigidbody.energy(moments, omega0)),
+        rel_energy_error=_relative(energy, float(rigidbody.energy(moments, omega0))),
         rel_momentum_error=_relative(norm, float(np.linalg.norm(l0))),
         momentum_angle=angle,
         quaternion_norm_error=np.linalg.norm(q_part, axis=-1) - 1,

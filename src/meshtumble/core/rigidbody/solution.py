@@ -317,7 +317,7 @@ class TorqueFreeSolution:
             else:
                 w_chunk = np.empty((sub.index.size, t[cols].size, 3))
                 q_chunk = np.empty((sub.index.size, t[cols].size, 4))
-            if block:
+            if block and dt is not None:  # blocks are only scheduled on a uniform grid
                 evaluate_uniform(sub.columns, t[cols], dt, block, w_chunk, q_chunk)
             else:
                 self._evaluate_group(kind, sub, t[cols], w_chunk, q_chunk)
