@@ -122,3 +122,12 @@ def test_package_data_is_read():
     # the article's printed Inventor values (Tumbling Through Space; physics.md §1)
     assert data["center_of_gravity_inertia"]["Ixx"] == "0.299"
     assert data["units"]["inertia"] == "kg-cm2"
+
+
+@pytest.mark.parametrize("text", ["part\x7f.stl", "tab\there", "nul\x00", "esc\x1b[0m", 'quote"back\\slash', "ω ✓"])
+def test_a_string_with_control_characters_round_trips(tmp_path, text):
+    """TOML forbids control characters other than tab in basic strings (DEL included): they are
+    escaped, so a part named with one gives a config that reads back (found by a test review)."""
+    path = tmp_path / "c.toml"
+    path.write_text(to_toml({"source": text}), encoding="utf-8")
+    assert read_toml(path) == {"source": text}

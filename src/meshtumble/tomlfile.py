@@ -66,7 +66,8 @@ def _toml_value(value) -> str:
             return "inf" if value > 0 else "-inf"
         return repr(value)
     if isinstance(value, str):
-        return json.dumps(value, ensure_ascii=False)  # a TOML basic string is a JSON string
+        # a TOML basic string is a JSON string, except that TOML forbids DEL (U+007F) unescaped
+        return json.dumps(value, ensure_ascii=False).replace("\x7f", "\\u007f")
     if isinstance(value, (list, tuple, np.ndarray)):
         return (
             "[" + ", ".join(_toml_value(v) for v in (value.tolist() if isinstance(value, np.ndarray) else value)) + "]"
