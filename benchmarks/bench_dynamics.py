@@ -13,6 +13,7 @@ import time
 
 import numpy as np
 
+from meshtumble import dynamics
 from meshtumble.core import integrators, rigidbody
 
 MOMENTS = np.array([0.299, 0.408, 0.116]) * 1e-4  # kg·m², part axes = principal axes
@@ -79,14 +80,14 @@ def main() -> None:
     # every contender timed the same way: best of REPEAT
     article_s, (_, article_omega, _) = timed(lambda: rotation_sim(MOMENTS, OMEGA0, DT, END), REPEAT)
     exact_s, (exact_omega, _) = timed(lambda: rigidbody.exact_solution(MOMENTS, OMEGA0, t), REPEAT)
-    dop_s, (dop_omega, _) = timed(lambda: integrators.dop853(MOMENTS, OMEGA0, t, rtol=1e-12, atol=1e-14), REPEAT)
+    dop_s, (dop_omega, _) = timed(lambda: integrators.dop853(MOMENTS, OMEGA0, t), REPEAT)  # default rtol
     # An independent check of the exact solution's accuracy: DOP853 at its tightest.
     ref_omega, _ = integrators.dop853(MOMENTS, OMEGA0, t, rtol=2.5e-14, atol=1e-16)
 
     rows = [
         ("article loop (Euler)", article_s, np.abs(article_omega - exact_omega).max()),
         ("exact", exact_s, np.abs(ref_omega - exact_omega).max()),
-        ("dop853 rtol 1e-12", dop_s, np.abs(dop_omega - exact_omega).max()),
+        (f"dop853 rtol {integrators.DOP853_RTOL:g}", dop_s, np.abs(dop_omega - exact_omega).max()),
     ]
     print(f"{'method':<22}{'µs/sample':>12}{'speed-up':>12}{'max |Δω| rad/s':>18}")
     for name, seconds, error in rows:
@@ -102,6 +103,15 @@ def main() -> None:
         f"{np.abs(direct_omega - exact_omega).max():>18.2e}  (vs exact; max |Δq| "
         f"{np.abs(direct_q - exact_q).max():.1e})"
     )
+    # The dynamics stage: every registered method through simulate() (registry dispatch, the
+    # diagnostics and the torque-free analysis included), principal frame ascending z < x < y.
+    frame = (MOMENTS[[2, 0, 1]], np.eye(3)[[2, 0, 1]])
+    for name in dynamics.METHODS:
+        stage_s, sim = timed(lambda name=name: dynamics.simulate(*frame, OMEGA0, t, method=name), REPEAT)
+        print(
+            f"{'simulate ' + name:<22}{stage_s / n * 1e6:>12.3f}{article_s / stage_s:>11.1f}×"
+            f"{np.abs(sim.omega_part - exact_omega).max():>18.2e}  (vs exact)"
+        )
     speedup = article_s / exact_s
     print(f"goal exact ≥ 20× faster than the article loop: {'met' if speedup >= 20 else 'MISSED'} ({speedup:.0f}×)")
 

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 import numpy as np
 
@@ -272,7 +273,7 @@ def simulate(
     q0_principal = quat.multiply(q0_part, quat.conjugate(axes_quat))
     omega0 = axes @ omega0_part
 
-    solution = rigidbody.TorqueFreeSolution(moments, omega0, q0_principal)
+    solution = exact_solution_of(moments, omega0, q0_principal)
     check_cost(solution, t, chosen, omega0, chosen.exact and lists_flips(moments, omega0, symmetry))
     try:
         omega, q = chosen.run(
@@ -317,9 +318,20 @@ def simulate(
     )
 
 
+def exact_solution_of(moments, omega0, q0) -> rigidbody.TorqueFreeSolution:
+    """The exact solution of one start (moments (3,) kg·m², ω0 (3,) rad/s, q0 (4,)), built once for
+    the analysis and the ``exact`` runner of the same run (its setup is ~4 ms, a fifth of a 20 s run)."""
+    return _solution(*(tuple(float(x) for x in np.ravel(a)) for a in (moments, omega0, q0)))
+
+
+@lru_cache(maxsize=1)
+def _solution(moments: tuple, omega0: tuple, q0: tuple) -> rigidbody.TorqueFreeSolution:
+    return rigidbody.TorqueFreeSolution(moments, omega0, q0)
+
+
 def run_exact(name, moments, omega0, t, q0, *, equations, progress=None):
     """The ``exact`` method's runner (:mod:`meshtumble.dynamics.methods`): the elliptic solution at ``t``."""
-    return rigidbody.TorqueFreeSolution(moments, omega0, q0).evaluate(t, progress=progress)
+    return exact_solution_of(moments, omega0, q0).evaluate(t, progress=progress)
 
 
 def check_cost(solution, t: np.ndarray, method: Method | str, omega0: np.ndarray, lists_flips: bool = True) -> None:
