@@ -26,6 +26,13 @@ from .repairs import balance_edges
 #: with the default unit, a largest extent outside this range (m) is probably another unit
 PLAUSIBLE_EXTENT = (0.5e-3, 20.0)
 
+#: the bodies enclose nothing (a two-sided surface, sheets) when the sum of their volumes' sizes
+#: is at most this fraction of area × largest extent
+FLAT_FRACTION = 1e-9
+
+#: a part encloses no volume when its volume is at most this fraction of its diagonal cubed
+EMPTY_FRACTION = 1e-12
+
 
 def checked_part(
     vertices: np.ndarray,
@@ -114,7 +121,7 @@ def checked_part(
     else:
         body_volumes = np.array([volume])
     # flat when the bodies together enclose nothing (an inside-out copy of a body does not)
-    flat = float(np.abs(body_volumes).sum()) <= 1e-9 * integrals.area * extent
+    flat = float(np.abs(body_volumes).sum()) <= FLAT_FRACTION * integrals.area * extent
     if closure.unpaired_edges == 0 and flat:
         raise MeshtumbleError(
             f"{where}: encloses no volume ({volume / unit_length**3:.3g} {units}³ for "
@@ -182,7 +189,7 @@ def checked_part(
         )
 
     volume = float(body_volumes.sum())
-    if not volume > 1e-12 * diagonal**3:
+    if not volume > EMPTY_FRACTION * diagonal**3:
         raise MeshtumbleError(f"{where}: encloses no volume ({volume / unit_length**3:.3g} {units}³)")
 
     # zero-area faces add exactly nothing to the integrals, which therefore stand without them

@@ -229,7 +229,9 @@ def _exponent(exponent_chars: np.ndarray) -> tuple[np.ndarray, np.ndarray | None
     signed = (sign == 43) | (sign == 45)
     digits = exponent_chars - np.uint8(48)
     digits[:, 0][signed] = 0
-    ok = np.asarray((digits < 10).all(axis=1))
+    ok = np.ones(k, dtype=bool)
+    if (digits >= 10).any():  # a flat test first: a row-wise one is slow on short rows
+        ok &= (digits < 10).all(axis=1)
     if width == 1:
         ok &= ~signed
     exponent = np.zeros(k, dtype=np.int64)
