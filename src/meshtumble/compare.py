@@ -76,7 +76,7 @@ class Comparison:
         return abs(self.difference) <= self.tolerance * (1 + 1e-9) + 1e-15 * abs(self.reference)
 
 
-def _printed(value, where: str, path: Path) -> tuple[str, float, float]:
+def _printed(value, where: str, path: Path | Traversable) -> tuple[str, float, float]:
     """(text, value, half unit in the last digit) of one value from the TOML file."""
     if isinstance(value, bool) or not isinstance(value, (str, int, float)):
         raise MeshtumbleError(f"{path}: {where} must be a number or a string holding one")
@@ -87,11 +87,11 @@ def _printed(value, where: str, path: Path) -> tuple[str, float, float]:
         raise MeshtumbleError(f"{path}: {where} = {value!r} is not a number") from None
     if not number.is_finite():
         raise MeshtumbleError(f"{path}: {where} = {value!r} is not finite")
-    half_unit = float(Decimal(5).scaleb(number.as_tuple().exponent - 1))
+    half_unit = float(Decimal(5).scaleb(int(number.as_tuple().exponent) - 1))  # finite: an int exponent
     return text, float(number), half_unit
 
 
-def _unit(table: dict, key: str, choices: dict, default: str, path: Path) -> str:
+def _unit(table: dict, key: str, choices: dict, default: str, path: Path | Traversable) -> str:
     unit = table.get(key, default)
     if unit not in choices:
         raise MeshtumbleError(f"{path}: [units] {key} = {unit!r} (choose from {', '.join(choices)})")
@@ -185,7 +185,9 @@ def comparison_rows(comparisons: list[Comparison]) -> list[dict]:
 __all__ = ["Comparison", "compare", "comparison_rows"]
 
 
-def study_reference(analysis: Analysis, path: str | os.PathLike | None = None) -> tuple[object | None, list[str]]:
+def study_reference(
+    analysis: Analysis, path: str | os.PathLike | None = None
+) -> tuple[str | os.PathLike | Traversable | None, list[str]]:
     """The Inventor values ``meshtumble tumble`` compares ``analysis`` with, and notes on why none.
 
     ``path`` (``--compare``) if given; else a built-in shape's own values (package data) when it

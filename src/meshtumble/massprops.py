@@ -135,10 +135,10 @@ def analyze(part: Part, material: Material, symmetry_tol: float | None = None) -
     violation = physical_violation(properties.principal_moments)
     if violation is not None:
         where = part.source if part.source != "built-in" else part.name
-        moments = ", ".join(f"{m:.6g}" for m in properties.principal_moments)
+        listed = ", ".join(f"{m:.6g}" for m in properties.principal_moments)
         raise MeshtumbleError(
             f"{where}: not a physically valid solid: principal moments I1, I2, I3 = "
-            f"{moments} kg·m² ({violation}); the surface probably intersects itself"
+            f"{listed} kg·m² ({violation}); the surface probably intersects itself"
         )
     tolerance = check_symmetry_tol(symmetry_tol)
     symmetry, _ = classify_symmetry(properties.principal_moments, tolerance)

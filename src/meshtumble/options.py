@@ -255,12 +255,12 @@ def _address_space_used() -> int:
 def parse_omega(text: str) -> tuple[float, float, float]:
     """``"wx,wy,wz"`` in rad/s; refuses anything but three finite numbers."""
     try:
-        values = tuple(float(v) for v in text.split(","))
+        values = [float(v) for v in text.split(",")]
     except ValueError:
-        values = ()
+        values = []
     if len(values) != 3 or not all(math.isfinite(v) for v in values):
         raise MeshtumbleError(f"--omega {text!r}: expected three finite numbers wx,wy,wz in rad/s")
-    return values  # type: ignore[return-value]
+    return values[0], values[1], values[2]
 
 
 #: names that moved to :mod:`meshtumble.config`, importable from here for compatibility only

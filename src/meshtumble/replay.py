@@ -79,7 +79,7 @@ def rerun_executable() -> str:
     """
     candidates = []
     try:
-        import rerun_cli
+        import rerun_cli  # type: ignore[import-untyped]
 
         candidates.append(Path(rerun_cli.__file__).parent / "rerun")
     except ImportError:

@@ -57,7 +57,7 @@ def analysis_report(
     inertia_scale = INERTIA_KG_M2[units.inertia]
     iu = inertia_label(units.inertia)
     size = float(np.ptp(part.vertices, axis=0).max())  # the part's largest extent, m
-    source_label = UNITS_SOURCE_LABEL.get(getattr(part, "units_source", None))
+    source_label = UNITS_SOURCE_LABEL.get(getattr(part, "units_source", None) or "")
     units_from = f" {source_label}" if source_label else ""
     lines = [
         f"Part               {part.name}  ({part.source}; lengths in {part.units}{units_from})",

@@ -189,11 +189,12 @@ def _interrupt_in(exc: BaseException) -> KeyboardInterrupt | None:
     """The stop signal's ``KeyboardInterrupt`` behind ``exc``, if any: a signal that lands while
     a C extension is imported comes out as ``ImportError: initialization failed`` caused by it."""
     seen = set()
-    while exc is not None and id(exc) not in seen:
-        if isinstance(exc, KeyboardInterrupt):
-            return exc
-        seen.add(id(exc))
-        exc = exc.__cause__ or exc.__context__
+    link: BaseException | None = exc
+    while link is not None and id(link) not in seen:
+        if isinstance(link, KeyboardInterrupt):
+            return link
+        seen.add(id(link))
+        link = link.__cause__ or link.__context__
     return None
 
 

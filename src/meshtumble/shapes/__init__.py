@@ -121,9 +121,11 @@ def exact_solid(part) -> ExactSolid | None:
     cover (e.g. a T-handle whose radius exceeds its stem).
     """
     built = _built_from(part)
-    if built is None or built[0].exact is None:
+    if built is None:
         return None
     shape, parameters = built
+    if shape.exact is None:
+        return None
     try:
         return shape.exact(**parameters)
     except ValueError:

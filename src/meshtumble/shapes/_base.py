@@ -68,7 +68,7 @@ class Shape:
         One line for help texts.
     """
 
-    builder: Callable[..., Part]
+    builder: Callable[..., BuiltinPart]
     parameters: Mapping[str, Parameter] = field(default_factory=dict)
     exact: Callable[..., ExactSolid] | None = None
     reference: Traversable | os.PathLike | str | None = None
@@ -98,14 +98,11 @@ class BuiltinPart(Part):
 def as_builtin(part: Part, shape: str, parameters: Mapping[str, float]) -> BuiltinPart:
     """``part`` as a :class:`BuiltinPart` of ``shape`` built with ``parameters``.
 
-    Every field of ``part`` is kept (whatever fields geometry's Part has), and so are the surface
-    integrals its checks already summed.
+    Every field of ``part`` is kept (whatever fields geometry's Part has, the surface integrals
+    its checks already summed among them).
     """
     values = {f.name: getattr(part, f.name) for f in dataclasses.fields(Part)}
-    built = BuiltinPart(**values, shape=shape, parameters={k: float(v) for k, v in parameters.items()})
-    if "integrals" in part.__dict__:  # the cached_property, already known
-        built.__dict__["integrals"] = part.__dict__["integrals"]
-    return built
+    return BuiltinPart(**values, shape=shape, parameters={k: float(v) for k, v in parameters.items()})
 
 
 def make_part(
