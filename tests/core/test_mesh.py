@@ -168,12 +168,6 @@ def test_doubled_area_vectors_point_outwards_with_twice_the_area():
     np.testing.assert_array_equal(doubled.sum(axis=0), 0.0)
 
 
-def test_part_radius_is_the_farthest_vertex_or_one():
-    assert mesh.part_radius(CUBE_VERTICES - 0.5) == pytest.approx(np.sqrt(0.75), rel=1e-15)
-    assert mesh.part_radius(np.empty((0, 3))) == 1.0
-    assert mesh.part_radius(np.zeros((4, 3))) == 1.0
-
-
 # --- closed-surface test -----------------------------------------------------------------------
 
 

@@ -13,9 +13,3 @@ def test_part_radius_is_the_farthest_vertex_or_one():
     assert part_radius(CUBE_VERTICES - 0.5) == pytest.approx(np.sqrt(0.75), rel=1e-15)
     assert part_radius(np.empty((0, 3))) == 1.0
     assert part_radius(np.zeros((4, 3))) == 1.0
-
-
-def test_the_core_name_still_finds_it():  # compat: until tests/core/test_mesh.py drops its copy
-    from meshtumble.core import mesh
-
-    assert mesh.part_radius is part_radius

@@ -334,15 +334,6 @@ def unit_rows(vectors: np.ndarray) -> np.ndarray:
     return np.divide(vectors, lengths, out=np.zeros_like(vectors), where=lengths > 0)
 
 
-def __getattr__(name: str):
-    # compat: part_radius, a drawing scale, is meshtumble.outputs.drawing.part_radius (tests/core/test_mesh.py)
-    if name == "part_radius":
-        from ..outputs.drawing import part_radius
-
-        return part_radius
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
 def repeated_vertex_faces(faces: np.ndarray) -> np.ndarray:
     """Mask (F,) of faces naming one vertex twice (their area is zero)."""
     repeated = faces[:, 0] == faces[:, 1]
