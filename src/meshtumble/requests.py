@@ -46,6 +46,10 @@ class PartSpec:
     union: bool = False
 
 
+#: formats the plots can be written in, the default first
+PLOT_FORMATS = ("png", "jpg")
+
+
 @dataclass(frozen=True)
 class OutputSpec:
     """Where and what a run writes.
@@ -58,11 +62,11 @@ class OutputSpec:
         Write the Rerun recording ``tumble.rrd``.
     video : bool
         Render ``tumble.mp4``.
-    plot_format : {"png", "jpg"}
-        Format of the plots.
+    plot_format : str
+        Format of the plots, one of :data:`PLOT_FORMATS`.
     """
 
     folder: str = "outputs"
     record: bool = True
     video: bool = False
-    plot_format: str = "png"
+    plot_format: str = PLOT_FORMATS[0]

@@ -8,8 +8,12 @@ import sys
 
 from ..names import AXES, METHODS
 from ..options import DEFAULTS
+from ..requests import PLOT_FORMATS, OutputSpec
 from ..summaries import human_summary, spin_verdict  # noqa: F401 (spin_verdict: compatibility only, it lived here)
 from .common import add_part_args, add_symmetry_arg, print_notes
+
+#: the output defaults (OutputSpec's), shown in --help
+_OUTPUT = OutputSpec()
 
 HELP = "simulate a part's torque-free tumbling and write a run folder (CSV, plots, recording)"
 
@@ -29,8 +33,10 @@ def add_run_args(parser: argparse.ArgumentParser) -> None:
         help=f"{', '.join(METHODS)} (default {DEFAULTS['method']}: Jacobi elliptic; euler is the article's)",
     )
     parser.add_argument("--rtol", type=float, help=f"relative tolerance of dop853 (default {DEFAULTS['rtol']:g})")
-    parser.add_argument("--out", default="outputs", help="folder in which the run folder is made (default outputs/)")
-    parser.add_argument("--plot-format", choices=["png", "jpg"], default="png", help="format of the plots")
+    parser.add_argument(
+        "--out", default=_OUTPUT.folder, help=f"folder in which the run folder is made (default {_OUTPUT.folder}/)"
+    )
+    parser.add_argument("--plot-format", choices=PLOT_FORMATS, default=_OUTPUT.plot_format, help="format of the plots")
     parser.add_argument("--no-record", action="store_true", help="do not write the Rerun recording tumble.rrd")
     parser.add_argument("--video", action="store_true", help="also render tumble.mp4 (24 fps)")
     parser.add_argument("--json", action="store_true", help="print summary.json instead of the human summary")
@@ -124,8 +130,6 @@ def request_from_args(args: argparse.Namespace):
 
 def output_spec(args: argparse.Namespace):
     """The :class:`~meshtumble.requests.OutputSpec` of ``--out``, ``--no-record``, ``--video``, ``--plot-format``."""
-    from ..requests import OutputSpec
-
     return OutputSpec(folder=args.out, record=not args.no_record, video=args.video, plot_format=args.plot_format)
 
 

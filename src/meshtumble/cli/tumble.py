@@ -1,8 +1,10 @@
 """``meshtumble tumble``: the article's whole study in one command.
 
 Mass properties (compared with Inventor's values for the built-in T-handle), then three runs —
-4 rad/s about the min, max and intermediate principal axes with 0.1 rad/s about the other two —
-each in its own run folder with its recording, plus one recording holding all three.
+``--spin`` about the min, max and intermediate principal axes with ``--perturb`` about the other
+two (:data:`meshtumble.requests.STUDY_AXES`, :func:`meshtumble.options.study_options`) — each in
+its own run folder with its recording, plus one recording holding all three
+(:func:`meshtumble.study.run_study`).
 """
 
 from __future__ import annotations
