@@ -111,15 +111,12 @@ def uv_sphere(n_lon: int, n_lat: int, radius: float, noise: float = 0.0, centre=
 
 
 def write_binary_stl(path: Path, triangles, header: bytes = b"meshtumble benchmark") -> int:
-    """Write ``triangles`` (n, 3, 3) as a binary STL (float32, zero normals); return n."""
-    import numpy as np
+    """Write ``triangles`` (n, 3, 3) as a binary STL (float32, zero normals) with meshtumble's own
+    writer (:func:`meshtumble.readers.stl.write_binary_stl`); return n."""
+    from meshtumble.readers.stl import write_binary_stl as write
 
-    records = np.zeros(len(triangles), dtype=[("n", "<f4", 3), ("v", "<f4", (3, 3)), ("a", "<u2")])
-    records["v"] = triangles
     with open(path, "wb") as stream:
-        stream.write(header.ljust(80, b" "))
-        stream.write(np.uint32(len(triangles)).tobytes())
-        records.tofile(stream)
+        write(stream, triangles, header=header)
     return len(triangles)
 
 
