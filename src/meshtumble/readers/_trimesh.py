@@ -11,10 +11,14 @@ from ..errors import MeshtumbleError
 from ._common import MeshData, finish_pieces, first_line, place, plural, quiet
 
 
-def read_scene(path: Path, unit: str | None, warnings_: tuple[str, ...] = ()) -> MeshData:
+def read_scene(
+    path: Path, unit: str | None, warnings_: tuple[str, ...] = (), *, count_other_nodes: bool = True
+) -> MeshData:
     """What trimesh loads of ``path`` (its suffix says the format), one body per mesh node;
-    ``unit`` is the one the format declares; ``warnings_`` follow trimesh's."""
-    pieces, names, notes = _scene_triangles(path, path.suffix.lower().lstrip("."))
+    ``unit`` is the one the format declares; ``warnings_`` follow trimesh's. With
+    ``count_other_nodes``, nodes that hold no triangles are counted in a warning (a format that
+    counts what it skips itself passes False)."""
+    pieces, names, notes = _scene_triangles(path, path.suffix.lower().lstrip("."), count_other_nodes)
     return finish_pieces(path, pieces, unit, names, [*notes, *warnings_])
 
 
@@ -39,7 +43,7 @@ def _load_trimesh(path: Path, file_type: str):
             raise MeshtumbleError(f"{path}: cannot read as {file_type.upper()}: {first_line(exc)}") from None
 
 
-def _scene_triangles(path: Path, file_type: str):
+def _scene_triangles(path: Path, file_type: str, count_other_nodes: bool):
     """Triangle corners (n_i, 3, 3) float64 per mesh node of what trimesh loads, each placed by
     its node's global transform; the node names; warnings (geometry that is not triangles)."""
     trimesh = _import_trimesh()
@@ -62,7 +66,7 @@ def _scene_triangles(path: Path, file_type: str):
             continue
         pieces.append(_corners(mesh, np.asarray(transform, dtype=np.float64)))
         names.append(str(node))
-    if other and file_type not in ("glb", "gltf"):  # glTF counts its own, by primitive
+    if other and count_other_nodes:
         warnings_.append(f"ignored {plural(other, 'node')} that hold no triangles")
     return pieces, names, warnings_
 

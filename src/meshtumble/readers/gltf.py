@@ -48,7 +48,7 @@ def read_gltf(path: str | os.PathLike) -> MeshData:
             f"ignored {plural(sum(skipped.values()), 'primitive')} that "
             f"{'is' if sum(skipped.values()) == 1 else 'are'} not triangles ({kinds})"
         )
-    return read_scene(path, "m", tuple(notes))
+    return read_scene(path, "m", tuple(notes), count_other_nodes=False)  # counted by primitive above
 
 
 def _skipped_primitives(path: Path) -> dict[str, int]:
