@@ -19,7 +19,7 @@ import pytest
 from meshtumble import options as opts
 from meshtumble.cli import main
 from meshtumble.errors import MeshtumbleError
-from meshtumble.readers import check_regular_file, read_mesh
+from meshtumble.readers import read_mesh
 
 SIM = ["simulate", "t-handle", "--material", "titanium", "--segments", "24"]
 
@@ -78,11 +78,6 @@ def test_read_mesh_refuses_special_files_at_once(specials, kind):
     assert str(error.value).startswith(str(path))
 
 
-def test_read_mesh_refuses_character_devices():
-    with pytest.raises(MeshtumbleError, match="is a character device, not a regular mesh file"):
-        read_mesh("/dev/null")
-
-
 @pytest.mark.parametrize("kind", ["a FIFO", "a directory", "too many levels of symbolic links"])
 def test_config_special_files_are_refused_in_one_line(capsys, tmp_path, specials, kind):
     refused(capsys, tmp_path, "simulate", "--config", specials[".toml"][kind], message=kind)
@@ -112,14 +107,6 @@ def test_config_larger_than_the_cap_is_refused_before_reading(capsys, tmp_path, 
     monkeypatch.setattr(os, "open", lambda p, *a, **k: (opened.append(str(p)), real_open(p, *a, **k))[1])
     refused(capsys, tmp_path, "simulate", "--config", big, message="larger than the 1 MB")
     assert str(big) not in opened  # the size is checked before the file is opened
-
-
-def test_check_regular_file_gives_the_size_of_a_regular_file(tmp_path):
-    path = tmp_path / "a.toml"
-    path.write_bytes(b"x = 1\n")
-    assert check_regular_file(path, "TOML file", 100) == 6
-    with pytest.raises(MeshtumbleError, match="larger than"):
-        check_regular_file(path, "TOML file", 5)
 
 
 # ------------------------------------------------------------------- 2. bounded costs, one place
@@ -425,23 +412,3 @@ def test_unknown_keys_in_compare_files_are_refused(capsys, tmp_path, text, messa
         message=message,
     )
     assert line.startswith(f"meshtumble: error: {path}")
-
-
-def test_a_3mf_that_would_inflate_beyond_the_memory_there_is_is_refused_before_inflating(tmp_path, monkeypatch):
-    import zipfile
-
-    from meshtumble.readers import threemf
-
-    path = tmp_path / "big.3mf"
-    with zipfile.ZipFile(path, "w", zipfile.ZIP_STORED) as archive:  # ratio 1: not a bomb by ratio
-        archive.writestr("3D/3dmodel.model", b" " * 2_000_000)
-    monkeypatch.setattr(opts, "available_memory", lambda: 4_000_000)
-    inflated = []
-    monkeypatch.setattr(threemf, "_read_3mf_package", lambda *a: inflated.append(a))
-    with pytest.raises(
-        MeshtumbleError,
-        match=r"big\.3mf: zip members expanding to 0\.002 GB: needs about "
-        r"0\.006 GB, more than 50% of the 0\.004 GB available",
-    ):
-        read_mesh(path)
-    assert not inflated

@@ -220,3 +220,22 @@ def test_3mf_component_in_another_model_part(tmp_path):
     mesh = read_mesh(path)
     assert mesh.unit == "mm"  # the root part's unit
     assert volume(mesh.triangles) == pytest.approx(27.0)
+
+
+def test_a_3mf_that_would_inflate_beyond_the_memory_there_is_is_refused_before_inflating(tmp_path, monkeypatch):
+    from meshtumble import options
+    from meshtumble.readers import threemf
+
+    path = tmp_path / "big.3mf"
+    with zipfile.ZipFile(path, "w", zipfile.ZIP_STORED) as archive:  # ratio 1: not a bomb by ratio
+        archive.writestr("3D/3dmodel.model", b" " * 2_000_000)
+    monkeypatch.setattr(options, "available_memory", lambda: 4_000_000)
+    inflated = []
+    monkeypatch.setattr(threemf, "_read_3mf_package", lambda *a: inflated.append(a))
+    with pytest.raises(
+        MeshtumbleError,
+        match=r"big\.3mf: zip members expanding to 0\.002 GB: needs about "
+        r"0\.006 GB, more than 50% of the 0\.004 GB available",
+    ):
+        read_mesh(path)
+    assert not inflated
