@@ -22,6 +22,8 @@ ZIP_MAX_RATIO = 1000
 #: bytes of memory reading a 3MF takes per byte its members expand to (the XML text, its parse)
 ZIP_MEMORY_FACTOR = 3
 _MAX_DEPTH = 32
+#: how lxml parses a package's XML: no entity expansion (billion laughs), no network, no size limit
+_XML_SAFETY = {"resolve_entities": False, "no_network": True, "huge_tree": True}
 _MODEL_RELATIONSHIP = "http://schemas.microsoft.com/3dmanufacturing/2013/01/3dmodel"
 _PRODUCTION_PATH = "{http://schemas.microsoft.com/3dmanufacturing/production/2015/06}path"
 
@@ -140,7 +142,7 @@ def _read_3mf_package(path: Path, archive: zipfile.ZipFile) -> MeshData:
 def _xml_parser():
     from lxml import etree
 
-    return etree.XMLParser(resolve_entities=False, no_network=True, huge_tree=True)
+    return etree.XMLParser(**_XML_SAFETY)
 
 
 def _transform(path: Path, text: str | None) -> np.ndarray:
@@ -169,9 +171,7 @@ def _parse_model_part(path, archive, members, part, parts, build=False):
     unit = None
     items = []
     with archive.open(members[part]) as stream:
-        context = etree.iterparse(
-            stream, events=("start", "end"), resolve_entities=False, no_network=True, huge_tree=True
-        )
+        context = etree.iterparse(stream, events=("start", "end"), **_XML_SAFETY)
         for event, element in context:
             tag = element.tag.rsplit("}", 1)[-1]
             if event == "start":
