@@ -26,7 +26,8 @@ from partfiles import (
 
 from meshtumble.core import triangles
 from meshtumble.errors import MeshtumbleError
-from meshtumble.geometry import Part, build_t_handle, load, load_part
+from meshtumble.geometry import Part, load, load_part
+from meshtumble.shapes import build_t_handle
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -294,3 +295,13 @@ def test_a_file_too_big_for_the_memory_is_refused_before_it_is_read(tmp_path, mo
     monkeypatch.setattr(load, "read_mesh", lambda p: pytest.fail("read before the memory check"))
     message = refusal(path)
     assert "needs about 0.001441 GB, more than 50% of the 0.001 GB available" in message  # 6 × 240084 B
+
+
+def test_compatibility_names_stay_importable_from_geometry():
+    """Names other modules imported from geometry.py before it became a package."""
+    from meshtumble import geometry, readers, shapes, units
+
+    assert geometry.build_t_handle is shapes.build_t_handle
+    assert geometry.STL_RECORD is readers.STL_RECORD and geometry.read_mesh is readers.read_mesh
+    assert geometry.DEFAULT_UNITS is units.DEFAULT_UNITS
+    assert geometry._checked_part is geometry.checked_part

@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 from meshtumble.errors import MeshtumbleError
-from meshtumble.geometry import build_t_handle, load_part, write_stl
+from meshtumble.geometry import load_part, write_stl
+from meshtumble.shapes import build_t_handle
 
 
 def test_write_stl_round_trip_refuses_to_overwrite(tmp_path):
