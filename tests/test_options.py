@@ -164,8 +164,4 @@ def test_study_options_are_one_checked_run_per_axis():
 def test_options_stay_import_light_and_keep_the_config_names():
     code = "import sys, meshtumble.options; sys.exit('numpy' in sys.modules)"
     assert subprocess.run([sys.executable, "-c", code]).returncode == 0
-    from meshtumble import config
-
-    assert options.read_run_config is config.read_run_config and options.RunConfig is config.RunConfig
-    with pytest.raises(AttributeError):
-        options.no_such_name  # noqa: B018
+    assert not hasattr(options, "read_run_config")  # config reading lives in meshtumble.config

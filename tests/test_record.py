@@ -37,7 +37,7 @@ def test_a_valid_record_holds_float64_arrays_of_the_documented_shapes():
     for key, tail in SAMPLED.items():
         value = getattr(record, key)
         assert value.dtype == np.float64 and value.shape == (5, *tail), key
-    assert record.name == "part" and record.checked() is record
+    assert record.name == "part"
 
 
 @pytest.mark.parametrize(

@@ -138,12 +138,5 @@ def test_the_stage_does_not_import_the_command_line():
     assert subprocess.run([sys.executable, "-c", code]).returncode == 0
 
 
-def test_the_old_name_of_the_recording_file_still_imports():
-    import meshtumble.cli.replay
-    import meshtumble.replay
-
-    assert meshtumble.replay.RUN_RECORDING == meshtumble.cli.replay.RUN_RECORDING == RECORDING_FILE == "tumble.rrd"
-
-
 def test_web_url_points_the_viewer_at_the_loopback_proxy():
     assert web_url(9090, 9876) == "http://127.0.0.1:9090/?url=rerun%2Bhttp%3A%2F%2F127.0.0.1%3A9876%2Fproxy"

@@ -10,6 +10,7 @@ import pytest
 from meshtumble import runs, study
 from meshtumble.errors import MeshtumbleError
 from meshtumble.options import RunOptions
+from meshtumble.record import RunRecord
 from meshtumble.requests import OutputSpec
 from meshtumble.writers import WRITERS, register_writer
 
@@ -76,16 +77,15 @@ def test_omega_csv_is_the_records_omega_to_the_last_bit(tmp_path, analysis):
     np.testing.assert_array_equal(result.record.omega_part, result.record.simulation.omega_part)
 
 
-def test_the_compat_write_run_writes_what_run_part_writes(tmp_path, analysis):
+def test_the_record_carries_the_simulation_unchanged(analysis):
+    """One record per run, built from the simulation: the recording's keyword arrays are its fields."""
     options = short()
-    sim, wall = runs.timed(runs.simulate_part, analysis, options)
-    path, summary = runs.write_run(tmp_path / "old", analysis, options, sim, wall=wall, record=False)
-    new = runs.run_part(analysis, options, OutputSpec(folder=str(tmp_path / "new"), record=False))
-    assert sorted(p.name for p in path.iterdir()) == sorted(p.name for p in new.path.iterdir())
-    assert list(summary) == list(new.summary) == SUMMARY_KEYS
-    assert (path / "omega.csv").read_text() == (new.path / "omega.csv").read_text()
-    arrays = runs.recording_arrays(analysis, sim)
-    np.testing.assert_array_equal(arrays["q_part"], sim.q_part)
+    sim = runs.simulate_part(analysis, options)
+    record = RunRecord.from_run(analysis, options, sim)
+    arrays = record.motion()
+    for name in ("t", "q_part", "omega_part", "angular_momentum_inertial", "energy"):
+        np.testing.assert_array_equal(arrays[name], getattr(sim, name))
+    np.testing.assert_array_equal(arrays["vertices"], analysis.part.vertices - analysis.properties.centroid)
     assert arrays["name"] == analysis.part.name
 
 

@@ -263,18 +263,6 @@ def parse_omega(text: str) -> tuple[float, float, float]:
     return values[0], values[1], values[2]
 
 
-#: names that moved to :mod:`meshtumble.config`, importable from here for compatibility only
-_MOVED_TO_CONFIG = ("CONFIG_KEYS", "RunConfig", "read_run_config", "refuse_unknown_keys")
-
-
-def __getattr__(name: str):
-    if name in _MOVED_TO_CONFIG:
-        from . import config
-
-        return getattr(config, name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
 def study_options(given: dict | None = None, axes: tuple[str, ...] | None = None) -> dict[str, RunOptions]:
     """The checked :class:`RunOptions` of each run of the article's study, by spin axis.
 

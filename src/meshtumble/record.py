@@ -127,10 +127,6 @@ class MotionRecord:
         for key, value in checked.items():
             object.__setattr__(self, key, value)
 
-    def checked(self) -> MotionRecord:
-        """The record itself (it is checked when made). # compat: was ``TumbleRun.checked()``."""
-        return self
-
     def motion(self) -> dict:
         """The fields of :class:`MotionRecord` (keyword arguments of ``write_recording``)."""
         return {f.name: getattr(self, f.name) for f in fields(MotionRecord)}

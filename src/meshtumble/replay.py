@@ -249,11 +249,3 @@ def _parent_death_signal():
         return None
     PR_SET_PDEATHSIG = 1
     return lambda: prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
-
-
-def __getattr__(name: str):
-    if name == "RUN_RECORDING":  # compatibility only: the file name is meshtumble.writers.RECORDING_FILE
-        from .writers import RECORDING_FILE
-
-        return RECORDING_FILE
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -21,8 +21,7 @@ from . import __version__, writers
 from .errors import MeshtumbleError
 from .massprops import Analysis
 from .options import RunOptions
-from .outputs import plot_series  # noqa: F401  # compat: tests/cli/test_simulate.py replaces it
-from .record import RunRecord, part_frame_mesh
+from .record import RunRecord
 from .requests import OutputSpec
 
 
@@ -178,32 +177,8 @@ def run_part(analysis: Analysis, options: RunOptions, output: OutputSpec, progre
     return RunResult(path=path, summary=summary, record=record)
 
 
-def write_run(  # compat: the CLI's call until it uses run_part
-    out: str | os.PathLike,
-    analysis: Analysis,
-    options: RunOptions,
-    sim,
-    *,
-    wall: float,
-    record: bool = True,
-    video: bool = False,
-    plot_format: str = "png",
-) -> tuple[Path, dict]:
-    """Write the run folder of ``sim``; returns its final path and the summary written in it."""
-    output = OutputSpec(folder=str(out), record=record, video=video, plot_format=plot_format)
-    return writers.publish_run(RunRecord.from_run(analysis, options, sim), output, wall=wall)
-
-
-def recording_arrays(analysis: Analysis, sim) -> dict:  # compat: the CLI's tumble until it uses run_study
-    """The keyword arrays of :func:`meshtumble.recording.write_recording` for ``sim``."""
-    return RunRecord.from_run(analysis, None, sim).motion()
-
-
 def timed(fn, *args, **kwargs):
     """``(fn(*args, **kwargs), wall seconds)``."""
     start = time.perf_counter()
     result = fn(*args, **kwargs)
     return result, time.perf_counter() - start
-
-
-body_mesh = part_frame_mesh  # compat: the part-frame mesh is meshtumble.record.part_frame_mesh

@@ -30,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .outputs import RunFolder, run_folder_name, write_csv, write_text
+from .outputs import RunFolder, plot_series, run_folder_name, write_csv, write_text
 from .record import RunRecord
 from .tomlfile import to_toml
 
@@ -193,12 +193,10 @@ def write_quaternion(record: RunRecord, output: RunOutput) -> None:
 
 def write_plots(record: RunRecord, output: RunOutput) -> None:
     """``omega.<format>`` and ``quaternion.<format>``: the two time series, titled."""
-    from . import runs  # compat: tests/cli/test_simulate.py replaces runs.plot_series
-
     analysis, options = record.analysis, record.options
     title = f"{analysis.part.name} ({analysis.material.name}), {options.label} axis, {options.method}"
     fmt = output.plot_format
-    runs.plot_series(
+    plot_series(
         output.folder / OMEGA_PLOT.format(plot_format=fmt),
         record.t,
         record.omega_part,
@@ -206,7 +204,7 @@ def write_plots(record: RunRecord, output: RunOutput) -> None:
         f"Body angular velocity, part axes — {title}",
         "ω (rad/s)",
     )
-    runs.plot_series(
+    plot_series(
         output.folder / QUATERNION_PLOT.format(plot_format=fmt),
         record.t,
         record.q_part,

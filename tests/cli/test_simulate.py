@@ -164,12 +164,12 @@ def test_unwritable_out_is_refused(capsys, tmp_path):
 def test_failure_while_writing_is_one_line_and_leaves_no_run_folder(capsys, tmp_path, monkeypatch):
     import errno
 
-    import meshtumble.runs as runs
+    from meshtumble import writers
 
     def disk_full(path, *args, **kwargs):
         raise OSError(errno.ENOSPC, "No space left on device", str(path))
 
-    monkeypatch.setattr(runs, "plot_series", disk_full)
+    monkeypatch.setattr(writers, "plot_series", disk_full)
     code, out, err = run(capsys, *ARTICLE, "--duration", "0.1", "--out", str(tmp_path), "--no-record")
     assert code == 2 and out == "" and "Traceback" not in err
     assert len(err.strip().splitlines()) == 1 and "omega.png: No space left on device" in err

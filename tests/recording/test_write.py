@@ -10,9 +10,9 @@ import pytest
 from rerun.chunk import RrdReader
 from rrdfiles import blueprint_view_classes, expand_steps, read_column, read_static, uniform_spin
 
-from meshtumble.cli.replay import rerun_env, rerun_executable, validate_recording
 from meshtumble.errors import MeshtumbleError
 from meshtumble.recording import durations_ns, write_combined_recording, write_recording
+from meshtumble.replay import rerun_env, rerun_executable, validate_recording
 
 
 @pytest.fixture

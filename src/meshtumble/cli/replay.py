@@ -9,29 +9,15 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-# the stage's functions; those run() does not use are re-exported for compatibility only (they lived here)
-from ..replay import (  # noqa: F401
+from ..replay import (
     STOPPED_BY_CTRL_C,
-    free_port,
     has_display,
-    port_is_free,
-    rerun_env,
     rerun_executable,
     resolve_target,
     serve_web,
     supervise,
     validate_recording,
-    web_command,
 )
-
-
-def __getattr__(name: str):
-    if name == "RUN_RECORDING":  # compatibility only: the file name is meshtumble.writers.RECORDING_FILE
-        from ..writers import RECORDING_FILE
-
-        return RECORDING_FILE
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
 
 HELP = "open a recording (FILE.rrd or a run folder's tumble.rrd) in the Rerun viewer"
 

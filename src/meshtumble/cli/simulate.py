@@ -9,7 +9,7 @@ import sys
 from ..names import AXES, METHODS
 from ..options import DEFAULTS
 from ..requests import PLOT_FORMATS, OutputSpec
-from ..summaries import human_summary, spin_verdict  # noqa: F401 (spin_verdict: compatibility only, it lived here)
+from ..summaries import human_summary
 from .common import add_part_args, add_symmetry_arg, print_notes
 
 #: the output defaults (OutputSpec's), shown in --help

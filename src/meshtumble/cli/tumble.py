@@ -14,7 +14,7 @@ import json
 import shlex
 
 from ..options import DEFAULTS
-from ..requests import STUDY_AXES, STUDY_MATERIAL  # noqa: F401 (STUDY_AXES: compatibility only, it lived here)
+from ..requests import STUDY_MATERIAL
 from ..summaries import study_table
 from .common import add_part_args, add_report_args, load_analysis, print_notes
 from .simulate import RUN_OPTION_ARGS, add_run_args, given_run_options, output_spec

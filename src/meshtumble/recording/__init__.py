@@ -39,14 +39,10 @@ Rerun is imported inside the functions so that importing this package stays chea
 
 from __future__ import annotations
 
-from ..record import MotionRecord
 from .log import vertex_normals
 from .stream import APPLICATION_ID, FLUSH_TIMEOUT, TIMELINE, durations_ns, import_rerun
 from .thin import MAX_ERROR_ROWS, MAX_POLHODE_POINTS
 from .write import record_run, write_combined_recording, write_recording
-
-#: compat: the checked input of a recording was ``TumbleRun``; it is :class:`meshtumble.record.MotionRecord`
-TumbleRun = MotionRecord
 
 __all__ = [
     "APPLICATION_ID",
@@ -54,7 +50,6 @@ __all__ = [
     "MAX_ERROR_ROWS",
     "MAX_POLHODE_POINTS",
     "TIMELINE",
-    "TumbleRun",
     "durations_ns",
     "import_rerun",
     "record_run",

@@ -192,7 +192,6 @@ def test_near_separatrix_on_both_sides():
         assert_matches_reference(np.array(moments), (w1, w2, w3_side), np.linspace(0, 3, 301), 1e-10, 1e-10)
 
 
-def test_quarter_period_is_the_dimensionless_k_and_half_period_the_time():
+def test_elliptic_k_is_the_dimensionless_k_and_half_period_the_time():
     sol = rb.TorqueFreeSolution(T_HANDLE_PRINTED, ARTICLE_RUNS["x"])
-    np.testing.assert_array_equal(sol.quarter_period, sol.elliptic_k)  # compatibility name
     assert sol.half_period[0] == pytest.approx(2 * sol.elliptic_k[0] / sol.rate[0], rel=1e-15)

@@ -344,11 +344,6 @@ class TorqueFreeSolution:
             return omega[0], q[0]
         return omega, q
 
-    @property
-    def quarter_period(self) -> np.ndarray:
-        """Compatibility name of :attr:`elliptic_k` (dimensionless K, not a time; see :attr:`half_period`)."""
-        return self.elliptic_k
-
     def intermediate_axis_zeros(self, t_end: float, t_start: float = 0.0) -> list[np.ndarray]:
         """Times in ``[t_start, t_end]`` where ω along the intermediate axis changes sign.
 
