@@ -68,7 +68,7 @@ def _point_hashes(words: np.ndarray, scratch: np.ndarray) -> np.ndarray:
         h <<= np.uint64(32)
         scratch[:] = words[:, 1]
         h |= scratch
-        rest = (2,)
+        rest: tuple[int, ...] = (2,)
     else:
         rest = (1, 2)
     for column in rest:
@@ -390,7 +390,7 @@ def face_components(
         following[:, 0] = faces[:, 1]
         following[:, 1] = faces[:, 2]
         following[:, 2] = faces[:, 0]
-        indices = np.take(following.ravel(), corners)
+        indices: np.ndarray = np.take(following.ravel(), corners)
         del following
         cycles = sparse.csr_matrix(
             (np.broadcast_to(np.float64(1.0), indices.shape), indices, starts.astype(np.int32)),
@@ -402,7 +402,7 @@ def face_components(
             return 1, np.zeros(n_faces, dtype=np.int32)
 
     n_nodes = n_faces + n_vertices
-    index_type = np.int32 if n_nodes < 2**31 and 3 * n_faces < 2**31 else np.int64
+    index_type: type[np.signedinteger] = np.int32 if n_nodes < 2**31 and 3 * n_faces < 2**31 else np.int64
     indices = faces.astype(index_type).ravel()
     indices += index_type(n_faces)
     indptr = np.empty(n_nodes + 1, dtype=index_type)
