@@ -75,15 +75,36 @@ def read_static(path, entity, component):
     return np.array(chunks[0].to_record_batch().column(component).to_pylist()[0])
 
 
-def blueprint_view_classes(path):
+def blueprint_columns(path, component):
+    """Every value of ``component`` (e.g. ``ViewBlueprint:space_origin``) in the blueprint of ``path``,
+    by blueprint entity: {entity path: [value, ...]}."""
     reader = RrdReader(path)
     (blueprint,) = reader.blueprints()
-    classes = []
+    values: dict[str, list] = {}
     for chunk in reader.stream(store=blueprint).to_chunks():
         batch = chunk.to_record_batch()
-        if "ViewBlueprint:class_identifier" in batch.schema.names:
-            classes += [row[0] for row in batch.column("ViewBlueprint:class_identifier").to_pylist()]
-    return classes
+        if component in batch.schema.names:
+            values.setdefault(chunk.entity_path, []).extend(row[0] for row in batch.column(component).to_pylist())
+    return values
+
+
+def blueprint_view_classes(path):
+    """The class of every view in the blueprint of ``path`` ("3D", "TimeSeries", ...)."""
+    return [c for classes in blueprint_columns(path, "ViewBlueprint:class_identifier").values() for c in classes]
+
+
+def blueprint_views(path):
+    """(class, space origin, display name) of every view in the blueprint of ``path``, sorted."""
+    classes = blueprint_columns(path, "ViewBlueprint:class_identifier")
+    origins = blueprint_columns(path, "ViewBlueprint:space_origin")
+    names = blueprint_columns(path, "ViewBlueprint:display_name")
+    return sorted((classes[v][0], origins[v][0], names[v][0]) for v in classes)
+
+
+def entity_paths(path):
+    """The entity paths that hold data in the recording of ``path`` (Rerun's own /__properties left out)."""
+    chunks = RrdReader(path).store().stream().to_chunks()
+    return {c.entity_path for c in chunks} - {"/__properties"}
 
 
 def expand_steps(times, values, at):
