@@ -62,6 +62,5 @@ def test_t_junction_edges_are_split_at_the_vertices_lying_on_them():
     assert len(topology.cancel_directed_edges(got, len(vertices))) == 0
 
 
-def test_topology_keeps_the_weld_importable_for_its_callers():
-    for name in ("close_groups", "merge_within", "split_t_junctions", "T_JUNCTION_TOLERANCE"):
-        assert getattr(topology, name) is getattr(weld, name)
+def test_the_weld_has_one_home():
+    assert not hasattr(topology, "close_groups") and not hasattr(topology, "merge_within")

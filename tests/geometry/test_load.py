@@ -297,11 +297,7 @@ def test_a_file_too_big_for_the_memory_is_refused_before_it_is_read(tmp_path, mo
     assert "needs about 0.001441 GB, more than 50% of the 0.001 GB available" in message  # 6 × 240084 B
 
 
-def test_compatibility_names_stay_importable_from_geometry():
-    """Names other modules imported from geometry.py before it became a package."""
-    from meshtumble import geometry, readers, shapes, units
+def test_the_default_unit_is_defined_once():
+    from meshtumble import geometry, units
 
-    assert geometry.build_t_handle is shapes.build_t_handle
-    assert geometry.STL_RECORD is readers.STL_RECORD and geometry.read_mesh is readers.read_mesh
-    assert geometry.DEFAULT_UNITS is units.DEFAULT_UNITS
-    assert geometry._checked_part is geometry.checked_part
+    assert geometry.DEFAULT_UNITS is units.DEFAULT_UNITS == "mm"

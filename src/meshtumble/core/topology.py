@@ -18,10 +18,7 @@ from scipy import sparse
 from scipy.sparse import csgraph
 
 from .mesh import bounding_box
-
-# close_groups, merge_within: compatibility re-exports (the weld moved to meshtumble.core.weld;
-# geometry imports them, and split_t_junctions and T_JUNCTION_TOLERANCE, from here)
-from .weld import T_JUNCTION_TOLERANCE, close_groups, merge_within, split_t_junctions  # noqa: F401
+from .weld import T_JUNCTION_TOLERANCE, split_t_junctions
 
 #: relative tolerance of the integral closure tests (vector-area residual, origin dependence)
 CLOSURE_TOLERANCE = 1e-6

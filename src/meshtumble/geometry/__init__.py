@@ -22,16 +22,12 @@ from pathlib import Path
 
 from ..core import mesh
 from ..outputs import atomic_output
-from ..readers import STL_RECORD, read_mesh
 from ..readers.stl import write_binary_stl
 from ..units import DEFAULT_UNITS, LENGTH_M  # DEFAULT_UNITS: its one home is meshtumble.units
 from .checks import PLAUSIBLE_EXTENT, checked_part
 from .load import DEFAULT_SEGMENTS, LOAD_BYTES_PER_FILE_BYTE, MAX_COORDINATE, load_part
 from .part import Part, surface_integrals
 from .repairs import SOUP_INTEGRALS_STAND
-
-#: compatibility: the name :mod:`meshtumble.shapes` imports (it will import ``checked_part``)
-_checked_part = checked_part
 
 __all__ = [
     "DEFAULT_SEGMENTS",
@@ -40,24 +36,12 @@ __all__ = [
     "MAX_COORDINATE",
     "PLAUSIBLE_EXTENT",
     "SOUP_INTEGRALS_STAND",
-    "STL_RECORD",  # compatibility: its home is meshtumble.readers
     "Part",
     "checked_part",
     "load_part",
-    "read_mesh",  # compatibility: its home is meshtumble.readers
     "surface_integrals",
     "write_stl",
 ]
-
-
-def __getattr__(name: str):
-    """``build_t_handle``, re-exported lazily from :mod:`meshtumble.shapes` (no import cycle);
-    compatibility only: its home is :mod:`meshtumble.shapes`."""
-    if name == "build_t_handle":
-        from ..shapes import build_t_handle
-
-        return build_t_handle
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def write_stl(path: str | os.PathLike, part: Part, *, overwrite: bool = False) -> Path:

@@ -14,7 +14,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from ..core import mesh, topology
+from ..core import mesh, topology, weld
 from ..core import nesting as nest
 from ..core.triangles import FacePass, face_integrals
 from ..errors import MeshtumbleError
@@ -279,5 +279,5 @@ def _left_open(vertices, faces, loose, low, high) -> np.ndarray:
     """The unpaired edges that stay unpaired across T-junctions."""
     if loose is None:
         loose = topology.unbalanced_edges(faces, len(vertices))
-    tolerance = topology.T_JUNCTION_TOLERANCE * float(np.linalg.norm(high - low))
-    return topology.cancel_directed_edges(topology.split_t_junctions(vertices, loose, tolerance), len(vertices))
+    tolerance = weld.T_JUNCTION_TOLERANCE * float(np.linalg.norm(high - low))
+    return topology.cancel_directed_edges(weld.split_t_junctions(vertices, loose, tolerance), len(vertices))

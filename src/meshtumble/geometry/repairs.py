@@ -10,7 +10,7 @@ import numpy as np
 from scipy import sparse
 from scipy.sparse import csgraph
 
-from ..core import topology
+from ..core import topology, weld
 from ..units import LENGTH_M
 
 #: welded corners that moved by less than this fraction of the part's size leave the integrals of
@@ -77,7 +77,7 @@ def balance_edges(
     unit_length = LENGTH_M[units]
     loose = topology.unbalanced_edges(faces, n_vertices, flagged)
     tolerance = weld_tol * diagonal
-    mapping = topology.merge_within(vertices, loose.ravel(), tolerance)
+    mapping = weld.merge_within(vertices, loose.ravel(), tolerance)
     if mapping is not None:
         moved = np.flatnonzero(mapping != np.arange(n_vertices))
         result.bodies, result.labels = _join_bodies(faces, labels, bodies, moved, mapping[moved], n_vertices)

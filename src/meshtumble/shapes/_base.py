@@ -135,9 +135,9 @@ def make_part(
     MeshtumbleError
         If the surface is not a closed solid (the same checks as a mesh file gets).
     """
-    from ..geometry import _checked_part  # lazily: geometry imports this package lazily too
+    from ..geometry import checked_part  # lazily: geometry imports this package lazily too
 
-    part = _checked_part(
+    part = checked_part(
         np.asarray(vertices, dtype=np.float64),
         np.asarray(faces, dtype=np.int64),
         name=shape,
