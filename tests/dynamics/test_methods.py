@@ -83,17 +83,17 @@ def test_an_unknown_name_gets_the_one_line_message():
     assert str(caught.value) == message
 
 
-def test_a_registered_method_is_run_by_simulate(monkeypatch, exact):
+def test_a_registered_method_is_run_by_simulate(request, exact):
     calls = []
+    request.addfinalizer(lambda: methods.METHODS.pop("midpoint", None))  # the registry as it was
 
     def midpoint(name, moments, omega0, t, q0, *, equations, progress, step=None):
         calls.append((name, step, equations.name))
         return integrators.rk4(moments, omega0, t, q0, step=step, progress=progress, equations=equations)
 
-    monkeypatch.setattr(methods, "METHODS", dict(methods.METHODS))
     method = methods.register_method(methods.Method("midpoint", "a test method", midpoint, True, ("step",)))
     assert methods.get_method("midpoint") is method
-    assert names.METHODS[-1] == "midpoint" and dynamics.METHODS[-1] == "midpoint"
+    assert names.METHODS[-1] == "midpoint" and dynamics.METHODS is methods.METHODS
     sim = dynamics.simulate(MOMENTS, AXES, exact.omega_part[0], T, method="midpoint", step=5e-4, rtol=1e-3)
     assert calls == [("midpoint", 5e-4, "torque-free")]  # rtol is not among its options
     assert sim.method == "midpoint" and sim.step == 5e-4

@@ -40,10 +40,9 @@ from __future__ import annotations
 import importlib
 
 from ..names import AXES, PRINCIPAL_NAMES
-from .methods import Method, get_method, register_method
+from .methods import METHODS, Method, get_method, register_method
 
-# imported on first access (numpy, scipy); METHODS is the tuple of method names (compatibility,
-# as before: the registry itself is methods.METHODS), resolved on access so registered ones count
+# imported on first access (numpy, scipy); METHODS is the registry itself (name → Method)
 _LAZY = {
     "Simulation": "simulation",
     "simulate": "simulation",
@@ -71,10 +70,6 @@ __all__ = [
 
 
 def __getattr__(name: str):
-    if name == "METHODS":  # compatibility: the names, as meshtumble.names.METHODS
-        from .methods import METHODS
-
-        return tuple(METHODS)
     if name in _LAZY:
         value = getattr(importlib.import_module(f"{__name__}.{_LAZY[name]}"), name)
         globals()[name] = value
