@@ -191,3 +191,14 @@ def test_the_printed_wide_t_handle(readme_run):
     mesh = mesh_of(namespace["wide"])
     assert ixx_error == pytest.approx(mesh.moment_inertia[0, 0] / moments[0] - 1, abs=1e-9)
     assert -1e-3 < ixx_error < 0  # 256 segments: within 1e-3 (physics.md §1)
+
+
+def test_ci_runs_the_readme_test_command():
+    """`.ci/run` is the README's copy-paste test command, word for word (lint, format check, type
+    check, tests), so what CI checks is what a user is told to run."""
+    commands = re.findall(r"```sh\n(python3 -m venv .venv && [^\n]*)\n```", (REPO / "README.md").read_text())
+    assert len(commands) == 2  # the main job, and the tests
+    test_command = next(c for c in commands if "pytest" in c)
+    for step in ("ruff check", "ruff format --check", "mypy", "pytest -q"):
+        assert f".venv/bin/{step}" in test_command
+    assert test_command in (REPO / ".ci" / "run").read_text().splitlines()
