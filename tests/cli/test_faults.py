@@ -105,46 +105,16 @@ def test_library_warnings_do_not_reach_the_terminal(tmp_path):
     """A part named in CJK: matplotlib warns of missing glyphs for every plot title."""
     part = tmp_path / "零件.stl"
     shutil.copy(ROOT / "shapes" / "t_handle.stl", part)
-    child = subprocess.run(
-        MESHTUMBLE
-        + [
-            "simulate",
-            str(part),
-            "--material",
-            "titanium",
-            "--duration",
-            "0.1",
-            "--no-record",
-            "--out",
-            str(tmp_path / "out"),
-        ],
-        capture_output=True,
-        text=True,
-        timeout=120,
-        cwd=tmp_path,
-    )
+    argv = ["simulate", str(part), "--material", "titanium", "--duration", "0.1", "--no-record"]
+    argv += ["--out", str(tmp_path / "out")]
+
+    def meshtumble(*python_options):
+        command = [sys.executable, *python_options, *MESHTUMBLE[1:], *argv]
+        return subprocess.run(command, capture_output=True, text=True, timeout=120, cwd=tmp_path)
+
+    child = meshtumble()
     assert child.returncode == 0 and child.stderr == ""
-    with_warnings = subprocess.run(
-        [
-            sys.executable,
-            "-W",
-            "default",
-            *MESHTUMBLE[1:],
-            "simulate",
-            str(part),
-            "--material",
-            "titanium",
-            "--duration",
-            "0.1",
-            "--no-record",
-            "--out",
-            str(tmp_path / "out"),
-        ],
-        capture_output=True,
-        text=True,
-        timeout=120,
-        cwd=tmp_path,
-    )
+    with_warnings = meshtumble("-W", "default")
     assert with_warnings.returncode == 0 and "Glyph" in with_warnings.stderr  # -W brings them back
 
 
