@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import time
 
+import numpy as np
 from faults import ARTICLE, assert_refused_naming, everything_under, full_disk_open, one_line, run
 
 
@@ -55,3 +56,13 @@ def test_rerun_not_finishing_its_encoding_is_one_line_not_a_hang(capsys, tmp_pat
     line = one_line(err)
     assert "tumble.rrd: Rerun did not finish encoding the recording (flush timed out)" in line
     assert not out.exists()
+
+
+def test_times_become_nanoseconds_rounded_not_truncated():
+    from meshtumble.recording import durations_ns
+
+    # (0.045 + 4.5e-6) s × 1e9 is 45004499.99999999 in floating point: truncated, a nanosecond early
+    t = [0.0, 0.6e-9, 0.045 + 4.5e-6, 1.0000000004, 1.0000000006, 20.0]
+    ns = durations_ns(t)
+    assert ns.dtype == np.dtype("timedelta64[ns]")
+    assert ns.astype(np.int64).tolist() == [0, 1, 45_004_500, 1_000_000_000, 1_000_000_001, 20_000_000_000]
