@@ -7,6 +7,7 @@ import tomllib
 
 import numpy as np
 import pytest
+from runcases import SUMMARY_KEYS
 
 from meshtumble.cli import main
 
@@ -51,25 +52,7 @@ def test_run_folder_holds_every_file_with_the_right_columns_and_rows(capsys, tmp
     summary = json.loads(out, parse_constant=pytest.fail)
     assert summary.pop("run_folder") == str(folder.resolve())  # --json says where, absolutely
     assert summary == json.loads((folder / "summary.json").read_text())
-    for key in (
-        "method",
-        "principal_moments_kg_m2",
-        "omega0_rad_s",
-        "energy_J",
-        "angular_momentum_kg_m2_s",
-        "nearest_axis",
-        "stable",
-        "flip_interval_s",
-        "flips",
-        "max_rel_energy_error",
-        "max_rel_momentum_error",
-        "max_momentum_angle_rad",
-        "samples",
-        "duration_s",
-        "dt_s",
-        "wall_s",
-    ):
-        assert key in summary
+    assert list(summary) == SUMMARY_KEYS
     assert summary["samples"] == 2001 and summary["dt_s"] == 0.001 and summary["nearest_axis"] == "intermediate"
     assert not summary["stable"] and summary["max_rel_energy_error"] < 1e-13
     assert not any(p.name.startswith(".") for p in tmp_path.iterdir())  # no temporary left

@@ -3,54 +3,11 @@ meshtumble.core.topology and the winding numbers of meshtumble.core.nesting on t
 
 import numpy as np
 import pytest
+from cubes import CUBE_FACES, CUBE_VERTICES, cube_soup
+from partfiles import t_junction_cube_soup
 
 from meshtumble.core import mesh, nesting, topology
 from meshtumble.core.triangles import face_integrals
-
-# a unit cube [0, 1]³, faces wound counter-clockwise seen from outside
-CUBE_VERTICES = np.array(
-    [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]],
-    dtype=np.float64,
-)
-CUBE_FACES = np.array(
-    [
-        [0, 2, 1],
-        [0, 3, 2],  # z = 0, normal −z
-        [4, 5, 6],
-        [4, 6, 7],  # z = 1, normal +z
-        [0, 1, 5],
-        [0, 5, 4],  # y = 0
-        [2, 3, 7],
-        [2, 7, 6],  # y = 1
-        [1, 2, 6],
-        [1, 6, 5],  # x = 1
-        [3, 0, 4],
-        [3, 4, 7],  # x = 0
-    ]
-)
-
-
-def cube_soup(offset=(0.0, 0.0, 0.0), size=1.0):
-    return (CUBE_VERTICES * size + np.asarray(offset))[CUBE_FACES]
-
-
-def t_junction_cube_soup():
-    """The unit cube with its top face cut at the midpoints of its edges: 4 T-junctions.
-
-    The side faces keep their full top edges; the top face meets each of them in two halves.
-    """
-    soup = [t for t in cube_soup() if not np.all(t[:, 2] == 1.0)]
-    c = np.array([[0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]], dtype=float)
-    m = 0.5 * (c + np.roll(c, -1, axis=0))  # m[i] between c[i] and c[i+1]
-    top = [
-        (c[0], m[0], m[3]),
-        (c[1], m[1], m[0]),
-        (c[2], m[2], m[1]),
-        (c[3], m[3], m[2]),
-        (m[0], m[1], m[2]),
-        (m[0], m[2], m[3]),
-    ]
-    return np.concatenate([np.array(soup), np.array(top)])
 
 
 def analyse(soup):

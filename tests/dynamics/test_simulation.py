@@ -5,6 +5,7 @@ import json
 
 import numpy as np
 import pytest
+from runcases import SUMMARY_KEYS
 from torquefree import PRINCIPAL_AXES as AXES
 from torquefree import PRINCIPAL_MOMENTS as MOMENTS
 from torquefree import TORUS
@@ -64,25 +65,7 @@ def test_summary_is_json_ready_and_diagnostics_are_small_for_exact():
     t = np.linspace(0, 100, 1001)
     sim = dynamics.simulate(MOMENTS, AXES, dynamics.initial_omega(MOMENTS, AXES, "x"), t, progress=seen.append)
     summary = sim.summary()
-    assert set(summary) == {
-        "method",
-        "principal_moments_kg_m2",
-        "omega0_rad_s",
-        "energy_J",
-        "angular_momentum_kg_m2_s",
-        "nearest_axis",
-        "stable",
-        "flip_interval_s",
-        "flips",
-        "max_rel_energy_error",
-        "max_rel_momentum_error",
-        "max_momentum_angle_rad",
-        "samples",
-        "duration_s",
-        "dt_s",
-        "symmetry",
-        "precession_rate_rad_s",
-    }
+    assert set(summary) == set(SUMMARY_KEYS) - {"wall_s"}  # the run adds its wall time
     assert summary["symmetry"] == "asymmetric" and summary["precession_rate_rad_s"] is None
     json.dumps(summary)
     assert summary["samples"] == 1001 and summary["dt_s"] == pytest.approx(0.1)
