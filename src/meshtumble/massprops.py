@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .assembly import Assembly
 from .core.inertia import (
     classify_symmetry,
     inventor_principal,
@@ -45,6 +46,9 @@ class Analysis:
         freely instead of flipping (physics.md §10).
     symmetry_tolerance : float
         Relative tolerance of that judgement (``--symmetry-tol``).
+    assembly : Assembly or None
+        For an assembly: its placed components and point masses (``part`` is then their meshes
+        merged, in assembly coordinates, and ``properties`` the totals); None for one part.
     """
 
     part: Part
@@ -53,6 +57,7 @@ class Analysis:
     exact: ExactSolid | None = None
     symmetry: str = "asymmetric"
     symmetry_tolerance: float = SYMMETRY_RTOL
+    assembly: Assembly | None = None
 
     def tessellation_error(self) -> dict[str, float] | None:
         """Relative error of the mesh against the exact solid: volume, area, Ixx, Iyy, Izz."""
