@@ -1,4 +1,10 @@
-"""The mass-properties stage: a part and a material in, an :class:`Analysis` out."""
+"""The mass-properties stage: a part and a material (or an assembly) in, an :class:`Analysis` out.
+
+:func:`analyze_part` is the one entry point: a plain part goes to :func:`analyze`, an assembly
+(:func:`meshtumble.assembly.load`) to :func:`analyze_assembly`, whose totals come from
+:mod:`meshtumble.core.assembly`. A :class:`~meshtumble.requests.ReferenceSpec` adds the inertia
+about a point, in a rotated frame or about a line (:class:`Reference`).
+"""
 
 from __future__ import annotations
 
@@ -8,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .assembly import Assembly
+from .core.assembly import Reference, combine, reference
 from .core.inertia import (
     classify_symmetry,
     inventor_principal,
@@ -16,14 +23,30 @@ from .core.inertia import (
     rotation_to_principal_deg,
 )
 from .core.solids import ExactSolid
-from .core.triangles import MassProperties, properties_from_integrals
+from .core.triangles import MassProperties, properties_from_integrals, properties_from_totals, summed_integrals
 from .errors import MeshtumbleError
 from .geometry import Part
-from .materials import Material
+from .materials import Material, resolve_material
 from .options import SYMMETRY_RTOL, check_symmetry_tol
-from .requests import PartSpec
+from .requests import PartSpec, ReferenceSpec
 from .shapes import exact_solid
-from .units import PRODUCTS
+from .units import LENGTH_M, PRODUCTS
+
+
+def reference_for(properties: MassProperties, units: str, spec: ReferenceSpec) -> Reference:
+    """The :class:`~meshtumble.core.assembly.Reference` that ``spec`` asks for (its lengths in
+    ``units``, a key of :data:`meshtumble.units.LENGTH_M`), from the totals ``properties``."""
+    to_m = LENGTH_M[units]
+    line = spec.axis_line
+    return reference(
+        properties.inertia_centroid,
+        properties.mass,
+        properties.centroid,
+        about=None if spec.about is None else np.asarray(spec.about, dtype=float) * to_m,
+        frame_deg=spec.frame_deg,
+        axis_point=None if line is None else np.asarray(line[:3], dtype=float) * to_m,
+        axis_direction=None if line is None else line[3:],
+    )
 
 
 @dataclass(frozen=True)
@@ -49,6 +72,10 @@ class Analysis:
     assembly : Assembly or None
         For an assembly: its placed components and point masses (``part`` is then their meshes
         merged, in assembly coordinates, and ``properties`` the totals); None for one part.
+    components : tuple of MassProperties
+        For an assembly: each component's own properties (assembly axes), in its order.
+    reference : Reference or None
+        The inertia about a point, in a frame, about a line, if asked for (``analyze --about``...).
     """
 
     part: Part
@@ -58,6 +85,8 @@ class Analysis:
     symmetry: str = "asymmetric"
     symmetry_tolerance: float = SYMMETRY_RTOL
     assembly: Assembly | None = None
+    components: tuple[MassProperties, ...] = ()
+    reference: Reference | None = None
 
     def tessellation_error(self) -> dict[str, float] | None:
         """Relative error of the mesh against the exact solid: volume, area, Ixx, Iyy, Izz."""
@@ -97,8 +126,8 @@ class Analysis:
             "area_m2": p.area,
             "mass_kg": p.mass,
             "centroid_m": p.centroid.tolist(),
-            "inertia_centroid_kg_m2": p.inertia_centroid.tolist(),
-            "inertia_origin_kg_m2": p.inertia_origin.tolist(),
+            "inertia_centroid_kg_m2": self.shown(p.inertia_centroid).tolist(),
+            "inertia_origin_kg_m2": self.shown(p.inertia_origin).tolist(),
             "principal_moments_kg_m2": p.principal_moments.tolist(),
             "principal_axes": p.principal_axes.tolist(),
             "radii_of_gyration_m": p.radii_of_gyration.tolist(),
@@ -108,7 +137,33 @@ class Analysis:
             "symmetry": self.symmetry,
             "symmetry_tolerance": self.symmetry_tolerance,
             "tessellation_error": self.tessellation_error(),
+            **self._assembly_dict(),
+            **self._reference_dict(),
         }
+
+    def shown(self, tensor: np.ndarray) -> np.ndarray:
+        """``tensor`` (part axes, kg·m²) in the frame of ``--frame`` if one was asked for."""
+        return tensor if self.reference is None else self.reference.shown(tensor)
+
+    def _assembly_dict(self) -> dict:
+        """``parts``: each component, then each point mass (volume 0, no material), assembly axes."""
+        if self.assembly is None:
+            return {}
+        rows = [
+            (c.name, {"name": c.material.name, "density_kg_m3": c.material.density}, p.volume, p.mass)
+            + (p.centroid, p.inertia_centroid)
+            for c, p in zip(self.assembly.components, self.components)
+        ]
+        rows += [
+            (m.name, None, 0.0, float(m.mass), np.asarray(m.at, float), np.zeros((3, 3)))
+            for m in self.assembly.point_masses
+        ]
+        keys = ("name", "material", "volume_m3", "mass_kg", "centroid_m", "inertia_centroid_kg_m2")
+        return {"parts": [dict(zip(keys, (*row[:4], row[4].tolist(), self.shown(row[5]).tolist()))) for row in rows]}
+
+    def _reference_dict(self) -> dict:
+        """What ``--about``, ``--frame``, ``--axis-line`` asked for (:meth:`Reference.to_dict`)."""
+        return {} if self.reference is None else self.reference.to_dict()
 
 
 def analyze(part: Part, material: Material, symmetry_tol: float | None = None) -> Analysis:
@@ -136,6 +191,30 @@ def analyze(part: Part, material: Material, symmetry_tol: float | None = None) -
     """
     with np.errstate(all="ignore"):  # under- and overflow are refused just below
         properties = properties_from_integrals(part.integrals, material.density)
+    check_physical(part, material, properties)
+    properties, symmetry, tolerance = with_symmetry(properties, symmetry_tol)
+    # a built-in shape's own dimensions (BuiltinPart.parameters) give its exact solid
+    exact = exact_solid(part)
+    return Analysis(
+        part=part,
+        material=material,
+        properties=properties,
+        exact=exact,
+        symmetry=symmetry,
+        symmetry_tolerance=tolerance,
+    )
+
+
+def check_physical(part: Part, material: Material, properties: MassProperties) -> None:
+    """Refuse properties out of the floating-point range or not those of a real body.
+
+    Raises
+    ------
+    MeshtumbleError
+        When the principal moments are not those of a real body (a moment not positive, or
+        ``I1 + I2 < I3`` beyond round-off, see :func:`~meshtumble.core.inertia.physical_violation`),
+        or out of range (:func:`check_finite_properties`).
+    """
     check_finite_properties(part, material, properties)
     violation = physical_violation(properties.principal_moments)
     if violation is not None:
@@ -145,6 +224,11 @@ def analyze(part: Part, material: Material, symmetry_tol: float | None = None) -
             f"{where}: not a physically valid solid: principal moments I1, I2, I3 = "
             f"{listed} kg·m² ({violation}); the surface probably intersects itself"
         )
+
+
+def with_symmetry(properties: MassProperties, symmetry_tol: float | None) -> tuple[MassProperties, str, float]:
+    """The symmetry of ``properties`` and, for equal moments, the principal axes re-chosen nearest
+    the part axes: (properties, symmetry, tolerance)."""
     tolerance = check_symmetry_tol(symmetry_tol)
     symmetry, _ = classify_symmetry(properties.principal_moments, tolerance)
     if symmetry != "asymmetric":
@@ -157,15 +241,110 @@ def analyze(part: Part, material: Material, symmetry_tol: float | None = None) -
             inventor_moments=inventor_moments,
             rotation_to_principal_deg=rotation_to_principal_deg(inventor_axes),
         )
-    # a built-in shape's own dimensions (BuiltinPart.parameters) give its exact solid
-    exact = exact_solid(part)
+    return properties, symmetry, tolerance
+
+
+def analyze_assembly(assembly: Assembly, symmetry_tol: float | None = None) -> Analysis:
+    """Mass properties of an assembly: each component's from its part and material, point masses
+    added, the totals as one rigid body (:func:`meshtumble.core.assembly.combine`).
+
+    Each component is checked as one part is (range, physical validity); the totals get the same
+    checks and symmetry handling. The merged part is not checked again as one solid: components
+    may touch or interpenetrate, as in CAD assemblies (their volumes simply add).
+
+    Parameters
+    ----------
+    assembly : Assembly
+        At least one component; SI, assembly coordinates.
+    symmetry_tol : float, optional
+        As :func:`analyze`.
+
+    Returns
+    -------
+    Analysis
+        ``part``: the components' meshes merged (volume and area their sums); ``material``: the one
+        material of all components, else ``mixed (n materials)`` of the mean density;
+        ``properties``: the totals; ``components``: each component's properties.
+    """
+    check_symmetry_tol(symmetry_tol)
+    if not assembly.components:
+        raise MeshtumbleError(
+            f"{assembly.source}: an assembly needs at least one part (point masses alone have no volume)"
+        )
+    parts = []
+    for component in assembly.components:
+        with np.errstate(all="ignore"):
+            properties = properties_from_integrals(component.part.integrals, component.material.density)
+        check_physical(
+            dataclasses.replace(component.part, source=f"{assembly.source}: part {component.name!r}"),
+            component.material,
+            properties,
+        )
+        parts.append(properties)
+    points = assembly.point_masses
+    with np.errstate(all="ignore"):
+        totals = combine(
+            [p.mass for p in parts],
+            [p.centroid for p in parts],
+            [p.inertia_centroid for p in parts],
+            [m.mass for m in points],
+            [m.at for m in points],
+        )
+        volume = float(sum(p.volume for p in parts))
+        properties = properties_from_totals(
+            totals.mass, volume, float(sum(p.area for p in parts)), totals.centroid, totals.inertia_centroid
+        )
+    part = merged_part(assembly)
+    material = assembly_material(assembly, properties.density)
+    check_physical(part, material, properties)
+    properties, symmetry, tolerance = with_symmetry(properties, symmetry_tol)
     return Analysis(
         part=part,
         material=material,
         properties=properties,
-        exact=exact,
         symmetry=symmetry,
         symmetry_tolerance=tolerance,
+        assembly=assembly,
+        components=tuple(parts),
+    )
+
+
+def merged_part(assembly: Assembly) -> Part:
+    """The components' meshes as one :class:`~meshtumble.geometry.Part` (named after the assembly;
+    its integrals the components' summed, not re-integrated or re-checked as one solid)."""
+    vertices, faces, _ = assembly.merged_vertices_faces()
+    parts = [c.part for c in assembly.components]
+    return Part(
+        name=assembly.name,
+        source=assembly.source,
+        units=assembly.units,
+        vertices=vertices,
+        faces=faces,
+        units_source="file",
+        bodies=sum(p.bodies for p in parts),
+        inverted_fixed=sum(p.inverted_fixed for p in parts),
+        degenerate=sum(p.degenerate for p in parts),
+        closed=all(p.closed for p in parts),
+        warnings=tuple(f"{c.name}: {w}" for c in assembly.components for w in c.part.warnings),
+        integrals=summed_integrals([p.integrals for p in parts]),
+    )
+
+
+def assembly_material(assembly: Assembly, mean_density: float) -> Material:
+    """What an assembly is made of: its one material when every component shares it and there is
+    no point mass; else a material named for the mix, of ``mean_density`` (kg/m³, total mass over
+    total volume)."""
+    materials = list({(c.material.name, c.material.density): c.material for c in assembly.components}.values())
+    points = len(assembly.point_masses)
+    if len(materials) == 1 and not points:
+        return materials[0]
+    name = materials[0].name if len(materials) == 1 else f"mixed ({len(materials)} materials)"
+    if points:
+        name += f" + {points} point mass{'es' if points > 1 else ''}"
+    return Material(
+        name,
+        mean_density,
+        f"assembly {assembly.source}: mean density, total mass / total volume of {len(assembly.components)} parts",
     )
 
 
@@ -221,15 +400,45 @@ def displayed_tensor(inertia: np.ndarray, convention: str) -> np.ndarray:
     return shown
 
 
-def analyze_part(spec: PartSpec, material: Material, symmetry_tol: float | None = None) -> Analysis:
-    """Load the part ``spec`` names and compute its mass properties: the analysis stage's one
-    entry point (``analyze``, ``simulate`` and ``tumble`` all start here).
+def analyze_part(
+    spec: PartSpec,
+    material: Material | None,
+    symmetry_tol: float | None = None,
+    reference: ReferenceSpec | None = None,
+) -> Analysis:
+    """Load the part or assembly ``spec`` names and compute its mass properties: the analysis
+    stage's one entry point (``analyze``, ``simulate`` and ``tumble`` all start here).
 
-    The symmetry tolerance is checked before any work is done.
+    The symmetry tolerance is checked before any work is done. ``material`` is the part's; for an
+    assembly, the default of components that name none (None: they must all name one). A plain
+    part without a material is refused (:func:`meshtumble.materials.resolve_material`'s message)
+    before it is read. ``reference`` adds :attr:`Analysis.reference`.
     """
     from .geometry import load_part
 
     check_symmetry_tol(symmetry_tol)
-    # units None lets load_part take a unit the file declares (else its default, mm) and say so
-    part = load_part(spec.source, units=spec.units, segments=spec.segments, weld_tol=spec.weld_tol, union=spec.union)
-    return analyze(part, material, symmetry_tol=symmetry_tol)
+    assembly = load_assembly(spec, material)
+    if assembly is not None:
+        analysis = analyze_assembly(assembly, symmetry_tol=symmetry_tol)
+    else:
+        if material is None:
+            material = resolve_material(None, None)  # refuses: no material given
+        # units None lets load_part take a unit the file declares (else its default, mm) and say so
+        part = load_part(
+            spec.source, units=spec.units, segments=spec.segments, weld_tol=spec.weld_tol, union=spec.union
+        )
+        analysis = analyze(part, material, symmetry_tol=symmetry_tol)
+    if reference is None:
+        return analysis
+    return dataclasses.replace(analysis, reference=reference_for(analysis.properties, analysis.part.units, reference))
+
+
+def load_assembly(spec: PartSpec, material: Material | None) -> Assembly | None:
+    """The assembly ``spec`` names (:func:`meshtumble.assembly.load`), or None for a plain part.
+
+    Until the loaders exist (``meshtumble.assembly.load``), every part is a plain part.
+    """
+    from . import assembly as assemblies
+
+    load = getattr(assemblies, "load", None)
+    return None if load is None else load(spec, material)

@@ -37,6 +37,9 @@ class PartSpec:
         None: the default (:data:`meshtumble.options.WELD_TOLERANCE`).
     union : bool
         Merge overlapping solids with a boolean union.
+    material_map : str or None
+        For a scene file read as an assembly: materials by object name, e.g.
+        ``"insert*=steel,*=al6061"`` (globs, the first match wins); None: none.
     """
 
     source: str = DEFAULT_PART
@@ -44,6 +47,31 @@ class PartSpec:
     segments: int | None = None
     weld_tol: float | None = None
     union: bool = False
+    material_map: str | None = None
+
+
+@dataclass(frozen=True)
+class ReferenceSpec:
+    """Where else to take the inertia (``analyze --about``, ``--frame``, ``--axis-line``).
+
+    Lengths in the part's (or assembly's) own length unit, as the user gives them; the stage
+    converts them to metres once the part is loaded (:func:`meshtumble.massprops.reference_for`).
+
+    Attributes
+    ----------
+    about : tuple of 3 float or None
+        A point X, Y, Z in part coordinates: the tensor about it.
+    frame_deg : tuple of 3 float or None
+        Rx, Ry, Rz, degrees (R = Rz·Ry·Rx about the fixed part axes): every tensor is expressed
+        in the frame whose axes are R's columns.
+    axis_line : tuple of 6 float or None
+        PX, PY, PZ, DX, DY, DZ: a point of the line (part coordinates) and its direction (non-zero,
+        part axes): the moment of inertia about that line.
+    """
+
+    about: tuple[float, ...] | None = None
+    frame_deg: tuple[float, ...] | None = None
+    axis_line: tuple[float, ...] | None = None
 
 
 #: formats the plots can be written in, the default first

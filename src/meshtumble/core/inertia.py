@@ -119,8 +119,27 @@ def parallel_axis(inertia_centroid: np.ndarray, mass: float, point: np.ndarray) 
     ndarray, shape (3, 3)
         kg·m², about the new point, same axes.
     """
-    d = np.asarray(point, dtype=float)
-    return inertia_centroid + mass * (d @ d * np.eye(3) - np.outer(d, d))
+    return inertia_centroid + point_mass_inertia(mass, point)
+
+
+def point_mass_inertia(mass, at) -> np.ndarray:
+    """Inertia tensor of point masses about the origin: ``m (|r|² E − r rᵀ)`` (tensor convention).
+
+    Parameters
+    ----------
+    mass : float or ndarray, shape (...)
+        kg.
+    at : ndarray, shape (..., 3)
+        Positions relative to the reference point, m.
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+        kg·m².
+    """
+    r = np.asarray(at, dtype=float)
+    m = np.asarray(mass, dtype=float)[..., None, None]
+    return m * (np.einsum("...i,...i->...", r, r)[..., None, None] * np.eye(3) - r[..., :, None] * r[..., None, :])
 
 
 def _canonical_sign(axis: np.ndarray) -> np.ndarray:
@@ -235,3 +254,28 @@ def rotation_to_principal_deg(axes: np.ndarray) -> np.ndarray:
     else:
         rx, rz = np.arctan2(r[2, 1], r[2, 2]), np.arctan2(r[1, 0], r[0, 0])
     return np.degrees([rx, ry, rz]) + 0.0  # + 0.0 turns −0.0 into 0.0
+
+
+def rotation_from_deg(angles_deg) -> np.ndarray:
+    """The rotation ``R = Rz(Rz)·Ry(Ry)·Rx(Rx)`` of angles (Rx, Ry, Rz) in degrees about the fixed axes.
+
+    The inverse of :func:`rotation_to_principal_deg` (the report's "rotation to principal"
+    convention, also the assembly's ``rotate_deg`` and ``--frame``): its columns are the rotated
+    x, y, z axes; a point ``p`` goes to ``R p``.
+
+    Parameters
+    ----------
+    angles_deg : array_like, shape (3,)
+        Rx, Ry, Rz, degrees.
+
+    Returns
+    -------
+    ndarray, shape (3, 3)
+        Proper rotation (det +1).
+    """
+    rx, ry, rz = np.radians(np.asarray(angles_deg, dtype=float))
+    cx, sx, cy, sy, cz, sz = np.cos(rx), np.sin(rx), np.cos(ry), np.sin(ry), np.cos(rz), np.sin(rz)
+    about_x = np.array([[1.0, 0.0, 0.0], [0.0, cx, -sx], [0.0, sx, cx]])
+    about_y = np.array([[cy, 0.0, sy], [0.0, 1.0, 0.0], [-sy, 0.0, cy]])
+    about_z = np.array([[cz, -sz, 0.0], [sz, cz, 0.0], [0.0, 0.0, 1.0]])
+    return about_z @ about_y @ about_x

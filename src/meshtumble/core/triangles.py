@@ -232,6 +232,32 @@ def face_integrals(
     return FacePass(integrals, 0.5 * vector, det_all, zero_all)
 
 
+def summed_integrals(parts: list[SurfaceIntegrals] | tuple[SurfaceIntegrals, ...]) -> SurfaceIntegrals:
+    """The integrals of several surfaces taken together, about the first one's reference point.
+
+    Each is shifted exactly: with ``δ = rᵢ − r₀`` (its reference relative to the common one),
+    ``∫ r dV`` gains ``V δ`` and ``∫ r rᵀ dV`` gains ``F δᵀ + δ Fᵀ + V δ δᵀ`` (``F`` its first moment).
+
+    Parameters
+    ----------
+    parts : sequence of SurfaceIntegrals
+        At least one, in the same length unit.
+
+    Returns
+    -------
+    SurfaceIntegrals
+    """
+    reference = np.asarray(parts[0].reference, dtype=float)
+    area, volume, first, second = 0.0, 0.0, np.zeros(3), np.zeros((3, 3))
+    for p in parts:
+        delta = np.asarray(p.reference, dtype=float) - reference
+        area += p.area
+        volume += p.volume
+        first += p.first + p.volume * delta
+        second += p.second + np.outer(p.first, delta) + np.outer(delta, p.first) + p.volume * np.outer(delta, delta)
+    return SurfaceIntegrals(reference=reference.copy(), area=area, volume=volume, first=first, second=second)
+
+
 def inertia_from_second_moments(second: np.ndarray) -> np.ndarray:
     """Inertia tensor (tensor convention) from ``S = ∫ r rᵀ dm``: ``I = tr(S)·E − S``."""
     return np.trace(second) * np.eye(3) - second
@@ -262,15 +288,47 @@ def properties_from_integrals(integrals: SurfaceIntegrals, density: float = 1.0)
     volume = integrals.volume
     offset = integrals.first / volume  # centroid relative to the reference point
     second_centroid = integrals.second - volume * np.outer(offset, offset)
-    mass = density * volume
-    centroid = integrals.reference + offset
-    inertia_centroid = inertia_from_second_moments(density * second_centroid)
+    return properties_from_totals(
+        mass=density * volume,
+        volume=volume,
+        area=integrals.area,
+        centroid=integrals.reference + offset,
+        inertia_centroid=inertia_from_second_moments(density * second_centroid),
+        density=density,
+    )
+
+
+def properties_from_totals(
+    mass: float,
+    volume: float,
+    area: float,
+    centroid: np.ndarray,
+    inertia_centroid: np.ndarray,
+    density: float | None = None,
+) -> MassProperties:
+    """:class:`MassProperties` from totals: the principal frame, Inventor's labelling, radii of gyration.
+
+    Parameters
+    ----------
+    mass : float
+        kg.
+    volume : float
+        m³.
+    area : float
+        m².
+    centroid : ndarray, shape (3,)
+        m.
+    inertia_centroid : ndarray, shape (3, 3)
+        About the centroid, kg·m², tensor convention.
+    density : float, optional
+        kg/m³; default ``mass / volume`` (the mean density of an assembly).
+    """
     moments, axes = principal_frame(inertia_centroid)
     inventor_moments, inventor_axes = inventor_principal(moments, axes)
     return MassProperties(
-        density=float(density),
+        density=float(mass / volume if density is None else density),
         volume=volume,
-        area=integrals.area,
+        area=area,
         mass=mass,
         centroid=centroid,
         inertia_centroid=inertia_centroid,
