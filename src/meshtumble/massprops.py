@@ -137,18 +137,19 @@ class Analysis:
             "symmetry": self.symmetry,
             "symmetry_tolerance": self.symmetry_tolerance,
             "tessellation_error": self.tessellation_error(),
-            **self._assembly_dict(),
-            **self._reference_dict(),
+            **({"parts": self.parts()} if self.assembly is not None else {}),
+            **({} if self.reference is None else self.reference.to_dict()),
         }
 
     def shown(self, tensor: np.ndarray) -> np.ndarray:
         """``tensor`` (part axes, kg·m²) in the frame of ``--frame`` if one was asked for."""
         return tensor if self.reference is None else self.reference.shown(tensor)
 
-    def _assembly_dict(self) -> dict:
-        """``parts``: each component, then each point mass (volume 0, no material), assembly axes."""
+    def parts(self) -> list[dict]:
+        """The JSON's ``parts``: each component, then each point mass (volume 0, material None),
+        SI, assembly axes (tensors in the ``--frame``); empty for one part."""
         if self.assembly is None:
-            return {}
+            return []
         rows = [
             (c.name, {"name": c.material.name, "density_kg_m3": c.material.density}, p.volume, p.mass)
             + (p.centroid, p.inertia_centroid)
@@ -159,11 +160,7 @@ class Analysis:
             for m in self.assembly.point_masses
         ]
         keys = ("name", "material", "volume_m3", "mass_kg", "centroid_m", "inertia_centroid_kg_m2")
-        return {"parts": [dict(zip(keys, (*row[:4], row[4].tolist(), self.shown(row[5]).tolist()))) for row in rows]}
-
-    def _reference_dict(self) -> dict:
-        """What ``--about``, ``--frame``, ``--axis-line`` asked for (:meth:`Reference.to_dict`)."""
-        return {} if self.reference is None else self.reference.to_dict()
+        return [dict(zip(keys, (*row[:4], row[4].tolist(), self.shown(row[5]).tolist()))) for row in rows]
 
 
 def analyze(part: Part, material: Material, symmetry_tol: float | None = None) -> Analysis:

@@ -69,6 +69,9 @@ def analysis_report(
     lines += [
         f"Material           {mat.name}  ({_num(mat.density / 1000.0)} g/cm³; {mat.source})",
         units.line(part.units),
+    ]
+    lines += parts_lines(analysis, mass_unit, to_mass, length, to_len, size)
+    lines += [
         "",
         "General Properties",
         f"  Mass             {_num(p.mass / to_mass)} {mass_unit}",
@@ -91,16 +94,39 @@ def analysis_report(
         + f" {length}",
     ]
     lines += symmetry_lines(analysis)
-    for title, tensor in (("Center of Gravity", p.inertia_centroid), ("Global (part origin)", p.inertia_origin)):
-        shown = displayed_tensor(tensor, products) / inertia_scale
+    ref = analysis.reference
+    tensors = [("Center of Gravity", p.inertia_centroid), ("Global (part origin)", p.inertia_origin)]
+    if ref is not None and ref.about_point is not None and ref.inertia_about_point is not None:
+        at = ", ".join(_num(c / to_len, scale=size / to_len) for c in ref.about_point)
+        tensors.append((f"about the point ({at}) {length} (--about)", ref.inertia_about_point))
+    frame = ""
+    if ref is not None and ref.frame_rotation_deg is not None:
+        angles = "   ".join(f"{a} {_num(d, 6)} deg" for a, d in zip(("Rx", "Ry", "Rz"), ref.frame_rotation_deg))
+        lines += ["", f"Frame (--frame)    {angles}: every tensor below in the rotated axes (Rᵀ I R, R = Rz·Ry·Rx)"]
+        frame = ", --frame axes"
+    for title, tensor in tensors:
+        shown = displayed_tensor(analysis.shown(tensor), products) / inertia_scale
         scale = np.abs(shown).max()
         lines += [
             "",
-            f"Inertial properties, {title} ({iu}; {PRODUCTS_LABEL[products]})",
+            f"Inertial properties, {title} ({iu}; {PRODUCTS_LABEL[products]}{frame})",
             f"  Ixx {_num(shown[0, 0], scale=scale)}",
             f"  Iyx {_num(shown[1, 0], scale=scale)}   Iyy {_num(shown[1, 1], scale=scale)}",
             f"  Izx {_num(shown[2, 0], scale=scale)}   Izy {_num(shown[2, 1], scale=scale)}   "
             f"Izz {_num(shown[2, 2], scale=scale)}",
+        ]
+    if (
+        ref is not None
+        and ref.axis_point is not None
+        and ref.axis_direction is not None
+        and ref.axis_moment is not None
+    ):
+        point = ", ".join(_num(c / to_len, scale=size / to_len) for c in ref.axis_point)
+        direction = ", ".join(_num(d, scale=1.0) for d in ref.axis_direction)
+        lines += [
+            "",
+            f"Moment of inertia about the line through ({point}) {length} along ({direction}) (--axis-line)",
+            f"  I {_num(ref.axis_moment / inertia_scale)} {iu}",
         ]
     errors = analysis.tessellation_error()
     if errors:
@@ -110,6 +136,31 @@ def analysis_report(
             + ", ".join(f"{k} {v:+.2e}" for k, v in errors.items()),
         ]
     return "\n".join(lines)
+
+
+def parts_lines(
+    analysis: Analysis, mass_unit: str, to_mass: float, length: str, to_len: float, size: float
+) -> list[str]:
+    """An assembly's parts table: each part's material, mass, share of the total and centre of
+    gravity (assembly axes), in the report's units; nothing for one part."""
+    rows = analysis.parts()
+    if not rows:
+        return []
+    total = analysis.properties.mass
+    width = max(len(r["name"]) for r in rows)
+    lines = [
+        "",
+        f"Parts              {len(analysis.components)} parts, {len(rows) - len(analysis.components)} point masses "
+        f"(mass, share of the total mass, centre of gravity in assembly axes)",
+    ]
+    for r in rows:
+        material = r["material"]["name"] if r["material"] else "point mass"
+        cog = "   ".join(f"{a} {_num(c / to_len, scale=size / to_len)}" for a, c in zip("XYZ", r["centroid_m"]))
+        lines.append(
+            f"  {r['name']:<{width}}  {material:<16}  {_num(r['mass_kg'] / to_mass)} {mass_unit}  "
+            f"{100.0 * r['mass_kg'] / total:5.1f} %   CoG {cog} {length}"
+        )
+    return lines
 
 
 def symmetry_lines(analysis: Analysis) -> list[str]:

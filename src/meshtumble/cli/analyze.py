@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 
+from ..requests import ReferenceSpec
 from .common import add_part_args, add_report_args, load_analysis
 
 HELP = "mass properties of a part (volume, mass, centre of gravity, inertia, principal frame)"
@@ -20,10 +22,58 @@ def add_args(parser: argparse.ArgumentParser) -> None:
         default=None,
         help="TOML file of values read off Inventor's iProperties; exit 1 if any disagrees",
     )
+    parser.add_argument(
+        "--about",
+        type=_numbers(3),
+        default=None,
+        metavar="X,Y,Z",
+        help="also the inertia tensor about this point (the part's length unit; --about=-1,0,0 for a leading minus)",
+    )
+    parser.add_argument(
+        "--frame",
+        type=_numbers(3),
+        default=None,
+        metavar="RX,RY,RZ",
+        help="express every tensor in the frame rotated by these angles, degrees (R = Rz·Ry·Rx about the fixed axes)",
+    )
+    parser.add_argument(
+        "--axis-line",
+        type=_numbers(6, nonzero_tail=True),
+        default=None,
+        metavar="PX,PY,PZ,DX,DY,DZ",
+        help="also the moment of inertia about the line through P (the part's length unit) along D",
+    )
+
+
+def _numbers(count: int, nonzero_tail: bool = False):
+    """An argparse type: ``count`` finite comma-separated numbers; with ``nonzero_tail`` the last
+    three (a direction) not all zero. argparse names the option in its one-line refusal."""
+
+    def parse(text: str) -> tuple[float, ...]:
+        try:
+            values = tuple(float(v) for v in text.split(","))
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r}: expected {count} comma-separated numbers") from None
+        if len(values) != count:
+            raise argparse.ArgumentTypeError(f"{text!r}: expected {count} numbers, got {len(values)}")
+        if not all(math.isfinite(v) for v in values):
+            raise argparse.ArgumentTypeError(f"{text!r}: every number must be finite")
+        if nonzero_tail and not any(values[3:]):
+            raise argparse.ArgumentTypeError(f"{text!r}: the direction DX,DY,DZ must not be zero")
+        return values
+
+    return parse
+
+
+def reference_spec(args: argparse.Namespace) -> ReferenceSpec | None:
+    """The :class:`~meshtumble.requests.ReferenceSpec` of ``--about``, ``--frame``, ``--axis-line``."""
+    if args.about is None and args.frame is None and args.axis_line is None:
+        return None
+    return ReferenceSpec(about=args.about, frame_deg=args.frame, axis_line=args.axis_line)
 
 
 def run(args: argparse.Namespace) -> int:
-    analysis = load_analysis(args)
+    analysis = load_analysis(args, reference=reference_spec(args))
     comparisons = None
     if args.compare:
         from ..compare import compare

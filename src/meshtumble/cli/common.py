@@ -52,6 +52,13 @@ def add_part_args(parser: argparse.ArgumentParser, part_required: bool = True) -
     parser.add_argument(
         "--density", default=None, help="density with units, e.g. '4.51 g/cm^3', '4510 kg/m^3', '0.163 lb/in^3'"
     )
+    parser.add_argument(
+        "--material-map",
+        default=None,
+        metavar="GLOB=MATERIAL,...",
+        help="materials of a scene file's named objects, e.g. 'insert*=steel,*=al6061' (first match wins); "
+        "for an assembly, --material/--density are the default of parts that name none",
+    )
 
 
 def _fraction(text: str) -> float:
@@ -105,15 +112,19 @@ def part_spec(args: argparse.Namespace) -> PartSpec:
         segments=args.segments,
         weld_tol=getattr(args, "weld_tol", None),
         union=bool(getattr(args, "union", False)),
+        material_map=getattr(args, "material_map", None),
     )
 
 
-def load_analysis(args: argparse.Namespace, default_material: str | None = None):
+def load_analysis(args: argparse.Namespace, default_material: str | None = None, reference=None):
     """The part named by ``args`` and its mass properties (``massprops.analyze_part``).
 
     The arguments are converted once (part spec, symmetry tolerance, then material, each refused
     in one line before any work) and the analysis stage is called once. ``default_material`` is
-    the material when neither ``--material`` nor ``--density`` is given.
+    the material when neither ``--material`` nor ``--density`` is given. With neither, the
+    material is None: an assembly's parts may name their own; the stage refuses a plain part
+    without one before reading it. ``reference`` (a :class:`~meshtumble.requests.ReferenceSpec`)
+    asks for the inertia about a point, frame or line.
     """
     from ..massprops import analyze_part
     from ..materials import resolve_material
@@ -121,7 +132,8 @@ def load_analysis(args: argparse.Namespace, default_material: str | None = None)
 
     symmetry_tol = check_symmetry_tol(getattr(args, "symmetry_tol", None))  # before any work
     name = default_material if args.material is None and args.density is None else args.material
-    return analyze_part(part_spec(args), resolve_material(name, args.density), symmetry_tol)
+    material = None if name is None and args.density is None else resolve_material(name, args.density)
+    return analyze_part(part_spec(args), material, symmetry_tol, reference=reference)
 
 
 def print_notes(kind: str, messages) -> None:
