@@ -102,7 +102,9 @@ def test_a_registered_format_is_read_by_load_part_with_no_other_change(tmp_path)
             3276,
             195037.70388861024,
             "mm",
-            ("Pyramid",) * 3 + ("Pyramid_labeled_1", "Pyramid_labeled_2", "Pyramid_labeled_3") + ("Composed Part",) * 3,
+            # each build item by its partnumber (unique), not its object's name (three items of one object)
+            ("Pyramid", "Pyramid_1", "Pyramid_2", "Pyramid_labeled_1", "Pyramid_labeled_2", "Pyramid_labeled_3")
+            + ("Composed Part", "Composed Part_1", "Composed Part_2"),
             np.float64,
         ),
     ],

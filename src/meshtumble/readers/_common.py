@@ -35,6 +35,10 @@ class MeshData:
         ``o``/``g`` groups, 3MF build objects, glTF nodes); empty otherwise.
     body_of_triangle : (n,) int64 array or None
         Index into ``body_names`` of each triangle; ``None`` when ``body_names`` is empty.
+    body_transforms : tuple of (4, 4) float64 arrays
+        The placement of each body in the file (3MF build-item transforms, glTF nodes' global
+        transforms), acting on column vectors, translation in the file's unit; already applied to
+        ``triangles``. Empty when the format places nothing (OBJ, STL) or there are no bodies.
     warnings : tuple of str
         Sentences for the user about what was read past or repaired.
     """
@@ -44,6 +48,7 @@ class MeshData:
     body_names: tuple[str, ...] = ()
     body_of_triangle: np.ndarray | None = None
     warnings: tuple[str, ...] = ()
+    body_transforms: tuple[np.ndarray, ...] = ()
 
 
 #: what :func:`check_regular_file` calls a file of each kind that is not a regular file
@@ -90,17 +95,20 @@ def finish(
     warnings_: list[str] | tuple[str, ...] = (),
     *,
     zeros_done: bool = False,
+    transforms: list[np.ndarray] | tuple[np.ndarray, ...] = (),
 ) -> MeshData:
     """A :class:`MeshData` with the invariants every reader promises (contiguous, no -0.0).
 
-    Bodies are kept only when there are two or more of them; ``body`` (n,) indexes ``names``.
-    Names of bodies without a triangle are dropped (and ``body`` renumbered).
+    Bodies are kept only when there are two or more of them; ``body`` (n,) indexes ``names``
+    (and ``transforms``, one (4, 4) per name, when given). Names of bodies without a triangle are
+    dropped (and ``body`` renumbered).
     """
     dtype = np.float32 if triangles.dtype == np.float32 else np.float64
     triangles = np.ascontiguousarray(triangles, dtype=dtype).reshape(-1, 3, 3)
     if not zeros_done:
         np.add(triangles, 0.0, out=triangles)  # -0.0 -> 0.0
     names = tuple(names)
+    transforms = tuple(np.asarray(t, dtype=np.float64) for t in transforms)
     if body is not None and len(names) > 0:
         body = np.asarray(body, dtype=np.int64)
         used = np.unique(body)
@@ -109,9 +117,10 @@ def finish(
             remap[used] = np.arange(len(used))
             body = remap[body]
             names = tuple(names[i] for i in used)
+            transforms = tuple(transforms[i] for i in used) if transforms else ()
     if body is None or len(names) < 2:
-        names, body = (), None
-    return MeshData(triangles, unit, names, body, tuple(warnings_))
+        names, body, transforms = (), None, ()
+    return MeshData(triangles, unit, names, body, tuple(warnings_), transforms)
 
 
 def finish_pieces(
@@ -121,14 +130,15 @@ def finish_pieces(
     names: list[str],
     warnings_: list[str],
     piece_body: list[int] | None = None,
+    transforms: list[np.ndarray] | tuple[np.ndarray, ...] = (),
 ) -> MeshData:
     """:func:`finish` of triangle corners given as pieces (n_i, 3, 3), piece ``i`` in body
-    ``piece_body[i]`` (default: body ``i``) of ``names``."""
+    ``piece_body[i]`` (default: body ``i``) of ``names`` (placed by ``transforms``, one per name)."""
     if not pieces:
         return finish(path, np.empty((0, 3, 3)), unit, warnings_=warnings_)
     bodies = range(len(pieces)) if piece_body is None else piece_body
     body = np.concatenate([np.full(len(p), b, dtype=np.int64) for p, b in zip(pieces, bodies)])
-    return finish(path, np.concatenate(pieces), unit, names, body, warnings_)
+    return finish(path, np.concatenate(pieces), unit, names, body, warnings_, transforms=transforms)
 
 
 def bodies_from_starts(starts: list[int], total: int) -> np.ndarray | None:

@@ -18,8 +18,8 @@ def read_scene(
     ``unit`` is the one the format declares; ``warnings_`` follow trimesh's. With
     ``count_other_nodes``, nodes that hold no triangles are counted in a warning (a format that
     counts what it skips itself passes False)."""
-    pieces, names, notes = _scene_triangles(path, path.suffix.lower().lstrip("."), count_other_nodes)
-    return finish_pieces(path, pieces, unit, names, [*notes, *warnings_])
+    pieces, names, transforms, notes = _scene_triangles(path, path.suffix.lower().lstrip("."), count_other_nodes)
+    return finish_pieces(path, pieces, unit, names, [*notes, *warnings_], transforms=transforms)
 
 
 def _import_trimesh():
@@ -45,16 +45,17 @@ def _load_trimesh(path: Path, file_type: str):
 
 def _scene_triangles(path: Path, file_type: str, count_other_nodes: bool):
     """Triangle corners (n_i, 3, 3) float64 per mesh node of what trimesh loads, each placed by
-    its node's global transform; the node names; warnings (geometry that is not triangles)."""
+    its node's global transform; the node names; those transforms (4, 4); warnings (geometry
+    that is not triangles)."""
     trimesh = _import_trimesh()
 
     loaded = _load_trimesh(path, file_type)
     warnings_: list[str] = []
     if isinstance(loaded, trimesh.Trimesh):
-        return [_corners(loaded, np.eye(4))], [path.stem], warnings_
+        return [_corners(loaded, np.eye(4))], [path.stem], [np.eye(4)], warnings_
     if not isinstance(loaded, trimesh.Scene):
-        return [], [], [f"no triangles: trimesh read a {type(loaded).__name__}"]
-    pieces, names = [], []
+        return [], [], [], [f"no triangles: trimesh read a {type(loaded).__name__}"]
+    pieces, names, transforms = [], [], []
     other = 0
     for node in loaded.graph.nodes_geometry:
         transform, geometry = loaded.graph[node]
@@ -64,11 +65,13 @@ def _scene_triangles(path: Path, file_type: str, count_other_nodes: bool):
             continue
         if len(mesh.faces) == 0:
             continue
-        pieces.append(_corners(mesh, np.asarray(transform, dtype=np.float64)))
+        transform = np.asarray(transform, dtype=np.float64)
+        pieces.append(_corners(mesh, transform))
         names.append(str(node))
+        transforms.append(transform)
     if other and count_other_nodes:
         warnings_.append(f"ignored {plural(other, 'node')} that hold no triangles")
-    return pieces, names, warnings_
+    return pieces, names, transforms, warnings_
 
 
 def _corners(mesh, transform: np.ndarray) -> np.ndarray:

@@ -36,7 +36,9 @@ def read_3mf(path: str | os.PathLike) -> MeshData:
     * each ``<build><item>`` places its object with the item's ``transform``; components are
       placed by theirs, composed (3MF's row-vector 3×4 matrices); a transform that mirrors
       (negative determinant) has its triangles' winding reversed, so they still face out;
-    * one body per build item, named by its object's ``name`` (else ``"object <id>"``); items
+    * one body per build item, named by the item's ``partnumber``, else its object's ``name``,
+      else the name of the one object it is made of (a wrapper with a single component), else
+      ``"object <id>"``; its transform is :attr:`MeshData.body_transforms`' entry; items
       whose object is not of type ``model`` (supports, surfaces, other) are left out, with a
       warning;
     * a zip bomb is refused before anything is decompressed: members whose declared
@@ -121,14 +123,16 @@ def _read_3mf_package(path: Path, archive: zipfile.ZipFile) -> MeshData:
     pieces: list[np.ndarray] = []
     names: list[str] = []
     bodies: list[int] = []
+    transforms: list[np.ndarray] = []
     ignored: dict[str, int] = {}
-    for part, object_id, transform in items:
+    for part, object_id, transform, partnumber in items:
         body = len(names)
         found = _object(path, archive, members, parts, part, object_id)
         if found.kind != "model":  # support, solidsupport, surface, other
             ignored[found.kind] = ignored.get(found.kind, 0) + 1
             continue
-        names.append(found.name or f"object {object_id}")
+        names.append(partnumber or _object_name(path, archive, members, parts, found) or f"object {object_id}")
+        transforms.append(transform.T)  # row-vector [x y z 1] @ M -> column vectors
         for corners in _place(path, archive, members, parts, part, object_id, transform, 0):
             pieces.append(corners)
             bodies.append(body)
@@ -136,7 +140,18 @@ def _read_3mf_package(path: Path, archive: zipfile.ZipFile) -> MeshData:
         f"ignored {plural(count, 'build item')} of type {kind!r} (not part of the solid)"
         for kind, count in sorted(ignored.items())
     ]
-    return finish_pieces(path, pieces, unit, names, notes, bodies)
+    return finish_pieces(path, pieces, unit, names, notes, bodies, transforms)
+
+
+def _object_name(path, archive, members, parts, found: _Object3MF) -> str | None:
+    """An object's ``name``, else that of the one object it wraps (a single component, as slicers
+    write a named mesh inside an unnamed build object), else None."""
+    if found.name:
+        return found.name
+    if found.vertices is None and found.components and len(found.components) == 1:
+        part, object_id, _ = found.components[0]
+        return _object(path, archive, members, parts, part, object_id).name or None
+    return None
 
 
 def _xml_parser():
@@ -163,7 +178,7 @@ def _transform(path: Path, text: str | None) -> np.ndarray:
 
 def _parse_model_part(path, archive, members, part, parts, build=False):
     """Read the objects of model part ``part`` into ``parts[part]``; with ``build``, return the
-    ``<model unit>`` and the build items ``[(part, object id, (4, 4) transform)]``."""
+    ``<model unit>`` and the build items ``[(part, object id, (4, 4) transform, partnumber)]``."""
     from lxml import etree
 
     objects: dict[str, _Object3MF] = {}
@@ -198,7 +213,8 @@ def _parse_model_part(path, archive, members, part, parts, build=False):
                 element.clear()
             elif tag == "item" and build:
                 item_part = (element.get(_PRODUCTION_PATH) or "").strip("/").lower() or part
-                items.append((item_part, element.get("objectid"), _transform(path, element.get("transform"))))
+                transform = _transform(path, element.get("transform"))
+                items.append((item_part, element.get("objectid"), transform, element.get("partnumber")))
     return unit, items
 
 
