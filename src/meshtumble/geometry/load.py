@@ -3,6 +3,7 @@ through :data:`meshtumble.readers.READERS`, in metres and checked (:func:`load_p
 
 from __future__ import annotations
 
+import dataclasses
 import os
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
@@ -13,7 +14,7 @@ from ..core import mesh
 from ..core.triangles import face_integrals
 from ..errors import MeshtumbleError
 from ..options import check_memory
-from ..readers import read_mesh
+from ..readers import MeshData, read_mesh
 from ..units import DEFAULT_UNITS, length_scale, length_unit
 from .checks import checked_part
 from .part import Part
@@ -89,8 +90,88 @@ def load_part(
             segments=DEFAULT_SEGMENTS if segments is None else segments, units=DEFAULT_UNITS if units is None else units
         )
 
+    text, data, units, units_source = _read_file(text, units)
+    return part_from_soup(
+        data.triangles,
+        name=Path(text).stem,
+        source=text,
+        units=units,
+        units_source=units_source,
+        notes=data.warnings,
+        allow_open=allow_open,
+        weld_tol=weld_tol,
+        union=union,
+    )
+
+
+def load_objects(
+    spec: str | os.PathLike,
+    units: str | None = None,
+    *,
+    allow_open: bool = False,
+    weld_tol: float | None = None,
+    union: bool = False,
+) -> list[tuple[str, np.ndarray, Part]]:
+    """The named objects of a scene file (3MF, glTF, OBJ, ASCII STL), each checked as a solid of its own.
+
+    The file is read once (:func:`meshtumble.readers.read_mesh`); each body it names
+    (:attr:`MeshData.body_names`) is welded and checked on its own, exactly as :func:`load_part`
+    checks a whole file, and its refusals name the file and the object. A file of one object gives
+    one entry named by the file's stem.
+
+    Parameters
+    ----------
+    spec : str or path
+        A mesh file.
+    units, allow_open, weld_tol, union
+        As for :func:`load_part`.
+
+    Returns
+    -------
+    list of (str, ndarray (4, 4), Part)
+        Each object's name (as the file gives it; not necessarily unique), its placement in the
+        file (the node or build-item transform, acting on column vectors, translation in metres;
+        the identity where the format has none; already applied to the part's vertices) and
+        its checked part, in metres.
+    """
+    if units is not None:
+        length_unit(units)
+    text, data, units, units_source = _read_file(os.fspath(spec), units)
+    scale = length_scale(units)
+    if not data.body_names or data.body_of_triangle is None:
+        bodies = [(Path(text).stem, np.eye(4), np.arange(len(data.triangles)))]
+    else:
+        body_of = data.body_of_triangle
+        order = np.argsort(body_of, kind="stable")
+        starts = np.searchsorted(body_of[order], np.arange(len(data.body_names) + 1))
+        transforms = data.body_transforms or (np.eye(4),) * len(data.body_names)
+        bodies = [(name, transforms[i], order[starts[i] : starts[i + 1]]) for i, name in enumerate(data.body_names)]
+    objects = []
+    for name, transform, rows in bodies:
+        placement = np.array(transform, dtype=np.float64)
+        placement[:3, 3] *= scale
+        part = part_from_soup(
+            np.ascontiguousarray(data.triangles[rows]),
+            name=name,
+            source=f"{text} (object {name!r})" if data.body_names else text,
+            units=units,
+            units_source=units_source,
+            notes=data.warnings,
+            allow_open=allow_open,
+            weld_tol=weld_tol,
+            union=union,
+        )
+        objects.append((name, placement, part))
+    return objects
+
+
+def _read_file(text: str, units: str | None) -> tuple[str, MeshData, str, str]:
+    """A mesh file read (memory checked first): its path, what it holds, its unit and where that
+    unit came from (the file's warnings with a note when ``units`` contradicts the file's)."""
     path = Path(text)
     if not os.path.lexists(path):
+        from ..shapes import SHAPES
+
         raise MeshtumbleError(f"{text}: no such file (and not a built-in shape: {', '.join(SHAPES)})")
     try:
         size = os.stat(path).st_size
@@ -98,8 +179,7 @@ def load_part(
         size = 0  # read_mesh says what is wrong with it
     check_memory(text, LOAD_BYTES_PER_FILE_BYTE * size)  # before anything is read
     data = read_mesh(path)  # refuses what is not a regular file (a loop of links, a FIFO...) first
-    soup = data.triangles
-    if len(soup) == 0:
+    if len(data.triangles) == 0:
         raise MeshtumbleError(f"{text}: contains no triangles")
     notes = list(data.warnings)
     if units is None:
@@ -108,18 +188,36 @@ def load_part(
         units_source = "option"
         if data.unit and data.unit != units:
             notes.append(f"the file declares its lengths in {data.unit}; read in {units} as --units asks")
-    scale = length_scale(units)
+    return text, dataclasses.replace(data, warnings=tuple(notes)), units, units_source
 
+
+def part_from_soup(
+    soup: np.ndarray,
+    *,
+    name: str,
+    source: str,
+    units: str,
+    units_source: str,
+    notes: tuple[str, ...] = (),
+    allow_open: bool = False,
+    weld_tol: float | None = None,
+    union: bool = False,
+) -> Part:
+    """A triangle soup (n, 3, 3) in ``units`` welded, scaled to metres and checked (:func:`load_part`'s
+    work after reading); refusals start with ``source``."""
+    if len(soup) == 0:
+        raise MeshtumbleError(f"{source}: contains no triangles")
+    scale = length_scale(units)
     welded = mesh.weld(soup, overwrite_input=True, signed_zeros=False)
     if not np.isfinite(welded.vertices).all():
-        raise MeshtumbleError(f"{text}: coordinates contain NaN or infinity")
+        raise MeshtumbleError(f"{source}: coordinates contain NaN or infinity")
     vertices = welded.vertices.astype(np.float64)  # the one float32 -> float64 conversion
     vertices *= scale
     bounds = mesh.bounding_box(vertices)
     largest = float(np.max(np.abs(bounds)))
     if not largest <= MAX_COORDINATE:
         raise MeshtumbleError(
-            f"{text}: coordinates up to {largest:.4g} m in {units}: too large for a "
+            f"{source}: coordinates up to {largest:.4g} m in {units}: too large for a "
             f"part (its mass-property integrals would overflow); check --units"
         )
     reference = 0.5 * (bounds[0] + bounds[1])
@@ -131,8 +229,8 @@ def load_part(
         return checked_part(
             vertices,
             welded.faces,
-            name=path.stem,
-            source=text,
+            name=name,
+            source=source,
             units=units,
             units_source=units_source,
             notes=tuple(notes),
