@@ -1,0 +1,207 @@
+"""Loading an assembly: the TOML's parts loaded (each file once), placed and given their materials
+(:func:`load_toml`), and the dispatch the stages call (:func:`load`)."""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import MeshtumbleError
+from ..geometry import DEFAULT_SEGMENTS, LOAD_BYTES_PER_FILE_BYTE, Part, load_part, surface_integrals
+from ..materials import Material
+from ..options import check_memory
+from ..units import DEFAULT_UNITS
+from .materials_map import MaterialMap, as_material_map, match_material
+from .model import Assembly, Component, PointMass
+from .spec import PartEntry, read_assembly_toml
+
+#: memory kept per placed part, per byte of its binary-STL-sized file (an estimate: the placed
+#: vertices and faces are ~0.7× a binary STL's size, their corners, once computed, ~1.5×)
+PLACED_BYTES_PER_FILE_BYTE = 3
+
+
+def is_assembly_file(source: str | os.PathLike) -> bool:
+    """Whether ``source`` names an assembly TOML (by its suffix, ``.toml``, any case)."""
+    return os.fspath(source).lower().endswith(".toml")
+
+
+def load(spec, default_material: Material | None = None) -> Assembly | None:
+    """The assembly a :class:`~meshtumble.requests.PartSpec` names, or None for a plain part.
+
+    Parameters
+    ----------
+    spec : PartSpec
+        ``source`` a ``.toml`` file: an assembly TOML (:func:`load_toml`); a scene file with a
+        ``material_map`` (``--material-map``, text or parsed): each named object a component
+        (:func:`meshtumble.assembly.scene.load_scene`). ``units``, ``segments``, ``weld_tol``
+        and ``union`` apply to every part as defaults.
+    default_material : Material, optional
+        The command line's ``--material``/``--density``: the material of a part (or object)
+        that names none (and that no pattern of the map matches).
+
+    Returns
+    -------
+    Assembly or None
+        None when ``spec.source`` is one part (a mesh file or a shape, no material map):
+        load it with :func:`meshtumble.geometry.load_part` as before.
+
+    Raises
+    ------
+    MeshtumbleError
+        One line naming the file, the entry and the key.
+    """
+    material_map = as_material_map(getattr(spec, "material_map", None))
+    options = {"units": spec.units, "weld_tol": spec.weld_tol, "union": spec.union}
+    if is_assembly_file(spec.source):
+        return load_toml(spec.source, default_material, segments=spec.segments, material_map=material_map, **options)
+    if material_map is not None:
+        from .scene import load_scene
+
+        return load_scene(spec.source, material_map, default_material, **options)
+    return None
+
+
+def load_toml(
+    path: str | os.PathLike,
+    default_material: Material | None = None,
+    *,
+    units: str | None = None,
+    segments: int | None = None,
+    weld_tol: float | None = None,
+    union: bool = False,
+    material_map: MaterialMap | None = None,
+) -> Assembly:
+    """An assembly TOML (:mod:`meshtumble.assembly.spec`) loaded: parts placed, in SI.
+
+    Everything is checked before any part is loaded (keys, files, materials, the number of
+    parts, the memory the placed parts would need); each distinct file (and unit) or shape is
+    loaded once, however often it is placed.
+
+    Parameters
+    ----------
+    path : str or path-like
+    default_material : Material, optional
+        For parts that name no material, density or mass (after ``material_map``).
+    units : str, optional
+        The length unit of part files whose entry gives none and whose format declares none.
+    segments : int, optional
+        Tessellation of shape entries that give none.
+    weld_tol, union
+        As for :func:`meshtumble.geometry.load_part`, for every part.
+    material_map : tuple of (pattern, Material), optional
+        Materials by part name for parts that name none.
+
+    Returns
+    -------
+    Assembly
+    """
+    spec = read_assembly_toml(path, segments=segments)
+    materials = [_material(entry, material_map, default_material) for entry in spec.parts]
+    _check_memory(spec.path, spec.parts)
+    loaded: dict[tuple, Part] = {}
+    components = []
+    for entry, material in zip(spec.parts, materials):
+        key = _source_key(entry, units)
+        if key not in loaded:
+            loaded[key] = _load_entry(entry, units, weld_tol, union)
+        part = place_part(loaded[key], entry.rotation, entry.translation, entry.name)
+        if entry.mass is not None:
+            material = _mass_override(entry, entry.mass, part)
+        assert material is not None  # _material refused a part without one
+        components.append(Component(entry.name, part, material, entry.rotation, entry.translation, entry.mass))
+    point_masses = tuple(PointMass(name, mass, at) for name, mass, at in spec.point_masses)
+    return Assembly(spec.name, str(spec.path), spec.units, tuple(components), point_masses)
+
+
+def place_part(part: Part, rotation: np.ndarray, translation: np.ndarray, name: str) -> Part:
+    """``part`` moved by ``p -> R p + t`` and renamed, with the surface integrals of the placed surface.
+
+    Parameters
+    ----------
+    part : Part
+        Vertices (V, 3) in m.
+    rotation : ndarray, shape (3, 3)
+        R, a proper rotation (the faces keep their winding).
+    translation : ndarray, shape (3,)
+        t, m.
+    name : str
+
+    Returns
+    -------
+    Part
+        A plain :class:`~meshtumble.geometry.Part` (a built-in shape's exact solid is that of the
+        unplaced shape, so a placed one is not compared with it).
+    """
+    vertices = part.vertices @ np.asarray(rotation, dtype=np.float64).T + np.asarray(translation, dtype=np.float64)
+    values = {f.name: getattr(part, f.name) for f in dataclasses.fields(Part)}
+    values.update(name=name, vertices=vertices, integrals=surface_integrals(vertices, part.faces))
+    return Part(**values)
+
+
+def _material(entry: PartEntry, material_map: MaterialMap | None, default: Material | None) -> Material | None:
+    """The entry's material: its own, else the map's by name, else the default; refused if none
+    (a mass override's is made once its volume is known)."""
+    if entry.material is not None or entry.mass is not None:
+        return entry.material
+    found = match_material(material_map, entry.name) if material_map else None
+    if found is None and default is None:
+        raise MeshtumbleError(
+            f"{entry.where}: no material: give material, density or mass (or --material or --density)"
+        )
+    return found or default
+
+
+def _mass_override(entry: PartEntry, mass: float, part: Part) -> Material:
+    """The material of a mass override: the given mass over the placed part's volume."""
+    volume = float(part.integrals.volume)
+    if not volume > 0:
+        raise MeshtumbleError(f"{entry.where}: mass: the part encloses no volume ({volume:.4g} m³) to spread it over")
+    return Material(
+        f"{entry.name} (mass override)",
+        mass / volume,
+        f"mass override: mass = {entry.mass_text!r} over the part's volume of {volume:.6g} m³",
+    )
+
+
+def _source_key(entry: PartEntry, units: str | None) -> tuple:
+    """What makes two entries the same loaded part (so it is loaded once)."""
+    if entry.file is not None:
+        return ("file", os.path.realpath(entry.file), entry.units or units)
+    return ("shape", entry.shape, tuple(sorted(entry.dimensions.items())), entry.segments, entry.units or units)
+
+
+def _load_entry(entry: PartEntry, units: str | None, weld_tol: float | None, union: bool) -> Part:
+    """The entry's part, unplaced, in m; a refusal names the entry."""
+    try:
+        if entry.file is not None:
+            return load_part(entry.file, entry.units or units, weld_tol=weld_tol, union=union)
+        from ..shapes import SHAPES  # lazily, as geometry does: shapes builds its parts with geometry
+
+        shape = SHAPES[str(entry.shape)]
+        try:
+            return shape.builder(
+                segments=DEFAULT_SEGMENTS if entry.segments is None else entry.segments,
+                units=entry.units or units or DEFAULT_UNITS,
+                **entry.dimensions,
+            )
+        except (ValueError, TypeError) as exc:
+            raise MeshtumbleError(f"{entry.shape}: {exc}") from None
+    except MeshtumbleError as exc:
+        raise MeshtumbleError(f"{entry.where}: {exc}") from None
+
+
+def _check_memory(path: Path, entries: tuple[PartEntry, ...]) -> None:
+    """Refuse, before any part is loaded, an assembly whose placed parts would not fit in memory."""
+    sizes: dict[str, int] = {}
+    placed = 0
+    for entry in entries:
+        if entry.file is not None:
+            real = os.path.realpath(entry.file)
+            placed += sizes.setdefault(real, os.stat(real).st_size)
+    largest = max(sizes.values(), default=0)
+    check_memory(
+        f"{path}: {len(entries)} parts", LOAD_BYTES_PER_FILE_BYTE * largest + PLACED_BYTES_PER_FILE_BYTE * placed
+    )

@@ -1,0 +1,95 @@
+"""A scene file's named objects as an assembly (:func:`load_scene`): 3MF build items, glTF mesh
+nodes, OBJ ``o``/``g`` groups, ASCII STL ``solid`` blocks, each checked as a closed solid of its own
+and given a material by ``--material-map``."""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+
+import numpy as np
+
+from ..errors import MeshtumbleError
+from ..geometry import Part
+from ..geometry.load import load_objects
+from ..materials import Material
+from .materials_map import MaterialMap, match_material
+from .model import Assembly, Component
+
+#: a placement whose linear part is this close to orthonormal (max |RᵀR − E|) is a rotation
+RIGID_TOL = 1e-9
+
+
+def load_scene(
+    path: str | os.PathLike,
+    material_map: MaterialMap,
+    default_material: Material | None = None,
+    *,
+    units: str | None = None,
+    weld_tol: float | None = None,
+    union: bool = False,
+) -> Assembly:
+    """Each named object of a scene file as a component, its material by name.
+
+    Parameters
+    ----------
+    path : str or path-like
+        A mesh file of a registered suffix; its objects as :func:`meshtumble.geometry.load.load_objects`
+        gives them (a file of one object is one component, named by the file's stem).
+    material_map : tuple of (pattern, Material)
+        The first pattern matching an object's name gives its material
+        (:func:`~meshtumble.assembly.materials_map.parse_material_map`).
+    default_material : Material, optional
+        For an object no pattern matches; without it such an object is refused, naming it.
+    units, weld_tol, union
+        As for :func:`meshtumble.geometry.load_part`.
+
+    Returns
+    -------
+    Assembly
+        Components in the file's order, names made unique (a repeated name gets ``_2``, ``_3``,
+        ...), their placement the file's (node, build-item) transform where it is a rotation and
+        a translation; one that scales or mirrors is already in the vertices and leaves the
+        component's rotation the identity (with a warning on its part).
+    """
+    text = os.fspath(path)
+    objects = load_objects(text, units, weld_tol=weld_tol, union=union)
+    names = unique_names([name for name, _, _ in objects])
+    components = []
+    for name, (_, placement, part) in zip(names, objects):
+        material = match_material(material_map, name) or default_material
+        if material is None:
+            patterns = ", ".join(pattern for pattern, _ in material_map)
+            raise MeshtumbleError(
+                f"{text}: object {name!r}: no --material-map pattern matches it ({patterns}); "
+                f"add one (e.g. '*=al6061') or give --material"
+            )
+        rotation, translation, part = _rigid(placement, dataclasses.replace(part, name=name))
+        components.append(Component(name, part, material, rotation, translation))
+    units_of = objects[0][2].units
+    return Assembly(os.path.splitext(os.path.basename(text))[0], text, units_of, tuple(components))
+
+
+def unique_names(names: list[str]) -> list[str]:
+    """``names`` with each repetition renamed ``<name>_2``, ``<name>_3``, ... (skipping names taken)."""
+    taken = set(names)
+    seen: set[str] = set()
+    result = []
+    for name in names:
+        new, count = name, 1
+        while new in seen or (new != name and new in taken):
+            count += 1
+            new = f"{name}_{count}"
+        seen.add(new)
+        result.append(new)
+    return result
+
+
+def _rigid(placement: np.ndarray, part: Part) -> tuple[np.ndarray, np.ndarray, Part]:
+    """Rotation (3, 3) and translation (3,) m of a (4, 4) placement if it is rigid and proper, else
+    the identity and zero (and a warning on ``part``, whose vertices carry the placement anyway)."""
+    linear, offset = placement[:3, :3], placement[:3, 3]
+    if np.max(np.abs(linear.T @ linear - np.eye(3))) <= RIGID_TOL and np.linalg.det(linear) > 0:
+        return linear.copy(), offset.copy(), part
+    note = "its placement in the file scales, shears or mirrors it (applied to its vertices; not a rotation)"
+    return np.eye(3), np.zeros(3), dataclasses.replace(part, warnings=(*part.warnings, note))
