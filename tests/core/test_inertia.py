@@ -5,7 +5,12 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from meshtumble.core.inertia import inventor_principal, principal_frame, rotation_to_principal_deg
+from meshtumble.core.inertia import (
+    inventor_principal,
+    principal_frame,
+    rotation_from_deg,
+    rotation_to_principal_deg,
+)
 
 
 def rotation(angles):
@@ -61,3 +66,21 @@ def test_t_handle_like_tensor_shows_no_rotation():
     i123, inventor_axes = inventor_principal(values, axes)
     np.testing.assert_allclose(i123, [0.299, 0.408, 0.116])
     np.testing.assert_allclose(rotation_to_principal_deg(inventor_axes), 0.0, atol=1e-12)
+
+
+@settings(max_examples=100, deadline=None)
+@given(ang=st.tuples(st.floats(-179.0, 179.0), st.floats(-89.0, 89.0), st.floats(-179.0, 179.0)))
+def test_rotation_from_deg_is_rz_ry_rx_and_inverts_rotation_to_principal(ang):
+    r = rotation_from_deg(ang)
+    np.testing.assert_allclose(r, rotation(np.radians(ang)), atol=1e-15)
+    assert np.linalg.det(r) == pytest.approx(1.0)
+    # rotation_to_principal_deg takes axes as rows: the columns of R
+    np.testing.assert_allclose(rotation_to_principal_deg(r.T), ang, atol=1e-9)
+
+
+def test_rotation_from_deg_by_hand():
+    # 90° about z carries x onto y; 90° about x carries y onto z
+    np.testing.assert_allclose(rotation_from_deg([0, 0, 90]) @ [1, 0, 0], [0, 1, 0], atol=1e-15)
+    np.testing.assert_allclose(rotation_from_deg([90, 0, 0]) @ [0, 1, 0], [0, 0, 1], atol=1e-15)
+    # Rx first, then Rz about the fixed z: x stays x under Rx, then goes to y
+    np.testing.assert_allclose(rotation_from_deg([90, 0, 90]) @ [1, 0, 0], [0, 1, 0], atol=1e-15)

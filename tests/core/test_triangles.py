@@ -16,6 +16,8 @@ from meshtumble.core.triangles import (
     inertia_from_second_moments,
     mass_properties,
     properties_from_integrals,
+    properties_from_totals,
+    summed_integrals,
 )
 
 DENSITY = 2700.0
@@ -252,3 +254,29 @@ def test_reversed_integrals_are_those_of_the_reversed_surface():
     reversed_ = forward.reversed()
     assert reversed_.area == backward.area and reversed_.volume == pytest.approx(backward.volume, rel=1e-15)
     np.testing.assert_allclose(reversed_.second, backward.second, rtol=0, atol=1e-14 * np.abs(backward.second).max())
+
+
+def test_properties_from_totals_are_those_of_the_integrals():
+    triangles = box_triangles((0.3, 0.2, 0.1)) + [1.0, 2.0, 3.0]
+    integrals = face_integrals(triangles, triangles[0, 0]).integrals
+    single = properties_from_integrals(integrals, DENSITY)
+    mass = DENSITY * 0.3 * 0.2 * 0.1
+    totals = properties_from_totals(
+        mass, 0.006, integrals.area, np.array([1.0, 2.0, 3.0]), box_inertia((0.3, 0.2, 0.1), mass)
+    )
+    assert totals.density == pytest.approx(DENSITY)  # mass / volume when no density is given
+    for key, value in single.to_dict().items():
+        atol = 1e-9 if key.endswith("deg") else 1e-15  # degrees: round-off about 0
+        np.testing.assert_allclose(totals.to_dict()[key], value, rtol=1e-9, atol=atol, err_msg=key)
+
+
+def test_summed_integrals_are_those_of_the_merged_surface():
+    first = box_triangles((0.3, 0.2, 0.1)) + [1.0, 0.0, 0.0]
+    second = box_triangles((0.1, 0.1, 0.4)) + [-2.0, 1.0, 0.5]
+    parts = [face_integrals(first, first[0, 0]).integrals, face_integrals(second, second[3, 1]).integrals]
+    summed = summed_integrals(parts)
+    merged = face_integrals(np.concatenate([first, second]), parts[0].reference).integrals
+    np.testing.assert_allclose(summed.reference, merged.reference)
+    assert summed.area == pytest.approx(merged.area) and summed.volume == pytest.approx(merged.volume)
+    np.testing.assert_allclose(summed.first, merged.first, rtol=1e-12)
+    np.testing.assert_allclose(summed.second, merged.second, rtol=1e-12)
