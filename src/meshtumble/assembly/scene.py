@@ -10,8 +10,7 @@ import os
 import numpy as np
 
 from ..errors import MeshtumbleError
-from ..geometry import Part
-from ..geometry.load import load_objects
+from ..geometry import Part, load_objects
 from ..materials import Material
 from .materials_map import MaterialMap, match_material
 from .model import Assembly, Component

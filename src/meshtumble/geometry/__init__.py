@@ -6,8 +6,10 @@ surface before anything is integrated; every refusal is a :class:`~meshtumble.er
 with one line ``<path>: <problem>``. Its modules:
 
 * :mod:`.part` — :class:`Part`, the checked surface with its surface integrals;
-* :mod:`.load` — :func:`load_part` and its defaults (:data:`DEFAULT_SEGMENTS`; :data:`DEFAULT_UNITS`
-  is :data:`meshtumble.units.DEFAULT_UNITS`, re-exported);
+* :mod:`.load` — :func:`load_part`, :func:`load_objects` (a scene file's named objects, each a
+  checked part, with its placement), :func:`part_from_soup` (a soup welded and checked), and their
+  defaults (:data:`DEFAULT_SEGMENTS`; :data:`DEFAULT_UNITS` is :data:`meshtumble.units.DEFAULT_UNITS`,
+  re-exported);
 * :mod:`.checks` — :func:`~.checks.checked_part`: closed, windings, bodies, degenerate faces;
 * :mod:`.repairs` — welding unpaired edges, repeated triangles, inconsistent winding;
 * :mod:`.union` — ``--union``, overlapping solids merged (manifold3d);
@@ -25,7 +27,7 @@ from ..outputs import atomic_output
 from ..readers.stl import write_binary_stl
 from ..units import DEFAULT_UNITS, LENGTH_M  # DEFAULT_UNITS: its one home is meshtumble.units
 from .checks import PLAUSIBLE_EXTENT, checked_part
-from .load import DEFAULT_SEGMENTS, LOAD_BYTES_PER_FILE_BYTE, MAX_COORDINATE, load_part
+from .load import DEFAULT_SEGMENTS, LOAD_BYTES_PER_FILE_BYTE, MAX_COORDINATE, load_objects, load_part, part_from_soup
 from .part import Part, surface_integrals
 from .repairs import SOUP_INTEGRALS_STAND
 
@@ -38,7 +40,9 @@ __all__ = [
     "SOUP_INTEGRALS_STAND",
     "Part",
     "checked_part",
+    "load_objects",
     "load_part",
+    "part_from_soup",
     "surface_integrals",
     "write_stl",
 ]
