@@ -288,3 +288,35 @@ def test_unreadable_reference_file_is_refused(t_handle, tmp_path, monkeypatch):
     monkeypatch.setattr(os, "open", denied)
     with pytest.raises(MeshtumbleError, match="cannot read: Permission denied"):
         compare(t_handle, path)
+
+
+def test_an_assembly_compares_on_its_total(tmp_path):
+    """Inventor reports an assembly's iProperties for the whole: --compare checks the totals
+    (the two boxes' closed forms, by hand in test_massprops_assembly), printed to 6 digits."""
+    from test_massprops_assembly import steiner, two_boxes, two_boxes_by_hand
+
+    from meshtumble.massprops import analyze_assembly
+
+    mass, volume, area, centroid, inertia = two_boxes_by_hand()
+    origin = inertia + steiner(mass, centroid)
+
+    def printed(value):
+        return f'"{Decimal(f"{value:.6g}")}"'
+
+    def tensor(t):  # kg·mm², tensor convention
+        keys = {"Ixx": (0, 0), "Iyy": (1, 1), "Izz": (2, 2), "Ixy": (0, 1), "Iyz": (1, 2), "Ixz": (0, 2)}
+        return "".join(f"{k} = {printed(t[i, j] * 1e6)}\n" for k, (i, j) in keys.items())
+
+    text = (
+        '[units]\nlength = "mm"\nmass = "kg"\ninertia = "kg-mm2"\n[general]\n'
+        f"mass = {printed(mass)}\nvolume = {printed(volume * 1e9)}\narea = {printed(area * 1e6)}\n"
+        f"center_of_gravity = [{', '.join(printed(c * 1e3) for c in centroid)}]\n"
+        f"[center_of_gravity_inertia]\n{tensor(inertia)}[global_inertia]\n{tensor(origin)}"
+    )
+    rows = compare(analyze_assembly(two_boxes()), write(tmp_path, text))
+    assert len(rows) == 18 and all(r.agrees for r in rows), [(r.quantity, r.printed, r.ours) for r in rows]
+    # one unit off in the last printed digit of the total mass disagrees
+    shown = Decimal(f"{mass:.6g}")
+    off = shown + Decimal(1).scaleb(shown.as_tuple().exponent)
+    worse = text.replace(f"mass = {printed(mass)}", f'mass = "{off}"')
+    assert not by_quantity(analyze_assembly(two_boxes()), write(tmp_path, worse))["mass"].agrees

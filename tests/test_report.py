@@ -198,3 +198,32 @@ def test_the_comparison_table(box, tmp_path):
     assert float(iyy[5]) == pytest.approx((0.0725 - 0.0726) / 0.0726, rel=5e-3)  # -1.38e-03
     assert iyy[6:] == ["kg-cm2", "DISAGREES", "(±5e-05)"]
     assert table[5] == "  1 of 2 agree"
+
+
+def test_an_assembly_has_a_parts_table_above_the_totals():
+    """Each part's mass, share of the total and centre of gravity, in the report's units (here
+    kg and the assembly's mm); point masses listed as such."""
+    import numpy as np
+    from test_massprops_assembly import BODY, INSERT, INSERT_AT, two_boxes
+
+    from meshtumble.assembly import PointMass
+    from meshtumble.massprops import analyze_assembly
+    from meshtumble.materials import find_material
+
+    battery = PointMass("battery", 0.045, np.array([0.010, 0.0, 0.005]))
+    lines = analysis_report(analyze_assembly(two_boxes([battery]))).splitlines()
+    m1 = find_material("al6061").density * np.prod(BODY)
+    m2 = find_material("steel").density * np.prod(INSERT)
+    total = m1 + m2 + 0.045
+    start = next(i for i, line in enumerate(lines) if line.startswith("Parts "))
+    assert lines[start].split()[1:5] == ["2", "parts,", "1", "point"]
+    assert start < lines.index("General Properties")
+    body, insert, point = (lines[start + k].split() for k in (1, 2, 3))
+    assert body[0] == "body" and body[1:3] == ["Aluminium", "6061"] and body[4] == "kg"
+    assert float(body[3]) == pytest.approx(m1, rel=1e-5) and float(body[5]) == pytest.approx(100 * m1 / total, abs=0.05)
+    assert body[7:] == ["CoG", "X", "0", "Y", "0", "Z", "0", "mm"]
+    assert insert[:2] == ["insert", "Steel"] and float(insert[4]) == pytest.approx(100 * m2 / total, abs=0.05)
+    assert [float(insert[k]) for k in (8, 10, 12)] == pytest.approx([1000 * c for c in INSERT_AT])
+    assert point[:3] == ["battery", "point", "mass"] and float(point[3]) == pytest.approx(0.045)
+    assert lines[lines.index("General Properties") + 1].split()[1] == f"{total:.6g}"
+    assert "Material           mixed (2 materials) + 1 point mass" in lines[start - 3]
