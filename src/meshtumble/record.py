@@ -7,6 +7,11 @@ centroid) and ``inertial``. It is what :func:`meshtumble.recording.write_recordi
 keyword arrays. :class:`RunRecord` adds where the run came from (analysis, options, simulation),
 so that a writer needs nothing else; :meth:`RunRecord.from_run` builds it once per run.
 
+An assembly's record also holds its pieces: :class:`RecordedPart` (name, the range of its faces
+in the merged mesh, its colour from :data:`PART_PALETTE` by component order, its material) and
+:class:`RecordedPointMass` (name, mass, position in the part frame). A single part has none, and
+every writer then draws it as before.
+
 :func:`checked_array` and :func:`checked_times` are the one input check (shapes, dtypes, finite,
 non-decreasing times) that the record and the video's keyword arrays share.
 """
@@ -55,6 +60,106 @@ def checked_mesh(vertices: Any, faces: Any) -> tuple[np.ndarray, np.ndarray]:
     return vertices, faces
 
 
+#: the colours of an assembly's parts, by component order (RGB uint8; cycled beyond ten parts):
+#: Tableau's ten, distinguishable side by side
+PART_PALETTE = np.array(
+    [
+        [31, 119, 180],
+        [255, 127, 14],
+        [44, 160, 44],
+        [214, 39, 40],
+        [148, 103, 189],
+        [140, 86, 75],
+        [227, 119, 194],
+        [127, 127, 127],
+        [188, 189, 34],
+        [23, 190, 207],
+    ],
+    dtype=np.uint8,
+)
+
+
+def palette_color(index: int) -> np.ndarray:
+    """The colour (3,) uint8 of the ``index``-th part of an assembly (:data:`PART_PALETTE`, cycled)."""
+    return PART_PALETTE[index % len(PART_PALETTE)]
+
+
+@dataclass(frozen=True, eq=False)
+class RecordedPart:
+    """One part of an assembly in a record: faces ``start:stop`` of the record's mesh.
+
+    Attributes
+    ----------
+    name : str
+        The component's name, unique in the record.
+    start, stop : int
+        Its faces are ``faces[start:stop]`` of the record (the parts tile the faces in order).
+    color : (3,) uint8
+        Its colour (:func:`palette_color` of its component index).
+    material : str
+        The name of its material.
+    density : float
+        kg/m³.
+    """
+
+    name: str
+    start: int
+    stop: int
+    color: Any
+    material: str = ""
+    density: float = float("nan")
+
+
+@dataclass(frozen=True, eq=False)
+class RecordedPointMass:
+    """A point mass of an assembly in a record.
+
+    Attributes
+    ----------
+    name : str
+    mass : float
+        kg.
+    at : (3,) float
+        Position in the part frame (part axes, about the centroid), m.
+    """
+
+    name: str
+    mass: float
+    at: Any
+
+
+def checked_pieces(parts: Any, point_masses: Any, face_count: int) -> tuple[tuple, tuple]:
+    """An assembly's parts and point masses, checked: the parts tile ``face_count`` faces in
+    order, names are distinct (parts and point masses together), colours RGB, masses positive
+    and positions finite (3,); ``ValueError`` naming the piece otherwise."""
+    parts = tuple(parts or ())
+    point_masses = tuple(point_masses or ())
+    checked_parts, names, end = [], set(), 0
+    for part in parts:
+        if not isinstance(part, RecordedPart):
+            raise ValueError(f"parts: expected RecordedPart, got {type(part).__name__}")
+        if int(part.start) != end or int(part.stop) < int(part.start):
+            raise ValueError(f"parts: {part.name!r} faces {part.start}:{part.stop} do not follow on from {end}")
+        end = int(part.stop)
+        color = checked_array(part.color, f"parts: {part.name!r} color", (3,), np.uint8)
+        checked_parts.append(RecordedPart(str(part.name), int(part.start), end, color, part.material, part.density))
+    if parts and end != face_count:
+        raise ValueError(f"parts: cover {end} faces of {face_count}")
+    checked_masses = []
+    for point in point_masses:
+        if not isinstance(point, RecordedPointMass):
+            raise ValueError(f"point_masses: expected RecordedPointMass, got {type(point).__name__}")
+        at = checked_array(point.at, f"point_masses: {point.name!r} at", (3,), np.float64)
+        if not (np.isfinite(point.mass) and point.mass > 0):
+            raise ValueError(f"point_masses: {point.name!r} mass {point.mass!r} must be positive")
+        checked_masses.append(RecordedPointMass(str(point.name), float(point.mass), at))
+    for piece in (*checked_parts, *checked_masses):
+        if piece.name in names:
+            raise ValueError(f"parts: the name {piece.name!r} is given twice")
+        names.add(piece.name)
+    return tuple(checked_parts), tuple(checked_masses)
+
+
 #: the per-sample arrays of a record: name -> shape after the sample axis N
 SAMPLED = {
     "q_part": (4,),
@@ -99,6 +204,10 @@ class MotionRecord:
         Label of the run (also used, sanitised, in entity paths of combined recordings).
     color : None, (3,) or (4,) or (V, 3|4)
         Flat colour (floats in [0, 1] or uint8) or one colour per vertex (e.g. by material).
+    parts : tuple of RecordedPart
+        An assembly's parts (empty for one part): each drawn as its own mesh in its own colour.
+    point_masses : tuple of RecordedPointMass
+        An assembly's point masses (drawn as points).
     """
 
     vertices: Any
@@ -115,17 +224,41 @@ class MotionRecord:
     principal_moments: Any
     name: str = "part"
     color: Any = None
+    parts: Any = ()
+    point_masses: Any = ()
 
     def __post_init__(self) -> None:
         vertices, faces = checked_mesh(self.vertices, self.faces)
         t = checked_times(self.t)
         checked = {"vertices": vertices, "faces": faces, "t": t, "name": str(self.name)}
+        checked["parts"], checked["point_masses"] = checked_pieces(self.parts, self.point_masses, len(faces))
         for key, tail in SAMPLED.items():
             checked[key] = checked_array(getattr(self, key), key, (len(t), *tail), np.float64)
         checked["principal_axes"] = checked_array(self.principal_axes, "principal_axes", (3, 3), np.float64)
         checked["principal_moments"] = checked_array(self.principal_moments, "principal_moments", (3,), np.float64)
         for key, value in checked.items():
             object.__setattr__(self, key, value)
+
+    @property
+    def is_assembly(self) -> bool:
+        """Whether the record is of an assembly (it has parts or point masses)."""
+        return bool(self.parts or self.point_masses)
+
+    def part_faces(self, part: RecordedPart) -> tuple[np.ndarray, np.ndarray]:
+        """The mesh of one of :attr:`parts`: its vertices (U, 3) m (part frame) and faces (G, 3)
+        indexing them."""
+        faces = self.faces[part.start : part.stop]
+        used, local = np.unique(faces, return_inverse=True)
+        return self.vertices[used], local.reshape(faces.shape)
+
+    def face_colors(self) -> np.ndarray | None:
+        """One colour per face (F, 3) uint8 from :attr:`parts`; None for a single part."""
+        if not self.parts:
+            return None
+        colors = np.empty((len(self.faces), 3), dtype=np.uint8)
+        for part in self.parts:
+            colors[part.start : part.stop] = part.color
+        return colors
 
     def motion(self) -> dict:
         """The fields of :class:`MotionRecord` (keyword arguments of ``write_recording``)."""
@@ -138,15 +271,20 @@ class RunRecord(MotionRecord):
 
     The arrays are those of :class:`MotionRecord` (checked once, here); ``analysis``
     (:class:`meshtumble.massprops.Analysis`), ``options`` (:class:`meshtumble.options.RunOptions`)
-    and ``simulation`` (:class:`meshtumble.dynamics.Simulation`) are what it came from.
+    and ``simulation`` (:class:`meshtumble.dynamics.Simulation`) are what it came from;
+    ``default_material`` (a :class:`meshtumble.materials.Material` or None), for an assembly, the
+    material of its parts that name none.
     """
 
     analysis: Any = None
     options: Any = None
     simulation: Any = None
+    default_material: Any = None
 
     @classmethod
-    def from_run(cls, analysis, options, simulation, *, name: str | None = None, color=None) -> RunRecord:
+    def from_run(
+        cls, analysis, options, simulation, *, name: str | None = None, color=None, default_material=None
+    ) -> RunRecord:
         """The record of ``simulation``, a run of ``analysis``'s part with ``options``.
 
         Parameters
@@ -161,23 +299,63 @@ class RunRecord(MotionRecord):
             Label of the run; the part's name by default.
         color : optional
             See :class:`MotionRecord`.
+        default_material : meshtumble.materials.Material, optional
+            See above.
         """
         vertices, faces = part_frame_mesh(analysis)
         p = analysis.properties
+        parts, point_masses = assembly_pieces(analysis)
         return cls(
             vertices=vertices,
             faces=faces,
             **{key: getattr(simulation, key) for key in ("t", *SAMPLED)},
             principal_axes=p.principal_axes,
             principal_moments=p.principal_moments,
-            name=analysis.part.name if name is None else name,
+            name=run_name(analysis) if name is None else name,
             color=color,
+            parts=parts,
+            point_masses=point_masses,
             analysis=analysis,
             options=options,
             simulation=simulation,
+            default_material=default_material,
         )
 
 
+def run_name(analysis) -> str:
+    """What a run of ``analysis`` is called (its folder, its recording): the assembly's name, else the part's."""
+    assembly = getattr(analysis, "assembly", None)
+    return analysis.part.name if assembly is None else assembly.name
+
+
 def part_frame_mesh(analysis) -> tuple[np.ndarray, np.ndarray]:
-    """The part's vertices (V, 3) in m about the centroid, in part axes, and its faces (F, 3)."""
-    return analysis.part.vertices - analysis.properties.centroid, analysis.part.faces
+    """The part's vertices (V, 3) in m about the centroid, in part axes, and its faces (F, 3).
+
+    For an assembly, its components' meshes one after the other in component order
+    (:meth:`meshtumble.assembly.Assembly.merged_vertices_faces`), so that each part is a range of faces.
+    """
+    assembly = getattr(analysis, "assembly", None)
+    if assembly is None:
+        return analysis.part.vertices - analysis.properties.centroid, analysis.part.faces
+    vertices, faces, _ = assembly.merged_vertices_faces()
+    return vertices - analysis.properties.centroid, faces
+
+
+def assembly_pieces(analysis) -> tuple[tuple[RecordedPart, ...], tuple[RecordedPointMass, ...]]:
+    """An assembly's parts (face ranges of :func:`part_frame_mesh`, palette colours, materials) and
+    point masses (about the centroid); two empty tuples for a single part."""
+    assembly = getattr(analysis, "assembly", None)
+    if assembly is None:
+        return (), ()
+    parts, start = [], 0
+    for index, component in enumerate(assembly.components):
+        stop = start + len(component.part.faces)
+        material = component.material
+        parts.append(RecordedPart(component.name, start, stop, palette_color(index), material.name, material.density))
+        start = stop
+    centroid = analysis.properties.centroid
+    masses = tuple(
+        RecordedPointMass(point.name, point.mass, np.asarray(point.at, dtype=float) - centroid)
+        for point in assembly.point_masses
+    )
+    return tuple(parts), masses

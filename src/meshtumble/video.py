@@ -35,7 +35,6 @@ from .record import MotionRecord, checked_array, checked_mesh, checked_times
 #: light direction in the inertial frame (towards the light), for Lambert shading
 LIGHT_DIR = np.array([0.4, -0.5, 0.77])
 _AMBIENT = 0.25
-_BASE_RGB = np.array(PART_COLOR)
 _VIEW_ELEV_DEG, _VIEW_AZIM_DEG = 22.0, -58.0
 
 
@@ -105,10 +104,13 @@ def render_run(
     """Write the MP4 of a run whose arrays are checked already (a :class:`meshtumble.record.RunRecord`).
 
     ``fps``, ``size`` and ``max_triangles`` as in :func:`render_video`.
+    An assembly's parts are drawn in their own colours (:meth:`~meshtumble.record.MotionRecord.face_colors`).
     """
     r = record
     frame = _checked_settings(fps, size)
-    return _render(path, r.vertices, r.faces, r.t, r.q_part, r.angular_momentum_inertial, fps, frame, max_triangles)
+    momentum = r.angular_momentum_inertial
+    colors = r.face_colors()
+    return _render(path, r.vertices, r.faces, r.t, r.q_part, momentum, fps, frame, max_triangles, face_colors=colors)
 
 
 def _checked_settings(fps: float, size: tuple[int, int]) -> tuple[int, int]:
@@ -121,18 +123,22 @@ def _checked_settings(fps: float, size: tuple[int, int]) -> tuple[int, int]:
     return width, height
 
 
-def _render(path, vertices, faces, t, q_part, momentum, fps, frame, max_triangles, attitude=None) -> Path:
-    """Render checked arrays (see :func:`render_video`) at ``fps`` in frames of ``frame`` (width, height)."""
+def _render(
+    path, vertices, faces, t, q_part, momentum, fps, frame, max_triangles, attitude=None, face_colors=None
+) -> Path:
+    """Render checked arrays (see :func:`render_video`) at ``fps`` in frames of ``frame`` (width, height);
+    ``face_colors`` (F, 3) uint8, one per face, or None for the part colour."""
     width, height = frame
     frame_times = sample_frame_times(t[0], t[-1], fps)
     q_frames = attitude(frame_times) if attitude is not None else slerp(t, q_part, frame_times)
     q_frames = np.asarray(q_frames, dtype=np.float64).reshape(len(frame_times), 4)
     momentum_frames = np.column_stack([np.interp(frame_times, t, momentum[:, axis]) for axis in range(3)])
-    vertices, faces = decimate(vertices, faces, max_triangles)
+    vertices, faces, kept = decimated(vertices, faces, max_triangles)
+    base = np.asarray(PART_COLOR) if face_colors is None else np.asarray(face_colors, dtype=float)[kept] / 255.0
 
     with atomic_output(path) as tmp:
         with _ffmpeg_writer(tmp, path, width, height, fps) as send:
-            for frame in _frames(vertices, faces, frame_times, q_frames, momentum_frames, width, height):
+            for frame in _frames(vertices, faces, base, frame_times, q_frames, momentum_frames, width, height):
                 send(frame)
     return Path(path)
 
@@ -276,8 +282,14 @@ def decimate(vertices: np.ndarray, faces: np.ndarray, max_triangles: int):
     Vertices are snapped to a cubic grid, merged per cell, and collapsed triangles dropped;
     the cell grows until the count fits. A mesh already small enough is returned as is.
     """
+    vertices, faces, _ = decimated(vertices, faces, max_triangles)
+    return vertices, faces
+
+
+def decimated(vertices: np.ndarray, faces: np.ndarray, max_triangles: int):
+    """:func:`decimate`, and the index (G,) into ``faces`` of each face kept (to keep its colour)."""
     if len(faces) <= max_triangles:
-        return vertices, faces
+        return vertices, faces, np.arange(len(faces))
     extent = float(np.ptp(vertices, axis=0).max())
     cell = extent * np.sqrt(2.0 / max_triangles)  # about max_triangles on a sphere-like part
     while True:
@@ -290,14 +302,16 @@ def decimate(vertices: np.ndarray, faces: np.ndarray, max_triangles: int):
         merged = cluster[faces]
         keep = (merged[:, 0] != merged[:, 1]) & (merged[:, 1] != merged[:, 2]) & (merged[:, 0] != merged[:, 2])
         merged = np.unique(np.sort(merged[keep], axis=1), axis=0, return_index=True)[1]
-        new_faces = cluster[faces][keep][np.sort(merged)]
+        kept = np.flatnonzero(keep)[np.sort(merged)]
+        new_faces = cluster[faces][kept]
         if len(new_faces) <= max_triangles:
-            return centres, new_faces
+            return centres, new_faces, kept
         cell *= 1.25
 
 
-def _frames(vertices, faces, frame_times, q_frames, momentum_frames, width: int, height: int):
-    """Yield (height, width, 3) uint8 RGB frames, one per frame time."""
+def _frames(vertices, faces, base_rgb, frame_times, q_frames, momentum_frames, width: int, height: int):
+    """Yield (height, width, 3) uint8 RGB frames, one per frame time; ``base_rgb`` (3,) or (F, 3)
+    in [0, 1], the faces' unlit colour."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # type: ignore[import-untyped]
@@ -336,7 +350,7 @@ def _frames(vertices, faces, frame_times, q_frames, momentum_frames, width: int,
         rotation = to_rotation_matrix(q)
         mesh.set_verts(part_triangles @ rotation.T)
         lambert = np.clip((part_normals @ rotation.T) @ light, 0, None)
-        mesh.set_facecolor(np.clip(_BASE_RGB * (_AMBIENT + (1 - _AMBIENT) * lambert[:, None]), 0, 1))
+        mesh.set_facecolor(np.clip(base_rgb * (_AMBIENT + (1 - _AMBIENT) * lambert[:, None]), 0, 1))
         if arrow is not None:
             arrow.remove()
         arrow = axes.quiver(

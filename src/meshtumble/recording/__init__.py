@@ -21,12 +21,20 @@ Entity layout of :func:`write_recording` (``world`` is Rerun's name for the iner
     /world/body                   attitude (Transform3D quaternion) and omega in part axes
                                   (Scalars, 3 series, rad/s), every sample on ``sim_time``
     /world/body/mesh              the part, static, in the part frame
+    /world/body/parts/<name>      an assembly's parts instead of mesh: one mesh each, static, in
+                                  the part frame, in its palette colour (record.PART_PALETTE by
+                                  component order)
+    /world/body/point_masses      an assembly's point masses: points at their part-frame
+                                  positions, labelled "<name>: <mass> kg"
     /world/body/principal_axes    the three principal axes (arrows, labelled with the moments)
     /world/body/polhode           the tip of omega in the part frame (line strip, static)
     /world/angular_momentum       L in the inertial frame, every sample (fixed for a free body)
     /plots/energy                 kinetic energy (J)
     /plots/momentum               |L| (kg m^2/s)
     /plots/errors                 relative energy and momentum errors (1)
+
+A single part's layout has no ``parts`` or ``point_masses``. A combined recording holds the same
+entities under ``/world/<run>/`` for each run.
 
 Why omega lives on ``/world/body``: every time-varying entity carries its own 16-byte row id
 and 8-byte time per sample (about 2.8 MB per 200k samples after compression), so the angular

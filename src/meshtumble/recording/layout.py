@@ -83,3 +83,17 @@ def blueprint(spatial_origin: str, runs: list[RunViews]):
 def entity_name(name: str) -> str:
     """A run name made safe for an entity path segment."""
     return re.sub(r"[^A-Za-z0-9_\-]+", "_", name).strip("_") or "run"
+
+
+def part_paths(body: str, run: MotionRecord) -> list[str]:
+    """The entity path of each of an assembly's parts: ``<body>/parts/<name>`` (names made safe).
+
+    Raises
+    ------
+    ValueError
+        If two parts' names are the same once made safe.
+    """
+    keys = [entity_name(part.name) for part in run.parts]
+    if len(set(keys)) != len(keys):
+        raise ValueError(f"parts: names must be distinct once sanitised, got {keys}")
+    return [f"{body}/parts/{key}" for key in keys]

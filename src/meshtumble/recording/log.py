@@ -9,13 +9,16 @@ from ..names import PRINCIPAL_NAMES
 from ..outputs.drawing import PART_COLOR, part_radius
 from ..record import MotionRecord
 from . import thin
-from .layout import RunViews
+from .layout import RunViews, part_paths
 from .stream import time_column
 
 _AXIS_COLORS = np.array([[230, 60, 60], [60, 190, 60], [60, 110, 230]], dtype=np.uint8)
 _L_COLOR = (250, 200, 40)
 _E_COLOR = (240, 150, 40)
 _POLHODE_COLOR = (200, 90, 220)
+_POINT_MASS_COLOR = (20, 20, 20)
+#: the radius of a point mass's dot, a fraction of the part's radius
+POINT_MASS_RADIUS = 0.04
 
 
 def log_world(rec, *, axis_length: float) -> None:
@@ -46,7 +49,7 @@ def log_run(rec, run: MotionRecord, views: RunViews, *, offset) -> None:
         )
 
     # Static, in the body frame.
-    rec.log(f"{body}/mesh", _mesh(rr, run.vertices, run.faces, run.color), static=True)
+    log_shape(rec, run, body, radius)
     ranks = np.argsort(np.argsort(run.principal_moments))  # 0 = min, 1 = intermediate, 2 = max
     rec.log(
         f"{body}/principal_axes",
@@ -108,6 +111,31 @@ def log_run(rec, run: MotionRecord, views: RunViews, *, offset) -> None:
         [_E_COLOR, _L_COLOR],
         rows=thin.envelope_rows(errors, thin.MAX_ERROR_ROWS),
     )
+
+
+def log_shape(rec, run: MotionRecord, body: str, radius: float) -> None:
+    """The part at ``<body>/mesh``; an assembly's parts at ``<body>/parts/<name>`` in their own
+    colours and its point masses at ``<body>/point_masses`` (points, labelled, in the part frame)."""
+    import rerun as rr
+
+    if not run.is_assembly:
+        rec.log(f"{body}/mesh", _mesh(rr, run.vertices, run.faces, run.color), static=True)
+        return
+    for part, path in zip(run.parts, part_paths(body, run)):
+        vertices, faces = run.part_faces(part)
+        rec.log(path, _mesh(rr, vertices, faces, part.color), static=True)
+    if run.point_masses:
+        rec.log(
+            f"{body}/point_masses",
+            rr.Points3D(
+                np.array([point.at for point in run.point_masses], dtype=np.float32),
+                labels=[f"{point.name}: {point.mass:.4g} kg" for point in run.point_masses],
+                colors=[_POINT_MASS_COLOR],
+                radii=POINT_MASS_RADIUS * radius,
+                show_labels=False,
+            ),
+            static=True,
+        )
 
 
 def send_series(

@@ -55,6 +55,8 @@ def write_recording(
     recording_id: str,
     name: str = "part",
     color=None,
+    parts=(),
+    point_masses=(),
 ) -> Path:
     """Write one tumbling run, with its viewer layout, to a new ``.rrd`` file.
 
