@@ -218,3 +218,52 @@ def test_a_torus_gets_axes_nearest_the_part_axes_in_its_equal_moment_plane(capsy
     data = json.loads(out)
     np.testing.assert_allclose(np.abs(data["principal_axes"]), np.eye(3), atol=1e-12)
     np.testing.assert_allclose(data["rotation_to_principal_deg"], 0.0, atol=1e-9)
+
+
+@pytest.fixture
+def bracket_loader(monkeypatch):
+    """``meshtumble.assembly.load`` standing in for the loaders: ``bracket.toml`` is the two boxes
+    of test_massprops_assembly, anything else a plain part. Records what it was asked."""
+    from test_massprops_assembly import two_boxes
+
+    import meshtumble.assembly
+
+    asked = []
+
+    def load(spec, default_material):
+        asked.append((spec, default_material))
+        return two_boxes() if spec.source == "bracket.toml" else None
+
+    monkeypatch.setattr(meshtumble.assembly, "load", load, raising=False)
+    return asked
+
+
+def test_an_assembly_needs_no_material_and_reports_its_parts(capsys, bracket_loader):
+    from test_massprops_assembly import two_boxes_by_hand
+
+    code, out, err = run(capsys, "analyze", "bracket.toml", "--material-map", "insert*=steel,*=al6061", "--json")
+    assert code == 0, err
+    ((spec, material),) = bracket_loader
+    assert spec.source == "bracket.toml" and spec.material_map == "insert*=steel,*=al6061" and material is None
+    result = json.loads(out)
+    mass, volume, _area, centroid, inertia = two_boxes_by_hand()
+    assert result["mass_kg"] == pytest.approx(mass) and result["volume_m3"] == pytest.approx(volume)
+    assert result["centroid_m"] == pytest.approx(centroid.tolist())
+    np.testing.assert_allclose(result["inertia_centroid_kg_m2"], inertia, rtol=1e-10, atol=1e-16)
+    assert [p["name"] for p in result["parts"]] == ["body", "insert"]
+    assert result["material"]["name"] == "mixed (2 materials)" and result["file"] == "bracket.toml"
+    code, out, err = run(capsys, "analyze", "bracket.toml", "--about", "0,0,0")
+    assert code == 0 and "Parts              2 parts, 0 point masses" in out and "(--about)" in out
+
+
+def test_a_given_material_is_the_assemblys_default(capsys, bracket_loader):
+    assert run(capsys, "analyze", "bracket.toml", "--density", "2 g/cm^3", "--json")[0] == 0
+    ((_spec, material),) = bracket_loader
+    assert material.density == 2000.0 and material.name == "custom"
+
+
+def test_a_plain_part_still_needs_a_material(capsys, bracket_loader):
+    code, out, err = run(capsys, "analyze", "t-handle")
+    assert code == 2 and out == ""
+    assert err.startswith("meshtumble: error: no material: give --material NAME or --density VALUE")
+    assert err.count("\n") == 1
