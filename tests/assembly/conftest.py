@@ -3,8 +3,11 @@ test, and the one-line refusal of loading one."""
 
 from __future__ import annotations
 
+import zipfile
+
+import numpy as np
 import pytest
-from cubes import cube_soup
+from cubes import CUBE_FACES, CUBE_VERTICES, cube_soup
 from partfiles import write
 
 from meshtumble.assembly import load_toml
@@ -49,3 +52,46 @@ def refusal(toml):
         return message.removeprefix(f"{path}: ")
 
     return refused
+
+
+#: the package relationship every 3MF needs, and the core namespace
+_RELATIONSHIPS = (
+    '<Relationships xmlns="http://schemas.openxmlformats.org/package/2006/relationships">'
+    '<Relationship Id="r" Target="/3D/3dmodel.model" '
+    'Type="http://schemas.microsoft.com/3dmanufacturing/2013/01/3dmodel"/></Relationships>'
+)
+CORE_3MF = "http://schemas.microsoft.com/3dmanufacturing/core/2015/02"
+
+
+def _cube_object(object_id: int, name: str | None, size: float = 1.0, drop_faces: int = 0) -> str:
+    """A 3MF ``<object>`` of the cube [0, size]³ (its last ``drop_faces`` triangles left out)."""
+    points = "".join(f'<vertex x="{x!r}" y="{y!r}" z="{z!r}"/>' for x, y, z in (CUBE_VERTICES * size).tolist())
+    faces = CUBE_FACES[: len(CUBE_FACES) - drop_faces]
+    triangles = "".join(f'<triangle v1="{a}" v2="{b}" v3="{c}"/>' for a, b, c in np.asarray(faces).tolist())
+    label = f' name="{name}"' if name is not None else ""
+    return (
+        f'<object id="{object_id}"{label} type="model"><mesh><vertices>{points}</vertices>'
+        f"<triangles>{triangles}</triangles></mesh></object>"
+    )
+
+
+def _write_3mf(path, objects: str, items: str, unit: str = "millimeter"):
+    """A 3MF package at ``path`` of the ``<object>`` elements ``objects`` and build ``items``."""
+    model = f'<model unit="{unit}" xmlns="{CORE_3MF}"><resources>{objects}</resources><build>{items}</build></model>'
+    with zipfile.ZipFile(path, "w") as archive:
+        archive.writestr("[Content_Types].xml", "<Types/>")
+        archive.writestr("_rels/.rels", _RELATIONSHIPS)
+        archive.writestr("3D/3dmodel.model", model)
+    return path
+
+
+@pytest.fixture
+def cube_object():
+    """``cube_object(id, name, size=1.0, drop_faces=0)``: a 3MF ``<object>`` of a cube."""
+    return _cube_object
+
+
+@pytest.fixture
+def write_3mf():
+    """``write_3mf(path, objects, items, unit="millimeter")``: a 3MF package; its path."""
+    return _write_3mf
