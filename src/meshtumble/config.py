@@ -3,13 +3,16 @@
 :func:`read_run_config` reads and checks a config (every value gets the command line's checks,
 unknown keys are refused with the nearest known one); :func:`run_request` merges a config and
 what the command line gave into one :class:`RunRequest` (part, material, run options), the
-command line overriding; :func:`check_part_file` and :func:`moments_changed` tell whether the part
-is still the one the config recorded, as warnings for the caller to print or as a refusal.
+command line overriding; :mod:`meshtumble.unchanged` tells whether the part is still
+the one the config recorded (``check_part_file``, ``moments_changed``, ``assembly_changed``,
+re-exported here). An assembly's config also has an ``[assembly]`` table
+(:func:`meshtumble.runs.assembly_record`).
 Import-light (no numpy): the command line imports it.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -25,9 +28,18 @@ _TEXT_FIELDS = ("axis", "method")
 
 #: the keys a config.toml may hold, by table (what :func:`meshtumble.runs.run_config` writes)
 CONFIG_KEYS = {
-    "": ("meshtumble_version", "part", "material", "mass_properties", "simulation"),
+    "": ("meshtumble_version", "part", "material", "assembly", "mass_properties", "simulation"),
     "part": ("source", "name", "units", "segments", "sha256"),
     "material": ("name", "density_kg_m3"),
+    "assembly": (
+        "parts",
+        "materials",
+        "densities_kg_m3",
+        "files",
+        "files_sha256",
+        "point_masses",
+        "point_masses_kg",
+    ),
     "mass_properties": (
         "mass_kg",
         "centroid_m",
@@ -74,19 +86,23 @@ class RunConfig:
     is a relative path that exists there (configs before 0.x stored it relative to where the
     first run started; ``notes`` says so); ``sha256`` the part file's recorded content hash
     (None for a built-in shape or an older config).
+    For an assembly's config, ``assembly`` is its ``[assembly]`` table (what each part was made of
+    and read from, :func:`meshtumble.runs.assembly_record`), and ``density`` is None when it
+    recorded no default material; None for a part.
     """
 
     part: str
     units: str | None
     segments: int | None
     material: str | None
-    density: float
+    density: float | None
     options: dict
     principal_moments: tuple[float, ...] | None
     symmetry_tol: float | None = None
     sha256: str | None = None
     notes: tuple[str, ...] = ()
     path: str | None = None
+    assembly: dict | None = None
 
 
 def _table(data: dict, key: str, path) -> dict:
@@ -125,24 +141,29 @@ def read_run_config(path) -> RunConfig:
     refuse_unknown_keys(data, CONFIG_KEYS[""], f"{path}")
     part, material, sim = (_table(data, key, path) for key in ("part", "material", "simulation"))
     mass_properties = _table(data, "mass_properties", path)
+    assembly = _table(data, "assembly", path) if "assembly" in data else None
     for key, table in (
         ("part", part),
         ("material", material),
+        ("assembly", assembly or {}),
         ("simulation", sim),
         ("mass_properties", mass_properties),
     ):
         refuse_unknown_keys(table, CONFIG_KEYS[key], f"{path}: [{key}]")
+    if assembly is not None:
+        assembly = _assembly_table(assembly, f"{path}: [assembly]")
     number = (int, float)
     source = _typed(part, "source", str, "a file name or built-in shape", f"{path}: [part]")
     if source is None:
         raise MeshtumbleError(f"{path}: [part] source is missing")
     sha256 = _typed(part, "sha256", str, "a sha256 hex digest", f"{path}: [part]")
-    if sha256 is not None and (len(sha256) != 64 or any(c not in "0123456789abcdef" for c in sha256)):
+    if sha256 is not None and not is_sha256(sha256):
         raise MeshtumbleError(f"{path}: [part] sha256 = {short_repr(sha256)}: expected 64 hex digits")
     density = _typed(material, "density_kg_m3", number, "a density in kg/m³", f"{path}: [material]")
-    if density is None:
+    if density is None and assembly is None:  # an assembly's parts may all name their own
         raise MeshtumbleError(f"{path}: [material] density_kg_m3 is missing")
-    density = _in(f"{path}: [material]", check_density, density)
+    if density is not None:
+        density = _in(f"{path}: [material]", check_density, density)
     where = f"{path}: [simulation]"
     options = {}
     for key in _NUMBER_FIELDS:
@@ -204,7 +225,45 @@ def read_run_config(path) -> RunConfig:
         sha256=sha256,
         notes=tuple(notes),
         path=str(path),
+        assembly=assembly,
     )
+
+
+#: the lists of an ``[assembly]`` table: key -> (element type, what the refusal expects), by
+#: the list they run along (the parts, or the point masses)
+_ASSEMBLY_LISTS: dict[str, tuple[type | tuple[type, ...], str, str]] = {
+    "parts": (str, "names", "parts"),
+    "materials": (str, "material names", "parts"),
+    "densities_kg_m3": ((int, float), "densities in kg/m³", "parts"),
+    "files": (str, "file names", "parts"),
+    "files_sha256": (str, "sha256 hex digests (or empty)", "parts"),
+    "point_masses": (str, "names", "point_masses"),
+    "point_masses_kg": ((int, float), "masses in kg", "point_masses"),
+}
+
+
+def is_sha256(text: str) -> bool:
+    """Whether ``text`` is a sha256 hex digest (64 lower-case hex digits)."""
+    return len(text) == 64 and all(c in "0123456789abcdef" for c in text)
+
+
+def _assembly_table(table: dict, where: str) -> dict:
+    """The ``[assembly]`` table checked: each key a list of its type, as long as its own list."""
+    checked: dict[str, list] = {}
+    for key, (kind, what, along) in _ASSEMBLY_LISTS.items():
+        value = table.get(key, [])
+        if not isinstance(value, list) or any(isinstance(v, bool) or not isinstance(v, kind) for v in value):
+            raise MeshtumbleError(f"{where} {key} = {short_repr(value)}: expected a list of {what}")
+        if len(value) != len(table.get(along, [])):
+            raise MeshtumbleError(f"{where} {key}: {len(value)} entries for {len(table.get(along, []))} {along}")
+        checked[key] = value
+    for key in ("densities_kg_m3", "point_masses_kg"):
+        if not all(math.isfinite(v) and v > 0 for v in checked[key]):
+            raise MeshtumbleError(f"{where} {key} = {short_repr(checked[key])}: expected positive numbers")
+    for digest in checked["files_sha256"]:
+        if digest and not is_sha256(digest):
+            raise MeshtumbleError(f"{where} files_sha256: {short_repr(digest)}: expected 64 hex digits")
+    return checked
 
 
 def _is_shape_name(source: str) -> bool:
@@ -216,15 +275,24 @@ def _is_shape_name(source: str) -> bool:
 def material_of_config(config: RunConfig) -> tuple[str | None, str | None]:
     """(material name, density text) that reproduce a config's material: the library name if its
     density is the library's, else the recorded density (``"4510.0 kg/m^3"``), as
-    :func:`meshtumble.materials.resolve_material` takes them."""
+    :func:`meshtumble.materials.resolve_material` takes them; (None, None) for an assembly's
+    config that recorded no default material."""
     from .materials import find_material
 
+    if config.density is None:
+        return None, None
     try:
         if config.material and find_material(config.material).density == config.density:
             return config.material, None
     except MeshtumbleError:
         pass
     return None, f"{config.density!r} kg/m^3"
+
+
+def is_assembly_file(source: str) -> bool:
+    """Whether ``source`` names an assembly file (TOML), whose parts name their own materials
+    (as :func:`meshtumble.assembly.load.is_assembly_file`, without importing numpy)."""
+    return source.lower().endswith(".toml")
 
 
 @dataclass(frozen=True)
@@ -235,8 +303,9 @@ class RunRequest:
     ----------
     part : PartSpec
         Which part to load and how.
-    material : Material
-        Resolved from the library or a density.
+    material : Material or None
+        Resolved from the library or a density. For an assembly, the default of its parts that
+        name none; None when none was given (each part names its own).
     options : RunOptions
         Checked.
     symmetry_tol : float
@@ -249,7 +318,7 @@ class RunRequest:
     """
 
     part: PartSpec
-    material: Material
+    material: Material | None
     options: RunOptions
     symmetry_tol: float
     config: RunConfig | None = None
@@ -264,6 +333,7 @@ def run_request(
     segments: int | None = None,
     weld_tol: float | None = None,
     union: bool = False,
+    material_map: str | None = None,
     material: str | None = None,
     density: str | None = None,
     options: Mapping | None = None,
@@ -279,10 +349,11 @@ def run_request(
     ----------
     config : RunConfig, optional
         An earlier run's config (:func:`read_run_config`).
-    source, units, segments, weld_tol, union
+    source, units, segments, weld_tol, union, material_map
         The part as given (None: not given): see :class:`~meshtumble.requests.PartSpec`.
     material, density : str, optional
-        ``--material`` and ``--density`` as given (:func:`meshtumble.materials.resolve_material`).
+        ``--material`` and ``--density`` as given (:func:`meshtumble.materials.resolve_material`);
+        neither is needed for an assembly file (:func:`is_assembly_file`), whose parts name their own.
     options : mapping, optional
         The :class:`~meshtumble.options.RunOptions` fields given (rad/s, s), ``omega`` a tuple.
     symmetry_tol : float, optional
@@ -311,9 +382,16 @@ def run_request(
         settings.pop("omega", None)
     run_options = RunOptions(**{**settings, **given}).check()
     tolerance = check_symmetry_tol(symmetry_tol)
+    source = source or DEFAULT_PART
+    assembly = (
+        is_assembly_file(source) or material_map is not None or (config is not None and config.assembly is not None)
+    )
+    spec = PartSpec(source=source, units=units, segments=segments, weld_tol=weld_tol, union=union)
+    if material_map is not None:
+        spec = dataclasses.replace(spec, material_map=material_map)
     return RunRequest(
-        part=PartSpec(source=source or DEFAULT_PART, units=units, segments=segments, weld_tol=weld_tol, union=union),
-        material=resolve_material(material, density),
+        part=spec,
+        material=None if assembly and material is None and density is None else resolve_material(material, density),
         options=run_options,
         symmetry_tol=tolerance,
         config=config,
@@ -321,61 +399,22 @@ def run_request(
     )
 
 
-def check_part_file(request: RunRequest, *, allow_changed: bool = False) -> list[str]:
-    """Refuse a re-run whose part file's content hash differs from the recorded one.
+# the checks whether a re-run's part is still the recorded one (their home is meshtumble.unchanged;
+# importable from here as before, for compatibility)
+from .unchanged import MOMENTS_CHANGED_RTOL, assembly_changed, check_part_file, moments_changed  # noqa: E402
 
-    Done before anything is loaded or written; nothing to check without a recorded hash.
-
-    Returns
-    -------
-    list of str
-        Warnings for the caller to print: the change, when ``allow_changed`` lets it run.
-
-    Raises
-    ------
-    MeshtumbleError
-        The part file is not a regular file, cannot be read, or changed (without ``allow_changed``).
-    """
-    recorded = request.recorded_sha256
-    if recorded is None:
-        return []
-    from .readers import check_regular_file
-    from .runs import file_sha256
-
-    source = request.part.source
-    check_regular_file(source, "mesh file")
-    try:
-        ours = file_sha256(source)
-    except OSError as exc:
-        raise MeshtumbleError(f"{source}: cannot read: {exc.strerror or exc}") from None
-    if ours == recorded:
-        return []
-    where = request.config.path if request.config is not None else source
-    message = f"{where}: the part {source} changed since the run (sha256 {ours[:12]}…, recorded {recorded[:12]}…)"
-    if not allow_changed:
-        raise MeshtumbleError(message + "; --allow-changed-part runs it anyway")
-    return [f"{message}; running it as --allow-changed-part asks"]
-
-
-#: principal moments that differ from a config's by more than this (relative) mean another part
-MOMENTS_CHANGED_RTOL = 1e-9
-
-
-def moments_changed(request: RunRequest, principal_moments) -> list[str]:
-    """A warning if the part's principal moments (kg·m², ascending) differ from the config's.
-
-    Returns
-    -------
-    list of str
-        Empty without a config, or when the moments agree within :data:`MOMENTS_CHANGED_RTOL`.
-    """
-    config = request.config
-    if config is None or config.principal_moments is None:
-        return []
-    change = max(abs(r / float(m) - 1) for r, m in zip(config.principal_moments, principal_moments))
-    if not change > MOMENTS_CHANGED_RTOL:
-        return []
-    return [
-        f"{config.path}: principal moments differ from the recorded ones by {change:.1e} (relative): "
-        f"the part, its units, segments or material changed"
-    ]
+__all__ = [
+    "CONFIG_KEYS",
+    "MOMENTS_CHANGED_RTOL",
+    "RunConfig",
+    "RunRequest",
+    "assembly_changed",
+    "check_part_file",
+    "is_assembly_file",
+    "is_sha256",
+    "material_of_config",
+    "moments_changed",
+    "read_run_config",
+    "refuse_unknown_keys",
+    "run_request",
+]

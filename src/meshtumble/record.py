@@ -134,7 +134,10 @@ def checked_pieces(parts: Any, point_masses: Any, face_count: int) -> tuple[tupl
     and positions finite (3,); ``ValueError`` naming the piece otherwise."""
     parts = tuple(parts or ())
     point_masses = tuple(point_masses or ())
-    checked_parts, names, end = [], set(), 0
+    checked_parts: list[RecordedPart] = []
+    checked_masses: list[RecordedPointMass] = []
+    names: set[str] = set()
+    end = 0
     for part in parts:
         if not isinstance(part, RecordedPart):
             raise ValueError(f"parts: expected RecordedPart, got {type(part).__name__}")
@@ -145,7 +148,6 @@ def checked_pieces(parts: Any, point_masses: Any, face_count: int) -> tuple[tupl
         checked_parts.append(RecordedPart(str(part.name), int(part.start), end, color, part.material, part.density))
     if parts and end != face_count:
         raise ValueError(f"parts: cover {end} faces of {face_count}")
-    checked_masses = []
     for point in point_masses:
         if not isinstance(point, RecordedPointMass):
             raise ValueError(f"point_masses: expected RecordedPointMass, got {type(point).__name__}")
@@ -153,10 +155,10 @@ def checked_pieces(parts: Any, point_masses: Any, face_count: int) -> tuple[tupl
         if not (np.isfinite(point.mass) and point.mass > 0):
             raise ValueError(f"point_masses: {point.name!r} mass {point.mass!r} must be positive")
         checked_masses.append(RecordedPointMass(str(point.name), float(point.mass), at))
-    for piece in (*checked_parts, *checked_masses):
-        if piece.name in names:
-            raise ValueError(f"parts: the name {piece.name!r} is given twice")
-        names.add(piece.name)
+    for name in [p.name for p in checked_parts] + [m.name for m in checked_masses]:
+        if name in names:
+            raise ValueError(f"parts: the name {name!r} is given twice")
+        names.add(name)
     return tuple(checked_parts), tuple(checked_masses)
 
 

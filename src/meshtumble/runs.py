@@ -2,8 +2,8 @@
 
 :func:`run_part` is the stage's entry point (simulate, time, build the
 :class:`meshtumble.record.RunRecord`, publish through :data:`meshtumble.writers.WRITERS`);
-:func:`run_config` is what ``config.toml`` holds. ``write_run`` and ``recording_arrays`` are kept
-only for the CLI until it calls :func:`run_part` and :func:`meshtumble.study.run_study`.
+:func:`run_config` is what ``config.toml`` holds (for an assembly, its file and what it held,
+:func:`assembly_record`).
 """
 
 from __future__ import annotations
@@ -104,13 +104,55 @@ def part_record(part) -> dict:
     return {"source": str(Path(part.source).resolve()), "sha256": file_sha256(part.source), **record}
 
 
-def run_config(analysis: Analysis, options: RunOptions, omega0: np.ndarray) -> dict:
-    """Everything needed to re-run (``meshtumble simulate --config config.toml``)."""
+def assembly_record(assembly) -> tuple[dict, dict]:
+    """The ``[part]`` and ``[assembly]`` tables of an assembly's config.
+
+    ``[part]`` names the assembly file by resolved path and sha256, like a part file; ``[assembly]``
+    records what it held when run: each component's name, material, density (kg/m³), file (resolved;
+    "built-in" for a shape) and that file's sha256 (empty for a shape), and the point masses' names
+    and masses (kg), so that a re-run can tell whether it still is the same assembly.
+    """
+    part = {
+        "source": str(Path(assembly.source).resolve()),
+        "sha256": file_sha256(assembly.source),
+        "name": assembly.name,
+        "units": assembly.units,
+    }
+    components = assembly.components
+
+    def file_of(component) -> str:
+        source = component.part.source
+        return source if source == "built-in" else str(Path(source).resolve())
+
+    files = [file_of(c) for c in components]
+    table = {
+        "parts": [c.name for c in components],
+        "materials": [c.material.name for c in components],
+        "densities_kg_m3": [float(c.material.density) for c in components],
+        "files": files,
+        "files_sha256": ["" if f == "built-in" else file_sha256(f) for f in files],
+        "point_masses": [m.name for m in assembly.point_masses],
+        "point_masses_kg": [float(m.mass) for m in assembly.point_masses],
+    }
+    return part, table
+
+
+def run_config(analysis: Analysis, options: RunOptions, omega0: np.ndarray, default_material=None) -> dict:
+    """Everything needed to re-run (``meshtumble simulate --config config.toml``).
+
+    For an assembly, ``[material]`` is ``default_material`` (the material of its parts that name
+    none; omitted when None), never the mix: each part's own material comes from the assembly
+    file again, and ``[assembly]`` (:func:`assembly_record`) records what they were.
+    """
     part, p = analysis.part, analysis.properties
+    if analysis.assembly is None:
+        tables = {"part": part_record(part), "material": _material_table(analysis.material)}
+    else:
+        part_table, assembly_table = assembly_record(analysis.assembly)
+        tables = {"part": part_table, "material": _material_table(default_material), "assembly": assembly_table}
     return {
         "meshtumble_version": __version__,
-        "part": part_record(part),
-        "material": {"name": analysis.material.name, "density_kg_m3": analysis.material.density},
+        **tables,
         "mass_properties": {
             "mass_kg": p.mass,
             "centroid_m": p.centroid,
@@ -125,6 +167,10 @@ def run_config(analysis: Analysis, options: RunOptions, omega0: np.ndarray) -> d
             "samples": options.samples,
         },
     }
+
+
+def _material_table(material) -> dict | None:
+    return None if material is None else {"name": material.name, "density_kg_m3": material.density}
 
 
 @dataclass(frozen=True)
@@ -146,7 +192,9 @@ class RunResult:
     record: RunRecord
 
 
-def run_part(analysis: Analysis, options: RunOptions, output: OutputSpec, progress=None) -> RunResult:
+def run_part(
+    analysis: Analysis, options: RunOptions, output: OutputSpec, progress=None, *, default_material=None
+) -> RunResult:
     """Simulate one run of the part and publish its folder through the selected writers.
 
     Parameters
@@ -160,6 +208,9 @@ def run_part(analysis: Analysis, options: RunOptions, output: OutputSpec, progre
         (:func:`meshtumble.writers.selected_writers`).
     progress : callable, optional
         Progress callback of :func:`meshtumble.dynamics.simulate`.
+    default_material : meshtumble.materials.Material, optional
+        For an assembly: the material its parts that name none were given (``config.toml`` records
+        it to re-run them so); ignored for a single part.
 
     Returns
     -------
@@ -172,7 +223,7 @@ def run_part(analysis: Analysis, options: RunOptions, output: OutputSpec, progre
         (nothing is kept).
     """
     sim, wall = timed(simulate_part, analysis, options, progress=progress)
-    record = RunRecord.from_run(analysis, options, sim)
+    record = RunRecord.from_run(analysis, options, sim, default_material=default_material)
     path, summary = writers.publish_run(record, output, wall=wall)
     return RunResult(path=path, summary=summary, record=record)
 

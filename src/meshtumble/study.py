@@ -11,6 +11,7 @@ from . import runs
 from .massprops import Analysis
 from .options import RunOptions
 from .outputs import RunFolder, run_folder_name, uninterrupted
+from .record import run_name
 from .requests import OutputSpec
 from .writers import RECORDING_FILE, WRITERS
 
@@ -34,7 +35,9 @@ class StudyResult:
     combined: Path | None
 
 
-def run_study(analysis: Analysis, options: Mapping[str, RunOptions], output: OutputSpec) -> StudyResult:
+def run_study(
+    analysis: Analysis, options: Mapping[str, RunOptions], output: OutputSpec, *, default_material=None
+) -> StudyResult:
     """Run and publish each of ``options`` (e.g. ``{"min": ..., "max": ..., "intermediate": ...}``).
 
     Each run gets its own folder (:func:`meshtumble.runs.run_part`); if the recording writer is
@@ -50,6 +53,8 @@ def run_study(analysis: Analysis, options: Mapping[str, RunOptions], output: Out
         Checked options of each run, by key.
     output : meshtumble.requests.OutputSpec
         The folder the run folders are made in, and what is written.
+    default_material : meshtumble.materials.Material, optional
+        For an assembly, the material of its parts that name none (:func:`meshtumble.runs.run_part`).
 
     Returns
     -------
@@ -59,7 +64,7 @@ def run_study(analysis: Analysis, options: Mapping[str, RunOptions], output: Out
     published: list[Path] = []
     try:
         for key, opts in options.items():
-            result = runs.run_part(analysis, opts, output)
+            result = runs.run_part(analysis, opts, output, default_material=default_material)
             published.append(result.path)
             results[key] = result
         combined = None
@@ -79,6 +84,6 @@ def _combined_recording(analysis: Analysis, results: Mapping[str, runs.RunResult
     from .recording import write_combined_recording
 
     records = [replace(result.record, name=f"{key} axis") for key, result in results.items()]
-    with RunFolder(output.folder, run_folder_name(analysis.part.name, STUDY_LABEL)) as folder:
+    with RunFolder(output.folder, run_folder_name(run_name(analysis), STUDY_LABEL)) as folder:
         write_combined_recording(folder.tmp / RECORDING_FILE, records, recording_id=folder.name)
     return folder.path / RECORDING_FILE

@@ -31,7 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from .outputs import RunFolder, plot_series, run_folder_name, write_csv, write_text
-from .record import RunRecord
+from .record import RunRecord, run_name
 from .tomlfile import to_toml
 
 CONFIG_FILE = "config.toml"
@@ -159,7 +159,7 @@ def publish_run(record: RunRecord, output, *, wall: float) -> tuple[Path, dict]:
     """
     summary = {**record.simulation.summary(), "wall_s": wall}
     writers = selected_writers(output)
-    with RunFolder(output.folder, run_folder_name(record.analysis.part.name, record.options.label)) as run:
+    with RunFolder(output.folder, run_folder_name(run_name(record.analysis), record.options.label)) as run:
         done = RunOutput(folder=run.tmp, name=run.name, summary=summary, plot_format=output.plot_format)
         for writer in writers:
             writer.write(record, done)
@@ -175,7 +175,7 @@ def write_config(record: RunRecord, output: RunOutput) -> None:
     """``config.toml``: everything needed to re-run (:func:`meshtumble.runs.run_config`)."""
     from .runs import run_config
 
-    config = run_config(record.analysis, record.options, record.omega_part[0])
+    config = run_config(record.analysis, record.options, record.omega_part[0], record.default_material)
     write_text(
         output.folder / CONFIG_FILE, to_toml(config, header="meshtumble simulate --config config.toml re-runs this")
     )
@@ -193,8 +193,8 @@ def write_quaternion(record: RunRecord, output: RunOutput) -> None:
 
 def write_plots(record: RunRecord, output: RunOutput) -> None:
     """``omega.<format>`` and ``quaternion.<format>``: the two time series, titled."""
-    analysis, options = record.analysis, record.options
-    title = f"{analysis.part.name} ({analysis.material.name}), {options.label} axis, {options.method}"
+    options = record.options
+    title = f"{run_title(record)}, {options.label} axis, {options.method}"
     fmt = output.plot_format
     plot_series(
         output.folder / OMEGA_PLOT.format(plot_format=fmt),
@@ -212,6 +212,18 @@ def write_plots(record: RunRecord, output: RunOutput) -> None:
         f"Attitude quaternion, part to inertial — {title}",
         "quaternion component (1)",
     )
+
+
+def run_title(record: RunRecord) -> str:
+    """``<part> (<material>)``; for an assembly ``<assembly> (<n> parts: <materials>[, <k> point masses])``."""
+    analysis = record.analysis
+    if not record.is_assembly:
+        return f"{analysis.part.name} ({analysis.material.name})"
+    materials = ", ".join(dict.fromkeys(part.material for part in record.parts))
+    count = len(record.parts)
+    title = f"{run_name(analysis)} ({count} part{'s' if count != 1 else ''}: {materials}"
+    masses = len(record.point_masses)
+    return title + (f", {masses} point mass{'es' if masses != 1 else ''})" if masses else ")")
 
 
 def write_summary(record: RunRecord, output: RunOutput) -> None:

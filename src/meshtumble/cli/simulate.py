@@ -121,6 +121,7 @@ def request_from_args(args: argparse.Namespace):
         segments=args.segments,
         weld_tol=args.weld_tol,
         union=bool(args.union),
+        material_map=getattr(args, "material_map", None),
         material=args.material,
         density=args.density,
         options=given_run_options(args),
@@ -134,7 +135,7 @@ def output_spec(args: argparse.Namespace):
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..config import check_part_file, moments_changed
+    from ..config import assembly_changed, check_part_file, moments_changed
     from ..massprops import analyze_part
     from ..outputs import check_writable_dir
     from ..runs import run_part
@@ -145,9 +146,19 @@ def run(args: argparse.Namespace) -> int:
     check_writable_dir(output.folder)
     analysis = analyze_part(request.part, request.material, request.symmetry_tol)
     print_notes("warning", moments_changed(request, analysis.properties.principal_moments))
-    result = run_part(analysis, request.options, output, progress=progress_bar())
+    print_notes("warning", assembly_changed(request, analysis.assembly))
+    result = run_part(analysis, request.options, output, progress=progress_bar(), default_material=request.material)
     if args.json:
         print(json.dumps({**result.summary, "run_folder": str(result.path.resolve())}, indent=2, allow_nan=False))
     else:
         print(human_summary(result.path, result.summary))
+        if result.record.is_assembly:
+            print(assembly_line(result.record))
     return 0
+
+
+def assembly_line(record) -> str:
+    """The line ``simulate`` adds for an assembly: its parts, their materials, its point masses."""
+    parts = ", ".join(f"{part.name} ({part.material})" for part in record.parts)
+    masses = ", ".join(f"{point.name} ({point.mass:.6g} kg)" for point in record.point_masses)
+    return f"assembly        {record.name}: {parts}" + (f"; point masses {masses}" if masses else "")

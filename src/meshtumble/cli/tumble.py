@@ -53,7 +53,7 @@ def run(args: argparse.Namespace) -> int:
     reference, notes = study_reference(analysis, args.compare)
     comparisons = compare(analysis, reference) if reference is not None else None
 
-    study = run_study(analysis, options, output)
+    study = run_study(analysis, options, output, default_material=_default_material(args))
     runs = {axis: (result.path, result.summary) for axis, result in study.runs.items()}
     combined = study.combined
     print_notes("note", notes)  # after the study: a refusal is its one line alone
@@ -80,3 +80,11 @@ def run(args: argparse.Namespace) -> int:
                 print(f"  meshtumble replay {shlex.quote(str(path))}    # {axis} axis")
             print(f"  meshtumble replay {shlex.quote(str(combined))}    # all three side by side")
     return 0 if comparisons is None or all(c.agrees for c in comparisons) else 1
+
+
+def _default_material(args: argparse.Namespace):
+    """The material of an assembly's parts that name none (as :func:`.common.load_analysis` gives it)."""
+    from ..materials import resolve_material
+
+    name = STUDY_MATERIAL if args.material is None and args.density is None else args.material
+    return resolve_material(name, args.density)
