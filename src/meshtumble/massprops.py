@@ -150,7 +150,7 @@ class Analysis:
         SI, assembly axes (tensors in the ``--frame``); empty for one part."""
         if self.assembly is None:
             return []
-        rows = [
+        rows: list[tuple] = [
             (c.name, {"name": c.material.name, "density_kg_m3": c.material.density}, p.volume, p.mass)
             + (p.centroid, p.inertia_centroid)
             for c, p in zip(self.assembly.components, self.components)

@@ -224,7 +224,7 @@ def reference(
     -------
     Reference
     """
-    out = {}
+    out: dict = {}
     if about is not None:
         out["about_point"] = np.asarray(about, dtype=float)
         out["inertia_about_point"] = inertia_about(inertia_centroid, mass, centroid, out["about_point"])
