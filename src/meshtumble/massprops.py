@@ -433,9 +433,8 @@ def analyze_part(
 def load_assembly(spec: PartSpec, material: Material | None) -> Assembly | None:
     """The assembly ``spec`` names (:func:`meshtumble.assembly.load`), or None for a plain part.
 
-    Until the loaders exist (``meshtumble.assembly.load``), every part is a plain part.
+    Looked up on the package when called, so that a test may stand in for the loaders.
     """
     from . import assembly as assemblies
 
-    load = getattr(assemblies, "load", None)
-    return None if load is None else load(spec, material)
+    return assemblies.load(spec, material)

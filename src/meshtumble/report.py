@@ -150,17 +150,23 @@ def parts_lines(
     width = max(len(r["name"]) for r in rows)
     lines = [
         "",
-        f"Parts              {len(analysis.components)} parts, {len(rows) - len(analysis.components)} point masses "
+        f"Parts              {_count(len(analysis.components), 'part')}, "
+        f"{_count(len(rows) - len(analysis.components), 'point mass')} "
         f"(mass, share of the total mass, centre of gravity in assembly axes)",
     ]
     for r in rows:
         material = r["material"]["name"] if r["material"] else "point mass"
         cog = "   ".join(f"{a} {_num(c / to_len, scale=size / to_len)}" for a, c in zip("XYZ", r["centroid_m"]))
         lines.append(
-            f"  {r['name']:<{width}}  {material:<16}  {_num(r['mass_kg'] / to_mass)} {mass_unit}  "
+            f"  {r['name']:<{width}}  {material:<16}  {_num(r['mass_kg'] / to_mass):>10} {mass_unit}  "
             f"{100.0 * r['mass_kg'] / total:5.1f} %   CoG {cog} {length}"
         )
     return lines
+
+
+def _count(n: int, noun: str) -> str:
+    """``1 part``, ``2 parts``, ``0 point masses``."""
+    return f"{n} {noun}" + ("" if n == 1 else "es" if noun.endswith("s") else "s")
 
 
 def symmetry_lines(analysis: Analysis) -> list[str]:

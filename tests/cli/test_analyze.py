@@ -253,7 +253,7 @@ def test_an_assembly_needs_no_material_and_reports_its_parts(capsys, bracket_loa
     assert [p["name"] for p in result["parts"]] == ["body", "insert"]
     assert result["material"]["name"] == "mixed (2 materials)" and result["file"] == "bracket.toml"
     code, out, err = run(capsys, "analyze", "bracket.toml", "--about", "0,0,0")
-    assert code == 0 and "Parts              2 parts, 0 point masses" in out and "(--about)" in out
+    assert code == 0 and "Parts              2 parts, 0 point masses (" in out and "(--about)" in out
 
 
 def test_a_given_material_is_the_assemblys_default(capsys, bracket_loader):
@@ -267,3 +267,35 @@ def test_a_plain_part_still_needs_a_material(capsys, bracket_loader):
     assert code == 2 and out == ""
     assert err.startswith("meshtumble: error: no material: give --material NAME or --density VALUE")
     assert err.count("\n") == 1
+
+
+def test_an_assembly_toml_end_to_end(capsys, tmp_path):
+    """The two boxes of test_massprops_assembly written as an assembly TOML and read by the
+    loaders: the same totals by hand, the battery in the parts."""
+    import trimesh
+    from test_massprops_assembly import BODY, INSERT, INSERT_ANGLES, INSERT_AT, steiner, two_boxes_by_hand
+
+    for name, sides in (("body", BODY), ("insert", INSERT)):
+        trimesh.creation.box(extents=[1000 * s for s in sides]).export(tmp_path / f"{name}.stl")
+    toml = tmp_path / "bracket.toml"
+    toml.write_text(
+        'name = "bracket"\n[units]\nlength = "mm"\n'
+        '[[part]]\nname = "body"\nfile = "body.stl"\nunits = "mm"\nmaterial = "al6061"\n'
+        '[[part]]\nname = "insert"\nfile = "insert.stl"\nunits = "mm"\nmaterial = "steel"\n'
+        f"translate = {[1000 * t for t in INSERT_AT]}\nrotate_deg = {list(INSERT_ANGLES)}\n"
+        '[[point_mass]]\nname = "battery"\nmass = "45 g"\nat = [10, 0, 5]\n'
+    )
+    code, out, err = run(capsys, "analyze", str(toml), "--json", "--about", "0,0,0")
+    assert code == 0, err
+    result = json.loads(out)
+    mass, volume, _area, centroid, inertia = two_boxes_by_hand()
+    at = np.array([0.010, 0.0, 0.005])
+    total = mass + 0.045
+    c = (mass * centroid + 0.045 * at) / total
+    expected = inertia + steiner(mass, centroid - c) + steiner(0.045, at - c)
+    assert result["mass_kg"] == pytest.approx(total) and result["volume_m3"] == pytest.approx(volume)
+    assert result["centroid_m"] == pytest.approx(c.tolist())
+    np.testing.assert_allclose(result["inertia_centroid_kg_m2"], expected, rtol=1e-9, atol=1e-15)
+    np.testing.assert_allclose(result["inertia_about_point_kg_m2"], expected + steiner(total, c), rtol=1e-9)
+    assert [p["name"] for p in result["parts"]] == ["body", "insert", "battery"]
+    assert result["parts"][2]["material"] is None and result["parts"][2]["volume_m3"] == 0.0
