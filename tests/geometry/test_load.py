@@ -26,7 +26,7 @@ from partfiles import (
 
 from meshtumble.core import triangles
 from meshtumble.errors import MeshtumbleError
-from meshtumble.geometry import Part, load, load_part
+from meshtumble.geometry import Part, load, load_objects, load_part, part_from_soup
 from meshtumble.shapes import build_t_handle
 
 REPO = Path(__file__).resolve().parents[2]
@@ -301,3 +301,69 @@ def test_the_default_unit_is_defined_once():
     from meshtumble import geometry, units
 
     assert geometry.DEFAULT_UNITS is units.DEFAULT_UNITS == "mm"
+
+
+# ------------------------------------------------------------------------------------------
+# load_objects: a scene file's named objects, each checked on its own; part_from_soup
+
+
+def test_load_objects_gives_each_named_object_checked_with_its_placement(tmp_path):
+    soup = np.concatenate([cube_soup(size=1.0), cube_soup(offset=(4, 0, 0), size=2.0)])
+    ascii_blocks = (
+        ascii_stl(soup[:12]).replace("solid test", "solid small", 1).replace("endsolid test", "endsolid small")
+    )
+    ascii_blocks += ascii_stl(soup[12:]).replace("solid test", "solid big", 1).replace("endsolid test", "endsolid big")
+    path = tmp_path / "two.stl"
+    path.write_text(ascii_blocks)
+    (small_name, small_at, small), (big_name, big_at, big) = load_objects(path, "cm")
+    np.testing.assert_array_equal(big_at, np.eye(4))
+    assert (small_name, big_name) == ("small", "big")
+    np.testing.assert_array_equal(small_at, np.eye(4))  # STL places nothing
+    assert small.integrals.volume == pytest.approx(1e-6) and big.integrals.volume == pytest.approx(8e-6)
+    assert small.units == "cm" and small.units_source == "option" and big.name == "big"
+    np.testing.assert_allclose(big.vertices.min(axis=0), [0.04, 0, 0])
+    whole = load_part(path, "cm")
+    assert whole.integrals.volume == pytest.approx(small.integrals.volume + big.integrals.volume)
+
+
+def test_load_objects_of_a_file_of_one_object(tmp_path):
+    path = write(tmp_path / "cube.stl", cube_soup())
+    ((name, placement, part),) = load_objects(path)
+    assert name == "cube" and part.source == str(path)
+    np.testing.assert_array_equal(placement, np.eye(4))
+    np.testing.assert_array_equal(part.vertices, load_part(path).vertices)
+
+
+def test_load_objects_translation_in_metres(tmp_path):
+    scene = trimesh.Scene()
+    move = np.eye(4)
+    move[:3, 3] = [1.5, 0, 0]
+    scene.add_geometry(trimesh.creation.box([1, 1, 1]), node_name="moved", geom_name="a", transform=move)
+    scene.add_geometry(trimesh.creation.box([1, 1, 1]), node_name="still", geom_name="b")
+    path = tmp_path / "two.glb"
+    scene.export(path)
+    placements = {name: placement for name, placement, _ in load_objects(path)}
+    np.testing.assert_allclose(placements["moved"], move, atol=1e-12)  # glTF: metres already
+    np.testing.assert_allclose(placements["still"], np.eye(4), atol=1e-12)
+
+
+def test_load_objects_refuses_an_open_object_naming_it(tmp_path):
+    soup = np.concatenate([cube_soup(), cube_soup(offset=(3, 0, 0))[:-1]])
+    text = ascii_stl(soup[:12]).replace("test", "closed") + ascii_stl(soup[12:]).replace("test", "open")
+    path = tmp_path / "open.stl"
+    path.write_text(text)
+    with pytest.raises(MeshtumbleError) as info:
+        load_objects(path)
+    assert str(info.value).startswith(f"{path} (object 'open'): ") and "\n" not in str(info.value)
+
+
+def test_part_from_soup_is_load_parts_work(tmp_path):
+    soup = cube_soup(size=3.0)
+    path = write(tmp_path / "cube.stl", soup)
+    loaded = load_part(path, "in")
+    made = part_from_soup(soup.astype(np.float32), name="cube", source=str(path), units="in", units_source="option")
+    np.testing.assert_array_equal(made.vertices, loaded.vertices)
+    np.testing.assert_array_equal(made.faces, loaded.faces)
+    assert made.integrals.volume == loaded.integrals.volume and made.units == "in"
+    with pytest.raises(MeshtumbleError, match=r"^here: contains no triangles$"):
+        part_from_soup(np.empty((0, 3, 3)), name="x", source="here", units="mm", units_source="default")

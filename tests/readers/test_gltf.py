@@ -37,6 +37,30 @@ def test_glb_scaled_node_volume_scales_by_s_cubed(tmp_path):
     assert volume(plain) == pytest.approx(6.0)
     assert volume(scaled) == pytest.approx(6.0 * s**3)
     np.testing.assert_allclose(scaled.reshape(-1, 3).mean(axis=0), [3, 0, 0], atol=1e-9)
+    # each node's global transform, as applied (column vectors, metres)
+    np.testing.assert_allclose(mesh.body_transforms[mesh.body_names.index("scaled")], transform, atol=1e-12)
+    np.testing.assert_allclose(mesh.body_transforms[mesh.body_names.index("plain")], np.eye(4), atol=1e-12)
+
+
+def test_glb_node_transforms_of_a_rotated_node(tmp_path):
+    """A node turned a quarter about z and moved: its body's transform is that node's, and its
+    corners are the transform applied to the mesh's."""
+    import trimesh
+
+    box = trimesh.creation.box([1.0, 2.0, 3.0])
+    turn = trimesh.transformations.rotation_matrix(np.pi / 2, [0, 0, 1])
+    turn[:3, 3] = [1.0, -2.0, 0.5]
+    scene = trimesh.Scene()
+    scene.add_geometry(box, node_name="turned", geom_name="a", transform=turn)
+    scene.add_geometry(box, node_name="still", geom_name="b")
+    path = tmp_path / "turned.glb"
+    scene.export(path)
+    mesh = read_mesh(path)
+    index = mesh.body_names.index("turned")
+    np.testing.assert_allclose(mesh.body_transforms[index], turn, atol=1e-12)
+    corners = mesh.triangles[mesh.body_of_triangle == index].reshape(-1, 3)
+    expected = np.asarray(box.vertices) @ turn[:3, :3].T + turn[:3, 3]
+    assert {tuple(p) for p in np.round(corners, 9)} == {tuple(p) for p in np.round(expected, 9)}
 
 
 def test_glb_mirrored_node_still_faces_out(tmp_path):

@@ -68,8 +68,36 @@ def test_3mf_unit_transforms_and_names(tmp_path):
     np.testing.assert_allclose(second, rotated)
     np.testing.assert_allclose(second[0, 0], [0, 0, 5])
     np.testing.assert_allclose(second[0, 1], [-1, 1, 5])  # (1, 1, 0) -> (-1, 1, 0) + 5 z
+    # each item's transform as a column-vector matrix: the 3MF row-vector matrix transposed
+    scaled, turned = mesh.body_transforms
+    np.testing.assert_array_equal(scaled, np.diag([2.0, 2.0, 2.0, 1.0]))
+    np.testing.assert_array_equal(turned, [[0, -1, 0, 0], [1, 0, 0, 0], [0, 0, 1, 5], [0, 0, 0, 1]])
+    corner = turned @ [1, 1, 0, 1]
+    np.testing.assert_array_equal(corner[:3], [-1, 1, 5])
     assert volume(second) == pytest.approx(1.0)
     assert mesh.warnings == ("ignored 1 build item of type 'support' (not part of the solid)",)
+
+
+def test_3mf_body_names(tmp_path):
+    """A build item is named by its partnumber, else its object's name, else the one object it
+    wraps, else ``object <id>``."""
+    cube = mesh_xml(CUBE_VERTICES, CUBE_FACES)
+    model = (
+        f'<?xml version="1.0" encoding="UTF-8"?><model unit="millimeter" xmlns="{NS}"><resources>'
+        f'<object id="1" name="cube" type="model">{cube}</object>'
+        '<object id="2" type="model"><components><component objectid="1"/></components></object>'
+        '<object id="3" type="model"><components><component objectid="1"/>'
+        '<component objectid="1" transform="1 0 0 0 1 0 0 0 1 3 0 0"/></components></object>'
+        "</resources><build>"
+        '<item objectid="1" partnumber="cube A"/>'
+        '<item objectid="1" transform="1 0 0 0 1 0 0 0 1 5 0 0"/>'
+        '<item objectid="2" transform="1 0 0 0 1 0 0 0 1 10 0 0"/>'
+        '<item objectid="3" transform="1 0 0 0 1 0 0 0 1 20 0 0"/>'
+        "</build></model>"
+    )
+    mesh = read_mesh(three_mf(tmp_path, model))
+    assert mesh.body_names == ("cube A", "cube", "cube", "object 3")
+    assert [t[0, 3] for t in mesh.body_transforms] == [0, 5, 10, 20]
 
 
 @pytest.mark.parametrize(
