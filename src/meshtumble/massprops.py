@@ -295,15 +295,8 @@ def analyze_assembly(assembly: Assembly, symmetry_tol: float | None = None) -> A
     material = assembly_material(assembly, properties.density)
     check_physical(part, material, properties)
     properties, symmetry, tolerance = with_symmetry(properties, symmetry_tol)
-    return Analysis(
-        part=part,
-        material=material,
-        properties=properties,
-        symmetry=symmetry,
-        symmetry_tolerance=tolerance,
-        assembly=assembly,
-        components=tuple(parts),
-    )
+    totals = Analysis(part, material, properties, symmetry=symmetry, symmetry_tolerance=tolerance)
+    return dataclasses.replace(totals, assembly=assembly, components=tuple(parts))
 
 
 def merged_part(assembly: Assembly) -> Part:

@@ -22,27 +22,8 @@ def add_args(parser: argparse.ArgumentParser) -> None:
         default=None,
         help="TOML file of values read off Inventor's iProperties; exit 1 if any disagrees",
     )
-    parser.add_argument(
-        "--about",
-        type=_numbers(3),
-        default=None,
-        metavar="X,Y,Z",
-        help="also the inertia tensor about this point (the part's length unit; --about=-1,0,0 for a leading minus)",
-    )
-    parser.add_argument(
-        "--frame",
-        type=_numbers(3),
-        default=None,
-        metavar="RX,RY,RZ",
-        help="express every tensor in the frame rotated by these angles, degrees (R = Rz·Ry·Rx about the fixed axes)",
-    )
-    parser.add_argument(
-        "--axis-line",
-        type=_numbers(6, nonzero_tail=True),
-        default=None,
-        metavar="PX,PY,PZ,DX,DY,DZ",
-        help="also the moment of inertia about the line through P (the part's length unit) along D",
-    )
+    for flag, metavar, numbers, help_text in REFERENCE_OPTIONS:
+        parser.add_argument(flag, type=numbers, default=None, metavar=metavar, help=help_text)
 
 
 def _numbers(count: int, nonzero_tail: bool = False):
@@ -63,6 +44,29 @@ def _numbers(count: int, nonzero_tail: bool = False):
         return values
 
     return parse
+
+
+#: ``--about``, ``--frame``, ``--axis-line``: flag, metavar, parser, help
+REFERENCE_OPTIONS = (
+    (
+        "--about",
+        "X,Y,Z",
+        _numbers(3),
+        "also the inertia tensor about this point (the part's length unit; --about=-1,0,0 for a leading minus)",
+    ),
+    (
+        "--frame",
+        "RX,RY,RZ",
+        _numbers(3),
+        "express every tensor in the frame rotated by these angles, degrees (R = Rz·Ry·Rx about the fixed axes)",
+    ),
+    (
+        "--axis-line",
+        "PX,PY,PZ,DX,DY,DZ",
+        _numbers(6, nonzero_tail=True),
+        "also the moment of inertia about the line through P (the part's length unit) along D",
+    ),
+)
 
 
 def reference_spec(args: argparse.Namespace) -> ReferenceSpec | None:

@@ -122,12 +122,8 @@ def moment_about_line(inertia_centroid: np.ndarray, mass: float, centroid: np.nd
 
     Parameters
     ----------
-    inertia_centroid : ndarray, shape (3, 3)
-        kg·m².
-    mass : float
-        kg.
-    centroid, point : array_like, shape (3,)
-        m.
+    inertia_centroid, mass, centroid, point
+        As :func:`inertia_about` (kg·m², kg, m, m).
     direction : array_like, shape (3,)
         Any non-zero length (only its direction counts).
 
@@ -207,12 +203,8 @@ def reference(
 
     Parameters
     ----------
-    inertia_centroid : ndarray, shape (3, 3)
-        kg·m², about the centroid.
-    mass : float
-        kg.
-    centroid : ndarray, shape (3,)
-        m.
+    inertia_centroid, mass, centroid
+        As :func:`inertia_about`: kg·m² (3, 3) about the centroid, kg, m (3,).
     about : array_like, shape (3,), optional
         m.
     frame_deg : array_like, shape (3,), optional
