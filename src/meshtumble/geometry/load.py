@@ -3,8 +3,8 @@ through :data:`meshtumble.readers.READERS`, in metres and checked (:func:`load_p
 
 from __future__ import annotations
 
-import dataclasses
 import os
+from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
@@ -90,18 +90,8 @@ def load_part(
             segments=DEFAULT_SEGMENTS if segments is None else segments, units=DEFAULT_UNITS if units is None else units
         )
 
-    text, data, units, units_source = _read_file(text, units)
-    return part_from_soup(
-        data.triangles,
-        name=Path(text).stem,
-        source=text,
-        units=units,
-        units_source=units_source,
-        notes=data.warnings,
-        allow_open=allow_open,
-        weld_tol=weld_tol,
-        union=union,
-    )
+    data, _, make = _read_file(text, units, allow_open=allow_open, weld_tol=weld_tol, union=union)
+    return make(data.triangles, Path(text).stem, text)
 
 
 def load_objects(
@@ -136,38 +126,28 @@ def load_objects(
     """
     if units is not None:
         length_unit(units)
-    text, data, units, units_source = _read_file(os.fspath(spec), units)
-    scale = length_scale(units)
+    text = os.fspath(spec)
+    data, units, make = _read_file(text, units, allow_open=allow_open, weld_tol=weld_tol, union=union)
     if not data.body_names or data.body_of_triangle is None:
-        bodies = [(Path(text).stem, np.eye(4), np.arange(len(data.triangles)))]
-    else:
-        body_of = data.body_of_triangle
-        order = np.argsort(body_of, kind="stable")
-        starts = np.searchsorted(body_of[order], np.arange(len(data.body_names) + 1))
-        transforms = data.body_transforms or (np.eye(4),) * len(data.body_names)
-        bodies = [(name, transforms[i], order[starts[i] : starts[i + 1]]) for i, name in enumerate(data.body_names)]
+        return [(Path(text).stem, np.eye(4), make(data.triangles, Path(text).stem, text))]
+    scale = length_scale(units)
+    body_of = data.body_of_triangle
+    order = np.argsort(body_of, kind="stable")
+    starts = np.searchsorted(body_of[order], np.arange(len(data.body_names) + 1))
+    transforms = data.body_transforms or (np.eye(4),) * len(data.body_names)
     objects = []
-    for name, transform, rows in bodies:
-        placement = np.array(transform, dtype=np.float64)
+    for i, name in enumerate(data.body_names):
+        placement = np.array(transforms[i], dtype=np.float64)
         placement[:3, 3] *= scale
-        part = part_from_soup(
-            np.ascontiguousarray(data.triangles[rows]),
-            name=name,
-            source=f"{text} (object {name!r})" if data.body_names else text,
-            units=units,
-            units_source=units_source,
-            notes=data.warnings,
-            allow_open=allow_open,
-            weld_tol=weld_tol,
-            union=union,
-        )
-        objects.append((name, placement, part))
+        soup = np.ascontiguousarray(data.triangles[order[starts[i] : starts[i + 1]]])
+        objects.append((name, placement, make(soup, name, f"{text} (object {name!r})")))
     return objects
 
 
-def _read_file(text: str, units: str | None) -> tuple[str, MeshData, str, str]:
-    """A mesh file read (memory checked first): its path, what it holds, its unit and where that
-    unit came from (the file's warnings with a note when ``units`` contradicts the file's)."""
+def _read_file(text: str, units: str | None, **checks) -> tuple[MeshData, str, Callable[[np.ndarray, str, str], Part]]:
+    """A mesh file read (memory checked first): what it holds, its unit, and ``make(soup, name,
+    source)``, :func:`part_from_soup` of a soup of it with its unit, where that unit came from, its
+    warnings (with a note when ``units`` contradicts the file's) and ``checks``."""
     path = Path(text)
     if not os.path.lexists(path):
         from ..shapes import SHAPES
@@ -188,7 +168,14 @@ def _read_file(text: str, units: str | None) -> tuple[str, MeshData, str, str]:
         units_source = "option"
         if data.unit and data.unit != units:
             notes.append(f"the file declares its lengths in {data.unit}; read in {units} as --units asks")
-    return text, dataclasses.replace(data, warnings=tuple(notes)), units, units_source
+    found: str = units
+
+    def make(soup: np.ndarray, name: str, source: str) -> Part:
+        return part_from_soup(
+            soup, name=name, source=source, units=found, units_source=units_source, notes=tuple(notes), **checks
+        )
+
+    return data, units, make
 
 
 def part_from_soup(
