@@ -14,7 +14,7 @@ from partfiles import write
 import meshtumble.assembly.loading as loading
 from meshtumble.assembly import Assembly, load, load_toml, place_part
 from meshtumble.errors import MeshtumbleError
-from meshtumble.geometry import load_part
+from meshtumble.geometry import load_part, surface_integrals
 from meshtumble.materials import Material, find_material
 from meshtumble.requests import PartSpec
 from meshtumble.shapes import build_t_handle
@@ -200,6 +200,27 @@ def test_place_part_keeps_the_surface(folder):
     np.testing.assert_array_equal(placed.faces, cube.faces)
     np.testing.assert_allclose(placed.vertices, cube.vertices @ by_hand(0, 90, 0).T + [1, 2, 3])
     assert placed.integrals.volume == pytest.approx(cube.integrals.volume, rel=1e-12)
+
+
+@pytest.mark.parametrize(
+    "angles, move", [((0, 0, 0), (0, 0, 0)), ((30, 45, 60), (0.1, 0.02, -0.005)), ((-170, 89, 5), (3, -4, 5))]
+)
+def test_placed_integrals_are_those_of_the_placed_surface(angles, move):
+    """The moved integrals agree with surface_integrals summed over the placed faces, once both are
+    taken about the same point (massprops.analyze's way of using them)."""
+    handle = build_t_handle(segments=24)
+    placed = place_part(handle, by_hand(*angles), np.array(move), "h")
+    summed = surface_integrals(placed.vertices, placed.faces)
+    moved = placed.integrals
+    assert moved.area == pytest.approx(summed.area, rel=1e-13)
+    assert moved.volume == pytest.approx(summed.volume, rel=1e-13)
+    # about one point: the moved reference; summed's shifted by d = its reference - moved's
+    d = summed.reference - moved.reference
+    first = summed.first + summed.volume * d
+    second = summed.second + np.outer(summed.first, d) + np.outer(d, summed.first) + summed.volume * np.outer(d, d)
+    size = np.linalg.norm(handle.vertices.max(0) - handle.vertices.min(0))  # m
+    np.testing.assert_allclose(moved.first, first, rtol=0, atol=1e-12 * summed.volume * size)
+    np.testing.assert_allclose(moved.second, second, rtol=0, atol=1e-12 * summed.volume * size**2)
 
 
 # ------------------------------------------------------------------------------------------

@@ -9,8 +9,9 @@ from pathlib import Path
 
 import numpy as np
 
+from ..core.triangles import SurfaceIntegrals
 from ..errors import MeshtumbleError
-from ..geometry import DEFAULT_SEGMENTS, LOAD_BYTES_PER_FILE_BYTE, Part, load_part, surface_integrals
+from ..geometry import DEFAULT_SEGMENTS, LOAD_BYTES_PER_FILE_BYTE, Part, load_part
 from ..materials import Material
 from ..options import check_memory
 from ..units import DEFAULT_UNITS
@@ -119,6 +120,11 @@ def load_toml(
 def place_part(part: Part, rotation: np.ndarray, translation: np.ndarray, name: str) -> Part:
     """``part`` moved by ``p -> R p + t`` and renamed, with the surface integrals of the placed surface.
 
+    The integrals are moved with it rather than summed again over the faces: about the moved
+    reference point ``R c + t`` the volume and area are unchanged, the first moment is ``R f`` and
+    the second ``R S Rᵀ`` (exact; what :func:`meshtumble.geometry.surface_integrals` of the placed
+    vertices gives, to rounding).
+
     Parameters
     ----------
     part : Part
@@ -135,9 +141,19 @@ def place_part(part: Part, rotation: np.ndarray, translation: np.ndarray, name: 
         A plain :class:`~meshtumble.geometry.Part` (a built-in shape's exact solid is that of the
         unplaced shape, so a placed one is not compared with it).
     """
-    vertices = part.vertices @ np.asarray(rotation, dtype=np.float64).T + np.asarray(translation, dtype=np.float64)
+    rotation = np.asarray(rotation, dtype=np.float64)
+    translation = np.asarray(translation, dtype=np.float64)
+    vertices = part.vertices @ rotation.T + translation
+    sums = part.integrals
+    integrals = SurfaceIntegrals(
+        rotation @ sums.reference + translation,
+        sums.area,
+        sums.volume,
+        rotation @ sums.first,
+        rotation @ sums.second @ rotation.T,
+    )
     values = {f.name: getattr(part, f.name) for f in dataclasses.fields(Part)}
-    values.update(name=name, vertices=vertices, integrals=surface_integrals(vertices, part.faces))
+    values.update(name=name, vertices=vertices, integrals=integrals)
     return Part(**values)
 
 
