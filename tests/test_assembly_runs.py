@@ -349,3 +349,18 @@ def test_a_bad_assembly_table_is_refused_naming_the_file_and_key(tmp_path, assem
     with pytest.raises(MeshtumbleError) as caught:
         read_run_config(bad)
     assert str(caught.value).startswith(f"{bad}: [assembly]") and message in str(caught.value)
+
+
+def test_a_scene_file_read_with_a_material_map_reruns_with_the_same_map(tmp_path, capsys):
+    from pathlib import Path
+
+    scene = Path(__file__).parent / "data" / "corpus" / "trimesh_pyramids.3mf"
+    given = "Pyramid_labeled*=steel,*=pla"
+    first, _ = simulate(capsys, str(scene), "--material-map", given, "--out", str(tmp_path / "out"))
+    config = tmp_path / "out" / first["run_folder"].rsplit("/", 1)[-1] / "config.toml"
+    data = tomllib.loads(config.read_text())
+    assert data["part"]["material_map"] == given and "material" not in data
+    assert set(data["assembly"]["materials"]) == {"Steel", "PLA"}
+    again, err = simulate(capsys, "--config", str(config), "--out", str(tmp_path / "again"))
+    np.testing.assert_allclose(again["principal_moments_kg_m2"], first["principal_moments_kg_m2"], rtol=1e-12)
+    assert err == ""

@@ -29,7 +29,7 @@ _TEXT_FIELDS = ("axis", "method")
 #: the keys a config.toml may hold, by table (what :func:`meshtumble.runs.run_config` writes)
 CONFIG_KEYS = {
     "": ("meshtumble_version", "part", "material", "assembly", "mass_properties", "simulation"),
-    "part": ("source", "name", "units", "segments", "sha256"),
+    "part": ("source", "name", "units", "segments", "sha256", "material_map"),
     "material": ("name", "density_kg_m3"),
     "assembly": (
         "parts",
@@ -88,7 +88,8 @@ class RunConfig:
     (None for a built-in shape or an older config).
     For an assembly's config, ``assembly`` is its ``[assembly]`` table (what each part was made of
     and read from, :func:`meshtumble.runs.assembly_record`), and ``density`` is None when it
-    recorded no default material; None for a part.
+    recorded no default material; None for a part. ``material_map`` is the ``--material-map``
+    a scene file's assembly was read with (None: none).
     """
 
     part: str
@@ -103,6 +104,7 @@ class RunConfig:
     notes: tuple[str, ...] = ()
     path: str | None = None
     assembly: dict | None = None
+    material_map: str | None = None
 
 
 def _table(data: dict, key: str, path) -> dict:
@@ -226,6 +228,7 @@ def read_run_config(path) -> RunConfig:
         notes=tuple(notes),
         path=str(path),
         assembly=assembly,
+        material_map=_typed(part, "material_map", str, "a material map", f"{path}: [part]"),
     )
 
 
@@ -372,6 +375,7 @@ def run_request(
             source, units = config.part, units or config.units
             segments = config.segments if segments is None else segments
             recorded_sha256 = config.sha256
+            material_map = config.material_map if material_map is None else material_map
         if material is None and density is None:
             material, density = material_of_config(config)
         settings = dict(config.options)

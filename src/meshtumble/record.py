@@ -275,17 +275,27 @@ class RunRecord(MotionRecord):
     (:class:`meshtumble.massprops.Analysis`), ``options`` (:class:`meshtumble.options.RunOptions`)
     and ``simulation`` (:class:`meshtumble.dynamics.Simulation`) are what it came from;
     ``default_material`` (a :class:`meshtumble.materials.Material` or None), for an assembly, the
-    material of its parts that name none.
+    material of its parts that name none; ``material_map`` the ``--material-map`` text that gave a
+    scene file's objects their materials (None: none).
     """
 
     analysis: Any = None
     options: Any = None
     simulation: Any = None
     default_material: Any = None
+    material_map: str | None = None
 
     @classmethod
     def from_run(
-        cls, analysis, options, simulation, *, name: str | None = None, color=None, default_material=None
+        cls,
+        analysis,
+        options,
+        simulation,
+        *,
+        name: str | None = None,
+        color=None,
+        default_material=None,
+        material_map: str | None = None,
     ) -> RunRecord:
         """The record of ``simulation``, a run of ``analysis``'s part with ``options``.
 
@@ -302,6 +312,7 @@ class RunRecord(MotionRecord):
         color : optional
             See :class:`MotionRecord`.
         default_material : meshtumble.materials.Material, optional
+        material_map : str, optional
             See above.
         """
         vertices, faces = part_frame_mesh(analysis)
@@ -321,6 +332,7 @@ class RunRecord(MotionRecord):
             options=options,
             simulation=simulation,
             default_material=default_material,
+            material_map=material_map,
         )
 
 

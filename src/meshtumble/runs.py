@@ -109,7 +109,8 @@ def assembly_record(assembly) -> tuple[dict, dict]:
 
     ``[part]`` names the assembly file by resolved path and sha256, like a part file; ``[assembly]``
     records what it held when run: each component's name, material, density (kg/m³), file (resolved;
-    "built-in" for a shape) and that file's sha256 (empty for a shape), and the point masses' names
+    else its source as named, e.g. "built-in") and that file's sha256 (empty when it is not a file
+    of its own), and the point masses' names
     and masses (kg), so that a re-run can tell whether it still is the same assembly.
     """
     part = {
@@ -119,36 +120,37 @@ def assembly_record(assembly) -> tuple[dict, dict]:
         "units": assembly.units,
     }
     components = assembly.components
-
-    def file_of(component) -> str:
-        source = component.part.source
-        return source if source == "built-in" else str(Path(source).resolve())
-
-    files = [file_of(c) for c in components]
+    # a component's source: its file, "built-in" for a shape, or "<scene file> (object 'name')"
+    # for an object of a scene file (whose own hash is the [part] table's)
+    files = [str(Path(c.part.source).resolve()) if os.path.isfile(c.part.source) else c.part.source for c in components]
     table = {
         "parts": [c.name for c in components],
         "materials": [c.material.name for c in components],
         "densities_kg_m3": [float(c.material.density) for c in components],
         "files": files,
-        "files_sha256": ["" if f == "built-in" else file_sha256(f) for f in files],
+        "files_sha256": [file_sha256(f) if os.path.isfile(f) else "" for f in files],
         "point_masses": [m.name for m in assembly.point_masses],
         "point_masses_kg": [float(m.mass) for m in assembly.point_masses],
     }
     return part, table
 
 
-def run_config(analysis: Analysis, options: RunOptions, omega0: np.ndarray, default_material=None) -> dict:
+def run_config(
+    analysis: Analysis, options: RunOptions, omega0: np.ndarray, default_material=None, material_map=None
+) -> dict:
     """Everything needed to re-run (``meshtumble simulate --config config.toml``).
 
     For an assembly, ``[material]`` is ``default_material`` (the material of its parts that name
     none; omitted when None), never the mix: each part's own material comes from the assembly
-    file again, and ``[assembly]`` (:func:`assembly_record`) records what they were.
+    file again, and ``[assembly]`` (:func:`assembly_record`) records what they were. A scene
+    file's ``material_map`` (the ``--material-map`` text) is recorded in ``[part]``.
     """
     part, p = analysis.part, analysis.properties
     if analysis.assembly is None:
         tables = {"part": part_record(part), "material": _material_table(analysis.material)}
     else:
         part_table, assembly_table = assembly_record(analysis.assembly)
+        part_table["material_map"] = material_map
         tables = {"part": part_table, "material": _material_table(default_material), "assembly": assembly_table}
     return {
         "meshtumble_version": __version__,
@@ -193,7 +195,13 @@ class RunResult:
 
 
 def run_part(
-    analysis: Analysis, options: RunOptions, output: OutputSpec, progress=None, *, default_material=None
+    analysis: Analysis,
+    options: RunOptions,
+    output: OutputSpec,
+    progress=None,
+    *,
+    default_material=None,
+    material_map: str | None = None,
 ) -> RunResult:
     """Simulate one run of the part and publish its folder through the selected writers.
 
@@ -211,6 +219,8 @@ def run_part(
     default_material : meshtumble.materials.Material, optional
         For an assembly: the material its parts that name none were given (``config.toml`` records
         it to re-run them so); ignored for a single part.
+    material_map : str, optional
+        For a scene file read as an assembly: the ``--material-map`` text (recorded likewise).
 
     Returns
     -------
@@ -223,7 +233,7 @@ def run_part(
         (nothing is kept).
     """
     sim, wall = timed(simulate_part, analysis, options, progress=progress)
-    record = RunRecord.from_run(analysis, options, sim, default_material=default_material)
+    record = RunRecord.from_run(analysis, options, sim, default_material=default_material, material_map=material_map)
     path, summary = writers.publish_run(record, output, wall=wall)
     return RunResult(path=path, summary=summary, record=record)
 

@@ -36,7 +36,12 @@ class StudyResult:
 
 
 def run_study(
-    analysis: Analysis, options: Mapping[str, RunOptions], output: OutputSpec, *, default_material=None
+    analysis: Analysis,
+    options: Mapping[str, RunOptions],
+    output: OutputSpec,
+    *,
+    default_material=None,
+    material_map: str | None = None,
 ) -> StudyResult:
     """Run and publish each of ``options`` (e.g. ``{"min": ..., "max": ..., "intermediate": ...}``).
 
@@ -55,6 +60,8 @@ def run_study(
         The folder the run folders are made in, and what is written.
     default_material : meshtumble.materials.Material, optional
         For an assembly, the material of its parts that name none (:func:`meshtumble.runs.run_part`).
+    material_map : str, optional
+        For a scene file read as an assembly, the ``--material-map`` text (likewise).
 
     Returns
     -------
@@ -64,7 +71,7 @@ def run_study(
     published: list[Path] = []
     try:
         for key, opts in options.items():
-            result = runs.run_part(analysis, opts, output, default_material=default_material)
+            result = runs.run_part(analysis, opts, output, default_material=default_material, material_map=material_map)
             published.append(result.path)
             results[key] = result
         combined = None

@@ -175,7 +175,9 @@ def write_config(record: RunRecord, output: RunOutput) -> None:
     """``config.toml``: everything needed to re-run (:func:`meshtumble.runs.run_config`)."""
     from .runs import run_config
 
-    config = run_config(record.analysis, record.options, record.omega_part[0], record.default_material)
+    config = run_config(
+        record.analysis, record.options, record.omega_part[0], record.default_material, record.material_map
+    )
     write_text(
         output.folder / CONFIG_FILE, to_toml(config, header="meshtumble simulate --config config.toml re-runs this")
     )

@@ -147,7 +147,14 @@ def run(args: argparse.Namespace) -> int:
     analysis = analyze_part(request.part, request.material, request.symmetry_tol)
     print_notes("warning", moments_changed(request, analysis.properties.principal_moments))
     print_notes("warning", assembly_changed(request, analysis.assembly))
-    result = run_part(analysis, request.options, output, progress=progress_bar(), default_material=request.material)
+    result = run_part(
+        analysis,
+        request.options,
+        output,
+        progress=progress_bar(),
+        default_material=request.material,
+        material_map=request.part.material_map,
+    )
     if args.json:
         print(json.dumps({**result.summary, "run_folder": str(result.path.resolve())}, indent=2, allow_nan=False))
     else:

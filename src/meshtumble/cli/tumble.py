@@ -53,7 +53,8 @@ def run(args: argparse.Namespace) -> int:
     reference, notes = study_reference(analysis, args.compare)
     comparisons = compare(analysis, reference) if reference is not None else None
 
-    study = run_study(analysis, options, output, default_material=_default_material(args))
+    material_map = getattr(args, "material_map", None)
+    study = run_study(analysis, options, output, default_material=_default_material(args), material_map=material_map)
     runs = {axis: (result.path, result.summary) for axis, result in study.runs.items()}
     combined = study.combined
     print_notes("note", notes)  # after the study: a refusal is its one line alone
