@@ -161,3 +161,23 @@ def test_corpus_same_name_3mf_and_nested_glb():
     nested = load_scene(CORPUS / "trimesh_nested.glb", MAP)
     assert [c.name for c in nested.components] == ["block01", "block02", "block03"]
     assert nested.units == "m" and all(c.material == ALUMINIUM for c in nested.components)
+
+
+def test_a_built_in_shape_has_no_objects_to_map():
+    with pytest.raises(MeshtumbleError, match=r"^--material-map: t-handle is a built-in shape, one solid"):
+        load_scene("t-handle", MAP)
+
+
+def test_too_many_objects_refused_before_any_is_checked(tmp_path, monkeypatch):
+    import meshtumble.assembly.scene as scene_module
+    import meshtumble.geometry.load as geometry_load
+
+    monkeypatch.setattr(scene_module, "MAX_ENTRIES", 2)
+    monkeypatch.setattr(geometry_load, "part_from_soup", lambda *a, **k: pytest.fail("checked an object"))
+    lines = [f"v {x:g} {y:g} {z:g}" for x, y, z in CUBE_VERTICES]
+    for name in ("a", "b", "c"):
+        lines += [f"o {name}"] + [f"f {a + 1} {b + 1} {c + 1}" for a, b, c in CUBE_FACES.tolist()]
+    path = tmp_path / "three.obj"
+    path.write_text("\n".join(lines) + "\n")
+    with pytest.raises(MeshtumbleError, match=r"three.obj: 3 named objects, more than the 2 allowed$"):
+        load_scene(path, MAP)

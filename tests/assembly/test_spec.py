@@ -86,6 +86,7 @@ def test_defaults(toml):
         (part(material=None, mass='"1 g"', density='"1 g/cm^3"'), "part 1 'insert': density and mass both given"),
         (part(file='"missing.stl"'), "part 1 'insert': file 'missing.stl': no such file ("),
         (part(file='"."'), "part 1 'insert': file '.': is a directory, not a regular mesh file ("),
+        (part(file='"other.toml"'), "part 1 'insert': file 'other.toml': an assembly TOML cannot be a part of another"),
         (part(file="3"), "part 1 'insert': file: expected a path relative to the TOML, got 3"),
         (part(material='"unobtainium"'), "part 1 'insert': material: unknown material 'unobtainium'"),
         (part(material="7"), "part 1 'insert': material: expected a string, got 7"),

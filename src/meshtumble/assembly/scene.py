@@ -14,6 +14,7 @@ from ..geometry import Part, load_objects
 from ..materials import Material
 from .materials_map import MaterialMap, match_material
 from .model import Assembly, Component
+from .spec import MAX_ENTRIES
 
 #: a placement whose linear part is this close to orthonormal (max |RᵀR − E|) is a rotation
 RIGID_TOL = 1e-9
@@ -46,13 +47,19 @@ def load_scene(
     Returns
     -------
     Assembly
-        Components in the file's order, names made unique (a repeated name gets ``_2``, ``_3``,
-        ...), their placement the file's (node, build-item) transform where it is a rotation and
-        a translation; one that scales or mirrors is already in the vertices and leaves the
-        component's rotation the identity (with a warning on its part).
+        At most :data:`~meshtumble.assembly.spec.MAX_ENTRIES` components (a file of more named
+        objects is refused before any is checked), in the file's order, names made unique (a
+        repeated name gets ``_2``, ``_3``, ...), their placement the file's (node, build-item)
+        transform where it is a rotation and a translation; one that scales or mirrors is already
+        in the vertices and leaves the component's rotation the identity (with a warning on its
+        part).
     """
     text = os.fspath(path)
-    objects = load_objects(text, units, weld_tol=weld_tol, union=union)
+    from ..shapes import SHAPES  # lazily, as geometry does
+
+    if text.strip().lower() in SHAPES and not os.path.lexists(text):
+        raise MeshtumbleError(f"--material-map: {text} is a built-in shape, one solid of one material; give --material")
+    objects = load_objects(text, units, weld_tol=weld_tol, union=union, max_objects=MAX_ENTRIES)
     names = unique_names([name for name, _, _ in objects])
     components = []
     for name, (_, placement, part) in zip(names, objects):

@@ -223,6 +223,8 @@ def _part(path: Path, index: int, table: dict, scale: float, segments: int | Non
         if not isinstance(text, str) or not text.strip():
             raise MeshtumbleError(f"{where}: file: expected a path relative to the TOML, got {text!r}")
         file = path.parent / text
+        if file.suffix.lower() == ".toml":
+            raise MeshtumbleError(f"{where}: file {text!r}: an assembly TOML cannot be a part of another")
         try:
             check_regular_file(file, "mesh file")
         except MeshtumbleError as exc:

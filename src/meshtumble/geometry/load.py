@@ -101,6 +101,7 @@ def load_objects(
     allow_open: bool = False,
     weld_tol: float | None = None,
     union: bool = False,
+    max_objects: int | None = None,
 ) -> list[tuple[str, np.ndarray, Part]]:
     """The named objects of a scene file (3MF, glTF, OBJ, ASCII STL), each checked as a solid of its own.
 
@@ -115,6 +116,8 @@ def load_objects(
         A mesh file.
     units, allow_open, weld_tol, union
         As for :func:`load_part`.
+    max_objects : int, optional
+        Refuse a file of more named objects than this, before any is checked.
 
     Returns
     -------
@@ -130,6 +133,8 @@ def load_objects(
     data, units, make = _read_file(text, units, allow_open=allow_open, weld_tol=weld_tol, union=union)
     if not data.body_names or data.body_of_triangle is None:
         return [(Path(text).stem, np.eye(4), make(data.triangles, Path(text).stem, text))]
+    if max_objects is not None and len(data.body_names) > max_objects:
+        raise MeshtumbleError(f"{text}: {len(data.body_names)} named objects, more than the {max_objects} allowed")
     scale = length_scale(units)
     body_of = data.body_of_triangle
     order = np.argsort(body_of, kind="stable")
