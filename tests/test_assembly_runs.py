@@ -24,7 +24,7 @@ from meshtumble.core.triangles import properties_from_totals
 from meshtumble.geometry import load_part
 from meshtumble.massprops import Analysis
 from meshtumble.materials import Material
-from meshtumble.record import PART_PALETTE, RecordedPart, RecordedPointMass, RunRecord
+from meshtumble.record import PART_PALETTE, RunRecord
 from meshtumble.requests import OutputSpec
 from meshtumble.writers import run_title
 
@@ -161,26 +161,6 @@ def test_the_config_of_an_assembly_records_its_file_and_each_parts_material(tmp_
     assert read_run_config(result.path / "config.toml").assembly == table
 
 
-@pytest.mark.parametrize(
-    "parts, masses, message",
-    [
-        ([RecordedPart("a", 0, 3, (1, 2, 3))], (), "parts: cover 3 faces of 4"),
-        ([RecordedPart("a", 1, 4, (1, 2, 3))], (), "do not follow on from 0"),
-        ([RecordedPart("a", 0, 4, (1, 2))], (), r"color: expected shape \(3\)"),
-        ([RecordedPart("a", 0, 4, (1, 2, 3))], [RecordedPointMass("a", 1.0, (0, 0, 0))], "'a' is given twice"),
-        ((), [RecordedPointMass("p", 0.0, (0, 0, 0))], "mass 0.0 must be positive"),
-        ((), [RecordedPointMass("p", 1.0, (0, 0))], r"at: expected shape \(3\)"),
-    ],
-)
-def test_bad_pieces_are_refused_naming_them(parts, masses, message):
-    from test_record import motion
-
-    from meshtumble.record import MotionRecord
-
-    with pytest.raises(ValueError, match=message):
-        MotionRecord(**motion(), parts=parts, point_masses=masses)
-
-
 def write_assembly(folder, body_material='material = "al6061"\n'):
     """An assembly TOML of the two boxes (mm) and the battery; the body's material as given."""
     body_v, faces = box(SIZES["body"])
@@ -280,21 +260,6 @@ def at_rest():
     from meshtumble.options import RunOptions
 
     return RunOptions(omega=(0.0, 0.0, 1e-9), duration=0.25).check()
-
-
-def test_decimated_keeps_the_index_of_each_face_it_keeps():
-    import trimesh
-
-    from meshtumble.video import decimated
-
-    sphere = trimesh.creation.icosphere(subdivisions=4)
-    vertices, faces, kept = decimated(sphere.vertices, sphere.faces, 1000)
-    assert len(kept) == len(faces) <= 1000
-    # each kept face's corners are the cluster centres of the original face's corners: near them
-    original = sphere.vertices[sphere.faces[kept]]
-    assert np.abs(vertices[faces] - original).max() < 0.2
-    _, _, all_kept = decimated(sphere.vertices, sphere.faces, 10**6)
-    np.testing.assert_array_equal(all_kept, np.arange(len(sphere.faces)))
 
 
 def test_simulate_names_the_assemblys_parts_in_its_summary(tmp_path, capsys):

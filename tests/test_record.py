@@ -7,7 +7,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from meshtumble.record import SAMPLED, MotionRecord, RunRecord, checked_times
+from meshtumble.record import SAMPLED, MotionRecord, RecordedPart, RecordedPointMass, RunRecord, checked_times
 
 
 def motion(n=5):
@@ -119,3 +119,30 @@ def test_from_run_builds_the_part_frame_mesh_once_from_analysis_and_simulation()
     assert record.name == analysis.part.name
     assert record.analysis is analysis and record.options is options and record.simulation is sim
     assert RunRecord.from_run(analysis, options, sim, name="max axis").name == "max axis"
+
+
+@pytest.mark.parametrize(
+    "parts, masses, message",
+    [
+        ([RecordedPart("a", 0, 3, (1, 2, 3))], (), "parts: cover 3 faces of 4"),
+        ([RecordedPart("a", 1, 4, (1, 2, 3))], (), "do not follow on from 0"),
+        ([RecordedPart("a", 0, 4, (1, 2))], (), r"color: expected shape \(3\)"),
+        ([RecordedPart("a", 0, 4, (1, 2, 3))], [RecordedPointMass("a", 1.0, (0, 0, 0))], "'a' is given twice"),
+        ((), [RecordedPointMass("p", 0.0, (0, 0, 0))], "mass 0.0 must be positive"),
+        ((), [RecordedPointMass("p", 1.0, (0, 0))], r"at: expected shape \(3\)"),
+    ],
+)
+def test_bad_pieces_are_refused_naming_them(parts, masses, message):
+    with pytest.raises(ValueError, match=message):
+        MotionRecord(**motion(), parts=parts, point_masses=masses)
+
+
+def test_an_assemblys_pieces_give_each_face_its_parts_colour_and_each_part_its_own_mesh():
+    parts = [RecordedPart("a", 0, 1, (10, 20, 30)), RecordedPart("b", 1, 4, (40, 50, 60))]
+    record = MotionRecord(**motion(), parts=parts, point_masses=[RecordedPointMass("p", 2, [0, 0, 1])])
+    assert record.is_assembly and not MotionRecord(**motion()).is_assembly
+    np.testing.assert_array_equal(record.face_colors(), [[10, 20, 30]] + [[40, 50, 60]] * 3)
+    assert MotionRecord(**motion()).face_colors() is None
+    vertices, faces = record.part_faces(record.parts[1])
+    np.testing.assert_array_equal(vertices[faces], record.vertices[record.faces[1:]])
+    assert len(vertices) == 4 and record.point_masses[0].at.dtype == np.float64

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from meshtumble.errors import MeshtumbleError
-from meshtumble.video import decimate, render_video, sample_frame_times, slerp
+from meshtumble.video import decimate, decimated, render_video, sample_frame_times, slerp
 
 
 def box():
@@ -160,3 +160,16 @@ def test_decimation_caps_the_triangle_count():
     assert faces.max() < len(vertices)
     _small_v, small_f = decimate(sphere.vertices, sphere.faces, 10**6)
     assert small_f is sphere.faces or np.array_equal(small_f, sphere.faces)
+
+
+def test_decimated_keeps_the_index_of_each_face_it_keeps():
+    import trimesh
+
+    sphere = trimesh.creation.icosphere(subdivisions=4)
+    vertices, faces, kept = decimated(sphere.vertices, sphere.faces, 1000)
+    assert len(kept) == len(faces) <= 1000
+    # each kept face's corners are the cluster centres of the original face's corners: near them
+    original = sphere.vertices[sphere.faces[kept]]
+    assert np.abs(vertices[faces] - original).max() < 0.2
+    _, _, all_kept = decimated(sphere.vertices, sphere.faces, 10**6)
+    np.testing.assert_array_equal(all_kept, np.arange(len(sphere.faces)))

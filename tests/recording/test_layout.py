@@ -10,7 +10,7 @@ import pytest
 from rrdfiles import blueprint_columns, blueprint_views, entity_paths, read_chunks, uniform_spin
 
 from meshtumble.recording import write_combined_recording, write_recording
-from meshtumble.recording.layout import RunViews, entity_name
+from meshtumble.recording.layout import RunViews, entity_name, part_paths
 
 #: what one run logs, by hand: the scene, the part (mesh, principal axes, polhode, attitude and ω), L, the plots
 ONE_RUN = {
@@ -93,3 +93,11 @@ def test_a_combined_recording_puts_each_run_under_its_own_name(tmp_path):
         ("TimeSeries", "world/min_axis/body", "ω body (rad/s) — min axis"),
     ]
     assert list(blueprint_columns(path, "TimePanelBlueprint:timeline").values()) == [["sim_time"]]
+
+
+def test_an_assemblys_parts_are_entities_under_the_body_named_safely():
+    run = SimpleNamespace(parts=[SimpleNamespace(name="body"), SimpleNamespace(name="insert #1")])
+    assert part_paths("world/body", run) == ["world/body/parts/body", "world/body/parts/insert_1"]
+    clash = SimpleNamespace(parts=[SimpleNamespace(name="a b"), SimpleNamespace(name="a_b")])
+    with pytest.raises(ValueError, match=r"parts: names must be distinct once sanitised, got \['a_b', 'a_b'\]"):
+        part_paths("world/body", clash)
