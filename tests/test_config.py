@@ -185,3 +185,10 @@ def test_a_relative_source_is_read_beside_the_config_with_a_note(cube_config, tm
     (note,) = config.notes
     assert "is relative (a config from an earlier meshtumble)" in note and "relative to the config's folder" in note
     assert isinstance(config, RunConfig)
+
+
+def test_the_rerun_checks_live_in_unchanged_and_stay_importable_from_config():
+    from meshtumble import config, unchanged
+
+    for name in ("check_part_file", "moments_changed", "assembly_changed", "MOMENTS_CHANGED_RTOL"):
+        assert getattr(config, name) is getattr(unchanged, name)
