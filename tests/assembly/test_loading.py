@@ -145,7 +145,7 @@ def test_mass_override(toml):
     assert cube.material.density == pytest.approx(0.125 / 1e-6, rel=1e-12)
     assert cube.material.density * cube.part.integrals.volume == pytest.approx(0.125, rel=1e-14)
     assert "mass override" in cube.material.source and "125 g" in cube.material.source
-    assert "mass override" in cube.material.name
+    assert cube.material.name == "mass override"
 
 
 def test_point_masses_in_the_assembly_unit(toml):

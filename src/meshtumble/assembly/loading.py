@@ -176,7 +176,7 @@ def _mass_override(entry: PartEntry, mass: float, part: Part) -> Material:
     if not volume > 0:
         raise MeshtumbleError(f"{entry.where}: mass: the part encloses no volume ({volume:.4g} m³) to spread it over")
     return Material(
-        f"{entry.name} (mass override)",
+        "mass override",
         mass / volume,
         f"mass override: mass = {entry.mass_text!r} over the part's volume of {volume:.6g} m³",
     )
