@@ -195,3 +195,17 @@ def test_near_separatrix_on_both_sides():
 def test_elliptic_k_is_the_dimensionless_k_and_half_period_the_time():
     sol = rb.TorqueFreeSolution(T_HANDLE_PRINTED, ARTICLE_RUNS["x"])
     assert sol.half_period[0] == pytest.approx(2 * sol.elliptic_k[0] / sol.rate[0], rel=1e-15)
+
+
+@pytest.mark.parametrize("tiny", [1e-162, 1e-161, 3e-163])
+def test_an_amplitude_that_squares_below_the_floats_is_a_steady_spin(tiny):
+    """ω = (0, 1, ε) on moments (1, 1, 3) with ε² below the smallest float (found by hypothesis):
+    the gap L² − 2E·I_mid is a subnormal > 0 but the amplitude about axis 3 rounds to 0, so the
+    elliptic form divided by it (NaN attitude). The motion is the steady spin about (0, 1, ε) to
+    far below round-off: ω constant, the part turned by |ω| t about it."""
+    t = np.linspace(0.0, 40.0, 401)
+    omega, q = rb.exact_solution(np.array([1.0, 1.0, 3.0]), np.array([0.0, 1.0, tiny]), t)
+    assert np.all(np.isfinite(omega)) and np.all(np.isfinite(q))
+    np.testing.assert_allclose(omega, np.tile([0.0, 1.0, 0.0], (len(t), 1)), atol=1e-15)
+    steady = np.column_stack([np.cos(t / 2), 0 * t, np.sin(t / 2), 0 * t])  # about y at 1 rad/s
+    np.testing.assert_allclose(q * np.sign(q[:, :1] * steady[:, :1] + q[:, 2:3] * steady[:, 2:3]), steady, atol=1e-12)

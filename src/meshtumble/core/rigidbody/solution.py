@@ -161,6 +161,14 @@ class TorqueFreeSolution:
         perm = np.where((separatrix & (w[:, 0] < 0))[:, None, None], _FLIP_1_2 @ perm, perm)
         w = np.einsum("bij,bj->bi", perm, self.omega0)
 
+        with np.errstate(divide="ignore", invalid="ignore"):
+            c = elliptic_constants(work_moments, w)
+        # ω along a stationary direction to all digits, though the gap above is a subnormal > 0:
+        # the amplitude about the circulated axis squares to below the floats' range (a3 = 0,
+        # e.g. ω = (0, 1, 1e-162) on moments (1, 1, 3)); its motion is the steady spin's to far
+        # below round-off, and the elliptic form would divide by that zero amplitude
+        stationary = stationary | (~separatrix & (c["c"] == 0))
+
         self._perm = perm
         self._perm_quat = quat.from_rotation_matrix(perm)
         self.regime = np.where(stationary, "stationary", np.where(separatrix, "separatrix", "circulating"))
@@ -170,8 +178,6 @@ class TorqueFreeSolution:
         self.angular_momentum_norm = angular_momentum_norm(self.moments, self.omega0)
 
         moving = ~stationary
-        with np.errstate(divide="ignore", invalid="ignore"):
-            c = elliptic_constants(work_moments, w)
         nan = np.full(n_bodies, np.nan)
         self.modulus_squared = np.where(moving, c["m"], nan)
         self.complementary_modulus_squared = np.where(moving, c["mc"], nan)
