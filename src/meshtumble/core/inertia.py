@@ -204,6 +204,9 @@ def _proper_axis_relabellings() -> list[tuple[tuple[int, ...], np.ndarray]]:
 
 
 _RELABELLINGS = _proper_axis_relabellings()
+#: the same as arrays (24, 3): axis index and sign of each relabelling's rows, for one vectorised pass
+_PERMS = np.array([perm for perm, _ in _RELABELLINGS])
+_SIGNS = np.array([signs for _, signs in _RELABELLINGS])
 
 
 def inventor_principal(moments: np.ndarray, axes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -226,9 +229,11 @@ def inventor_principal(moments: np.ndarray, axes: np.ndarray) -> tuple[np.ndarra
     axes : ndarray, shape (3, 3)
         Rows: the principal axes of I1, I2, I3; right-handed.
     """
-    best = max(_RELABELLINGS, key=lambda ps: np.trace(ps[1][:, None] * axes[list(ps[0])]))
-    perm, signs = best
-    return moments[list(perm)], signs[:, None] * axes[list(perm)]
+    axes = np.asarray(axes)
+    traces = (_SIGNS * axes[_PERMS, np.arange(3)]).sum(axis=1)  # trace of each relabelled frame
+    best = int(np.argmax(traces))  # the first of equal traces, as max() over the list would pick
+    perm, signs = _PERMS[best], _SIGNS[best]
+    return moments[perm], signs[:, None] * axes[perm]
 
 
 def rotation_to_principal_deg(axes: np.ndarray) -> np.ndarray:
