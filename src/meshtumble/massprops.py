@@ -295,8 +295,8 @@ def analyze_assembly(assembly: Assembly, symmetry_tol: float | None = None) -> A
     material = assembly_material(assembly, properties.density)
     check_physical(part, material, properties)
     properties, symmetry, tolerance = with_symmetry(properties, symmetry_tol)
-    totals = Analysis(part, material, properties, symmetry=symmetry, symmetry_tolerance=tolerance)
-    return dataclasses.replace(totals, assembly=assembly, components=tuple(parts))
+    analysis = Analysis(part, material, properties, symmetry=symmetry, symmetry_tolerance=tolerance)
+    return dataclasses.replace(analysis, assembly=assembly, components=tuple(parts))
 
 
 def merged_part(assembly: Assembly) -> Part:
