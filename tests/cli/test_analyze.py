@@ -299,3 +299,10 @@ def test_an_assembly_toml_end_to_end(capsys, tmp_path):
     np.testing.assert_allclose(result["inertia_about_point_kg_m2"], expected + steiner(total, c), rtol=1e-9)
     assert [p["name"] for p in result["parts"]] == ["body", "insert", "battery"]
     assert result["parts"][2]["material"] is None and result["parts"][2]["volume_m3"] == 0.0
+
+
+@pytest.mark.parametrize("value", ["", "  "])
+def test_an_empty_material_map_is_refused_not_ignored(capsys, value):
+    code, out, err = run(capsys, "analyze", "t-handle", "--material", "titanium", "--material-map", value)
+    assert code == 2 and out == ""
+    assert err.strip() == f"meshtumble: error: --material-map {value!r}: empty (give GLOB=MATERIAL,...)"

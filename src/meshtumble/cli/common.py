@@ -106,13 +106,18 @@ def add_report_args(parser: argparse.ArgumentParser) -> None:
 
 def part_spec(args: argparse.Namespace) -> PartSpec:
     """The :class:`~meshtumble.requests.PartSpec` the part arguments ask for."""
+    material_map = getattr(args, "material_map", None)
+    if material_map is not None and not material_map.strip():
+        from ..errors import MeshtumbleError
+
+        raise MeshtumbleError(f"--material-map {material_map!r}: empty (give GLOB=MATERIAL,...)")
     return PartSpec(
         source=args.part or DEFAULT_PART,
         units=args.units,
         segments=args.segments,
         weld_tol=getattr(args, "weld_tol", None),
         union=bool(getattr(args, "union", False)),
-        material_map=getattr(args, "material_map", None),
+        material_map=material_map,
     )
 
 
