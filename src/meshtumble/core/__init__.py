@@ -2,6 +2,8 @@
 
 - ``triangles``: surface integrals and mass properties of ``(n, 3, 3)`` triangle soups;
 - ``inertia``: principal frames, Inventor's labelling, symmetry classes;
+- ``assembly``: placed bodies and point masses combined; the tensor about a point, in a rotated
+  frame, about a line;
 - ``solids``: exact (closed-form) solids for the built-in shapes;
 - ``mesh``: the exact weld, bodies (connected faces), face helpers, bounding boxes;
 - ``weld``: merging points within a tolerance, T-junction splitting;
