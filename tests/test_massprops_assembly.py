@@ -295,3 +295,26 @@ def test_analyze_part_dispatches_to_the_assembly_loader(monkeypatch):
     # a plain part without a material: resolve_material's refusal, before the part is read
     with pytest.raises(MeshtumbleError, match=r"^no material: give --material NAME or --density VALUE"):
         analyze_part(PartSpec("no-such-file.stl"), None)
+
+
+def test_a_scene_file_assembly_says_where_its_unit_came_from(tmp_path):
+    """An OBJ declares no unit: its objects are in the default mm (or --units), not 'from the file'."""
+    from cubes import CUBE_FACES, CUBE_VERTICES
+
+    from meshtumble.massprops import analyze_part
+    from meshtumble.materials import find_material
+    from meshtumble.requests import PartSpec
+
+    lines = []
+    for k, (name, shift) in enumerate((("a", 0.0), ("b", 3.0))):
+        lines.append(f"o {name}")
+        lines += [f"v {x + shift!r} {y!r} {z!r}" for x, y, z in CUBE_VERTICES.tolist()]
+        lines += [f"f {a + 1 + 8 * k} {b + 1 + 8 * k} {c + 1 + 8 * k}" for a, b, c in CUBE_FACES.tolist()]
+    path = tmp_path / "two.obj"
+    path.write_text("\n".join(lines) + "\n")
+    default = analyze_part(PartSpec(str(path), material_map="*=steel"), None)
+    given = analyze_part(PartSpec(str(path), units="cm", material_map="*=steel"), None)
+    assert default.part.units_source == "default" and given.part.units_source == "option"
+    steel = find_material("steel").density
+    assert default.properties.mass == pytest.approx(2 * steel * 1e-9, rel=1e-12)  # two 1 mm cubes
+    assert given.properties.mass == pytest.approx(2 * steel * 1e-6, rel=1e-12)  # two 1 cm cubes

@@ -310,7 +310,8 @@ def merged_part(assembly: Assembly) -> Part:
         units=assembly.units,
         vertices=vertices,
         faces=faces,
-        units_source="file",
+        # an assembly TOML states its unit; a scene file's objects share the file's own unit source
+        units_source="file" if assembly.source.lower().endswith(".toml") or not parts else parts[0].units_source,
         bodies=sum(p.bodies for p in parts),
         inverted_fixed=sum(p.inverted_fixed for p in parts),
         degenerate=sum(p.degenerate for p in parts),
