@@ -84,3 +84,17 @@ def test_rotation_from_deg_by_hand():
     np.testing.assert_allclose(rotation_from_deg([90, 0, 0]) @ [0, 1, 0], [0, 0, 1], atol=1e-15)
     # Rx first, then Rz about the fixed z: x stays x under Rx, then goes to y
     np.testing.assert_allclose(rotation_from_deg([90, 0, 90]) @ [1, 0, 0], [0, 1, 0], atol=1e-15)
+
+
+@pytest.mark.parametrize("turns", [1, 7, 2e15])
+def test_rotation_from_deg_reduces_whole_turns_exactly(turns):
+    """7.2e17° is exactly 2e15 turns: no rotation (converting to radians first gave a 44 % wrong
+    tensor, found by a hostile try-out); 30° plus whole turns is 30°."""
+    from meshtumble.core.inertia import rotation_from_deg
+
+    np.testing.assert_array_equal(rotation_from_deg([360.0 * turns, 0.0, 0.0]), np.eye(3))
+    np.testing.assert_allclose(
+        rotation_from_deg([0.0, 0.0, 30.0 + 360.0 * turns if turns < 1e15 else 30.0]),
+        rotation_from_deg([0.0, 0.0, 30.0]),
+        atol=1e-13,
+    )

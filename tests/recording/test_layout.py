@@ -98,6 +98,13 @@ def test_a_combined_recording_puts_each_run_under_its_own_name(tmp_path):
 def test_an_assemblys_parts_are_entities_under_the_body_named_safely():
     run = SimpleNamespace(parts=[SimpleNamespace(name="body"), SimpleNamespace(name="insert #1")])
     assert part_paths("world/body", run) == ["world/body/parts/body", "world/body/parts/insert_1"]
-    clash = SimpleNamespace(parts=[SimpleNamespace(name="a b"), SimpleNamespace(name="a_b")])
-    with pytest.raises(ValueError, match=r"parts: names must be distinct once sanitised, got \['a_b', 'a_b'\]"):
-        part_paths("world/body", clash)
+    # names that become the same once made safe are told apart in part order (found by a hostile try-out:
+    # two Japanese names both became 'run' and simulate ended in a traceback)
+    clash = SimpleNamespace(parts=[SimpleNamespace(name=n) for n in ("a b", "a_b", "ボディ", "ナット", "a/b")])
+    assert part_paths("world/body", clash) == [
+        "world/body/parts/a_b",
+        "world/body/parts/a_b_2",
+        "world/body/parts/run",
+        "world/body/parts/run_2",
+        "world/body/parts/a_b_3",
+    ]

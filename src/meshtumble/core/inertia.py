@@ -278,7 +278,8 @@ def rotation_from_deg(angles_deg) -> np.ndarray:
     ndarray, shape (3, 3)
         Proper rotation (det +1).
     """
-    rx, ry, rz = np.radians(np.asarray(angles_deg, dtype=float))
+    # reduced to one turn in degrees first (exact), so that 7.2e17° is 0°, not its rounded radians
+    rx, ry, rz = np.radians(np.fmod(np.asarray(angles_deg, dtype=float), 360.0))
     cx, sx, cy, sy, cz, sz = np.cos(rx), np.sin(rx), np.cos(ry), np.sin(ry), np.cos(rz), np.sin(rz)
     about_x = np.array([[1.0, 0.0, 0.0], [0.0, cx, -sx], [0.0, sx, cx]])
     about_y = np.array([[cy, 0.0, sy], [0.0, 1.0, 0.0], [-sy, 0.0, cy]])

@@ -86,14 +86,13 @@ def entity_name(name: str) -> str:
 
 
 def part_paths(body: str, run: MotionRecord) -> list[str]:
-    """The entity path of each of an assembly's parts: ``<body>/parts/<name>`` (names made safe).
-
-    Raises
-    ------
-    ValueError
-        If two parts' names are the same once made safe.
-    """
-    keys = [entity_name(part.name) for part in run.parts]
-    if len(set(keys)) != len(keys):
-        raise ValueError(f"parts: names must be distinct once sanitised, got {keys}")
+    """The entity path of each of an assembly's parts: ``<body>/parts/<name>``, names made safe and,
+    where two become the same (``ボディ`` and ``ナット`` are both ``run``; ``a/b`` and ``a b``), told
+    apart by ``_2``, ``_3`` in part order (the part's own name stays its label)."""
+    keys: list[str] = []
+    for part in run.parts:
+        key, n = entity_name(part.name), 1
+        while (key if n == 1 else f"{key}_{n}") in keys:
+            n += 1
+        keys.append(key if n == 1 else f"{key}_{n}")
     return [f"{body}/parts/{key}" for key in keys]
