@@ -112,9 +112,20 @@ def test_the_report_says_what_was_asked(capsys, box):
         ("--axis-line", "0,0,0,1,0", "expected 6 numbers, got 5"),
         ("--axis-line", "0,0,0,0,0,0", "the direction DX,DY,DZ must not be zero"),
         ("--axis-line", "0,0,0,0,-0,0", "the direction DX,DY,DZ must not be zero"),
+        ("--about", "1e308,0,0", "a coordinate beyond ±1e+60"),  # the tensor would be inf (hostile try-out)
+        ("--axis-line", "0,-1e61,0,1,0,0", "a coordinate beyond ±1e+60"),
     ],
 )
 def test_bad_values_are_refused_in_one_line_naming_the_option(capsys, option, value, message):
     assert main(["analyze", "t-handle", "--material", "titanium", f"{option}={value}"]) == 2
     out, err = capsys.readouterr()
     assert out == "" and err.count("\n") == 1 and option in err and message in err
+
+
+@pytest.mark.parametrize("direction", ["1e-320,0,0", "1e308,0,0", "-5e-324,0,0"])
+def test_an_axis_line_direction_of_any_finite_size_counts_only_as_a_direction(capsys, box, direction):
+    """Directions whose squared length under- or overflows (found by a hostile try-out: the JSON
+    held Infinity and NaN) are the x axis through the centroid's line here."""
+    line = analyze_json(capsys, box, f"--axis-line=10,15,25,{direction}")["axis_line"]
+    assert line["direction"] == [1.0 if not direction.startswith("-") else -1.0, 0.0, 0.0]
+    assert line["moment_kg_m2"] == pytest.approx(AT_COG[0, 0], rel=1e-9)

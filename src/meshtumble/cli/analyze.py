@@ -26,7 +26,12 @@ def add_args(parser: argparse.ArgumentParser) -> None:
         parser.add_argument(flag, type=numbers, default=None, metavar=metavar, help=help_text)
 
 
-def _numbers(count: int, nonzero_tail: bool = False):
+#: largest coordinate of --about and --axis-line's point, in the part's unit: m r² stays finite for
+#: any mass a part may have (the geometry stage's own bound on coordinates is 1e60 m)
+MAX_REFERENCE = 1e60
+
+
+def _numbers(count: int, nonzero_tail: bool = False, point: bool = True):
     """An argparse type: ``count`` finite comma-separated numbers; with ``nonzero_tail`` the last
     three (a direction) not all zero. argparse names the option in its one-line refusal."""
 
@@ -39,6 +44,10 @@ def _numbers(count: int, nonzero_tail: bool = False):
             raise argparse.ArgumentTypeError(f"{text!r}: expected {count} numbers, got {len(values)}")
         if not all(math.isfinite(v) for v in values):
             raise argparse.ArgumentTypeError(f"{text!r}: every number must be finite")
+        if point and any(abs(v) > MAX_REFERENCE for v in values[:3]):
+            raise argparse.ArgumentTypeError(
+                f"{text!r}: a coordinate beyond ±{MAX_REFERENCE:g} (the tensor would overflow)"
+            )
         if nonzero_tail and not any(values[3:]):
             raise argparse.ArgumentTypeError(f"{text!r}: the direction DX,DY,DZ must not be zero")
         return values
@@ -57,7 +66,7 @@ REFERENCE_OPTIONS = (
     (
         "--frame",
         "RX,RY,RZ",
-        _numbers(3),
+        _numbers(3, point=False),
         "express every tensor in the frame rotated by these angles, degrees (R = Rz·Ry·Rx about the fixed axes)",
     ),
     (

@@ -132,8 +132,16 @@ def moment_about_line(inertia_centroid: np.ndarray, mass: float, centroid: np.nd
     float
         kg·m².
     """
+    d = unit_direction(direction)
+    return float(d @ inertia_about(inertia_centroid, mass, centroid, point) @ d)
+
+
+def unit_direction(direction) -> np.ndarray:
+    """``direction`` (shape (3,), finite, not zero) scaled to unit length without over- or
+    underflow: by its largest component first (1e-320 or 1e308 components give a unit vector)."""
     d = np.asarray(direction, dtype=float)
-    return float(d @ inertia_about(inertia_centroid, mass, centroid, point) @ d / (d @ d))
+    d = d / np.max(np.abs(d))
+    return d / np.linalg.norm(d)
 
 
 @dataclass(frozen=True, eq=False)
@@ -224,8 +232,7 @@ def reference(
         out["frame_rotation_deg"] = np.asarray(frame_deg, dtype=float)
         out["frame_axes"] = rotation_from_deg(out["frame_rotation_deg"])
     if axis_point is not None and axis_direction is not None:
-        d = np.asarray(axis_direction, dtype=float)
         out["axis_point"] = np.asarray(axis_point, dtype=float)
-        out["axis_direction"] = d / np.linalg.norm(d)
-        out["axis_moment"] = moment_about_line(inertia_centroid, mass, centroid, out["axis_point"], d)
+        out["axis_direction"] = unit_direction(axis_direction)
+        out["axis_moment"] = moment_about_line(inertia_centroid, mass, centroid, out["axis_point"], axis_direction)
     return Reference(**out)
