@@ -20,7 +20,7 @@ from dataclasses import dataclass
 from .errors import MeshtumbleError
 from .materials import Material, resolve_material
 from .options import RunOptions, check_density, check_number, check_segments, check_symmetry_tol, short_repr
-from .requests import DEFAULT_PART, PartSpec
+from .requests import DEFAULT_PART, PartSpec, is_assembly_file
 
 #: fields of RunOptions by the type a config file must give them
 _NUMBER_FIELDS = ("spin", "perturb", "duration", "dt", "rtol")
@@ -292,12 +292,6 @@ def material_of_config(config: RunConfig) -> tuple[str | None, str | None]:
     return None, f"{config.density!r} kg/m^3"
 
 
-def is_assembly_file(source: str) -> bool:
-    """Whether ``source`` names an assembly file (TOML), whose parts name their own materials
-    (as :func:`meshtumble.assembly.load.is_assembly_file`, without importing numpy)."""
-    return source.lower().endswith(".toml")
-
-
 @dataclass(frozen=True)
 class RunRequest:
     """What one run asks for, typed: the part, its material, the run options.
@@ -414,7 +408,6 @@ __all__ = [
     "RunRequest",
     "assembly_changed",
     "check_part_file",
-    "is_assembly_file",
     "is_sha256",
     "material_of_config",
     "moments_changed",

@@ -74,6 +74,13 @@ class ReferenceSpec:
     axis_line: tuple[float, ...] | None = None
 
 
+def is_assembly_file(source) -> bool:
+    """Whether ``source`` (a path) names an assembly TOML, by its suffix ``.toml`` (any case)."""
+    import os
+
+    return os.fspath(source).lower().endswith(".toml")
+
+
 #: formats the plots can be written in, the default first
 PLOT_FORMATS = ("png", "jpg")
 

@@ -22,7 +22,7 @@ from .errors import MeshtumbleError
 from .massprops import Analysis
 from .options import RunOptions
 from .record import RunRecord
-from .requests import OutputSpec
+from .requests import OutputSpec, is_assembly_file
 
 
 def simulate_part(analysis: Analysis, options: RunOptions, progress=None):
@@ -117,8 +117,9 @@ def assembly_record(assembly) -> tuple[dict, dict]:
         "source": str(Path(assembly.source).resolve()),
         "sha256": file_sha256(assembly.source),
         "name": assembly.name,
-        "units": assembly.units,
     }
+    if not is_assembly_file(assembly.source):  # a scene file's unit; an assembly TOML states its own
+        part["units"] = assembly.units
     components = assembly.components
     # a component's source: its file, "built-in" for a shape, or "<scene file> (object 'name')"
     # for an object of a scene file (whose own hash is the [part] table's)

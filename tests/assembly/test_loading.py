@@ -240,13 +240,20 @@ def test_load_plain_parts_give_none(folder):
     assert load(MappedSpec(str(folder / "cube.stl"), material_map=None), None) is None
 
 
-def test_load_toml_with_the_spec_defaults(toml):
+def test_load_toml_takes_the_default_material_and_refuses_options_for_every_part(toml):
+    """--units, --segments and --union would apply to every part at once and were not recorded for
+    a re-run (found by a hostile try-out): the TOML states them per part instead."""
     path = toml("[[part]]\nfile = 'cube.stl'\n[[part]]\nshape = 't-handle'\nmaterial = 'ti'\n", name="A.TOML")
-    assembly = load(PartSpec(str(path), units="cm", segments=8), STEEL)
-    cube, handle = assembly.components
-    assert cube.material == STEEL and cube.part.units == "cm"
-    assert cube.part.integrals.volume == pytest.approx(1e-3)  # spec.units: the 10-unit cube in cm
-    np.testing.assert_allclose(handle.part.vertices, build_t_handle(segments=8).vertices)
+    cube, handle = load(PartSpec(str(path)), STEEL).components
+    assert cube.material == STEEL and cube.part.units == "mm"
+    np.testing.assert_allclose(handle.part.vertices, build_t_handle().vertices)
+    for spec, named in (
+        (PartSpec(str(path), units="cm"), "--units"),
+        (PartSpec(str(path), segments=8), "--segments"),
+        (PartSpec(str(path), union=True), "--union"),
+    ):
+        with pytest.raises(MeshtumbleError, match=f"A.TOML: {named} does not apply to an assembly TOML"):
+            load(spec, STEEL)
 
 
 def test_load_scene_with_a_material_map(folder):

@@ -14,6 +14,7 @@ from ..errors import MeshtumbleError
 from ..geometry import DEFAULT_SEGMENTS, LOAD_BYTES_PER_FILE_BYTE, Part, load_part
 from ..materials import Material
 from ..options import check_memory
+from ..requests import is_assembly_file
 from ..units import DEFAULT_UNITS
 from .materials_map import MaterialMap, as_material_map, match_material
 from .model import Assembly, Component, PointMass
@@ -22,11 +23,6 @@ from .spec import PartEntry, read_assembly_toml
 #: memory kept per placed part, per byte of its binary-STL-sized file (an estimate: the placed
 #: vertices and faces are ~0.7× a binary STL's size, their corners, once computed, ~1.5×)
 PLACED_BYTES_PER_FILE_BYTE = 3
-
-
-def is_assembly_file(source: str | os.PathLike) -> bool:
-    """Whether ``source`` names an assembly TOML (by its suffix, ``.toml``, any case)."""
-    return os.fspath(source).lower().endswith(".toml")
 
 
 def load(spec, default_material: Material | None = None) -> Assembly | None:
@@ -57,7 +53,17 @@ def load(spec, default_material: Material | None = None) -> Assembly | None:
     material_map = as_material_map(getattr(spec, "material_map", None))
     options = {"units": spec.units, "weld_tol": spec.weld_tol, "union": spec.union}
     if is_assembly_file(spec.source):
-        return load_toml(spec.source, default_material, segments=spec.segments, material_map=material_map, **options)
+        # the TOML states each part's unit and a shape's segments; options that would apply to every
+        # part at once are refused rather than half-recorded (a re-run from config.toml would differ)
+        given = [name for name, value in (("--units", spec.units), ("--segments", spec.segments)) if value is not None]
+        given += ["--union"] if spec.union else []
+        if given:
+            raise MeshtumbleError(
+                f"{spec.source}: {' and '.join(given)} {'does' if len(given) == 1 else 'do'} not apply to an "
+                f"assembly TOML: give each "
+                f"[[part]] its own units = ..., segments = ... (shapes) in the file"
+            )
+        return load_toml(spec.source, default_material, material_map=material_map, **options)
     if material_map is not None:
         from .scene import load_scene
 
