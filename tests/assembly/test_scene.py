@@ -181,3 +181,16 @@ def test_too_many_objects_refused_before_any_is_checked(tmp_path, monkeypatch):
     path.write_text("\n".join(lines) + "\n")
     with pytest.raises(MeshtumbleError, match=r"three.obj: 3 named objects, more than the 2 allowed$"):
         load_scene(path, MAP)
+
+
+def test_patterns_that_match_no_object_are_warned(scene):
+    """A typo in --material-map ('INSERT*': names are case-sensitive) must not pass silently for a
+    material: the pattern that matched nothing is warned (found by a hostile try-out)."""
+    insert, body = load_scene(scene, parse_material_map("INSERT*=steel,*=al6061,extra=pla")).components
+    assert insert.material == ALUMINIUM and body.material == ALUMINIUM
+    (note,) = [w for w in insert.part.warnings if "--material-map" in w]
+    assert (
+        note
+        == "--material-map patterns 'INSERT*', 'extra' match no object (names are case-sensitive: 'insert-1', 'body')"
+    )
+    assert not [w for w in load_scene(scene, MAP).components[0].part.warnings if "--material-map" in w]

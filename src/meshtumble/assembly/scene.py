@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import dataclasses
 import os
+from fnmatch import fnmatchcase
 
 import numpy as np
 
@@ -72,6 +73,17 @@ def load_scene(
             )
         rotation, translation, part = _rigid(placement, dataclasses.replace(part, name=name))
         components.append(Component(name, part, material, rotation, translation))
+    unused = [pattern for pattern, _ in material_map if not any(fnmatchcase(name, pattern) for name in names)]
+    if unused and components:  # a typo must not pass for a material silently (hostile try-out)
+        shown = ", ".join(repr(name) for name in names[:6]) + (", ..." if len(names) > 6 else "")
+        note = (
+            f"--material-map pattern{'s' if len(unused) > 1 else ''} {', '.join(repr(u) for u in unused)} "
+            f"match{'' if len(unused) > 1 else 'es'} no object (names are case-sensitive: {shown})"
+        )
+        first = components[0]
+        components[0] = dataclasses.replace(
+            first, part=dataclasses.replace(first.part, warnings=(*first.part.warnings, note))
+        )
     units_of = objects[0][2].units
     return Assembly(os.path.splitext(os.path.basename(text))[0], text, units_of, tuple(components))
 
