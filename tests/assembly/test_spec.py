@@ -115,6 +115,12 @@ def test_defaults(toml):
         (part(rotate_deg="[0, inf, 0]"), "part 1 'insert': rotate_deg: expected a finite number, got inf"),
         (part(name='""'), "part 1 '': name: expected a non-empty string, got ''"),
         (part(name="1"), "part 1: name: expected a non-empty string, got 1"),
+        # a live terminal escape in the parts table, and names longer than any folder name (hostile try-out)
+        (
+            part(name='"x\\u001b[31mRED"'),
+            "part 1 'x\\x1b[31mRED': name 'x\\x1b[31mRED': control characters are not allowed",
+        ),
+        (part(name='"' + "n" * 201 + '"'), "name: 201 characters, more than the 200 allowed"),
         (part(file=None, shape='"t-handle"', segments=2), "part 1 'insert': segments: expected a whole number of at"),
         (part(file=None, shape='"t-handle"', segments="true"), "part 1 'insert': segments: expected a whole number"),
         (part(file=None, shape='"t-handle"', diameter='"2"'), "part 1 'insert': diameter: expected a finite number"),
