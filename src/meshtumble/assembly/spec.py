@@ -162,7 +162,7 @@ def read_assembly_toml(path: str | os.PathLike, *, segments: int | None = None) 
     data = read_toml(path)
     refuse_unknown_keys(data, TOP_KEYS, str(path))
     name = data.get("name", path.stem)
-    _check_name(str(path), name)
+    name = _check_name(str(path), name)
     units_table = data.get("units", {})
     if not isinstance(units_table, dict):
         raise MeshtumbleError(f'{path}: units: expected a table [units] with length = "mm"')
@@ -198,7 +198,7 @@ def _tables(path: Path, data: dict, key: str) -> list[dict]:
 MAX_NAME = 200
 
 
-def _check_name(where: str, name) -> None:
+def _check_name(where: str, name) -> str:
     """A name: a non-empty string of printable characters (no terminal escapes), at most MAX_NAME long."""
     if not isinstance(name, str) or not name.strip():
         raise MeshtumbleError(f"{where}: name: expected a non-empty string, got {name!r}")
@@ -206,6 +206,7 @@ def _check_name(where: str, name) -> None:
         raise MeshtumbleError(f"{where}: name {name!r}: control characters are not allowed")
     if len(name) > MAX_NAME:
         raise MeshtumbleError(f"{where}: name: {len(name)} characters, more than the {MAX_NAME} allowed")
+    return name
 
 
 def _where(path: Path, kind: str, index: int, table: dict) -> str:
@@ -243,7 +244,7 @@ def _part(path: Path, index: int, table: dict, scale: float, segments: int | Non
         except MeshtumbleError as exc:
             raise MeshtumbleError(f"{where}: file {text!r}: {str(exc).removeprefix(f'{file}: ')} ({file})") from None
     name = table.get("name", file.stem if file is not None else shape_key)
-    _check_name(where, name)
+    name = _check_name(where, name)
     dimensions, part_segments = {}, segments
     if found is not None:
         for key, parameter in found.parameters.items():
@@ -278,7 +279,7 @@ def _point_mass(path: Path, index: int, table: dict, scale: float) -> tuple[str,
     where = _where(path, "point_mass", index, table)
     refuse_unknown_keys(table, POINT_MASS_KEYS, where)
     name = table.get("name", f"point mass {index}")
-    _check_name(where, name)
+    name = _check_name(where, name)
     for key in ("mass", "at"):
         if key not in table:
             raise MeshtumbleError(f"{where}: {key}: missing (a point mass needs mass and at)")
