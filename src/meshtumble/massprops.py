@@ -10,10 +10,10 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .assembly import Assembly
 from .core.assembly import Reference, combine, reference
 from .core.inertia import (
     classify_symmetry,
@@ -31,6 +31,9 @@ from .options import SYMMETRY_RTOL, check_symmetry_tol
 from .requests import PartSpec, ReferenceSpec
 from .shapes import exact_solid
 from .units import LENGTH_M, PRODUCTS
+
+if TYPE_CHECKING:  # the loaders are imported only when an assembly is asked for
+    from .assembly import Assembly
 
 
 def reference_for(properties: MassProperties, units: str, spec: ReferenceSpec) -> Reference:
@@ -429,6 +432,10 @@ def load_assembly(spec: PartSpec, material: Material | None) -> Assembly | None:
 
     Looked up on the package when called, so that a test may stand in for the loaders.
     """
+    from .requests import is_assembly_file
+
+    if not is_assembly_file(spec.source) and not getattr(spec, "material_map", None):
+        return None  # a plain part: the loaders (and their imports) are not needed
     from . import assembly as assemblies
 
     return assemblies.load(spec, material)
