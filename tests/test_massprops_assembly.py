@@ -318,3 +318,16 @@ def test_a_scene_file_assembly_says_where_its_unit_came_from(tmp_path):
     steel = find_material("steel").density
     assert default.properties.mass == pytest.approx(2 * steel * 1e-9, rel=1e-12)  # two 1 mm cubes
     assert given.properties.mass == pytest.approx(2 * steel * 1e-6, rel=1e-12)  # two 1 cm cubes
+
+
+@pytest.mark.parametrize("shift, warned", [(1e3, False), (1e8, False), (1e9, True), (1e12, True)])
+def test_an_assembly_far_from_its_origin_is_warned(shift, warned):
+    """A 1 m box moved ``shift`` m along x: its centroids carry 2.2e-16 of that distance, so the
+    centroid tensor keeps about 2.2e-16 × shift / √3 m: warned beyond 1e-7 (the report's 6 digits),
+    i.e. from about 7.8e8 m on (found by a hostile try-out: 0.16 % off at 1e12 m, silently)."""
+    steel = find_material("steel")
+    assembly = Assembly("far", "far.toml", "m", (component("box", (1.0, 1.0, 1.0), steel, translation=(shift, 0, 0)),))
+    notes = [w for w in analyze_assembly(assembly).part.warnings if "from the assembly origin" in w]
+    assert bool(notes) is warned
+    if warned:
+        assert f"lie {shift + 1:.3g} m from the assembly origin" in notes[0]

@@ -302,11 +302,37 @@ def analyze_assembly(assembly: Assembly, symmetry_tol: float | None = None) -> A
     return dataclasses.replace(analysis, assembly=assembly, components=tuple(parts))
 
 
+#: relative precision of the centroid tensor below which a far-away assembly is warned about (the
+#: report prints 6 digits): its centroids carry float64's 2.2e-16 of their distance from the
+#: origin, so the tensor keeps about eps × distance / size (measured: 9e-7 at 5e9 times the size)
+FAR_PRECISION = 1e-7
+
+
+def far_from_origin(vertices: np.ndarray) -> tuple[str, ...]:
+    """A warning when the parts lie so far from the assembly origin, for their size, that the
+    tensor keeps less than :data:`FAR_PRECISION` (found by a hostile try-out: 1e12 m away it was
+    0.16 % off, silently)."""
+    if len(vertices) == 0:
+        return ()
+    low, high = vertices.min(axis=0), vertices.max(axis=0)
+    size = float(np.linalg.norm(high - low))
+    distance = float(np.max(np.abs(vertices)))
+    lost = np.finfo(float).eps * distance / size if size > 0 else 0.0
+    if lost <= FAR_PRECISION:
+        return ()
+    return (
+        f"the parts lie {distance:.3g} m from the assembly origin, {distance / size:.2g} times their size: "
+        f"the inertia about their centre of gravity keeps only about {lost:.0e} relative precision; "
+        f"translate the assembly nearer its origin",
+    )
+
+
 def merged_part(assembly: Assembly) -> Part:
     """The components' meshes as one :class:`~meshtumble.geometry.Part` (named after the assembly;
     its integrals the components' summed, not re-integrated or re-checked as one solid)."""
     vertices, faces, _ = assembly.merged_vertices_faces()
     parts = [c.part for c in assembly.components]
+    far = far_from_origin(vertices)
     return Part(
         name=assembly.name,
         source=assembly.source,
@@ -319,7 +345,7 @@ def merged_part(assembly: Assembly) -> Part:
         inverted_fixed=sum(p.inverted_fixed for p in parts),
         degenerate=sum(p.degenerate for p in parts),
         closed=all(p.closed for p in parts),
-        warnings=tuple(f"{c.name}: {w}" for c in assembly.components for w in c.part.warnings),
+        warnings=(*far, *(f"{c.name}: {w}" for c in assembly.components for w in c.part.warnings)),
         integrals=summed_integrals([p.integrals for p in parts]),
     )
 
