@@ -10,20 +10,12 @@ import pytest
 from cubes import cube_soup
 
 from meshtumble.cli import main
-from meshtumble.config import (
-    CONFIG_KEYS,
-    MOMENTS_CHANGED_RTOL,
-    RunConfig,
-    check_part_file,
-    material_of_config,
-    moments_changed,
-    read_run_config,
-    run_request,
-)
+from meshtumble.config import CONFIG_KEYS, RunConfig, material_of_config, read_run_config, run_request
 from meshtumble.errors import MeshtumbleError
 from meshtumble.materials import find_material
 from meshtumble.options import RunOptions
 from meshtumble.requests import PartSpec
+from meshtumble.unchanged import MOMENTS_CHANGED_RTOL, check_part_file, moments_changed
 
 
 def write_ascii_stl(path: Path, triangles) -> Path:
@@ -187,8 +179,8 @@ def test_a_relative_source_is_read_beside_the_config_with_a_note(cube_config, tm
     assert isinstance(config, RunConfig)
 
 
-def test_the_rerun_checks_live_in_unchanged_and_stay_importable_from_config():
+def test_the_rerun_checks_have_one_home():
     from meshtumble import config, unchanged
 
     for name in ("check_part_file", "moments_changed", "assembly_changed", "MOMENTS_CHANGED_RTOL"):
-        assert getattr(config, name) is getattr(unchanged, name)
+        assert hasattr(unchanged, name) and not hasattr(config, name)

@@ -397,20 +397,12 @@ def run_request(
     )
 
 
-# the checks whether a re-run's part is still the recorded one (their home is meshtumble.unchanged;
-# importable from here as before, for compatibility)
-from .unchanged import MOMENTS_CHANGED_RTOL, assembly_changed, check_part_file, moments_changed  # noqa: E402
-
 __all__ = [
     "CONFIG_KEYS",
-    "MOMENTS_CHANGED_RTOL",
     "RunConfig",
     "RunRequest",
-    "assembly_changed",
-    "check_part_file",
     "is_sha256",
     "material_of_config",
-    "moments_changed",
     "read_run_config",
     "refuse_unknown_keys",
     "run_request",

@@ -135,10 +135,10 @@ def output_spec(args: argparse.Namespace):
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..config import assembly_changed, check_part_file, moments_changed
     from ..massprops import analyze_part
     from ..outputs import check_writable_dir
     from ..runs import run_part
+    from ..unchanged import assembly_changed, check_part_file, moments_changed
 
     request = request_from_args(args)
     print_notes("warning", check_part_file(request, allow_changed=args.allow_changed_part))
