@@ -2,7 +2,8 @@
 
 import numpy as np
 import pytest
-from hypothesis import assume, given, settings
+from hypothesis import assume, example, given, settings
+from hypothesis import strategies as st
 from torquefree import (
     ARTICLE_RUNS,
     KG_CM2,
@@ -122,8 +123,9 @@ def test_negative_time_runs_backwards():
     np.testing.assert_allclose(omega_back[0], omega0, atol=1e-12)
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=40)
 @given(bodies())
+@example((np.array([0.1, 1.0, 0.10000000000000002]), np.array([1.0, 0.0, 1.0])))  # issue 19 (4.7e-8 before)
 def test_random_bodies_match_dop853(body):
     moments, omega0 = body
     assume(np.linalg.norm(omega0) > 1e-3)
@@ -133,6 +135,62 @@ def test_random_bodies_match_dop853(body):
     rate = sol.rate[0] if np.isfinite(sol.rate[0]) else np.linalg.norm(omega0)
     t = np.linspace(0, min(40.0, 20.0 / max(rate, 1e-3)), 400)
     assert_matches_reference(moments, omega0, t, 1e-9, 1e-8)
+
+
+@st.composite
+def near_symmetric_bodies(draw):
+    """Two moments nearly equal ON PURPOSE (relative gap 10**U(−16, −6), either pair, or exactly
+    equal, or a sphere), in any order, and ω0 generic, on an axis, in the (nearly) degenerate
+    plane, next to the separatrix, or zero; |ω0| ≤ 3 rad/s."""
+    moments = np.sort([draw(st.floats(0.1, 3.0)) for _ in range(3)])
+    gap = 10.0 ** draw(st.floats(-16.0, -6.0))
+    pair = draw(st.sampled_from(["low", "high", "equal low", "equal high", "sphere"]))
+    if pair == "low":
+        moments[1] = moments[0] * (1 + gap)
+    elif pair == "high":
+        moments[1] = moments[2] * (1 - gap)
+    elif pair == "equal low":
+        moments[1] = moments[0]
+    elif pair == "equal high":
+        moments[1] = moments[2]
+    else:
+        moments[:] = moments[0]
+    omega0 = np.array([draw(st.floats(-3.0, 3.0)) for _ in range(3)])
+    kind = draw(st.sampled_from(["generic", "axis", "plane", "separatrix", "zero"]))
+    if kind == "axis":
+        omega0 = np.eye(3)[draw(st.integers(0, 2))] * omega0[0]
+    elif kind == "plane":  # no component along the moment that differs most
+        omega0[0 if moments[1] - moments[0] > moments[2] - moments[1] else 2] = 0.0
+    elif kind == "separatrix" and moments[2] > moments[1]:
+        side = draw(st.sampled_from([-1.0, 1.0])) * 10.0 ** draw(st.floats(-12.0, -3.0))
+        ratio = moments[0] * (moments[1] - moments[0]) / (moments[2] * (moments[2] - moments[1]))
+        omega0[2] = np.sqrt(ratio) * abs(omega0[0]) * (1 + side)
+        omega0 *= 3.0 / max(float(np.linalg.norm(omega0)), 1e-300)
+    elif kind == "zero":
+        omega0[:] = 0.0
+    order = draw(st.permutations([0, 1, 2]))
+    return moments[order], omega0[order]
+
+
+@settings(max_examples=settings().max_examples // 3)  # a third of the profile's (ci: 33, dev: 333)
+@given(near_symmetric_bodies())
+@example(((0.1, 1.0, 0.10000000000000002), (1.0, 0.0, 1.0)))  # issue 19: attitude was 4.7e-8 off
+@example(((2.031239450960827, 0.18066612797208087, 2.0312394509607947), (-1.0091164880489776, 0.0, 1.3524515228434488)))
+@example(((2.941097244609272, 2.9410972546780036, 1.560663239681679), (2.18271744658251, 1.2094113963712365, 0.0)))
+@example(((0.5180630356966082, 0.5180628768869379, 2.8563447193452123), (3.0, 0.0, 0.0)))  # |q| at 1e6 s
+def test_nearly_and_exactly_symmetric_bodies_match_dop853(body):
+    """Item 2 of issue 19: ω to 1e-11 of |ω0| and q to 1e-10 over 40 s against DOP853 at rtol 1e-13
+    (the reference's own error is ~1e-12 here), unit and finite at 1e6 s, whatever the gap."""
+    moments, omega0 = np.asarray(body[0], dtype=float), np.asarray(body[1], dtype=float)
+    t = np.linspace(0.0, 40.0, 400)
+    assert_matches_reference(moments, omega0, t, 1e-11, 1e-10)
+    _, q_direct = rb.TorqueFreeSolution(moments, omega0).evaluate(t, method="direct")
+    _, q_auto = rb.exact_solution(moments, omega0, t)
+    np.testing.assert_allclose(q_auto, q_direct, atol=1e-12)
+    omega, q = rb.exact_solution(moments, omega0, [3.3e5, 1e6])
+    assert np.all(np.isfinite(omega)) and np.all(np.isfinite(q))
+    np.testing.assert_allclose(np.linalg.norm(q, axis=-1), 1.0, atol=1e-14)
+    np.testing.assert_allclose(rb.energy(moments, omega), rb.energy(moments, omega0), rtol=1e-13, atol=1e-300)
 
 
 SPECIAL_CASES = {

@@ -13,9 +13,11 @@ import numpy as np
 from scipy import special
 
 __all__ = [
+    "GAUSS_AMPLIFICATION",
     "RJ_SAFE_DN2",
     "circulating_state",
     "elliptic_constants",
+    "gauss_twist",
     "jacobi",
     "third_kind_accurate",
     "third_kind_by_doubling",
@@ -91,6 +93,10 @@ def elliptic_constants(j: np.ndarray, w: np.ndarray) -> dict:
     constants["P_K"] = p_k
     # G over one period of dn, 2·G(K): sn = 1, cn = 0, dn = k'.
     constants["G_period"] = 2 * twist_integral(constants, big_k, np.ones_like(big_k), np.zeros_like(big_k), np.sqrt(mc))
+    # J3 close to J2 (spin near the plane of two nearly equal moments): the split form of α·G
+    # cancels to ~ulp·√((J3 − J1)/(J3 − J2)) of the twist; evaluate those bodies by gauss_twist
+    constants["gauss"] = (j3 - j1) / (j3 - j2) > GAUSS_AMPLIFICATION
+    _gauss_constants(constants)
     return constants
 
 
@@ -115,7 +121,18 @@ def circulating_state(c: dict, t):
     # not below K/2: beyond it use w = K − |r| (exact) and sn = cd w, cn = k' sd w, dn = k' nd w,
     # which also gives cn and dn to full relative accuracy where they are small.
     sn, cn, dn = jacobi(r, c["m"], c["mc"], c["K"])
-    g = turns * c["G_period"] + twist_integral(c, r, sn, cn, dn)
+    gauss = c["gauss"][:, 0]
+    if np.all(gauss):
+        twist = gauss_twist(c, r)
+    elif np.any(gauss):
+        twist = np.array(twist_integral(c, r, sn, cn, dn), dtype=float)
+        twist = np.array(np.broadcast_to(twist, np.broadcast_shapes(np.shape(r), gauss[:, None].shape)))
+        rows = np.flatnonzero(gauss)
+        sub = {key: value[rows] for key, value in c.items()}
+        twist[rows] = gauss_twist(sub, np.broadcast_to(r, twist.shape)[rows])
+    else:
+        twist = twist_integral(c, r, sn, cn, dn)
+    g = turns * c["G_period"] + twist
     parity = 1.0 - 2.0 * np.mod(turns, 2.0)  # sn, cn change sign every 2K
     return parity * sn, parity * cn, dn, g
 
@@ -145,6 +162,47 @@ def twist_integral(c: dict, r, sn, cn, dn):
             take(r), take(c["m"]), take(c["mc"]), take(ratio), take(c["K"]), take(c["P_K"])
         )
     return ell * amplitude_part - cc * r + (ell * ell / (3 * cc)) * third_kind
+
+
+#: bodies whose split twist integral would lose more than this factor on round-off
+#: (√((J3 − J1)/(J3 − J2)) squared) take :func:`gauss_twist`
+GAUSS_AMPLIFICATION = 1e2
+
+
+def _gauss_constants(c: dict) -> None:
+    """Constants of :func:`gauss_twist` (k₁, k₁², k₁'², K₁, ν'), and G over a period for its bodies."""
+    root_mc = np.sqrt(c["mc"])
+    k1 = c["m"] / (1 + root_mc) ** 2  # (1 − k')/(1 + k'), without the cancellation
+    c["k1"] = k1
+    c["m1"] = k1 * k1
+    c["mc1"] = 4 * root_mc / (1 + root_mc) ** 2  # 1 − k₁²
+    c["K1"] = c["K"] / (1 + k1)
+    c["nu1"] = c["alpha"] * k1 / (c["ell"] + c["c"]) ** 2  # (L − c) k₁ / (L + c)
+    if np.any(c["gauss"]):
+        rows = np.flatnonzero(c["gauss"])
+        sub = {key: value[rows, None] for key, value in c.items()}
+        c["G_period"] = np.array(c["G_period"], dtype=float)
+        c["G_period"][rows] = 2 * gauss_twist(sub, c["K"][rows, None])[:, 0]
+
+
+def gauss_twist(c: dict, r):
+    """``α·G(r)``, ``G(r) = ∫₀^r dn/(L + c dn) du`` (``|r| ≤ K``), without the split of
+    :func:`twist_integral`, for bodies with J3 close to J2 (its terms then cancel).
+
+    Gauss's transformation (DLMF 22.7.3) ``dn(u, k) = (1 − k₁ s²)/(1 + k₁ s²)``, ``s = sn(v, k₁)``,
+    ``v = u/(1 + k₁)``, ``k₁ = (1 − k')/(1 + k')``, makes the integrand
+    ``(1 − k₁ s²)/((L + c)(1 + ν' s²))``, ``ν' = (L − c) k₁/(L + c) ≥ 0``, so that::
+
+        G(r) = (1 + k₁)/(L + c) · (v − (k₁ + ν')/3 · s³ R_J(cn², dn², 1, 1 + ν' s²))
+
+    (the functions of ``v`` to modulus k₁), a sum with no large coefficient: its error is
+    round-off of G itself. Arrays of constants are (b, 1) columns, ``r`` (b, n).
+    """
+    k1, nu1 = c["k1"], c["nu1"]
+    v = r / (1 + k1)
+    s, cn, dn = jacobi(v, c["m1"], c["mc1"], c["K1"])
+    third = s**3 * special.elliprj(cn * cn, dn * dn, 1.0, 1.0 + nu1 * s * s)
+    return c["alpha"] * (1 + k1) / (c["ell"] + c["c"]) * (v - (k1 + nu1) / 3 * third)
 
 
 #: R_J(cn², dn², 1, p) is used directly where dn² ≥ this (P then good to ~2e-14 for any k';

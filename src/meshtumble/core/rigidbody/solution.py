@@ -107,6 +107,15 @@ def _uniform_tasks(group: _Group, halves: np.ndarray, n_times: int) -> list:
     return tasks
 
 
+def _steady_turn(w: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """``exp(½ (0, w t))`` (B, N, 4) of steady spins ``w`` (B, 3) rad/s at times ``t`` (N,) s, with
+    sin and cos of the half angle itself (a unit quaternion to round-off at any angle)."""
+    rate = np.linalg.norm(w, axis=-1, keepdims=True)
+    axis = np.divide(w, rate, out=np.zeros_like(w), where=rate > 0)
+    half = 0.5 * rate * t[None, :]
+    return np.concatenate((np.cos(half)[..., None], np.sin(half)[..., None] * axis[:, None, :]), axis=-1)
+
+
 class TorqueFreeSolution:
     """Exact torque-free motion of one or many rigid bodies, evaluated at any times.
 
@@ -287,7 +296,7 @@ class TorqueFreeSolution:
             index = self._groups["stationary"].index
             w = self.omega0[index]
             omega[index] = w[:, None, :]
-            turn = quat.from_rotation_vector(w[:, None, :] * t[None, :, None])
+            turn = _steady_turn(w, t)
             q[index] = quat.multiply(self.q0[index][:, None, :], turn)
 
         tasks = []

@@ -82,6 +82,7 @@ def block_half_length(c: dict, dt: float, n: int) -> np.ndarray:
     with np.errstate(divide="ignore", invalid="ignore"):
         fit = np.floor(c["reach"][:, 0] / step)
     fit = np.where(step > 0, fit, target)
+    fit = np.where(c["gauss"][:, 0], 0, fit)  # their twist is evaluated directly (gauss_twist)
     return np.where(fit >= BLOCK_MIN, np.minimum(fit, target), 0).astype(int)
 
 
