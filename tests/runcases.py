@@ -14,7 +14,8 @@ from meshtumble.writers import WRITERS, register_writer
 #: what summary.json holds (the keys the CLI's --json, the study table and users' scripts read)
 SUMMARY_KEYS = [
     "method", "principal_moments_kg_m2", "omega0_rad_s", "energy_J", "angular_momentum_kg_m2_s", "symmetry",
-    "nearest_axis", "stable", "flip_interval_s", "flips", "precession_rate_rad_s", "max_rel_energy_error",
+    "nearest_axis", "stable", "flip_interval_s", "flips", "precession_rate_rad_s", "encircled_axis",
+    "separatrix_margin", "polhode_period_s", "cone_half_angle_rad", "cone_half_angle_min_rad", "max_rel_energy_error",
     "max_rel_momentum_error", "max_momentum_angle_rad", "samples", "duration_s", "dt_s", "wall_s",
 ]  # fmt: skip
 

@@ -23,6 +23,14 @@ ASYMMETRIC = {
     "max_rel_momentum_error": 2.5e-15,
     "max_momentum_angle_rad": 3.5e-15,
 }
+#: the verdict fields of the article's intermediate-axis run (issue 19)
+MOTION = {
+    "encircled_axis": "max",
+    "separatrix_margin": 1.622e-4,
+    "polhode_period_s": 7.68471,
+    "cone_half_angle_rad": math.radians(88.59),
+    "cone_half_angle_min_rad": math.radians(22.27),
+}
 AXISYMMETRIC = {**ASYMMETRIC, "symmetry": "axisymmetric", "flips": 0, "flip_interval_s": None, "stable": True}
 AXISYMMETRIC["precession_rate_rad_s"] = -2.0
 
@@ -33,6 +41,22 @@ def test_spin_verdict_of_an_asymmetric_part():
     )
     stable = {**ASYMMETRIC, "stable": True, "flips": 0, "flip_interval_s": None, "nearest_axis": "max"}
     assert spin_verdict(stable) == "nearest the max axis: stable, 0 flips"
+
+
+def test_the_verdict_follows_the_motion():
+    """Issue 19: the axis the polhode circles leads, from the margin; flips only for a start nearest
+    the intermediate axis, with the one line saying what a flip is."""
+    verdict = spin_verdict({**ASYMMETRIC, **MOTION})
+    assert verdict.startswith("unstable about the intermediate axis, nearest L at the start: cones about the max axis")
+    assert "flips every 3.912346 s" in verdict and "within 0.02% of the separatrix" in verdict
+    coning = {**ASYMMETRIC, **MOTION, "encircled_axis": "min", "separatrix_margin": -0.3295}
+    assert "cones about the min axis (L²/2E below I_mid by 0.3295 of it" in spin_verdict(coning)
+    assert "separatrix" not in spin_verdict(coning).split(";")[-1]
+    past = {**coning, "nearest_axis": "max", "stable": False, "flip_interval_s": None, "flips": 0}
+    assert spin_verdict(past).startswith("started nearest the max axis, but past the separatrix: cones about the min")
+    lines = human_summary("outputs/run", {**ASYMMETRIC, **MOTION}).splitlines()
+    assert lines[3].startswith("flip            a flip is a sign change of ω along the intermediate axis")
+    assert len(human_summary("outputs/run", past).splitlines()) == 5
 
 
 def test_spin_verdict_of_symmetric_parts():
@@ -52,12 +76,13 @@ def test_human_summary_has_five_lines_with_units():
 
 def test_study_table_shows_each_run_and_a_symmetric_parts_precession():
     table = study_table({"min": ("out/a", ASYMMETRIC), "max": ("out/b", AXISYMMETRIC)}).splitlines()
-    assert table[0] == "" and table[1].split()[:3] == ["axis", "stable", "flips"]
-    assert table[2].split() == ["min", "no", "5", "3.912346", "s", "1.50e-15", "out/a"]
+    assert table[0] == "" and table[1].split()[:5] == ["axis", "stable", "encircles", "margin", "flips"]
+    assert table[2].split() == ["min", "no", "—", "—", "5", "3.912346", "s", "1.50e-15", "out/a"]
     assert "Ω -2 rad/s" in table[3] and table[3].endswith("out/b")
-    assert table[4].startswith("  axisymmetric part: free precession")
-    plain = study_table({"min": ("out/a", ASYMMETRIC)}).splitlines()
-    assert len(plain) == 3
+    assert table[4].startswith("  encircles: the axis the polhode circles")
+    assert table[5].startswith("  axisymmetric part: free precession")
+    plain = study_table({"min": ("out/a", {**ASYMMETRIC, **MOTION})}).splitlines()
+    assert len(plain) == 4 and plain[2].split()[:5] == ["min", "no", "max", "+0.000162", "5"]
 
 
 def test_the_summary_lists_the_run_folders_files(tmp_path):

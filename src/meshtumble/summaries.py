@@ -39,10 +39,62 @@ def spin_verdict(summary: Mapping) -> str:
             f"Ω = (I_s − I_p)/I_p·ω_s = {rate:.6g} rad/s (body frame{period}); "
             f"axes in the equal-moment plane are arbitrary"
         )
-    flips, interval = summary["flips"], summary["flip_interval_s"]
-    return f"nearest the {summary['nearest_axis']} axis: {'stable' if summary['stable'] else 'unstable'}" + (
-        f", flips every {interval:.6f} s (predicted 2K/λ), {flips} seen" if interval else f", {flips} flips"
+    if "separatrix_margin" not in summary:  # a summary written before the verdict followed the motion
+        flips, interval = summary["flips"], summary["flip_interval_s"]
+        return f"nearest the {summary['nearest_axis']} axis: {'stable' if summary['stable'] else 'unstable'}" + (
+            f", flips every {interval:.6f} s (predicted 2K/λ), {flips} seen" if interval else f", {flips} flips"
+        )
+    return motion_verdict(summary)
+
+
+#: |separatrix margin| below which the verdict says the motion is close to changing its kind
+NEAR_SEPARATRIX = 0.01
+
+#: what a flip is, in one line (the report's and the summary's)
+FLIP_MEANING = (
+    "a flip is a sign change of ω along the intermediate axis, for a spin started nearest it: "
+    "the axis turns over relative to L every 2K/λ"
+)
+
+
+def motion_verdict(summary: Mapping) -> str:
+    """An asymmetric torque-free run's verdict from energy and momentum: the axis the polhode
+    circles, the separatrix margin (D − I_mid)/I_mid (D = L²/2E), the cone, the polhode period,
+    and the tennis-racket flips where they are meant (:mod:`meshtumble.dynamics.analysis`)."""
+    nearest, encircled = summary["nearest_axis"], summary.get("encircled_axis")
+    margin = summary.get("separatrix_margin")
+    if margin is None:
+        return "no spin: at rest"
+    if encircled is None:
+        return (
+            f"on the separatrix (L²/2E = I_mid, margin {margin:.3g}): started nearest the {nearest} axis, "
+            f"unstable, no polhode circles an axis{_flips(summary)}"
+        )
+    side = "above" if margin > 0 else "below"
+    cone = (
+        f"cones about the {encircled} axis (L²/2E {side} I_mid by {abs(margin):.4g} of it; the axis "
+        f"{math.degrees(summary['cone_half_angle_min_rad']):.4g}°–{math.degrees(summary['cone_half_angle_rad']):.4g}° "
+        f"from L"
     )
+    period = summary.get("polhode_period_s")
+    cone += f", polhode period {period:.6g} s)" if period else ", a steady spin)"
+    if nearest == encircled:
+        text = f"stable: {cone}"
+    elif nearest == "intermediate":
+        text = f"unstable about the intermediate axis, nearest L at the start: {cone}{_flips(summary)}"
+    else:
+        text = f"started nearest the {nearest} axis, but past the separatrix: {cone}"
+    if abs(margin) < NEAR_SEPARATRIX:
+        text += (
+            f"; within {abs(margin):.2%} of the separatrix: a change of L²/2E that small "
+            f"(a small push) changes the axis it circles"
+        )
+    return text
+
+
+def _flips(summary: Mapping) -> str:
+    interval, flips = summary.get("flip_interval_s"), summary.get("flips")
+    return f"; flips every {interval:.6f} s (predicted 2K/λ), {flips} seen" if interval else ""
 
 
 def torqued_verdict(summary: Mapping) -> str:
@@ -104,6 +156,11 @@ def human_summary(path: str | Path, summary: Mapping) -> str:
             f"method          {summary['method']}, {summary['samples']} samples, {summary['duration_s']} s at "
             f"{summary['dt_s']} s, {summary['wall_s']:.3f} s wall",
             f"spin            {spin_verdict(summary)}",
+            *(
+                [f"flip            {FLIP_MEANING}"]
+                if summary.get("flip_interval_s") and "separatrix_margin" in summary
+                else []
+            ),
             f"energy          {summary['energy_J']:.9g} J, max relative error {summary['max_rel_energy_error']:.2e}",
             f"|L|             {summary['angular_momentum_kg_m2_s']:.9g} kg·m²/s, max relative error "
             f"{summary['max_rel_momentum_error']:.2e}, "
@@ -157,7 +214,8 @@ def study_table(runs: Mapping[str, tuple[str | Path, Mapping]]) -> str:
     """
     lines = [
         "",
-        f"  {'axis':<13} {'stable':<7} {'flips':>5} {'flip interval':>15} {'max energy error':>17}  run folder",
+        f"  {'axis':<13} {'stable':<7} {'encircles':<9} {'margin':>10} {'flips':>5} {'flip interval':>15} "
+        f"{'max energy error':>17}  run folder",
     ]
     symmetries = set()
     for axis, (path, s) in runs.items():
@@ -169,10 +227,16 @@ def study_table(runs: Mapping[str, tuple[str | Path, Mapping]]) -> str:
             interval = f"Ω {s['precession_rate_rad_s']:.4g} rad/s"
         else:
             interval = "—"
+        margin = s.get("separatrix_margin")
         lines.append(
-            f"  {axis:<13} {'yes' if s['stable'] else 'no':<7} {s['flips']:>5} {interval:>15} "
+            f"  {axis:<13} {'yes' if s['stable'] else 'no':<7} {s.get('encircled_axis') or '—':<9} "
+            f"{'—' if margin is None else f'{margin:+.3g}':>10} {s['flips']:>5} {interval:>15} "
             f"{s['max_rel_energy_error']:>17.2e}  {path}"
         )
+    lines.append(
+        "  encircles: the axis the polhode circles (L²/2E above I_mid: max, below: min); "
+        "margin (L²/2E − I_mid)/I_mid; " + FLIP_MEANING
+    )
     if "axisymmetric" in symmetries:
         lines.append(
             "  axisymmetric part: free precession of ω about the symmetry axis at Ω (body frame) "

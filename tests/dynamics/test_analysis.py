@@ -137,3 +137,73 @@ def test_sign_changes_are_interpolated_in_time_order():
     np.testing.assert_allclose(analysis.sign_changes(t, np.array([1.0, -1.0, -3.0, 1.0])), [0.5, 2.75])
     np.testing.assert_allclose(analysis.sign_changes(t[::-1], np.array([1.0, -3.0, -1.0, 1.0])), [0.5, 2.75])
     assert analysis.sign_changes(t, np.ones(4)).size == 0
+
+
+def encircled_by_the_samples(omega_principal):
+    """The axis whose ω component never changes sign over the samples (the motion's own answer)."""
+    keeps = [k for k in (0, 2) if np.all(omega_principal[:, k] > 0) or np.all(omega_principal[:, k] < 0)]
+    return {0: "min", 2: "max"}[keeps[0]] if len(keeps) == 1 else None
+
+
+@pytest.mark.parametrize(
+    "omega_part,encircled,nearest",
+    [
+        ((2.0, 0.0, 3.464), "min", "intermediate"),  # issue 19: it cones about its min axis
+        ((4.0, 0.1, 0.1), "max", "intermediate"),  # the article's x run: flips every 3.857 s
+        ((0.1, 4.0, 0.1), "max", "max"),
+        ((0.1, 0.1, 4.0), "min", "min"),
+        ((3.0, 2.0, 0.5), "max", "intermediate"),
+    ],
+)
+def test_the_verdict_follows_the_motion(omega_part, encircled, nearest):
+    """The axis the polhode circles (from D = L²/2E against I_mid) is the one whose ω component
+    never changes sign in the samples (DOP853, an independent integration); the cone half-angles
+    are those the samples reach between that axis and L; the polhode period is ω's."""
+    t = np.linspace(0, 40, 8001)
+    omega0 = np.asarray(omega_part)
+    sim = dynamics.simulate(MOMENTS, AXES, omega0, t, method="dop853")
+    assert sim.encircled_axis == encircled == encircled_by_the_samples(sim.omega_principal)
+    assert sim.nearest_axis == nearest and sim.stable == (nearest == encircled)
+    body_l = MOMENTS * sim.omega_principal
+    k = {"min": 0, "max": 2}[encircled]
+    angle = np.arccos(np.abs(body_l[:, k]) / np.linalg.norm(body_l, axis=-1))
+    assert angle.max() == pytest.approx(sim.cone_half_angle, abs=1e-4)
+    assert angle.min() == pytest.approx(sim.cone_half_angle_min, abs=1e-4)
+    later = dynamics.simulate(MOMENTS, AXES, omega0, [0.0, sim.polhode_period], method="dop853")
+    np.testing.assert_allclose(later.omega_part[1], omega0, atol=1e-8)
+    i1, i2, i3 = MOMENTS
+    w = AXES @ omega0
+    d = np.sum((MOMENTS * w) ** 2) / np.sum(MOMENTS * w * w)
+    assert sim.separatrix_margin == pytest.approx((d - i2) / i2, rel=1e-12)
+    if nearest == "intermediate":
+        assert sim.flip_interval is not None and sim.flips > 0
+    else:
+        assert sim.flip_interval is None and sim.flips == 0
+
+
+def test_the_article_intermediate_run_keeps_its_verdict():
+    sim = dynamics.simulate(MOMENTS, AXES, dynamics.initial_omega(MOMENTS, AXES, "x"), np.linspace(0, 20, 2001))
+    assert sim.encircled_axis == "max" and 0 < sim.separatrix_margin < 1e-3
+    assert sim.flip_interval == pytest.approx(3.857445, abs=1e-6)
+
+
+@pytest.mark.parametrize("scale", [1e-200, 1e-100, 1.0, 2e8])
+def test_the_margin_does_not_depend_on_the_spins_scale(scale):
+    omega0 = np.array([0.3, 2.0, 1.0])
+    margin = analysis.separatrix_margin(MOMENTS, omega0 * scale)
+    assert margin == pytest.approx(analysis.separatrix_margin(MOMENTS, omega0), rel=1e-15)
+    assert np.isnan(analysis.separatrix_margin(MOMENTS, np.zeros(3)))
+
+
+def test_a_tray_whose_perturbation_carries_it_past_the_separatrix_says_so():
+    """Min and intermediate moments 0.07 % apart: spun at 4 rad/s about the min axis with 0.1 rad/s
+    about the others, L²/2E lands above I_mid and the part cones about its MAX axis."""
+    moments = np.array([1.0, 1.0007, 1.9]) * 1e-3
+    omega0 = dynamics.initial_omega(moments, np.eye(3), "min")
+    sim = dynamics.simulate(moments, np.eye(3), omega0, np.linspace(0, 60, 6001), method="dop853")
+    assert sim.nearest_axis == "min" and sim.encircled_axis == "max" and not sim.stable
+    assert sim.encircled_axis == encircled_by_the_samples(sim.omega_principal)
+    from meshtumble.summaries import spin_verdict
+
+    words = spin_verdict(sim.summary())
+    assert words.startswith("started nearest the min axis, but past the separatrix: cones about the max axis")

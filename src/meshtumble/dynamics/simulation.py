@@ -118,17 +118,19 @@ class Simulation:
         axisymmetric part "symmetry axis" or "equal-moment plane" (whichever holds the larger
         part of L(0)); for a spherical one "any".
     stable : bool
-        True when L circulates the axis it starts nearest to (a small wobble about the min or
-        max axis, or a steady spin). False for a start near the intermediate axis: L is then on
-        the far side of the separatrix from it, circulating the min or max axis in a wide orbit
-        that carries the body through 180° flips; also False for a spin exactly about the
-        intermediate axis (an unstable equilibrium) or a start on the separatrix. Always True
-        for a symmetric part: free precession is neutrally stable.
+        True when the polhode circles the axis L(0) is nearest to (a wobble about the min or
+        max axis, or a steady spin about it). False for a start nearest the intermediate axis
+        (the polhode then circles the min or max axis in a wide orbit that turns the body over),
+        for a start nearest the min or max axis that is past the separatrix (it cones about the
+        other one), for a spin exactly about the intermediate axis (an unstable equilibrium)
+        and on the separatrix. Always True for a symmetric part: free precession is neutrally
+        stable.
     flip_interval : float or None
-        2K/λ, the time between flips (sign changes of the ω component along the nearest axis),
-        when not stable and periodic; None otherwise (always None for a symmetric part).
+        2K/λ, the time between tennis-racket flips (sign changes of ω along the intermediate
+        axis, for a start nearest it whose polhode circles the min or max axis); None otherwise
+        (always None for a symmetric part).
     flip_times : ndarray, shape (F,)
-        Times within the run where the ω component along the nearest axis changes sign — for the
+        Times within the run where the ω component along the intermediate axis changes sign — for the
         article's x-axis run with its PRINTED moments (0.299, 0.408, 0.116) kg·cm², every
         3.857445 s from t ≈ 2.256 s; the meshed built-in T-handle flips every 3.8424 s from
         t ≈ 2.247 s. Exact to round-off for ``method="exact"``, linearly interpolated between
@@ -161,6 +163,16 @@ class Simulation:
         final part + damper momentum); ``final_axis_fraction`` is |ω| about it over |ω| at the
         end. ``stable``, ``flip_interval`` and ``flip_times`` are torque-free verdicts: a torqued
         run has None, None and no flip times.
+    encircled_axis : str or None
+        Torque-free runs: "min" or "max", the axis the polhode circles (D = L²/2E below or above
+        I_mid, :mod:`meshtumble.dynamics.analysis`); None on the separatrix, at zero spin, for a
+        sphere, and for a steady spin in the plane of two equal moments or about a symmetry axis.
+    separatrix_margin : float or None
+        (D − I_mid)/I_mid, signed and dimensionless: how far the motion is from changing its kind.
+    polhode_period : float or None
+        Period of ω(t) in the body, s (4K/λ; 2π/|Ω| for free precession); None when ω is constant.
+    cone_half_angle, cone_half_angle_min : float or None
+        Greatest and least angle between the encircled axis and L over the motion, rad.
     precession_rate : float or None
         Axisymmetric part: the body-frame free-precession rate of ω about the symmetry axis
         (physics.md §10), Ω = (I_s − I_p)/I_p · ω_s, with I_s the moment about the symmetry axis
@@ -204,6 +216,11 @@ class Simulation:
     final_axis: str | None = None
     final_axis_fraction: float | None = None
     torque_settings: dict = field(default_factory=dict)
+    encircled_axis: str | None = None
+    separatrix_margin: float | None = None
+    polhode_period: float | None = None
+    cone_half_angle: float | None = None
+    cone_half_angle_min: float | None = None
 
     @property
     def torque_free(self) -> bool:
@@ -241,6 +258,11 @@ class Simulation:
             "flip_interval_s": None if self.flip_interval is None else float(self.flip_interval),
             "flips": self.flips,
             "precession_rate_rad_s": (None if self.precession_rate is None else float(self.precession_rate)),
+            "encircled_axis": self.encircled_axis,
+            "separatrix_margin": _maybe(self.separatrix_margin),
+            "polhode_period_s": _maybe(self.polhode_period),
+            "cone_half_angle_rad": _maybe(self.cone_half_angle),
+            "cone_half_angle_min_rad": _maybe(self.cone_half_angle_min),
             "max_rel_energy_error": float(np.abs(self.rel_energy_error).max()),
             "max_rel_momentum_error": float(np.abs(self.rel_momentum_error).max()),
             "max_momentum_angle_rad": float(self.momentum_angle.max()),
@@ -249,6 +271,10 @@ class Simulation:
             "dt_s": dt,
             **torqued_summary(self),
         }
+
+
+def _maybe(value: float | None) -> float | None:
+    return None if value is None else float(value)
 
 
 def _relative(values: np.ndarray, reference: float) -> np.ndarray:
@@ -395,6 +421,11 @@ def simulate(
         flip_interval=verdict.flip_interval,
         flip_times=verdict.flip_times,
         precession_rate=verdict.precession_rate,
+        encircled_axis=verdict.encircled_axis,
+        separatrix_margin=verdict.separatrix_margin,
+        polhode_period=verdict.polhode_period,
+        cone_half_angle=verdict.cone_half_angle,
+        cone_half_angle_min=verdict.cone_half_angle_min,
         rel_energy_balance_error=balance.energy,
         rel_momentum_balance_error=balance.momentum,
     )

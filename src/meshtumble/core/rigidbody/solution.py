@@ -188,6 +188,17 @@ class TorqueFreeSolution:
 
         moving = ~stationary
         nan = np.full(n_bodies, np.nan)
+        #: (B, 2): least and greatest angle (rad) between the circulated axis and L over the
+        #: motion, where ω3 = a3 dn runs from a3 to a3 k' (``sin² = α/L²`` to ``(α + β)/L²``,
+        #: without cancellation); NaN when not circulating
+        cone = np.stack(
+            (
+                np.arctan2(c["j1"] * c["a1"], c["c"]),
+                np.arctan2(np.hypot(c["j1"] * c["a1"], np.sqrt(c["beta"])), c["c"] * np.sqrt(c["mc"])),
+            ),
+            axis=-1,
+        )
+        self.cone_half_angles = np.where((moving & ~separatrix)[:, None], cone, np.nan)
         self.modulus_squared = np.where(moving, c["m"], nan)
         self.complementary_modulus_squared = np.where(moving, c["mc"], nan)
         self.rate = np.where(moving, c["lam"], nan)
