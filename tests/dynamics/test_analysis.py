@@ -171,7 +171,7 @@ def test_the_verdict_follows_the_motion(omega_part, encircled, nearest):
     assert angle.min() == pytest.approx(sim.cone_half_angle_min, abs=1e-4)
     later = dynamics.simulate(MOMENTS, AXES, omega0, [0.0, sim.polhode_period], method="dop853")
     np.testing.assert_allclose(later.omega_part[1], omega0, atol=1e-8)
-    i1, i2, i3 = MOMENTS
+    i2 = MOMENTS[1]
     w = AXES @ omega0
     d = np.sum((MOMENTS * w) ** 2) / np.sum(MOMENTS * w * w)
     assert sim.separatrix_margin == pytest.approx((d - i2) / i2, rel=1e-12)

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from meshtumble.dynamics import simulate
-from meshtumble.sweep.cases import NEAREST_NAMES, fibonacci_directions, verdicts
+from meshtumble.sweep.cases import ENCIRCLED_NAMES, NEAREST_NAMES, fibonacci_directions, verdicts
 from meshtumble.sweep.samples import parse_spread, samples_of
 
 #: the T-handle's principal moments (physics.md §1, kg·m²), ascending: z, x, y
@@ -46,11 +46,15 @@ def test_verdicts_equal_a_loop_over_simulate(moments):
         assert NEAREST_NAMES[v.nearest[i]] == s.nearest_axis
         assert bool(v.stable[i]) == s.stable
         assert int(v.flips[i]) == s.flips, i
+        assert ENCIRCLED_NAMES.get(int(v.encircled[i])) == s.encircled_axis
+        assert v.margin[i] == pytest.approx(s.separatrix_margin, rel=1e-14, abs=1e-16)
+        assert v.period[i] == pytest.approx(s.polhode_period, rel=1e-12)
         if s.flip_interval is None:
             assert np.isnan(v.flip_interval[i])
         else:
             assert v.flip_interval[i] == pytest.approx(s.flip_interval, rel=1e-12)
     assert np.mean(~v.stable) == np.mean(flipping)
+    assert v.flips.dtype == np.int64
     assert 0.2 < np.mean(flipping) < 0.8  # both kinds are present
 
 
@@ -72,6 +76,35 @@ def test_symmetric_bodies_get_the_symmetric_verdict():
     for i in range(40):
         s = _simulated(moments, np.eye(3), 2.0 * d[i], 50.0)
         assert NEAREST_NAMES[v.nearest[i]] == s.nearest_axis and s.stable and s.flips == 0
+
+
+@pytest.mark.parametrize("spin", [1e-200, 1e-100, 1e-3, 2e8, 1e9])
+def test_the_verdicts_do_not_depend_on_the_spins_scale(spin):
+    """Issue 19: --spin 1e-200 said "100 % flip". Euler's equations are homogeneous in ω: the same
+    directions get the same verdicts at any spin, the times scale as 1/spin, and over a duration
+    scaled as 1/spin the same flips."""
+    d = fibonacci_directions(300)
+    unit = verdicts(T_HANDLE, d, 20.0)
+    scaled = verdicts(T_HANDLE, spin * d, 20.0 / spin)
+    for field in ("nearest", "stable", "encircled", "flips"):
+        np.testing.assert_array_equal(getattr(scaled, field), getattr(unit, field))
+    np.testing.assert_allclose(scaled.margin, unit.margin, rtol=1e-14, atol=1e-16)
+    np.testing.assert_allclose(scaled.flip_interval * spin, unit.flip_interval, rtol=1e-13)
+    np.testing.assert_allclose(scaled.period * spin, unit.period, rtol=1e-13)
+    assert 0.2 < np.mean(~unit.stable) < 0.8
+
+
+def test_flip_counts_are_int64_at_the_bounds_the_sweep_accepts():
+    """--spin 1e9 for --duration 1e9 s: ~1e18 flips per start, counted (int32 wrapped to −2³¹);
+    beyond int64 the count is refused."""
+    d = fibonacci_directions(50)
+    v = verdicts(T_HANDLE, 1e9 * d, 1e9)
+    flipping = np.isfinite(v.flip_interval)
+    assert v.flips.dtype == np.int64 and np.all(v.flips[flipping] > 1e16) and np.all(v.flips[~flipping] == 0)
+    expected = 1e9 / v.flip_interval[flipping]
+    np.testing.assert_allclose(v.flips[flipping], expected, rtol=1e-12)
+    with pytest.raises(ValueError, match="too many to count"):
+        verdicts(T_HANDLE, 1e9 * d, 1e12)
 
 
 def test_spreads_parse_and_samples():

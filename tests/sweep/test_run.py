@@ -43,14 +43,27 @@ def test_t_handle_stability_map(scheduler, tmp_path, capsys):
     table = pq.read_table(folder / "sweep.parquet").to_pylist()
     assert len(table) == n and [r["case"] for r in table] == list(range(n))
     d = np.array([[r["direction_x"], r["direction_y"], r["direction_z"]] for r in table])
-    flips = np.array([not r["stable"] for r in table])
+    flips = np.array([r["flip_interval_s"] is not None for r in table])
     # the T-handle's principal axes are its part axes: min z, intermediate x, max y (physics.md §1)
     near = np.cos(np.radians(15.0))
     assert flips[np.abs(d[:, 0]) > near].all()
     assert not flips[np.abs(d[:, 1]) > near].any() and not flips[np.abs(d[:, 2]) > near].any()
-    intervals = np.array([r["flip_interval_s"] for r in table if not r["stable"]])
+    intervals = np.array([r["flip_interval_s"] for r in table if r["flip_interval_s"] is not None])
     assert np.all(intervals > 0) and all(r["flip_interval_s"] is None for r in table if r["stable"])
+    assert all(r["nearest_axis"] == "intermediate" for r in table if r["flip_interval_s"] is not None)
     assert {r["nearest_axis"] for r in table} == {"min", "intermediate", "max"}
+    # issue 19: the regions are those of L²/2E against I_mid (the separatrices), not of the nearest axis
+    moments = np.array([0.2994311, 0.4084842, 0.1155443])  # part x, y, z (physics.md §1), any unit
+    w = d * 4.0
+    margin = (np.sum((moments * w) ** 2, axis=1) / np.sum(moments * w * w, axis=1)) / moments[0] - 1
+    # the meshed part's moments and axes differ from those by ~1e-6
+    np.testing.assert_allclose([r["separatrix_margin"] for r in table], margin, atol=1e-5)
+    expected = np.where(margin > 0, "max", "min")
+    clear = np.abs(margin) > 1e-4
+    assert list(np.array([r["encircled_axis"] for r in table])[clear]) == list(expected[clear])
+    nearest = np.array([r["nearest_axis"] for r in table])
+    # starts nearest the intermediate axis fall on both sides of the separatrices
+    assert set(expected[nearest == "intermediate"]) == {"min", "max"}
     summary = json.loads((folder / "summary.json").read_text())
     assert summary["flipping_fraction"] == pytest.approx(flips.mean(), abs=0) and summary["cases"] == n
     assert (folder / "sweep.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
@@ -112,4 +125,46 @@ def test_a_map_of_more_directions_than_dots_is_drawn_in_equal_area_cells(tmp_pat
     moments = np.array([[1.0, 2.0, 2.5]])
     result = run_sweep(moments, np.eye(3)[None], SweepSpec(directions=3000, spin=2.0, duration=30.0))
     outputs.write_map(result, tmp_path / "sweep.png", "cells")
-    assert cells == [3000] and (tmp_path / "sweep.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    # one layer of cells per circled axis (min and max)
+    assert cells == [3000, 3000] and (tmp_path / "sweep.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_the_separatrices_are_the_directions_of_zero_margin():
+    """The drawn great circles are where L²/2E = I_mid (margin 0, by the same function as the verdicts)."""
+    from meshtumble.dynamics.analysis import separatrix_margin
+    from meshtumble.sweep.outputs import separatrix_circles
+
+    moments = np.array([1.0, 1.7, 2.2])
+    axes = np.eye(3)[[2, 0, 1]]  # principal axes as rows in part coordinates (right-handed)
+    circles = separatrix_circles(moments, axes)
+    assert len(circles) == 2
+    for circle in circles:
+        np.testing.assert_allclose(np.linalg.norm(circle, axis=1), 1.0, atol=1e-15)
+        np.testing.assert_allclose(separatrix_margin(moments, circle @ axes.T), 0.0, atol=1e-15)
+    assert separatrix_circles(np.array([1.0, 1.0, 2.0]), np.eye(3)) == []
+
+
+@pytest.mark.parametrize(
+    "extra,message",
+    [
+        (["--seed", "-1"], "--seed -1: must be an integer from 0 to 18446744073709551615"),
+        (["--seed", str(2**64)], "--seed 18446744073709551616: must be an integer from 0"),
+        (["--spin", "1e9", "--duration", "1e10"], "flips per start, more than the 4.612e+18 a count holds"),
+    ],
+)
+def test_hostile_sweeps_are_refused_in_one_line_before_any_work(tmp_path, capsys, extra, message):
+    """Issue 19 item 4: a negative seed was a numpy traceback; flips beyond int64 wrapped to −2³¹."""
+    argv = ["sweep", "t-handle", "--material", "titanium", "--directions", "10", "--out", str(tmp_path), *extra]
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert message in err and len(err.strip().splitlines()) == 1 and "Traceback" not in err
+    assert not any(tmp_path.iterdir())
+
+
+def test_the_largest_countable_sweep_runs(tmp_path, capsys):
+    """--spin 1e9 for --duration 1e9 s (~1e18 flips per start, int64) is counted, not wrapped."""
+    argv = ["sweep", "t-handle", "--material", "titanium", "--directions", "20", "--spin", "1e9"]
+    assert main([*argv, "--duration", "1e9", "--workers", "1", "--no-record", "--out", str(tmp_path)]) == 0
+    table = pq.read_table(_run_folder(tmp_path) / "sweep.parquet")
+    flips = np.array(table.column("flips").to_pylist())
+    assert table.schema.field("flips").type == "int64" and flips.min() >= 0 and flips.max() > 1e17

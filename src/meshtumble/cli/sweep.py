@@ -11,6 +11,27 @@ HELP = "stability over N spin directions (Fibonacci sphere), optionally over den
 
 #: most cases (directions × samples) of one sweep: its table is ~40 bytes a case
 MAX_CASES = 50_000_000
+#: largest --seed (numpy's generators take any non-negative integer; 2⁶⁴ − 1 keeps it one word)
+MAX_SEED = 2**64 - 1
+
+
+def check_countable(moments, spin: float, duration: float) -> None:
+    """Refuse a sweep whose flips could overflow their int64 count, before any work: a start flips
+    at most ``λ·duration/π + 1`` times, with ``λ ≤ |ω| I_max/√(I_min I_mid)`` (moments (S, 3), ascending)."""
+    import numpy as np
+
+    from ..errors import MeshtumbleError
+    from ..options import fmt
+    from ..sweep.cases import MAX_FLIPS
+
+    moments = np.asarray(moments, dtype=float)
+    rate = float(np.max(moments[:, 2] / np.sqrt(moments[:, 0] * moments[:, 1])))
+    bound = spin * rate * duration / np.pi + 1
+    if not bound <= MAX_FLIPS:
+        raise MeshtumbleError(
+            f"--spin {fmt(spin)} × --duration {fmt(duration)}: up to {fmt(bound)} flips per start, more than the "
+            f"{fmt(float(MAX_FLIPS))} a count holds; give a shorter --duration or a lower --spin"
+        )
 
 
 def add_args(parser: argparse.ArgumentParser) -> None:
@@ -65,6 +86,8 @@ def _check(args: argparse.Namespace) -> tuple[float, float, int]:
         raise MeshtumbleError(f"--samples {samples}: must be at least 1")
     if samples > 1 and not (density or moments):
         raise MeshtumbleError(f"--samples {samples}: give --density-spread or --moments-spread to draw samples")
+    if not 0 <= args.seed <= MAX_SEED:
+        raise MeshtumbleError(f"--seed {args.seed}: must be an integer from 0 to {MAX_SEED}")
     if samples * args.directions > MAX_CASES:
         raise MeshtumbleError(
             f"--directions {args.directions} × --samples {samples}: more than {MAX_CASES:g} cases in one sweep"
@@ -87,6 +110,7 @@ def run(args: argparse.Namespace) -> int:
     scheduler = check_scheduler(args.scheduler)
     analysis = load_analysis(args)
     samples = samples_of(analysis, count, density, moments, args.seed)
+    check_countable(samples.moments, float(args.spin), float(args.duration))
     spec = SweepSpec(args.directions, float(args.spin), float(args.duration), symmetry_tol)
     tty = sys.stderr.isatty()
 
@@ -122,7 +146,7 @@ def run(args: argparse.Namespace) -> int:
         write_summary(result, extra, folder.tmp / "summary.json")
         if not args.no_record:
             write_polhodes(result, folder.tmp / "polhodes.rrd", folder.name)
-    flipping = float((~result.verdicts.stable).mean())
+    flipping = float((result.verdicts.flip_interval == result.verdicts.flip_interval).mean())  # not NaN
     print(
         f"sweep: {result.verdicts.stable.size} cases ({args.directions} directions × {count} samples) in "
         f"{result.seconds:.1f} s ({result.verdicts.stable.size / max(result.seconds, 1e-9):.3g} cases/s); "

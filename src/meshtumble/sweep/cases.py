@@ -1,25 +1,32 @@
-"""The verdicts of many torque-free starts at once: nearest axis, stability, flip interval, flips.
+"""The verdicts of many torque-free starts at once: the axis the polhode circles, the separatrix
+margin, nearest axis, stability, polhode period, flip interval, flips.
 
 Pure numerics (numpy in, arrays out, no I/O). The verdicts are those of ``meshtumble simulate``
 (:func:`meshtumble.dynamics.analysis.analyze`, physics.md §5 and §10), computed for a batch of
 bodies from the vectorised exact solution (:class:`meshtumble.core.rigidbody.TorqueFreeSolution`)
 without sampling the motion:
 
+- encircled axis and margin: from D = L²/(2E) against I_mid
+  (:func:`~meshtumble.dynamics.analysis.separatrix_margin`, the same function as simulate's), so
+  the regions of a map of directions are bounded by the separatrices;
 - nearest axis: the principal axis L(0) = I ω(0) is nearest (max if L = 0);
-- stable: nearest is not the intermediate axis and L circulates it (or the motion is stationary);
-- flip interval: 2K/λ, the time between sign changes of ω along the nearest axis (NaN if stable);
+- stable: the polhode circles the nearest axis (or the body is at rest);
+- flip interval: 2K/λ, for a start nearest the intermediate axis whose polhode circles the min or
+  max axis (the tennis-racket flip: ω along the intermediate axis changes sign); NaN otherwise;
 - flips: those sign changes in [0, duration]. In the working frame of the solution ω is
-  (a1 cn u, ±a2 sn u, a3 dn u), u = λt + u0: ω along the intermediate axis vanishes at u = 2Kn, along
-  the extreme axis L does not circulate at u = K + 2Kn. With am u0 = θ, tan θ = √(J2 ω2² |J3 − J2|) /
-  √(J1 ω1² |J3 − J1|) (J3 the circulated moment; non-negative terms, no cancellation), the first
-  zero lies F(θ | k²) or 2K − F (sn), K − F or K + F (cn) ahead in u, as |ω2| falls or grows (its
-  sign times that of ω2' from Euler's equations); F is Carlson's form with k'² as an argument, exact
-  near the separatrix. The count is then floor((λD − d)/2K) + 1, the exact solution's own
-  (:meth:`~meshtumble.core.rigidbody.TorqueFreeSolution.intermediate_axis_zeros`).
+  (a1 cn u, ±a2 sn u, a3 dn u), u = λt + u0: ω along the intermediate axis vanishes at u = 2Kn.
+  With am u0 = θ, tan θ = √(J2 ω2² |J3 − J2|) / √(J1 ω1² |J3 − J1|) (J3 the circulated moment;
+  non-negative terms, no cancellation), the first zero lies F(θ | k²) or 2K − F ahead in u, as
+  |ω2| falls or grows (its sign times that of ω2' from Euler's equations); F is Carlson's form
+  with k'² as an argument, exact near the separatrix. The count is then floor((λD − d)/2K) + 1,
+  the exact solution's own (:meth:`~meshtumble.core.rigidbody.TorqueFreeSolution.intermediate_axis_zeros`).
 
-Symmetric bodies (moments equal within ``symmetry_tol``, as :func:`meshtumble.core.inertia.classify_symmetry`)
-get simulate's symmetric verdict: free precession, stable, no flips; their nearest "axis" is the
-symmetry axis, the equal-moment plane, or any (a sphere).
+The motion is evaluated at unit spin: the verdicts do not depend on the spin's scale (Euler's
+equations are homogeneous in ω; times scale as 1/|ω|), so a spin of 1e-200 or 1e9 rad/s neither
+under- nor overflows. Symmetric bodies (moments equal within ``symmetry_tol``, by
+:func:`meshtumble.core.inertia.classify_symmetry`) get simulate's symmetric verdict: free
+precession, stable, no flips; their nearest "axis" is the symmetry axis, the equal-moment plane,
+or any (a sphere).
 """
 
 from __future__ import annotations
@@ -29,9 +36,14 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import special
 
+from ..core.inertia import classify_symmetry, symmetrized_moments
 from ..core.rigidbody import TorqueFreeSolution, euler_rates
+from ..dynamics.analysis import encircled_code, separatrix_margin
 
-__all__ = ["NEAREST_NAMES", "Verdicts", "fibonacci_directions", "symmetry_codes", "verdicts"]
+__all__ = ["ENCIRCLED_NAMES", "NEAREST_NAMES", "Verdicts", "fibonacci_directions", "symmetry_codes", "verdicts"]
+
+#: names of ``Verdicts.encircled``'s codes 0 and 2 (−1: none)
+ENCIRCLED_NAMES = {0: "min", 2: "max"}
 
 #: codes of ``Verdicts.nearest``: the principal axes (ascending), then the symmetric verdicts
 NEAREST_NAMES = ("min", "intermediate", "max", "symmetry axis", "equal-moment plane", "any")
@@ -62,38 +74,41 @@ def fibonacci_directions(n: int, start: int = 0, stop: int | None = None) -> np.
 @dataclass(frozen=True)
 class Verdicts:
     """Per body: ``nearest`` (int8, a code of :data:`NEAREST_NAMES`), ``stable`` (bool),
-    ``flip_interval`` (float64, s; NaN when stable or not periodic), ``flips`` (int32)."""
+    ``flip_interval`` (float64, s; NaN unless the start flips), ``flips`` (int64), ``encircled``
+    (int8: 0 min, 2 max, −1 none), ``margin`` (float64, (D − I_mid)/I_mid; NaN at rest) and
+    ``period`` (float64, the polhode period 4K/λ, s; NaN when ω is constant)."""
 
     nearest: np.ndarray
     stable: np.ndarray
     flip_interval: np.ndarray
     flips: np.ndarray
+    encircled: np.ndarray
+    margin: np.ndarray
+    period: np.ndarray
 
 
 def symmetry_codes(moments: np.ndarray, rtol: float) -> tuple[np.ndarray, np.ndarray]:
     """Per body (ascending moments, (B, 3)): 0 asymmetric, 1 axisymmetric, 2 spherical, and the
-    symmetry axis (0 or 2; −1 if none), as :func:`meshtumble.core.inertia.classify_symmetry`."""
-    i1, i2, i3 = moments.T
-    spherical = i3 - i1 <= rtol * i3
-    low = i2 - i1 <= rtol * i2
-    high = i3 - i2 <= rtol * i3
-    both = low & high
-    closer_low = (i2 - i1) / i2 <= (i3 - i2) / i3
-    low, high = np.where(both, closer_low, low), np.where(both, ~closer_low, high)
-    kind = np.where(spherical, 2, np.where(low | high, 1, 0)).astype(np.int8)
-    axis = np.where(kind == 1, np.where(low, 2, 0), -1).astype(np.int8)
-    return kind, axis
+    symmetry axis (0 or 2; −1 if none), by :func:`meshtumble.core.inertia.classify_symmetry`
+    (called once per distinct body: a sweep's chunk has one)."""
+    moments = np.asarray(moments, dtype=float)
+    unique, back = np.unique(moments, axis=0, return_inverse=True)
+    codes = {"asymmetric": 0, "axisymmetric": 1, "spherical": 2}
+    found = [classify_symmetry(row, rtol) for row in unique]
+    kind = np.array([codes[name] for name, _ in found], dtype=np.int8)
+    axis = np.array([-1 if a is None else a for _, a in found], dtype=np.int8)
+    return kind[back.ravel()], axis[back.ravel()]
 
 
 def _symmetrized(moments: np.ndarray, kind: np.ndarray, axis: np.ndarray) -> np.ndarray:
     """The equal moments replaced by their mean, as simulate does before any method runs."""
-    out = moments.copy()
-    sphere = kind == 2
-    out[sphere] = moments[sphere].mean(axis=1, keepdims=True)
-    low = (kind == 1) & (axis == 2)
-    out[low, :2] = moments[low, :2].mean(axis=1, keepdims=True)
-    high = (kind == 1) & (axis == 0)
-    out[high, 1:] = moments[high, 1:].mean(axis=1, keepdims=True)
+    names = ("asymmetric", "axisymmetric", "spherical")
+    out = np.empty_like(moments)
+    for code in range(3):
+        for a in (-1, 0, 2):
+            rows = (kind == code) & (axis == a)
+            if np.any(rows):
+                out[rows] = [symmetrized_moments(m, names[code], None if a < 0 else a) for m in moments[rows]]
     return out
 
 
@@ -120,25 +135,33 @@ def verdicts(moments, omega0, duration: float, symmetry_tol: float = 1e-6) -> Ve
     kind, axis = symmetry_codes(moments, symmetry_tol)
     moments = _symmetrized(moments, kind, axis)
     n = omega0.shape[0]
-    l0 = np.abs(moments * omega0)
+    # unit spin (module docstring); scaled by the largest component first so that no square underflows
+    top = np.max(np.abs(omega0), axis=1, keepdims=True)
+    scaled = np.divide(omega0, top, out=np.zeros_like(omega0), where=top > 0)
+    size = np.linalg.norm(scaled, axis=1, keepdims=True)
+    unit = np.divide(scaled, size, out=np.zeros_like(scaled), where=size > 0)
+    spin = (top * size)[:, 0]  # |ω0|, rad/s (inf only beyond the floats)
+    l0 = np.abs(moments * unit)
     nearest = np.where(l0.max(axis=1) > 0, np.argmax(l0, axis=1), 2).astype(np.int8)
+    margin = separatrix_margin(moments, unit)
+    encircled = encircled_code(moments, unit, margin).astype(np.int8)
 
-    solution = TorqueFreeSolution(moments, omega0)
-    regime = solution.regime
-    circulated = solution.circulated_axis
-    stable = (nearest != 1) & ((circulated == nearest) | (regime == "stationary"))
-    interval = solution.half_period
-    flip_interval = np.where(~stable & np.isfinite(interval), interval, np.nan)
+    solution = TorqueFreeSolution(moments, unit)
+    at_rest = ~np.isfinite(margin)
+    stable = (encircled == nearest) | at_rest
+    flipping = (kind == 0) & (nearest == 1) & (encircled >= 0) & (solution.regime == "circulating")
+    with np.errstate(divide="ignore", invalid="ignore"):
+        interval = solution.half_period / spin
+        period = np.where(np.isfinite(solution.omega_period) & (encircled >= 0), solution.omega_period / spin, np.nan)
+    flip_interval = np.where(flipping & np.isfinite(interval), interval, np.nan)
 
-    flips = np.zeros(n, dtype=np.int32)
-    counted = np.flatnonzero(~stable & (regime == "circulating") & (kind == 0))
+    flips = np.zeros(n, dtype=np.int64)
+    counted = np.flatnonzero(flipping)
     if counted.size:
         flips[counted] = _flip_counts(
             moments[counted],
-            omega0[counted],
-            nearest[counted],
-            circulated[counted],
-            solution.rate[counted],
+            unit[counted],
+            solution.rate[counted] * spin[counted],
             solution.elliptic_k[counted],
             solution.complementary_modulus_squared[counted],
             duration,
@@ -147,33 +170,36 @@ def verdicts(moments, omega0, duration: float, symmetry_tol: float = 1e-6) -> Ve
     symmetric = kind != 0
     if np.any(symmetric):
         stable = stable | symmetric
-        flip_interval = np.where(symmetric, np.nan, flip_interval)
         s = axis.astype(np.intp)
         rows = np.arange(n)
         along = l0[rows, np.maximum(s, 0)]
         plane = np.sqrt(np.maximum(0.0, (l0 * l0).sum(axis=1) - along * along))
         code = np.where(kind == 2, 5, np.where(along >= plane, 3, 4))
         nearest = np.where(symmetric, code, nearest).astype(np.int8)
-    return Verdicts(nearest, stable, flip_interval, flips)
+    return Verdicts(nearest, stable, flip_interval, flips, encircled, margin, period)
 
 
-def _flip_counts(moments, omega0, nearest, circulated, lam, big_k, mc, duration):
-    """Sign changes of ω along the nearest axis in [0, duration] of circulating unstable bodies."""
+#: most flips a count holds (int64), and so the most ``spin × duration × rate`` a sweep may ask
+MAX_FLIPS = 2**62
+
+
+def _flip_counts(moments, unit, lam, big_k, mc, duration):
+    """Sign changes of ω along the intermediate axis in [0, duration] of flipping bodies (unit ω0,
+    ``lam`` the rate λ at the true spin, 1/s); counts beyond :data:`MAX_FLIPS` are refused."""
     rows = np.arange(moments.shape[0])
-    c = circulated.astype(np.intp)
+    c = np.where(np.asarray(separatrix_margin(moments, unit)) > 0, 2, 0)
     o = 2 - c  # the extreme axis L does not circulate
     j1, j2, j3 = moments[rows, o], moments[:, 1], moments[rows, c]
-    w1, w2 = omega0[rows, o], omega0[:, 1]
+    w1, w2 = unit[rows, o], unit[:, 1]
     x1 = j1 * w1 * w1 * np.abs(j3 - j1)
     x2 = j2 * w2 * w2 * np.abs(j3 - j2)
     theta = np.arctan2(np.sqrt(x2), np.sqrt(x1))
     s, co = np.sin(theta), np.cos(theta)
     f = s * special.elliprf(co * co, co * co + mc * s * s, 1.0)  # F(θ | 1 − k'²)
-    growing = w2 * euler_rates(moments, omega0)[:, 1] > 0  # |sn| grows, |cn| falls
-    ahead = np.where(
-        nearest == 1,
-        np.where(growing, 2.0 * big_k - f, f),
-        np.where(growing, big_k - f, big_k + f),
-    )
+    growing = w2 * euler_rates(moments, unit)[:, 1] > 0  # |sn| grows, |cn| falls
+    ahead = np.where(growing, 2.0 * big_k - f, f)
     count = np.floor((lam * duration - ahead) / (2.0 * big_k)) + 1.0
-    return np.where(lam * duration >= ahead, count, 0.0).astype(np.int32)
+    count = np.where(lam * duration >= ahead, count, 0.0)
+    if np.any(count > MAX_FLIPS):
+        raise ValueError(f"more than {MAX_FLIPS:.3g} flips in one start: too many to count")
+    return count.astype(np.int64)

@@ -2,12 +2,17 @@
 
 - ``sweep.parquet``: one row per case (sample-major): ``case``, ``sample``, ``direction_x/y/z``
   (unit, part axes), ``nearest_axis`` (min, intermediate, max; symmetry axis, equal-moment plane,
-  any for a symmetric sample), ``stable``, ``flip_interval_s`` (null when stable), ``flips``.
+  any for a symmetric sample), ``encircled_axis`` (min or max: the axis the polhode circles, from
+  L²/2E against I_mid; null on the separatrix or with none), ``separatrix_margin``
+  ((L²/2E − I_mid)/I_mid), ``polhode_period_s``, ``stable``, ``flip_interval_s`` (null unless the
+  start flips: nearest the intermediate axis), ``flips`` (int64).
 - ``sweep.png``: the sphere of initial directions of sample 0 (the part as analysed) in Mollweide's
   equal-area projection (longitude atan2(y, x), latitude asin z, part axes), each direction
-  coloured by its flip interval (log scale), stable ones grey, the ± principal axes marked; above
-  :data:`MAP_POINTS` directions, equal-area cells (:data:`MAP_CELLS`) coloured by the median flip
-  interval of their flipping directions, grey where most are stable.
+  coloured by the axis its polhode circles (blues: min, reds: max) and shaded by its polhode
+  period (log scale, longest next to the separatrices), the two separatrices (the great circles
+  L²/2E = I_mid through the intermediate axis) drawn, the ± principal axes marked; above
+  :data:`MAP_POINTS` directions, equal-area cells (:data:`MAP_CELLS`) coloured by the median
+  period of the directions of the cell's majority.
 - ``polhodes.rrd``: a few polhodes of sample 0 (ω(t)/|ω| in part axes over the sweep's duration, as
   line strips under ``/polhodes/<n>``, red if the start flips, blue if not) and the principal axes.
 - ``summary.json``: the sweep's settings and, per sample, its moments and fraction of flipping
@@ -21,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .cases import NEAREST_NAMES, fibonacci_directions
+from .cases import ENCIRCLED_NAMES, NEAREST_NAMES, fibonacci_directions
 from .run import SweepResult
 
 __all__ = ["MAP_POINTS", "POLHODES", "summary", "write_map", "write_polhodes", "write_table"]
@@ -50,9 +55,15 @@ def write_table(result: SweepResult, path: Path) -> None:
             "direction_y": pa.array(np.tile(d[:, 1], s)),
             "direction_z": pa.array(np.tile(d[:, 2], s)),
             "nearest_axis": pa.DictionaryArray.from_arrays(pa.array(v.nearest, pa.int8()), pa.array(NEAREST_NAMES)),
+            "encircled_axis": pa.DictionaryArray.from_arrays(
+                pa.array(np.where(v.encircled == 2, 1, 0).astype(np.int8), mask=v.encircled < 0),
+                pa.array([ENCIRCLED_NAMES[0], ENCIRCLED_NAMES[2]]),
+            ),
+            "separatrix_margin": pa.array(v.margin, mask=np.isnan(v.margin)),
+            "polhode_period_s": pa.array(v.period, mask=np.isnan(v.period)),
             "stable": pa.array(v.stable),
             "flip_interval_s": pa.array(interval, mask=np.isnan(interval)),
-            "flips": pa.array(v.flips),
+            "flips": pa.array(v.flips, pa.int64()),
         }
     )
     pq.write_table(table, path)
@@ -61,7 +72,8 @@ def write_table(result: SweepResult, path: Path) -> None:
 def summary(result: SweepResult, extra: dict) -> dict:
     """``summary.json``'s object."""
     n = result.spec.directions
-    flipping = ~result.verdicts.stable.reshape(result.samples, n)
+    flipping = np.isfinite(result.verdicts.flip_interval).reshape(result.samples, n)
+    encircled = result.verdicts.encircled.reshape(result.samples, n)
     return {
         **extra,
         "directions": n,
@@ -70,9 +82,16 @@ def summary(result: SweepResult, extra: dict) -> dict:
         "samples": result.samples,
         "cases": n * result.samples,
         "flipping_fraction": float(flipping.mean()),
+        "encircling_min_fraction": float((encircled == 0).mean()),
+        "encircling_max_fraction": float((encircled == 2).mean()),
         "per_sample": [
-            {"principal_moments_kg_m2": m.tolist(), "flipping_fraction": float(f.mean())}
-            for m, f in zip(result.moments, flipping)
+            {
+                "principal_moments_kg_m2": m.tolist(),
+                "flipping_fraction": float(f.mean()),
+                "encircling_min_fraction": float((e == 0).mean()),
+                "encircling_max_fraction": float((e == 2).mean()),
+            }
+            for m, f, e in zip(result.moments, flipping, encircled)
         ],
         "seconds": result.seconds,
     }
@@ -95,25 +114,34 @@ def write_map(result: SweepResult, path: Path, title: str) -> None:
     from matplotlib.figure import Figure
 
     n = result.spec.directions
-    interval_all = result.verdicts.flip_interval[:n]
-    fig = Figure(figsize=(10, 5.6), dpi=120, layout="constrained")
+    period = result.verdicts.period[:n]
+    encircled = result.verdicts.encircled[:n]
+    fig = Figure(figsize=(10, 6.8), dpi=120, layout="constrained")
+    fig.get_layout_engine().set(rect=(0.0, 0.03, 1.0, 0.97))  # room for the footnote
     ax = fig.add_subplot(projection="mollweide")
-    finite = interval_all[np.isfinite(interval_all)]
+    finite = period[np.isfinite(period)]
     norm = None
     if finite.size:
         low, high = float(finite.min()), float(finite.max())
         norm = LogNorm(low, high if high > low else low * 1.01)
-    if n <= MAP_POINTS:  # every direction a dot
-        lon, lat = _lon_lat(fibonacci_directions(n))
-        flips = np.isfinite(interval_all)
-        size = float(np.clip(4e4 / n, 0.3, 30.0))
-        ax.scatter(lon[~flips], lat[~flips], s=size, c="0.82", marker="o", linewidths=0, rasterized=True)
-        art = ax.scatter(lon[flips], lat[flips], s=size, c=interval_all[flips], cmap="viridis", norm=norm, linewidths=0)
-        art.set_rasterized(True)
-    else:  # equal-area cells (equal steps of longitude and of sin latitude), each its flipping directions' median
-        art = _binned(ax, n, interval_all, norm)
-    if finite.size:
-        fig.colorbar(art, ax=ax, orientation="horizontal", shrink=0.6, pad=0.04, label="flip interval 2K/λ (s)")
+    art = None
+    for code, cmap in ((0, "Blues"), (2, "Reds")):
+        mine = (encircled == code) & np.isfinite(period)
+        if not mine.any():
+            continue
+        if n <= MAP_POINTS:  # every direction a dot
+            lon, lat = _lon_lat(fibonacci_directions(n))
+            size = float(np.clip(4e4 / n, 0.3, 30.0))
+            art = ax.scatter(lon[mine], lat[mine], s=size, c=period[mine], cmap=cmap, norm=norm, linewidths=0)
+            art.set_rasterized(True)
+        else:  # equal-area cells (equal steps of longitude and of sin latitude)
+            art = _binned(ax, n, period, mine, cmap, norm)
+        if art is not None:
+            fig.colorbar(
+                art, ax=ax, orientation="horizontal", shrink=0.45, pad=0.03,
+                label=f"polhode period (s), circling the {ENCIRCLED_NAMES[code]} axis",
+            )  # fmt: skip
+    _separatrices(ax, result.moments[0], result.axes[0])
     for k, name in enumerate(("min", "int", "max")):
         for sign in (1.0, -1.0):
             a = sign * result.axes[0, k]
@@ -123,37 +151,65 @@ def write_map(result: SweepResult, path: Path, title: str) -> None:
     ax.grid(True, alpha=0.3)
     ax.set_xticklabels([])
     ax.set_title(title, pad=22)
-    fig.text(0.01, 0.01, "grey: stable (no flips); longitude atan2(y, x), latitude asin(z), part axes", fontsize=8)
+    fig.text(
+        0.01, 0.01,
+        "blues: the polhode circles the min axis, reds: the max axis; black: the separatrices L²/2E = I_mid; "
+        "longitude atan2(y, x), latitude asin(z), part axes",
+        fontsize=8,
+    )  # fmt: skip
     fig.savefig(path)
+
+
+def separatrix_circles(moments: np.ndarray, axes: np.ndarray, points: int = 721) -> list[np.ndarray]:
+    """The separatrices of a body as unit directions (part axes), two arrays (points, 3); none for
+    a body with two equal moments. In principal axes ``L² = 2E·I2`` is
+    ``I3 ω3² (I3 − I2) = I1 ω1² (I2 − I1)``: the planes ``ω3 = ±r ω1`` through the intermediate
+    axis, ``r = √(I1 (I2 − I1) / (I3 (I3 − I2)))``, great circles of the sphere of directions."""
+    i1, i2, i3 = moments
+    if not (i1 < i2 < i3):
+        return []
+    r = np.sqrt(i1 * (i2 - i1) / (i3 * (i3 - i2)))
+    s = np.linspace(0.0, 2 * np.pi, points)[:, None]
+    circles = []
+    for sign in (1.0, -1.0):
+        u = np.array([1.0, 0.0, sign * r]) / np.hypot(1.0, r)
+        principal = np.cos(s) * np.array([0.0, 1.0, 0.0]) + np.sin(s) * u
+        circles.append(principal @ np.asarray(axes))  # rows of axes: principal axes in part coordinates
+    return circles
+
+
+def _separatrices(ax, moments: np.ndarray, axes: np.ndarray) -> None:
+    for circle in separatrix_circles(moments, axes):
+        lon, lat = _lon_lat(circle)
+        breaks = np.flatnonzero(np.abs(np.diff(lon)) > np.pi) + 1  # the seam of the projection
+        for piece_lon, piece_lat in zip(np.split(lon, breaks), np.split(lat, breaks)):
+            ax.plot(piece_lon, piece_lat, color="k", linewidth=1.2)
 
 
 #: cells of the binned map: longitude × sin(latitude)
 MAP_CELLS = (360, 180)
 
 
-def _binned(ax, n: int, interval: np.ndarray, norm):
-    """A cell map of the directions: grey where most of a cell's directions are stable, else the
-    median flip interval of those that flip."""
+def _binned(ax, n: int, values: np.ndarray, mine: np.ndarray, cmap: str, norm):
+    """A cell map of the directions: the median of ``values`` over the directions ``mine`` of each
+    cell where they are the majority; empty elsewhere."""
     nx, ny = MAP_CELLS
     lon, lat = _lon_lat(fibonacci_directions(n))
     ix = np.minimum(((lon + np.pi) / (2 * np.pi) * nx).astype(np.intp), nx - 1)
     iy = np.minimum(((np.sin(lat) + 1.0) / 2.0 * ny).astype(np.intp), ny - 1)
     cell = iy * nx + ix
-    flips = np.isfinite(interval)
     total = np.bincount(cell, minlength=nx * ny)
-    flipping = np.bincount(cell, weights=flips, minlength=nx * ny)
-    order = np.lexsort((interval, cell))  # by cell, then interval (NaN last)
+    count = np.bincount(cell, weights=mine, minlength=nx * ny)
+    keyed = np.where(mine, values, np.nan)
+    order = np.lexsort((keyed, cell))  # by cell, then value (NaN last)
     start = np.searchsorted(cell[order], np.arange(nx * ny))
     median = np.full(nx * ny, np.nan)
-    has = flipping > 0
-    mid = start[has] + (flipping[has] // 2).astype(np.intp)
-    median[has] = interval[order][mid]
-    value = np.where((flipping > total / 2) & has, median, np.nan).reshape(ny, nx)
-    stable = np.where((total > 0) & ~((flipping > total / 2) & has), 1.0, np.nan).reshape(ny, nx)
+    has = count > total / 2
+    mid = start[has] + (count[has] // 2).astype(np.intp)
+    median[has] = keyed[order][mid]
     lon_edges = np.linspace(-np.pi, np.pi, nx + 1)
     lat_edges = np.arcsin(np.linspace(-1.0, 1.0, ny + 1))
-    ax.pcolormesh(lon_edges, lat_edges, stable, cmap="Greys", vmin=0.0, vmax=5.0, rasterized=True)
-    return ax.pcolormesh(lon_edges, lat_edges, value, cmap="viridis", norm=norm, rasterized=True)
+    return ax.pcolormesh(lon_edges, lat_edges, median.reshape(ny, nx), cmap=cmap, norm=norm, rasterized=True)
 
 
 def polhode_directions(result: SweepResult) -> np.ndarray:
