@@ -16,6 +16,8 @@ import numpy as np
 from ..errors import MeshtumbleError
 from ..units import LENGTH_M
 from . import CAD_FORMATS
+from .isolate import risk
+from .loadcheck import judge, load_failures
 from .ocp import matrix, quiet, require
 
 #: STEP and IGES unit names (lower case, as OpenCASCADE reports them) → keys of LENGTH_M
@@ -140,12 +142,18 @@ def _read_xcaf(path: Path, kind: str) -> CadFile:
         raise MeshtumbleError(
             f"{path}: not a readable {kind} file (OpenCASCADE: {status.name.removeprefix('IFSelect_')})"
         )
-    _check_loaded(path, reader, kind)
+    work_session = reader.Reader().WS() if kind == "STEP" else reader.WS()
+    failures = load_failures(work_session, work_session.Model())
     unit, notes = _declared_unit(reader, kind)
+    if failures:  # if the translation crashes (it did on a dangling reference), this is why
+        more = f" (and {len(failures) - 1} more)" if len(failures) > 1 else ""
+        risk(f"a broken {kind} file: {failures[0].said}{more}")
     try:
         transferred = reader.Transfer(document)
     except Exception as exc:
         raise MeshtumbleError(f"{path}: OpenCASCADE could not translate its shapes ({type(exc).__name__})") from None
+    if failures:  # judged by what the translation made of the file
+        notes += judge(path, kind, failures, work_session.Model(), work_session.TransferReader().TransientProcess())
     if not transferred:
         raise MeshtumbleError(f"{path}: OpenCASCADE could not translate its shapes")
     shapes = XCAFDoc_DocumentTool.ShapeTool_s(document.Main())
@@ -156,28 +164,6 @@ def _read_xcaf(path: Path, kind: str) -> CadFile:
         raise MeshtumbleError(f"{path}: holds no shape")
     assembly = len(parts) > 1
     return CadFile(tuple(parts), unit, assembly, tuple(notes))
-
-
-def _check_loaded(path: Path, reader, kind: str) -> None:
-    """Refuse a file whose entities OpenCASCADE's load check fails (a reference to an entity that is
-    not there, a parameter of the wrong type), before anything is translated: translating it
-    crashed the process or left out or misplaced shapes silently (found by a hostile try-out: one
-    deleted line of a box's STEP file gave 22 % of its volume missing, or a segmentation fault)."""
-    work_session = reader.Reader().WS() if kind == "STEP" else reader.WS()
-    checks = work_session.ModelCheckList(True)
-    if checks.IsEmpty(True):
-        return
-    failures, first = 0, None
-    checks.Start()
-    while checks.More():
-        check = checks.Value()
-        if check.HasFailed():
-            failures += 1
-            if first is None:
-                first = check.CFail(1, True)
-        checks.Next()
-    more = f" (and {failures - 1} more)" if failures > 1 else ""
-    raise MeshtumbleError(f"{path}: a broken {kind} file: {first or 'its load check fails'}{more}")
 
 
 def _declared_unit(reader, kind: str) -> tuple[str | None, list[str]]:

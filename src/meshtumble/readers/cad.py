@@ -23,7 +23,9 @@ COARSEST_FLOOR = 1e-6
 
 
 def read_cad_file(path: Path, *, deflection=None, union: bool = False) -> MeshData:
-    """A STEP, IGES or BREP file: its parts tessellated, their exact integrals beside.
+    """A STEP, IGES or BREP file: its parts tessellated, their exact integrals beside; the work
+    done in a child process (:func:`meshtumble.cad.isolate.run_isolated`: a signal stops it at
+    once, a crash of OpenCASCADE is a refusal).
 
     Parameters
     ----------
@@ -43,6 +45,13 @@ def read_cad_file(path: Path, *, deflection=None, union: bool = False) -> MeshDa
         product structure (named by product, placed), each with its :class:`BrepSummary` in
         :attr:`MeshData.brep` (one for the whole file when it is one part), in the file's unit.
     """
+    from ..cad.isolate import run_isolated
+
+    return run_isolated(lambda: _read_here(path, deflection, union), str(path))
+
+
+def _read_here(path: Path, deflection, union: bool) -> MeshData:
+    """:func:`read_cad_file`'s work, in this process."""
     from ..cad import DEFAULT_TOLERANCE, MAX_FACES
     from ..cad.ocp import quiet
     from ..cad.read import CadPart, read_cad
