@@ -107,7 +107,7 @@ def main(argv=None) -> int:
                 from OCP.BRepTools import BRepTools
 
                 BRepTools.Clean_s(checked.compound)  # drop the last triangulation: mesh afresh
-                return tessellate(checked.compound, linear, DEFAULT_ANGULAR_DEFLECTION, "plate")
+                return tessellate(checked.compound, linear, DEFAULT_ANGULAR_DEFLECTION, "plate")[0]
 
             mesh_time, soup = best(args.repeat, mesh_once)
 

@@ -71,7 +71,7 @@ def _child(work: Callable[[], Any], fd: int) -> None:
 def _read_messages(fd: int) -> list[tuple]:
     """The messages of the child until it closes the pipe."""
     with os.fdopen(fd, "rb") as stream:
-        messages = []
+        messages: list[tuple] = []
         while True:
             head = stream.read(8)
             if len(head) < 8:

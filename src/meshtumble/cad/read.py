@@ -19,6 +19,7 @@ from . import CAD_FORMATS
 from .isolate import risk
 from .loadcheck import judge, load_failures
 from .ocp import matrix, quiet, require
+from .stepunits import check_units
 
 #: STEP and IGES unit names (lower case, as OpenCASCADE reports them) → keys of LENGTH_M
 UNIT_NAMES = {
@@ -144,6 +145,8 @@ def _read_xcaf(path: Path, kind: str) -> CadFile:
         )
     work_session = reader.Reader().WS() if kind == "STEP" else reader.WS()
     failures = load_failures(work_session, work_session.Model())
+    if kind == "STEP":
+        check_units(path, work_session.Model())
     unit, notes = _declared_unit(reader, kind)
     if failures:  # if the translation crashes (it did on a dangling reference), this is why
         more = f" (and {len(failures) - 1} more)" if len(failures) > 1 else ""

@@ -84,6 +84,10 @@ def check_solids(shape, where: str) -> CheckedSolids:
 
     notes: list[str] = []
     solids = [TopoDS.Solid(s) for s in _explore(shape, TopAbs_SOLID)]
+    empty = sum(1 for s in solids if count_faces(s) == 0)
+    if empty and empty < len(solids):  # one with no face at all encloses nothing: left out, said
+        solids = [s for s in solids if count_faces(s) > 0]
+        notes.append(f"skipped {empty} empty solid{'s' if empty > 1 else ''} (no faces)")
     for index, solid in enumerate(solids):
         for shell in _explore(solid, TopAbs_SHELL):
             free = _free_edges(shell)
@@ -115,6 +119,35 @@ def check_solids(shape, where: str) -> CheckedSolids:
         raise MeshtumbleError(f"{where}: holds no solid (no closed shell)")
     faces = sum(count_faces(s) for s in solids)
     return CheckedSolids(solids, compound_of(solids), faces, tuple(notes))
+
+
+#: the coarsest spacing of float64 coordinates taken, as a fraction of a solid's size: farther
+#: from the origin its corners are rounded by more (a 10 mm box 1e15 mm away, where coordinates are
+#: 0.125 mm apart, "enclosed no volume")
+RESOLUTION = 1e-6
+
+
+def check_resolution(checked: CheckedSolids, where: str) -> None:
+    """Refuse solids so far from the origin, for their size, that float64 cannot place their
+    surfaces (coordinates there are more than :data:`RESOLUTION` of the size apart).
+
+    Raises
+    ------
+    MeshtumbleError
+        ``"<where>: it lies <d> mm from the origin, where coordinates are <s> mm apart: ..."``.
+    """
+    from .tessellate import bounds
+
+    for solid in checked.solids:
+        low, high = bounds([solid])
+        size = float(np.linalg.norm(high - low))
+        far = float(np.max(np.abs(np.concatenate([low, high]))))
+        spacing = float(np.spacing(far))
+        if size > 0 and spacing > RESOLUTION * size:
+            raise MeshtumbleError(
+                f"{where}: a solid of {size:.4g} mm lies {far:.4g} mm from the origin, where float64 coordinates are "
+                f"{spacing:.3g} mm apart (more than {RESOLUTION:g} of its size): its shape cannot be measured there"
+            )
 
 
 def _properties(shape, tolerance: float) -> tuple[float, float, np.ndarray, np.ndarray, float]:

@@ -27,8 +27,91 @@ def diagonal(shapes) -> float:
     return float(np.linalg.norm(high - low))
 
 
-def tessellate(shape, linear: float, angular: float, where: str) -> np.ndarray:
-    """Triangles (n, 3, 3) float64, mm, of ``shape``'s faces, wound outwards.
+#: what a face BRepMesh left without triangles is meshed again with, in turn: coarser angular
+#: deflections (rad; a cone's face failed at 0.1 rad and meshed at 0.5), then Watson's algorithm
+#: (BRepMesh's default) in place of Delabella's at each of those angles
+RETRY_ANGLES = (0.25, 0.5)
+
+
+def _parameters(linear: float, angular: float, delabella: bool):
+    from OCP.IMeshTools import IMeshTools_MeshAlgoType, IMeshTools_Parameters
+
+    parameters = IMeshTools_Parameters()
+    parameters.Deflection = linear
+    parameters.Angle = angular
+    parameters.Relative = False
+    # Delabella's Delaunay triangulation, not the default Watson's: on a plate of 100 holes
+    # (its two planar faces bounded by 100 circles each) 0.35 s against 2.2 s, the same triangles
+    if delabella:
+        parameters.MeshAlgo = IMeshTools_MeshAlgoType.IMeshTools_MeshAlgoType_Delabella
+    return parameters
+
+
+def _faces(shape) -> list:
+    from OCP.TopAbs import TopAbs_FACE
+    from OCP.TopExp import TopExp_Explorer
+    from OCP.TopoDS import TopoDS
+
+    explorer, found = TopExp_Explorer(shape, TopAbs_FACE), []
+    while explorer.More():
+        found.append(TopoDS.Face(explorer.Current()))
+        explorer.Next()
+    return found
+
+
+def _triangulation(face):
+    from OCP.BRep import BRep_Tool
+    from OCP.TopLoc import TopLoc_Location
+
+    location = TopLoc_Location()
+    triangulation = BRep_Tool.Triangulation_s(face, location)
+    if triangulation is None or triangulation.NbTriangles() == 0:
+        return None, location
+    return triangulation, location
+
+
+def _mesh(shape, parameters, where: str) -> None:
+    from OCP.BRepMesh import BRepMesh_IncrementalMesh
+
+    try:
+        BRepMesh_IncrementalMesh(shape, parameters)
+    except Exception as exc:  # Standard_Failure and its kin: one line, not a traceback
+        raise MeshtumbleError(f"{where}: OpenCASCADE could not tessellate it ({type(exc).__name__})") from None
+
+
+def _retry(faces: list, linear: float, angular: float, where: str) -> list[str]:
+    """Mesh again each of ``faces`` that has no triangles (:data:`RETRY_ANGLES`, then Watson's
+    algorithm); notes saying how; refused naming the first face no way meshes (1-based)."""
+    missing = [i for i, face in enumerate(faces) if _triangulation(face)[0] is None]
+    notes = []
+    tries = [(a, True) for a in RETRY_ANGLES if a > angular] + [
+        (a, False) for a in (angular, *RETRY_ANGLES) if a >= angular
+    ]
+    for retry_angle, delabella in tries:
+        if not missing:
+            break
+        for i in missing:
+            _mesh(faces[i], _parameters(linear, retry_angle, delabella), where)
+        meshed = [i for i in missing if _triangulation(faces[i])[0] is not None]
+        if meshed:
+            how = "Delabella's" if delabella else "Watson's"
+            which = ", ".join(str(i + 1) for i in meshed)
+            notes.append(
+                f"BRepMesh left {len(meshed)} face{'s' if len(meshed) > 1 else ''} ({which}) without triangles "
+                f"at {angular:.3g} rad: meshed by {how} algorithm at {retry_angle:.3g} rad"
+            )
+        missing = [i for i in missing if i not in meshed]
+    if missing:
+        raise MeshtumbleError(
+            f"{where}: OpenCASCADE could not tessellate face {missing[0] + 1} of {len(faces)} "
+            f"(tried {angular:.3g} to {max(RETRY_ANGLES):g} rad, Delabella's and Watson's algorithms)"
+        )
+    return notes
+
+
+def tessellate(shape, linear: float, angular: float, where: str) -> tuple[np.ndarray, list[str]]:
+    """Triangles (n, 3, 3) float64, mm, of ``shape``'s faces, wound outwards, and notes on faces
+    that had to be meshed again (:func:`_retry`).
 
     Parameters
     ----------
@@ -44,40 +127,18 @@ def tessellate(shape, linear: float, angular: float, where: str) -> np.ndarray:
     Raises
     ------
     MeshtumbleError
-        If a face gets no triangulation.
+        If a face gets no triangulation however it is meshed.
     """
-    from OCP.BRep import BRep_Tool
-    from OCP.BRepMesh import BRepMesh_IncrementalMesh
-    from OCP.IMeshTools import IMeshTools_MeshAlgoType, IMeshTools_Parameters
-    from OCP.TopAbs import TopAbs_FACE, TopAbs_REVERSED
-    from OCP.TopExp import TopExp_Explorer
-    from OCP.TopLoc import TopLoc_Location
-    from OCP.TopoDS import TopoDS
+    from OCP.TopAbs import TopAbs_REVERSED
 
     from .ocp import matrix
 
-    parameters = IMeshTools_Parameters()
-    parameters.Deflection = linear
-    parameters.Angle = angular
-    parameters.Relative = False
-    # Delabella's Delaunay triangulation, not the default Watson's: on a plate of 100 holes
-    # (its two planar faces bounded by 100 circles each) 0.35 s against 2.2 s, the same triangles
-    parameters.MeshAlgo = IMeshTools_MeshAlgoType.IMeshTools_MeshAlgoType_Delabella
-    try:
-        BRepMesh_IncrementalMesh(shape, parameters)
-    except Exception as exc:  # Standard_Failure and its kin: one line, not a traceback
-        raise MeshtumbleError(f"{where}: OpenCASCADE could not tessellate it ({type(exc).__name__})") from None
+    _mesh(shape, _parameters(linear, angular, True), where)
+    faces = _faces(shape)
+    notes = _retry(faces, linear, angular, where)
     pieces = []
-    explorer = TopExp_Explorer(shape, TopAbs_FACE)
-    count = 0
-    while explorer.More():
-        face = TopoDS.Face(explorer.Current())
-        explorer.Next()
-        count += 1
-        location = TopLoc_Location()
-        triangulation = BRep_Tool.Triangulation_s(face, location)
-        if triangulation is None or triangulation.NbTriangles() == 0:
-            raise MeshtumbleError(f"{where}: OpenCASCADE could not tessellate face {count}")
+    for face in faces:
+        triangulation, location = _triangulation(face)
         nodes = np.array([triangulation.Node(i).Coord() for i in range(1, triangulation.NbNodes() + 1)])
         corners = np.array([triangulation.Triangle(i).Get() for i in range(1, triangulation.NbTriangles() + 1)]) - 1
         if not location.IsIdentity():
@@ -88,4 +149,17 @@ def tessellate(shape, linear: float, angular: float, where: str) -> np.ndarray:
         pieces.append(nodes[corners])
     if not pieces:
         raise MeshtumbleError(f"{where}: no face to tessellate")
-    return np.ascontiguousarray(np.concatenate(pieces), dtype=np.float64)
+    return without_collapsed(np.concatenate(pieces)), notes
+
+
+def without_collapsed(triangles: np.ndarray) -> np.ndarray:
+    """``triangles`` (n, 3, 3) without those two of whose corners are the same point.
+
+    BRepMesh closes a sphere's pole with such a triangle (its corners are nodes of the pole's
+    degenerate edge, which all lie at the pole): it encloses nothing (its signed volume, a
+    determinant with two equal rows, is exactly 0), and kept it made the pole a non-manifold
+    vertex, "solids touch at an edge", in the mesh checks (found by tests/cad on a plain sphere).
+    """
+    a, b, c = triangles[:, 0], triangles[:, 1], triangles[:, 2]
+    collapsed = (a == b).all(axis=1) | (b == c).all(axis=1) | (a == c).all(axis=1)
+    return np.ascontiguousarray(triangles[~collapsed], dtype=np.float64)

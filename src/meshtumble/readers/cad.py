@@ -55,10 +55,10 @@ def _read_here(path: Path, deflection, union: bool) -> MeshData:
     from ..cad import DEFAULT_TOLERANCE, MAX_FACES
     from ..cad.ocp import quiet
     from ..cad.read import CadPart, read_cad
-    from ..cad.solids import check_solids, compound_of, count_faces, fuse, integrate
+    from ..cad.solids import check_resolution, check_solids, compound_of, count_faces, fuse, integrate
     from ..cad.tessellate import diagonal, tessellate
 
-    cad = read_cad(path)
+    cad = _without_empty_parts(read_cad(path))
     faces = sum(count_faces(part.shape) for part in cad.parts)
     if faces > MAX_FACES:
         raise MeshtumbleError(f"{path}: {faces} B-rep faces, more than the {MAX_FACES} one file may hold")
@@ -69,6 +69,8 @@ def _read_here(path: Path, deflection, union: bool) -> MeshData:
     with quiet():
         wheres = [f"{path} (part {part.name!r})" if several else str(path) for part in cad.parts]
         found = [check_solids(part.shape, where) for part, where in zip(cad.parts, wheres)]
+        for solids, where in zip(found, wheres):
+            check_resolution(solids, where)
         # the deflection is settled, and refused, before any solid is integrated or meshed
         linear_mm, angular = _deflection(path, deflection, diagonal([solids.compound for solids in found]))
         checked, summaries = [], []
@@ -76,7 +78,7 @@ def _read_here(path: Path, deflection, union: bool) -> MeshData:
             summary, solids = integrate(fuse(solids, where) if union else solids, where, DEFAULT_TOLERANCE)
             checked.append((where, solids))
             summaries.append(summary)
-        pieces = [tessellate(solids.compound, linear_mm, angular, where) for where, solids in checked]
+        meshed = [tessellate(solids.compound, linear_mm, angular, where) for where, solids in checked]
     unit = cad.unit
     per_unit = 1.0 if unit is None else LENGTH_M[unit] / MM  # mm per file unit
     summaries = [
@@ -84,9 +86,9 @@ def _read_here(path: Path, deflection, union: bool) -> MeshData:
         for s in summaries
     ]
     notes = list(cad.warnings)
-    for part, (_, solids) in zip(cad.parts, checked):
-        notes += [f"{part.name}: {w}" if several else w for w in solids.warnings]
-    pieces = [piece / per_unit for piece in pieces]
+    for part, (_, solids), (_, retried) in zip(cad.parts, checked, meshed):
+        notes += [f"{part.name}: {w}" if several else w for w in (*solids.warnings, *retried)]
+    pieces = [piece / per_unit for piece, _ in meshed]
     if not several:
         data = finish(path, pieces[0], unit, warnings_=notes)
         return dataclasses.replace(data, brep=(summaries[0],))
@@ -98,6 +100,19 @@ def _read_here(path: Path, deflection, union: bool) -> MeshData:
     data = finish_pieces(path, pieces, unit, [p.name for p in cad.parts], notes, transforms=transforms)
     colours = tuple(p.colour for p in cad.parts)
     return dataclasses.replace(data, brep=tuple(summaries), body_colours=colours)
+
+
+def _without_empty_parts(cad):
+    """``cad`` without its parts that have no face at all (an empty compound or solid encloses
+    nothing), with a warning counting them; as it is when all are empty (then it is refused)."""
+    from ..cad.solids import count_faces
+
+    kept = tuple(part for part in cad.parts if count_faces(part.shape) > 0)
+    if not kept or len(kept) == len(cad.parts):
+        return cad
+    empty = len(cad.parts) - len(kept)
+    note = f"skipped {empty} empty part{'s' if empty > 1 else ''} (compounds or solids without faces)"
+    return dataclasses.replace(cad, parts=kept, assembly=len(kept) > 1, warnings=(*cad.warnings, note))
 
 
 def _deflection(path: Path, deflection, size: float) -> tuple[float, float]:
