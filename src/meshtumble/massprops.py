@@ -155,6 +155,7 @@ class Analysis:
             },
             "products_convention": "tensor (Ixy = -∫ x y dm)",
             "volume_m3": p.volume,
+            "overlap_m3": float(part.brep.overlap) if part.brep is not None else 0.0,
             "area_m2": p.area,
             "mass_kg": p.mass,
             "centroid_m": p.centroid.tolist(),
@@ -487,6 +488,7 @@ def analyze_part(
             segments=spec.segments,
             weld_tol=spec.weld_tol,
             union=spec.union,
+            strict=spec.strict,
             deflection=spec.deflection,
         )
         analysis = analyze(part, material, symmetry_tol=symmetry_tol)

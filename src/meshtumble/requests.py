@@ -55,6 +55,8 @@ class PartSpec:
         None: the default (:data:`meshtumble.options.WELD_TOLERANCE`).
     union : bool
         Merge overlapping solids with a boolean union.
+    strict : bool
+        Refuse a part whose solids overlap (``--strict``) instead of warning of it.
     material_map : str or None
         For a scene file read as an assembly: materials by object name, e.g.
         ``"insert*=steel,*=al6061"`` (globs, the first match wins); None: none.
@@ -67,6 +69,7 @@ class PartSpec:
     segments: int | None = None
     weld_tol: float | None = None
     union: bool = False
+    strict: bool = False
     material_map: str | None = None
     deflection: Deflection | None = None
 

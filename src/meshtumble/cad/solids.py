@@ -9,6 +9,7 @@ inverted body is).
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from typing import Any
 
@@ -32,12 +33,15 @@ class CheckedSolids:
     faces : int
         B-rep faces of the solids.
     warnings : tuple of str
+    volumes : tuple of float
+        Each solid's volume, mm³, once integrated (empty before).
     """
 
     solids: list
     compound: Any
     faces: int
     warnings: tuple[str, ...] = ()
+    volumes: tuple[float, ...] = ()
 
 
 def _explore(shape, kind, avoid=None) -> list:
@@ -279,8 +283,11 @@ def integrate(checked: CheckedSolids, where: str, tolerance: float) -> tuple[Bre
             f"turned {voids} void{'s' if voids > 1 else ''} wound like {'their' if voids > 1 else 'its'} solid's "
             f"outer shell inward (a solid's inner shells are voids)"
         )
+    volumes = tuple(p.volume for p in parts)
     if turned or voids:
-        checked = CheckedSolids(solids, compound_of(solids), checked.faces, tuple(notes))
+        checked = CheckedSolids(solids, compound_of(solids), checked.faces, tuple(notes), volumes)
+    else:
+        checked = dataclasses.replace(checked, volumes=volumes)
     summary = BrepSummary(
         integrals=summed_integrals(parts),
         solids=len(solids),

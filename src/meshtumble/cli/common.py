@@ -49,6 +49,13 @@ def add_part_args(parser: argparse.ArgumentParser, part_required: bool = True) -
         help="merge overlapping solids with a boolean union (manifold3d) instead of counting their common volume twice",
     )
     parser.add_argument(
+        "--strict",
+        dest="strict",
+        action="store_true",
+        default=None,
+        help="refuse a part whose solids overlap instead of warning of their common volume",
+    )
+    parser.add_argument(
         "--deflection",
         type=_deflection,
         default=None,
@@ -137,6 +144,7 @@ def part_spec(args: argparse.Namespace) -> PartSpec:
         segments=args.segments,
         weld_tol=getattr(args, "weld_tol", None),
         union=bool(getattr(args, "union", False)),
+        strict=bool(getattr(args, "strict", False)),
         material_map=material_map,
         deflection=getattr(args, "deflection", None),
     )

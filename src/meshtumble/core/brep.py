@@ -105,6 +105,10 @@ class BrepSummary:
         Largest distance (L) of the tessellation from the surfaces it stands for.
     angular_deflection : float
         Largest angle (rad) between the normals of neighbouring facets of a curved face.
+    overlap : float
+        L³: the volume this part's solids share with one another and with the solids of the
+        parts before it in its file (pairwise common volumes, exact), counted twice in
+        ``integrals``; 0.0 when none overlap (summed over parts, it is the file's).
     """
 
     integrals: SurfaceIntegrals
@@ -114,6 +118,7 @@ class BrepSummary:
     error: float
     linear_deflection: float
     angular_deflection: float
+    overlap: float = 0.0
 
     #: what the JSON's ``brep.method`` says
     method: ClassVar[str] = "brep"
@@ -124,6 +129,7 @@ class BrepSummary:
             self,
             integrals=scaled_integrals(self.integrals, factor),
             linear_deflection=self.linear_deflection * factor,
+            overlap=self.overlap * float(factor) ** 3,
         )
 
     def moved(self, rotation: np.ndarray, translation: np.ndarray) -> BrepSummary:
@@ -142,6 +148,7 @@ def combined(summaries: list[BrepSummary] | tuple[BrepSummary, ...]) -> BrepSumm
         error=max(s.error for s in summaries),
         linear_deflection=max(s.linear_deflection for s in summaries),
         angular_deflection=max(s.angular_deflection for s in summaries),
+        overlap=sum(s.overlap for s in summaries),
     )
 
 

@@ -44,6 +44,7 @@ def load_part(
     allow_open: bool = False,
     weld_tol: float | None = None,
     union: bool = False,
+    strict: bool = False,
     deflection=None,
 ) -> Part:
     """A built-in shape (name, case-insensitive) or a mesh file, checked and in metres.
@@ -71,6 +72,8 @@ def load_part(
     union : bool
         Merge overlapping solids with a boolean union (manifold3d) instead of counting their
         common volume twice.
+    strict : bool
+        Refuse a B-rep file whose solids overlap (its reader's option ``strict``).
     deflection : meshtumble.requests.Deflection, optional
         Tessellation of a B-rep file (STEP, IGES, BREP); refused for other files.
 
@@ -100,7 +103,7 @@ def load_part(
             segments=DEFAULT_SEGMENTS if segments is None else segments, units=DEFAULT_UNITS if units is None else units
         )
 
-    data, _, make = _read_file(text, units, deflection, allow_open=allow_open, weld_tol=weld_tol, union=union)
+    data, _, make = _read_file(text, units, deflection, strict, allow_open=allow_open, weld_tol=weld_tol, union=union)
     part = make(data.triangles, Path(text).stem, text, combined(data.brep) if data.brep else None)
     if data.brep and len(data.body_names) > 1:  # a CAD assembly read as one part
         shown = ", ".join(repr(n) for n in data.body_names[:4]) + (", ..." if len(data.body_names) > 4 else "")
@@ -173,7 +176,7 @@ def load_objects(
 
 
 def _read_file(
-    text: str, units: str | None, deflection, **checks
+    text: str, units: str | None, deflection, strict: bool = False, **checks
 ) -> tuple[MeshData, str, Callable[[np.ndarray, str, str, BrepSummary | None], Part]]:
     """A mesh file read (memory checked first): what it holds, its unit, and ``make(soup, name,
     source, brep)``, :func:`part_from_soup` of a soup of it with its unit, where that unit came
@@ -195,7 +198,8 @@ def _read_file(
     # refuses what is not a regular file (a loop of links, a FIFO...) first, and a deflection for a mesh;
     # a reader that fuses solids itself (a B-rep's, exactly) is asked to
     fuses = checks.get("union") and "union" in READER_OPTIONS.get(path.suffix.lower(), ())
-    data = read_mesh(path, deflection=deflection, union=True if fuses else None)
+    strictly = strict and "strict" in READER_OPTIONS.get(path.suffix.lower(), ())
+    data = read_mesh(path, deflection=deflection, union=True if fuses else None, strict=True if strictly else None)
     if len(data.triangles) == 0:
         raise MeshtumbleError(f"{text}: contains no triangles")
     notes = list(data.warnings)

@@ -22,7 +22,7 @@ MM = 1e-3  # m per mm
 COARSEST_FLOOR = 1e-6
 
 
-def read_cad_file(path: Path, *, deflection=None, union: bool = False) -> MeshData:
+def read_cad_file(path: Path, *, deflection=None, union: bool = False, strict: bool = False) -> MeshData:
     """A STEP, IGES or BREP file: its parts tessellated, their exact integrals beside; the work
     done in a child process (:func:`meshtumble.cad.isolate.run_isolated`: a signal stops it at
     once, a crash of OpenCASCADE is a refusal).
@@ -37,6 +37,9 @@ def read_cad_file(path: Path, *, deflection=None, union: bool = False) -> MeshDa
     union : bool
         Fuse the file's solids, all of them (``--union``: overlapping solids counted once; the
         product structure then gives one part), before integrating.
+    strict : bool
+        Refuse the file when two of its solids overlap (``--strict``); without it (and without
+        ``union``) an overlap is a warning with its volume, in :attr:`BrepSummary.overlap`.
 
     Returns
     -------
@@ -47,10 +50,10 @@ def read_cad_file(path: Path, *, deflection=None, union: bool = False) -> MeshDa
     """
     from ..cad.isolate import run_isolated
 
-    return run_isolated(lambda: _read_here(path, deflection, union), str(path))
+    return run_isolated(lambda: _read_here(path, deflection, union, strict), str(path))
 
 
-def _read_here(path: Path, deflection, union: bool) -> MeshData:
+def _read_here(path: Path, deflection, union: bool, strict: bool) -> MeshData:
     """:func:`read_cad_file`'s work, in this process."""
     from ..cad import DEFAULT_TOLERANCE, MAX_FACES
     from ..cad.ocp import quiet
@@ -78,14 +81,22 @@ def _read_here(path: Path, deflection, union: bool) -> MeshData:
             summary, solids = integrate(fuse(solids, where) if union else solids, where, DEFAULT_TOLERANCE)
             checked.append((where, solids))
             summaries.append(summary)
+        overlapping = [] if union else _overlapping(path, cad.parts, [solids for _, solids in checked], strict)
         meshed = [tessellate(solids.compound, linear_mm, angular, where) for where, solids in checked]
     unit = cad.unit
     per_unit = 1.0 if unit is None else LENGTH_M[unit] / MM  # mm per file unit
+    shared = np.zeros(len(summaries))
+    for _, part, volume in overlapping:
+        shared[part] += volume
     summaries = [
-        dataclasses.replace(s, linear_deflection=linear_mm, angular_deflection=angular).scaled(1.0 / per_unit)
-        for s in summaries
+        dataclasses.replace(s, linear_deflection=linear_mm, angular_deflection=angular, overlap=float(v)).scaled(
+            1.0 / per_unit
+        )
+        for s, v in zip(summaries, shared)
     ]
     notes = list(cad.warnings)
+    if overlapping:
+        notes.append(_overlap_note(cad.parts, overlapping, summaries, unit))
     for part, (_, solids), (_, retried) in zip(cad.parts, checked, meshed):
         notes += [f"{part.name}: {w}" if several else w for w in (*solids.warnings, *retried)]
     pieces = [piece / per_unit for piece, _ in meshed]
@@ -100,6 +111,39 @@ def _read_here(path: Path, deflection, union: bool) -> MeshData:
     data = finish_pieces(path, pieces, unit, [p.name for p in cad.parts], notes, transforms=transforms)
     colours = tuple(p.colour for p in cad.parts)
     return dataclasses.replace(data, brep=tuple(summaries), body_colours=colours)
+
+
+def _overlapping(path: Path, parts, checked, strict: bool) -> list[tuple[int, int, float]]:
+    """(part, later part, mm³) for each pair of the file's solids that overlap, found exactly (:func:`meshtumble.cad.overlap.overlaps`); refused under ``strict``."""
+    from ..cad.overlap import overlaps
+
+    solids, volumes, owner = [], [], []
+    for index, found in enumerate(checked):
+        solids += found.solids
+        volumes += found.volumes
+        owner += [index] * len(found.solids)
+    pairs = overlaps(solids, volumes, str(path))
+    if pairs and strict:
+        first = pairs[0]
+        names = f"{parts[owner[first.first]].name!r} and {parts[owner[first.second]].name!r}"
+        raise MeshtumbleError(
+            f"{path}: {len(pairs)} pair{'s' if len(pairs) > 1 else ''} of solids overlap ({names}: "
+            f"{first.volume:.6g} mm³ in common), refused by --strict (--union fuses them)"
+        )
+    return [(owner[p.first], owner[p.second], p.volume) for p in pairs]
+
+
+def _overlap_note(parts, overlapping, summaries, unit: str | None) -> str:
+    """The warning for overlapping solids: how many pairs, their common volume in the file's unit."""
+    volume = sum(s.overlap for s in summaries)
+    total = sum(s.integrals.volume for s in summaries)
+    names = sorted({parts[part].name for pair in overlapping for part in pair[:2]})
+    return (
+        f"{len(overlapping)} pair{'s' if len(overlapping) > 1 else ''} of solids overlap (found exactly; in "
+        f"{', '.join(repr(n) for n in names[:5])}{', ...' if len(names) > 5 else ''}): {volume:.6g} "
+        f"{unit or 'mm'}³ in common is counted twice ({volume / total:.3%} of the {total:.6g} {unit or 'mm'}³ summed); "
+        f"--union fuses them, --strict refuses"
+    )
 
 
 def _without_empty_parts(cad):
