@@ -77,7 +77,9 @@ def _common_volume(a, b, tolerance: float) -> float | None:
     return abs(props.Mass())
 
 
-def overlaps(solids: list, volumes: list[float], where: str, tolerance: float = 1e-9) -> list[Overlap]:
+def overlaps(
+    solids: list, volumes: list[float], where: str, tolerance: float = 1e-9, boxes: np.ndarray | None = None
+) -> list[Overlap]:
     """The pairs of ``solids`` (placed, mm) that share volume, exactly.
 
     Parameters
@@ -89,6 +91,8 @@ def overlaps(solids: list, volumes: list[float], where: str, tolerance: float = 
         What a refusal names.
     tolerance : float
         Relative tolerance of the common volume's integration.
+    boxes : (n, 2, 3) array, optional
+        A bounding box of each solid, mm (measured when not given).
 
     Raises
     ------
@@ -99,7 +103,7 @@ def overlaps(solids: list, volumes: list[float], where: str, tolerance: float = 
 
     if len(solids) < 2:
         return []
-    pairs = candidate_pairs(_boxes(solids))
+    pairs = candidate_pairs(_boxes(solids) if boxes is None else boxes)
     if len(pairs) > MAX_PAIRS:
         raise MeshtumbleError(
             f"{where}: {len(pairs)} pairs of solids lie in each other's bounding boxes, more than the "

@@ -52,12 +52,21 @@ class CadPart:
         The placement of the part in the file (on column vectors, translation in mm).
     colour : tuple of 3 float or None
         Its RGB colour in [0, 1], if the file gives one.
+    product : TopoDS_Shape or None
+        The product's shape, unplaced (``shape`` is it at ``location``); None: ``shape`` itself.
+    location : TopLoc_Location or None
+        Where the product is placed (``placement`` as OpenCASCADE's location).
+    key : str
+        The same for every placement of one product (its label in the document).
     """
 
     name: str
     shape: Any
     placement: np.ndarray
     colour: tuple[float, float, float] | None = None
+    product: Any = None
+    location: Any = None
+    key: str = ""
 
 
 @dataclass(frozen=True, eq=False)
@@ -222,7 +231,8 @@ def _colour(colours, labels) -> tuple[float, float, float] | None:
 def _walk_free_shapes(path: Path, shapes, colours, parts: list[CadPart]) -> None:
     """Append every leaf part of the document's free shapes to ``parts``, placed."""
     from OCP.OCP.collections import Sequence_TDF_Label
-    from OCP.TDF import TDF_Label
+    from OCP.TCollection import TCollection_AsciiString
+    from OCP.TDF import TDF_Label, TDF_Tool
     from OCP.TopLoc import TopLoc_Location
 
     def walk(label, location, instance, depth: int) -> None:
@@ -246,7 +256,10 @@ def _walk_free_shapes(path: Path, shapes, colours, parts: list[CadPart]) -> None
         name = _name(label) or (None if instance is None else _name(instance)) or f"part{len(parts) + 1}"
         labels = [label] if instance is None else [instance, label]
         placed = shape.Moved(location) if not location.IsIdentity() else shape
-        parts.append(CadPart(name, placed, matrix(location), _colour(colours, labels)))
+        key = TCollection_AsciiString()
+        TDF_Tool.Entry_s(label, key)
+        colour = _colour(colours, labels)
+        parts.append(CadPart(name, placed, matrix(location), colour, shape, location, key.ToCString()))
 
     free = Sequence_TDF_Label()
     shapes.GetFreeShapes(free)

@@ -131,29 +131,6 @@ def check_solids(shape, where: str) -> CheckedSolids:
 RESOLUTION = 1e-6
 
 
-def check_resolution(checked: CheckedSolids, where: str) -> None:
-    """Refuse solids so far from the origin, for their size, that float64 cannot place their
-    surfaces (coordinates there are more than :data:`RESOLUTION` of the size apart).
-
-    Raises
-    ------
-    MeshtumbleError
-        ``"<where>: it lies <d> mm from the origin, where coordinates are <s> mm apart: ..."``.
-    """
-    from .tessellate import bounds
-
-    for solid in checked.solids:
-        low, high = bounds([solid])
-        size = float(np.linalg.norm(high - low))
-        far = float(np.max(np.abs(np.concatenate([low, high]))))
-        spacing = float(np.spacing(far))
-        if size > 0 and spacing > RESOLUTION * size:
-            raise MeshtumbleError(
-                f"{where}: a solid of {size:.4g} mm lies {far:.4g} mm from the origin, where float64 coordinates are "
-                f"{spacing:.3g} mm apart (more than {RESOLUTION:g} of its size): its shape cannot be measured there"
-            )
-
-
 def _properties(shape, tolerance: float) -> tuple[float, float, np.ndarray, np.ndarray, float]:
     """Volume, area, centre of mass, inertia about it (unit density) and the estimated relative
     error of ``shape`` (mm), by BRepGProp's adaptive integration.

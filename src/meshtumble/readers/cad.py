@@ -54,52 +54,49 @@ def read_cad_file(path: Path, *, deflection=None, union: bool = False, strict: b
 
 
 def _read_here(path: Path, deflection, union: bool, strict: bool) -> MeshData:
-    """:func:`read_cad_file`'s work, in this process."""
-    from ..cad import DEFAULT_TOLERANCE, MAX_FACES
+    """:func:`read_cad_file`'s work, in this process: each product checked, integrated and
+    tessellated once (:mod:`meshtumble.cad.products`), then placed as often as the file places it."""
     from ..cad.ocp import quiet
-    from ..cad.read import CadPart, read_cad
-    from ..cad.solids import check_resolution, check_solids, compound_of, count_faces, fuse, integrate
-    from ..cad.tessellate import diagonal, tessellate
+    from ..cad.products import check_placed_resolution, placed_box, placed_summary, placed_triangles
+    from ..cad.tessellate import tessellate
 
-    cad = _without_empty_parts(read_cad(path))
-    faces = sum(count_faces(part.shape) for part in cad.parts)
-    if faces > MAX_FACES:
-        raise MeshtumbleError(f"{path}: {faces} B-rep faces, more than the {MAX_FACES} one file may hold")
-    if union and len(cad.parts) > 1:  # every solid of the file fused: one part
-        whole = compound_of([part.shape for part in cad.parts])
-        cad = dataclasses.replace(cad, parts=(CadPart(path.stem, whole, np.eye(4)),), assembly=False)
+    cad = _grouped(path, _without_empty_parts(read_cad_checked(path)), union)
     several = len(cad.parts) > 1
     with quiet():
-        wheres = [f"{path} (part {part.name!r})" if several else str(path) for part in cad.parts]
-        found = [check_solids(part.shape, where) for part, where in zip(cad.parts, wheres)]
-        for solids, where in zip(found, wheres):
-            check_resolution(solids, where)
-        # the deflection is settled, and refused, before any solid is integrated or meshed
-        linear_mm, angular = _deflection(path, deflection, diagonal([solids.compound for solids in found]))
-        checked, summaries = [], []
-        for where, solids in zip(wheres, found):
-            summary, solids = integrate(fuse(solids, where) if union else solids, where, DEFAULT_TOLERANCE)
-            checked.append((where, solids))
-            summaries.append(summary)
-        overlapping = [] if union else _overlapping(path, cad.parts, [solids for _, solids in checked], strict)
-        meshed = [tessellate(solids.compound, linear_mm, angular, where) for where, solids in checked]
+        keys = list(dict.fromkeys(part.key for part in cad.parts))
+        first = {key: next(p for p in cad.parts if p.key == key) for key in keys}
+        wheres = {key: f"{path} (part {first[key].name!r})" if several else str(path) for key in keys}
+        products = {key: _product(first[key], wheres[key], union) for key in keys}
+        for part in cad.parts:
+            product = products[part.key]
+            check_placed_resolution(product.low, product.high, part.placement, wheres[part.key])
+        # the deflection is settled, and refused, before any solid is meshed
+        boxes = np.array([placed_box(products[p.key].low, products[p.key].high, p.placement) for p in cad.parts])
+        size = float(np.linalg.norm(boxes[:, 1].max(axis=0) - boxes[:, 0].min(axis=0)))
+        linear_mm, angular = _deflection(path, deflection, size)
+        overlapping = [] if union else _overlapping(path, cad.parts, products, strict)
+        meshed = {key: tessellate(products[key].checked.compound, linear_mm, angular, wheres[key]) for key in keys}
     unit = cad.unit
     per_unit = 1.0 if unit is None else LENGTH_M[unit] / MM  # mm per file unit
-    shared = np.zeros(len(summaries))
+    shared = np.zeros(len(cad.parts))
     for _, part, volume in overlapping:
         shared[part] += volume
     summaries = [
-        dataclasses.replace(s, linear_deflection=linear_mm, angular_deflection=angular, overlap=float(v)).scaled(
-            1.0 / per_unit
-        )
-        for s, v in zip(summaries, shared)
+        dataclasses.replace(
+            placed_summary(products[p.key].summary, p.placement),
+            linear_deflection=linear_mm,
+            angular_deflection=angular,
+            overlap=float(v),
+        ).scaled(1.0 / per_unit)
+        for p, v in zip(cad.parts, shared)
     ]
     notes = list(cad.warnings)
     if overlapping:
         notes.append(_overlap_note(cad.parts, overlapping, summaries, unit))
-    for part, (_, solids), (_, retried) in zip(cad.parts, checked, meshed):
-        notes += [f"{part.name}: {w}" if several else w for w in (*solids.warnings, *retried)]
-    pieces = [piece / per_unit for piece, _ in meshed]
+    for key in keys:
+        said = (*products[key].checked.warnings, *meshed[key][1])
+        notes += [f"{first[key].name}: {w}" if several else w for w in said]
+    pieces = [placed_triangles(meshed[p.key][0], p.placement) / per_unit for p in cad.parts]
     if not several:
         data = finish(path, pieces[0], unit, warnings_=notes)
         return dataclasses.replace(data, brep=(summaries[0],))
@@ -113,16 +110,65 @@ def _read_here(path: Path, deflection, union: bool, strict: bool) -> MeshData:
     return dataclasses.replace(data, brep=tuple(summaries), body_colours=colours)
 
 
-def _overlapping(path: Path, parts, checked, strict: bool) -> list[tuple[int, int, float]]:
-    """(part, later part, mm³) for each pair of the file's solids that overlap, found exactly (:func:`meshtumble.cad.overlap.overlaps`); refused under ``strict``."""
-    from ..cad.overlap import overlaps
+def read_cad_checked(path: Path):
+    """:func:`meshtumble.cad.read.read_cad`, and the file refused when its products hold more
+    faces than :data:`~meshtumble.cad.MAX_FACES` (each product counted once)."""
+    from ..cad import MAX_FACES
+    from ..cad.read import read_cad
+    from ..cad.solids import count_faces
 
-    solids, volumes, owner = [], [], []
-    for index, found in enumerate(checked):
-        solids += found.solids
-        volumes += found.volumes
-        owner += [index] * len(found.solids)
-    pairs = overlaps(solids, volumes, str(path))
+    cad = read_cad(path)
+    products = {part.key: part.product if part.product is not None else part.shape for part in cad.parts}
+    faces = sum(count_faces(shape) for shape in products.values())
+    if faces > MAX_FACES:
+        raise MeshtumbleError(f"{path}: {faces} B-rep faces, more than the {MAX_FACES} one file may hold")
+    return cad
+
+
+def _grouped(path: Path, cad, union: bool):
+    """``cad`` with each part given its product (a part's own shape when the file has no product
+    structure); with ``union``, one part of every solid of the file."""
+    from ..cad.read import CadPart
+    from ..cad.solids import compound_of
+
+    if union and len(cad.parts) > 1:  # every solid of the file fused: one part
+        whole = compound_of([part.shape for part in cad.parts])
+        return dataclasses.replace(cad, parts=(CadPart(path.stem, whole, np.eye(4), product=whole),), assembly=False)
+    parts = tuple(
+        part if part.product is not None else dataclasses.replace(part, product=part.shape, key=f"part{i}")
+        for i, part in enumerate(cad.parts)
+    )
+    return dataclasses.replace(cad, parts=parts)
+
+
+def _product(part, where: str, union: bool):
+    """``part``'s product checked, fused (``union``) and integrated: a :class:`Product`."""
+    from ..cad import DEFAULT_TOLERANCE
+    from ..cad.products import check_placed_resolution, make_product
+    from ..cad.solids import check_solids, fuse, integrate
+    from ..cad.tessellate import bounds
+
+    solids = check_solids(part.product, where)
+    check_placed_resolution(*bounds([solids.compound]), np.eye(4), where)  # before it is integrated
+    summary, solids = integrate(fuse(solids, where) if union else solids, where, DEFAULT_TOLERANCE)
+    return make_product(solids, summary)
+
+
+def _overlapping(path: Path, parts, products: dict, strict: bool) -> list[tuple[int, int, float]]:
+    """(part, later part, mm³) for each pair of the file's placed solids that overlap, found
+    exactly (:func:`meshtumble.cad.overlap.overlaps`); refused under ``strict``."""
+    from ..cad.overlap import overlaps
+    from ..cad.products import instance_boxes
+
+    solids, volumes, owner, boxes = [], [], [], []
+    for index, part in enumerate(parts):
+        product = products[part.key]
+        moved = [s if part.location is None else s.Moved(part.location) for s in product.checked.solids]
+        solids += moved
+        volumes += product.checked.volumes
+        owner += [index] * len(moved)
+        boxes += instance_boxes(product, part.placement)
+    pairs = overlaps(solids, volumes, str(path), boxes=np.array(boxes) if boxes else None)
     if pairs and strict:
         first = pairs[0]
         names = f"{parts[owner[first.first]].name!r} and {parts[owner[first.second]].name!r}"
