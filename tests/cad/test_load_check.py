@@ -164,3 +164,17 @@ def test_a_face_left_without_triangles_is_meshed_again(tmp_path):
     notes = _retry(faces, 0.01, 0.1, "cylinder")
     assert _triangulation(faces[0])[0] is not None
     assert len(notes) == 1 and "(1)" in notes[0] and "0.25 rad" in notes[0]
+
+
+def test_a_shell_listing_one_face_many_times_is_refused_before_translation(tmp_path, refused):
+    """A box's CLOSED_SHELL listing its first face 2000 times (200 000 took over a minute inside
+    the translation): refused from the entity counts, before OpenCASCADE translates it."""
+    box = sf.write_step(tmp_path / "box.step", sf.box(10, 20, 30))
+    text = box.read_text()
+    shell = re.search(r"CLOSED_SHELL\('',\((#\d+)(?:,\s*#\d+)*\)\)", text)
+    assert shell is not None
+    repeated = "CLOSED_SHELL('',(" + ",".join([shell.group(1)] * 2000) + "))"
+    path = tmp_path / "repeated.step"
+    path.write_text(text.replace(shell.group(0), repeated))
+    message = refused(path)
+    assert "lists 2000 faces of which only 1 distinct" in message and "before OpenCASCADE translates it" in message

@@ -15,11 +15,12 @@ import numpy as np
 
 from ..errors import MeshtumbleError
 from ..units import LENGTH_M
-from . import CAD_FORMATS
+from . import CAD_FORMATS, MAX_FACES
 from .isolate import risk
 from .loadcheck import judge, load_failures
 from .ocp import matrix, quiet, require
 from .stepunits import check_units
+from .workload import check_workload
 
 #: STEP and IGES unit names (lower case, as OpenCASCADE reports them) → keys of LENGTH_M
 UNIT_NAMES = {
@@ -156,6 +157,7 @@ def _read_xcaf(path: Path, kind: str) -> CadFile:
     failures = load_failures(work_session, work_session.Model())
     if kind == "STEP":
         check_units(path, work_session.Model())
+        check_workload(path, work_session.Model(), MAX_FACES)
     unit, notes = _declared_unit(reader, kind)
     if failures:  # if the translation crashes (it did on a dangling reference), this is why
         more = f" (and {len(failures) - 1} more)" if len(failures) > 1 else ""
