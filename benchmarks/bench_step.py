@@ -16,6 +16,19 @@ into a temporary folder. Timed in this process, the best of ``--repeat``, each s
 Ratios are against ``brep``. Then, each in a fresh process (best of ``--repeat``), the import
 costs against ``python -c pass``: ``meshtumble --help``, the mesh-only path (``load_part`` of an
 STL), both checked to leave ``OCP`` unimported, and ``import`` of the OCP modules a STEP read uses.
+
+    python benchmarks/bench_step.py --placements 1000
+
+A product (the plate drilled with 10 × 10 holes) placed once and ``--placements`` times, side by
+side, in a STEP assembly: ``read_cad_file`` (parse, translate, checks, integration, overlap,
+tessellation, in its child process) of each, and their ratio (each product is integrated and
+tessellated once: the target is ≤ 2×).
+
+    python benchmarks/bench_step.py --files A.step B.stp ...
+
+Public STEP files (none is shipped: give their paths): for each, ``read_cad_file`` against
+OpenCASCADE's own ``STEPControl_Reader`` read and ``BRepGProp`` volume integration of each solid
+(Eps 1e-12), in the same run, and their ratio (the target is ≤ 3×).
 """
 
 from __future__ import annotations
@@ -74,11 +87,89 @@ def process_time(code: str, repeat: int) -> float:
     return min(times)
 
 
+def occt_read_and_integrate(path: Path) -> float:
+    """OpenCASCADE alone: read and translate ``path``, integrate each solid's volume (mm³)."""
+    from OCP.BRepGProp import BRepGProp
+    from OCP.GProp import GProp_GProps
+    from OCP.STEPControl import STEPControl_Reader
+    from OCP.TopAbs import TopAbs_SOLID
+    from OCP.TopExp import TopExp_Explorer
+
+    reader = STEPControl_Reader()
+    reader.ReadFile(str(path))
+    reader.TransferRoots()
+    explorer, volume = TopExp_Explorer(reader.OneShape(), TopAbs_SOLID), 0.0
+    while explorer.More():
+        props = GProp_GProps()
+        BRepGProp.VolumeProperties_s(explorer.Current(), props, 1e-12)
+        volume += abs(props.Mass())
+        explorer.Next()
+    return volume
+
+
+def bench_files(paths: list[Path], repeat: int) -> None:
+    """Each file: meshtumble's read against OpenCASCADE's own read + BRepGProp."""
+    from meshtumble.cad.ocp import quiet
+    from meshtumble.errors import MeshtumbleError
+    from meshtumble.readers.cad import read_cad_file
+
+    print(f"{'file':<44} {'kB':>7} {'OCCT s':>8} {'ours s':>8} {'ratio':>6}  volume agreement")
+    for path in paths:
+        with quiet():
+            occt, volume = best(repeat, lambda: occt_read_and_integrate(path))  # noqa: B023 - called at once
+        try:
+            ours, data = best(repeat, lambda: read_cad_file(path))  # noqa: B023 - called at once
+        except MeshtumbleError as refusal:
+            print(f"{path.name[:44]:<44} {path.stat().st_size / 1e3:7.0f} {occt:8.2f}  refused: {refusal}")
+            continue
+        mine = sum(b.integrals.volume for b in data.brep)
+        scale = 1.0 if data.unit is None else {"mm": 1.0, "cm": 1e3, "m": 1e9, "in": 25.4**3, "um": 1e-9}[data.unit]
+        agreement = mine * scale / volume - 1 if volume else float("nan")
+        print(f"{path.name[:44]:<44} {path.stat().st_size / 1e3:7.0f} {occt:8.2f} {ours:8.2f} {ours / occt:6.2f}  "
+              f"{agreement:+.1e}")  # fmt: skip
+
+
+def bench_placements(count: int, repeat: int, folder: Path) -> None:
+    """A product placed once and ``count`` times: meshtumble's read of each, and their ratio."""
+    from OCP.gp import gp_Trsf, gp_Vec
+
+    from meshtumble.cad.ocp import quiet
+    from meshtumble.readers.cad import read_cad_file
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+    from cad.stepfiles import write_assembly
+
+    shape = plate(10)
+    times = {}
+    for n in (1, count):
+        placements = []
+        for i in range(n):
+            move = gp_Trsf()
+            move.SetTranslation(gp_Vec(400.0 * (i % 40), 400.0 * (i // 40), 0.0))
+            placements.append(("plate", shape, move))
+        path = folder / f"plates{n}.step"
+        with quiet():
+            write_assembly(path, placements)
+        times[n], data = best(repeat, lambda: read_cad_file(path))  # noqa: B023 - called at once
+        print(f"  {n:5d} placement{'s' if n > 1 else ' '}: {times[n]:7.2f} s, {len(data.triangles)} triangles, "
+              f"{path.stat().st_size / 1e3:.0f} kB of STEP")  # fmt: skip
+    print(f"  {count} placements cost {times[count] / times[1]:.2f} × one (target ≤ 2)")
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--holes", type=int, default=30)
     parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--placements", type=int, default=None, help="only the placements benchmark, this many")
+    parser.add_argument("--files", type=Path, nargs="+", default=None, help="only these public STEP files")
     args = parser.parse_args(argv)
+    if args.files:
+        bench_files(args.files, args.repeat)
+        return 0
+    if args.placements:
+        with tempfile.TemporaryDirectory() as folder:
+            bench_placements(args.placements, args.repeat, Path(folder))
+        return 0
 
     import numpy as np
 
