@@ -178,3 +178,25 @@ def test_a_shell_listing_one_face_many_times_is_refused_before_translation(tmp_p
     path.write_text(text.replace(shell.group(0), repeated))
     message = refused(path)
     assert "lists 2000 faces of which only 1 distinct" in message and "before OpenCASCADE translates it" in message
+
+
+def test_a_face_no_way_meshes_leaves_the_exact_values_and_says_so(tmp_path, analyze, monkeypatch):
+    """BRepMesh made to leave a cylinder's first face without triangles whatever it is asked (as
+    it did an Inventor 2021 part's face 11): analyze gives the B-rep's exact values (πr²h by
+    hand) with warnings naming the face and the open facets. (The child processes inherit the
+    patch: they are forks of this one.)"""
+    from meshtumble.cad import tessellate
+
+    real = tessellate._triangulation
+    first = {}
+
+    def failing(face):
+        first.setdefault("face", face)
+        return (None, real(face)[1]) if face.IsSame(first["face"]) else real(face)
+
+    monkeypatch.setattr(tessellate, "_triangulation", failing)
+    found = analyze(sf.write_step(tmp_path / "cylinder.step", sf.cylinder(5, 10)))
+    assert found["volume_m3"] == pytest.approx(math.pi * 25 * 10 * MM3, rel=1e-12)
+    warnings = found["mesh"]["warnings"]
+    assert any("could not tessellate face 1 of 3" in w for w in warnings)
+    assert any("its tessellation is not closed" in w and "the B-rep's, exact" in w for w in warnings)

@@ -31,9 +31,14 @@ T = TypeVar("T")
 _channel: dict[str, Any] = {"fd": None}
 
 
+class Crashed(MeshtumbleError):
+    """The child process died (OpenCASCADE crashed in it): the one-line refusal, which a caller
+    may catch to try another way."""
+
+
 def risk(cause: str) -> None:
-    """Tell the parent why the work may crash next (the refusal it gives if the child dies);
-    nothing when not in a child."""
+    """Tell the parent why the work may crash next (the refusal it gives if the child dies;
+    ``""``: no cause known beyond the crash itself); nothing when not in a child."""
     _send(("risk", cause))
 
 
@@ -86,12 +91,14 @@ def run_isolated(work: Callable[[], T], where: str) -> T:
     Raises
     ------
     MeshtumbleError
-        What ``work`` refused; ``"<where>: <risk>: OpenCASCADE crashed (<signal>)"`` when the child
-        died, naming the last :func:`risk` it reported.
+        What ``work`` refused.
+    Crashed
+        ``"<where>: <risk>; OpenCASCADE crashed (<signal>)"`` when the child died, naming the last
+        :func:`risk` it reported. (A child may fork children of its own: each reports to its parent.)
     meshtumble.outputs.signals.Interrupted
         A stop signal while waiting (the child is killed first).
     """
-    if not hasattr(os, "fork") or _channel["fd"] is not None:
+    if not hasattr(os, "fork"):
         return work()
     read_end, write_end = os.pipe()
     pid = os.fork()
@@ -126,5 +133,5 @@ def _outcome(messages: list[tuple], status: int, where: str) -> Any:
         died = f"OpenCASCADE crashed ({signal.Signals(os.WTERMSIG(status)).name})"
     else:
         died = f"OpenCASCADE's process ended with code {os.WEXITSTATUS(status)}"
-    cause = f"{risks[-1]}; " if risks else ""
-    raise MeshtumbleError(f"{where}: {cause}{died}")
+    cause = f"{risks[-1]}; " if risks and risks[-1] else ""
+    raise Crashed(f"{where}: {cause}{died}")

@@ -166,6 +166,7 @@ def _read_xcaf(path: Path, kind: str) -> CadFile:
         transferred = reader.Transfer(document)
     except Exception as exc:
         raise MeshtumbleError(f"{path}: OpenCASCADE could not translate its shapes ({type(exc).__name__})") from None
+    risk("")  # translated: a crash from here on is not the load check's
     if failures:  # judged by what the translation made of the file
         notes += judge(path, kind, failures, work_session.Model(), work_session.TransferReader().TransientProcess())
     if not transferred:

@@ -81,7 +81,7 @@ def _mesh(shape, parameters, where: str) -> None:
 
 def _retry(faces: list, linear: float, angular: float, where: str) -> list[str]:
     """Mesh again each of ``faces`` that has no triangles (:data:`RETRY_ANGLES`, then Watson's
-    algorithm); notes saying how; refused naming the first face no way meshes (1-based)."""
+    algorithm); notes saying how, and naming (1-based) the faces no way meshes."""
     missing = [i for i, face in enumerate(faces) if _triangulation(face)[0] is None]
     notes = []
     tries = [(a, True) for a in RETRY_ANGLES if a > angular] + [
@@ -101,15 +101,35 @@ def _retry(faces: list, linear: float, angular: float, where: str) -> list[str]:
                 f"at {angular:.3g} rad: meshed by {how} algorithm at {retry_angle:.3g} rad"
             )
         missing = [i for i in missing if i not in meshed]
-    if missing:
-        raise MeshtumbleError(
-            f"{where}: OpenCASCADE could not tessellate face {missing[0] + 1} of {len(faces)} "
-            f"(tried {angular:.3g} to {max(RETRY_ANGLES):g} rad, Delabella's and Watson's algorithms)"
+    if missing:  # the exact integrals need no triangles: the facets are open there, and said so
+        which = ", ".join(str(i + 1) for i in missing[:10]) + (", ..." if len(missing) > 10 else "")
+        notes.append(
+            f"OpenCASCADE could not tessellate face{'s' if len(missing) > 1 else ''} {which} of {len(faces)} "
+            f"(tried {angular:.3g} to {max(RETRY_ANGLES):g} rad, Delabella's and Watson's algorithms): "
+            f"its facets leave {'them' if len(missing) > 1 else 'it'} out"
         )
     return notes
 
 
 def tessellate(shape, linear: float, angular: float, where: str) -> tuple[np.ndarray, list[str]]:
+    """:func:`tessellate_with` Delabella's algorithm in a child process of its own, and with
+    Watson's here when that crashes (BRepMesh's Delabella crashed with a segmentation fault on an
+    Inventor 2021 part, extruder-idler-mmu2s.stp of Prusa's i3); the same arguments and result."""
+    from .isolate import Crashed, risk, run_isolated
+
+    try:
+        return run_isolated(lambda: tessellate_with(shape, linear, angular, where, True), where)
+    except Crashed:
+        risk("OpenCASCADE's BRepMesh crashed tessellating it with Delabella's algorithm and with Watson's")
+        triangles, notes = tessellate_with(shape, linear, angular, where, False)
+        risk("")
+        note = "BRepMesh crashed with Delabella's algorithm: tessellated with Watson's"
+        return triangles, [note, *notes]
+
+
+def tessellate_with(
+    shape, linear: float, angular: float, where: str, delabella: bool = True
+) -> tuple[np.ndarray, list[str]]:
     """Triangles (n, 3, 3) float64, mm, of ``shape``'s faces, wound outwards, and notes on faces
     that had to be meshed again (:func:`_retry`).
 
@@ -123,22 +143,27 @@ def tessellate(shape, linear: float, angular: float, where: str) -> tuple[np.nda
         Largest angle between neighbouring facets' normals on a curved face, rad.
     where : str
         What a refusal names.
+    delabella : bool
+        Delabella's algorithm first (faster); else Watson's, BRepMesh's default.
 
     Raises
     ------
     MeshtumbleError
-        If a face gets no triangulation however it is meshed.
+        If BRepMesh raises, or no face gets triangles. (A face no way meshes is left out, with a
+        note: the facets are then open, and the mass properties the B-rep's all the same.)
     """
     from OCP.TopAbs import TopAbs_REVERSED
 
     from .ocp import matrix
 
-    _mesh(shape, _parameters(linear, angular, True), where)
+    _mesh(shape, _parameters(linear, angular, delabella), where)
     faces = _faces(shape)
     notes = _retry(faces, linear, angular, where)
     pieces = []
     for face in faces:
         triangulation, location = _triangulation(face)
+        if triangulation is None:  # left out, and said by _retry
+            continue
         nodes = np.array([triangulation.Node(i).Coord() for i in range(1, triangulation.NbNodes() + 1)])
         corners = np.array([triangulation.Triangle(i).Get() for i in range(1, triangulation.NbTriangles() + 1)]) - 1
         if not location.IsIdentity():

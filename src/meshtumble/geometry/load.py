@@ -212,11 +212,30 @@ def _read_file(
     found: str = units
 
     def make(soup: np.ndarray, name: str, source: str, brep: BrepSummary | None = None) -> Part:
-        part = part_from_soup(
-            soup, name=name, source=source, units=found, units_source=units_source, notes=tuple(notes), **checks
-        )
+        def checked(**more) -> Part:
+            given = {**checks, **more}
+            return part_from_soup(
+                soup, name=name, source=source, units=found, units_source=units_source, notes=tuple(notes), **given
+            )
+
         if brep is None:
-            return part
+            return checked()
+        try:
+            part = checked()
+        except MeshtumbleError as refusal:  # BRepMesh's facets may not meet (cracks between faces):
+            if "surface is not closed" not in str(refusal):  # the B-rep's integrals need none of them
+                raise
+            part = checked(allow_open=True)
+            said = str(refusal).split(": surface is not closed: ", 1)[-1]
+            opened = (
+                f"its tessellation is not closed ({said}): the mass properties are the B-rep's, exact; what "
+                f"needs triangles (recording, video, exports) gets these open facets"
+            )
+            return dataclasses.replace(
+                part,
+                brep=brep.scaled(length_scale(found)),
+                warnings=(*notes, opened, *(w for w in part.warnings if w not in notes and "not closed" not in w)),
+            )
         brep = brep.scaled(length_scale(found))
         gap = tessellation_gap(part.integrals.volume, brep)
         if gap is not None:
