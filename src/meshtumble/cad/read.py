@@ -15,8 +15,12 @@ import numpy as np
 
 from ..errors import MeshtumbleError
 from ..units import LENGTH_M
-from . import CAD_FORMATS
+from . import CAD_FORMATS, MAX_FACES
+from .isolate import risk
+from .loadcheck import judge, load_failures
 from .ocp import matrix, quiet, require
+from .stepunits import check_units
+from .workload import check_workload
 
 #: STEP and IGES unit names (lower case, as OpenCASCADE reports them) → keys of LENGTH_M
 UNIT_NAMES = {
@@ -49,12 +53,21 @@ class CadPart:
         The placement of the part in the file (on column vectors, translation in mm).
     colour : tuple of 3 float or None
         Its RGB colour in [0, 1], if the file gives one.
+    product : TopoDS_Shape or None
+        The product's shape, unplaced (``shape`` is it at ``location``); None: ``shape`` itself.
+    location : TopLoc_Location or None
+        Where the product is placed (``placement`` as OpenCASCADE's location).
+    key : str
+        The same for every placement of one product (its label in the document).
     """
 
     name: str
     shape: Any
     placement: np.ndarray
     colour: tuple[float, float, float] | None = None
+    product: Any = None
+    location: Any = None
+    key: str = ""
 
 
 @dataclass(frozen=True, eq=False)
@@ -140,12 +153,22 @@ def _read_xcaf(path: Path, kind: str) -> CadFile:
         raise MeshtumbleError(
             f"{path}: not a readable {kind} file (OpenCASCADE: {status.name.removeprefix('IFSelect_')})"
         )
-    _check_loaded(path, reader, kind)
+    work_session = reader.Reader().WS() if kind == "STEP" else reader.WS()
+    failures = load_failures(work_session, work_session.Model())
+    if kind == "STEP":
+        check_units(path, work_session.Model())
+        check_workload(path, work_session.Model(), MAX_FACES)
     unit, notes = _declared_unit(reader, kind)
+    if failures:  # if the translation crashes (it did on a dangling reference), this is why
+        more = f" (and {len(failures) - 1} more)" if len(failures) > 1 else ""
+        risk(f"a broken {kind} file: {failures[0].said}{more}")
     try:
         transferred = reader.Transfer(document)
     except Exception as exc:
         raise MeshtumbleError(f"{path}: OpenCASCADE could not translate its shapes ({type(exc).__name__})") from None
+    risk("")  # translated: a crash from here on is not the load check's
+    if failures:  # judged by what the translation made of the file
+        notes += judge(path, kind, failures, work_session.Model(), work_session.TransferReader().TransientProcess())
     if not transferred:
         raise MeshtumbleError(f"{path}: OpenCASCADE could not translate its shapes")
     shapes = XCAFDoc_DocumentTool.ShapeTool_s(document.Main())
@@ -156,28 +179,6 @@ def _read_xcaf(path: Path, kind: str) -> CadFile:
         raise MeshtumbleError(f"{path}: holds no shape")
     assembly = len(parts) > 1
     return CadFile(tuple(parts), unit, assembly, tuple(notes))
-
-
-def _check_loaded(path: Path, reader, kind: str) -> None:
-    """Refuse a file whose entities OpenCASCADE's load check fails (a reference to an entity that is
-    not there, a parameter of the wrong type), before anything is translated: translating it
-    crashed the process or left out or misplaced shapes silently (found by a hostile try-out: one
-    deleted line of a box's STEP file gave 22 % of its volume missing, or a segmentation fault)."""
-    work_session = reader.Reader().WS() if kind == "STEP" else reader.WS()
-    checks = work_session.ModelCheckList(True)
-    if checks.IsEmpty(True):
-        return
-    failures, first = 0, None
-    checks.Start()
-    while checks.More():
-        check = checks.Value()
-        if check.HasFailed():
-            failures += 1
-            if first is None:
-                first = check.CFail(1, True)
-        checks.Next()
-    more = f" (and {failures - 1} more)" if failures > 1 else ""
-    raise MeshtumbleError(f"{path}: a broken {kind} file: {first or 'its load check fails'}{more}")
 
 
 def _declared_unit(reader, kind: str) -> tuple[str | None, list[str]]:
@@ -233,7 +234,8 @@ def _colour(colours, labels) -> tuple[float, float, float] | None:
 def _walk_free_shapes(path: Path, shapes, colours, parts: list[CadPart]) -> None:
     """Append every leaf part of the document's free shapes to ``parts``, placed."""
     from OCP.OCP.collections import Sequence_TDF_Label
-    from OCP.TDF import TDF_Label
+    from OCP.TCollection import TCollection_AsciiString
+    from OCP.TDF import TDF_Label, TDF_Tool
     from OCP.TopLoc import TopLoc_Location
 
     def walk(label, location, instance, depth: int) -> None:
@@ -257,7 +259,10 @@ def _walk_free_shapes(path: Path, shapes, colours, parts: list[CadPart]) -> None
         name = _name(label) or (None if instance is None else _name(instance)) or f"part{len(parts) + 1}"
         labels = [label] if instance is None else [instance, label]
         placed = shape.Moved(location) if not location.IsIdentity() else shape
-        parts.append(CadPart(name, placed, matrix(location), _colour(colours, labels)))
+        key = TCollection_AsciiString()
+        TDF_Tool.Entry_s(label, key)
+        colour = _colour(colours, labels)
+        parts.append(CadPart(name, placed, matrix(location), colour, shape, location, key.ToCString()))
 
     free = Sequence_TDF_Label()
     shapes.GetFreeShapes(free)

@@ -9,6 +9,7 @@ inverted body is).
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from typing import Any
 
@@ -32,12 +33,15 @@ class CheckedSolids:
     faces : int
         B-rep faces of the solids.
     warnings : tuple of str
+    volumes : tuple of float
+        Each solid's volume, mm³, once integrated (empty before).
     """
 
     solids: list
     compound: Any
     faces: int
     warnings: tuple[str, ...] = ()
+    volumes: tuple[float, ...] = ()
 
 
 def _explore(shape, kind, avoid=None) -> list:
@@ -84,6 +88,10 @@ def check_solids(shape, where: str) -> CheckedSolids:
 
     notes: list[str] = []
     solids = [TopoDS.Solid(s) for s in _explore(shape, TopAbs_SOLID)]
+    empty = sum(1 for s in solids if count_faces(s) == 0)
+    if empty and empty < len(solids):  # one with no face at all encloses nothing: left out, said
+        solids = [s for s in solids if count_faces(s) > 0]
+        notes.append(f"skipped {empty} empty solid{'s' if empty > 1 else ''} (no faces)")
     for index, solid in enumerate(solids):
         for shell in _explore(solid, TopAbs_SHELL):
             free = _free_edges(shell)
@@ -115,6 +123,12 @@ def check_solids(shape, where: str) -> CheckedSolids:
         raise MeshtumbleError(f"{where}: holds no solid (no closed shell)")
     faces = sum(count_faces(s) for s in solids)
     return CheckedSolids(solids, compound_of(solids), faces, tuple(notes))
+
+
+#: the coarsest spacing of float64 coordinates taken, as a fraction of a solid's size: farther
+#: from the origin its corners are rounded by more (a 10 mm box 1e15 mm away, where coordinates are
+#: 0.125 mm apart, "enclosed no volume")
+RESOLUTION = 1e-6
 
 
 def _properties(shape, tolerance: float) -> tuple[float, float, np.ndarray, np.ndarray, float]:
@@ -246,8 +260,11 @@ def integrate(checked: CheckedSolids, where: str, tolerance: float) -> tuple[Bre
             f"turned {voids} void{'s' if voids > 1 else ''} wound like {'their' if voids > 1 else 'its'} solid's "
             f"outer shell inward (a solid's inner shells are voids)"
         )
+    volumes = tuple(p.volume for p in parts)
     if turned or voids:
-        checked = CheckedSolids(solids, compound_of(solids), checked.faces, tuple(notes))
+        checked = CheckedSolids(solids, compound_of(solids), checked.faces, tuple(notes), volumes)
+    else:
+        checked = dataclasses.replace(checked, volumes=volumes)
     summary = BrepSummary(
         integrals=summed_integrals(parts),
         solids=len(solids),

@@ -22,8 +22,10 @@ MM = 1e-3  # m per mm
 COARSEST_FLOOR = 1e-6
 
 
-def read_cad_file(path: Path, *, deflection=None, union: bool = False) -> MeshData:
-    """A STEP, IGES or BREP file: its parts tessellated, their exact integrals beside.
+def read_cad_file(path: Path, *, deflection=None, union: bool = False, strict: bool = False) -> MeshData:
+    """A STEP, IGES or BREP file: its parts tessellated, their exact integrals beside; the work
+    done in a child process (:func:`meshtumble.cad.isolate.run_isolated`: a signal stops it at
+    once, a crash of OpenCASCADE is a refusal).
 
     Parameters
     ----------
@@ -35,6 +37,9 @@ def read_cad_file(path: Path, *, deflection=None, union: bool = False) -> MeshDa
     union : bool
         Fuse the file's solids, all of them (``--union``: overlapping solids counted once; the
         product structure then gives one part), before integrating.
+    strict : bool
+        Refuse the file when two of its solids overlap (``--strict``); without it (and without
+        ``union``) an overlap is a warning with its volume, in :attr:`BrepSummary.overlap`.
 
     Returns
     -------
@@ -43,41 +48,55 @@ def read_cad_file(path: Path, *, deflection=None, union: bool = False) -> MeshDa
         product structure (named by product, placed), each with its :class:`BrepSummary` in
         :attr:`MeshData.brep` (one for the whole file when it is one part), in the file's unit.
     """
-    from ..cad import DEFAULT_TOLERANCE, MAX_FACES
-    from ..cad.ocp import quiet
-    from ..cad.read import CadPart, read_cad
-    from ..cad.solids import check_solids, compound_of, count_faces, fuse, integrate
-    from ..cad.tessellate import diagonal, tessellate
+    from ..cad.isolate import run_isolated
 
-    cad = read_cad(path)
-    faces = sum(count_faces(part.shape) for part in cad.parts)
-    if faces > MAX_FACES:
-        raise MeshtumbleError(f"{path}: {faces} B-rep faces, more than the {MAX_FACES} one file may hold")
-    if union and len(cad.parts) > 1:  # every solid of the file fused: one part
-        whole = compound_of([part.shape for part in cad.parts])
-        cad = dataclasses.replace(cad, parts=(CadPart(path.stem, whole, np.eye(4)),), assembly=False)
+    return run_isolated(lambda: _read_here(path, deflection, union, strict), str(path))
+
+
+def _read_here(path: Path, deflection, union: bool, strict: bool) -> MeshData:
+    """:func:`read_cad_file`'s work, in this process: each product checked, integrated and
+    tessellated once (:mod:`meshtumble.cad.products`), then placed as often as the file places it."""
+    from ..cad.ocp import quiet
+    from ..cad.products import check_placed_resolution, placed_box, placed_summary, placed_triangles
+    from ..cad.tessellate import tessellate
+
+    cad = _grouped(path, _without_empty_parts(read_cad_checked(path)), union)
     several = len(cad.parts) > 1
     with quiet():
-        wheres = [f"{path} (part {part.name!r})" if several else str(path) for part in cad.parts]
-        found = [check_solids(part.shape, where) for part, where in zip(cad.parts, wheres)]
-        # the deflection is settled, and refused, before any solid is integrated or meshed
-        linear_mm, angular = _deflection(path, deflection, diagonal([solids.compound for solids in found]))
-        checked, summaries = [], []
-        for where, solids in zip(wheres, found):
-            summary, solids = integrate(fuse(solids, where) if union else solids, where, DEFAULT_TOLERANCE)
-            checked.append((where, solids))
-            summaries.append(summary)
-        pieces = [tessellate(solids.compound, linear_mm, angular, where) for where, solids in checked]
+        keys = list(dict.fromkeys(part.key for part in cad.parts))
+        first = {key: next(p for p in cad.parts if p.key == key) for key in keys}
+        wheres = {key: f"{path} (part {first[key].name!r})" if several else str(path) for key in keys}
+        products = {key: _product(first[key], wheres[key], union) for key in keys}
+        for part in cad.parts:
+            product = products[part.key]
+            check_placed_resolution(product.low, product.high, part.placement, wheres[part.key])
+        # the deflection is settled, and refused, before any solid is meshed
+        boxes = np.array([placed_box(products[p.key].low, products[p.key].high, p.placement) for p in cad.parts])
+        size = float(np.linalg.norm(boxes[:, 1].max(axis=0) - boxes[:, 0].min(axis=0)))
+        linear_mm, angular = _deflection(path, deflection, size)
+        overlapping = [] if union else _overlapping(path, cad.parts, products, strict)
+        meshed = {key: tessellate(products[key].checked.compound, linear_mm, angular, wheres[key]) for key in keys}
     unit = cad.unit
     per_unit = 1.0 if unit is None else LENGTH_M[unit] / MM  # mm per file unit
+    shared = np.zeros(len(cad.parts))
+    for _, part, volume in overlapping:
+        shared[part] += volume
     summaries = [
-        dataclasses.replace(s, linear_deflection=linear_mm, angular_deflection=angular).scaled(1.0 / per_unit)
-        for s in summaries
+        dataclasses.replace(
+            placed_summary(products[p.key].summary, p.placement),
+            linear_deflection=linear_mm,
+            angular_deflection=angular,
+            overlap=float(v),
+        ).scaled(1.0 / per_unit)
+        for p, v in zip(cad.parts, shared)
     ]
     notes = list(cad.warnings)
-    for part, (_, solids) in zip(cad.parts, checked):
-        notes += [f"{part.name}: {w}" if several else w for w in solids.warnings]
-    pieces = [piece / per_unit for piece in pieces]
+    if overlapping:
+        notes.append(_overlap_note(cad.parts, overlapping, summaries, unit))
+    for key in keys:
+        said = (*products[key].checked.warnings, *meshed[key][1])
+        notes += [f"{first[key].name}: {w}" if several else w for w in said]
+    pieces = [placed_triangles(meshed[p.key][0], p.placement) / per_unit for p in cad.parts]
     if not several:
         data = finish(path, pieces[0], unit, warnings_=notes)
         return dataclasses.replace(data, brep=(summaries[0],))
@@ -89,6 +108,101 @@ def read_cad_file(path: Path, *, deflection=None, union: bool = False) -> MeshDa
     data = finish_pieces(path, pieces, unit, [p.name for p in cad.parts], notes, transforms=transforms)
     colours = tuple(p.colour for p in cad.parts)
     return dataclasses.replace(data, brep=tuple(summaries), body_colours=colours)
+
+
+def read_cad_checked(path: Path):
+    """:func:`meshtumble.cad.read.read_cad`, and the file refused when its products hold more
+    faces than :data:`~meshtumble.cad.MAX_FACES` (each product counted once)."""
+    from ..cad import MAX_FACES
+    from ..cad.read import read_cad
+    from ..cad.solids import count_faces
+
+    cad = read_cad(path)
+    products = {part.key: part.product if part.product is not None else part.shape for part in cad.parts}
+    faces = sum(count_faces(shape) for shape in products.values())
+    if faces > MAX_FACES:
+        raise MeshtumbleError(f"{path}: {faces} B-rep faces, more than the {MAX_FACES} one file may hold")
+    return cad
+
+
+def _grouped(path: Path, cad, union: bool):
+    """``cad`` with each part given its product (a part's own shape when the file has no product
+    structure); with ``union``, one part of every solid of the file."""
+    from ..cad.read import CadPart
+    from ..cad.solids import compound_of
+
+    if union and len(cad.parts) > 1:  # every solid of the file fused: one part
+        whole = compound_of([part.shape for part in cad.parts])
+        return dataclasses.replace(cad, parts=(CadPart(path.stem, whole, np.eye(4), product=whole),), assembly=False)
+    parts = tuple(
+        part if part.product is not None else dataclasses.replace(part, product=part.shape, key=f"part{i}")
+        for i, part in enumerate(cad.parts)
+    )
+    return dataclasses.replace(cad, parts=parts)
+
+
+def _product(part, where: str, union: bool):
+    """``part``'s product checked, fused (``union``) and integrated: a :class:`Product`."""
+    from ..cad import DEFAULT_TOLERANCE
+    from ..cad.products import check_placed_resolution, make_product
+    from ..cad.solids import check_solids, fuse, integrate
+    from ..cad.tessellate import bounds
+
+    solids = check_solids(part.product, where)
+    check_placed_resolution(*bounds([solids.compound]), np.eye(4), where)  # before it is integrated
+    summary, solids = integrate(fuse(solids, where) if union else solids, where, DEFAULT_TOLERANCE)
+    return make_product(solids, summary)
+
+
+def _overlapping(path: Path, parts, products: dict, strict: bool) -> list[tuple[int, int, float]]:
+    """(part, later part, mm³) for each pair of the file's placed solids that overlap, found
+    exactly (:func:`meshtumble.cad.overlap.overlaps`); refused under ``strict``."""
+    from ..cad.overlap import overlaps
+    from ..cad.products import instance_boxes
+
+    solids, volumes, owner, boxes = [], [], [], []
+    for index, part in enumerate(parts):
+        product = products[part.key]
+        moved = [s if part.location is None else s.Moved(part.location) for s in product.checked.solids]
+        solids += moved
+        volumes += product.checked.volumes
+        owner += [index] * len(moved)
+        boxes += instance_boxes(product, part.placement)
+    pairs = overlaps(solids, volumes, str(path), boxes=np.array(boxes) if boxes else None)
+    if pairs and strict:
+        first = pairs[0]
+        names = f"{parts[owner[first.first]].name!r} and {parts[owner[first.second]].name!r}"
+        raise MeshtumbleError(
+            f"{path}: {len(pairs)} pair{'s' if len(pairs) > 1 else ''} of solids overlap ({names}: "
+            f"{first.volume:.6g} mm³ in common), refused by --strict (--union fuses them)"
+        )
+    return [(owner[p.first], owner[p.second], p.volume) for p in pairs]
+
+
+def _overlap_note(parts, overlapping, summaries, unit: str | None) -> str:
+    """The warning for overlapping solids: how many pairs, their common volume in the file's unit."""
+    volume = sum(s.overlap for s in summaries)
+    total = sum(s.integrals.volume for s in summaries)
+    names = sorted({parts[part].name for pair in overlapping for part in pair[:2]})
+    return (
+        f"{len(overlapping)} pair{'s' if len(overlapping) > 1 else ''} of solids overlap (found exactly; in "
+        f"{', '.join(repr(n) for n in names[:5])}{', ...' if len(names) > 5 else ''}): {volume:.6g} "
+        f"{unit or 'mm'}³ in common is counted twice ({volume / total:.3%} of the {total:.6g} {unit or 'mm'}³ summed); "
+        f"--union fuses them, --strict refuses"
+    )
+
+
+def _without_empty_parts(cad):
+    """``cad`` without its parts that have no face at all (an empty compound or solid encloses
+    nothing), with a warning counting them; as it is when all are empty (then it is refused)."""
+    from ..cad.solids import count_faces
+
+    kept = tuple(part for part in cad.parts if count_faces(part.shape) > 0)
+    if not kept or len(kept) == len(cad.parts):
+        return cad
+    empty = len(cad.parts) - len(kept)
+    note = f"skipped {empty} empty part{'s' if empty > 1 else ''} (compounds or solids without faces)"
+    return dataclasses.replace(cad, parts=kept, assembly=len(kept) > 1, warnings=(*cad.warnings, note))
 
 
 def _deflection(path: Path, deflection, size: float) -> tuple[float, float]:
