@@ -123,7 +123,8 @@ def _first_difference(expected, got, where: str = "") -> str:
             if a != b:
                 return _first_difference(a, b, f"{where}[{i}]")
     if isinstance(expected, float) and isinstance(got, float):
-        return f"{where}: {expected!r} -> {got!r} ({math.ulp(expected) and (got - expected) / math.ulp(expected):+.0f} ulp)"
+        ulps = (got - expected) / math.ulp(expected) if expected else float("inf")
+        return f"{where}: {expected!r} -> {got!r} ({ulps:+.0f} ulp)"
     return f"{where}: {expected!r} -> {got!r}"
 
 

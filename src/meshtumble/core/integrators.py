@@ -36,6 +36,7 @@ Fixed-step inner loops use plain Python floats for one body (50–70× faster th
 
 from __future__ import annotations
 
+import functools
 import inspect
 import math
 import types
@@ -43,7 +44,6 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from ..names import DOP853_ATOL, DOP853_RTOL  # defaults of dop853, defined once (import-light)
 from .rigidbody import as_bodies
@@ -212,34 +212,49 @@ def _euler_step_factory(i1, i2, i3, fns, equations):
 
 
 def _rk4_step_factory(i1, i2, i3, fns, equations):
-    extra = _has_extra(equations)
-    rates = _state_rates_of(equations, i1, i2, i3, fns)
-    sqrt = fns.sqrt
+    size = 7 + len(getattr(equations, "extra_state", ()))
+    return _unrolled_rk4(size)(_state_rates_of(equations, i1, i2, i3, fns), fns.sqrt)
 
-    def free(state, t, h):
-        s1 = rates(t, *state)
-        s2 = rates(t + 0.5 * h, *[x + 0.5 * h * k for x, k in zip(state, s1)])
-        s3 = rates(t + 0.5 * h, *[x + 0.5 * h * k for x, k in zip(state, s2)])
-        s4 = rates(t + h, *[x + h * k for x, k in zip(state, s3)])
-        w1, w2, w3, a, b, c, d = [x + h / 6 * (p + 2 * r + 2 * s + u) for x, p, r, s, u in zip(state, s1, s2, s3, s4)]
-        norm = sqrt(a * a + b * b + c * c + d * d)
-        return w1, w2, w3, a / norm, b / norm, c / norm, d / norm
 
-    if not extra:
-        return free
+@functools.cache
+def _unrolled_rk4(size: int) -> Callable:
+    """``make(rates, sqrt) -> advance(state, t, h)``: one classical RK4 step of a state of ``size``
+    numbers (ω, q, then the extra state), q renormalised, written out term by term.
 
-    def advance(state, t, h):
-        s1 = rates(t, *state)
-        s2 = rates(t + 0.5 * h, *[x + 0.5 * h * k for x, k in zip(state, s1)])
-        s3 = rates(t + 0.5 * h, *[x + 0.5 * h * k for x, k in zip(state, s2)])
-        s4 = rates(t + h, *[x + h * k for x, k in zip(state, s3)])
-        w1, w2, w3, a, b, c, d, *extra = [
-            x + h / 6 * (p + 2 * r + 2 * s + u) for x, p, r, s, u in zip(state, s1, s2, s3, s4)
+    The same arithmetic, term for term, as the loop over the state it replaces (``x + 0.5 * h * k``
+    for the stages, ``x + h / 6 * (p + 2 * r + 2 * s + u)`` for the step), so the same bits; spelt
+    out for each variable instead of zipped over tuples, which halves the cost of a step in
+    CPython (the damper run of issue 23, 600 000 steps of 15 numbers).
+    """
+    x = [f"x{i}" for i in range(size)]
+
+    def stage(weight: str, slopes: str) -> str:
+        return ", ".join(f"{v} + {weight} * {slopes}{i}" for i, v in enumerate(x))
+
+    def names(prefix: str) -> str:
+        return ", ".join(f"{prefix}{i}" for i in range(size))
+
+    step = [f"x{i} + h / 6 * (p{i} + 2 * r{i} + 2 * s{i} + u{i})" for i in range(size)]
+    out = [f"y{i}" for i in range(size)]
+    out[3:7] = [f"y{i} / norm" for i in range(3, 7)]
+    source = "\n".join(
+        [
+            "def make(rates, sqrt):",
+            "    def advance(state, t, h):",
+            f"        {', '.join(x)}, = state",
+            f"        {names('p')}, = rates(t, {', '.join(x)})",
+            f"        {names('r')}, = rates(t + 0.5 * h, {stage('0.5 * h', 'p')})",
+            f"        {names('s')}, = rates(t + 0.5 * h, {stage('0.5 * h', 'r')})",
+            f"        {names('u')}, = rates(t + h, {stage('h', 's')})",
+            f"        {names('y')}, = {', '.join(step)}",
+            "        norm = sqrt(y3 * y3 + y4 * y4 + y5 * y5 + y6 * y6)",
+            f"        return {', '.join(out)}",
+            "    return advance",
         ]
-        norm = sqrt(a * a + b * b + c * c + d * d)
-        return w1, w2, w3, a / norm, b / norm, c / norm, d / norm, *extra
-
-    return advance
+    )
+    namespace: dict = {}
+    exec(compile(source, f"<rk4 step of {size} numbers>", "exec"), namespace)
+    return namespace["make"]
 
 
 def _splitting_step_factory(i1, i2, i3, fns, equations, order=(2, 0, 1)):
@@ -370,6 +385,8 @@ def dop853(
 
     ``rtol`` and ``atol`` are passed to :func:`scipy.integrate.solve_ivp`; q is not renormalised.
     """
+    from scipy.integrate import solve_ivp  # here: the fixed-step methods need no scipy
+
     moments, omega0, q0, t, batched = _prepare(moments, omega0, t, q0)
     extra = np.asarray(getattr(equations, "extra_state", ()), dtype=float)
     out = np.empty((moments.shape[0], t.size, 7 + extra.size))

@@ -17,8 +17,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import sparse
-from scipy.sparse import csgraph
+
+from .components import SMALL_GRAPH, connected_components, face_vertex_components, reaches_every_vertex
 
 # corners hashed per step (fits the L2 cache)
 _HASH_CHUNK = 1 << 17
@@ -370,7 +370,10 @@ def face_components(
 
     Notes
     -----
-    Each face adds its directed cycle a→b→c→a to a graph on the vertices, whose CSR is the corners
+    The components of a graph with a node per face and per vertex, each face joined to its three
+    vertices. A small graph (:data:`~meshtumble.core.components.SMALL_GRAPH`) is settled in numpy
+    (:func:`~meshtumble.core.components.connected_components`: no scipy to import). A larger one:
+    each face adds its directed cycle a→b→c→a to a graph on the vertices, whose CSR is the corners
     grouped by vertex (the weld's second sort; nothing is sorted here) with each corner's next
     vertex. Every edge lies on a directed cycle, so the vertices reachable from one vertex are
     exactly its connected component: one breadth-first search settles the common case of a single
@@ -383,37 +386,17 @@ def face_components(
     n_faces = len(faces)
     if n_faces == 0:
         return 0, np.empty(0, dtype=np.int32)
-    if corners is None or starts is None:
-        corners, starts = vertex_corners(faces, n_vertices)
-    if max(n_vertices, 3 * n_faces) < 2**31:
-        following = np.empty((n_faces, 3), dtype=np.int32)
-        following[:, 0] = faces[:, 1]
-        following[:, 1] = faces[:, 2]
-        following[:, 2] = faces[:, 0]
-        indices: np.ndarray = np.take(following.ravel(), corners)
-        del following
-        cycles = sparse.csr_matrix(
-            (np.broadcast_to(np.float64(1.0), indices.shape), indices, starts.astype(np.int32)),
-            shape=(n_vertices, n_vertices),
-        )
-        reached = csgraph.breadth_first_order(cycles, int(faces[0, 0]), directed=True, return_predecessors=False)
-        del cycles, indices
-        if len(reached) == np.count_nonzero(np.diff(starts)):
-            return 1, np.zeros(n_faces, dtype=np.int32)
-
     n_nodes = n_faces + n_vertices
-    index_type: type[np.signedinteger] = np.int32 if n_nodes < 2**31 and 3 * n_faces < 2**31 else np.int64
-    indices = faces.astype(index_type).ravel()
-    indices += index_type(n_faces)
-    indptr = np.empty(n_nodes + 1, dtype=index_type)
-    indptr[: n_faces + 1] = np.arange(0, 3 * n_faces + 1, 3, dtype=index_type)
-    indptr[n_faces + 1 :] = 3 * n_faces
-    graph = sparse.csr_matrix(
-        (np.broadcast_to(np.float64(1.0), indices.shape), indices, indptr),
-        shape=(n_nodes, n_nodes),
-    )
-    _, node_labels = csgraph.connected_components(graph, directed=True, connection="weak")
-    del graph, indices, indptr
+    if n_nodes + 3 * n_faces <= SMALL_GRAPH:  # in numpy: no scipy to import for a small part
+        node_labels = connected_components(
+            n_nodes, np.repeat(np.arange(n_faces), 3), faces.ravel().astype(np.int64) + n_faces
+        )[1]
+    else:
+        if corners is None or starts is None:
+            corners, starts = vertex_corners(faces, n_vertices)
+        if reaches_every_vertex(faces, n_vertices, corners, starts):
+            return 1, np.zeros(n_faces, dtype=np.int32)
+        node_labels = face_vertex_components(faces, n_vertices)
     # number the face components densely (a vertex used by no face is a component of its own)
     face_labels = node_labels[:n_faces]
     used = np.zeros(node_labels.max() + 1, dtype=np.int32)

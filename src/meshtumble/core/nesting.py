@@ -86,22 +86,13 @@ def body_nesting(
         and some outside means the surfaces cross. A centroid on the outer surface itself
         (coplanar faces, winding number near 1/2) decides nothing.
     """
-    from scipy.spatial import cKDTree
-
     parent = np.full(count, -1, dtype=np.int64)
     depth = np.zeros(count, dtype=np.int64)
     none = np.empty((0, 2), dtype=np.int64)
     if count < 2:
         return Nesting(parent, depth, none)
     low, high, order, starts = body_boxes(vertices, faces, labels, count)
-    centre = 0.5 * (low + high)
-    radius = 0.5 * np.linalg.norm(high - low, axis=1)
-    # boxes that overlap have centres closer than the sum of their circumscribed radii
-    near = cKDTree(centre).query_ball_point(centre, radius + radius.max() + 1e-300)
-    outer = np.repeat(np.arange(count), [len(n) for n in near])
-    inner = np.concatenate([np.asarray(n, dtype=np.int64) for n in near])
-    overlap = (outer != inner) & np.all(low[inner] <= high[outer], axis=1) & np.all(high[inner] >= low[outer], axis=1)
-    outer, inner = outer[overlap], inner[overlap]
+    outer, inner = overlapping_boxes(low, high)
     inside_box = np.all(low[inner] >= low[outer], axis=1) & np.all(high[inner] <= high[outer], axis=1)
     # a pair whose outer box lies inside the inner one is looked at the other way round only
     around_box = np.all(low[outer] >= low[inner], axis=1) & np.all(high[outer] <= high[inner], axis=1)
@@ -136,6 +127,35 @@ def body_nesting(
         first = np.concatenate([[True], pairs[1:, 0] != pairs[:-1, 0]])
         parent[pairs[first, 0]] = pairs[first, 1]
     return Nesting(parent, depth, intersecting)
+
+
+#: bodies up to which every pair of boxes is compared (B² booleans) instead of a k-d tree search
+ALL_PAIRS_BODIES = 1024
+
+
+def overlapping_boxes(low: np.ndarray, high: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The ordered pairs (outer, inner) of distinct boxes (B, 3) that overlap (touching counts),
+    ``outer`` ascending and ``inner`` ascending within it.
+
+    Up to :data:`ALL_PAIRS_BODIES` boxes every pair is compared; beyond, a k-d tree lists the
+    pairs whose centres are closer than the sum of their circumscribed radii (as overlapping boxes
+    are), which are then compared.
+    """
+    count = len(low)
+    if count <= ALL_PAIRS_BODIES:
+        overlap = np.all(low[None, :] <= high[:, None], axis=2) & np.all(high[None, :] >= low[:, None], axis=2)
+        np.fill_diagonal(overlap, False)
+        outer, inner = np.nonzero(overlap)
+        return outer.astype(np.int64), inner.astype(np.int64)
+    from scipy.spatial import cKDTree
+
+    centre = 0.5 * (low + high)
+    radius = 0.5 * np.linalg.norm(high - low, axis=1)
+    near = cKDTree(centre).query_ball_point(centre, radius + radius.max() + 1e-300)
+    outer = np.repeat(np.arange(count), [len(n) for n in near])
+    inner = np.concatenate([np.asarray(n, dtype=np.int64) for n in near])
+    overlap = (outer != inner) & np.all(low[inner] <= high[outer], axis=1) & np.all(high[inner] >= low[outer], axis=1)
+    return outer[overlap], inner[overlap]
 
 
 def half_solid_angles(r: np.ndarray) -> np.ndarray:

@@ -14,9 +14,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import sparse
-from scipy.sparse import csgraph
 
+from .components import connected_components
 from .mesh import bounding_box
 from .weld import T_JUNCTION_TOLERANCE, split_t_junctions
 
@@ -187,6 +186,9 @@ def orient_consistently(faces: np.ndarray, n_vertices: int) -> Orientation:
     is flipped. A non-orientable surface (Möbius) keeps some disagreement: the caller finds it in
     the edges that still do not balance.
     """
+    from scipy import sparse
+    from scipy.sparse import csgraph
+
     faces = np.asarray(faces, dtype=np.int64)
     n_faces = len(faces)
     keys, forward = undirected_keys(faces, n_vertices)
@@ -204,10 +206,7 @@ def orient_consistently(faces: np.ndarray, n_vertices: int) -> Orientation:
     face_a, face_b, disagree = face_a[unique], face_b[unique], disagree[unique]
     keep = face_a != face_b
     face_a, face_b, disagree, pair_key = face_a[keep], face_b[keep], disagree[keep], pair_key[keep]
-    n_surfaces, surface = csgraph.connected_components(
-        sparse.coo_matrix((np.ones(len(face_a)), (face_a, face_b)), shape=(n_faces, n_faces)),
-        directed=False,
-    )
+    n_surfaces, surface = connected_components(n_faces, face_a, face_b)
     # a spanning forest in one breadth-first search, from a node joined to each surface's first face
     roots = np.full(n_surfaces, -1, dtype=np.int64)
     roots[surface[::-1]] = np.arange(n_faces - 1, -1, -1)
@@ -277,8 +276,7 @@ def openings(vertices: np.ndarray, edges: np.ndarray) -> Openings:
     ends, local = np.unique(edges, return_inverse=True)
     local = local.reshape(-1, 2)
     n = len(ends)
-    graph = sparse.coo_matrix((np.ones(len(local)), (local[:, 0], local[:, 1])), shape=(n, n))
-    n_loops, loop = csgraph.connected_components(graph, directed=False)
+    n_loops, loop = connected_components(n, local[:, 0], local[:, 1])
     points = vertices[ends]
     low = np.full((n_loops, 3), np.inf)
     high = np.full((n_loops, 3), -np.inf)

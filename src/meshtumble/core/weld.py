@@ -9,8 +9,8 @@ are found by :mod:`meshtumble.core.topology`. No I/O, no printing.
 from __future__ import annotations
 
 import numpy as np
-from scipy import sparse
-from scipy.sparse import csgraph
+
+from .components import connected_components
 
 __all__ = ["T_JUNCTION_TOLERANCE", "close_groups", "merge_within", "split_t_junctions"]
 
@@ -70,8 +70,7 @@ def close_groups(points: np.ndarray, tolerance: float) -> np.ndarray:
         from scipy.spatial import cKDTree
 
         pairs = cKDTree(points).query_pairs(tolerance, output_type="ndarray")
-        graph = sparse.coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
-        return csgraph.connected_components(graph, directed=False)[1].astype(np.int64)
+        return connected_components(n, pairs[:, 0], pairs[:, 1])[1].astype(np.int64)
     cell_index = np.floor((points - points.min(axis=0)) / (0.5 * tolerance)).astype(np.int64)
     cells, cell_of = np.unique(cell_index, axis=0, return_inverse=True)
     cell_of = cell_of.ravel()
@@ -100,8 +99,7 @@ def close_groups(points: np.ndarray, tolerance: float) -> np.ndarray:
     gap = points[i] - points[j]
     close = np.einsum("ij,ij->i", gap, gap) <= tolerance * tolerance
     joined = np.unique(pair_of[close])
-    graph = sparse.coo_matrix((np.ones(len(joined)), (a[joined], b[joined])), shape=(n_cells, n_cells))
-    return csgraph.connected_components(graph, directed=False)[1][cell_of].astype(np.int64)
+    return connected_components(n_cells, a[joined], b[joined])[1][cell_of].astype(np.int64)
 
 
 def merge_within(vertices: np.ndarray, candidates: np.ndarray, tolerance: float) -> np.ndarray | None:
@@ -132,6 +130,32 @@ def merge_within(vertices: np.ndarray, candidates: np.ndarray, tolerance: float)
     return mapping
 
 
+#: edges × points up to which :func:`split_t_junctions` measures every distance (no k-d tree)
+_ALL_DISTANCES = 1 << 20
+
+
+def _near_edges(points: np.ndarray, centres: np.ndarray, radii: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The (edge, point) pairs, edge ascending then point, of the ``points`` (N, 3) lying within
+    ``radii`` (E,) of ``centres`` (E, 3), or a few more: a superset for an exact test to decide.
+
+    Few edges (:data:`_ALL_DISTANCES`): every distance is measured, against radii widened by
+    1e-9 of themselves (so rounding never loses a point a k-d tree would find); more: a k-d tree.
+    """
+    if len(centres) * len(points) <= _ALL_DISTANCES:
+        gap = centres[:, None, :] - points[None, :, :]
+        within = np.einsum("epi,epi->ep", gap, gap) <= np.square(radii * (1.0 + 1e-9))[:, None]
+        edge_of, point = np.nonzero(within)
+        return edge_of.astype(np.int64), point.astype(np.int64)
+    from scipy.spatial import cKDTree
+
+    candidates = cKDTree(points).query_ball_point(centres, radii)
+    lengths = np.fromiter((len(c) for c in candidates), dtype=np.int64, count=len(centres))
+    edge_of = np.repeat(np.arange(len(centres)), lengths)
+    if len(edge_of) == 0:
+        return edge_of, edge_of
+    return edge_of, np.concatenate([np.asarray(c, dtype=np.int64) for c in candidates if c])
+
+
 def split_t_junctions(vertices: np.ndarray, edges: np.ndarray, tolerance: float) -> np.ndarray:
     """Split each directed edge at the edge endpoints that lie on it (T-junction vertices).
 
@@ -147,21 +171,15 @@ def split_t_junctions(vertices: np.ndarray, edges: np.ndarray, tolerance: float)
     (E', 2) int64 array of directed sub-edges. At a T-junction the long edge A→B on one side is
     cut into A→M, M→B, which then cancel the short edges B→M, M→A of the other side.
     """
-    from scipy.spatial import cKDTree
-
     if len(edges) == 0:
         return np.empty((0, 2), dtype=np.int64)
     ends = np.unique(edges)
-    tree = cKDTree(vertices[ends])
     a = vertices[edges[:, 0]]
     b = vertices[edges[:, 1]]
-    half = 0.5 * np.linalg.norm(b - a, axis=1)
-    candidates = tree.query_ball_point(0.5 * (a + b), half + tolerance)
-    lengths = np.fromiter((len(c) for c in candidates), dtype=np.int64, count=len(edges))
-    edge_of = np.repeat(np.arange(len(edges)), lengths)
+    edge_of, point = _near_edges(vertices[ends], 0.5 * (a + b), 0.5 * np.linalg.norm(b - a, axis=1) + tolerance)
     if len(edge_of) == 0:
         return np.asarray(edges, dtype=np.int64)
-    point = ends[np.concatenate([np.asarray(c, dtype=np.int64) for c in candidates if c])]
+    point = ends[point]
     direction = b[edge_of] - a[edge_of]
     length2 = np.einsum("ij,ij->i", direction, direction)
     offset = vertices[point] - a[edge_of]

@@ -7,10 +7,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy import sparse
-from scipy.sparse import csgraph
 
 from ..core import topology, weld
+from ..core.components import connected_components
 from ..units import LENGTH_M
 
 #: welded corners that moved by less than this fraction of the part's size leave the integrals of
@@ -126,11 +125,8 @@ def _join_bodies(faces, labels, bodies, moved, targets, n_vertices):
         return bodies, labels
     body_of_vertex = np.zeros(n_vertices, dtype=np.int64)
     body_of_vertex[faces.ravel()] = np.repeat(labels, 3)
-    links = sparse.coo_matrix(
-        (np.ones(len(moved)), (body_of_vertex[moved], body_of_vertex[targets])), shape=(bodies, bodies)
-    )
-    count, joined = csgraph.connected_components(links, directed=False)
-    return int(count), joined[labels].astype(labels.dtype)
+    count, joined = connected_components(bodies, body_of_vertex[moved], body_of_vertex[targets])
+    return count, joined[labels].astype(labels.dtype)
 
 
 def _repeated_faces(faces: np.ndarray, flagged: np.ndarray) -> np.ndarray:

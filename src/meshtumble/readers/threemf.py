@@ -186,14 +186,13 @@ def _parse_model_part(path, archive, members, part, parts, build=False):
     unit = None
     items = []
     with archive.open(members[part]) as stream:
-        context = etree.iterparse(stream, events=("start", "end"), **_XML_SAFETY)
-        for event, element in context:
+        # "end" events only: with "start" events too, lxml keeps proxies of the started elements
+        # alive, which makes clearing an object slow (below)
+        for _event, element in etree.iterparse(stream, events=("end",), **_XML_SAFETY):
             tag = element.tag.rsplit("}", 1)[-1]
-            if event == "start":
-                if tag == "model":
-                    unit = element.get("unit")
-                continue
-            if tag == "object":
+            if tag == "model" and element.getparent() is None:  # the root, which ends last
+                unit = element.get("unit")
+            elif tag == "object":
                 object_id = element.get("id")
                 found = _Object3MF(element.get("name"), (element.get("type") or "model").lower())
                 mesh = element.find("{*}mesh")
@@ -210,6 +209,9 @@ def _parse_model_part(path, archive, members, part, parts, build=False):
                         for c in components.iter("{*}component")
                     ]
                 objects[object_id] = found
+                # no proxy of a child may outlive the clear: lxml would move its subtree to a
+                # document of its own first (20 s for an object of 100k triangles instead of 0.2 s)
+                del mesh, components
                 element.clear()
             elif tag == "item" and build:
                 item_part = (element.get(_PRODUCTION_PATH) or "").strip("/").lower() or part
