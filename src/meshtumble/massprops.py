@@ -29,6 +29,7 @@ from .errors import MeshtumbleError
 from .geometry import Part
 from .materials import Material, resolve_material
 from .options import SYMMETRY_RTOL, check_symmetry_tol
+from .plausibility import extents, mass_warnings
 from .requests import PartSpec, ReferenceSpec
 from .shapes import exact_solid
 from .units import LENGTH_M, PRODUCTS
@@ -152,7 +153,9 @@ class Analysis:
                 "inverted_fixed": part.inverted_fixed,
                 "degenerate": part.degenerate,
                 "warnings": list(part.warnings),
+                "notes": list(part.notes),
             },
+            **extents(part.vertices, p.centroid, p.principal_axes),
             "products_convention": "tensor (Ixy = -∫ x y dm)",
             "volume_m3": p.volume,
             "area_m2": p.area,
@@ -226,6 +229,7 @@ def analyze(part: Part, material: Material, symmetry_tol: float | None = None) -
     with np.errstate(all="ignore"):  # under- and overflow are refused just below
         properties = properties_from_integrals(part.mass_integrals, material.density)
     check_physical(part, material, properties)
+    part = with_mass_warnings(part, material, properties.mass)
     properties, symmetry, tolerance = with_symmetry(properties, symmetry_tol)
     # a built-in shape's own dimensions (BuiltinPart.parameters) give its exact solid
     exact = exact_solid(part)
@@ -237,6 +241,16 @@ def analyze(part: Part, material: Material, symmetry_tol: float | None = None) -
         symmetry=symmetry,
         symmetry_tolerance=tolerance,
     )
+
+
+def with_mass_warnings(part: Part, material: Material, mass: float, name: str | None = None) -> Part:
+    """``part`` with a warning added when ``mass`` (kg) is implausible for a part in ``material``
+    (:func:`meshtumble.plausibility.mass_warnings`), prefixed ``"<name>: "`` when given."""
+    extent = float(np.ptp(part.vertices, axis=0).max()) if len(part.vertices) else 0.0
+    said = mass_warnings(mass, extent, part.units, part.units_source, material.name, material.density)
+    if not said:
+        return part
+    return dataclasses.replace(part, warnings=(*part.warnings, *(f"{name}: {w}" if name else w for w in said)))
 
 
 def check_physical(part: Part, material: Material, properties: MassProperties) -> None:
@@ -315,6 +329,13 @@ def analyze_assembly(assembly: Assembly, symmetry_tol: float | None = None) -> A
             properties,
         )
         parts.append(properties)
+    assembly = dataclasses.replace(
+        assembly,
+        components=tuple(
+            dataclasses.replace(c, part=with_mass_warnings(c.part, c.material, p.mass))
+            for c, p in zip(assembly.components, parts)
+        ),
+    )
     points = assembly.point_masses
     with np.errstate(all="ignore"):
         totals = combine(
@@ -381,6 +402,7 @@ def merged_part(assembly: Assembly) -> Part:
         degenerate=sum(p.degenerate for p in parts),
         closed=all(p.closed for p in parts),
         warnings=(*far, *(f"{c.name}: {w}" for c in assembly.components for w in c.part.warnings)),
+        notes=tuple(f"{c.name}: {n}" for c in assembly.components for n in c.part.notes),
         integrals=summed_integrals([p.integrals for p in parts]),
         # the tessellation is compared with the B-rep only when every part has one
         brep=combined(breps) if breps and len(breps) == len(parts) else None,

@@ -6,6 +6,7 @@ import numpy as np
 
 from .compare import Comparison
 from .massprops import Analysis, displayed_tensor
+from .plausibility import extents
 from .units import (
     DEFAULT_PRODUCTS,
     DEFAULT_REPORT_UNITS,
@@ -69,6 +70,8 @@ def analysis_report(
         + (brep_deflection(part) if part.brep else ""),
     ]
     lines += [f"Warning            {w}" for w in part.warnings]
+    lines += [f"Note               {n}" for n in part.notes]
+    lines += extents_lines(analysis, length, to_len)
     lines += [
         f"Material           {mat.name}  ({_num(mat.density / 1000.0)} g/cm³; {mat.source})",
         units.line(part.units),
@@ -140,6 +143,14 @@ def analysis_report(
             + ", ".join(f"{k} {v:+.2e}" for k, v in errors.items()),
         ]
     return "\n".join(lines)
+
+
+def extents_lines(analysis: Analysis, length: str, to_len: float) -> list[str]:
+    """The part's bounding box in its own axes and along its principal axes, in ``length``."""
+    box = extents(analysis.part.vertices, analysis.properties.centroid, analysis.properties.principal_axes)
+    own = " x ".join(_num(e / to_len) for e in box["extents_m"])
+    principal = " x ".join(_num(e / to_len) for e in box["principal_extents_m"])
+    return [f"Extents            {own} {length} (part axes X, Y, Z); {principal} {length} along the principal axes"]
 
 
 def brep_lines(part) -> list[str]:

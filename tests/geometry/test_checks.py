@@ -45,7 +45,9 @@ def test_degenerate_triangles_are_ignored_and_counted(tmp_path):
     flat = np.array([[[0, 0, 0], [1, 0, 0], [0.5, 0, 0]], [[0, 0, 0], [0, 0, 0], [0, 1, 0]]])
     part = load_part(write(tmp_path / "deg.stl", np.concatenate([cube_soup(), flat])), units="m")
     assert part.degenerate == 2 and len(part.faces) == 12
-    assert "ignored 2 zero-area triangles" in part.warnings
+    # a routine repair, a note; the collinear sliver along a cube edge crowds no edge and touches nothing
+    assert "ignored 2 zero-area triangles" in part.notes
+    assert not any("non-manifold" in w or "touch" in w for w in part.warnings), part.warnings
 
 
 def test_open_mesh_is_refused_saying_how_open(tmp_path):

@@ -12,7 +12,8 @@ from meshtumble.geometry import load_part
 def test_noise_at_zero_is_welded_and_the_result_does_not_depend_on_position(tmp_path):
     part = load_part(write_obj(tmp_path / "noisy.obj", noisy_cube_soup()), units="mm")
     assert part.closed and part.bodies == 1
-    assert any("welded" in w and "--weld-tol" in w for w in part.warnings)
+    assert any("welded" in w and "--weld-tol" in w for w in part.notes)  # a routine repair: a note
+    assert not any("welded" in w for w in part.warnings)
     assert part.integrals.volume == pytest.approx(1e-6, rel=1e-12)  # 10 mm cube, closed form
     far = load_part(write_obj(tmp_path / "far.obj", noisy_cube_soup((1234.5, -987.25, 3e4))), units="mm")
     a = triangles.properties_from_integrals(part.integrals, 1000.0)

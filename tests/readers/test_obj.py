@@ -71,8 +71,8 @@ def test_obj_corner_forms_polygons_and_bodies(tmp_path):
     v = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0.5, 1.5, 0]], float)
     expected = v[[[0, 1, 2], [0, 2, 3], [0, 1, 2], [0, 2, 4], [0, 4, 3], [0, 1, 2]]]
     np.testing.assert_array_equal(mesh.triangles, expected)
-    assert mesh.body_names == ("first", "second part")
-    np.testing.assert_array_equal(mesh.body_of_triangle, [0, 0, 1, 1, 1, 0])
+    # the g group lies inside the object "first": it belongs to it (issue 20), so one body in all
+    assert mesh.body_names == () and mesh.body_of_triangle is None
 
 
 def test_obj_line_continuation_and_short_faces(tmp_path):

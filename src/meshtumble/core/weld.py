@@ -12,7 +12,7 @@ import numpy as np
 from scipy import sparse
 from scipy.sparse import csgraph
 
-__all__ = ["T_JUNCTION_TOLERANCE", "close_groups", "merge_within", "split_t_junctions"]
+__all__ = ["T_JUNCTION_TOLERANCE", "close_groups", "coincident", "merge_within", "split_t_junctions"]
 
 #: a T-junction vertex may lie this far (relative to the mesh's bounding-box diagonal) off the edge
 T_JUNCTION_TOLERANCE = 1e-6
@@ -102,6 +102,37 @@ def close_groups(points: np.ndarray, tolerance: float) -> np.ndarray:
     joined = np.unique(pair_of[close])
     graph = sparse.coo_matrix((np.ones(len(joined)), (a[joined], b[joined])), shape=(n_cells, n_cells))
     return csgraph.connected_components(graph, directed=False)[1][cell_of].astype(np.int64)
+
+
+def coincident(points: np.ndarray, tolerance: float) -> int:
+    """How many pairs of ``points`` (P, 3) lie within ``tolerance`` of each other, found cheaply
+    (a sort of cell hashes, no tree): 0 when all are farther apart.
+
+    Distinct vertices of a closed surface that coincide so are where the surface touches itself
+    (solids meeting at a vertex or along an edge, written as separate vertices). Points are binned
+    in cubic cells of side ``tolerance`` in two grids offset by half a cell; neighbours in a cell
+    are compared exactly. A pair closer than ``tolerance / 2`` on every axis shares a cell in one
+    grid unless it straddles a cell face along one axis in the first grid and along another in
+    the second (likely only for pairs nearly ``tolerance`` apart): the count is a lower bound, exact
+    for points that meet within round-off.
+    """
+    points = np.asarray(points, dtype=np.float64)
+    if len(points) < 2 or not tolerance > 0:
+        return 0
+    found = set()
+    for shift in (0.0, 0.5):
+        with np.errstate(invalid="ignore", over="ignore"):
+            scaled = np.floor(points / tolerance + shift)
+        if not np.isfinite(scaled).all() or np.abs(scaled).max() >= 2.0**62:
+            return 0  # cells beyond int64: a tolerance too fine for these coordinates to meet within
+        hashes = _cell_hash(scaled.astype(np.int64))
+        order = np.argsort(hashes, kind="stable")
+        same = np.flatnonzero(hashes[order][1:] == hashes[order][:-1])
+        a, b = order[same], order[same + 1]
+        gap = points[a] - points[b]
+        close = np.einsum("ij,ij->i", gap, gap) <= tolerance * tolerance
+        found.update(zip(np.minimum(a, b)[close].tolist(), np.maximum(a, b)[close].tolist()))
+    return len(found)
 
 
 def merge_within(vertices: np.ndarray, candidates: np.ndarray, tolerance: float) -> np.ndarray | None:

@@ -24,9 +24,10 @@ from pathlib import Path
 
 from ..core import mesh
 from ..outputs import atomic_output
+from ..plausibility import PLAUSIBLE_EXTENT
 from ..readers.stl import write_binary_stl
 from ..units import DEFAULT_UNITS, LENGTH_M  # DEFAULT_UNITS: its one home is meshtumble.units
-from .checks import PLAUSIBLE_EXTENT, checked_part
+from .checks import checked_part
 from .load import DEFAULT_SEGMENTS, LOAD_BYTES_PER_FILE_BYTE, MAX_COORDINATE, load_objects, load_part, part_from_soup
 from .part import Part, surface_integrals
 from .repairs import SOUP_INTEGRALS_STAND

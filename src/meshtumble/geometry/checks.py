@@ -10,6 +10,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 
 import numpy as np
@@ -17,14 +18,13 @@ import numpy as np
 from ..core import mesh, topology, weld
 from ..core import nesting as nest
 from ..core.triangles import FacePass, face_integrals
+from ..core.weld import coincident
 from ..errors import MeshtumbleError
 from ..options import WELD_TOLERANCE
+from ..plausibility import size_warnings
 from ..units import LENGTH_M
 from .part import Part
 from .repairs import balance_edges
-
-#: with the default unit, a largest extent outside this range (m) is probably another unit
-PLAUSIBLE_EXTENT = (0.5e-3, 20.0)
 
 #: the bodies enclose nothing (a two-sided surface, sheets) when the sum of their volumes' sizes
 #: is at most this fraction of area × largest extent
@@ -96,6 +96,7 @@ def checked_part(
     repaired = balance_edges(vertices, faces, bodies, labels, weld_tol=weld_tol, diagonal=diagonal, units=units)
     faces, bodies, labels, loose = repaired.faces, repaired.bodies, repaired.labels, repaired.loose
     warnings = [*notes, *repaired.warnings]
+    routine = list(repaired.notes)  # repairs that change no number: notes, not warnings
     if repaired.reintegrate or face_pass is None:
         sums = face_integrals(vertices, reference, faces=faces, tetra_volumes=True, zero_area=True)
     else:
@@ -140,7 +141,7 @@ def checked_part(
     if union and (windings.overlapping.any() or len(nesting.intersecting)):
         from .union import united  # manifold3d, only for --union
 
-        return united(
+        merged = united(
             vertices,
             faces,
             labels,
@@ -156,6 +157,7 @@ def checked_part(
             segments=segments,
             weld_tol=weld_tol,
         )
+        return dataclasses.replace(merged, notes=(*routine, *merged.notes))
     flip = windings.flip
     inverted = int(np.count_nonzero(flip))
     if inverted:
@@ -170,7 +172,11 @@ def checked_part(
         body_volumes = np.where(flip, -body_volumes, body_volumes)
         warnings.append(f"reversed the winding of {inverted} of {bodies} bod{'y' if bodies == 1 else 'ies'}")
     warnings += _body_notes(windings, nesting, bodies)
-    crowded = topology.non_manifold_edges(faces, n_vertices)
+    # zero-area faces (a vertex named twice, or collinear corners) add exactly nothing to the
+    # integrals, which therefore stand without them; dropped below, they crowd no edge and pinch nothing
+    degenerate = mesh.repeated_vertex_faces(faces) | sums.zero_area
+    proper = faces[~degenerate]
+    crowded = topology.non_manifold_edges(proper, n_vertices)
     if crowded and closure.closed:
         warnings.append(
             f"{crowded} non-manifold edge{'s' * (crowded != 1)} (shared by more than two faces); accepted, "
@@ -178,6 +184,7 @@ def checked_part(
         )
     touching = crowded + (
         topology.pinched_bodies(faces, labels, bodies, n_vertices)
+        + coincident(vertices[np.unique(proper)], weld_tol * diagonal)  # distinct vertices that meet
         if closure.closed and not closure.t_junction_edges
         else 0
     )
@@ -192,16 +199,13 @@ def checked_part(
     if not volume > EMPTY_FRACTION * diagonal**3:
         raise MeshtumbleError(f"{where}: encloses no volume ({volume / unit_length**3:.3g} {units}³)")
 
-    # zero-area faces add exactly nothing to the integrals, which therefore stand without them
-    degenerate = mesh.repeated_vertex_faces(faces) | sums.zero_area
     n_degenerate = int(np.count_nonzero(degenerate))
     if n_degenerate:
         faces = faces[~degenerate]
         zero_area = n_degenerate - repaired.repeated  # the repeated ones are already told
         if zero_area:
-            warnings.append(f"ignored {zero_area} zero-area triangle{'s' * (zero_area != 1)}")
-    if units_source == "default":
-        warnings.extend(_implausible_size(extent, units))
+            routine.append(f"ignored {zero_area} zero-area triangle{'s' * (zero_area != 1)}")
+    warnings.extend(size_warnings(extent, units, units_source))
 
     return Part(
         name=name,
@@ -217,6 +221,7 @@ def checked_part(
         warnings=tuple(warnings),
         segments=segments,
         integrals=integrals,
+        notes=tuple(routine),
     )
 
 
@@ -263,16 +268,6 @@ def _body_notes(windings, nesting, bodies: int) -> list[str]:
     if bodies > 1:
         notes.append(f"{bodies} separate bodies; their mass properties are summed")
     return notes
-
-
-def _implausible_size(extent: float, units: str) -> list[str]:
-    """A warning when a part read in the default unit is implausibly small or large."""
-    shown = f"{extent / LENGTH_M[units]:.3g} {units}"
-    if extent < PLAUSIBLE_EXTENT[0]:
-        return [f"the part is only {shown} across: is it in metres? pass --units m"]
-    if extent > PLAUSIBLE_EXTENT[1]:
-        return [f"the part is {shown} across: is it in micrometres? pass --units um"]
-    return []
 
 
 def _left_open(vertices, faces, loose, low, high) -> np.ndarray:

@@ -58,7 +58,8 @@ class Part:
         Whether the surface passed the closed-surface test (always true unless loaded with
         ``allow_open=True``).
     warnings : tuple of str
-        Sentences for the user, e.g. ``"reversed the winding of 1 of 2 bodies"``.
+        Sentences for the user about what may change a number, e.g. ``"reversed the winding of
+        1 of 2 bodies"``.
     segments : int or None
         Tessellation of a built-in shape (``None`` for a mesh file), so a run can be repeated.
     integrals : SurfaceIntegrals
@@ -72,6 +73,9 @@ class Part:
         come from these (:attr:`mass_integrals`), ``integrals`` then measure the tessellation.
     colour : tuple of 3 float or None
         Its RGB colour in [0, 1] where the file gives one (a STEP or IGES product's); keyword only.
+    notes : tuple of str
+        Routine repairs that change no number beyond round-off (a vertex weld within the
+        tolerance, zero-area triangles dropped); keyword only. Reports print them as notes.
     """
 
     name: str
@@ -89,6 +93,7 @@ class Part:
     integrals: SurfaceIntegrals = field(kw_only=True, repr=False)
     brep: BrepSummary | None = field(default=None, kw_only=True, repr=False)
     colour: tuple[float, float, float] | None = field(default=None, kw_only=True, repr=False)
+    notes: tuple[str, ...] = field(default=(), kw_only=True)
 
     @property
     def mass_integrals(self) -> SurfaceIntegrals:

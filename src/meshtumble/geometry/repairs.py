@@ -36,6 +36,8 @@ class Repaired:
     repeated : int
         Faces ignored as repeats of another.
     warnings : list of str
+    notes : list of str
+        Routine repairs (the weld).
     """
 
     faces: np.ndarray
@@ -45,6 +47,7 @@ class Repaired:
     reintegrate: bool = False
     repeated: int = 0
     warnings: list[str] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
 
     @property
     def balanced(self) -> bool:
@@ -87,7 +90,7 @@ def balance_edges(
         shift = float(np.abs(vertices[moved] - vertices[mapping[moved]]).max())
         result.reintegrate = shift > SOUP_INTEGRALS_STAND * diagonal
         faces = mapping[faces]
-        result.warnings.append(
+        result.notes.append(
             f"welded {len(moved)} vert{'ex' if len(moved) == 1 else 'ices'} lying within "
             f"{tolerance / unit_length:.1e} {units} "
             f"of another ({weld_tol:g} of the part's size; --weld-tol)"

@@ -158,10 +158,28 @@ def bodies_from_starts(starts: list[int], total: int) -> np.ndarray | None:
     return np.repeat(np.arange(len(starts)), np.diff(np.append(starts, total)))
 
 
-def place(vertices: np.ndarray, faces: np.ndarray, linear: np.ndarray, offset: np.ndarray) -> np.ndarray:
+def check_indices(path: Path, faces: np.ndarray, n_vertices: int, what: str = "triangle") -> None:
+    """Refuse ``faces`` (F, 3) integer whose vertex indices are not all in ``[0, n_vertices)``:
+    ``"<path>: malformed <format>: <what> vertex index <i> out of range (<n> vertices)"``."""
+    if len(faces) == 0:
+        return
+    low, high = int(faces.min()), int(faces.max())
+    if low >= 0 and high < n_vertices:
+        return
+    bad = low if low < 0 else high
+    count = int(np.count_nonzero((faces < 0) | (faces >= n_vertices)))
+    raise MeshtumbleError(
+        f"{path}: malformed {path.suffix.lstrip('.').upper() or 'mesh'} file: {what} vertex index {bad} "
+        f"out of range ({plural(n_vertices, 'vertex', 'vertices')}; {plural(count, 'index', 'indices')} out of range)"
+    )
+
+
+def place(path: Path, vertices: np.ndarray, faces: np.ndarray, linear: np.ndarray, offset: np.ndarray) -> np.ndarray:
     """Corners (F, 3, 3) float64 of ``faces`` (F, 3) of ``vertices`` (V, 3) moved to
     ``vertices @ linear + offset`` (``linear`` (3, 3) acting on row vectors); a ``linear`` that
-    mirrors (negative determinant) reverses the winding, so the triangles still face out."""
+    mirrors (negative determinant) reverses the winding, so the triangles still face out.
+    Indices out of range are refused (:func:`check_indices`), naming ``path``."""
+    check_indices(path, faces, len(vertices))
     if np.array_equal(linear, np.eye(3)) and not np.any(offset):
         placed = vertices
     else:

@@ -52,7 +52,7 @@ def _scene_triangles(path: Path, file_type: str, count_other_nodes: bool):
     loaded = _load_trimesh(path, file_type)
     warnings_: list[str] = []
     if isinstance(loaded, trimesh.Trimesh):
-        return [_corners(loaded, np.eye(4))], [path.stem], [np.eye(4)], warnings_
+        return [_corners(path, loaded, np.eye(4))], [path.stem], [np.eye(4)], warnings_
     if not isinstance(loaded, trimesh.Scene):
         return [], [], [], [f"no triangles: trimesh read a {type(loaded).__name__}"]
     pieces, names, transforms = [], [], []
@@ -66,7 +66,7 @@ def _scene_triangles(path: Path, file_type: str, count_other_nodes: bool):
         if len(mesh.faces) == 0:
             continue
         transform = np.asarray(transform, dtype=np.float64)
-        pieces.append(_corners(mesh, transform))
+        pieces.append(_corners(path, mesh, transform))
         names.append(str(node))
         transforms.append(transform)
     if other and count_other_nodes:
@@ -74,8 +74,8 @@ def _scene_triangles(path: Path, file_type: str, count_other_nodes: bool):
     return pieces, names, transforms, warnings_
 
 
-def _corners(mesh, transform: np.ndarray) -> np.ndarray:
+def _corners(path: Path, mesh, transform: np.ndarray) -> np.ndarray:
     """(F, 3, 3) float64 corners of a trimesh mesh placed by a (4, 4) column-vector transform;
     winding reversed if the transform mirrors."""
     vertices = np.asarray(mesh.vertices, dtype=np.float64)
-    return place(vertices, np.asarray(mesh.faces, dtype=np.int64), transform[:3, :3].T, transform[:3, 3])
+    return place(path, vertices, np.asarray(mesh.faces, dtype=np.int64), transform[:3, :3].T, transform[:3, 3])

@@ -1,7 +1,7 @@
 """Wavefront OBJ: a vectorised parser (:func:`_by_tokens`) and a line by line one for files with
 line continuations (:func:`_by_lines`); both give the same :class:`_Parsed` statements, which
 :func:`_assemble` turns into triangles (relative indices resolved, polygons fan-triangulated,
-``o``/``g`` names as bodies)."""
+``o`` objects, else ``g`` groups, as bodies)."""
 
 from __future__ import annotations
 
@@ -26,7 +26,9 @@ def read_obj(path: str | os.PathLike) -> MeshData:
     * ``f`` with ``i``, ``i/t``, ``i//n`` or ``i/t/n`` corners, 1-based, or negative: relative
       to the vertices read so far (``-1`` the last one);
     * polygons fan-triangulated (``a b c d`` gives ``a b c``, ``a c d``), winding kept;
-    * ``o`` and ``g`` name the bodies that follow (the same name again continues its body);
+    * ``o`` names the body that follows (the same name again continues its body); ``g`` groups
+      inside objects belong to their object (exporters write one per material), and are bodies
+      only in a file with no ``o`` at all;
     * a line ending in ``\\`` continues on the next; faces of fewer than 3 corners are
       ignored, with a warning;
     * other statements (``vt``, ``vn``, ``usemtl``, ``s``, ``l``, ``p``, ...) ignored.
@@ -39,7 +41,7 @@ def read_obj(path: str | os.PathLike) -> MeshData:
     Returns
     -------
     MeshData
-        ``triangles`` (n, 3, 3) float64, file unit; ``unit=None``; bodies from ``o``/``g``.
+        ``triangles`` (n, 3, 3) float64, file unit; ``unit=None``; bodies from ``o`` (else ``g``).
     """
     path = Path(path)
     data = read_bytes(path)
@@ -96,7 +98,10 @@ def _by_tokens(path: Path, data: bytes) -> _Parsed:
     head = text[starts[firsts]]
     vertex = one & (head == ord("v"))
     face = one & (head == ord("f"))
-    group = one & ((head == ord("o")) | (head == ord("g"))) & (per_line > 1)
+    named = per_line > 1
+    objects = one & (head == ord("o")) & named
+    # bodies are the o objects; g groups (an exporter's material groups) are bodies only in a file without any
+    group = objects if objects.any() else one & (head == ord("g")) & named
     # vertices: the 3 tokens after 'v'
     v_first, v_count = firsts[vertex], per_line[vertex]
     if (v_count < 4).any():
@@ -176,8 +181,9 @@ def _by_lines(path: Path, data: bytes) -> _Parsed:
     bodies: dict[str, int] = {}
     body = -1
     short_faces = 0
-    for number, line in _lines(data):
-        line = line.lstrip()
+    statements = [(number, line.lstrip()) for number, line in _lines(data)]
+    starts_body = (b"o ", b"o\t") if any(_names_object(line) for _, line in statements) else (b"g ", b"g\t")
+    for number, line in statements:
         head = line[:2]
         if head == b"v " or head == b"v\t":
             vertex_lines.append(line)
@@ -194,7 +200,7 @@ def _by_lines(path: Path, data: bytes) -> _Parsed:
             if body < 0:
                 body = bodies.setdefault("", len(bodies))
             face_body.append(body)
-        elif head in (b"o ", b"g ", b"o\t", b"g\t"):
+        elif head in starts_body:
             name = " ".join(line[2:].decode("utf-8", "replace").split())
             if name:
                 body = bodies.setdefault(name, len(bodies))
@@ -203,6 +209,11 @@ def _by_lines(path: Path, data: bytes) -> _Parsed:
     indices = _indices(path, face_tokens, sizes, face_lines) if face_sizes else np.empty(0, np.int64)
     lines, base, body_of = (np.array(values, dtype=np.int64) for values in (face_lines, face_base, face_body))
     return _Parsed(vertices, indices, sizes, lines, base, body_of, list(bodies), short_faces)
+
+
+def _names_object(line: bytes) -> bool:
+    """Whether ``line`` (indentation stripped) is an ``o`` statement with a name."""
+    return line[:2] in (b"o ", b"o\t") and bool(line[2:].split())
 
 
 def _assemble(path: Path, parsed: _Parsed) -> MeshData:

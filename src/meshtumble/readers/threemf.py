@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import MeshtumbleError
-from ._common import MeshData, finish_pieces, first_line, fromstring, place, plural
+from ._common import MeshData, check_indices, finish_pieces, first_line, fromstring, place, plural
 
 #: 3MF ``<model unit>`` -> a key of :data:`meshtumble.units.LENGTH_M`
 THREEMF_UNITS = {"micron": "um", "millimeter": "mm", "centimeter": "cm", "inch": "in", "foot": "ft", "meter": "m"}
@@ -21,6 +21,8 @@ ZIP_MAX_BYTES = 2 << 30
 ZIP_MAX_RATIO = 1000
 #: bytes of memory reading a 3MF takes per byte its members expand to (the XML text, its parse)
 ZIP_MEMORY_FACTOR = 3
+#: the object types of the 3MF core specification (case-sensitive, as its schema)
+OBJECT_TYPES = ("model", "solidsupport", "support", "surface", "other")
 _MAX_DEPTH = 32
 #: how lxml parses a package's XML: no entity expansion (billion laughs), no network, no size limit
 _XML_SAFETY = {"resolve_entities": False, "no_network": True, "huge_tree": True}
@@ -39,8 +41,9 @@ def read_3mf(path: str | os.PathLike) -> MeshData:
     * one body per build item, named by the item's ``partnumber``, else its object's ``name``,
       else the name of the one object it is made of (a wrapper with a single component), else
       ``"object <id>"``; its transform is :attr:`MeshData.body_transforms`' entry; items
-      whose object is not of type ``model`` (supports, surfaces, other) are left out, with a
-      warning;
+      whose object is a support or a surface are left out, with a warning; one whose object
+      is of type ``other``, and an object of a type the specification does not know, are
+      refused (the conformance suite's MUSTFAIL cases);
     * a zip bomb is refused before anything is decompressed: members whose declared
       uncompressed sizes add up to more than :data:`ZIP_MAX_BYTES`, or one that expands more
       than :data:`ZIP_MAX_RATIO` times (and reading never goes past a declared size).
@@ -128,7 +131,12 @@ def _read_3mf_package(path: Path, archive: zipfile.ZipFile) -> MeshData:
     for part, object_id, transform, partnumber in items:
         body = len(names)
         found = _object(path, archive, members, parts, part, object_id)
-        if found.kind != "model":  # support, solidsupport, surface, other
+        if found.kind == "other":
+            raise MeshtumbleError(
+                f"{path}: malformed 3MF: build item refers to object {object_id!r} of type 'other' "
+                f"(the specification forbids building it)"
+            )
+        if found.kind != "model":  # support, solidsupport, surface
             ignored[found.kind] = ignored.get(found.kind, 0) + 1
             continue
         names.append(partnumber or _object_name(path, archive, members, parts, found) or f"object {object_id}")
@@ -195,7 +203,7 @@ def _parse_model_part(path, archive, members, part, parts, build=False):
                 continue
             if tag == "object":
                 object_id = element.get("id")
-                found = _Object3MF(element.get("name"), (element.get("type") or "model").lower())
+                found = _Object3MF(element.get("name"), _object_type(path, element, object_id))
                 mesh = element.find("{*}mesh")
                 if mesh is not None:
                     found.vertices, found.faces = _read_3mf_mesh(path, mesh)
@@ -218,6 +226,19 @@ def _parse_model_part(path, archive, members, part, parts, build=False):
     return unit, items
 
 
+def _object_type(path: Path, element, object_id: str | None) -> str:
+    """An ``<object>``'s ``type`` (``model`` when absent); one outside :data:`OBJECT_TYPES` is refused."""
+    kind = element.get("type")
+    if kind is None:
+        return "model"
+    if kind not in OBJECT_TYPES:
+        raise MeshtumbleError(
+            f"{path}: malformed 3MF: object {object_id!r} has type {kind!r} (the specification allows "
+            f"{', '.join(OBJECT_TYPES)})"
+        )
+    return kind
+
+
 def _read_3mf_mesh(path: Path, mesh) -> tuple[np.ndarray, np.ndarray]:
     """(V, 3) float64 vertices and (F, 3) int64 faces of a ``<mesh>`` element."""
     vertices = mesh.find("{*}vertices")
@@ -238,8 +259,7 @@ def _read_3mf_mesh(path: Path, mesh) -> tuple[np.ndarray, np.ndarray]:
     if xyz is None or faces is None:
         raise MeshtumbleError(f"{path}: malformed 3MF mesh: a coordinate or index is not a number")
     xyz, faces = xyz.reshape(-1, 3), faces.reshape(-1, 3)
-    if len(faces) and (faces.min() < 0 or faces.max() >= len(xyz)):
-        raise MeshtumbleError(f"{path}: malformed 3MF mesh: triangle vertex index out of range ({len(xyz)} vertices)")
+    check_indices(path, faces, len(xyz))
     return xyz, faces
 
 
@@ -261,6 +281,6 @@ def _place(path, archive, members, parts, part, object_id, transform, depth):
         raise MeshtumbleError(f"{path}: 3MF components nest deeper than {_MAX_DEPTH} (a cycle?)")
     found = _object(path, archive, members, parts, part, object_id)
     if found.vertices is not None and found.faces is not None and len(found.faces):
-        yield place(found.vertices, found.faces, transform[:3, :3], transform[3, :3])
+        yield place(path, found.vertices, found.faces, transform[:3, :3], transform[3, :3])
     for child_part, child_id, child_transform in found.components or ():
         yield from _place(path, archive, members, parts, child_part, child_id, child_transform @ transform, depth + 1)
