@@ -259,12 +259,19 @@ class Openings:
     nearest_rims : float, length
         The smallest distance between vertices of two different loops (the width of a crack
         between two pieces); ``inf`` for a single loop.
+    rim_gap : (float, float), length
+        For a single loop that is a crack (a slit whose two rims lie closer than
+        :data:`CRACK_WIDTH` times its edges' length): the smallest and largest distance from a
+        rim vertex to the nearest vertex of the other rim (one not joined to it by a boundary
+        edge), the widths that a weld tolerance must exceed to close it; ``(inf, inf)``
+        otherwise.
     """
 
     edges: int
     loops: int
     widest: float
     nearest_rims: float
+    rim_gap: tuple[float, float] = (float("inf"), float("inf"))
 
 
 def openings(vertices: np.ndarray, edges: np.ndarray) -> Openings:
@@ -286,7 +293,7 @@ def openings(vertices: np.ndarray, edges: np.ndarray) -> Openings:
     np.maximum.at(high, loop, points)
     widest = float(np.linalg.norm(high - low, axis=1).max())
     if n_loops == 1:
-        return Openings(len(edges), 1, widest, float("inf"))
+        return Openings(len(edges), 1, widest, float("inf"), _rim_gap(points, local))
     # the nearest vertex of another loop: a few neighbours, all points where none is found
     distance, index = cKDTree(points).query(points, k=min(n, 16))
     other = loop[index] != loop[:, None]
@@ -297,6 +304,35 @@ def openings(vertices: np.ndarray, edges: np.ndarray) -> Openings:
             for k in range(n_loops)
         )
     return Openings(len(edges), int(n_loops), widest, nearest)
+
+
+#: a boundary vertex whose nearest vertex across the loop (not joined to it by a boundary edge)
+#: lies closer than this fraction of its boundary edges is on a crack's rim, not a hole's
+CRACK_WIDTH = 0.1
+
+
+def _rim_gap(points: np.ndarray, local: np.ndarray) -> tuple[float, float]:
+    """:attr:`Openings.rim_gap` of one loop: ``points`` (n, 3) its vertices, ``local`` (E, 2) its
+    edges (indices into ``points``)."""
+    from scipy.spatial import cKDTree
+
+    n = len(points)
+    if n < 4:
+        return (float("inf"), float("inf"))
+    lengths = np.linalg.norm(points[local[:, 0]] - points[local[:, 1]], axis=1)
+    shortest = np.full(n, np.inf)  # the shortest boundary edge at each vertex
+    np.minimum.at(shortest, local[:, 0], lengths)
+    np.minimum.at(shortest, local[:, 1], lengths)
+    distance, index = cKDTree(points).query(points, k=min(n, 8))
+    index = np.minimum(index, n - 1)  # (a neighbour not found is n, at distance inf)
+    joined = np.minimum(local[:, 0], local[:, 1]) * np.int64(n) + np.maximum(local[:, 0], local[:, 1])
+    me = np.broadcast_to(np.arange(n)[:, None], index.shape)
+    adjacent = np.isin(np.minimum(me, index) * np.int64(n) + np.maximum(me, index), joined)
+    across = np.where(adjacent | (index == me), np.inf, distance).min(axis=1)
+    crack = across < CRACK_WIDTH * shortest
+    if not crack.any():
+        return (float("inf"), float("inf"))
+    return (float(across[crack].min()), float(across[crack].max()))
 
 
 @dataclass(frozen=True)

@@ -238,6 +238,10 @@ def _how_open(vertices, faces, loose, closure, bounds, weld_tol: float, units: s
     diagonal = float(np.linalg.norm(high - low))
     gaps = topology.openings(vertices, _left_open(vertices, faces, loose, low, high))
     rims = f", the nearest rims {gaps.nearest_rims / unit_length:.3g} {units} apart" if gaps.loops > 1 else ""
+    if gaps.loops == 1 and np.isfinite(gaps.rim_gap[1]):
+        near, far = (g / unit_length for g in gaps.rim_gap)
+        apart = f"{near:.3g} {units}" if f"{near:.3g}" == f"{far:.3g}" else f"{near:.3g} to {far:.3g} {units}"
+        rims = f", its rims {apart} apart ({gaps.rim_gap[1] / diagonal:.2g} of the part's size)"
     return (
         f"{gaps.edges} boundary edges in {gaps.loops} hole{'s' * (gaps.loops != 1)} or "
         f"crack{'s' * (gaps.loops != 1)}, the widest spanning {gaps.widest / unit_length:.3g} {units}"
