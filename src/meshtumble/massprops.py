@@ -29,7 +29,7 @@ from .errors import MeshtumbleError
 from .geometry import Part
 from .materials import Material, resolve_material
 from .options import SYMMETRY_RTOL, check_symmetry_tol
-from .plausibility import extents, mass_warnings
+from .plausibility import extents, mass_warnings, spread_overflow, spread_precision
 from .requests import PartSpec, ReferenceSpec
 from .shapes import exact_solid
 from .units import LENGTH_M, PRODUCTS
@@ -337,6 +337,12 @@ def analyze_assembly(assembly: Assembly, symmetry_tol: float | None = None) -> A
         ),
     )
     points = assembly.point_masses
+    names = [f"part {c.name!r}" for c in assembly.components] + [f"point mass {m.name!r}" for m in points]
+    masses = np.array([p.mass for p in parts] + [float(m.mass) for m in points])
+    positions = np.array([p.centroid for p in parts] + [np.asarray(m.at, float) for m in points]).reshape(-1, 3)
+    overflow = spread_overflow(assembly.source, names, masses, positions)
+    if overflow is not None:  # before the eigen-solver meets infinities
+        raise MeshtumbleError(overflow)
     with np.errstate(all="ignore"):
         totals = combine(
             [p.mass for p in parts],
@@ -349,7 +355,11 @@ def analyze_assembly(assembly: Assembly, symmetry_tol: float | None = None) -> A
         properties = properties_from_totals(
             totals.mass, volume, float(sum(p.area for p in parts)), totals.centroid, totals.inertia_centroid
         )
+    refusal, lost = spread_precision(assembly.source, names, masses, positions, properties)
+    if refusal is not None:  # the true cause, before the moments are judged physical
+        raise MeshtumbleError(refusal)
     part = merged_part(assembly)
+    part = dataclasses.replace(part, warnings=(*lost, *part.warnings))
     material = assembly_material(assembly, properties.density)
     check_physical(part, material, properties)
     properties, symmetry, tolerance = with_symmetry(properties, symmetry_tol)

@@ -143,3 +143,108 @@ def extents(vertices: np.ndarray, centroid: np.ndarray, axes: np.ndarray) -> dic
         "principal_extents_m": (p_high - p_low).tolist(),
         "principal_bounds_m": [p_low.tolist(), p_high.tolist()],
     }
+
+
+#: float64's relative precision
+EPS = float(np.finfo(np.float64).eps)
+
+#: the smallest principal moment of a combination is warned about when it keeps less than this
+#: relative precision (the report prints 6 digits) ...
+MOMENT_PRECISION = 1e-7
+#: ... and refused when it keeps less than this (not one digit right)
+MOMENT_REFUSED = 0.1
+
+#: a part's volume is warned about when the rounding of its coordinates could change it by more
+#: than this (relative)
+VOLUME_PRECISION = 1e-9
+
+
+def spread_overflow(where: str, names: list[str], masses: np.ndarray, positions: np.ndarray) -> str | None:
+    """Why the combined tensor of ``masses`` (n,) kg at ``positions`` (n, 3) m would leave float64's
+    range (a point mass of 1e300 kg at 1e62 m), naming the entry of the largest m·d²; None when it
+    stays inside it (every m·d² below 1e300)."""
+    masses = np.asarray(masses, dtype=np.float64)
+    positions = np.asarray(positions, dtype=np.float64)
+    with np.errstate(all="ignore"):
+        total = masses.sum()
+        centre = (masses @ positions) / total if np.isfinite(total) and total > 0 else np.zeros(3)
+        reach = np.linalg.norm(positions - centre, axis=1)
+        if not np.isfinite(centre).all():  # m·x itself overflows
+            reach = np.linalg.norm(positions, axis=1)
+        moment = masses * reach**2
+    if np.isfinite(total) and np.all(np.isfinite(moment)) and np.all(moment < 1e300):
+        return None
+    worst = int(np.nanargmax(np.where(np.isfinite(moment), moment, np.inf)))
+    with np.errstate(divide="ignore"):
+        exponent = np.log10(masses[worst]) + 2.0 * np.log10(reach[worst])
+    return (
+        f"{where}: {names[worst]}, {masses[worst]:.3g} kg at {reach[worst]:.3g} m from the centre of gravity, "
+        f"gives a moment of inertia m·d² of about 1e{exponent:.0f} kg·m², beyond float64's range (1e308): "
+        f"check its mass and position"
+    )
+
+
+def moment_precision(where: str, moments: np.ndarray, farthest: str, distance: float) -> tuple[str | None, list[str]]:
+    """How much of the smallest principal moment ``moments`` (3,) ascending kg·m² survives float64 in a
+    combination whose largest moment comes from masses far apart (``farthest`` at ``distance`` m from the
+    centre of gravity): its round-off is about eps × I3, so it keeps eps × I3 / I1 (relative).
+
+    Returns
+    -------
+    (refusal or None, warnings)
+        A refusal when not one digit is left (more than :data:`MOMENT_REFUSED`), a warning saying the
+        digits lost when more than :data:`MOMENT_PRECISION`.
+    """
+    smallest, largest = float(moments[0]), float(moments[-1])
+    lost = EPS * largest / smallest if smallest > 0 else np.inf
+    if not lost > MOMENT_PRECISION:
+        return None, []
+    cause = (
+        f"{farthest} lies {distance:.3g} m from the centre of gravity: the principal moments span "
+        f"{smallest:.3g} to {largest:.3g} kg·m², so float64 keeps the smallest only to about {lost:.0e} (relative)"
+    )
+    if lost > MOMENT_REFUSED:
+        return f"{where}: {cause}, not one digit: move the far masses nearer, or leave them out", []
+    digits = max(0, int(np.floor(-np.log10(lost))))
+    return None, [f"{cause}, about {digits} significant digits"]
+
+
+def scaling_loss(soup: np.ndarray, scale: float, area: float, volume: float) -> list[str]:
+    """A warning when turning a part's coordinates into metres lost more than
+    :data:`VOLUME_PRECISION` of its volume: a part far from the origin for its size (a 10 mm cube
+    1e12 mm away) whose exact coordinates ``soup`` (n, 3, 3) in the file's unit, multiplied by
+    ``scale`` (m per unit), are rounded to float64's spacing there.
+
+    Measured, not guessed: only when the bound ``area × eps·max|x|/2 / volume`` (every point moved by
+    at most half a unit in the last place) exceeds the threshold is the volume summed again in the
+    file's unit and compared with ``volume`` (m³; ``area`` m²), so a part near the origin costs one
+    maximum.
+    """
+    if len(soup) == 0 or not volume > 0 or scale == 1.0:
+        return []
+    far = float(np.abs(soup).max()) * scale
+    if not area * 0.5 * EPS * far / volume > VOLUME_PRECISION:
+        return []
+    corners = np.asarray(soup, dtype=np.float64).reshape(-1, 3, 3)
+    low, high = corners.reshape(-1, 3).min(axis=0), corners.reshape(-1, 3).max(axis=0)
+    a, b, c = (corners[:, k] - 0.5 * (low + high) for k in range(3))  # exact where the corners are
+    exact = float(np.einsum("ij,ij->i", a, np.cross(b, c)).sum()) / 6.0 * scale**3
+    lost = abs(volume / exact - 1.0) if exact else 0.0
+    if not lost > VOLUME_PRECISION:
+        return []
+    size = float((high - low).max()) * scale
+    return [
+        f"the part lies {far:.3g} m from the origin, {far / size:.2g} times its size: in metres float64 "
+        f"holds its coordinates only to {0.5 * EPS * far:.2g} m, which changed its volume by {lost:.1e} "
+        f"(relative); move it nearer the origin in the file"
+    ]
+
+
+def spread_precision(where: str, names: list[str], masses: np.ndarray, positions: np.ndarray, properties):
+    """:func:`moment_precision` of a combination of ``masses`` (n,) kg at ``positions`` (n, 3) m
+    (``names`` (n,) say which is which) whose totals are ``properties``
+    (:class:`~meshtumble.core.triangles.MassProperties`): the farthest entry is the one of the
+    largest m·d² about the centre of gravity."""
+    reach = np.linalg.norm(np.asarray(positions, dtype=np.float64) - properties.centroid, axis=1)
+    worst = int(np.argmax(np.asarray(masses, dtype=np.float64) * reach**2))
+    return moment_precision(where, properties.principal_moments, names[worst], float(reach[worst]))

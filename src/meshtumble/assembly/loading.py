@@ -205,7 +205,12 @@ def _load_entry(entry: PartEntry, units: str | None, weld_tol: float | None, uni
         if entry.file is not None:
             cad = Path(entry.file).suffix.lower() in CAD_FORMATS
             return load_part(
-                entry.file, entry.units or units, weld_tol=weld_tol, union=union, deflection=deflection if cad else None
+                entry.file,
+                entry.units or units,
+                weld_tol=weld_tol,
+                union=union,
+                deflection=deflection if cad else None,
+                units_by=f"the assembly's [[part]] units = {entry.units!r}" if entry.units else "--units",
             )
         from ..shapes import SHAPES  # lazily, as geometry does: shapes builds its parts with geometry
 

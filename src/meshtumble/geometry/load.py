@@ -16,6 +16,7 @@ from ..core.brep import BrepSummary, combined, tessellation_gap
 from ..core.triangles import face_integrals
 from ..errors import MeshtumbleError
 from ..options import check_memory
+from ..plausibility import scaling_loss
 from ..readers import READER_OPTIONS, MeshData, read_mesh
 from ..units import DEFAULT_UNITS, length_scale, length_unit
 from .checks import checked_part
@@ -45,6 +46,7 @@ def load_part(
     weld_tol: float | None = None,
     union: bool = False,
     deflection=None,
+    units_by: str = "--units",
 ) -> Part:
     """A built-in shape (name, case-insensitive) or a mesh file, checked and in metres.
 
@@ -73,6 +75,9 @@ def load_part(
         common volume twice.
     deflection : meshtumble.requests.Deflection, optional
         Tessellation of a B-rep file (STEP, IGES, BREP); refused for other files.
+    units_by : str
+        Who gave ``units``, as the warning says it when they contradict the file's own unit
+        (an assembly's ``[[part]] units``).
 
     Returns
     -------
@@ -100,7 +105,9 @@ def load_part(
             segments=DEFAULT_SEGMENTS if segments is None else segments, units=DEFAULT_UNITS if units is None else units
         )
 
-    data, _, make = _read_file(text, units, deflection, allow_open=allow_open, weld_tol=weld_tol, union=union)
+    data, _, make = _read_file(
+        text, units, deflection, allow_open=allow_open, weld_tol=weld_tol, union=union, units_by=units_by
+    )
     part = make(data.triangles, Path(text).stem, text, combined(data.brep) if data.brep else None)
     if data.brep and len(data.body_names) > 1:  # a CAD assembly read as one part
         shown = ", ".join(repr(n) for n in data.body_names[:4]) + (", ..." if len(data.body_names) > 4 else "")
@@ -173,7 +180,7 @@ def load_objects(
 
 
 def _read_file(
-    text: str, units: str | None, deflection, **checks
+    text: str, units: str | None, deflection, *, units_by: str = "--units", **checks
 ) -> tuple[MeshData, str, Callable[[np.ndarray, str, str, BrepSummary | None], Part]]:
     """A mesh file read (memory checked first): what it holds, its unit, and ``make(soup, name,
     source, brep)``, :func:`part_from_soup` of a soup of it with its unit, where that unit came
@@ -204,7 +211,10 @@ def _read_file(
     else:
         units_source = "option"
         if data.unit and data.unit != units:
-            notes.append(f"the file declares its lengths in {data.unit}; read in {units} as --units asks")
+            notes.append(
+                f"the file declares its lengths in {data.unit}; read in {units} as {units_by} asks"
+                f" ({units_by} wins over the file's unit)"
+            )
     found: str = units
 
     def make(soup: np.ndarray, name: str, source: str, brep: BrepSummary | None = None) -> Part:
@@ -268,7 +278,7 @@ def part_from_soup(
     # the bodies and balances the edges; numpy releases the GIL in its loops
     with ThreadPoolExecutor(max_workers=1) as pool:
         face_pass = pool.submit(face_integrals, soup, reference, scale=scale, tetra_volumes=True, zero_area=True)
-        return checked_part(
+        part = checked_part(
             vertices,
             welded.faces,
             name=name,
@@ -283,3 +293,5 @@ def part_from_soup(
             weld_tol=weld_tol,
             union=union,
         )
+    lost = scaling_loss(soup, scale, part.integrals.area, part.integrals.volume)
+    return part if not lost else dataclasses.replace(part, warnings=(*part.warnings, *lost))
