@@ -199,12 +199,18 @@ def moment_precision(where: str, moments: np.ndarray, farthest: str, distance: f
     lost = EPS * largest / smallest if smallest > 0 else np.inf
     if not lost > MOMENT_PRECISION:
         return None, []
-    cause = (
-        f"{farthest} lies {distance:.3g} m from the centre of gravity: the principal moments span "
-        f"{smallest:.3g} to {largest:.3g} kg·m², so float64 keeps the smallest only to about {lost:.0e} (relative)"
-    )
+    spread = f"{farthest} lies {distance:.3g} m from the centre of gravity: "
     if lost > MOMENT_REFUSED:
-        return f"{where}: {cause}, not one digit: move the far masses nearer, or leave them out", []
+        return (
+            f"{where}: {spread}float64's round-off of the largest principal moment ({largest:.3g} kg·m²) is "
+            f"{EPS * largest:.2g} kg·m², more than a tenth of the smallest (computed {smallest:.3g} kg·m²), which "
+            f"keeps not one digit: move the far masses nearer, or leave them out",
+            [],
+        )
+    cause = (
+        f"{spread}the principal moments span {smallest:.3g} to {largest:.3g} kg·m², so float64 keeps the "
+        f"smallest only to about {lost:.0e} (relative)"
+    )
     digits = max(0, int(np.floor(-np.log10(lost))))
     return None, [f"{cause}, about {digits} significant digits"]
 

@@ -119,7 +119,7 @@ def coincident(points: np.ndarray, tolerance: float) -> int:
     points = np.asarray(points, dtype=np.float64)
     if len(points) < 2 or not tolerance > 0:
         return 0
-    found = set()
+    found: set[tuple[int, int]] = set()
     for shift in (0.0, 0.5):
         with np.errstate(invalid="ignore", over="ignore"):
             scaled = np.floor(points / tolerance + shift)
