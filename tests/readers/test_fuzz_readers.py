@@ -16,6 +16,7 @@ worker's peak resident memory is reported and held to :data:`RSS_LIMIT`.
 
 from __future__ import annotations
 
+import functools
 import io
 import json
 import os
@@ -38,6 +39,9 @@ RSS_LIMIT = 3 << 30
 #: seconds a case may take before it counts as a hang
 TIME_LIMIT_S = 60
 
+#: a sound .gltf with its buffers: readers/cube.glb converted by trimesh when first needed
+CONVERTED = "converted/cube.gltf"
+
 #: reader -> the real files it is fuzzed from (each one read cleanly by meshtumble or refused)
 SEEDS = {
     "stl-binary": ["readers/unit_cube.STL", "corpus/ur5e_wrist3.stl"],
@@ -46,7 +50,7 @@ SEEDS = {
     "ply": ["corpus/assimp_cube_binary.ply", "corpus/draco_test_pos_color_ascii.ply"],
     "off": ["corpus/trimesh_comments.off"],
     "glb": ["readers/cube.glb"],
-    "gltf": ["readers/IndexOutOfRange.gltf"],
+    "gltf": ["readers/IndexOutOfRange.gltf", CONVERTED],
     "3mf": ["corpus/assimp_production_components.3mf", "readers/3mf_conformance/MUSTPASS_Chapter4.2_Components.3mf"],
 }
 KINDS = ("truncate", "flip", "indices", "counts")
@@ -139,14 +143,15 @@ def make_case(reader: str, seed_file: Path, kind: str, seed: int, folder: Path) 
         path = folder / seed_file.name
         path.write_bytes(buffer.getvalue())
         return path
-    if reader == "gltf":  # the JSON or its buffer
-        buffer = seed_file.with_suffix(".bin")
-        (folder / buffer.name).write_bytes(buffer.read_bytes())
-        victim = seed_file if rng.random() < 0.6 else buffer
-        data = victim.read_bytes()
-        (folder / victim.name).write_bytes(mutate(data, kind, rng, text=victim is seed_file))
-        if victim is buffer:
-            (folder / seed_file.name).write_bytes(seed_file.read_bytes())
+    if reader == "gltf":  # the JSON or one of its buffers
+        buffers = sorted(seed_file.parent.glob(f"{seed_file.stem.split('.')[0]}*.bin"))
+        buffers = buffers or sorted(seed_file.parent.glob("gltf_buffer_*.bin"))
+        victim = seed_file if rng.random() < 0.6 or not buffers else buffers[int(rng.integers(0, len(buffers)))]
+        for source in [seed_file, *buffers]:
+            data = source.read_bytes()
+            (folder / source.name).write_bytes(
+                mutate(data, kind, rng, text=source == seed_file) if source == victim else data
+            )
         return folder / seed_file.name
     data = seed_file.read_bytes()
     path = folder / seed_file.name
@@ -154,14 +159,31 @@ def make_case(reader: str, seed_file: Path, kind: str, seed: int, folder: Path) 
     return path
 
 
+def seed_path(name: str) -> Path:
+    """The seed file ``name`` (under ``tests/data``, or :data:`CONVERTED`, made once)."""
+    if name != CONVERTED:
+        return DATA / name
+    return Path(_converted_folder()) / "cube.gltf"
+
+
+@functools.cache
+def _converted_folder() -> str:
+    import tempfile
+
+    import trimesh
+
+    folder = tempfile.mkdtemp(prefix="meshtumble-fuzz-seeds-")
+    for name, data in trimesh.load(str(DATA / "readers" / "cube.glb")).export(file_type="gltf").items():
+        (Path(folder) / ("cube.gltf" if name == "model.gltf" else name)).write_bytes(data)
+    return folder
+
+
 def cases_of(reader: str) -> list[tuple[str, Path, str, int]]:
     """The (reader, seed file, kind, seed) of this reader's share of :data:`CASES`."""
     count = max(1, CASES // len(SEEDS))
-    files = SEEDS[reader]
+    files = [seed_path(name) for name in SEEDS[reader]]
     base = sorted(SEEDS).index(reader) * 1_000_003
-    return [
-        (reader, DATA / files[i % len(files)], KINDS[(i // len(files)) % len(KINDS)], base + i) for i in range(count)
-    ]
+    return [(reader, files[i % len(files)], KINDS[(i // len(files)) % len(KINDS)], base + i) for i in range(count)]
 
 
 @pytest.fixture(scope="module")
@@ -192,8 +214,9 @@ def test_every_seed_file_is_read_or_refused_cleanly(worker):
     """The unmutated seeds themselves: each ends in 0 or a one-line 2 (some are refused as they are)."""
     for files in SEEDS.values():
         for name in files:
-            result = worker(DATA / name)
+            result = worker(seed_path(name))
             assert result["crash"] is None and result["code"] in (0, 2), (name, result)
+    assert worker(seed_path(CONVERTED))["code"] == 0  # the converted glTF is sound
 
 
 @pytest.mark.parametrize("reader", sorted(SEEDS))

@@ -61,7 +61,7 @@ def read_3mf(path: str | os.PathLike) -> MeshData:
     path = Path(path)
     try:
         archive = zipfile.ZipFile(path)
-    except (zipfile.BadZipFile, OSError, EOFError, ValueError) as exc:
+    except (zipfile.BadZipFile, OSError, EOFError, ValueError, NotImplementedError) as exc:  # (a zip version)
         raise MeshtumbleError(f"{path}: not a 3MF (zip) package: {first_line(exc)}") from None
     with archive:
         _refuse_zip_bomb(path, archive)
