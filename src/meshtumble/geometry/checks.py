@@ -184,7 +184,7 @@ def checked_part(
         )
     touching = crowded + (
         topology.pinched_bodies(faces, labels, bodies, n_vertices)
-        + coincident(vertices[np.unique(proper)], weld_tol * diagonal)  # distinct vertices that meet
+        + coincident(vertices[_used(proper, n_vertices)], weld_tol * diagonal)  # distinct vertices that meet
         if closure.closed and not closure.t_junction_edges
         else 0
     )
@@ -223,6 +223,13 @@ def checked_part(
         integrals=integrals,
         notes=tuple(routine),
     )
+
+
+def _used(faces: np.ndarray, n_vertices: int) -> np.ndarray:
+    """Mask (V,) of the vertices ``faces`` (F, 3) name."""
+    used = np.zeros(n_vertices, dtype=bool)
+    used[faces.ravel()] = True
+    return used
 
 
 def _how_open(vertices, faces, loose, closure, bounds, weld_tol: float, units: str) -> str:
