@@ -29,7 +29,7 @@ from .errors import MeshtumbleError
 from .geometry import Part
 from .materials import Material, resolve_material
 from .options import SYMMETRY_RTOL, check_symmetry_tol
-from .plausibility import extents, mass_warnings, spread_overflow, spread_precision
+from .plausibility import Spread, extents, with_mass_warnings
 from .requests import PartSpec, ReferenceSpec
 from .shapes import exact_solid
 from .units import LENGTH_M, PRODUCTS
@@ -243,16 +243,6 @@ def analyze(part: Part, material: Material, symmetry_tol: float | None = None) -
     )
 
 
-def with_mass_warnings(part: Part, material: Material, mass: float, name: str | None = None) -> Part:
-    """``part`` with a warning added when ``mass`` (kg) is implausible for a part in ``material``
-    (:func:`meshtumble.plausibility.mass_warnings`), prefixed ``"<name>: "`` when given."""
-    extent = float(np.ptp(part.vertices, axis=0).max()) if len(part.vertices) else 0.0
-    said = mass_warnings(mass, extent, part.units, part.units_source, material.name, material.density)
-    if not said:
-        return part
-    return dataclasses.replace(part, warnings=(*part.warnings, *(f"{name}: {w}" if name else w for w in said)))
-
-
 def check_physical(part: Part, material: Material, properties: MassProperties) -> None:
     """Refuse properties out of the floating-point range or not those of a real body.
 
@@ -337,12 +327,8 @@ def analyze_assembly(assembly: Assembly, symmetry_tol: float | None = None) -> A
         ),
     )
     points = assembly.point_masses
-    names = [f"part {c.name!r}" for c in assembly.components] + [f"point mass {m.name!r}" for m in points]
-    masses = np.array([p.mass for p in parts] + [float(m.mass) for m in points])
-    positions = np.array([p.centroid for p in parts] + [np.asarray(m.at, float) for m in points]).reshape(-1, 3)
-    overflow = spread_overflow(assembly.source, names, masses, positions)
-    if overflow is not None:  # before the eigen-solver meets infinities
-        raise MeshtumbleError(overflow)
+    spread = Spread.of(assembly, parts)
+    spread.check_range()  # before the eigen-solver meets infinities
     with np.errstate(all="ignore"):
         totals = combine(
             [p.mass for p in parts],
@@ -355,9 +341,7 @@ def analyze_assembly(assembly: Assembly, symmetry_tol: float | None = None) -> A
         properties = properties_from_totals(
             totals.mass, volume, float(sum(p.area for p in parts)), totals.centroid, totals.inertia_centroid
         )
-    refusal, lost = spread_precision(assembly.source, names, masses, positions, properties)
-    if refusal is not None:  # the true cause, before the moments are judged physical
-        raise MeshtumbleError(refusal)
+    lost = spread.precision(properties)  # refused here with the true cause, before the moments are judged
     part = merged_part(assembly)
     part = dataclasses.replace(part, warnings=(*lost, *part.warnings))
     material = assembly_material(assembly, properties.density)

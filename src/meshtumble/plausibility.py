@@ -18,8 +18,12 @@ Only one of the two is said of a part (the size warning when both apply).
 
 from __future__ import annotations
 
+import dataclasses
+from dataclasses import dataclass
+
 import numpy as np
 
+from .errors import MeshtumbleError
 from .units import LENGTH_M
 
 #: a largest extent (m) outside this range, in the default unit or one the file declares, is
@@ -246,11 +250,60 @@ def scaling_loss(soup: np.ndarray, scale: float, area: float, volume: float) -> 
     ]
 
 
-def spread_precision(where: str, names: list[str], masses: np.ndarray, positions: np.ndarray, properties):
-    """:func:`moment_precision` of a combination of ``masses`` (n,) kg at ``positions`` (n, 3) m
-    (``names`` (n,) say which is which) whose totals are ``properties``
-    (:class:`~meshtumble.core.triangles.MassProperties`): the farthest entry is the one of the
-    largest m·d² about the centre of gravity."""
-    reach = np.linalg.norm(np.asarray(positions, dtype=np.float64) - properties.centroid, axis=1)
-    worst = int(np.argmax(np.asarray(masses, dtype=np.float64) * reach**2))
-    return moment_precision(where, properties.principal_moments, names[worst], float(reach[worst]))
+@dataclass(frozen=True)
+class Spread:
+    """Where the masses of an assembly lie: its parts' centroids and its point masses.
+
+    Attributes
+    ----------
+    where : str
+        The assembly's source, starting every refusal.
+    names : tuple of str
+        ``"part 'name'"``, ``"point mass 'name'"``, in that order.
+    masses : (n,) float64 array, kg
+    positions : (n, 3) float64 array, m
+    """
+
+    where: str
+    names: tuple[str, ...]
+    masses: np.ndarray
+    positions: np.ndarray
+
+    @classmethod
+    def of(cls, assembly, parts) -> Spread:
+        """The spread of ``assembly`` (:class:`~meshtumble.assembly.Assembly`) whose components have
+        the mass properties ``parts`` (in its order)."""
+        points = assembly.point_masses
+        names = [f"part {c.name!r}" for c in assembly.components] + [f"point mass {m.name!r}" for m in points]
+        masses = np.array([p.mass for p in parts] + [float(m.mass) for m in points], dtype=np.float64)
+        positions = np.array([p.centroid for p in parts] + [np.asarray(m.at, float) for m in points])
+        return cls(assembly.source, tuple(names), masses, positions.reshape(-1, 3))
+
+    def check_range(self) -> None:
+        """Refuse (:class:`~meshtumble.errors.MeshtumbleError`) an m·d² beyond float64's range
+        (:func:`spread_overflow`)."""
+        overflow = spread_overflow(self.where, list(self.names), self.masses, self.positions)
+        if overflow is not None:
+            raise MeshtumbleError(overflow)
+
+    def precision(self, properties) -> list[str]:
+        """:func:`moment_precision` of the totals ``properties``
+        (:class:`~meshtumble.core.triangles.MassProperties`), the farthest entry the one of the largest
+        m·d² about the centre of gravity: its warnings, or its refusal raised."""
+        reach = np.linalg.norm(self.positions - properties.centroid, axis=1)
+        worst = int(np.argmax(self.masses * reach**2))
+        refusal, lost = moment_precision(
+            self.where, properties.principal_moments, self.names[worst], float(reach[worst])
+        )
+        if refusal is not None:
+            raise MeshtumbleError(refusal)
+        return lost
+
+
+def with_mass_warnings(part, material, mass: float):
+    """``part`` (:class:`~meshtumble.geometry.Part`) with a warning added when ``mass`` (kg) is
+    implausible for it in ``material`` (:class:`~meshtumble.materials.Material`;
+    :func:`mass_warnings`)."""
+    extent = float(np.ptp(part.vertices, axis=0).max()) if len(part.vertices) else 0.0
+    said = mass_warnings(mass, extent, part.units, part.units_source, material.name, material.density)
+    return dataclasses.replace(part, warnings=(*part.warnings, *said)) if said else part
