@@ -29,6 +29,7 @@ from .errors import MeshtumbleError
 from .geometry import Part
 from .materials import Material, resolve_material
 from .options import SYMMETRY_RTOL, check_symmetry_tol
+from .plausibility import Spread, extents, with_mass_warnings
 from .requests import PartSpec, ReferenceSpec
 from .shapes import exact_solid
 from .units import LENGTH_M, PRODUCTS
@@ -152,7 +153,9 @@ class Analysis:
                 "inverted_fixed": part.inverted_fixed,
                 "degenerate": part.degenerate,
                 "warnings": list(part.warnings),
+                "notes": list(part.notes),
             },
+            **extents(part.vertices, p.centroid, p.principal_axes),
             "products_convention": "tensor (Ixy = -∫ x y dm)",
             "volume_m3": p.volume,
             "overlap_m3": float(part.brep.overlap) if part.brep is not None else 0.0,
@@ -227,6 +230,7 @@ def analyze(part: Part, material: Material, symmetry_tol: float | None = None) -
     with np.errstate(all="ignore"):  # under- and overflow are refused just below
         properties = properties_from_integrals(part.mass_integrals, material.density)
     check_physical(part, material, properties)
+    part = with_mass_warnings(part, material, properties.mass)
     properties, symmetry, tolerance = with_symmetry(properties, symmetry_tol)
     # a built-in shape's own dimensions (BuiltinPart.parameters) give its exact solid
     exact = exact_solid(part)
@@ -316,7 +320,16 @@ def analyze_assembly(assembly: Assembly, symmetry_tol: float | None = None) -> A
             properties,
         )
         parts.append(properties)
+    assembly = dataclasses.replace(
+        assembly,
+        components=tuple(
+            dataclasses.replace(c, part=with_mass_warnings(c.part, c.material, p.mass))
+            for c, p in zip(assembly.components, parts)
+        ),
+    )
     points = assembly.point_masses
+    spread = Spread.of(assembly, parts)
+    spread.check_range()  # before the eigen-solver meets infinities
     with np.errstate(all="ignore"):
         totals = combine(
             [p.mass for p in parts],
@@ -329,7 +342,9 @@ def analyze_assembly(assembly: Assembly, symmetry_tol: float | None = None) -> A
         properties = properties_from_totals(
             totals.mass, volume, float(sum(p.area for p in parts)), totals.centroid, totals.inertia_centroid
         )
+    lost = spread.precision(properties)  # refused here with the true cause, before the moments are judged
     part = merged_part(assembly)
+    part = dataclasses.replace(part, warnings=(*lost, *part.warnings))
     material = assembly_material(assembly, properties.density)
     check_physical(part, material, properties)
     properties, symmetry, tolerance = with_symmetry(properties, symmetry_tol)
@@ -382,6 +397,7 @@ def merged_part(assembly: Assembly) -> Part:
         degenerate=sum(p.degenerate for p in parts),
         closed=all(p.closed for p in parts),
         warnings=(*far, *(f"{c.name}: {w}" for c in assembly.components for w in c.part.warnings)),
+        notes=tuple(f"{c.name}: {n}" for c in assembly.components for n in c.part.notes),
         integrals=summed_integrals([p.integrals for p in parts]),
         # the tessellation is compared with the B-rep only when every part has one
         brep=combined(breps) if breps and len(breps) == len(parts) else None,
