@@ -8,6 +8,7 @@ import math
 
 from ..requests import ReferenceSpec
 from .common import add_part_args, add_report_args, load_analysis
+from .robots import add_robot_args, check_robot_only, is_robot, run_analyze
 
 HELP = "mass properties of a part (volume, mass, centre of gravity, inertia, principal frame)"
 
@@ -24,6 +25,7 @@ def add_args(parser: argparse.ArgumentParser) -> None:
     )
     for flag, metavar, numbers, help_text in REFERENCE_OPTIONS:
         parser.add_argument(flag, type=numbers, default=None, metavar=metavar, help=help_text)
+    add_robot_args(parser)
 
 
 #: largest coordinate of --about and --axis-line's point, in the part's unit: m r² stays finite for
@@ -86,6 +88,9 @@ def reference_spec(args: argparse.Namespace) -> ReferenceSpec | None:
 
 
 def run(args: argparse.Namespace) -> int:
+    if is_robot(args):
+        return run_analyze(args)
+    check_robot_only(args)
     analysis = load_analysis(args, reference=reference_spec(args))
     comparisons = None
     if args.compare:

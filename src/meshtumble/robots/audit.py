@@ -1,0 +1,180 @@
+"""The audit: each link's declared inertial against the one its geometry gives.
+
+Mass rule. By default a link keeps its declared mass and its geometry, of one uniform density
+(reported), gives the centre of mass and the tensor at that mass. ``--material``/``--density``
+(every link) or ``--material-map 'link_pattern=material'`` (first match wins; the others fall
+back to the former, else to the default rule) compute the mass from the geometry instead. An
+MJCF body that declares no inertial is weighed by MuJoCo's own rule (each geom's ``mass``, else
+its ``density``, default 1000 kg/m³). A link without geometry keeps its declared inertial.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..assembly.materials_map import MaterialMap, match_material
+from ..core.assembly import combine
+from ..core.primitives import SolidMoments, relative_frobenius
+from ..materials import Material
+from .measure import MeshCache, measured
+from .model import Geometry, Inertial, Link, Robot
+from .verdicts import verdict
+
+#: ``--geometry`` choices; None takes URDF's visuals and every geom MuJoCo weighs in an MJCF
+GEOMETRY_CHOICES = ("visual", "collision")
+
+
+@dataclass(frozen=True)
+class MassRule:
+    """Where each link's mass comes from: ``material`` for every link, ``material_map`` by link
+    name (before it), neither: the declared mass."""
+
+    material: Material | None = None
+    material_map: MaterialMap | None = None
+
+    def material_of(self, name: str) -> Material | None:
+        found = match_material(self.material_map, name) if self.material_map else None
+        return found or self.material
+
+
+@dataclass(frozen=True, eq=False)
+class LinkAudit:
+    """One row of the audit.
+
+    Attributes
+    ----------
+    link : Link
+    geometry : str
+        Which geometry was used: ``visual``, ``collision`` or ``all geoms``.
+    method : str
+        How the computed inertial was found (``mesh``, ``box+mesh``..., ``declared`` for a link
+        without geometry, ``none`` when it could not be).
+    used : tuple of Geometry
+    density : float or None
+        kg/m³ of the computed inertial (the mean one under MuJoCo's per-geom rule).
+    mass_source : str
+        ``declared mass``, ``material <name>``, ``geom densities (MuJoCo's rule)``.
+    computed : Inertial or None
+        None when it cannot be computed (``reason`` says why).
+    reason : str or None
+    errors : dict
+        ``mass_rel_error``, ``com_error_m``, ``inertia_rel_error`` (None where there is nothing to compare).
+    verdict : str
+    """
+
+    link: Link
+    geometry: str
+    method: str
+    used: tuple[Geometry, ...]
+    density: float | None
+    mass_source: str
+    computed: Inertial | None
+    reason: str | None
+    errors: dict
+    verdict: str
+
+
+def chosen(link: Link, geometry: str | None) -> tuple[Geometry, ...]:
+    """The geometries of ``link`` that ``--geometry`` takes: those of that role (an MJCF geom
+    MuJoCo gives no mass included: its shape is asked for), or, None, those MuJoCo weighs."""
+    if geometry is None:
+        return tuple(g for g in link.geometries if g.counted)
+    return tuple(g for g in link.geometries if g.role == geometry)
+
+
+def default_geometry(robot: Robot, geometry: str | None) -> str | None:
+    """URDF: visual unless asked; MJCF: None (every geom MuJoCo weighs) unless asked."""
+    if geometry is None and robot.format == "urdf":
+        return "visual"
+    return geometry
+
+
+def audit_link(link: Link, geometry: str | None, rule: MassRule, cache: MeshCache) -> LinkAudit:
+    """The audit row of one link (never raises for its geometry: a row says why)."""
+    label = geometry or "all geoms"
+    used = chosen(link, geometry)
+    declared = link.inertial
+    if not used:
+        reason = None if declared is not None else "no geometry and no declared inertial"
+        computed = declared if declared is not None and declared.problem is None else None
+        row = LinkAudit(link, label, "declared" if computed else "none", used, None, "declared", computed, reason, {}, "")
+        return _judged(row, "no geometry: the declared inertial is kept")
+    solids = [measured(g, cache) for g in used]
+    broken = [(g, s) for g, s in zip(used, solids) if isinstance(s, str)]
+    method = "+".join(sorted({g.kind for g in used}))
+    if broken:
+        g, why = broken[0]
+        reason = f"{g.kind} {g.written or g.label}: {why}" + (f" (and {len(broken) - 1} more)" if len(broken) > 1 else "")
+        return _judged(LinkAudit(link, label, method, used, None, "", None, reason, {}, ""), None)
+    good = [s for s in solids if not isinstance(s, str)]
+    masses, source = _masses(link, used, good, rule)
+    if masses is None:
+        row = LinkAudit(link, label, method, used, None, "", None, source, {}, "")
+        return _judged(row, None)
+    totals = combine(masses, [s.centroid for s in good], [s.inertia(m / s.volume) for s, m in zip(good, masses)])
+    computed = Inertial(totals.mass, totals.centroid, totals.inertia_centroid)
+    density = totals.mass / sum(s.volume for s in good)
+    row = LinkAudit(link, label, method, used, density, source, computed, None, errors(declared, computed), "")
+    return _judged(row, None)
+
+
+def _masses(link: Link, used, solids: list[SolidMoments], rule: MassRule) -> tuple[list[float] | None, str]:
+    """Each geometry's mass and where it comes from, or (None, why there is none)."""
+    volume = sum(s.volume for s in solids)
+    material = rule.material_of(link.name)
+    if material is not None:
+        return [material.density * s.volume for s in solids], f"material {material.name}"
+    declared = link.inertial
+    if declared is not None and declared.problem is None:
+        return [declared.mass * s.volume / volume for s in solids], "declared mass"
+    if all(g.density is not None for g in used):  # MJCF: MuJoCo's own rule
+        return [g.mass if g.mass is not None else g.density * s.volume for g, s in zip(used, solids)], (
+            "geom densities (MuJoCo's rule)"
+        )
+    why = "no declared mass" if declared is None else f"the declared inertial is unusable ({declared.problem})"
+    return None, f"{why}: give --material, --density or --material-map to weigh it"
+
+
+def errors(declared: Inertial | None, computed: Inertial) -> dict:
+    """``mass_rel_error`` (computed/declared − 1), ``com_error_m`` (distance) and
+    ``inertia_rel_error`` (relative Frobenius norm of the difference), None without a usable declared one."""
+    if declared is None or declared.problem is not None and "NaN" in declared.problem:
+        return {"mass_rel_error": None, "com_error_m": None, "inertia_rel_error": None}
+    mass = None if declared.mass == 0 else float(computed.mass / declared.mass - 1.0)
+    return {
+        "mass_rel_error": mass,
+        "com_error_m": float(np.linalg.norm(computed.com - declared.com)),
+        "inertia_rel_error": relative_frobenius(computed.inertia, declared.inertia),
+    }
+
+
+def _judged(row: LinkAudit, note: str | None) -> LinkAudit:
+    from dataclasses import replace
+
+    return replace(row, verdict=note or verdict(row))
+
+
+def audit_robot(robot: Robot, geometry: str | None, rule: MassRule, cache: MeshCache) -> list[LinkAudit]:
+    """Every link's row, in the robot's order."""
+    chosen_geometry = default_geometry(robot, geometry)
+    return [audit_link(link, chosen_geometry, rule, cache) for link in robot.links]
+
+
+def totals(robot: Robot, rows: list[LinkAudit], which: str) -> dict | None:
+    """Total mass and centre of mass at the zero pose, in the root's frame, of the ``declared``
+    or ``computed`` inertials (a link without a computed one counts with its declared one)."""
+    poses = robot.world_poses()
+    masses, centres = [], []
+    for row in rows:
+        inertial = row.link.inertial if which == "declared" else (row.computed or row.link.inertial)
+        if inertial is None or inertial.problem is not None:
+            continue
+        placed = poses[row.link.name]
+        masses.append(inertial.mass)
+        centres.append(placed[:3, :3] @ inertial.com + placed[:3, 3])
+    if not masses or sum(masses) <= 0:
+        return None
+    mass = float(sum(masses))
+    return {"mass_kg": mass, "com_m": (np.asarray(masses) @ np.asarray(centres) / mass).tolist(), "links": len(masses)}
