@@ -50,10 +50,15 @@ def likely_cause(declared, computed) -> str | None:
     about_origin = parallel_axis(c, computed.mass, computed.com)
     if relative_frobenius(about_origin, d) <= INERTIA_RTOL < relative_frobenius(c, d):
         return "its tensor is about the link origin, not the centre of mass"
-    trace = float(np.trace(d)) / max(float(np.trace(c)), 1e-300)
-    for factor, unit in ((1e6, "mm read as m"), (1e-6, "m read as mm"), (1e4, "cm read as m"), (1e-4, "m read as cm")):
-        if 0.5 < trace / factor < 2.0:
-            return f"its tensor is ~{factor:g}× the geometry's: a length unit slip ({unit}?)"
+    ratio = float(np.trace(c)) / max(float(np.trace(d)), 1e-300)  # geometry's over declared
+    for factor, unit in ((1e6, "mm"), (1e4, "cm")):
+        if 0.5 < ratio / factor < 2.0:
+            return (
+                f"the geometry's tensor is ~{factor:g}× the declared one: a length unit slip "
+                f"(meshes in {unit} read as metres? <mesh scale> converts them)"
+            )
+    if 0.5 < ratio * 1e6 < 2.0:
+        return "the geometry's tensor is ~1e-6× the declared one: a length unit slip (a scale of 0.001 too many?)"
     if np.allclose(d, d[0, 0] * np.eye(3)) and relative_frobenius(c, d) > INERTIA_RTOL:
         return "a placeholder tensor (three equal moments, no products)"
     if relative_frobenius(np.diag(np.diag(c)), c) > INERTIA_RTOL and np.count_nonzero(d - np.diag(np.diag(d))) == 0:

@@ -1,0 +1,66 @@
+"""Shared pieces of the robot-description tests: meshes of known closed forms written as STL,
+the closed-form inertials they must give, and MuJoCo's compiled inertia as a full tensor."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import trimesh
+
+from meshfiles import binary_stl
+
+
+def box_stl(path: Path, size, scale: float = 1.0, offset=(0.0, 0.0, 0.0)) -> Path:
+    """A box of full edge lengths ``size`` (m) centred at ``offset`` (m), written in units of ``scale`` m."""
+    box = trimesh.creation.box(extents=np.asarray(size, float))
+    path.write_bytes(binary_stl((box.triangles + np.asarray(offset)) / scale))
+    return path
+
+
+def cylinder_stl(path: Path, radius: float, length: float, sections: int = 256, scale: float = 1.0) -> Path:
+    """A closed polygonal prism of ``sections`` sides inscribed in the cylinder (m), along z, centred."""
+    cylinder = trimesh.creation.cylinder(radius=radius, height=length, sections=sections)
+    path.write_bytes(binary_stl(cylinder.triangles / scale))
+    return path
+
+
+def box_inertia(mass: float, size) -> np.ndarray:
+    """Closed form: ``m/12 diag(b² + c², a² + c², a² + b²)`` (an independent textbook formula)."""
+    a, b, c = size
+    return mass / 12.0 * np.diag([b * b + c * c, a * a + c * c, a * a + b * b])
+
+
+def prism_inertia(mass: float, radius: float, length: float, sections: int) -> np.ndarray:
+    """The inscribed regular ``sections``-gon prism, closed form: the polygon's polar moment
+    ``n R⁴ sin(2π/n)(2 + cos(2π/n))/12`` over its area ``n R² sin(2π/n)/2``."""
+    t = 2 * np.pi / sections
+    per_area = radius**2 * (2 + np.cos(t)) / 6.0  # Izz / m of the prism
+    across = mass * (per_area / 2 + length**2 / 12.0)
+    return np.diag([across, across, mass * per_area])
+
+
+def rpy_matrix(r: float, p: float, y: float) -> np.ndarray:
+    """URDF's rpy written out independently (scipy: extrinsic x, y, z)."""
+    from scipy.spatial.transform import Rotation
+
+    return Rotation.from_euler("xyz", [r, p, y]).as_matrix()
+
+
+def mujoco_body(model, name: str):
+    """(mass, ipos, full inertia about the COM in body axes) of a compiled MuJoCo body."""
+    import mujoco
+
+    body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, name)
+    rotation = np.zeros(9)
+    mujoco.mju_quat2Mat(rotation, model.body_iquat[body])
+    r = rotation.reshape(3, 3)
+    return float(model.body_mass[body]), model.body_ipos[body].copy(), r @ np.diag(model.body_inertia[body]) @ r.T
+
+
+def inertia_attrs(tensor: np.ndarray) -> str:
+    """URDF's ``<inertia>`` attributes of a tensor."""
+    t = np.asarray(tensor, dtype=float).tolist()
+    return (
+        f'ixx="{t[0][0]!r}" ixy="{t[0][1]!r}" ixz="{t[0][2]!r}" iyy="{t[1][1]!r}" iyz="{t[1][2]!r}" izz="{t[2][2]!r}"'
+    )
