@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from robotfiles import box_inertia, box_stl, mujoco_body
+from robotfiles import box_inertia, box_stl, mjcf_model, mujoco_body
 
 from meshtumble.robots import audit_description
 
@@ -15,48 +15,9 @@ mujoco = pytest.importorskip("mujoco")
 
 SIZE = (0.25, 0.125, 0.5)
 
-BODIES = """
-<body name="meshes" pos="0.1 0.2 0.3" euler="10 20 30">
-  <geom class="heavy" type="mesh" mesh="box_mm" pos="0.05 0 0" euler="30 -40 50"/>
-  <geom type="mesh" mesh="box_ref" density="500"/>
-  <body name="prims" pos="0 0 1" axisangle="1 1 0 35">
-    <geom type="box" size="0.1 0.05 0.2" pos="0.3 0 0" quat="0.9 0.1 0.3 -0.2"/>
-    <geom type="cylinder" size="0.05 0.15" pos="0 0.3 0" zaxis="1 1 1"/>
-    <geom type="sphere" size="0.07" pos="0 0 -0.2"/>
-    <geom type="capsule" fromto="0 0 0 0.2 0.1 0.3" size="0.04"/>
-    <geom type="ellipsoid" size="0.05 0.08 0.12" euler="5 15 25" density="2700"/>
-    <geom type="box" size="0.01 0.01 0.01" group="4" mass="0"/>
-  </body>
-  <frame pos="0 0 -1" euler="0 0 90">
-    <body name="framed" pos="0.5 0 0"><geom type="capsule" size="0.03 0.1" xyaxes="0 1 0 -1 0 1"/></body>
-  </frame>
-</body>
-"""
-
-
-def mjcf(tmp_path):
-    assets = tmp_path / "assets"
-    assets.mkdir()
-    box_stl(assets / "box_mm.stl", SIZE, scale=0.001)
-    box_stl(assets / "box_m.stl", SIZE, offset=(0.5, -0.25, 0.125))
-    (tmp_path / "bodies.xml").write_text(f"<mujoco><worldbody>{BODIES}</worldbody></mujoco>")
-    path = tmp_path / "model.xml"
-    path.write_text(
-        f"""<mujoco model="m">
-  <compiler angle="degree" meshdir="assets"/>
-  <default><geom density="1200"/><default class="heavy"><geom density="7800"/></default></default>
-  <asset>
-    <mesh name="box_mm" file="box_mm.stl" scale="0.001 0.001 0.001"/>
-    <mesh name="box_ref" file="box_m.stl" refpos="0.1 0.2 0.3" refquat="0.8 0.2 -0.4 0.3"/>
-  </asset>
-  <include file="bodies.xml"/>
-</mujoco>"""
-    )
-    return path
-
 
 def test_bodies_match_mujoco(tmp_path):
-    path = mjcf(tmp_path)
+    path = mjcf_model(tmp_path)
     model = mujoco.MjModel.from_xml_path(str(path))
     robot, rows, _ = audit_description(path)
     assert [r.link.name for r in rows] == ["meshes", "prims", "framed"]

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 
 from .common import add_part_args, load_analysis, print_notes
+from .robots import add_robot_args, check_robot_only, is_robot, run_export
 
 HELP = "write a part or an assembly as a rigid body for MuJoCo (MJCF), URDF tools or Gazebo (SDF)"
 
@@ -27,6 +28,10 @@ def add_args(parser: argparse.ArgumentParser) -> None:
         help="folder in which the export folder <name>_<format>/ is made (never overwritten; default outputs)",
     )
     parser.add_argument("--json", action="store_true", help="print what was written as a JSON object")
+    add_robot_args(parser)
+    parser.add_argument(
+        "--copy-meshes", action="store_true", help="a robot description's meshes copied into the export folder"
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -35,6 +40,13 @@ def run(args: argparse.Namespace) -> int:
     from ..exports import export, find_format
     from ..outputs import check_writable_dir
 
+    if is_robot(args):
+        return run_export(args)
+    check_robot_only(args)
+    if args.copy_meshes:
+        from ..errors import MeshtumbleError
+
+        raise MeshtumbleError("--copy-meshes applies to a robot description (.urdf, MJCF .xml) only")
     find_format(args.format)  # refused in one line before the part is read
     check_writable_dir(args.out)
     analysis = load_analysis(args)

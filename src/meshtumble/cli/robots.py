@@ -87,3 +87,32 @@ def run_analyze(args: argparse.Namespace) -> int:
         print_notes("warning", warnings)
         print(audit_text(robot, rows))
     return 0
+
+
+def run_export(args: argparse.Namespace) -> int:
+    """``meshtumble export ROBOT --format urdf|mjcf``: the corrected description in a new folder."""
+    from ..outputs import check_writable_dir
+    from ..robots.export import export_description
+    from .common import print_notes
+
+    check_writable_dir(args.out)
+    robot, rows, _ = robot_audit(args)
+    done = export_description(robot, rows, args.format, args.out, copy_meshes=args.copy_meshes)
+    kept = [f"link {name!r} keeps its declared inertial: {why}" for name, why in done.kept]
+    print_notes("note", kept)
+    if args.json:
+        out = {
+            "folder": str(done.folder.resolve()),
+            "model": str(done.model.resolve()),
+            "format": args.format,
+            "meshes": [str(p.resolve()) for p in done.meshes],
+            "replaced": list(done.replaced),
+            "kept": [{"name": name, "reason": why} for name, why in done.kept],
+        }
+        print(json.dumps(out, indent=2))
+        return 0
+    print(f"export folder   {done.folder}")
+    print(f"model           {done.model.name} ({args.format}); {len(done.replaced)} inertials replaced, {len(done.kept)} kept")
+    if done.meshes:
+        print(f"meshes          {len(done.meshes)} copied into meshes/")
+    return 0
