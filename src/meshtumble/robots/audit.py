@@ -100,7 +100,7 @@ def audit_link(link: Link, geometry: str | None, rule: MassRule, cache: MeshCach
         reason = None if declared is not None else "no geometry and no declared inertial"
         computed = declared if declared is not None and declared.problem is None else None
         row = LinkAudit(link, label, "declared" if computed else "none", used, None, "declared", computed, reason, {}, "")
-        return _judged(row, "no geometry: the declared inertial is kept")
+        return _judged(row, "no geometry: the declared inertial is kept" if declared else "a frame: no geometry, no inertial")
     solids = [measured(g, cache) for g in used]
     broken = [(g, s) for g, s in zip(used, solids) if isinstance(s, str)]
     method = "+".join(sorted({g.kind for g in used}))
