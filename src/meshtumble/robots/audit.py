@@ -127,7 +127,7 @@ def _masses(link: Link, used, solids: list[SolidMoments], rule: MassRule) -> tup
     if material is not None:
         return [material.density * s.volume for s in solids], f"material {material.name}"
     declared = link.inertial
-    if declared is not None and declared.problem is None:
+    if declared is not None and np.isfinite(declared.mass) and declared.mass > 0:  # its tensor may be wrong
         return [declared.mass * s.volume / volume for s in solids], "declared mass"
     if all(g.density is not None for g in used):  # MJCF: MuJoCo's own rule
         return [g.mass if g.mass is not None else g.density * s.volume for g, s in zip(used, solids)], (
@@ -140,7 +140,7 @@ def _masses(link: Link, used, solids: list[SolidMoments], rule: MassRule) -> tup
 def errors(declared: Inertial | None, computed: Inertial) -> dict:
     """``mass_rel_error`` (computed/declared − 1), ``com_error_m`` (distance) and
     ``inertia_rel_error`` (relative Frobenius norm of the difference), None without a usable declared one."""
-    if declared is None or declared.problem is not None and "NaN" in declared.problem:
+    if declared is None or not _finite(declared):
         return {"mass_rel_error": None, "com_error_m": None, "inertia_rel_error": None}
     mass = None if declared.mass == 0 else float(computed.mass / declared.mass - 1.0)
     return {
@@ -148,6 +148,10 @@ def errors(declared: Inertial | None, computed: Inertial) -> dict:
         "com_error_m": float(np.linalg.norm(computed.com - declared.com)),
         "inertia_rel_error": relative_frobenius(computed.inertia, declared.inertia),
     }
+
+
+def _finite(inertial: Inertial) -> bool:
+    return bool(np.isfinite(inertial.mass) and np.all(np.isfinite(inertial.com)) and np.all(np.isfinite(inertial.inertia)))
 
 
 def _judged(row: LinkAudit, note: str | None) -> LinkAudit:
