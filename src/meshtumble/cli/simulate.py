@@ -12,6 +12,7 @@ from ..options import DEFAULTS, TORQUED_METHOD
 from ..requests import PLOT_FORMATS, RENDERERS, OutputSpec
 from ..summaries import human_summary
 from .common import add_part_args, add_symmetry_arg, print_notes
+from .robots import add_robot_args, check_robot_only, is_robot, run_simulate_link
 
 #: the output defaults (OutputSpec's), shown in --help
 _OUTPUT = OutputSpec()
@@ -76,6 +77,7 @@ def add_args(parser: argparse.ArgumentParser) -> None:
     add_symmetry_arg(parser)
     add_torque_args(parser)
     add_run_args(parser)
+    add_robot_args(parser, link=True)
 
 
 def add_torque_args(parser: argparse.ArgumentParser) -> None:
@@ -220,6 +222,9 @@ def output_spec(args: argparse.Namespace):
 
 
 def run(args: argparse.Namespace) -> int:
+    if is_robot(args):
+        return run_simulate_link(args)
+    check_robot_only(args)
     from ..massprops import analyze_part
     from ..outputs import check_writable_dir
     from ..runs import run_part
