@@ -1,7 +1,7 @@
 """The files of a batch: PATH... (files, folders, globs) expanded into the files meshtumble reads.
 
 A folder is walked recursively for the suffixes of :data:`meshtumble.readers.READERS` and
-assembly TOMLs (``.toml``); a glob (``*``, ``?``, ``[``, ``**`` recursive) is expanded likewise; a file
+assembly TOMLs (``.toml``) and robot descriptions (``.urdf``, an MJCF ``.xml``); a glob (``*``, ``?``, ``[``, ``**`` recursive) is expanded likewise; a file
 named explicitly is taken whatever its suffix (its reader then refuses it in its row, if it must).
 The same file reached twice (``a.stl a.stl``, a folder and a glob inside it) is listed once;
 two files of the same content are both listed (:func:`sha256` tells them apart from copies).
@@ -27,7 +27,18 @@ def readable_suffixes() -> frozenset[str]:
     reader's (:data:`meshtumble.readers.READERS`) and the assembly TOML's."""
     from ..readers import READERS
 
-    return frozenset(READERS) | {".toml"}
+    return frozenset(READERS) | {".toml", ".urdf", ".xml"}
+
+
+def _readable(path: str, suffixes: frozenset[str]) -> bool:
+    """Whether a folder's or a glob's file is one to analyse: of ``suffixes``, and an ``.xml`` only
+    if it is a robot description (an MJCF, or a URDF written as .xml)."""
+    suffix = Path(path).suffix.lower()
+    if suffix != ".xml":
+        return suffix in suffixes
+    from ..robots import is_description
+
+    return is_description(path)
 
 
 def expand_paths(paths: list[str]) -> list[str]:
@@ -56,7 +67,7 @@ def expand_paths(paths: list[str]) -> list[str]:
             continue
         elif GLOB_CHARACTERS & set(text):
             files = sorted(
-                p for p in glob.glob(text, recursive=True) if os.path.isfile(p) and Path(p).suffix.lower() in suffixes
+                p for p in glob.glob(text, recursive=True) if os.path.isfile(p) and _readable(p, suffixes)
             )
             what = "glob"
         else:
@@ -75,7 +86,7 @@ def _walk(folder: str, suffixes: frozenset[str]) -> list[str]:
     out = []
     for root, dirs, files in os.walk(folder):
         dirs.sort()
-        out += [os.path.join(root, f) for f in files if Path(f).suffix.lower() in suffixes]
+        out += [os.path.join(root, f) for f in files if _readable(os.path.join(root, f), suffixes)]
     return sorted(out)
 
 

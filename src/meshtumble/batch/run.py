@@ -60,12 +60,13 @@ class BatchOptions:
     density: str | None = None
     units: str | None = None
     weld_tol: float | None = None
+    geometry: str | None = None
+    package_path: tuple[str, ...] | None = None
 
     def to_json(self) -> str:
-        return json.dumps(
-            {"material": self.material, "density": self.density, "units": self.units, "weld_tol": self.weld_tol},
-            sort_keys=True,
-        )
+        settings = {"material": self.material, "density": self.density, "units": self.units, "weld_tol": self.weld_tol}
+        robots = {"geometry": self.geometry, "package_path": self.package_path}  # recorded only when given
+        return json.dumps({**settings, **{k: v for k, v in robots.items() if v is not None}}, sort_keys=True)
 
 
 @dataclass(frozen=True)
@@ -101,6 +102,13 @@ def analyse_file(path: str, options: BatchOptions) -> dict:
     row: dict = {"file": path}
     try:
         import warnings
+
+        from ..robots import is_description
+
+        if is_description(path):
+            from ..robots.report import batch_row
+
+            return {**row, **batch_row(path, options), "seconds": time.perf_counter() - start}
 
         from ..massprops import analyze_part
         from ..materials import resolve_material
@@ -144,7 +152,7 @@ def _copy_key(path: str, digest: str | None) -> tuple[str, str] | None:
     """Files with the same key have the same content and are read alike (the same suffix); None
     for a file never taken as a copy (unreadable, or an assembly TOML)."""
     suffix = Path(path).suffix.lower()
-    return None if digest is None or suffix == ".toml" else (digest, suffix)
+    return None if digest is None or suffix in (".toml", ".urdf", ".xml") else (digest, suffix)
 
 
 Progress = Callable[[int, int, float], None]
@@ -190,9 +198,11 @@ def run_batch(
         from ..materials import resolve_material
 
         resolve_material(options.material, options.density)  # refused here, not in every row
-    files = expand_paths(paths)
-    if options.material is None and options.density is None and any(not f.lower().endswith(".toml") for f in files):
-        raise MeshtumbleError("give --material or --density (only an assembly TOML may name its own materials)")
+    files = _without_description_meshes(expand_paths(paths), options)
+    if options.material is None and options.density is None and any(not _own_materials(f) for f in files):
+        raise MeshtumbleError(
+            "give --material or --density (only an assembly TOML or a robot description may name its own masses)"
+        )
     existing = read_table(out)
     settings = options.to_json()
     other = {r.get("options") for r in existing} - {settings}
@@ -236,7 +246,7 @@ def run_batch(
     previous = [r for r in existing if r.get("file") not in named or r.get("file") in kept]
 
     def table_rows() -> list[dict]:
-        return previous + [new_rows[f] for f in files if f in new_rows]
+        return previous + [r for f in files if f in new_rows for r in per_link(new_rows[f])]
 
     def finish(row: dict) -> None:
         path = row["file"]
@@ -271,6 +281,39 @@ def run_batch(
         time.perf_counter() - start,
         out,
     )
+
+
+def _without_description_meshes(files: list[str], options: BatchOptions) -> list[str]:
+    """``files`` less the mesh files that a robot description among them uses (they are its links'
+    geometry, each a row of its own table, not parts of their own)."""
+    from ..robots import is_description, load_robot, parse_package_paths
+
+    used: set[str] = set()
+    for path in files:
+        if is_description(path):
+            try:
+                robot = load_robot(path, parse_package_paths(options.package_path))
+            except MeshtumbleError:
+                continue  # its row says why
+            used.update(os.path.realpath(p) for _, _, p in robot.mesh_references if p is not None)
+    return [f for f in files if os.path.realpath(f) not in used]
+
+
+def _own_materials(path: str) -> bool:
+    """An assembly TOML or a robot description: its masses need no --material."""
+    from ..robots import is_description
+
+    return path.lower().endswith(".toml") or is_description(path)
+
+
+def per_link(row: dict) -> list[dict]:
+    """A robot description's row as one row per link (the file's columns repeated, ``link`` and the
+    link's own after them); any other row as it is."""
+    links = row.get("links")
+    if not isinstance(links, list):
+        return [row]
+    base = {k: v for k, v in row.items() if k != "links"}
+    return [{**base, **link} for link in links] or [{**base, "status": "refused", "error": "no links"}]
 
 
 def analyse_group(paths: list[str], options: BatchOptions, analyse: Callable[[str, BatchOptions], dict]) -> list[dict]:

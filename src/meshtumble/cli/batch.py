@@ -13,7 +13,8 @@ def add_args(parser: argparse.ArgumentParser) -> None:
         "paths",
         nargs="+",
         metavar="PATH",
-        help="mesh, CAD or assembly files, folders (searched recursively) or globs ('parts/**/*.stl')",
+        help="mesh, CAD, assembly or robot description files (one row per link), folders (searched recursively) "
+        "or globs ('parts/**/*.stl')",
     )
     parser.add_argument("--material", default=None, help="material name (`meshtumble materials` lists them)")
     parser.add_argument(
@@ -30,6 +31,9 @@ def add_args(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--scheduler", default=None, metavar="tcp://HOST:PORT", help="run on this existing Dask cluster instead"
     )
+    from .robots import add_robot_args
+
+    add_robot_args(parser)
 
 
 def _format_eta(seconds: float) -> str:
@@ -61,7 +65,14 @@ def run(args: argparse.Namespace) -> int:
 
         raise MeshtumbleError(f"--weld-tol {args.weld_tol:g}: must be a fraction in [0, 1)")
     workers = None if args.scheduler else check_workers(args.workers)
-    options = BatchOptions(args.material, args.density, args.units, args.weld_tol)
+    options = BatchOptions(
+        args.material,
+        args.density,
+        args.units,
+        args.weld_tol,
+        args.geometry,
+        tuple(args.package_path) if args.package_path else None,
+    )
     tty = sys.stderr.isatty()
 
     def progress(done: int, total: int, elapsed: float) -> None:

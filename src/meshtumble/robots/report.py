@@ -124,3 +124,37 @@ def _details(row: LinkAudit) -> list[str]:
         for line in np.array2string(inertial.inertia, precision=6, suppress_small=False).splitlines():
             out.append(f"      {line}")
     return out
+
+
+def batch_row(path: str, options) -> dict:
+    """A ``batch`` row of a description: ``status``, ``error`` and ``links``, each link's flattened
+    :func:`row_dict` with its own ``status`` (``ok`` when computed, else ``refused`` and why).
+    Never raises for the description's content (module :mod:`meshtumble.batch.run`'s rule); its
+    lengths are its own (``--units`` is for files that declare none)."""
+    from ..batch.table import flatten
+    from ..errors import MeshtumbleError
+    from ..materials import resolve_material
+    from . import audit_description
+    from .audit import MassRule
+    from .source import parse_package_paths
+
+    try:
+        material = None
+        if options.material is not None or options.density is not None:
+            material = resolve_material(options.material, options.density)
+        robot, rows, _ = audit_description(
+            path,
+            packages=parse_package_paths(options.package_path),
+            geometry=options.geometry,
+            rule=MassRule(material),
+            mesh_options={"weld_tol": options.weld_tol},
+        )
+    except MeshtumbleError as exc:
+        return {"status": "refused", "error": str(exc).splitlines()[0]}
+    links = []
+    for row in rows:
+        entry = row_dict(row)
+        entry.pop("shapes")
+        state = {"status": "ok", "error": None} if row.computed else {"status": "refused", "error": row.verdict}
+        links.append({"link": entry.pop("name"), **state, **flatten(entry)})
+    return {"status": "ok", "error": None, "robot": robot.name, "links": links}
