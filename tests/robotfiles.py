@@ -7,7 +7,6 @@ from pathlib import Path
 
 import numpy as np
 import trimesh
-
 from meshfiles import binary_stl
 
 
@@ -96,7 +95,7 @@ def mjcf_model(tmp_path):
     (tmp_path / "bodies.xml").write_text(f"<mujoco><worldbody>{BODIES}</worldbody></mujoco>")
     path = tmp_path / "model.xml"
     path.write_text(
-        f"""<mujoco model="m">
+        """<mujoco model="m">
   <compiler angle="degree" meshdir="assets"/>
   <default><geom density="1200"/><default class="heavy"><geom density="7800"/></default></default>
   <asset>

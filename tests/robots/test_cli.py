@@ -12,7 +12,8 @@ from meshtumble.cli import main
 
 URDF = """<robot name="two">
   <link name="a">
-    <inertial><origin xyz="0 0 0.1"/><mass value="2"/><inertia ixx="0.02" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.01"/></inertial>
+    <inertial><origin xyz="0 0 0.1"/><mass value="2"/>
+    <inertia ixx="0.02" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.01"/></inertial>
     <visual><origin xyz="0 0 0.1"/><geometry><mesh filename="box.stl" scale="0.001 0.001 0.001"/></geometry></visual>
     <collision><geometry><sphere radius="0.1"/></geometry></collision>
   </link>
@@ -38,7 +39,16 @@ def test_analyze_json_links(robot, capsys):
     out = run_json(capsys, ["analyze", str(robot), "--json"])
     assert out["units_source"] == "description" and out["format"] == "urdf"
     a, b = out["links"]
-    for key in ("name", "geometry", "method", "declared", "computed", "mass_rel_error", "com_error_m", "inertia_rel_error"):
+    for key in (
+        "name",
+        "geometry",
+        "method",
+        "declared",
+        "computed",
+        "mass_rel_error",
+        "com_error_m",
+        "inertia_rel_error",
+    ):
         assert key in a
     for key in ("mass_kg", "com_m", "inertia_kg_m2"):
         assert key in a["declared"] and key in a["computed"]
@@ -62,7 +72,19 @@ def test_material_map_by_link(robot, capsys):
 def test_simulate_link(robot, tmp_path, capsys):
     out = run_json(
         capsys,
-        ["simulate", str(robot), "--link", "a", "--duration", "0.05", "--no-record", "--no-gltf", "--out", str(tmp_path / "runs"), "--json"],
+        [
+            "simulate",
+            str(robot),
+            "--link",
+            "a",
+            "--duration",
+            "0.05",
+            "--no-record",
+            "--no-gltf",
+            "--out",
+            str(tmp_path / "runs"),
+            "--json",
+        ],
     )
     analysis = run_json(capsys, ["analyze", str(robot), "--json"])["links"][0]["computed"]
     expected = np.linalg.eigvalsh(np.array(analysis["inertia_kg_m2"]))

@@ -21,15 +21,19 @@ URDF = """<robot name="arm">
   <mujoco><compiler discardvisual="false" fusestatic="false" balanceinertia="false"/></mujoco>
   <link name="base">
     <inertial><mass value="2"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
-    <visual><origin xyz="0.1 0 0.2" rpy="0.3 0.2 0.1"/><geometry><mesh filename="package://parts/box.stl" scale="0.001 0.001 0.001"/></geometry></visual>
+    <visual><origin xyz="0.1 0 0.2" rpy="0.3 0.2 0.1"/><geometry>
+    <mesh filename="package://parts/box.stl" scale="0.001 0.001 0.001"/></geometry></visual>
   </link>
   <link name="tip">
-    <inertial><origin xyz="0 0 0.3"/><mass value="0.5"/><inertia ixx="0.1" ixy="0.01" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>
+    <inertial><origin xyz="0 0 0.3"/><mass value="0.5"/>
+    <inertia ixx="0.1" ixy="0.01" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>
     <visual><origin xyz="0 0.1 0.3" rpy="0 1 0"/><geometry><cylinder radius="0.05" length="0.3"/></geometry></visual>
   </link>
   <link name="empty"/>
-  <joint name="j1" type="revolute"><parent link="base"/><child link="tip"/><origin xyz="0 0 0.5" rpy="0 0 0.5"/><axis xyz="0 0 1"/></joint>
-  <joint name="j2" type="fixed"><parent link="tip"/><child link="empty"/><origin xyz="0 0 0.5"/><axis xyz="0 0 1"/></joint>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="tip"/><origin xyz="0 0 0.5" rpy="0 0 0.5"/>
+  <axis xyz="0 0 1"/></joint>
+  <joint name="j2" type="fixed"><parent link="tip"/><child link="empty"/><origin xyz="0 0 0.5"/><axis xyz="0 0 1"/>
+  </joint>
 </robot>"""
 
 
@@ -78,7 +82,16 @@ def test_mjcf_export_compiles_in_mujoco(tmp_path):
 
 def test_export_never_overwrites_and_refuses_conversion(tmp_path, capsys):
     path, packages = urdf_robot(tmp_path)
-    args = ["export", str(path), "--format", "urdf", "--out", str(tmp_path / "out"), "--package-path", f"parts={packages['parts']}"]
+    args = [
+        "export",
+        str(path),
+        "--format",
+        "urdf",
+        "--out",
+        str(tmp_path / "out"),
+        "--package-path",
+        f"parts={packages['parts']}",
+    ]
     assert main(args) == 0 and main(args) == 0
     assert sorted(p.name for p in (tmp_path / "out").iterdir()) == ["arm_urdf", "arm_urdf_2"]
     capsys.readouterr()

@@ -22,7 +22,7 @@ PACKAGES = {"ur_description": DATA / "ur5"}
 def test_ur5_collision_meshes_against_trimesh():
     """Each link's computed COM and tensor at its declared mass from trimesh's own integration of
     the same OBJ (an independent reference), moved by the collision origin; the open base mesh a row."""
-    robot, rows, _ = audit_description(UR5, packages=PACKAGES, geometry="collision")
+    _, rows, _ = audit_description(UR5, packages=PACKAGES, geometry="collision")
     by_name = {r.link.name: r for r in rows}
     assert "surface is not closed" in by_name["base_link_inertia"].reason
     assert by_name["base_link_inertia"].computed is None

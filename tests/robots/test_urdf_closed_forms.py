@@ -125,7 +125,10 @@ def test_zero_pose_totals_follow_joint_origins(tmp_path):
     tensor = box_inertia(1.0, (0.1, 0.1, 0.1))
     a = link("a", 1.0, (0.0, 0.0, 0.0), tensor, shape, origin=((0, 0, 0), (0, 0, 0)))
     b = link("b", 3.0, (0.2, 0.0, 0.0), box_inertia(3.0, (0.1,) * 3), shape, origin=((0.2, 0, 0), (0, 0, 0)))
-    joint = '<joint name="j" type="revolute"><parent link="a"/><child link="b"/><origin xyz="0 0 1" rpy="0 0 1.5707963267948966"/></joint>'
+    joint = (
+        '<joint name="j" type="revolute"><parent link="a"/><child link="b"/>'
+        '<origin xyz="0 0 1" rpy="0 0 1.5707963267948966"/></joint>'
+    )
     robot, rows, _ = audit_description(urdf(tmp_path, a + b, joint))
     from meshtumble.robots.audit import totals
 

@@ -1,8 +1,9 @@
 """The files of a batch: PATH... (files, folders, globs) expanded into the files meshtumble reads.
 
-A folder is walked recursively for the suffixes of :data:`meshtumble.readers.READERS` and
-assembly TOMLs (``.toml``) and robot descriptions (``.urdf``, an MJCF ``.xml``); a glob (``*``, ``?``, ``[``, ``**`` recursive) is expanded likewise; a file
-named explicitly is taken whatever its suffix (its reader then refuses it in its row, if it must).
+A folder is walked recursively for the suffixes of :data:`meshtumble.readers.READERS`, assembly
+TOMLs (``.toml``) and robot descriptions (``.urdf``, an MJCF ``.xml``); a glob (``*``, ``?``, ``[``,
+``**`` recursive) is expanded likewise; a file named explicitly is taken whatever its suffix (its
+reader then refuses it in its row, if it must).
 The same file reached twice (``a.stl a.stl``, a folder and a glob inside it) is listed once;
 two files of the same content are both listed (:func:`sha256` tells them apart from copies).
 """
@@ -66,9 +67,7 @@ def expand_paths(paths: list[str]) -> list[str]:
             add(text)
             continue
         elif GLOB_CHARACTERS & set(text):
-            files = sorted(
-                p for p in glob.glob(text, recursive=True) if os.path.isfile(p) and _readable(p, suffixes)
-            )
+            files = sorted(p for p in glob.glob(text, recursive=True) if os.path.isfile(p) and _readable(p, suffixes))
             what = "glob"
         else:
             raise MeshtumbleError(f"{text}: no such file or folder")

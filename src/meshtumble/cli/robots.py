@@ -112,7 +112,8 @@ def run_export(args: argparse.Namespace) -> int:
         print(json.dumps(out, indent=2))
         return 0
     print(f"export folder   {done.folder}")
-    print(f"model           {done.model.name} ({args.format}); {len(done.replaced)} inertials replaced, {len(done.kept)} kept")
+    counts = f"{len(done.replaced)} inertials replaced, {len(done.kept)} kept"
+    print(f"model           {done.model.name} ({args.format}); {counts}")
     if done.meshes:
         print(f"meshes          {len(done.meshes)} copied into meshes/")
     return 0

@@ -45,7 +45,9 @@ def from_quaternion(q) -> np.ndarray:
 def from_axis_angle(axis, angle: float) -> np.ndarray:
     """Rotation by ``angle`` (rad) about ``axis`` (normalised here)."""
     a = np.asarray(axis, dtype=float)
-    return quaternion.to_rotation_matrix(quaternion.from_axis_angle(a / np.linalg.norm(a), float(angle)))
+    return quaternion.to_rotation_matrix(
+        quaternion.from_axis_angle(a / np.linalg.norm(a), np.asarray(angle, dtype=float))
+    )
 
 
 def from_xyaxes(values) -> np.ndarray:

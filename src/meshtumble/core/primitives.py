@@ -106,7 +106,9 @@ def placed(solid: SolidMoments, rotation: np.ndarray, translation) -> SolidMomen
     """``solid`` moved by ``x ↦ R x + t``: centroid ``R c + t``, ``C' = R C Rᵀ``."""
     r = np.asarray(rotation, dtype=float)
     second = r @ solid.second @ r.T
-    return SolidMoments(solid.volume, r @ solid.centroid + np.asarray(translation, dtype=float), 0.5 * (second + second.T))
+    return SolidMoments(
+        solid.volume, r @ solid.centroid + np.asarray(translation, dtype=float), 0.5 * (second + second.T)
+    )
 
 
 def combined(solids: list[SolidMoments] | tuple[SolidMoments, ...]) -> SolidMoments:

@@ -99,14 +99,20 @@ def audit_link(link: Link, geometry: str | None, rule: MassRule, cache: MeshCach
     if not used:
         reason = None if declared is not None else "no geometry and no declared inertial"
         computed = declared if declared is not None and declared.problem is None else None
-        row = LinkAudit(link, label, "declared" if computed else "none", used, None, "declared", computed, reason, {}, "")
-        return _judged(row, "no geometry: the declared inertial is kept" if declared else "a frame: no geometry, no inertial")
+        row = LinkAudit(
+            link, label, "declared" if computed else "none", used, None, "declared", computed, reason, {}, ""
+        )
+        return _judged(
+            row, "no geometry: the declared inertial is kept" if declared else "a frame: no geometry, no inertial"
+        )
     solids = [measured(g, cache) for g in used]
     broken = [(g, s) for g, s in zip(used, solids) if isinstance(s, str)]
     method = "+".join(sorted({g.kind for g in used}))
     if broken:
         g, why = broken[0]
-        reason = f"{g.kind} {g.written or g.label}: {why}" + (f" (and {len(broken) - 1} more)" if len(broken) > 1 else "")
+        reason = f"{g.kind} {g.written or g.label}: {why}" + (
+            f" (and {len(broken) - 1} more)" if len(broken) > 1 else ""
+        )
         return _judged(LinkAudit(link, label, method, used, None, "", None, reason, {}, ""), None)
     good = [s for s in solids if not isinstance(s, str)]
     masses, source = _masses(link, used, good, rule)
@@ -151,7 +157,9 @@ def errors(declared: Inertial | None, computed: Inertial) -> dict:
 
 
 def _finite(inertial: Inertial) -> bool:
-    return bool(np.isfinite(inertial.mass) and np.all(np.isfinite(inertial.com)) and np.all(np.isfinite(inertial.inertia)))
+    return bool(
+        np.isfinite(inertial.mass) and np.all(np.isfinite(inertial.com)) and np.all(np.isfinite(inertial.inertia))
+    )
 
 
 def _judged(row: LinkAudit, note: str | None) -> LinkAudit:

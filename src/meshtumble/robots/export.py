@@ -104,7 +104,9 @@ def _mjcf_inertial(element, computed) -> None:
         element.remove(old)
     t = computed.inertia
     full = (t[0, 0], t[1, 1], t[2, 2], t[0, 1], t[0, 2], t[1, 2])
-    inertial = etree.Element("inertial", pos=numbers(computed.com), mass=number(computed.mass), fullinertia=numbers(full))
+    inertial = etree.Element(
+        "inertial", pos=numbers(computed.com), mass=number(computed.mass), fullinertia=numbers(full)
+    )
     at = next((i for i, child in enumerate(element) if child.tag in ("body", "geom", "frame")), len(element))
     _insert(element, at, inertial)
 

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -56,7 +57,8 @@ class _Context:
 def _mesh_assets(root, classes, compiler: Compiler, path: Path, packages) -> tuple[dict, list]:
     """{mesh name: (file or None, problem, scale, (4, 4) vertex transform after scale)} and the
     (element, "file", path) of each."""
-    meshes, references = {}, []
+    meshes: dict[str, tuple] = {}
+    references: list = []
     for asset in root.findall("asset"):
         for element in asset.findall("mesh"):
             attrs = attributes(element, "mesh", classes, "main")
@@ -126,14 +128,16 @@ def _inertial(element, compiler: Compiler, where: str):
 def _geom(element, active: str, offset: np.ndarray, index: int, body: str | None, context: _Context) -> Geometry:
     attrs = attributes(element, "geom", context.classes, active)
     kind = attrs.get("type", "sphere")
-    label = attrs.get("name") or (f"{kind} {attrs['mesh']!r}" if kind == "mesh" and "mesh" in attrs else f"geom {index}")
+    label = attrs.get("name") or (
+        f"{kind} {attrs['mesh']!r}" if kind == "mesh" and "mesh" in attrs else f"geom {index}"
+    )
     where = f"{context.path}: body {body!r} geom {label!r}"
     role = "visual" if attrs.get("contype", "1") == "0" and attrs.get("conaffinity", "1") == "0" else "collision"
     low, high = context.compiler.group_range
     mass = float(attrs["mass"]) if "mass" in attrs else None
     density = float(attrs.get("density", "1000"))
     counted = low <= int(attrs.get("group", "0")) <= high and mass != 0 and (mass is not None or density != 0)
-    common = {"mass": mass, "density": density, "counted": counted}
+    common: dict[str, Any] = {"mass": mass, "density": density, "counted": counted}
     if kind in NOT_SOLID:
         return Geometry(kind, role, label, offset, problem=f"a {kind} encloses no volume", **common)
     size = floats(attrs.get("size"), None, f"{where}: size", ())
@@ -148,7 +152,9 @@ def _geom(element, active: str, offset: np.ndarray, index: int, body: str | None
         if name not in context.meshes:
             return Geometry("mesh", role, label, placement, problem=f"mesh {name!r} is not an asset", **common)
         file, problem, scale, inner = context.meshes[name]
-        return Geometry("mesh", role, label, placement @ inner, mesh=file, scale=scale, written=name, problem=problem, **common)
+        return Geometry(
+            "mesh", role, label, placement @ inner, mesh=file, scale=scale, written=name, problem=problem, **common
+        )
     return _sized(kind, role, label, placement, (size, None), where, common)
 
 
@@ -162,7 +168,7 @@ _SIZES = {
 }
 
 
-def _sized(kind, role, label, placement, given, where: str, common: dict) -> Geometry:
+def _sized(kind, role, label, placement, given, where: str, common: dict[str, Any]) -> Geometry:
     if kind not in _SIZES:
         return Geometry(kind, role, label, placement, problem=f"geom type {kind!r} is not read", **common)
     size, length = given
@@ -172,4 +178,3 @@ def _sized(kind, role, label, placement, given, where: str, common: dict) -> Geo
     dims = tuple(float(v) for v in _SIZES[kind][1](size, length))
     bad = None if all(np.isfinite(dims)) and min(dims) > 0 else f"{kind} dimensions {dims} are not positive"
     return Geometry(kind, role, label, placement, size=dims, problem=bad, **common)
-

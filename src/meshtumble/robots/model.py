@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -104,7 +105,7 @@ class Link:
     pose: np.ndarray = field(repr=False)
     inertial: Inertial | None
     geometries: tuple[Geometry, ...] = ()
-    element: object = field(default=None, repr=False, compare=False)
+    element: Any = field(default=None, repr=False, compare=False)
 
 
 @dataclass(frozen=True, eq=False)
@@ -130,7 +131,7 @@ class Robot:
     format: str
     source: Path
     links: tuple[Link, ...]
-    document: object = field(repr=False, compare=False)
+    document: Any = field(repr=False, compare=False)
     mesh_references: tuple = field(default=(), repr=False, compare=False)
 
     def link(self, name: str) -> Link:

@@ -17,7 +17,7 @@ def inertial_dict(inertial: Inertial | None) -> dict | None:
     """``mass_kg``, ``com_m``, ``inertia_kg_m2`` (about the COM, link axes) of an inertial."""
     if inertial is None:
         return None
-    out = {
+    out: dict = {
         "mass_kg": _plain(inertial.mass),
         "com_m": [_plain(v) for v in inertial.com],
         "inertia_kg_m2": [[_plain(v) for v in row] for row in inertial.inertia],
@@ -72,7 +72,9 @@ def _number(value, fmt: str = ".4g") -> str:
 
 def audit_text(robot: Robot, rows: list[LinkAudit]) -> str:
     """The report: a summary table, each link's inertials, the totals at the zero pose."""
-    head = f"Robot           {robot.name} ({robot.format.upper()}, {robot.source}); lengths in metres (the description's)"
+    head = (
+        f"Robot           {robot.name} ({robot.format.upper()}, {robot.source}); lengths in metres (the description's)"
+    )
     lines = [head, "", _table(rows), ""]
     lines.append("Inertials in each link's frame: centre of mass (m), tensor about it (kg·m², tensor convention)")
     for row in rows:

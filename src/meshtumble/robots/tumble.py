@@ -57,4 +57,6 @@ def link_analysis(row: LinkAudit, cache: MeshCache, source: str, symmetry_tol: f
     properties = properties_from_totals(c.mass, volume, float(part.integrals.area), c.com, c.inertia, row.density)
     properties, symmetry, tolerance = with_symmetry(properties, symmetry_tol)
     material = Material(f"link {name}", row.density, row.mass_source)
-    return Analysis(part=part, material=material, properties=properties, symmetry=symmetry, symmetry_tolerance=tolerance)
+    return Analysis(
+        part=part, material=material, properties=properties, symmetry=symmetry, symmetry_tolerance=tolerance
+    )

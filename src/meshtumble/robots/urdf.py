@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -106,7 +107,7 @@ def read_urdf(path: Path, packages: Mapping[str, Path]) -> Robot:
     if root.tag != "robot":
         raise MeshtumbleError(f"{path}: root element <{root.tag}>, not a URDF <robot>")
     base = path.parent
-    elements: dict[str, object] = {}
+    elements: dict[str, Any] = {}
     for element in root.findall("link"):
         name = element.get("name")
         if not name:
