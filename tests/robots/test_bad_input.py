@@ -115,3 +115,40 @@ def test_mjcf_refusals(tmp_path):
 def test_robot_options_refused_for_a_part(capsys):
     assert main(["analyze", "t-handle", "--material", "ti", "--geometry", "collision"]) == 2
     assert "applies to a robot description" in capsys.readouterr().err
+
+
+def test_hostile_values(tmp_path, capsys):
+    """What the try-out found: a mesh path naming a folder, words for numbers in an MJCF geom, an
+    empty --material-map, an empty --link."""
+    folder_mesh = urdf(
+        f'<link name="a">{INERTIAL.format(m="1", i="0.1")}'
+        f'<visual><geometry><mesh filename="{tmp_path}"/></geometry></visual></link>'
+    )
+    _, rows, _ = audit_description(write(tmp_path, folder_mesh))
+    assert rows[0].reason.endswith("a folder, not a mesh file")
+    words = '<mujoco><worldbody><body name="b"><geom size="0.1" mass="heavy"/></body></worldbody></mujoco>'
+    with pytest.raises(MeshtumbleError, match="body 'b' geom 'geom 1': mass: expected numbers"):
+        audit_description(write(tmp_path, words, "w.xml"))
+    path = write(tmp_path, urdf(f'<link name="a">{INERTIAL.format(m="1", i="0.1")}{BOX}</link>'), "ok.urdf")
+    assert main(["analyze", str(path), "--material-map", ""]) == 2
+    assert "--material-map ''" in capsys.readouterr().err
+    assert main(["simulate", str(path), "--link", "", "--out", str(tmp_path / "o")]) == 2
+    assert "no link named ''" in capsys.readouterr().err
+
+
+def test_mirroring_scale_keeps_a_positive_solid(tmp_path):
+    """scale="-1 1 1" mirrors the mesh: its volume stays positive, its products change sign."""
+    from robotfiles import box_stl
+
+    box_stl(tmp_path / "b.stl", (0.25, 0.125, 0.5), offset=(0.5, 0.25, 0.0))
+    shape = '<visual><geometry><mesh filename="b.stl" scale="{s}"/></geometry></visual>'
+    links = "".join(
+        f'<link name="{n}">{INERTIAL.format(m="1", i="0.1")}{shape.format(s=s)}</link>'
+        for n, s in (("plain", "1 1 1"), ("mirrored", "-1 1 1"))
+    )
+    _, rows, _ = audit_description(write(tmp_path, urdf(links, joint("plain", "mirrored"))))
+    plain, mirrored = rows
+    assert mirrored.density == pytest.approx(plain.density, rel=1e-12)
+    assert mirrored.computed.com[0] == pytest.approx(-plain.computed.com[0], rel=1e-12)
+    flip = mirrored.computed.inertia * [[1, -1, -1], [-1, 1, 1], [-1, 1, 1]]
+    assert flip == pytest.approx(plain.computed.inertia, rel=1e-12, abs=1e-18)

@@ -61,7 +61,8 @@ def robot_audit(args: argparse.Namespace, keep_triangles: bool = False):
     material = None
     if args.material is not None or args.density is not None:
         material = resolve_material(args.material, args.density)
-    mapping = parse_material_map(args.material_map) if getattr(args, "material_map", None) else None
+    text = getattr(args, "material_map", None)
+    mapping = None if text is None else parse_material_map(text)  # an empty one refused
     options = {"weld_tol": getattr(args, "weld_tol", None), "union": bool(getattr(args, "union", False))}
     return audit_description(
         args.part,

@@ -110,7 +110,8 @@ def audit_link(link: Link, geometry: str | None, rule: MassRule, cache: MeshCach
     method = "+".join(sorted({g.kind for g in used}))
     if broken:
         g, why = broken[0]
-        reason = f"{g.kind} {g.written or g.label}: {why}" + (
+        named = g.written or g.label
+        reason = (why if why.startswith(named) else f"{g.kind} {named}: {why}") + (
             f" (and {len(broken) - 1} more)" if len(broken) > 1 else ""
         )
         return _judged(LinkAudit(link, label, method, used, None, "", None, reason, {}, ""), None)

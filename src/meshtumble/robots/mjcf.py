@@ -134,9 +134,10 @@ def _geom(element, active: str, offset: np.ndarray, index: int, body: str | None
     where = f"{context.path}: body {body!r} geom {label!r}"
     role = "visual" if attrs.get("contype", "1") == "0" and attrs.get("conaffinity", "1") == "0" else "collision"
     low, high = context.compiler.group_range
-    mass = float(attrs["mass"]) if "mass" in attrs else None
-    density = float(attrs.get("density", "1000"))
-    counted = low <= int(attrs.get("group", "0")) <= high and mass != 0 and (mass is not None or density != 0)
+    mass = float(floats(attrs["mass"], 1, f"{where}: mass")[0]) if "mass" in attrs else None
+    density = float(floats(attrs.get("density"), 1, f"{where}: density", (1000.0,))[0])
+    group = float(floats(attrs.get("group"), 1, f"{where}: group", (0,))[0])
+    counted = low <= group <= high and mass != 0 and (mass is not None or density != 0)
     common: dict[str, Any] = {"mass": mass, "density": density, "counted": counted}
     if kind in NOT_SOLID:
         return Geometry(kind, role, label, offset, problem=f"a {kind} encloses no volume", **common)

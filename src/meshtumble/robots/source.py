@@ -132,6 +132,8 @@ def resolve_mesh(written: str, base: Path, packages: Mapping[str, Path]) -> tupl
         return None, f"{text}: only package:// and file:// addresses are read"
     else:
         path = Path(text) if os.path.isabs(text) else base / text
+    if path.is_dir():
+        return None, f"{text}: a folder, not a mesh file"
     if not path.is_file():
         return None, f"{text}: no such mesh file ({path})"
     return path, None
