@@ -18,7 +18,7 @@ from ..assembly.materials_map import MaterialMap, match_material
 from ..core.assembly import combine
 from ..core.primitives import SolidMoments, relative_frobenius
 from ..materials import Material
-from .measure import MeshCache, measured
+from .measure import MeshCache, joined_meshes, measured
 from .model import Geometry, Inertial, Link, Robot
 from .verdicts import verdict
 
@@ -78,9 +78,13 @@ class LinkAudit:
 
 def chosen(link: Link, geometry: str | None) -> tuple[Geometry, ...]:
     """The geometries of ``link`` that ``--geometry`` takes: those of that role (an MJCF geom
-    MuJoCo gives no mass included: its shape is asked for), or, None, those MuJoCo weighs."""
+    MuJoCo gives no mass included: its shape is asked for), or, None, those MuJoCo weighs, only
+    the visual ones among them if there are some (a body's visual meshes and its collision
+    primitives are two pictures of one solid, not two solids)."""
     if geometry is None:
-        return tuple(g for g in link.geometries if g.counted)
+        weighed = tuple(g for g in link.geometries if g.counted)
+        visual = tuple(g for g in weighed if g.role == "visual")
+        return visual or weighed
     return tuple(g for g in link.geometries if g.role == geometry)
 
 
@@ -93,8 +97,8 @@ def default_geometry(robot: Robot, geometry: str | None) -> str | None:
 
 def audit_link(link: Link, geometry: str | None, rule: MassRule, cache: MeshCache) -> LinkAudit:
     """The audit row of one link (never raises for its geometry: a row says why)."""
-    label = geometry or "all geoms"
     used = chosen(link, geometry)
+    label = geometry or ("visual" if used and all(g.role == "visual" for g in used) else "all geoms")
     declared = link.inertial
     if not used:
         reason = None if declared is not None else "no geometry and no declared inertial"
@@ -108,6 +112,16 @@ def audit_link(link: Link, geometry: str | None, rule: MassRule, cache: MeshCach
     solids = [measured(g, cache) for g in used]
     broken = [(g, s) for g, s in zip(used, solids) if isinstance(s, str)]
     method = "+".join(sorted({g.kind for g in used}))
+    if broken and all(g.kind == "mesh" and g.problem is None for g, _ in broken):
+        pieces = [g for g in used if g.kind == "mesh"]
+        joined = joined_meshes(pieces, cache, link.name) if len(pieces) > 1 else None
+        if joined is not None and not isinstance(joined, str):  # open pieces of one closed surface
+            keep = [(g, s) for g, s in zip(used, solids) if g.kind != "mesh"]
+            used = (*(g for g, _ in keep), pieces[0])
+            solids = [*(s for _, s in keep), joined]
+            broken, method = [], method.replace("mesh", f"mesh ({len(pieces)} pieces joined)")
+        elif isinstance(joined, str):
+            return _judged(LinkAudit(link, label, method, used, None, "", None, joined, {}, ""), None)
     if broken:
         g, why = broken[0]
         named = g.written or g.label

@@ -16,6 +16,7 @@ from pathlib import Path
 from ..core import primitives
 from ..core.primitives import SolidMoments
 from ..errors import MeshtumbleError
+from ..geometry import load_part
 from .model import Geometry
 
 #: a primitive's solid from its dimensions (m), centred at its origin, round ones along z
@@ -43,8 +44,6 @@ class MeshCache:
         """The solid of a mesh file read as metres, or why it cannot be one (the refusal's text)."""
         key = path.resolve()
         if key not in self.solids:
-            from ..geometry import load_part
-
             try:
                 part = load_part(path, units="m", **self.options)
             except MeshtumbleError as exc:
@@ -74,6 +73,51 @@ def measured(geometry: Geometry, cache: MeshCache) -> SolidMoments | str:
     return primitives.placed(solid, geometry.pose[:3, :3], geometry.pose[:3, 3])
 
 
+def joined_meshes(geometries: list[Geometry], cache: MeshCache, name: str) -> SolidMoments | str | None:
+    """The meshes of one link, each open, checked as one surface in the link's frame (a visual
+    split into pieces by colour closes only as a whole), or why it is not a solid; None when the
+    pieces differ in density (MJCF) and so cannot be one solid."""
+    import numpy as np
+
+    from ..geometry.load import part_from_soup
+
+    if len({g.density for g in geometries}) > 1 or len({g.mass for g in geometries}) > 1:
+        return None
+    soups = []
+    for geometry in geometries:
+        assert geometry.mesh is not None
+        try:
+            part = load_part(geometry.mesh, units="m", **{**cache.options, "allow_open": True})
+        except MeshtumbleError as exc:
+            return str(exc)
+        soups.append(_placed_corners(part.triangles, geometry))
+    where = f"link {name!r}: its {len(geometries)} meshes joined"
+    try:
+        part = part_from_soup(
+            np.concatenate(soups),
+            name=name,
+            source=where,
+            units="m",
+            units_source="description",
+            weld_tol=cache.options.get("weld_tol"),
+            union=bool(cache.options.get("union")),
+        )
+    except MeshtumbleError as exc:
+        return str(exc)
+    return primitives.from_integrals(part.mass_integrals)
+
+
+def _placed_corners(corners, geometry: Geometry):
+    """(n, 3, 3) corners of a mesh scaled and placed in its link's frame (a mirroring scale's
+    winding turned back)."""
+    import numpy as np
+
+    moved = np.asarray(corners) * geometry.scale
+    if np.prod(geometry.scale) < 0:
+        moved = moved[:, ::-1]
+    return moved @ geometry.pose[:3, :3].T + geometry.pose[:3, 3]
+
+
 def link_triangles(geometries: tuple[Geometry, ...], cache: MeshCache):
     """(n, 3, 3) corners of a link's meshes in its frame, m (scale and pose applied; a mirroring
     scale reverses the winding back), for the recording of a tumbling link; None without meshes."""
@@ -86,8 +130,5 @@ def link_triangles(geometries: tuple[Geometry, ...], cache: MeshCache):
         corners = cache.triangles.get(geometry.mesh.resolve())
         if corners is None:
             continue
-        moved = np.asarray(corners) * geometry.scale
-        if np.prod(geometry.scale) < 0:
-            moved = moved[:, ::-1]
-        pieces.append(moved @ geometry.pose[:3, :3].T + geometry.pose[:3, 3])
+        pieces.append(_placed_corners(corners, geometry))
     return np.concatenate(pieces) if pieces else None
