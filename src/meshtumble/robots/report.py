@@ -117,6 +117,8 @@ def _percent(value) -> str:
 
 
 def _details(row: LinkAudit) -> list[str]:
+    if row.link.inertial is None and row.computed is None:
+        return []
     out = [f"  {row.link.name} ({row.mass_source or 'not weighed'})"]
     for label, inertial in (("declared", row.link.inertial), ("computed", row.computed)):
         if inertial is None:
