@@ -54,6 +54,7 @@ def test_analyze_json_links(robot, capsys):
         assert key in a["declared"] and key in a["computed"]
     assert a["geometry"] == "visual" and a["method"] == "mesh" and a["computed"]["mass_kg"] == 2.0
     assert b["computed"] is None and "no declared mass" in b["reason"]
+    assert b["mass_rel_error"] is None and b["com_error_m"] is None and b["inertia_rel_error"] is None
     collision = run_json(capsys, ["analyze", str(robot), "--json", "--geometry", "collision"])
     sphere = collision["links"][0]
     assert sphere["method"] == "sphere"

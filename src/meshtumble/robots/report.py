@@ -11,6 +11,8 @@ from .audit import LinkAudit, totals
 from .model import Inertial, Robot
 
 PRODUCTS = "tensor (Ixy = -∫ x y dm)"
+#: the errors every entry of ``links`` has (null where there is nothing to compare)
+ERRORS = ("mass_rel_error", "com_error_m", "inertia_rel_error")
 
 
 def inertial_dict(inertial: Inertial | None) -> dict | None:
@@ -47,7 +49,7 @@ def row_dict(row: LinkAudit) -> dict:
         "declared_valid": declared is not None and declared.problem is None,
         "computed": inertial_dict(row.computed),
         "reason": row.reason,
-        **{k: (None if v is None else _plain(v)) for k, v in row.errors.items()},
+        **{k: (None if row.errors.get(k) is None else _plain(row.errors[k])) for k in ERRORS},
         "verdict": row.verdict,
     }
 
