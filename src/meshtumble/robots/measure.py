@@ -1,0 +1,134 @@
+"""Each geometry of a link measured in the link's frame, as a solid of unit density
+(:class:`~meshtumble.core.primitives.SolidMoments`): primitives in closed form, meshes through
+the geometry stage (:func:`meshtumble.geometry.load_part`, each file read once per run, in metres).
+
+The mesh options (``weld_tol``, ``union``, and whatever else :func:`~meshtumble.geometry.load_part`
+takes: the repairs of open meshes as the geometry stage gains them) are passed through unchanged,
+so that every link's mesh is made a solid the same way a part file is; a mesh that cannot be
+made one gives its reason, which becomes that link's row.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..core import primitives
+from ..core.primitives import SolidMoments
+from ..errors import MeshtumbleError
+from ..geometry import load_part
+from .model import Geometry
+
+#: a primitive's solid from its dimensions (m), centred at its origin, round ones along z
+CLOSED_FORMS = {
+    "box": lambda size: primitives.box(size),
+    "cylinder": lambda size: primitives.cylinder(*size),
+    "capsule": lambda size: primitives.capsule(*size),
+    "sphere": lambda size: primitives.sphere(size[0]),
+    "ellipsoid": lambda size: primitives.ellipsoid(size),
+}
+
+
+@dataclass
+class MeshCache:
+    """The mesh files of one run, each loaded once: {path: (solid in its own coordinates, m) or
+    the reason it cannot be one}, and the geometry stage's options they are loaded with."""
+
+    options: dict = field(default_factory=dict)
+    keep_triangles: bool = False
+    solids: dict[Path, SolidMoments | str] = field(default_factory=dict)
+    triangles: dict[Path, object] = field(default_factory=dict)
+    warnings: dict[Path, tuple[str, ...]] = field(default_factory=dict)
+
+    def solid(self, path: Path) -> SolidMoments | str:
+        """The solid of a mesh file read as metres, or why it cannot be one (the refusal's text)."""
+        key = path.resolve()
+        if key not in self.solids:
+            try:
+                part = load_part(path, units="m", **self.options)
+            except MeshtumbleError as exc:
+                self.solids[key] = str(exc)
+            else:
+                self.solids[key] = primitives.from_integrals(part.mass_integrals)
+                if self.keep_triangles:
+                    self.triangles[key] = part.triangles
+                self.warnings[key] = part.warnings
+        return self.solids[key]
+
+
+def measured(geometry: Geometry, cache: MeshCache) -> SolidMoments | str:
+    """``geometry`` as a unit-density solid in its link's frame, or why it cannot be measured."""
+    if geometry.problem is not None:
+        return geometry.problem
+    if geometry.kind == "mesh":
+        assert geometry.mesh is not None
+        solid = cache.solid(geometry.mesh)
+        if isinstance(solid, str):
+            return solid
+        solid = primitives.scaled(solid, geometry.scale)
+    elif geometry.kind in CLOSED_FORMS:
+        solid = CLOSED_FORMS[geometry.kind](geometry.size)
+    else:
+        return f"{geometry.kind!r} is not a solid meshtumble measures"
+    return primitives.placed(solid, geometry.pose[:3, :3], geometry.pose[:3, 3])
+
+
+def joined_meshes(geometries: list[Geometry], cache: MeshCache, name: str) -> SolidMoments | str | None:
+    """The meshes of one link, each open, checked as one surface in the link's frame (a visual
+    split into pieces by colour closes only as a whole), or why it is not a solid; None when the
+    pieces differ in density (MJCF) and so cannot be one solid."""
+    import numpy as np
+
+    from ..geometry.load import part_from_soup
+
+    if len({g.density for g in geometries}) > 1 or len({g.mass for g in geometries}) > 1:
+        return None
+    soups = []
+    for geometry in geometries:
+        assert geometry.mesh is not None
+        try:
+            part = load_part(geometry.mesh, units="m", **{**cache.options, "allow_open": True})
+        except MeshtumbleError as exc:
+            return str(exc)
+        soups.append(_placed_corners(part.triangles, geometry))
+    where = f"link {name!r}: its {len(geometries)} meshes joined"
+    try:
+        part = part_from_soup(
+            np.concatenate(soups),
+            name=name,
+            source=where,
+            units="m",
+            units_source="description",
+            weld_tol=cache.options.get("weld_tol"),
+            union=bool(cache.options.get("union")),
+        )
+    except MeshtumbleError as exc:
+        return str(exc)
+    return primitives.from_integrals(part.mass_integrals)
+
+
+def _placed_corners(corners, geometry: Geometry):
+    """(n, 3, 3) corners of a mesh scaled and placed in its link's frame (a mirroring scale's
+    winding turned back)."""
+    import numpy as np
+
+    moved = np.asarray(corners) * geometry.scale
+    if np.prod(geometry.scale) < 0:
+        moved = moved[:, ::-1]
+    return moved @ geometry.pose[:3, :3].T + geometry.pose[:3, 3]
+
+
+def link_triangles(geometries: tuple[Geometry, ...], cache: MeshCache):
+    """(n, 3, 3) corners of a link's meshes in its frame, m (scale and pose applied; a mirroring
+    scale reverses the winding back), for the recording of a tumbling link; None without meshes."""
+    import numpy as np
+
+    pieces = []
+    for geometry in geometries:
+        if geometry.kind != "mesh" or geometry.mesh is None:
+            continue
+        corners = cache.triangles.get(geometry.mesh.resolve())
+        if corners is None:
+            continue
+        pieces.append(_placed_corners(corners, geometry))
+    return np.concatenate(pieces) if pieces else None
