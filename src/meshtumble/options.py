@@ -260,10 +260,7 @@ class RunOptions:
             low, high = ORBIT_ALTITUDE_RANGE
             check_range("--orbit-altitude", self.orbit_altitude, low, high, " m", open_low=True)
         if self.damper is not None:
-            if not isinstance(self.damper, (tuple, list)) or len(self.damper) != 2:
-                raise MeshtumbleError(f"--damper {short_repr(self.damper)}: expected J,C (kg·m², N·m·s)")
-            check_range("--damper J", self.damper[0], 0.0, MAX_TORQUE, " kg·m²", open_low=True)
-            check_range("--damper C", self.damper[1], 0.0, MAX_TORQUE, " N·m·s", open_low=True)
+            check_damper(self.damper)
 
 
 #: RunOptions' defaults by field, for the command line's help
@@ -335,14 +332,23 @@ def parse_torque(text: str) -> tuple[str, tuple[float, float, float]]:
 
 
 def parse_damper(text: str) -> tuple[float, float]:
-    """``"J,C"``: the damper's inner inertia (kg·m²) and damping (N·m·s); one-line refusals."""
+    """``"J,C"``: the damper's inner inertia (kg·m²) and damping (N·m·s), by :func:`check_damper`."""
     try:
         values = [float(v) for v in str(text).split(",")]
     except ValueError:
-        values = []
-    if len(values) != 2 or not all(math.isfinite(v) and v > 0 for v in values):
-        raise MeshtumbleError(f"--damper {text!r}: expected J,C: two positive numbers (kg·m², N·m·s)")
-    return values[0], values[1]
+        raise MeshtumbleError(f"--damper {text!r}: expected J,C: two positive numbers (kg·m², N·m·s)") from None
+    return check_damper(values, text)
+
+
+def check_damper(value, text: str | None = None) -> tuple[float, float]:
+    """The one check of a damper ``(J, C)``: inner inertia in (0, MAX_TORQUE] kg·m² and damping in
+    (0, MAX_TORQUE] N·m·s, refused in one line (``text``: what the user wrote, if parsed from it)."""
+    if not isinstance(value, (tuple, list)) or len(value) != 2:
+        shown = repr(text) if text is not None else short_repr(value)
+        raise MeshtumbleError(f"--damper {shown}: expected J,C: two positive numbers (kg·m², N·m·s)")
+    inner = check_range("--damper J", value[0], 0.0, MAX_TORQUE, " kg·m²", open_low=True)
+    damping = check_range("--damper C", value[1], 0.0, MAX_TORQUE, " N·m·s", open_low=True)
+    return inner, damping
 
 
 def study_options(given: dict | None = None, axes: tuple[str, ...] | None = None) -> dict[str, RunOptions]:

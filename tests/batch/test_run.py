@@ -38,7 +38,15 @@ _spec.loader.exec_module(batchtasks)
 def scheduler():
     import dask
 
-    with dask.config.set({"distributed.scheduler.allowed-failures": 2}):
+    # A worker holds no task but the one it runs (saturation 1 with one thread: the scheduler
+    # queues the rest), so that a worker killed by a doomed file takes no other task with it;
+    # with the default 1.1 a queued good file died beside it when the machine was slow (issue 19)
+    settings = {
+        "distributed.scheduler.allowed-failures": 2,
+        "distributed.scheduler.worker-saturation": 1.0,
+        "distributed.scheduler.work-stealing": False,
+    }
+    with dask.config.set(settings):
         cluster = distributed.LocalCluster(
             n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
         )

@@ -169,9 +169,24 @@ class Chromium:
     # -- the page ------------------------------------------------------------------------------
 
     def navigate(self, url: str) -> None:
+        """Open ``url`` and return once its document has loaded (the page's ``load`` event): a
+        screenshot taken before that may find the old page detached (issue 19)."""
+        since = len(self.events)
         result = self.call("Page.navigate", session=True, url=url)
         if result.get("errorText"):
             raise ChromiumError(f"{url}: {result['errorText']}")
+        self.wait_for_event("Page.loadEventFired", since)
+
+    def wait_for_event(self, method: str, since: int = 0) -> dict:
+        """The first event ``method`` at or after index ``since`` of :attr:`events`, waiting for it
+        (up to the timeout)."""
+        deadline = time.monotonic() + self.timeout
+        while True:
+            for event in self.events[since:]:
+                if event.get("method") == method:
+                    return event
+            since = len(self.events)
+            self.events.append(self._receive(deadline))
 
     def evaluate(self, expression: str):
         """The value of a JavaScript expression in the page."""

@@ -108,7 +108,19 @@ def test_a_torqued_run_records_its_torque_as_an_arrow(capsys, tmp_path):
             "--torque 'sideways:1,2,3': expected FRAME:TX,TY,TZ with FRAME one of body, inertial (N·m)",
         ),
         (["--torque", "body:1,2"], "expected three finite numbers TX,TY,TZ"),
-        (["--damper", "1e-6,-1"], "--damper '1e-6,-1': expected J,C: two positive numbers (kg·m², N·m·s)"),
+        (["--damper", "1e-6,-1"], "--damper C -1 N·m·s: must be in (0, 1e+12] N·m·s"),
+        (["--damper", "1e-6"], "--damper '1e-6': expected J,C: two positive numbers (kg·m², N·m·s)"),
+        (["--damper", "nan,1"], "--damper J nan: must be finite"),
+        # issue 19: a stiff damper ran past 60 s for 1 s of motion; refused before work, with the bound
+        (
+            ["--damper", "1e-12,1e12", "--method", "dop853"],
+            "stiff, its motion relative to the part decays at C(1/J + 1/I_min) = 1e+24 1/s",
+        ),
+        (
+            ["--damper", "1e-300,1", "--method", "dop853"],
+            "rate × duration = 2e+301, more than the 2e+05 its work may take",
+        ),
+        (["--damper", "1e12,1e12", "--method", "rk4"], "--method rk4 is unstable above a step of 2.785/rate"),
         (["--orbit-altitude", "-5"], "--orbit-altitude -5 km: must be in (0, 1e+06] km"),
         (["--torque", "body:1e13,0,0"], "--torque body component 1e+13 N·m: must be in [-1e+12, 1e+12] N·m"),
     ],

@@ -142,3 +142,17 @@ def test_gravity_gradient_through_simulate_uses_the_part_frames_attitude():
     theta = np.unwrap(np.arctan2(radial[:, 1], radial[:, 0])) - n * t
     np.testing.assert_allclose(theta, theta0 * np.cos(libration / (1 + theta0**2 / 4) * t), atol=1e-6 * theta0)
     assert sim.summary()["torques"]["orbit_altitude_m"] == 700e3
+
+
+def test_a_stiff_damper_is_refused_before_work_at_the_methods_bound():
+    """Issue 19: --damper 1e-12,1e12 ran DOP853 past 60 s for 1 s of motion. The relative motion
+    decays at C(1/J + 1/I_min) (here 2C): RK4 at h = 0.01 s is stable to h·rate = 2.785, so C = 130
+    runs (finite, the energy only dissipated) and C = 140 is refused; DOP853 may take rate × duration
+    up to its 2e5 budget."""
+    moments, t = np.array([1.0, 2.0, 3.0]), np.linspace(0.0, 2.0, 201)
+    sim = simulate(moments, np.eye(3), [0.1, 2.0, 0.1], t, method="rk4", damper=(1.0, 130.0))
+    assert np.all(np.isfinite(sim.omega_part)) and np.all(np.diff(sim.energy) <= 1e-12 * sim.energy[0])
+    with pytest.raises(MeshtumbleError, match=r"--method rk4 is unstable above a step of 2.785/rate = 0.009946 s"):
+        simulate(moments, np.eye(3), [0.1, 2.0, 0.1], t, method="rk4", damper=(1.0, 140.0))
+    with pytest.raises(MeshtumbleError, match=r"rate × duration = 2\.8e\+05, more than the 2e\+05"):
+        simulate(moments, np.eye(3), [0.1, 2.0, 0.1], t, method="dop853", damper=(1.0, 7e4))

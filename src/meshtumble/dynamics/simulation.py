@@ -24,7 +24,7 @@ from ..names import AXES, DOP853_ATOL, DOP853_RTOL, PRINCIPAL_NAMES
 from ..options import SYMMETRY_RTOL, RunOptions
 from .analysis import analyze, lists_flips
 from .methods import MAX_DOP853_RADIANS, Method, get_method
-from .torqued import balances, equations_of, spin_bound, torqued_fields, torqued_summary
+from .torqued import balances, check_stiffness, equations_of, spin_bound, torqued_fields, torqued_summary
 
 __all__ = [
     "MAX_DOP853_RADIANS",
@@ -369,6 +369,8 @@ def simulate(
     torques, settings = equations_of(axes, torque_body, torque_inertial, orbit_altitude, damper)
     equations = TORQUE_FREE if torques is None else torques
     chosen.check_models(equations.models)
+    fixed = step if step is not None else (float(np.min(np.diff(t))) if t.size > 1 else None)
+    check_stiffness(torques, moments, chosen, float(np.ptp(t)), fixed)
     solution = exact_solution_of(moments, omega0, q0_principal)
     fastest = omega0 if torques is None else omega0 * spin_bound(torques, moments, omega0, float(np.ptp(t)))
     check_cost(

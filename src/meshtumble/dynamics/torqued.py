@@ -31,6 +31,7 @@ __all__ = [
     "Balances",
     "TorquedRun",
     "balances",
+    "check_stiffness",
     "equations_of",
     "final_axis",
     "torqued_fields",
@@ -100,6 +101,60 @@ def spin_bound(torques: Torques, moments, omega0, span: float) -> float:
     spin = float(np.linalg.norm(omega0))
     reach = (float(np.linalg.norm(moments * omega0)) + largest * span) / moments[0]
     return max(1.0, reach / spin) if spin > 0 else 1.0
+
+
+#: |h·λ| up to which the fixed-step methods are stable on a decaying mode e^(−λt) (the real
+#: axis of their stability regions: forward Euler 2, classical RK4 2.785)
+FIXED_STEP_STABILITY = {"euler": 2.0, "rk4": 2.785}
+
+
+def damper_decay_rate(torques: Torques, moments) -> float:
+    """The fastest rate (1/s) at which a damper's motion relative to the part decays,
+    ``C (1/J + 1/I_min)``: from ``J σ' = −C σ − J ω'`` and ``I ω' ∋ C σ`` (0 without a damper)."""
+    if not torques.has_damper:
+        return 0.0
+    return torques.damper_damping * (1.0 / torques.damper_inertia + 1.0 / float(np.min(moments)))
+
+
+def check_stiffness(torques: Torques | None, moments, method, span: float, step: float | None) -> None:
+    """Refuse a damper too stiff for the method, before any work, in one line with the reason and
+    the bound: a fixed step above its stability limit over the decay rate (it would blow up), or
+    for an adaptive method with a work budget (DOP853's ``max_radians``) more than that budget of
+    ``rate × duration`` (its steps shrink to ~6/rate, however slow the tumble).
+
+    Parameters
+    ----------
+    torques : Torques or None
+    moments : ndarray, shape (3,)
+        Principal moments, kg·m².
+    method : Method
+    span : float
+        The run's duration, s.
+    step : float or None
+        The fixed step, s (fixed-step methods).
+    """
+    from ..options import fmt
+
+    rate = 0.0 if torques is None else damper_decay_rate(torques, moments)
+    if rate == 0.0:
+        return
+    what = (
+        f"--damper {fmt(torques.damper_inertia)},{fmt(torques.damper_damping)}: stiff, its motion relative "
+        f"to the part decays at C(1/J + 1/I_min) = {fmt(rate)} 1/s"
+    )
+    if method.fixed_step and step is not None:
+        limit = FIXED_STEP_STABILITY.get(method.name, 2.0)
+        if not rate * step <= limit:
+            raise MeshtumbleError(
+                f"{what}: --method {method.name} is unstable above a step of {limit:g}/rate = {fmt(limit / rate)} s "
+                f"(the step is {fmt(step)} s); use a smaller --dt, or a weaker damper (lower C, higher J)"
+            )
+    elif method.max_radians is not None and not rate * span <= method.max_radians:
+        raise MeshtumbleError(
+            f"{what}: --method {method.name} would step at ~1/rate for {fmt(span)} s, rate × duration = "
+            f"{fmt(rate * span)}, more than the {fmt(method.max_radians)} its work may take; "
+            f"use a weaker damper (lower C, higher J) or a shorter --duration"
+        )
 
 
 def final_axis(moments: np.ndarray, body_momentum: np.ndarray, omega: np.ndarray) -> tuple[str, float]:
@@ -244,9 +299,9 @@ def equations_of(
         if not (np.isfinite(orbit_altitude) and orbit_altitude > 0):
             raise MeshtumbleError(f"--orbit-altitude {orbit_altitude!r}: must be a positive altitude")
         rate = orbit_rate(float(orbit_altitude))
-    inner, damping = (0.0, 0.0) if damper is None else (float(damper[0]), float(damper[1]))
-    if damper is not None and not (np.isfinite(inner) and np.isfinite(damping) and inner > 0 and damping > 0):
-        raise MeshtumbleError(f"--damper {inner!r},{damping!r}: J and C must be positive (kg·m², N·m·s)")
+    from ..options import check_damper
+
+    inner, damping = (0.0, 0.0) if damper is None else check_damper(tuple(damper))
     torques = Torques(tuple(axes @ body), tuple(inertial), rate, inner, damping)
     if torques.models == ("torque-free",):
         return None, {}
