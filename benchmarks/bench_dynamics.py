@@ -71,6 +71,30 @@ def timed(function, repeat=1):
     return best, result
 
 
+#: nearly symmetric bodies (issue 19): relative gaps 1e-12 and 1e-6 on either pair, spun
+#: generically and in the plane of the nearly equal moments (the Gauss-transformed twist)
+NEARLY_SYMMETRIC = {
+    "gap 1e-12 low, generic": ((1.0, 1.0 + 1e-12, 3.0), (1.0, 2.0, 3.0)),
+    "gap 1e-6 high, generic": ((1.0, 3.0 - 3e-6, 3.0), (1.0, 2.0, 3.0)),
+    "gap 1e-16 low, in plane": ((0.1, 0.10000000000000002, 1.0), (1.0, 1.0, 0.0)),
+    "gap 1e-6 high, in plane": ((1.0, 3.0 - 3e-6, 3.0), (0.0, 2.0, 3.0)),
+}
+
+
+def nearly_symmetric(t: np.ndarray, article_per_sample: float) -> None:
+    """Each nearly symmetric body: µs per sample, the ratio to the article loop's, and |Δq|, |Δω|
+    against DOP853 at rtol 2.5e-14 (the exact solution is the more accurate)."""
+    print(f"{'nearly symmetric':<26}{'µs/sample':>10}{'vs article':>12}{'max |Δω|/|ω0|':>16}{'max |Δq|':>10}")
+    for name, (moments, omega0) in NEARLY_SYMMETRIC.items():
+        seconds, (omega, q) = timed(lambda m=moments, w=omega0: rigidbody.exact_solution(m, w, t), REPEAT)
+        ref_omega, ref_q = integrators.dop853(np.array(moments), np.array(omega0), t, rtol=2.5e-14, atol=1e-16)
+        per = seconds / t.size
+        print(
+            f"{name:<26}{per * 1e6:>10.3f}{article_per_sample / per:>11.1f}×"
+            f"{np.abs(omega - ref_omega).max() / np.linalg.norm(omega0):>16.1e}{np.abs(q - ref_q).max():>10.1e}"
+        )
+
+
 def main() -> None:
     n = int(round(END / DT))
     t = np.arange(1, n + 1) * DT  # the article's samples are taken after each step
@@ -113,7 +137,16 @@ def main() -> None:
             f"{np.abs(sim.omega_part - exact_omega).max():>18.2e}  (vs exact)"
         )
     speedup = article_s / exact_s
-    print(f"goal exact ≥ 20× faster than the article loop: {'met' if speedup >= 20 else 'MISSED'} ({speedup:.0f}×)")
+    print(f"goal exact ≥ 50× faster than the article loop: {'met' if speedup >= 50 else 'MISSED'} ({speedup:.0f}×)")
+    nearly_symmetric(t, article_s / n)
+    # the verdict (encircled axis, margin, cone, flips) alone, against the run it belongs to
+    from meshtumble.dynamics.analysis import analyze
+
+    principal = exact_omega @ frame[1].T
+    verdict_s, _ = timed(
+        lambda: analyze(frame[0], frame[1] @ OMEGA0, "asymmetric", None, solution, t, principal, True), REPEAT
+    )
+    print(f"the verdict: {verdict_s * 1e3:.3f} ms, {verdict_s / exact_s:.2%} of the exact run's evaluation")
 
     t_long = np.linspace(0.0, 1e4, 10**6)
     long_s, _ = timed(lambda: rigidbody.exact_solution(MOMENTS, OMEGA0, t_long), REPEAT)

@@ -33,7 +33,8 @@ def browser() -> Iterator[Chromium]:
         if os.environ.get("MESHTUMBLE_REQUIRE_BROWSER") == "1":  # CI installs it: never skipped there
             pytest.fail(f"MESHTUMBLE_REQUIRE_BROWSER=1 but {CHROMIUM_MISSING}")
         pytest.skip(CHROMIUM_MISSING)
-    chromium = Chromium(executable, width=1600, height=1000, timeout=120.0)
+    # a guard against a hang, not a speed test: software WebGL on a loaded machine takes minutes per frame
+    chromium = Chromium(executable, width=1600, height=1000, timeout=600.0)
     try:
         yield chromium
     finally:

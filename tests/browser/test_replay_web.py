@@ -28,7 +28,7 @@ from meshtumble.replay import free_port
 from meshtumble.webexport import VIEWER_FILES
 
 #: longest wait for the viewer to load (43 MB of WebAssembly compiled on a shared CPU) and settle, s
-SETTLE_TIMEOUT = 300.0
+SETTLE_TIMEOUT = 900.0
 #: seconds between screenshots while waiting
 POLL = 2.0
 
