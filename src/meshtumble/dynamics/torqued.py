@@ -135,9 +135,9 @@ def check_stiffness(torques: Torques | None, moments, method, span: float, step:
     """
     from ..options import fmt
 
-    rate = 0.0 if torques is None else damper_decay_rate(torques, moments)
-    if rate == 0.0:
+    if torques is None or not torques.has_damper:
         return
+    rate = damper_decay_rate(torques, moments)
     what = (
         f"--damper {fmt(torques.damper_inertia)},{fmt(torques.damper_damping)}: stiff, its motion relative "
         f"to the part decays at C(1/J + 1/I_min) = {fmt(rate)} 1/s"

@@ -117,7 +117,9 @@ def write_map(result: SweepResult, path: Path, title: str) -> None:
     period = result.verdicts.period[:n]
     encircled = result.verdicts.encircled[:n]
     fig = Figure(figsize=(10, 6.8), dpi=120, layout="constrained")
-    fig.get_layout_engine().set(rect=(0.0, 0.03, 1.0, 0.97))  # room for the footnote
+    engine = fig.get_layout_engine()
+    if engine is not None:
+        engine.set(rect=(0.0, 0.03, 1.0, 0.97))  # type: ignore[call-arg]  # room for the footnote
     ax = fig.add_subplot(projection="mollweide")
     finite = period[np.isfinite(period)]
     norm = None
