@@ -29,6 +29,7 @@ DATA = Path(__file__).resolve().parents[1] / "data" / "step"
 FILES = {
     "featuretype.step": ("in", 1, 96),  # SolidWorks 2013 (trimesh's models/)
     "base_interface_ap214.step": ("in", 1, 30),  # SolidWorks 2018 (trimesh's models/BREP/)
+    "base_interface_ap203.step": ("in", 1, 30),  # SolidWorks 2018, AP203 (trimesh's models/BREP/)
     "red_cube_blue_cylinder.step": ("m", 2, 9),  # Onshape (CadQuery's tests/testdata/)
 }
 
@@ -121,3 +122,43 @@ def test_the_onshape_products_as_parts(analyze):
             part["inertia_centroid_kg_m2"], central, rtol=1e-9, atol=1e-9 * np.abs(central).max()
         )
     assert data["mass_kg"] == pytest.approx(sum(p["mass_kg"] for p in parts.values()), rel=1e-12)
+
+
+def occt_direct(path: Path) -> tuple[float, np.ndarray, np.ndarray]:
+    """OpenCASCADE alone, the reference: ``STEPControl_Reader`` (no XCAF, none of meshtumble's
+    checks), each solid integrated by ``BRepGProp.VolumeProperties`` at Eps 1e-12 and the solids
+    summed by ``GProp_GProps.Add`` (per solid, not the compound in one call, which differs by up
+    to 3.6e-5); volume mm³, centroid mm, inertia about it mm⁵ (unit density)."""
+    from OCP.BRepGProp import BRepGProp
+    from OCP.GProp import GProp_GProps
+    from OCP.STEPControl import STEPControl_Reader
+    from OCP.TopAbs import TopAbs_SOLID
+    from OCP.TopExp import TopExp_Explorer
+
+    reader = STEPControl_Reader()
+    reader.ReadFile(str(path))
+    reader.TransferRoots()
+    total, explorer = GProp_GProps(), TopExp_Explorer(reader.OneShape(), TopAbs_SOLID)
+    while explorer.More():
+        props = GProp_GProps()
+        BRepGProp.VolumeProperties_s(explorer.Current(), props, 1e-12)
+        total.Add(props)
+        explorer.Next()
+    m = total.MatrixOfInertia()
+    inertia = np.array([[m.Value(i, j) for j in (1, 2, 3)] for i in (1, 2, 3)])
+    return total.Mass(), np.array(total.CentreOfMass().Coord()), inertia
+
+
+@pytest.mark.parametrize("name", list(FILES))
+def test_a_real_file_agrees_with_opencascades_own_integration(name, analyze):
+    """Every file here against OpenCASCADE's direct read and integration (:func:`occt_direct`)."""
+    data = analyze(DATA / name, "--density", "1 kg/m^3")
+    volume, centroid, inertia = occt_direct(DATA / name)
+    mm = 1e-3
+    assert data["volume_m3"] == pytest.approx(volume * mm**3, rel=1e-9)
+    size = volume ** (1 / 3) * mm  # a length of the part's (its centroid may lie at the origin)
+    np.testing.assert_allclose(data["centroid_m"], centroid * mm, rtol=0, atol=1e-9 * size)
+    reference = inertia * mm**5
+    np.testing.assert_allclose(data["inertia_centroid_kg_m2"], reference, rtol=0, atol=1e-8 * np.abs(reference).max())
+    worst = np.abs(np.array(data["inertia_centroid_kg_m2"]) - reference).max() / np.abs(reference).max()
+    print(f"{name}: V/OCCT − 1 = {data['volume_m3'] / (volume * mm**3) - 1:+.1e}, inertia {worst:.1e} of its largest")
