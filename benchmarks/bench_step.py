@@ -156,6 +156,16 @@ def bench_placements(count: int, repeat: int, folder: Path) -> None:
     print(f"  {count} placements cost {times[count] / times[1]:.2f} × one (target ≤ 2)")
 
 
+def bench_only(args) -> int:
+    """``--files`` or ``--placements`` alone."""
+    if args.files:
+        bench_files(args.files, args.repeat)
+        return 0
+    with tempfile.TemporaryDirectory() as folder:
+        bench_placements(args.placements, args.repeat, Path(folder))
+    return 0
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--holes", type=int, default=30)
@@ -163,13 +173,8 @@ def main(argv=None) -> int:
     parser.add_argument("--placements", type=int, default=None, help="only the placements benchmark, this many")
     parser.add_argument("--files", type=Path, nargs="+", default=None, help="only these public STEP files")
     args = parser.parse_args(argv)
-    if args.files:
-        bench_files(args.files, args.repeat)
-        return 0
-    if args.placements:
-        with tempfile.TemporaryDirectory() as folder:
-            bench_placements(args.placements, args.repeat, Path(folder))
-        return 0
+    if args.files or args.placements:
+        return bench_only(args)
 
     import numpy as np
 
