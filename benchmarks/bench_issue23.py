@@ -259,10 +259,10 @@ def row_damper(data: Path, repeat: int, base: Path | None = None) -> None:
 def row_corpus(data: Path, repeat: int) -> None:
     root = HERE.parent / "tests" / "data"
     units = {}
-    for line in (root / "corpus" / "SOURCES.tsv").read_text().splitlines()[1:]:
-        if line.strip() and not line.startswith("#"):
-            fields = line.split("\t")
-            units[fields[0]] = fields[5]
+    rows = [line.split("\t") for line in (root / "corpus" / "SOURCES.tsv").read_text().splitlines()]
+    rows = [fields for fields in rows if fields[0].strip() and not fields[0].startswith("#")]
+    for fields in rows[1:]:  # after the header
+        units[fields[0]] = fields[5]
     worst = (float("inf"), "")
     for name in sorted(units):
         path = str(root / "corpus" / name)
