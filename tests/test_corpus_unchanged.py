@@ -14,6 +14,11 @@ is held by ``tests/test_corpus.py``, which compares the same files at test time 
 independent programs, trimesh and MuJoCo (to 1e-9), and by ``tests/cad`` against closed forms.
 Together: the numbers were right (against trimesh and MuJoCo) and have not moved by one bit, and
 every refusal and warning is word for word the same.
+
+The record holds for the libraries it was made with (numpy's LAPACK for the principal frame,
+trimesh for the glTF, PLY and OFF files it reads, OpenCASCADE for the STEP tessellations): a new
+version of one of them that changes their own output by a bit fails this test on purpose; once the
+difference is seen to be theirs (the failure names the first field that moved, in ulps), record again.
 """
 
 from __future__ import annotations
