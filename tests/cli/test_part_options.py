@@ -44,7 +44,8 @@ def test_weld_tol_widens_the_weld(tmp_path, capsys):
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "not closed" in err and path in err and "--weld-tol" in err
     code, result = analyze_json(capsys, path, "--weld-tol", "1e-4")
-    assert code == 0 and any("welded 1 vertex" in w for w in result["mesh"]["warnings"])
+    assert code == 0 and any("welded 1 vertex" in n for n in result["mesh"]["notes"])  # a routine repair: a note
+    assert not any("welded" in w for w in result["mesh"]["warnings"])
     # the welded corner sits 1 µm off the cube corner: the volume moves by ~1e-3 mm × 50 mm² / 1000 mm³
     assert result["volume_m3"] == pytest.approx(1000e-9, rel=1e-4)
 
