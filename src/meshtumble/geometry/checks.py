@@ -16,6 +16,7 @@ import numpy as np
 
 from ..core import mesh, topology, weld
 from ..core import nesting as nest
+from ..core.crossings import find_crossings
 from ..core.triangles import FacePass, face_integrals
 from ..errors import MeshtumbleError
 from ..options import WELD_TOLERANCE
@@ -50,6 +51,7 @@ def checked_part(
     segments: int | None = None,
     weld_tol: float | None = None,
     union: bool = False,
+    strict: bool = False,
 ) -> Part:
     """Check an indexed surface in metres and fix what can be fixed; see the module docstring.
 
@@ -73,7 +75,10 @@ def checked_part(
         Relative to the bounding-box diagonal (default :data:`WELD_TOLERANCE`): the ends of
         unpaired edges lying that close are merged.
     union : bool
-        Merge overlapping solids (manifold3d).
+        Take the solid by the winding rules where surfaces cross or bodies overlap (manifold3d;
+        :mod:`meshtumble.geometry.union`); else such a part is measured and warned.
+    strict : bool
+        Refuse a part whose surfaces cross or whose bodies overlap (``--strict``).
 
     Raises
     ------
@@ -137,25 +142,41 @@ def checked_part(
 
     nesting = nest.body_nesting(vertices, faces, labels, bodies, body_volumes)
     windings = nest.interpret_windings(body_volumes, nesting.parent)
-    if union and (windings.overlapping.any() or len(nesting.intersecting)):
-        from .union import united  # manifold3d, only for --union
+    degenerate = mesh.repeated_vertex_faces(faces) | sums.zero_area
+    found = _crossings(vertices, faces, labels, degenerate)
+    crowded = topology.non_manifold_edges(faces, n_vertices)
+    if len(found) or windings.overlapping.any() or (crowded and closure.closed):
+        from .union import united  # manifold3d, only where surfaces cross or bodies overlap
 
-        return united(
-            vertices,
-            faces,
-            labels,
-            body_volumes,
-            nesting,
-            windings,
-            where=where,
-            warnings=warnings,
-            name=name,
-            source=source,
-            units=units,
-            units_source=units_source,
-            segments=segments,
-            weld_tol=weld_tol,
+        solid = (
+            united(
+                vertices,
+                faces,
+                labels,
+                body_volumes,
+                nesting,
+                windings,
+                where=where,
+                warnings=warnings,
+                self_crossing=np.isin(np.arange(bodies), found[found[:, 0] == found[:, 1], 0]),
+                crossing_pairs=found,
+                name=name,
+                source=source,
+                units=units,
+                units_source=units_source,
+                segments=segments,
+                weld_tol=weld_tol,
+            )
+            if union or closure.closed
+            else None
         )
+        if union:
+            return solid
+        counted = float(np.where(windings.flip, -body_volumes, body_volumes).sum())
+        overlap = 0.0 if solid is None else counted - solid.integrals.volume
+        warnings.extend(_overlap_warnings(found, solid, counted, units, where, strict))
+    else:
+        overlap = 0.0
     flip = windings.flip
     inverted = int(np.count_nonzero(flip))
     if inverted:
@@ -170,7 +191,6 @@ def checked_part(
         body_volumes = np.where(flip, -body_volumes, body_volumes)
         warnings.append(f"reversed the winding of {inverted} of {bodies} bod{'y' if bodies == 1 else 'ies'}")
     warnings += _body_notes(windings, nesting, bodies)
-    crowded = topology.non_manifold_edges(faces, n_vertices)
     if crowded and closure.closed:
         warnings.append(
             f"{crowded} non-manifold edge{'s' * (crowded != 1)} (shared by more than two faces); accepted, "
@@ -193,7 +213,6 @@ def checked_part(
         raise MeshtumbleError(f"{where}: encloses no volume ({volume / unit_length**3:.3g} {units}³)")
 
     # zero-area faces add exactly nothing to the integrals, which therefore stand without them
-    degenerate = mesh.repeated_vertex_faces(faces) | sums.zero_area
     n_degenerate = int(np.count_nonzero(degenerate))
     if n_degenerate:
         faces = faces[~degenerate]
@@ -217,6 +236,7 @@ def checked_part(
         warnings=tuple(warnings),
         segments=segments,
         integrals=integrals,
+        overlap=overlap,
     )
 
 
@@ -248,21 +268,40 @@ def _body_notes(windings, nesting, bodies: int) -> list[str]:
         notes.append(
             f"{cavities} of {bodies} bodies are wound against the body enclosing them: cavities (kept as voids)"
         )
-    overlapping = int(np.count_nonzero(windings.overlapping))
-    if overlapping:
-        notes.append(
-            f"{overlapping} of {bodies} bodies lie inside a body wound the same way: "
-            f"overlapping solids, their common volume counted twice (--union merges them)"
-        )
-    if len(nesting.intersecting):
-        pairs = len(nesting.intersecting)
-        notes.append(
-            f"{pairs} pair{'s' * (pairs != 1)} of bodies intersect{'s' * (pairs == 1)}: "
-            f"their common volume is counted twice (--union merges them)"
-        )
     if bodies > 1:
         notes.append(f"{bodies} separate bodies; their mass properties are summed")
     return notes
+
+
+def _crossings(vertices, faces, labels, degenerate) -> np.ndarray:
+    """(K, 2) pairs of bodies (0-based, lower first; equal for a body crossing itself) whose
+    surfaces cross, found exactly (:func:`meshtumble.core.crossings.find_crossings`) among the
+    faces that are not ``degenerate`` (F,) bool."""
+    keep = np.flatnonzero(~degenerate)
+    found = find_crossings(vertices, faces[keep])
+    return found.body_pairs(labels[keep])
+
+
+def _overlap_warnings(found: np.ndarray, solid: Part | None, counted: float, units: str, where: str, strict: bool):
+    """The warnings of a part whose surfaces cross or whose bodies overlap, given its ``solid``
+    (:func:`~meshtumble.geometry.union.united`; None: not measured) and the volume ``counted``
+    (m³) body by body; a refusal with ``strict``."""
+    from .union import body_names, crossing_note, overlap_only_note
+
+    unit_length = LENGTH_M[units]
+    if solid is None:
+        return []
+    error = counted - solid.integrals.volume
+    if strict and (len(found) or abs(error) > 0):
+        what = f"surfaces cross ({body_names(found[0])})" if len(found) else "bodies overlap"
+        raise MeshtumbleError(
+            f"{where}: {what}: {abs(error) / unit_length**3:.6g} {units}³ counted wrongly; refused (--strict)"
+        )
+    if len(found):
+        return [crossing_note(found, counted, solid.integrals.volume, units)]
+    if error > 0:
+        return [overlap_only_note(counted, solid.integrals.volume, units)]
+    return []
 
 
 def _implausible_size(extent: float, units: str) -> list[str]:

@@ -72,6 +72,15 @@ class Part:
         come from these (:attr:`mass_integrals`), ``integrals`` then measure the tessellation.
     colour : tuple of 3 float or None
         Its RGB colour in [0, 1] where the file gives one (a STEP or IGES product's); keyword only.
+    overlap : float
+        m³: the volume its mass properties count wrongly where its surfaces cross (counted
+        volume − the solid's; positive: counted more than once, negative: a region wound inside
+        out counted negatively); 0.0 when none; keyword only.
+    method : str
+        How the solid was made of the surface: ``"exact"`` (as it is), ``"united"`` (its
+        crossings resolved, ``--union``), or an open surface's method; keyword only.
+    error_bound_rel : float or None
+        Bound of the relative error of its volume where ``method`` is not exact; keyword only.
     """
 
     name: str
@@ -89,6 +98,9 @@ class Part:
     integrals: SurfaceIntegrals = field(kw_only=True, repr=False)
     brep: BrepSummary | None = field(default=None, kw_only=True, repr=False)
     colour: tuple[float, float, float] | None = field(default=None, kw_only=True, repr=False)
+    overlap: float = field(default=0.0, kw_only=True)
+    method: str = field(default="exact", kw_only=True)
+    error_bound_rel: float | None = field(default=None, kw_only=True)
 
     @property
     def mass_integrals(self) -> SurfaceIntegrals:
