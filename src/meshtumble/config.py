@@ -417,6 +417,7 @@ def run_request(
     segments: int | None = None,
     weld_tol: float | None = None,
     union: bool = False,
+    strict: bool = False,
     material_map: str | None = None,
     material: str | None = None,
     density: str | None = None,
@@ -435,7 +436,7 @@ def run_request(
     ----------
     config : RunConfig, optional
         An earlier run's config (:func:`read_run_config`).
-    source, units, segments, weld_tol, union, material_map, deflection
+    source, units, segments, weld_tol, union, strict, material_map, deflection
         The part as given (None: not given): see :class:`~meshtumble.requests.PartSpec`.
     material, density : str, optional
         ``--material`` and ``--density`` as given (:func:`meshtumble.materials.resolve_material`);
@@ -485,7 +486,13 @@ def run_request(
         is_assembly_file(source) or material_map is not None or (config is not None and config.assembly is not None)
     )
     spec = PartSpec(
-        source=source, units=units, segments=segments, weld_tol=weld_tol, union=union, deflection=deflection
+        source=source,
+        units=units,
+        segments=segments,
+        weld_tol=weld_tol,
+        union=union,
+        strict=strict,
+        deflection=deflection,
     )
     if material_map is not None:
         spec = dataclasses.replace(spec, material_map=material_map)

@@ -155,7 +155,7 @@ class Analysis:
             },
             "method": getattr(part, "method", "exact"),
             **({} if part.error_bound_rel is None else {"error_bound_rel": part.error_bound_rel}),
-            "overlap_m3": float(getattr(part, "overlap", 0.0)),
+            "overlap_m3": _finite_or_none(getattr(part, "overlap", 0.0)),
             "products_convention": "tensor (Ixy = -∫ x y dm)",
             "volume_m3": p.volume,
             "area_m2": p.area,
@@ -447,6 +447,11 @@ def check_finite_properties(part: Part, material: Material, properties: MassProp
     )
 
 
+def _finite_or_none(value: float) -> float | None:
+    """``value`` as a float, None (JSON null) where it is not finite (not measured)."""
+    return float(value) if np.isfinite(value) else None
+
+
 def products_sign(convention: str) -> float:
     """Factor turning tensor-convention products into ``convention`` (a key of
     :data:`meshtumble.units.PRODUCTS`)."""
@@ -490,6 +495,7 @@ def analyze_part(
             segments=spec.segments,
             weld_tol=spec.weld_tol,
             union=spec.union,
+            strict=getattr(spec, "strict", False),
             deflection=spec.deflection,
         )
         analysis = analyze(part, material, symmetry_tol=symmetry_tol)

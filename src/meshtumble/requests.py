@@ -54,7 +54,9 @@ class PartSpec:
         Fraction of the bounding-box diagonal within which unpaired edge ends are merged;
         None: the default (:data:`meshtumble.options.WELD_TOLERANCE`).
     union : bool
-        Merge overlapping solids with a boolean union.
+        Take the solid by the winding rules where surfaces cross or bodies overlap (boolean union).
+    strict : bool
+        Refuse a part whose surfaces cross or whose bodies overlap (``--strict``).
     material_map : str or None
         For a scene file read as an assembly: materials by object name, e.g.
         ``"insert*=steel,*=al6061"`` (globs, the first match wins); None: none.
@@ -67,6 +69,7 @@ class PartSpec:
     segments: int | None = None
     weld_tol: float | None = None
     union: bool = False
+    strict: bool = False
     material_map: str | None = None
     deflection: Deflection | None = None
 

@@ -12,7 +12,8 @@ def test_a_solid_inside_a_solid_wound_alike_overlaps_and_union_merges_it(tmp_pat
     outer, inner = cube_soup(size=10.0), cube_soup(offset=(2, 2, 2), size=6.0)
     path = write(tmp_path / "overlap.stl", np.concatenate([outer, inner]))
     part = load_part(path, units="mm")
-    assert "overlapping solids" in " ".join(part.warnings) and "--union" in " ".join(part.warnings)
+    assert "bodies overlap: 216 mm³" in " ".join(part.warnings) and "--union" in " ".join(part.warnings)
+    assert part.overlap == pytest.approx(216e-9, rel=1e-12)
     assert part.integrals.volume == pytest.approx((1000 + 216) * 1e-9, rel=1e-12)  # counted twice
     united = load_part(path, units="mm", union=True)
     assert united.integrals.volume == pytest.approx(1000e-9, rel=1e-9)

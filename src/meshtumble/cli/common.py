@@ -46,7 +46,14 @@ def add_part_args(parser: argparse.ArgumentParser, part_required: bool = True) -
         "--union",
         action="store_true",
         default=None,
-        help="merge overlapping solids with a boolean union (manifold3d) instead of counting their common volume twice",
+        help="take the solid where surfaces cross or bodies overlap, by the winding rules (manifold3d's boolean "
+        "union), instead of counting their common volume twice",
+    )
+    parser.add_argument(
+        "--strict",
+        action="store_true",
+        default=None,
+        help="refuse a part whose surfaces cross or whose bodies overlap (by default: measured and warned)",
     )
     parser.add_argument(
         "--deflection",
@@ -137,6 +144,7 @@ def part_spec(args: argparse.Namespace) -> PartSpec:
         segments=args.segments,
         weld_tol=getattr(args, "weld_tol", None),
         union=bool(getattr(args, "union", False)),
+        strict=bool(getattr(args, "strict", False)),
         material_map=material_map,
         deflection=getattr(args, "deflection", None),
     )

@@ -192,6 +192,7 @@ def _run_request(args: argparse.Namespace, config):
         segments=args.segments,
         weld_tol=args.weld_tol,
         union=bool(args.union),
+        strict=bool(args.strict),
         material_map=getattr(args, "material_map", None),
         deflection=getattr(args, "deflection", None),
         material=args.material,

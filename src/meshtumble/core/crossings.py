@@ -65,8 +65,8 @@ def _pattern(signs: np.ndarray) -> np.ndarray:
 
 def _rotated(tri: np.ndarray, first: np.ndarray) -> np.ndarray:
     """(N, 3, 3) triangles with their corners turned so that corner ``first`` (N,) comes first."""
-    rows = np.arange(len(tri))[:, None]
-    return tri[rows, (first[:, None] + np.arange(3)) % 3]
+    order = (first[:, None] + np.arange(3)) % 3
+    return np.take_along_axis(tri, order[:, :, None], axis=1)
 
 
 def _swap_last(tri: np.ndarray, swap: np.ndarray) -> np.ndarray:
@@ -89,8 +89,13 @@ def _straddles(signs: np.ndarray) -> np.ndarray:
 def classify_pairs(p: np.ndarray, q: np.ndarray) -> np.ndarray:
     """:data:`APART`, :data:`TOUCH` or :data:`CROSS` (N,) int8 for triangles ``p`` and ``q``
     (N, 3, 3) that share no corner."""
-    sp, sq = _plane_signs(q, p), _plane_signs(p, q)
     result = np.full(len(p), APART, dtype=np.int8)
+    sp = _plane_signs(q, p)
+    near = np.flatnonzero(~((sp > 0).all(axis=1) | (sp < 0).all(axis=1)))  # p not wholly on one side
+    if len(near) < len(p):
+        result[near] = classify_pairs(p[near], q[near]) if len(near) else result[near]
+        return result
+    sq = _plane_signs(p, q)
     coplanar = (sp == 0).all(axis=1)
     if coplanar.any():
         result[coplanar] = np.where(_coplanar_overlap(p[coplanar], q[coplanar]), TOUCH, APART)
@@ -137,11 +142,14 @@ def _coplanar_overlap(p: np.ndarray, q: np.ndarray) -> np.ndarray:
 def classify_neighbours(p: np.ndarray, q: np.ndarray) -> np.ndarray:
     """:data:`CROSS` or :data:`APART` (N,) int8 for triangles (N, 3, 3) whose corner 0 is shared:
     whether one passes through the other beyond that corner."""
-    sp, sq = _plane_signs(q, p[:, 1:]), _plane_signs(p, q[:, 1:])  # only 2 corners each matter
-    straddle = (sp[:, 0] * sp[:, 1] < 0) & (sq[:, 0] * sq[:, 1] < 0)
     result = np.full(len(p), APART, dtype=np.int8)
-    if straddle.any():
-        p, q, below = p[straddle], q[straddle], -sq[straddle, 0]
+    sp = _plane_signs(q, p[:, 1:])  # only 2 corners each matter
+    live = np.flatnonzero(sp[:, 0] * sp[:, 1] < 0)
+    sq = _plane_signs(p[live], q[live][:, 1:])
+    straddle = live[sq[:, 0] * sq[:, 1] < 0]
+    if len(straddle):
+        below = -sq[sq[:, 0] * sq[:, 1] < 0, 0]
+        p, q = p[straddle], q[straddle]
         # q's far edge q₁q₂ meets p's plane inside p's angle at the shared corner: on the inner
         # side of both of its edges there (the side that says "inner" turns with the way q₁q₂ runs)
         left = orient3d(q[:, 1], q[:, 2], p[:, 0], p[:, 1])
@@ -212,15 +220,18 @@ def find_crossings(vertices: np.ndarray, faces: np.ndarray) -> Crossings:
 
 def _classify_chunk(faces: np.ndarray, corners: np.ndarray, i: np.ndarray, j: np.ndarray) -> np.ndarray:
     """The kind (N,) of the face pairs ``i``, ``j`` (N,), by the corners they share."""
-    equal = faces[i][:, :, None] == faces[j][:, None, :]  # (N, 3 of i, 3 of j)
+    fi, fj = np.take(faces, i, axis=0), np.take(faces, j, axis=0)
+    equal = fi[:, :, None] == fj[:, None, :]  # (N, 3 of i, 3 of j)
     shared = equal.any(axis=2).sum(axis=1)
     kind = np.full(len(i), APART, dtype=np.int8)
     apart = shared == 0
     if apart.any():
-        kind[apart] = classify_pairs(corners[i[apart]], corners[j[apart]])
+        kind[apart] = classify_pairs(np.take(corners, i[apart], axis=0), np.take(corners, j[apart], axis=0))
     one = shared == 1
     if one.any():
         at_i = np.argmax(equal[one].any(axis=2), axis=1)  # the shared corner in each face
         at_j = np.argmax(equal[one].any(axis=1), axis=1)
-        kind[one] = classify_neighbours(_rotated(corners[i[one]], at_i), _rotated(corners[j[one]], at_j))
+        kind[one] = classify_neighbours(
+            _rotated(np.take(corners, i[one], axis=0), at_i), _rotated(np.take(corners, j[one], axis=0), at_j)
+        )
     return kind

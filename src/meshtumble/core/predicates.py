@@ -1,8 +1,9 @@
 """Exact signs of the orientation determinants, vectorised: a floating-point filter with a proven
 error bound, and exact rational arithmetic for the few whose sign the filter cannot certify.
 
-Every float64 is a dyadic rational, so its value is represented exactly by a
-:class:`fractions.Fraction`; a determinant of such values evaluated in fractions has its true sign.
+Every float64 is a dyadic rational: the coordinates of a few points, all multiplied by the largest
+of their denominators (a power of two), are integers, and a determinant of those evaluated in
+Python's unbounded integers has the true sign.
 The filter is Shewchuk's (*Adaptive Precision Floating-Point Arithmetic and Fast Robust Geometric
 Predicates*, 1997): a float determinant whose magnitude exceeds ``bound × permanent`` has the
 sign of the exact one.
@@ -11,8 +12,6 @@ No I/O, no printing.
 """
 
 from __future__ import annotations
-
-from fractions import Fraction
 
 import numpy as np
 
@@ -62,15 +61,23 @@ def orient2d(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
     permanent = np.abs(left) + np.abs(right)
     unsure = ~(np.abs(det) > ORIENT2D_BOUND * permanent) | (permanent < TINY)
     for k in np.flatnonzero(unsure):
-        (ax, ay), (bx, by), (cx, cy) = (map(Fraction, p) for p in (a[k], b[k], c[k]))
+        (ax, ay), (bx, by), (cx, cy) = _integers(a[k], b[k], c[k])
         exact = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
         sign[k] = (exact > 0) - (exact < 0)
     return sign
 
 
+def _integers(*points) -> list[list[int]]:
+    """The coordinates of float64 points as integers, all scaled by one power of two (exact: a
+    float's denominator is a power of two)."""
+    ratios = [[float(x).as_integer_ratio() for x in p] for p in points]
+    scale = max(q for p in ratios for _, q in p)
+    return [[n * (scale // q) for n, q in p] for p in ratios]
+
+
 def _exact_orient3d(a, b, c, d) -> int:
-    """The sign of det[b − a, c − a, d − a] in exact rational arithmetic."""
-    fa, fb, fc, fd = ([Fraction(float(x)) for x in p] for p in (a, b, c, d))
+    """The sign of det[b − a, c − a, d − a] in exact integer arithmetic."""
+    fa, fb, fc, fd = _integers(a, b, c, d)
     u = [fb[i] - fa[i] for i in range(3)]
     v = [fc[i] - fa[i] for i in range(3)]
     w = [fd[i] - fa[i] for i in range(3)]

@@ -127,7 +127,7 @@ def checked_part(
         body_volumes = np.array([volume])
     # flat when the bodies together enclose nothing (an inside-out copy of a body does not)
     flat = float(np.abs(body_volumes).sum()) <= FLAT_FRACTION * integrals.area * extent
-    if closure.unpaired_edges == 0 and flat:
+    if closure.unpaired_edges == 0 and flat and not _crosses(vertices, faces, labels, sums.zero_area):
         raise MeshtumbleError(
             f"{where}: encloses no volume ({volume / unit_length**3:.3g} {units}³ for "
             f"{integrals.area / unit_length**2:.3g} {units}² of surface: a two-sided surface, or sheets)"
@@ -145,11 +145,14 @@ def checked_part(
     degenerate = mesh.repeated_vertex_faces(faces) | sums.zero_area
     found = _crossings(vertices, faces, labels, degenerate)
     crowded = topology.non_manifold_edges(faces, n_vertices)
-    if len(found) or windings.overlapping.any() or (crowded and closure.closed):
+    repeats = bool(crowded) and closure.closed and _has_repeats(faces[~degenerate])
+    overlap = 0.0
+    if len(found) or windings.overlapping.any() or repeats:
         from .union import united  # manifold3d, only where surfaces cross or bodies overlap
 
-        solid = (
-            united(
+        solid = None
+        if union or closure.closed:
+            solid = _measured(united, strict or union, warnings)(
                 vertices,
                 faces,
                 labels,
@@ -167,16 +170,12 @@ def checked_part(
                 segments=segments,
                 weld_tol=weld_tol,
             )
-            if union or closure.closed
-            else None
-        )
         if union:
+            assert solid is not None  # refused otherwise
             return solid
         counted = float(np.where(windings.flip, -body_volumes, body_volumes).sum())
-        overlap = 0.0 if solid is None else counted - solid.integrals.volume
+        overlap = float("nan") if solid is None else counted - solid.integrals.volume
         warnings.extend(_overlap_warnings(found, solid, counted, units, where, strict))
-    else:
-        overlap = 0.0
     flip = windings.flip
     inverted = int(np.count_nonzero(flip))
     if inverted:
@@ -210,7 +209,8 @@ def checked_part(
 
     volume = float(body_volumes.sum())
     if not volume > EMPTY_FRACTION * diagonal**3:
-        raise MeshtumbleError(f"{where}: encloses no volume ({volume / unit_length**3:.3g} {units}³)")
+        crossing = "; its surfaces cross: --union takes the solid they bound" if len(found) else ""
+        raise MeshtumbleError(f"{where}: encloses no volume ({volume / unit_length**3:.3g} {units}³){crossing}")
 
     # zero-area faces add exactly nothing to the integrals, which therefore stand without them
     n_degenerate = int(np.count_nonzero(degenerate))
@@ -271,6 +271,35 @@ def _body_notes(windings, nesting, bodies: int) -> list[str]:
     if bodies > 1:
         notes.append(f"{bodies} separate bodies; their mass properties are summed")
     return notes
+
+
+def _has_repeats(faces: np.ndarray) -> bool:
+    """Whether some face repeats another, the same way round or reversed."""
+    from .union import repeated_faces
+
+    _, repeats, cancelled = repeated_faces(faces)
+    return bool(repeats or cancelled)
+
+
+def _measured(united, refuse: bool, warnings: list[str]):
+    """``united`` that, unless ``refuse``, returns None (with a warning saying why) where the
+    solid cannot be made, rather than refusing the part."""
+
+    def attempt(*args, **kwargs):
+        try:
+            return united(*args, **kwargs)
+        except MeshtumbleError as exc:
+            if refuse:
+                raise
+            warnings.append(f"the volume counted wrongly could not be measured: {str(exc).split(': ', 1)[-1]}")
+            return None
+
+    return attempt
+
+
+def _crosses(vertices, faces, labels, zero_area) -> bool:
+    """Whether some surfaces cross (so that a zero volume may still bound a solid)."""
+    return bool(len(_crossings(vertices, faces, labels, mesh.repeated_vertex_faces(faces) | zero_area)))
 
 
 def _crossings(vertices, faces, labels, degenerate) -> np.ndarray:

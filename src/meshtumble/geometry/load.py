@@ -44,6 +44,7 @@ def load_part(
     allow_open: bool = False,
     weld_tol: float | None = None,
     union: bool = False,
+    strict: bool = False,
     deflection=None,
 ) -> Part:
     """A built-in shape (name, case-insensitive) or a mesh file, checked and in metres.
@@ -69,8 +70,10 @@ def load_part(
         Ends of unpaired edges closer than this fraction of the bounding-box diagonal are merged
         (default :data:`~meshtumble.options.WELD_TOLERANCE`, 1e-10).
     union : bool
-        Merge overlapping solids with a boolean union (manifold3d) instead of counting their
-        common volume twice.
+        Take the solid by the winding rules where surfaces cross or bodies overlap (manifold3d's
+        boolean union) instead of counting their common volume twice.
+    strict : bool
+        Refuse a part whose surfaces cross or whose bodies overlap.
     deflection : meshtumble.requests.Deflection, optional
         Tessellation of a B-rep file (STEP, IGES, BREP); refused for other files.
 
@@ -100,7 +103,9 @@ def load_part(
             segments=DEFAULT_SEGMENTS if segments is None else segments, units=DEFAULT_UNITS if units is None else units
         )
 
-    data, _, make = _read_file(text, units, deflection, allow_open=allow_open, weld_tol=weld_tol, union=union)
+    data, _, make = _read_file(
+        text, units, deflection, allow_open=allow_open, weld_tol=weld_tol, union=union, strict=strict
+    )
     part = make(data.triangles, Path(text).stem, text, combined(data.brep) if data.brep else None)
     if data.brep and len(data.body_names) > 1:  # a CAD assembly read as one part
         shown = ", ".join(repr(n) for n in data.body_names[:4]) + (", ..." if len(data.body_names) > 4 else "")
@@ -119,6 +124,7 @@ def load_objects(
     allow_open: bool = False,
     weld_tol: float | None = None,
     union: bool = False,
+    strict: bool = False,
     max_objects: int | None = None,
     deflection=None,
 ) -> list[tuple[str, np.ndarray, Part]]:
@@ -133,7 +139,7 @@ def load_objects(
     ----------
     spec : str or path
         A mesh file.
-    units, allow_open, weld_tol, union, deflection
+    units, allow_open, weld_tol, union, strict, deflection
         As for :func:`load_part`.
     max_objects : int, optional
         Refuse a file of more named objects than this, before any is checked.
@@ -149,7 +155,9 @@ def load_objects(
     if units is not None:
         length_unit(units)
     text = os.fspath(spec)
-    data, units, make = _read_file(text, units, deflection, allow_open=allow_open, weld_tol=weld_tol, union=union)
+    data, units, make = _read_file(
+        text, units, deflection, allow_open=allow_open, weld_tol=weld_tol, union=union, strict=strict
+    )
     if not data.body_names or data.body_of_triangle is None:
         whole = combined(data.brep) if data.brep else None
         return [(Path(text).stem, np.eye(4), make(data.triangles, Path(text).stem, text, whole))]
@@ -244,6 +252,7 @@ def part_from_soup(
     allow_open: bool = False,
     weld_tol: float | None = None,
     union: bool = False,
+    strict: bool = False,
 ) -> Part:
     """A triangle soup (n, 3, 3) in ``units`` welded, scaled to metres and checked (:func:`load_part`'s
     work after reading); refusals start with ``source``."""
@@ -282,4 +291,5 @@ def part_from_soup(
             bounds=bounds,
             weld_tol=weld_tol,
             union=union,
+            strict=strict,
         )

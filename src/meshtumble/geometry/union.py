@@ -29,15 +29,21 @@ def _solid(vertices: np.ndarray, faces: np.ndarray, where: str, what: str):
     import manifold3d
 
     used, local = np.unique(faces, return_inverse=True)
-    solid = manifold3d.Manifold(
-        manifold3d.Mesh64(
-            vert_properties=np.ascontiguousarray(vertices[used], dtype=np.float64),
-            tri_verts=np.ascontiguousarray(local.reshape(-1, 3), dtype=np.uint64),
+    try:
+        solid = manifold3d.Manifold(
+            manifold3d.Mesh64(
+                vert_properties=np.ascontiguousarray(vertices[used], dtype=np.float64),
+                tri_verts=np.ascontiguousarray(local.reshape(-1, 3), dtype=np.uint64),
+            )
         )
-    )
-    status = solid.status()
-    if status != manifold3d.Error.NoError:
-        raise MeshtumbleError(f"{where}: cannot resolve the crossings: {what} is not a valid solid ({status.name})")
+        status = solid.status().name
+    except manifold3d.ManifoldError as exc:
+        status = str(exc)
+    if status != "NoError":
+        raise MeshtumbleError(
+            f"{where}: cannot take the solid where its surfaces cross or its bodies overlap: {what} is not "
+            f"a closed 2-manifold for manifold3d ({status}; solids touching along an edge?)"
+        )
     return solid
 
 
@@ -117,7 +123,9 @@ def united(
         kept, repeats, cancelled = repeated_faces(faces)
         if repeats or cancelled:
             said = [f"{repeats} triangle{'s' * (repeats != 1)} written twice"] if repeats else []
-            said += [f"{cancelled} pair{'s' * (cancelled != 1)} of opposite triangles (touching faces)"] * bool(cancelled)
+            said += [f"{cancelled} pair{'s' * (cancelled != 1)} of opposite triangles (touching faces)"] * bool(
+                cancelled
+            )
             note = f"dropped {' and '.join(said)} before the union"
             result = checked_part(vertices, kept, union=True, notes=(*warnings, note), **part)
             return dataclasses.replace(result, method="united")
