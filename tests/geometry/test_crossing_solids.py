@@ -111,7 +111,7 @@ def test_a_figure_8_extrusion_is_its_two_lobes(ratio):
         _prism(np.array([[crossing, 0.0], [right[0], -right[1]], [right[0], right[1]]]), height),
     ]
     if ratio == 1.0:  # the lobes cancel: a signed volume of zero
-        with pytest.raises(MeshtumbleError, match="encloses no volume.*its surfaces cross: --union"):
+        with pytest.raises(MeshtumbleError, match=r"encloses no volume.*its surfaces cross: --union"):
             _part(_prism(outline, height))
         _assert_solid(_part(_prism(outline, height), union=True), lobes)
         return
