@@ -27,6 +27,10 @@ UNITS_SOURCE_LABEL = {"file": "(from the file)", "option": "(--units)", "default
 ROUND_OFF = 1e-12
 
 
+#: what the Part line adds when the solid is not the surface as it is (Part.method)
+SOLID_METHOD_LABEL = {"united": "; solid: united by the winding rules (--union)"}
+
+
 def _num(value: float, digits: int = 6, scale: float = 0.0) -> str:
     """``value`` to ``digits`` significant figures; round-off below ``ROUND_OFF·scale`` prints 0."""
     if abs(value) <= ROUND_OFF * abs(scale) or abs(value) < 1e-300:
@@ -60,7 +64,8 @@ def analysis_report(
     source_label = UNITS_SOURCE_LABEL.get(getattr(part, "units_source", None) or "")
     units_from = f" {source_label}" if source_label else ""
     lines = [
-        f"Part               {part.name}  ({part.source}; lengths in {part.units}{units_from})",
+        f"Part               {part.name}  ({part.source}; lengths in {part.units}{units_from})"
+        + SOLID_METHOD_LABEL.get(getattr(part, "method", "exact"), ""),
         *brep_lines(part),
         f"{'Tessellation' if part.brep else 'Mesh':<19}{len(part.faces)} triangles, "
         f"{part.bodies} bod{'y' if part.bodies == 1 else 'ies'}, "

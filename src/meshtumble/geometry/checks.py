@@ -31,6 +31,10 @@ PLAUSIBLE_EXTENT = (0.5e-3, 20.0)
 #: is at most this fraction of area × largest extent
 FLAT_FRACTION = 1e-9
 
+#: a solid whose volume differs from the counted one by less than this fraction is the same
+#: (bodies that only touch: the boolean union's rounding)
+SAME_VOLUME = 1e-12
+
 #: a part encloses no volume when its volume is at most this fraction of its diagonal cubed
 EMPTY_FRACTION = 1e-12
 
@@ -143,11 +147,11 @@ def checked_part(
     nesting = nest.body_nesting(vertices, faces, labels, bodies, body_volumes)
     windings = nest.interpret_windings(body_volumes, nesting.parent)
     degenerate = mesh.repeated_vertex_faces(faces) | sums.zero_area
-    found = _crossings(vertices, faces, labels, degenerate)
+    found, touching = _crossings(vertices, faces, labels, degenerate)
     crowded = topology.non_manifold_edges(faces, n_vertices)
     repeats = bool(crowded) and closure.closed and _has_repeats(faces[~degenerate])
     overlap = 0.0
-    if len(found) or windings.overlapping.any() or repeats:
+    if len(found) or len(touching) or windings.overlapping.any() or repeats:
         from .union import united  # manifold3d, only where surfaces cross or bodies overlap
 
         solid = None
@@ -175,7 +179,8 @@ def checked_part(
             return solid
         counted = float(np.where(windings.flip, -body_volumes, body_volumes).sum())
         overlap = float("nan") if solid is None else counted - solid.integrals.volume
-        warnings.extend(_overlap_warnings(found, solid, counted, units, where, strict))
+        overlap = 0.0 if abs(overlap) <= SAME_VOLUME * abs(counted) else overlap
+        warnings.extend(_overlap_warnings(found, touching, solid, counted, units, where, strict))
     flip = windings.flip
     inverted = int(np.count_nonzero(flip))
     if inverted:
@@ -299,19 +304,21 @@ def _measured(united, refuse: bool, warnings: list[str]):
 
 def _crosses(vertices, faces, labels, zero_area) -> bool:
     """Whether some surfaces cross (so that a zero volume may still bound a solid)."""
-    return bool(len(_crossings(vertices, faces, labels, mesh.repeated_vertex_faces(faces) | zero_area)))
+    return bool(len(_crossings(vertices, faces, labels, mesh.repeated_vertex_faces(faces) | zero_area)[0]))
 
 
-def _crossings(vertices, faces, labels, degenerate) -> np.ndarray:
+def _crossings(vertices, faces, labels, degenerate) -> tuple[np.ndarray, np.ndarray]:
     """(K, 2) pairs of bodies (0-based, lower first; equal for a body crossing itself) whose
-    surfaces cross, found exactly (:func:`meshtumble.core.crossings.find_crossings`) among the
-    faces that are not ``degenerate`` (F,) bool."""
+    surfaces cross, and (M, 2) pairs of distinct bodies whose surfaces touch (where they may
+    still cross, along an edge or over a shared plane), found exactly
+    (:func:`meshtumble.core.crossings.find_crossings`) among the faces not ``degenerate`` (F,) bool."""
     keep = np.flatnonzero(~degenerate)
     found = find_crossings(vertices, faces[keep])
-    return found.body_pairs(labels[keep])
+    touching = found.body_pairs(labels[keep], "touching")
+    return found.body_pairs(labels[keep]), touching[touching[:, 0] != touching[:, 1]]
 
 
-def _overlap_warnings(found: np.ndarray, solid: Part | None, counted: float, units: str, where: str, strict: bool):
+def _overlap_warnings(found, touching, solid: Part | None, counted: float, units: str, where: str, strict: bool):
     """The warnings of a part whose surfaces cross or whose bodies overlap, given its ``solid``
     (:func:`~meshtumble.geometry.union.united`; None: not measured) and the volume ``counted``
     (m³) body by body; a refusal with ``strict``."""
@@ -321,6 +328,10 @@ def _overlap_warnings(found: np.ndarray, solid: Part | None, counted: float, uni
     if solid is None:
         return []
     error = counted - solid.integrals.volume
+    if abs(error) <= SAME_VOLUME * abs(counted):
+        error = 0.0  # touching only: the union's rounding
+    if abs(error) > 0 and not len(found) and len(touching):
+        found = touching  # they cross where they touch: along edges, over shared planes
     if strict and (len(found) or abs(error) > 0):
         what = f"surfaces cross ({body_names(found[0])})" if len(found) else "bodies overlap"
         raise MeshtumbleError(
