@@ -83,7 +83,7 @@ def _plane_signs(tri: np.ndarray, points: np.ndarray) -> np.ndarray:
 
 def _straddles(signs: np.ndarray) -> np.ndarray:
     """Whether each row of signs holds both a positive and a negative one."""
-    return (signs > 0).any(axis=1) & (signs < 0).any(axis=1)
+    return np.asarray((signs > 0).any(axis=1) & (signs < 0).any(axis=1))
 
 
 def classify_pairs(p: np.ndarray, q: np.ndarray) -> np.ndarray:

@@ -147,40 +147,30 @@ def checked_part(
     nesting = nest.body_nesting(vertices, faces, labels, bodies, body_volumes)
     windings = nest.interpret_windings(body_volumes, nesting.parent)
     degenerate = mesh.repeated_vertex_faces(faces) | sums.zero_area
-    found, touching = _crossings(vertices, faces, labels, degenerate)
+    found, touching_bodies = _crossings(vertices, faces, labels, degenerate)
     crowded = topology.non_manifold_edges(faces, n_vertices)
     repeats = bool(crowded) and closure.closed and _has_repeats(faces[~degenerate])
     overlap = 0.0
-    if len(found) or len(touching) or windings.overlapping.any() or repeats:
-        from .union import united  # manifold3d, only where surfaces cross or bodies overlap
-
+    if len(found) or len(touching_bodies) or windings.overlapping.any() or repeats:
         solid = None
         if union or closure.closed:
+            from .union import united  # manifold3d, only where surfaces cross or bodies overlap
+
             solid = _measured(united, strict or union, warnings)(
-                vertices,
-                faces,
-                labels,
-                body_volumes,
-                nesting,
-                windings,
+                *(vertices, faces, labels, body_volumes, nesting, windings),
                 where=where,
                 warnings=warnings,
                 self_crossing=np.isin(np.arange(bodies), found[found[:, 0] == found[:, 1], 0]),
                 crossing_pairs=found,
-                name=name,
-                source=source,
-                units=units,
-                units_source=units_source,
-                segments=segments,
-                weld_tol=weld_tol,
+                **dict(name=name, source=source, units=units, units_source=units_source),
+                **dict(segments=segments, weld_tol=weld_tol),
             )
         if union:
             assert solid is not None  # refused otherwise
             return solid
         counted = float(np.where(windings.flip, -body_volumes, body_volumes).sum())
-        overlap = float("nan") if solid is None else counted - solid.integrals.volume
-        overlap = 0.0 if abs(overlap) <= SAME_VOLUME * abs(counted) else overlap
-        warnings.extend(_overlap_warnings(found, touching, solid, counted, units, where, strict))
+        overlap = _overlap(counted, solid)
+        warnings.extend(_overlap_warnings(found, touching_bodies, solid, counted, units, where, strict))
     flip = windings.flip
     inverted = int(np.count_nonzero(flip))
     if inverted:
@@ -276,6 +266,15 @@ def _body_notes(windings, nesting, bodies: int) -> list[str]:
     if bodies > 1:
         notes.append(f"{bodies} separate bodies; their mass properties are summed")
     return notes
+
+
+def _overlap(counted: float, solid: Part | None) -> float:
+    """The volume (m³) counted wrongly: ``counted`` less the ``solid``'s; NaN if not measured, 0.0
+    within the union's rounding."""
+    if solid is None:
+        return float("nan")
+    error = counted - solid.integrals.volume
+    return 0.0 if abs(error) <= SAME_VOLUME * abs(counted) else error
 
 
 def _has_repeats(faces: np.ndarray) -> bool:
