@@ -1,8 +1,10 @@
 """What the exact crossing check costs ``analyze`` on a large body that does not cross itself.
 
-    python benchmarks/bench_crossings.py [--triangles 1000000] [--repeat 3]
+    python benchmarks/bench_crossings.py [--triangles 1000000] [--repeat 3] [--shape uv|ico]
 
-A UV sphere (r = 50 mm) of about ``--triangles`` triangles is written as a binary STL; then, in
+A sphere (r = 50 mm) of about ``--triangles`` triangles is written as a binary STL — a UV sphere
+(whose poles are fans of long thin triangles: the search's worst case) or an icosphere (near-equal
+triangles, as a scan's) — then, in
 this one process, alternately: ``load_part`` + ``massprops.analyze`` as ``meshtumble analyze``
 runs them, and the same with the crossing search replaced by one that finds nothing (the
 analysis without the check). Prints the best time of each, the check's own time
@@ -41,6 +43,15 @@ def uv_sphere(triangles: int, radius: float = 50.0) -> np.ndarray:
     return (radius * quads[area > 1e-12]).astype(np.float32)
 
 
+def ico_sphere(triangles: int, radius: float = 50.0) -> np.ndarray:
+    """An icosphere soup of at least ``triangles`` triangles (20·4^k), float32 (trimesh builds it)."""
+    import trimesh
+
+    level = int(np.ceil(np.log(max(triangles, 20) / 20) / np.log(4)))
+    mesh = trimesh.creation.icosphere(subdivisions=level, radius=radius)
+    return np.asarray(mesh.vertices)[np.asarray(mesh.faces)].astype(np.float32)
+
+
 def write_stl(path: Path, soup: np.ndarray) -> None:
     records = np.zeros(len(soup), dtype=np.dtype([("n", "<f4", 3), ("v", "<f4", (3, 3)), ("a", "<u2")]))
     records["v"] = soup
@@ -53,6 +64,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--triangles", type=int, default=1_000_000)
     parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--shape", choices=["uv", "ico"], default="uv")
     args = parser.parse_args()
 
     from meshtumble.core.crossings import find_crossings
@@ -63,12 +75,13 @@ def main() -> None:
     material = Material("benchmark", 4510.0, "bench_crossings.py")
     with tempfile.TemporaryDirectory() as folder:
         path = Path(folder) / "sphere.stl"
-        soup = uv_sphere(args.triangles)
+        soup = uv_sphere(args.triangles) if args.shape == "uv" else ico_sphere(args.triangles)
         write_stl(path, soup)
         checked = checks._crossings
 
         def run(with_check: bool) -> float:
-            checks._crossings = checked if with_check else (lambda *a: np.empty((0, 2), dtype=np.int64))
+            none = np.empty((0, 2), dtype=np.int64)
+            checks._crossings = checked if with_check else (lambda *a: (none, none))
             try:
                 start = time.perf_counter()
                 analyze(load_part(path), material)

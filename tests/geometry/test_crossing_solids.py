@@ -177,13 +177,13 @@ def test_placed_boxes_that_cross_touch_or_nest_unite_to_the_exact_solid(placed):
     volume, centroid, inertia = _grid_reference(boxes)
     try:
         part = _part(soup, union=True)
-    except MeshtumbleError as exc:  # boxes sharing an edge exactly: not a 2-manifold for manifold3d
-        assert "not a closed 2-manifold" in str(exc)
+    except MeshtumbleError as exc:  # boxes welded at a corner or an edge: refused, never a wrong number
+        assert "not a closed 2-manifold" in str(exc) or "welded at a corner or an edge" in str(exc)
         return
     p = properties_from_integrals(part.integrals)
     assert p.volume == pytest.approx(volume, rel=RTOL)
     assert np.abs(p.centroid - centroid).max() <= RTOL * 1e-2
     assert np.abs(p.inertia_centroid - inertia).max() <= RTOL * np.abs(inertia).max()
     counted = _part(soup)
-    if np.isfinite(counted.overlap):
+    if np.isfinite(counted.overlap):  # measured: the counted volume less what it counts wrongly is the solid
         assert counted.integrals.volume - counted.overlap == pytest.approx(volume, rel=RTOL)

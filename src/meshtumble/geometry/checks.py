@@ -56,6 +56,7 @@ def checked_part(
     weld_tol: float | None = None,
     union: bool = False,
     strict: bool = False,
+    measure: bool = True,
 ) -> Part:
     """Check an indexed surface in metres and fix what can be fixed; see the module docstring.
 
@@ -83,6 +84,9 @@ def checked_part(
         :mod:`meshtumble.geometry.union`); else such a part is measured and warned.
     strict : bool
         Refuse a part whose surfaces cross or whose bodies overlap (``--strict``).
+    measure : bool
+        Measure the volume counted wrongly against the solid (False: a crossing is refused, touching
+        accepted; for the check of a union's own result).
 
     Raises
     ------
@@ -151,16 +155,18 @@ def checked_part(
     crowded = topology.non_manifold_edges(faces, n_vertices)
     repeats = bool(crowded) and closure.closed and _has_repeats(faces[~degenerate])
     overlap = 0.0
-    if len(found) or len(touching_bodies) or windings.overlapping.any() or repeats:
+    if not measure and (len(found) or windings.overlapping.any() or repeats):
+        raise MeshtumbleError(f"{where}: its surfaces still cross or its bodies overlap")
+    if measure and (len(found) or len(touching_bodies) or windings.overlapping.any() or repeats):
         solid = None
         if union or closure.closed:
             from .union import united  # manifold3d, only where surfaces cross or bodies overlap
 
-            solid = _measured(united, strict or union, warnings)(
+            solid = _measured(united, strict or union, warnings, crossing=bool(len(found)))(
                 *(vertices, faces, labels, body_volumes, nesting, windings),
                 where=where,
                 warnings=warnings,
-                self_crossing=np.isin(np.arange(bodies), found[found[:, 0] == found[:, 1], 0]),
+                self_crossing=np.isin(np.arange(bodies), _selves(found, touching_bodies)),
                 crossing_pairs=found,
                 **dict(name=name, source=source, units=units, units_source=units_source),
                 **dict(segments=segments, weld_tol=weld_tol),
@@ -277,6 +283,12 @@ def _overlap(counted: float, solid: Part | None) -> float:
     return 0.0 if abs(error) <= SAME_VOLUME * abs(counted) else error
 
 
+def _selves(*pairs: np.ndarray) -> np.ndarray:
+    """The bodies paired with themselves in any of ``pairs`` ((K, 2) arrays)."""
+    both = np.concatenate(pairs)
+    return both[both[:, 0] == both[:, 1], 0]
+
+
 def _has_repeats(faces: np.ndarray) -> bool:
     """Whether some face repeats another, the same way round or reversed."""
     from .union import repeated_faces
@@ -285,9 +297,10 @@ def _has_repeats(faces: np.ndarray) -> bool:
     return bool(repeats or cancelled)
 
 
-def _measured(united, refuse: bool, warnings: list[str]):
+def _measured(united, refuse: bool, warnings: list[str], crossing: bool):
     """``united`` that, unless ``refuse``, returns None (with a warning saying why) where the
-    solid cannot be made, rather than refusing the part."""
+    solid cannot be made, rather than refusing the part; ``crossing``: surfaces were found to cross
+    (else they only touch, and may or may not overlap)."""
 
     def attempt(*args, **kwargs):
         try:
@@ -295,7 +308,8 @@ def _measured(united, refuse: bool, warnings: list[str]):
         except MeshtumbleError as exc:
             if refuse:
                 raise
-            warnings.append(f"the volume counted wrongly could not be measured: {str(exc).split(': ', 1)[-1]}")
+            what = "the volume counted wrongly" if crossing else "whether the bodies that touch overlap"
+            warnings.append(f"{what} could not be measured: {str(exc).split(': ', 1)[-1]}")
             return None
 
     return attempt
@@ -313,8 +327,9 @@ def _crossings(vertices, faces, labels, degenerate) -> tuple[np.ndarray, np.ndar
     (:func:`meshtumble.core.crossings.find_crossings`) among the faces not ``degenerate`` (F,) bool."""
     keep = np.flatnonzero(~degenerate)
     found = find_crossings(vertices, faces[keep])
-    touching = found.body_pairs(labels[keep], "touching")
-    return found.body_pairs(labels[keep]), touching[touching[:, 0] != touching[:, 1]]
+    # a body touching itself (faces that are not neighbours meeting: solids welded at a corner or an
+    # edge) may overlap itself there: it is resolved like a body crossing itself
+    return found.body_pairs(labels[keep]), found.body_pairs(labels[keep], "touching")
 
 
 def _overlap_warnings(found, touching, solid: Part | None, counted: float, units: str, where: str, strict: bool):
@@ -330,7 +345,7 @@ def _overlap_warnings(found, touching, solid: Part | None, counted: float, units
     if abs(error) <= SAME_VOLUME * abs(counted):
         error = 0.0  # touching only: the union's rounding
     if abs(error) > 0 and not len(found) and len(touching):
-        found = touching  # they cross where they touch: along edges, over shared planes
+        found = touching  # they cross or overlap where they touch: along edges, over shared planes
     if strict and (len(found) or abs(error) > 0):
         what = f"surfaces cross ({body_names(found[0])})" if len(found) else "bodies overlap"
         raise MeshtumbleError(

@@ -171,7 +171,13 @@ def united(
     if len(new_faces) == 0:
         raise MeshtumbleError(f"{where}: cannot --union: the union of its bodies is empty")
     before = float(np.sum(body_volumes))
-    result = checked_part(new_vertices, new_faces, union=False, strict=True, **part)
+    try:
+        result = checked_part(new_vertices, new_faces, union=False, measure=False, **part)
+    except MeshtumbleError as exc:
+        raise MeshtumbleError(
+            f"{where}: cannot take the solid: manifold3d's union of its bodies is not a clean solid either "
+            f"({str(exc).split(': ', 1)[-1]}); solids welded at a corner or an edge cannot be united yet"
+        ) from None
     note = (
         f"united {count} bod{'y' if count == 1 else 'ies'} by the winding rules with manifold3d's boolean union "
         f"(--union): volume {before / unit_length**3:.6g} {part['units']}³ counted body by body, "
