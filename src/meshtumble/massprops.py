@@ -156,9 +156,11 @@ class Analysis:
                 "notes": list(part.notes),
             },
             **extents(part.vertices, p.centroid, p.principal_axes),
+            "method": part.method,
+            **({} if part.error_bound_rel is None else {"error_bound_rel": part.error_bound_rel}),
+            "overlap_m3": float(part.brep.overlap) if part.brep is not None else _finite_or_none(part.overlap),
             "products_convention": "tensor (Ixy = -∫ x y dm)",
             "volume_m3": p.volume,
-            "overlap_m3": float(part.brep.overlap) if part.brep is not None else 0.0,
             "area_m2": p.area,
             "mass_kg": p.mass,
             "centroid_m": p.centroid.tolist(),
@@ -459,6 +461,11 @@ def check_finite_properties(part: Part, material: Material, properties: MassProp
         f"(volume {fmt(float(properties.volume))} m³), outside [{fmt(low)}, {fmt(high)}] kg: "
         f"check the density and its unit"
     )
+
+
+def _finite_or_none(value: float) -> float | None:
+    """``value`` as a float, None (JSON null) where it is not finite (not measured)."""
+    return float(value) if np.isfinite(value) else None
 
 
 def products_sign(convention: str) -> float:

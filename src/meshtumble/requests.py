@@ -54,9 +54,9 @@ class PartSpec:
         Fraction of the bounding-box diagonal within which unpaired edge ends are merged;
         None: the default (:data:`meshtumble.options.WELD_TOLERANCE`).
     union : bool
-        Merge overlapping solids with a boolean union.
+        Take the solid by the winding rules where surfaces cross or bodies overlap (boolean union).
     strict : bool
-        Refuse a part whose solids overlap (``--strict``) instead of warning of it.
+        Refuse a part whose surfaces cross or whose bodies overlap (``--strict``).
     material_map : str or None
         For a scene file read as an assembly: materials by object name, e.g.
         ``"insert*=steel,*=al6061"`` (globs, the first match wins); None: none.

@@ -17,6 +17,7 @@ import numpy as np
 
 from ..core import mesh, topology, weld
 from ..core import nesting as nest
+from ..core.crossings import find_crossings
 from ..core.triangles import FacePass, face_integrals
 from ..core.weld import coincident
 from ..errors import MeshtumbleError
@@ -29,6 +30,10 @@ from .repairs import balance_edges
 #: the bodies enclose nothing (a two-sided surface, sheets) when the sum of their volumes' sizes
 #: is at most this fraction of area × largest extent
 FLAT_FRACTION = 1e-9
+
+#: a solid whose volume differs from the counted one by less than this fraction is the same
+#: (bodies that only touch: the boolean union's rounding)
+SAME_VOLUME = 1e-12
 
 #: a part encloses no volume when its volume is at most this fraction of its diagonal cubed
 EMPTY_FRACTION = 1e-12
@@ -50,6 +55,8 @@ def checked_part(
     segments: int | None = None,
     weld_tol: float | None = None,
     union: bool = False,
+    strict: bool = False,
+    measure: bool = True,
 ) -> Part:
     """Check an indexed surface in metres and fix what can be fixed; see the module docstring.
 
@@ -73,7 +80,13 @@ def checked_part(
         Relative to the bounding-box diagonal (default :data:`WELD_TOLERANCE`): the ends of
         unpaired edges lying that close are merged.
     union : bool
-        Merge overlapping solids (manifold3d).
+        Take the solid by the winding rules where surfaces cross or bodies overlap (manifold3d;
+        :mod:`meshtumble.geometry.union`); else such a part is measured and warned.
+    strict : bool
+        Refuse a part whose surfaces cross or whose bodies overlap (``--strict``).
+    measure : bool
+        Measure the volume counted wrongly against the solid (False: a crossing is refused, touching
+        accepted; for the check of a union's own result).
 
     Raises
     ------
@@ -123,7 +136,7 @@ def checked_part(
         body_volumes = np.array([volume])
     # flat when the bodies together enclose nothing (an inside-out copy of a body does not)
     flat = float(np.abs(body_volumes).sum()) <= FLAT_FRACTION * integrals.area * extent
-    if closure.unpaired_edges == 0 and flat:
+    if closure.unpaired_edges == 0 and flat and not _crosses(vertices, faces, labels, sums.zero_area):
         raise MeshtumbleError(
             f"{where}: encloses no volume ({volume / unit_length**3:.3g} {units}³ for "
             f"{integrals.area / unit_length**2:.3g} {units}² of surface: a two-sided surface, or sheets)"
@@ -138,26 +151,36 @@ def checked_part(
 
     nesting = nest.body_nesting(vertices, faces, labels, bodies, body_volumes)
     windings = nest.interpret_windings(body_volumes, nesting.parent)
-    if union and (windings.overlapping.any() or len(nesting.intersecting)):
-        from .union import united  # manifold3d, only for --union
+    # zero-area faces (a vertex named twice, or collinear corners) add exactly nothing to the
+    # integrals, which therefore stand without them; dropped below, they crowd no edge and pinch nothing
+    degenerate = mesh.repeated_vertex_faces(faces) | sums.zero_area
+    proper = faces[~degenerate]
+    found, touching_bodies = _crossings(vertices, faces, labels, degenerate)
+    crowded = topology.non_manifold_edges(proper, n_vertices)
+    repeats = bool(crowded) and closure.closed and _has_repeats(proper)
+    overlap = 0.0
+    if not measure and (len(found) or windings.overlapping.any() or repeats):
+        raise MeshtumbleError(f"{where}: its surfaces still cross or its bodies overlap")
+    if measure and (len(found) or len(touching_bodies) or windings.overlapping.any() or repeats):
+        solid = None
+        if union or closure.closed:
+            from .union import united  # manifold3d, only where surfaces cross or bodies overlap
 
-        merged = united(
-            vertices,
-            faces,
-            labels,
-            body_volumes,
-            nesting,
-            windings,
-            where=where,
-            warnings=warnings,
-            name=name,
-            source=source,
-            units=units,
-            units_source=units_source,
-            segments=segments,
-            weld_tol=weld_tol,
-        )
-        return dataclasses.replace(merged, notes=(*routine, *merged.notes))
+            solid = _measured(united, strict or union, warnings, crossing=bool(len(found)))(
+                *(vertices, faces, labels, body_volumes, nesting, windings),
+                where=where,
+                warnings=warnings,
+                self_crossing=np.isin(np.arange(bodies), _selves(found, touching_bodies)),
+                crossing_pairs=found,
+                **dict(name=name, source=source, units=units, units_source=units_source),
+                **dict(segments=segments, weld_tol=weld_tol),
+            )
+        if union:
+            assert solid is not None  # refused otherwise
+            return dataclasses.replace(solid, notes=(*routine, *solid.notes))
+        counted = float(np.where(windings.flip, -body_volumes, body_volumes).sum())
+        overlap = _overlap(counted, solid)
+        warnings.extend(_overlap_warnings(found, touching_bodies, solid, counted, units, where, strict))
     flip = windings.flip
     inverted = int(np.count_nonzero(flip))
     if inverted:
@@ -172,11 +195,6 @@ def checked_part(
         body_volumes = np.where(flip, -body_volumes, body_volumes)
         warnings.append(f"reversed the winding of {inverted} of {bodies} bod{'y' if bodies == 1 else 'ies'}")
     warnings += _body_notes(windings, nesting, bodies)
-    # zero-area faces (a vertex named twice, or collinear corners) add exactly nothing to the
-    # integrals, which therefore stand without them; dropped below, they crowd no edge and pinch nothing
-    degenerate = mesh.repeated_vertex_faces(faces) | sums.zero_area
-    proper = faces[~degenerate]
-    crowded = topology.non_manifold_edges(proper, n_vertices)
     if crowded and closure.closed:
         warnings.append(
             f"{crowded} non-manifold edge{'s' * (crowded != 1)} (shared by more than two faces); accepted, "
@@ -197,7 +215,8 @@ def checked_part(
 
     volume = float(body_volumes.sum())
     if not volume > EMPTY_FRACTION * diagonal**3:
-        raise MeshtumbleError(f"{where}: encloses no volume ({volume / unit_length**3:.3g} {units}³)")
+        crossing = "; its surfaces cross: --union takes the solid they bound" if len(found) else ""
+        raise MeshtumbleError(f"{where}: encloses no volume ({volume / unit_length**3:.3g} {units}³){crossing}")
 
     n_degenerate = int(np.count_nonzero(degenerate))
     if n_degenerate:
@@ -222,6 +241,7 @@ def checked_part(
         segments=segments,
         integrals=integrals,
         notes=tuple(routine),
+        overlap=overlap,
     )
 
 
@@ -264,21 +284,93 @@ def _body_notes(windings, nesting, bodies: int) -> list[str]:
         notes.append(
             f"{cavities} of {bodies} bodies are wound against the body enclosing them: cavities (kept as voids)"
         )
-    overlapping = int(np.count_nonzero(windings.overlapping))
-    if overlapping:
-        notes.append(
-            f"{overlapping} of {bodies} bodies lie inside a body wound the same way: "
-            f"overlapping solids, their common volume counted twice (--union merges them)"
-        )
-    if len(nesting.intersecting):
-        pairs = len(nesting.intersecting)
-        notes.append(
-            f"{pairs} pair{'s' * (pairs != 1)} of bodies intersect{'s' * (pairs == 1)}: "
-            f"their common volume is counted twice (--union merges them)"
-        )
     if bodies > 1:
         notes.append(f"{bodies} separate bodies; their mass properties are summed")
     return notes
+
+
+def _overlap(counted: float, solid: Part | None) -> float:
+    """The volume (m³) counted wrongly: ``counted`` less the ``solid``'s; NaN if not measured, 0.0
+    within the union's rounding."""
+    if solid is None:
+        return float("nan")
+    error = counted - solid.integrals.volume
+    return 0.0 if abs(error) <= SAME_VOLUME * abs(counted) else error
+
+
+def _selves(*pairs: np.ndarray) -> np.ndarray:
+    """The bodies paired with themselves in any of ``pairs`` ((K, 2) arrays)."""
+    both = np.concatenate(pairs)
+    return both[both[:, 0] == both[:, 1], 0]
+
+
+def _has_repeats(faces: np.ndarray) -> bool:
+    """Whether some face repeats another, the same way round or reversed."""
+    from .union import repeated_faces
+
+    _, repeats, cancelled = repeated_faces(faces)
+    return bool(repeats or cancelled)
+
+
+def _measured(united, refuse: bool, warnings: list[str], crossing: bool):
+    """``united`` that, unless ``refuse``, returns None (with a warning saying why) where the
+    solid cannot be made, rather than refusing the part; ``crossing``: surfaces were found to cross
+    (else they only touch, and may or may not overlap)."""
+
+    def attempt(*args, **kwargs):
+        try:
+            return united(*args, **kwargs)
+        except MeshtumbleError as exc:
+            if refuse:
+                raise
+            what = "the volume counted wrongly" if crossing else "whether the bodies that touch overlap"
+            warnings.append(f"{what} could not be measured: {str(exc).split(': ', 1)[-1]}")
+            return None
+
+    return attempt
+
+
+def _crosses(vertices, faces, labels, zero_area) -> bool:
+    """Whether some surfaces cross (so that a zero volume may still bound a solid)."""
+    return bool(len(_crossings(vertices, faces, labels, mesh.repeated_vertex_faces(faces) | zero_area)[0]))
+
+
+def _crossings(vertices, faces, labels, degenerate) -> tuple[np.ndarray, np.ndarray]:
+    """(K, 2) pairs of bodies (0-based, lower first; equal for a body crossing itself) whose
+    surfaces cross, and (M, 2) pairs of distinct bodies whose surfaces touch (where they may
+    still cross, along an edge or over a shared plane), found exactly
+    (:func:`meshtumble.core.crossings.find_crossings`) among the faces not ``degenerate`` (F,) bool."""
+    keep = np.flatnonzero(~degenerate)
+    found = find_crossings(vertices, faces[keep])
+    # a body touching itself (faces that are not neighbours meeting: solids welded at a corner or an
+    # edge) may overlap itself there: it is resolved like a body crossing itself
+    return found.body_pairs(labels[keep]), found.body_pairs(labels[keep], "touching")
+
+
+def _overlap_warnings(found, touching, solid: Part | None, counted: float, units: str, where: str, strict: bool):
+    """The warnings of a part whose surfaces cross or whose bodies overlap, given its ``solid``
+    (:func:`~meshtumble.geometry.union.united`; None: not measured) and the volume ``counted``
+    (m³) body by body; a refusal with ``strict``."""
+    from .union import body_names, crossing_note, overlap_only_note
+
+    unit_length = LENGTH_M[units]
+    if solid is None:
+        return []
+    error = counted - solid.integrals.volume
+    if abs(error) <= SAME_VOLUME * abs(counted):
+        error = 0.0  # touching only: the union's rounding
+    if abs(error) > 0 and not len(found) and len(touching):
+        found = touching  # they cross or overlap where they touch: along edges, over shared planes
+    if strict and (len(found) or abs(error) > 0):
+        what = f"surfaces cross ({body_names(found[0])})" if len(found) else "bodies overlap"
+        raise MeshtumbleError(
+            f"{where}: {what}: {abs(error) / unit_length**3:.6g} {units}³ counted wrongly; refused (--strict)"
+        )
+    if len(found):
+        return [crossing_note(found, counted, solid.integrals.volume, units)]
+    if error > 0:
+        return [overlap_only_note(counted, solid.integrals.volume, units)]
+    return []
 
 
 def _left_open(vertices, faces, loose, low, high) -> np.ndarray:

@@ -72,10 +72,11 @@ def load_part(
         Ends of unpaired edges closer than this fraction of the bounding-box diagonal are merged
         (default :data:`~meshtumble.options.WELD_TOLERANCE`, 1e-10).
     union : bool
-        Merge overlapping solids with a boolean union (manifold3d) instead of counting their
-        common volume twice.
+        Take the solid by the winding rules where surfaces cross or bodies overlap (manifold3d's
+        boolean union) instead of counting their common volume twice.
     strict : bool
-        Refuse a B-rep file whose solids overlap (its reader's option ``strict``).
+        Refuse a part whose surfaces cross or whose bodies overlap (a B-rep's solids, by its
+        reader's option ``strict``).
     deflection : meshtumble.requests.Deflection, optional
         Tessellation of a B-rep file (STEP, IGES, BREP); refused for other files.
     units_by : str
@@ -129,6 +130,7 @@ def load_objects(
     allow_open: bool = False,
     weld_tol: float | None = None,
     union: bool = False,
+    strict: bool = False,
     max_objects: int | None = None,
     deflection=None,
 ) -> list[tuple[str, np.ndarray, Part]]:
@@ -143,7 +145,7 @@ def load_objects(
     ----------
     spec : str or path
         A mesh file.
-    units, allow_open, weld_tol, union, deflection
+    units, allow_open, weld_tol, union, strict, deflection
         As for :func:`load_part`.
     max_objects : int, optional
         Refuse a file of more named objects than this, before any is checked.
@@ -159,7 +161,9 @@ def load_objects(
     if units is not None:
         length_unit(units)
     text = os.fspath(spec)
-    data, units, make = _read_file(text, units, deflection, allow_open=allow_open, weld_tol=weld_tol, union=union)
+    data, units, make = _read_file(
+        text, units, deflection, allow_open=allow_open, weld_tol=weld_tol, union=union, strict=strict
+    )
     if not data.body_names or data.body_of_triangle is None:
         whole = combined(data.brep) if data.brep else None
         return [(Path(text).stem, np.eye(4), make(data.triangles, Path(text).stem, text, whole))]
@@ -207,6 +211,8 @@ def _read_file(
     fuses = checks.get("union") and "union" in READER_OPTIONS.get(path.suffix.lower(), ())
     strictly = strict and "strict" in READER_OPTIONS.get(path.suffix.lower(), ())
     data = read_mesh(path, deflection=deflection, union=True if fuses else None, strict=True if strictly else None)
+    # a reader that takes ``strict`` judges the overlaps of its exact solids; the checks, those of a mesh
+    checks["strict"] = strict and "strict" not in READER_OPTIONS.get(path.suffix.lower(), ())
     if len(data.triangles) == 0:
         raise MeshtumbleError(f"{text}: contains no triangles")
     notes = list(data.warnings)
@@ -277,6 +283,7 @@ def part_from_soup(
     allow_open: bool = False,
     weld_tol: float | None = None,
     union: bool = False,
+    strict: bool = False,
 ) -> Part:
     """A triangle soup (n, 3, 3) in ``units`` welded, scaled to metres and checked (:func:`load_part`'s
     work after reading); refusals start with ``source``."""
@@ -315,6 +322,7 @@ def part_from_soup(
             bounds=bounds,
             weld_tol=weld_tol,
             union=union,
+            strict=strict,
         )
     lost = scaling_loss(soup, scale, part.integrals.area, part.integrals.volume)
     return part if not lost else dataclasses.replace(part, warnings=(*part.warnings, *lost))

@@ -76,6 +76,15 @@ class Part:
     notes : tuple of str
         Routine repairs that change no number beyond round-off (a vertex weld within the
         tolerance, zero-area triangles dropped); keyword only. Reports print them as notes.
+    overlap : float
+        m³: the volume its mass properties count wrongly where its surfaces cross (counted
+        volume − the solid's; positive: counted more than once, negative: a region wound inside
+        out counted negatively); 0.0 when none; keyword only.
+    method : str
+        How the solid was made of the surface: ``"exact"`` (as it is), ``"united"`` (its
+        crossings resolved, ``--union``), or an open surface's method; keyword only.
+    error_bound_rel : float or None
+        Bound of the relative error of its volume where ``method`` is not exact; keyword only.
     """
 
     name: str
@@ -94,6 +103,9 @@ class Part:
     brep: BrepSummary | None = field(default=None, kw_only=True, repr=False)
     colour: tuple[float, float, float] | None = field(default=None, kw_only=True, repr=False)
     notes: tuple[str, ...] = field(default=(), kw_only=True)
+    overlap: float = field(default=0.0, kw_only=True)
+    method: str = field(default="exact", kw_only=True)
+    error_bound_rel: float | None = field(default=None, kw_only=True)
 
     @property
     def mass_integrals(self) -> SurfaceIntegrals:
