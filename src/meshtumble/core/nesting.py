@@ -94,9 +94,11 @@ def body_nesting(
     low, high, order, starts = body_boxes(vertices, faces, labels, count)
     outer, inner = overlapping_boxes(low, high)
     inside_box = np.all(low[inner] >= low[outer], axis=1) & np.all(high[inner] <= high[outer], axis=1)
-    # a pair whose outer box lies inside the inner one is looked at the other way round only
+    # a pair whose outer box lies inside the inner one is looked at the other way round only; of two
+    # equal boxes (a body written twice), only the lower-numbered one may contain the other, so that
+    # no two bodies are each other's container (a cycle of parents)
     around_box = np.all(low[outer] >= low[inner], axis=1) & np.all(high[outer] <= high[inner], axis=1)
-    keep = inside_box | ~around_box
+    keep = (inside_box & ~(around_box & (outer > inner))) | ~around_box
     outer, inner, inside_box = outer[keep], inner[keep], inside_box[keep]
     if len(outer) == 0:
         return Nesting(parent, depth, none)
