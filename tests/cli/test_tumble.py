@@ -100,7 +100,8 @@ def test_tumble_of_a_cube_calls_no_axis_unstable(capsys, tmp_path):
     out = capsys.readouterr().out
     assert code == 0 and "Symmetry         spherical" in out and "spherical part: every axis is principal" in out
     rows = [line.split() for line in out.splitlines() if line.split()[:1] in (["min"], ["max"], ["intermediate"])]
-    assert len(rows) == 3 and all(row[1] == "yes" and row[2] == "0" for row in rows)  # stable, 0 flips
+    # stable, no axis circled (a sphere), margin 0, 0 flips
+    assert len(rows) == 3 and all(row[1:5] == ["yes", "—", "+0", "0"] for row in rows)
 
 
 def test_tumble_of_the_t_handle_in_another_material_is_not_compared_with_titanium(capsys, tmp_path):
