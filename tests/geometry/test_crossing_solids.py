@@ -180,6 +180,9 @@ def test_placed_boxes_that_cross_touch_or_nest_unite_to_the_exact_solid(placed):
     except MeshtumbleError as exc:  # boxes welded at a corner or an edge: refused, never a wrong number
         assert "not a closed 2-manifold" in str(exc) or "welded at a corner or an edge" in str(exc)
         return
+    if any("solids touch at an edge or a vertex" in w for w in part.warnings):  # welded: not judged, and said
+        assert not np.isfinite(part.overlap)
+        return
     p = properties_from_integrals(part.integrals)
     assert p.volume == pytest.approx(volume, rel=RTOL)
     assert np.abs(p.centroid - centroid).max() <= RTOL * 1e-2

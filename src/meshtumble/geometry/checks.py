@@ -202,6 +202,7 @@ def checked_part(
         else 0
     )
     if touching:
+        overlap = overlap if overlap != 0.0 else float("nan")  # not judged: unknown, not zero
         warnings.append(
             "solids touch at an edge or a vertex, so they are taken as one body: whether they "
             "overlap and which way each is wound is not checked; the mass properties are right "
@@ -327,9 +328,10 @@ def _crossings(vertices, faces, labels, degenerate) -> tuple[np.ndarray, np.ndar
     (:func:`meshtumble.core.crossings.find_crossings`) among the faces not ``degenerate`` (F,) bool."""
     keep = np.flatnonzero(~degenerate)
     found = find_crossings(vertices, faces[keep])
-    # a body touching itself (faces that are not neighbours meeting: solids welded at a corner or an
-    # edge) may overlap itself there: it is resolved like a body crossing itself
-    return found.body_pairs(labels[keep]), found.body_pairs(labels[keep], "touching")
+    # a body touching itself (solids welded at a corner or an edge) is not measured: manifold3d can
+    # hang on such a union; the "solids touch" warning says that its overlap is not judged
+    touching = found.body_pairs(labels[keep], "touching")
+    return found.body_pairs(labels[keep]), touching[touching[:, 0] != touching[:, 1]]
 
 
 def _overlap_warnings(found, touching, solid: Part | None, counted: float, units: str, where: str, strict: bool):
