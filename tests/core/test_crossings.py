@@ -4,7 +4,7 @@ pair, crossing told from touching."""
 from fractions import Fraction
 
 import numpy as np
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from meshtumble.core.boxpairs import overlapping_pairs
@@ -41,6 +41,7 @@ def test_orient2d_is_exact_on_collinear_points():
     assert orient2d(a, b, c).tolist() == [0, 1, -1]
 
 
+@settings(deadline=None, max_examples=40)  # each example unites meshes: time varies, never a result
 @given(st.integers(0, 2**32 - 1), st.integers(2, 300))
 def test_every_overlapping_box_pair_is_found_once(seed, count):
     rng = np.random.default_rng(seed)

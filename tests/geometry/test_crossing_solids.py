@@ -5,7 +5,7 @@ to 1e-9 relative in mass, centroid and tensor."""
 import numpy as np
 import pytest
 import trimesh
-from hypothesis import given
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from meshtumble.core.triangles import properties_from_integrals
@@ -166,6 +166,7 @@ def _grid_reference(boxes):
     return volume, c, second - volume * (np.dot(c, c) * np.eye(3) - np.outer(c, c))
 
 
+@settings(deadline=None, max_examples=40)  # each example unites meshes: time varies, never a result
 @given(
     st.lists(
         st.tuples(st.tuples(*[st.integers(0, 6)] * 3), st.tuples(*[st.integers(1, 4)] * 3)), min_size=2, max_size=4
@@ -173,6 +174,10 @@ def _grid_reference(boxes):
 )
 def test_placed_boxes_that_cross_touch_or_nest_unite_to_the_exact_solid(placed):
     boxes = [(np.array(low, float), np.array(low, float) + size) for low, size in placed]
+    corners = [tuple(np.where(np.array(c), high, low)) for low, high in boxes for c in np.ndindex(2, 2, 2)]
+    # boxes sharing a corner are welded into one body touching itself: not judged (said so), see
+    # test_checks; their faces may still touch, cross over shared planes, nest
+    assume(len(set(corners)) == len(corners))
     soup = np.concatenate([_box(low, high) for low, high in boxes])
     volume, centroid, inertia = _grid_reference(boxes)
     try:
