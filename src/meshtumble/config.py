@@ -18,7 +18,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 
 from .errors import MeshtumbleError
-from .materials import Material, resolve_material
+from .materials import Material, part_material
 from .options import (
     TORQUED_METHOD,
     RunOptions,
@@ -491,7 +491,9 @@ def run_request(
         spec = dataclasses.replace(spec, material_map=material_map)
     return RunRequest(
         part=spec,
-        material=None if assembly and material is None and density is None else resolve_material(material, density),
+        material=None
+        if assembly and material is None and density is None
+        else part_material(source, material, density),
         options=run_options,
         symmetry_tol=tolerance,
         config=config,

@@ -27,7 +27,7 @@ from .core.solids import ExactSolid
 from .core.triangles import MassProperties, properties_from_integrals, properties_from_totals, summed_integrals
 from .errors import MeshtumbleError
 from .geometry import Part
-from .materials import Material, resolve_material
+from .materials import Material, part_material
 from .options import SYMMETRY_RTOL, check_symmetry_tol
 from .requests import PartSpec, ReferenceSpec
 from .shapes import exact_solid
@@ -468,8 +468,8 @@ def analyze_part(
 
     The symmetry tolerance is checked before any work is done. ``material`` is the part's; for an
     assembly, the default of components that name none (None: they must all name one). A plain
-    part without a material is refused (:func:`meshtumble.materials.resolve_material`'s message)
-    before it is read. ``reference`` adds :attr:`Analysis.reference`.
+    part without one gets its built-in shape's own material, or is refused before it is read
+    (:func:`meshtumble.materials.part_material`). ``reference`` adds :attr:`Analysis.reference`.
     """
     from .geometry import load_part
 
@@ -478,8 +478,8 @@ def analyze_part(
     if assembly is not None:
         analysis = analyze_assembly(assembly, symmetry_tol=symmetry_tol)
     else:
-        if material is None:
-            material = resolve_material(None, None)  # refuses: no material given
+        if material is None:  # a built-in shape's own material, else refused before the file is read
+            material = part_material(spec.source, None, None)
         # units None lets load_part take a unit the file declares (else its default, mm) and say so
         part = load_part(
             spec.source,

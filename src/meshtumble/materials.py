@@ -153,3 +153,46 @@ def resolve_material(name: str | None, density: str | None) -> Material:
             "no material: give --material NAME or --density VALUE (`meshtumble materials` lists them)"
         )
     return find_material(name)
+
+
+#: what a built-in shape's own material says of itself wherever it is printed (its ``source``)
+SHAPE_DEFAULT = "the shape's default"
+
+
+def shape_material(source) -> Material | None:
+    """The material of the built-in shape named ``source`` (:attr:`meshtumble.shapes.Shape.material`),
+    its ``source`` beginning with :data:`SHAPE_DEFAULT`; None for a file or a shape without one."""
+    if not isinstance(source, str):
+        return None
+    from .shapes import SHAPES  # lazily: the shapes build meshes (numpy, manifold3d)
+
+    shape = SHAPES.get(source.strip().lower())
+    if shape is None or shape.material is None:
+        return None
+    text = shape.material
+    if text[:1].isdigit() or text[:1] == ".":  # a density with its unit
+        return Material("custom", parse_density(text), f"{SHAPE_DEFAULT}: {text}")
+    base = find_material(text)
+    return Material(base.name, base.density, f"{SHAPE_DEFAULT}; {base.source}")
+
+
+def part_material(source, name: str | None, density: str | None) -> Material:
+    """The one material rule of every command: ``--material``/``--density`` when either is given,
+    else the built-in shape's own material (:func:`shape_material`), else a one-line refusal
+    naming the part.
+
+    Parameters
+    ----------
+    source : str or path-like
+        The part as given: a built-in shape's name or a file.
+    name, density : str or None
+        ``--material`` and ``--density`` as given (:func:`resolve_material`).
+    """
+    if name is not None or density is not None:
+        return resolve_material(name, density)
+    default = shape_material(source)
+    if default is None:
+        raise MeshtumbleError(
+            f"{source}: no material: give --material NAME or --density VALUE (`meshtumble materials` lists them)"
+        )
+    return default

@@ -157,7 +157,7 @@ def study_table(runs: Mapping[str, tuple[str | Path, Mapping]]) -> str:
     """
     lines = [
         "",
-        f"  {'axis':<13} {'stable':<7} {'flips':>5} {'flip interval':>15} {'max energy error':>17}  run folder",
+        f"  {'axis':<13} {'stable':<7} {'flips':>5} {'flip interval':>15} {'max rel. energy error':>22}  run folder",
     ]
     symmetries = set()
     for axis, (path, s) in runs.items():
@@ -171,7 +171,7 @@ def study_table(runs: Mapping[str, tuple[str | Path, Mapping]]) -> str:
             interval = "—"
         lines.append(
             f"  {axis:<13} {'yes' if s['stable'] else 'no':<7} {s['flips']:>5} {interval:>15} "
-            f"{s['max_rel_energy_error']:>17.2e}  {path}"
+            f"{s['max_rel_energy_error']:>22.2e}  {path}"
         )
     if "axisymmetric" in symmetries:
         lines.append(

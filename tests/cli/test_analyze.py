@@ -132,7 +132,7 @@ def test_part_line_and_json_say_where_the_length_unit_came_from(capsys, tmp_path
     [
         (["analyze", "missing.stl", "--material", "titanium"], "missing.stl"),
         (["analyze", "t-handle", "--material", "unobtainium"], "unknown material"),
-        (["analyze", "t-handle"], "no material"),
+        (["analyze", str(Path(__file__).parents[1] / "data" / "readers" / "unit_cube.STL")], "no material"),
         (["analyze", "t-handle", "--density", "-4 g/cm^3"], "--density"),
         (
             ["analyze", "t-handle", "--density", "2.7"],
@@ -263,9 +263,10 @@ def test_a_given_material_is_the_assemblys_default(capsys, bracket_loader):
 
 
 def test_a_plain_part_still_needs_a_material(capsys, bracket_loader):
-    code, out, err = run(capsys, "analyze", "t-handle")
+    cube = str(Path(__file__).parents[1] / "data" / "readers" / "unit_cube.STL")
+    code, out, err = run(capsys, "analyze", cube)
     assert code == 2 and out == ""
-    assert err.startswith("meshtumble: error: no material: give --material NAME or --density VALUE")
+    assert err.startswith(f"meshtumble: error: {cube}: no material: give --material NAME or --density VALUE")
     assert err.count("\n") == 1
 
 

@@ -142,24 +142,33 @@ def part_spec(args: argparse.Namespace) -> PartSpec:
     )
 
 
-def load_analysis(args: argparse.Namespace, default_material: str | None = None, reference=None):
+def load_analysis(args: argparse.Namespace, reference=None):
     """The part named by ``args`` and its mass properties (``massprops.analyze_part``).
 
     The arguments are converted once (part spec, symmetry tolerance, then material, each refused
-    in one line before any work) and the analysis stage is called once. ``default_material`` is
-    the material when neither ``--material`` nor ``--density`` is given. With neither, the
-    material is None: an assembly's parts may name their own; the stage refuses a plain part
-    without one before reading it. ``reference`` (a :class:`~meshtumble.requests.ReferenceSpec`)
-    asks for the inertia about a point, frame or line.
+    in one line before any work) and the analysis stage is called once. The material follows the
+    one rule of every command (:func:`material_of`). ``reference`` (a
+    :class:`~meshtumble.requests.ReferenceSpec`) asks for the inertia about a point, frame or line.
     """
     from ..massprops import analyze_part
-    from ..materials import resolve_material
     from ..options import check_symmetry_tol
 
     symmetry_tol = check_symmetry_tol(getattr(args, "symmetry_tol", None))  # before any work
-    name = default_material if args.material is None and args.density is None else args.material
-    material = None if name is None and args.density is None else resolve_material(name, args.density)
-    return analyze_part(part_spec(args), material, symmetry_tol, reference=reference)
+    spec = part_spec(args)
+    return analyze_part(spec, material_of(args, spec), symmetry_tol, reference=reference)
+
+
+def material_of(args: argparse.Namespace, spec: PartSpec):
+    """The material ``--material``/``--density`` give, else a built-in shape's own
+    (:func:`meshtumble.materials.part_material`, refused in one line for a file); None for an
+    assembly (a TOML, or a scene file with ``--material-map``) given neither: its parts name
+    their own."""
+    from ..materials import part_material
+    from ..requests import is_assembly_file
+
+    if args.material is None and args.density is None and (is_assembly_file(spec.source) or spec.material_map):
+        return None
+    return part_material(spec.source, args.material, args.density)
 
 
 def print_notes(kind: str, messages) -> None:

@@ -244,13 +244,32 @@ def run(args: argparse.Namespace) -> int:
         print(json.dumps({**result.summary, "run_folder": str(result.path.resolve())}, indent=2, allow_nan=False))
     else:
         print(human_summary(result.path, result.summary))
+        print(material_line(analysis.material))
         if result.record.is_assembly:
             print(assembly_line(result.record))
     return 0
 
 
+def material_line(material) -> str:
+    """``material  Titanium, 4510 kg/m³ (the shape's default; ...)``: what the run was made of."""
+    return f"material        {material.name}, {material.density:.6g} kg/m³ ({material.source})"
+
+
+#: most parts (and point masses) the assembly line names; the rest are counted (summary.json has all)
+ASSEMBLY_LINE_ITEMS = 8
+
+
 def assembly_line(record) -> str:
-    """The line ``simulate`` adds for an assembly: its parts, their materials, its point masses."""
-    parts = ", ".join(f"{part.name} ({part.material})" for part in record.parts)
-    masses = ", ".join(f"{point.name} ({point.mass:.6g} kg)" for point in record.point_masses)
+    """The line ``simulate`` adds for an assembly: its parts, their materials, its point masses
+    (at most :data:`ASSEMBLY_LINE_ITEMS` of each named, the others counted)."""
+    parts = _first_items([f"{part.name} ({part.material})" for part in record.parts])
+    masses = _first_items([f"{point.name} ({point.mass:.6g} kg)" for point in record.point_masses])
     return f"assembly        {record.name}: {parts}" + (f"; point masses {masses}" if masses else "")
+
+
+def _first_items(items: list[str]) -> str:
+    """``a, b, c`` or, past :data:`ASSEMBLY_LINE_ITEMS`, ``a, b, … and 9991 more (config.toml lists them)``."""
+    if len(items) <= ASSEMBLY_LINE_ITEMS:
+        return ", ".join(items)
+    more = len(items) - ASSEMBLY_LINE_ITEMS
+    return ", ".join(items[:ASSEMBLY_LINE_ITEMS]) + f", … and {more} more (config.toml lists them)"

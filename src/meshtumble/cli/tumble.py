@@ -14,9 +14,8 @@ import json
 import shlex
 
 from ..options import DEFAULTS
-from ..requests import STUDY_MATERIAL
 from ..summaries import study_table
-from .common import add_part_args, add_report_args, load_analysis, print_notes
+from .common import add_part_args, add_report_args, load_analysis, material_of, part_spec, print_notes
 from .simulate import RUN_OPTION_ARGS, add_run_args, given_run_options, output_spec
 
 HELP = "the article's study: mass properties, then min / max / intermediate-axis runs, recorded"
@@ -49,12 +48,14 @@ def run(args: argparse.Namespace) -> int:
     options = study_options(given_run_options(args, [name for name in RUN_OPTION_ARGS if name != "axis"]))
     output = output_spec(args)
     check_writable_dir(output.folder)
-    analysis = load_analysis(args, default_material=STUDY_MATERIAL)
+    analysis = load_analysis(args)
     reference, notes = study_reference(analysis, args.compare)
     comparisons = compare(analysis, reference) if reference is not None else None
 
     material_map = getattr(args, "material_map", None)
-    study = run_study(analysis, options, output, default_material=_default_material(args), material_map=material_map)
+    study = run_study(
+        analysis, options, output, default_material=material_of(args, part_spec(args)), material_map=material_map
+    )
     runs = {axis: (result.path, result.summary) for axis, result in study.runs.items()}
     combined = study.combined
     print_notes("note", notes)  # after the study: a refusal is its one line alone
@@ -81,11 +82,3 @@ def run(args: argparse.Namespace) -> int:
                 print(f"  meshtumble replay {shlex.quote(str(path))}    # {axis} axis")
             print(f"  meshtumble replay {shlex.quote(str(combined))}    # all three side by side")
     return 0 if comparisons is None or all(c.agrees for c in comparisons) else 1
-
-
-def _default_material(args: argparse.Namespace):
-    """The material of an assembly's parts that name none (as :func:`.common.load_analysis` gives it)."""
-    from ..materials import resolve_material
-
-    name = STUDY_MATERIAL if args.material is None and args.density is None else args.material
-    return resolve_material(name, args.density)

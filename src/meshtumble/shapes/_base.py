@@ -71,6 +71,10 @@ class Shape:
         ``brep(**parameters) -> TopoDS_Shape``, the shape as an OpenCASCADE B-rep in millimetres
         (``meshtumble shape NAME --out part.step``), or its ``"module:function"`` (imported when
         asked for, so that OpenCASCADE is not); None: no B-rep.
+    material : str or None
+        The material every command uses when neither ``--material`` nor ``--density`` is given:
+        a material name of :mod:`meshtumble.materials` or a density with its unit
+        (``"379.2 kg/m^3"``); None: the shape has none (a material must be given).
     """
 
     builder: Callable[..., BuiltinPart]
@@ -79,6 +83,7 @@ class Shape:
     reference: Traversable | os.PathLike | str | None = None
     description: str = ""
     brep: str | Callable[..., Any] | None = None
+    material: str | None = None
 
     def defaults(self) -> dict[str, float]:
         """The default parameters, in their units."""

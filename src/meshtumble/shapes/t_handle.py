@@ -75,6 +75,7 @@ T_HANDLE = Shape(
         "bar_length": Parameter(T_HANDLE_BAR_LENGTH, "m", "crossbar along z, centred on the origin"),
     },
     exact=t_handle_exact,
+    material="titanium",
     reference=files(__package__) / "t_handle.iproperties.toml",
     description="the article's T-handle: two 10 mm cylinders, a 50 mm stem and a 100 mm crossbar",
     brep="meshtumble.cad.t_handle:t_handle_brep",
