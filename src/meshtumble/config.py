@@ -20,6 +20,7 @@ from dataclasses import dataclass
 from .errors import MeshtumbleError
 from .materials import Material, part_material
 from .options import (
+    MAX_RATE,
     TORQUED_METHOD,
     RunOptions,
     check_density,
@@ -46,6 +47,8 @@ CONFIG_KEYS = {
         "material_map",
         "linear_deflection_m",
         "angular_deflection_rad",
+        "weld_tol",
+        "union",
     ),
     "material": ("name", "density_kg_m3"),
     "assembly": (
@@ -173,6 +176,8 @@ class RunConfig:
     assembly: dict | None = None
     material_map: str | None = None
     deflection: tuple[float, float] | None = None
+    weld_tol: float | None = None
+    union: bool = False
 
 
 def _table(data: dict, key: str, path) -> dict:
@@ -249,7 +254,8 @@ def read_run_config(path) -> RunConfig:
         k: (_in(where, check_number, k, v) if k in _NUMBER_FIELDS else v) for k, v in options.items() if v is not None
     }
     options.update(_torque_options(sim, where))
-    _in(f"{path}:", lambda: RunOptions(**options).check())  # the command line's checks
+    checked = _in(f"{path}:", lambda: RunOptions(**options).check())  # the command line's checks
+    _check_recorded(sim, mass_properties, checked, path)
     moments = _typed(mass_properties, "principal_moments_kg_m2", list, "three moments", f"{path}: [mass_properties]")
     if moments is not None:
         if (
@@ -299,7 +305,75 @@ def read_run_config(path) -> RunConfig:
         assembly=assembly,
         material_map=_typed(part, "material_map", str, "a material map", f"{path}: [part]"),
         deflection=_deflection(part, path),
+        weld_tol=_weld_tol(part, path),
+        union=_union(part, path),
     )
+
+
+def _check_recorded(sim: dict, mass_properties: dict, options: RunOptions, path) -> None:
+    """Refuse a recorded result that was edited into something the run could not have written: a
+    config's results are not settings (the part, the material and ``[simulation]``'s options are).
+
+    ``samples`` must be the count of ``duration`` and ``dt``; ``omega0_part_rad_s`` three finite
+    rates within the ``--omega`` bound, ``omega`` itself when that is given; ``mass_kg`` positive
+    and finite, ``centroid_m`` three finite numbers, ``principal_axes`` three rows of three."""
+    where = f"{path}: [simulation]"
+    samples = sim.get("samples")
+    if samples is not None and (isinstance(samples, bool) or samples != options.samples):
+        raise MeshtumbleError(
+            f"{where} samples = {short_repr(samples)}: recorded from duration and dt ({options.samples}), "
+            "not settable: change duration or dt"
+        )
+    omega0 = sim.get("omega0_part_rad_s")
+    if omega0 is not None:
+        if not _finite_list(omega0, 3) or any(abs(w) > MAX_RATE for w in omega0):
+            raise MeshtumbleError(f"{where} omega0_part_rad_s = {short_repr(omega0)}: expected three rates (rad/s)")
+        if options.omega is not None and any(
+            abs(a - b) > 1e-9 * max(1.0, abs(b)) for a, b in zip(omega0, options.omega)
+        ):
+            raise MeshtumbleError(
+                f"{where} omega0_part_rad_s = {short_repr(omega0)}: recorded, not settable: set omega instead"
+            )
+    where = f"{path}: [mass_properties]"
+    for key, count, positive in (("mass_kg", None, True), ("centroid_m", 3, False)):
+        value = mass_properties.get(key)
+        ok = _finite_list(value, count) if count else _finite_list([value], 1) and value > 0
+        if value is not None and not ok:
+            raise MeshtumbleError(
+                f"{where} {key} = {short_repr(value)}: recorded by the run, not settable "
+                f"({'a positive mass in kg' if positive else 'three finite numbers, m'} expected; "
+                "set the material's density or the part instead)"
+            )
+    axes = mass_properties.get("principal_axes")
+    if axes is not None and not (isinstance(axes, list) and len(axes) == 3 and all(_finite_list(r, 3) for r in axes)):
+        raise MeshtumbleError(f"{where} principal_axes = {short_repr(axes)}: recorded by the run, not settable")
+
+
+def _finite_list(value, count: int) -> bool:
+    """Whether ``value`` is a list of ``count`` finite numbers (no bools)."""
+    return (
+        isinstance(value, list)
+        and len(value) == count
+        and all(not isinstance(v, bool) and isinstance(v, (int, float)) and math.isfinite(v) for v in value)
+    )
+
+
+def _union(part: dict, path) -> bool:
+    """The ``[part]`` ``union`` (true or false; absent: false)."""
+    value = part.get("union", False)
+    if not isinstance(value, bool):
+        raise MeshtumbleError(f"{path}: [part] union = {short_repr(value)}: expected true or false")
+    return value
+
+
+def _weld_tol(part: dict, path) -> float | None:
+    """The ``[part]`` ``weld_tol`` (a fraction in [0, 1), as ``--weld-tol`` takes it); None if absent."""
+    value = part.get("weld_tol")
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0.0 <= value < 1.0:
+        raise MeshtumbleError(f"{path}: [part] weld_tol = {short_repr(value)}: expected a fraction in [0, 1)")
+    return float(value)
 
 
 def _deflection(part: dict, path) -> tuple[float, float] | None:
@@ -457,6 +531,8 @@ def run_request(
         if source is None:
             source, units = config.part, units or config.units
             segments = config.segments if segments is None else segments
+            weld_tol = config.weld_tol if weld_tol is None else weld_tol
+            union = union or config.union
             recorded_sha256 = config.sha256
             material_map = config.material_map if material_map is None else material_map
             if deflection is None and config.deflection is not None:

@@ -80,6 +80,10 @@ class Analysis:
         For an assembly: each component's own properties (assembly axes), in its order.
     reference : Reference or None
         The inertia about a point, in a frame, about a line, if asked for (``analyze --about``...).
+    spec : PartSpec or None
+        How the part was asked for and read (:func:`analyze_part`'s request: ``--weld-tol``,
+        ``--union``...), so that a run's ``config.toml`` records every option that changed a
+        number; None when the part was analysed directly (:func:`analyze`).
     """
 
     part: Part
@@ -91,6 +95,7 @@ class Analysis:
     assembly: Assembly | None = None
     components: tuple[MassProperties, ...] = ()
     reference: Reference | None = None
+    spec: PartSpec | None = None
 
     def tessellation_error(self) -> dict[str, float] | None:
         """Relative error of the mesh against the exact solid: volume, area, Ixx, Iyy, Izz.
@@ -490,6 +495,7 @@ def analyze_part(
             deflection=spec.deflection,
         )
         analysis = analyze(part, material, symmetry_tol=symmetry_tol)
+    analysis = dataclasses.replace(analysis, spec=spec)
     if reference is None:
         return analysis
     return dataclasses.replace(analysis, reference=reference_for(analysis.properties, analysis.part.units, reference))

@@ -24,16 +24,23 @@ from .errors import MeshtumbleError
 
 
 def resolve_target(target: Path) -> Path:
-    """The ``.rrd`` file named by ``target``: the file itself, or the recording a run folder holds
-    (:data:`meshtumble.writers.RECORDING_FILE`, ``tumble.rrd``)."""
-    if target.is_dir():
-        from .writers import RECORDING_FILE  # here: the writers import numpy, too heavy for --help
+    """The ``.rrd`` file named by ``target``: the file itself, or the recording a folder holds:
+    a run folder's :data:`meshtumble.writers.RECORDING_FILE` (``tumble.rrd``), else the folder's
+    one ``.rrd`` file (a sweep's ``polhodes.rrd``, a study's combined recording); a folder of
+    several names them."""
+    if not target.is_dir():
+        return target
+    from .writers import RECORDING_FILE  # here: the writers import numpy, too heavy for --help
 
-        recording = target / RECORDING_FILE
-        if not recording.is_file():
-            raise MeshtumbleError(f"{target}: run folder has no {RECORDING_FILE}")
-        return recording
-    return target
+    if (target / RECORDING_FILE).is_file():
+        return target / RECORDING_FILE
+    found = sorted(p for p in target.iterdir() if p.suffix.lower() == ".rrd" and p.is_file())
+    if len(found) == 1:
+        return found[0]
+    if not found:
+        raise MeshtumbleError(f"{target}: the folder holds no recording (.rrd)")
+    names = ", ".join(p.name for p in found[:5]) + (", ..." if len(found) > 5 else "")
+    raise MeshtumbleError(f"{target}: the folder holds {len(found)} recordings ({names}): name one")
 
 
 def validate_recording(path: Path) -> Path:

@@ -112,6 +112,19 @@ def part_record(part) -> dict:
     return {"source": str(Path(part.source).resolve()), "sha256": file_sha256(part.source), **record}
 
 
+def reading_record(spec) -> dict:
+    """The ``[part]`` keys of how the part was read that changed its numbers: ``weld_tol`` (the
+    fraction used, the default included) and ``union`` (when asked for); nothing without a spec."""
+    if spec is None:
+        return {}
+    from .options import WELD_TOLERANCE
+
+    record: dict = {"weld_tol": WELD_TOLERANCE if spec.weld_tol is None else float(spec.weld_tol)}
+    if spec.union:
+        record["union"] = True
+    return record
+
+
 def deflection_record(part) -> dict:
     """The tessellation of a part read from a B-rep (``linear_deflection_m``,
     ``angular_deflection_rad``: what ``--deflection`` gave, or the defaults), so that a re-run
@@ -172,6 +185,7 @@ def run_config(
         part_table["material_map"] = material_map
         part_table.update(deflection_record(part))
         tables = {"part": part_table, "material": _material_table(default_material), "assembly": assembly_table}
+    tables["part"].update(reading_record(analysis.spec))
     return {
         "meshtumble_version": __version__,
         **tables,

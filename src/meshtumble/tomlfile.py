@@ -47,6 +47,8 @@ def read_toml(path: str | os.PathLike | Traversable) -> dict:
         raise MeshtumbleError(f"{path}: cannot read: {exc.strerror or exc}") from None
     if len(raw) > MAX_TOML_BYTES:
         raise MeshtumbleError(f"{path}: larger than the {MAX_TOML_BYTES / 1e6:.4g} MB a TOML file may be")
+    if raw.startswith(b"\xef\xbb\xbf"):  # a UTF-8 byte-order mark (Windows editors write one): not TOML's
+        raw = raw[3:]
     try:
         return tomllib.loads(raw.decode("utf-8"))
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:

@@ -39,22 +39,82 @@ def default_workers() -> int:
         return max(1, os.cpu_count() or 1)
 
 
+#: most local workers per CPU: one-thread processes of numpy work gain nothing beyond one a CPU
+WORKERS_PER_CPU = 4
+#: memory a local worker process holds before its first file (Python, numpy, Dask, meshtumble), bytes
+BYTES_PER_WORKER = 250e6
+
+
 def check_workers(workers: int | None) -> int:
-    """``--workers`` checked (a positive integer), or its default."""
+    """``--workers`` checked (a positive integer, at most :data:`WORKERS_PER_CPU` a CPU and what
+    the memory holds at :data:`BYTES_PER_WORKER` each), or its default (one per CPU)."""
     if workers is None:
         return default_workers()
     if workers < 1:
         raise MeshtumbleError(f"--workers {workers}: must be at least 1")
+    most = WORKERS_PER_CPU * default_workers()
+    if workers > most:
+        raise MeshtumbleError(
+            f"--workers {workers}: at most {most} ({WORKERS_PER_CPU} per CPU of the {default_workers()} this "
+            "process may use; more only add memory)"
+        )
+    from ..options import check_memory
+
+    check_memory(f"--workers {workers}", workers * BYTES_PER_WORKER)
     return workers
 
 
+#: the protocols of Dask's comms a ``--scheduler`` address may name
+SCHEDULER_PROTOCOLS = ("tcp", "tls", "ws", "wss", "ucx", "inproc")
+
+
 def check_scheduler(address: str | None) -> str | None:
-    """``--scheduler`` checked: ``tcp://HOST:PORT`` (or another Dask protocol, ``tls://``, ``inproc://``)."""
+    """``--scheduler`` checked: ``PROTOCOL://HOST:PORT`` (:data:`SCHEDULER_PROTOCOLS`), PORT a
+    whole number in [1, 65535], an IPv6 HOST in brackets; ``inproc://`` takes any name."""
     if address is None:
         return None
-    if "://" not in address or not address.split("://", 1)[1]:
-        raise MeshtumbleError(f"--scheduler {address!r}: expected an address such as tcp://HOST:PORT")
+    protocol, sep, rest = address.partition("://")
+    expected = f"--scheduler {address!r}: expected an address such as tcp://HOST:PORT"
+    if not sep or protocol not in SCHEDULER_PROTOCOLS or not rest:
+        raise MeshtumbleError(expected)
+    if protocol == "inproc":
+        return address
+    host, colon, port = rest.rpartition(":")
+    bracketed = host.startswith("[") and host.endswith("]")
+    if not colon or not host or (":" in host and not bracketed) or not port.isdigit() or not 0 < int(port) < 65536:
+        raise MeshtumbleError(expected + " (PORT in 1..65535, an IPv6 host in brackets)")
     return address
+
+
+def _connect(client_class, scheduler: str):
+    """A client of ``scheduler``, or a one-line refusal when it is not reached and greeted within
+    :data:`CONNECT_TIMEOUT`: the scheduler is first asked who it is (:func:`_probe`), under a
+    bound of its own, since a listener that accepts and never answers holds Dask's handshake
+    past its connect timeout."""
+    import asyncio
+
+    try:
+        asyncio.run(asyncio.wait_for(_probe(scheduler), CONNECT_TIMEOUT))
+        return client_class(scheduler, timeout=CONNECT_TIMEOUT)
+    except TimeoutError:
+        raise MeshtumbleError(
+            f"--scheduler {scheduler}: no Dask scheduler answered within {CONNECT_TIMEOUT:g} s"
+        ) from None
+    except Exception as exc:  # OSError, ValueError of a bad address, Dask's own
+        first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise MeshtumbleError(f"--scheduler {scheduler}: cannot connect ({first})") from None
+
+
+async def _probe(scheduler: str) -> None:
+    """Connect to ``scheduler``, ask for its identity and close: what a client does first."""
+    from distributed.comm import connect
+
+    comm = await connect(scheduler, timeout=CONNECT_TIMEOUT)
+    try:
+        await comm.write({"op": "identity", "reply": True})
+        await comm.read()
+    finally:
+        await comm.close()
 
 
 def _quiet_dask() -> None:
@@ -84,6 +144,9 @@ def dask_client(workers: int | None = None, scheduler: str | None = None) -> Ite
 
     _quiet_dask()
     settings = {
+        # the whole connection, the handshake with it, within CONNECT_TIMEOUT (a listener that
+        # accepts and never answers is given up on, not waited for)
+        "distributed.comm.timeouts.connect": f"{CONNECT_TIMEOUT}s",
         "distributed.logging.distributed": "critical",
         "distributed.nanny.pre-spawn-environ": WORKER_ENVIRON,
         # a task whose worker died is run again elsewhere, up to RETRIES times (a local scheduler)
@@ -91,10 +154,7 @@ def dask_client(workers: int | None = None, scheduler: str | None = None) -> Ite
     }
     with dask.config.set(settings):
         if scheduler is not None:
-            try:
-                client = Client(scheduler, timeout=CONNECT_TIMEOUT)
-            except (OSError, TimeoutError) as exc:
-                raise MeshtumbleError(f"--scheduler {scheduler}: cannot connect ({exc})") from None
+            client = _connect(Client, scheduler)
             try:
                 yield client
             finally:

@@ -9,14 +9,14 @@ two files of the same content are both listed (:func:`sha256` tells them apart f
 
 from __future__ import annotations
 
-import glob
+import fnmatch
 import hashlib
 import os
 from pathlib import Path
 
 from ..errors import MeshtumbleError
 
-__all__ = ["GLOB_CHARACTERS", "expand_paths", "readable_suffixes", "sha256"]
+__all__ = ["GLOB_CHARACTERS", "expand_paths", "glob_files", "readable_suffixes", "sha256"]
 
 #: characters that make an argument a glob
 GLOB_CHARACTERS = frozenset("*?[")
@@ -55,9 +55,7 @@ def expand_paths(paths: list[str]) -> list[str]:
             add(text)
             continue
         elif GLOB_CHARACTERS & set(text):
-            files = sorted(
-                p for p in glob.glob(text, recursive=True) if os.path.isfile(p) and Path(p).suffix.lower() in suffixes
-            )
+            files = sorted(p for p in glob_files(text) if Path(p).suffix.lower() in suffixes)
             what = "glob"
         else:
             raise MeshtumbleError(f"{text}: no such file or folder")
@@ -77,6 +75,39 @@ def _walk(folder: str, suffixes: frozenset[str]) -> list[str]:
         dirs.sort()
         out += [os.path.join(root, f) for f in files if Path(f).suffix.lower() in suffixes]
     return sorted(out)
+
+
+def glob_files(pattern: str) -> list[str]:
+    """The files ``pattern`` matches (``*``, ``?``, ``[...]`` within a name, ``**`` any folders),
+    links to folders not followed (a link to ``.`` would make ``**`` loop): the folder before
+    the first wildcard is walked as :func:`_walk` walks one; a name starting with ``.`` is matched
+    only by a part that starts with ``.``, as :mod:`glob` does."""
+    parts = pattern.split(os.sep)
+    first = next(i for i, part in enumerate(parts) if GLOB_CHARACTERS & set(part))
+    root = os.sep.join(parts[:first]) or (os.sep if pattern.startswith(os.sep) else "")
+    wanted = [part for part in parts[first:] if part]
+    out = []
+    for folder, dirs, names in os.walk(root or os.curdir):
+        dirs.sort()
+        for name in names:
+            path = os.path.join(folder, name)
+            relative = os.path.relpath(path, root or os.curdir).split(os.sep)
+            if _matches(wanted, relative) and os.path.isfile(path):
+                out.append(path if root else os.path.relpath(path))
+    return sorted(out)
+
+
+def _matches(patterns: list[str], names: list[str]) -> bool:
+    """Whether the path parts ``names`` match the pattern parts (``**``: zero or more folders)."""
+    if not patterns:
+        return not names
+    if patterns[0] == "**":
+        if _matches(patterns[1:], names):
+            return True
+        return bool(names) and not names[0].startswith(".") and _matches(patterns, names[1:])
+    if not names or (names[0].startswith(".") and not patterns[0].startswith(".")):
+        return False
+    return fnmatch.fnmatchcase(names[0], patterns[0]) and _matches(patterns[1:], names[1:])
 
 
 def sha256(path: str | os.PathLike) -> str | None:

@@ -30,8 +30,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import MeshtumbleError
+from ..requests import Deflection, PartSpec
 from .files import expand_paths, sha256
-from .table import check_out, flatten, read_table, write_table
+from .table import check_out, flatten, read_own_table, write_table
 
 __all__ = [
     "CHECKPOINT_SECONDS",
@@ -54,17 +55,42 @@ GROUP_FILES = 16
 @dataclass(frozen=True)
 class BatchOptions:
     """What every file of a batch is analysed with (``--material``, ``--density``, ``--units``,
-    ``--weld-tol``); recorded in each row's ``options`` (JSON) so that a resumed batch is the same."""
+    ``--weld-tol``, ``--union``, ``--material-map``, ``--deflection``, the last for its B-rep
+    files only); recorded in each row's ``options`` (JSON) so that a resumed batch is the same.
+    The options left at their defaults are not written, so that a table made before an option
+    existed is resumed alike."""
 
     material: str | None = None
     density: str | None = None
     units: str | None = None
     weld_tol: float | None = None
+    union: bool = False
+    material_map: str | None = None
+    deflection: Deflection | None = None
 
     def to_json(self) -> str:
-        return json.dumps(
-            {"material": self.material, "density": self.density, "units": self.units, "weld_tol": self.weld_tol},
-            sort_keys=True,
+        settings: dict = {"material": self.material, "density": self.density, "units": self.units}
+        settings["weld_tol"] = self.weld_tol
+        if self.union:
+            settings["union"] = True
+        if self.material_map is not None:
+            settings["material_map"] = self.material_map
+        if self.deflection is not None:
+            settings["deflection"] = [self.deflection.linear, self.deflection.angular]
+        return json.dumps(settings, sort_keys=True)
+
+    def spec(self, path: str) -> PartSpec:
+        """The :class:`~meshtumble.requests.PartSpec` of one file (a deflection for a B-rep file only)."""
+        from ..cad import CAD_FORMATS
+
+        brep = Path(path).suffix.lower() in CAD_FORMATS
+        return PartSpec(
+            source=path,
+            units=self.units,
+            weld_tol=self.weld_tol,
+            union=self.union,
+            material_map=self.material_map,
+            deflection=self.deflection if brep else None,
         )
 
 
@@ -81,6 +107,19 @@ class BatchSummary:
     copies: int
     seconds: float
     out: str
+
+    def to_dict(self) -> dict:
+        """What ``batch --json`` prints: the counts, the seconds and the table (its absolute path)."""
+        return {
+            "ok": self.ok,
+            "refused": self.refused,
+            "failed": self.failed,
+            "analysed": self.analysed,
+            "kept": self.kept,
+            "copies": self.copies,
+            "seconds": self.seconds,
+            "table": str(Path(self.out).resolve()),
+        }
 
     def line(self) -> str:
         extra = [f"{self.kept} already in the table"] if self.kept else []
@@ -104,15 +143,17 @@ def analyse_file(path: str, options: BatchOptions) -> dict:
 
         from ..massprops import analyze_part
         from ..materials import resolve_material
-        from ..requests import PartSpec
 
         material = None
         if options.material is not None or options.density is not None:
             material = resolve_material(options.material, options.density)
+        before = sha256(path)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # what matters is in the row (mesh.warnings)
-            analysis = analyze_part(PartSpec(source=path, units=options.units, weld_tol=options.weld_tol), material)
-        row.update(status="ok", error=None, **flatten(analysis.to_dict()))
+            analysis = analyze_part(options.spec(path), material)
+        if sha256(path) != before:
+            raise MeshtumbleError(f"{path}: changed while it was analysed (run the batch again)")
+        row.update(status="ok", error=None, sha256=before, **flatten(analysis.to_dict()))
     except MeshtumbleError as exc:
         row.update(status="refused", error=_first_line(exc))
     except Exception as exc:  # a bug or a library's own error: the file's row says so, the batch goes on
@@ -191,9 +232,13 @@ def run_batch(
 
         resolve_material(options.material, options.density)  # refused here, not in every row
     files = expand_paths(paths)
-    if options.material is None and options.density is None and any(not f.lower().endswith(".toml") for f in files):
-        raise MeshtumbleError("give --material or --density (only an assembly TOML may name its own materials)")
-    existing = read_table(out)
+    plain = [f for f in files if not f.lower().endswith(".toml")]
+    if options.material is None and options.density is None and plain and options.material_map is None:
+        raise MeshtumbleError(
+            f"{plain[0]}: no material: give --material NAME or --density VALUE (only an assembly TOML may name "
+            "its own materials; see meshtumble batch --help)"
+        )
+    existing = read_own_table(out)
     settings = options.to_json()
     other = {r.get("options") for r in existing} - {settings}
     if other:
@@ -240,7 +285,8 @@ def run_batch(
 
     def finish(row: dict) -> None:
         path = row["file"]
-        row.update(sha256=digests[path], options=settings, batch=batch_id)
+        # the hash of what was analysed (the worker's), else of the file as listed
+        row.update(sha256=row.get("sha256") or digests[path], options=settings, batch=batch_id)
         new_rows[path] = row
         key = _copy_key(path, digests[path])
         for copy in waiting.get(key, []) if key is not None else []:

@@ -23,7 +23,17 @@ from pathlib import Path
 
 from ..errors import MeshtumbleError
 
-__all__ = ["FORMATS", "LEADING", "SEPARATOR", "check_out", "flatten", "read_table", "unflatten", "write_table"]
+__all__ = [
+    "FORMATS",
+    "LEADING",
+    "SEPARATOR",
+    "check_out",
+    "flatten",
+    "read_own_table",
+    "read_table",
+    "unflatten",
+    "write_table",
+]
 
 #: joins the keys of nested objects and the indices of lists of numbers
 SEPARATOR = "."
@@ -168,3 +178,35 @@ def read_table(out: str | os.PathLike) -> list[dict]:
     except Exception as exc:  # pyarrow raises its own types on a damaged file
         first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         raise MeshtumbleError(f"--out {out}: exists but cannot be read as a {fmt} table ({first})") from None
+
+
+def read_own_table(out: str | os.PathLike) -> list[dict]:
+    """The rows of the batch table ``out`` to resume (``[]`` if there is none), refused in one
+    line when ``out`` exists and is not a table a batch wrote (:func:`check_ours`)."""
+    rows = read_table(out)
+    if os.path.exists(out):
+        check_ours(out, rows)
+    return rows
+
+
+#: the columns every table a batch writes has, by which a table is known to be meshtumble's
+OWN_COLUMNS = ("file", "status", "sha256", "options", "batch")
+
+
+def check_ours(out: str | os.PathLike, rows: list[dict]) -> None:
+    """Refuse a file that is not a batch's table (empty, a header alone, other columns, rows
+    without the options they were made with): it is never overwritten."""
+    columns = set().union(*rows) if rows else set()
+    missing = [c for c in OWN_COLUMNS if c not in columns]
+    if missing or not rows or any(not isinstance(r.get("options"), str) for r in rows):
+        why = (
+            f"no {', '.join(map(repr, missing))} column"
+            if missing
+            else "no rows"
+            if not rows
+            else "rows without options"
+        )
+        raise MeshtumbleError(
+            f"--out {out}: exists and is not a meshtumble batch table ({why}); it is not overwritten: "
+            "use another --out (see meshtumble batch --help)"
+        )

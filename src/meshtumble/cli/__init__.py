@@ -20,6 +20,7 @@ import importlib
 import json
 import logging
 import os
+import re
 import signal
 import sys
 import warnings
@@ -46,11 +47,24 @@ def _load(name: str):
     return importlib.import_module(f"{__name__}.{SUBCOMMANDS[name]}")
 
 
+#: whether the command line being parsed asked for ``--json`` (its argument errors are JSON too)
+_JSON_ASKED = {"value": False}
+
+
 class _Parser(argparse.ArgumentParser):
-    """An argument parser whose errors are one line (``meshtumble: error: ...``) and exit 2."""
+    """An argument parser whose errors are one line (``meshtumble: error: ...``) and exit 2, also
+    as ``{"error": ...}`` on standard output when ``--json`` was asked for; a value that starts
+    with a minus and a digit (``--about -1,0,0``, ``--omega -.5,0,0``) is a value, not an option."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = re.compile(r"^-\.?\d")
 
     def error(self, message: str):
-        self.exit(2, f"{self.prog}: error: {_one_line(message)} (see {self.prog} --help)\n")
+        line = f"{_one_line(message)} (see {self.prog} --help)"
+        if _JSON_ASKED["value"]:
+            print(json.dumps({"error": line}), flush=True)
+        self.exit(2, f"{self.prog}: error: {line}\n")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -205,6 +219,7 @@ def _parse(argv: list[str] | None) -> argparse.Namespace | int:
     """The parsed arguments, or the exit code when there is nothing to run (``--help``,
     ``--version``, a usage error already printed in one line, no command)."""
     parser = build_parser()
+    _JSON_ASKED["value"] = "--json" in (sys.argv[1:] if argv is None else argv)
     try:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # --help, --version, or a usage error already printed in one line

@@ -61,7 +61,7 @@ REFERENCE_OPTIONS = (
         "--about",
         "X,Y,Z",
         _numbers(3),
-        "also the inertia tensor about this point (the part's length unit; --about=-1,0,0 for a leading minus)",
+        "also the inertia tensor about this point (the part's length unit), e.g. --about -1,0,0",
     ),
     (
         "--frame",

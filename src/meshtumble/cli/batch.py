@@ -3,7 +3,10 @@
 from __future__ import annotations
 
 import argparse
+import json
 import sys
+
+from .common import add_part_options
 
 HELP = "mass properties of many files (folders, globs) into one .parquet/.csv table, on a Dask cluster"
 
@@ -15,21 +18,19 @@ def add_args(parser: argparse.ArgumentParser) -> None:
         metavar="PATH",
         help="mesh, CAD or assembly files, folders (searched recursively) or globs ('parts/**/*.stl')",
     )
-    parser.add_argument("--material", default=None, help="material name (`meshtumble materials` lists them)")
-    parser.add_argument(
-        "--density", default=None, help="density with units, e.g. '4.51 g/cm^3', '4510 kg/m^3', '0.163 lb/in^3'"
-    )
-    parser.add_argument("--units", default=None, help="length unit of files that declare none (default mm)")
-    parser.add_argument("--weld-tol", type=float, default=None, metavar="FRACTION", help="as analyze --weld-tol")
+    add_part_options(parser, built_in=False)
     parser.add_argument(
         "--out",
         required=True,
-        help="results table, .parquet or .csv; an existing one is resumed (files already there are skipped)",
+        metavar="TABLE",
+        help="the results table FILE, .parquet or .csv (not a folder); an existing table of meshtumble's is "
+        "resumed (files already there are skipped), any other file is never overwritten",
     )
     parser.add_argument("--workers", type=int, default=None, help="processes of the local Dask cluster (default: CPUs)")
     parser.add_argument(
         "--scheduler", default=None, metavar="tcp://HOST:PORT", help="run on this existing Dask cluster instead"
     )
+    parser.add_argument("--json", action="store_true", help="print the batch's summary as a JSON object")
 
 
 def _format_eta(seconds: float) -> str:
@@ -50,18 +51,18 @@ def progress_line(done: int, total: int, elapsed: float, width: int = 24) -> str
 def run(args: argparse.Namespace) -> int:
     from ..batch.cluster import check_scheduler, check_workers
     from ..batch.run import BatchOptions, run_batch
-    from ..units import LENGTH_M
+    from .common import checked_material_map
 
-    if args.units is not None and args.units not in LENGTH_M:
-        from ..errors import MeshtumbleError
-
-        raise MeshtumbleError(f"--units {args.units!r}: unknown unit (choose from {', '.join(LENGTH_M)})")
-    if args.weld_tol is not None and not 0.0 <= args.weld_tol < 1.0:
-        from ..errors import MeshtumbleError
-
-        raise MeshtumbleError(f"--weld-tol {args.weld_tol:g}: must be a fraction in [0, 1)")
     workers = None if args.scheduler else check_workers(args.workers)
-    options = BatchOptions(args.material, args.density, args.units, args.weld_tol)
+    options = BatchOptions(
+        args.material,
+        args.density,
+        args.units,
+        args.weld_tol,
+        union=bool(args.union),
+        material_map=checked_material_map(args.material_map),
+        deflection=args.deflection,
+    )
     tty = sys.stderr.isatty()
 
     def progress(done: int, total: int, elapsed: float) -> None:
@@ -79,5 +80,8 @@ def run(args: argparse.Namespace) -> int:
     finally:
         if tty:
             print("\r\033[K", end="", file=sys.stderr, flush=True)
-    print(summary.line())
+    if args.json:
+        print(json.dumps(summary.to_dict(), indent=2))
+    else:
+        print(summary.line())
     return 0

@@ -12,7 +12,7 @@ from ..units import DEFAULT_PRODUCTS, DEFAULT_REPORT_UNITS, DEFAULT_UNITS, LENGT
 
 
 def add_part_args(parser: argparse.ArgumentParser, part_required: bool = True) -> None:
-    """PART, ``--units``, ``--segments``, ``--weld-tol``, ``--union``, ``--material``, ``--density``.
+    """PART and the part options (:func:`add_part_options`).
 
     Their defaults are ``None`` so that a value given on the command line can be told from
     one left out (``simulate --config`` lets the former override the config);
@@ -25,6 +25,13 @@ def add_part_args(parser: argparse.ArgumentParser, part_required: bool = True) -
         help="a mesh file (STL, OBJ, PLY, OFF, GLB, 3MF), a CAD file (STEP, IGES, BREP) or a built-in shape name"
         + ("" if part_required else f" (default: {DEFAULT_PART})"),
     )
+    add_part_options(parser)
+
+
+def add_part_options(parser: argparse.ArgumentParser, built_in: bool = True) -> None:
+    """The options of how a part is read and what it is made of, the same in every command:
+    ``--units``, ``--segments`` (with ``built_in``: a command that takes built-in shapes),
+    ``--weld-tol``, ``--union``, ``--deflection``, ``--material``, ``--density``, ``--material-map``."""
     parser.add_argument(
         "--units",
         choices=list(LENGTH_M),
@@ -32,7 +39,10 @@ def add_part_args(parser: argparse.ArgumentParser, part_required: bool = True) -
         help=f"length unit of the mesh file (default: the unit the file declares, "
         f"3MF's or glTF's metres, else {DEFAULT_UNITS})",
     )
-    parser.add_argument("--segments", type=int, default=None, help="segments around each cylinder of a built-in shape")
+    if built_in:
+        parser.add_argument(
+            "--segments", type=int, default=None, help="segments around each cylinder of a built-in shape"
+        )
     parser.add_argument(
         "--weld-tol",
         type=_fraction,
@@ -56,7 +66,12 @@ def add_part_args(parser: argparse.ArgumentParser, part_required: bool = True) -
         help="tessellation of a STEP/IGES/BREP file, with units, e.g. '0.01 mm' or '0.01 mm,3 deg' "
         "(default: 1e-4 of its bounding-box diagonal, 0.1 rad); its mass properties are exact whatever it is",
     )
-    parser.add_argument("--material", default=None, help="material name (`meshtumble materials` lists them)")
+    parser.add_argument(
+        "--material",
+        default=None,
+        help="material name (`meshtumble materials` lists them); a built-in shape has its own by default, "
+        "a file needs --material or --density",
+    )
     parser.add_argument(
         "--density", default=None, help="density with units, e.g. '4.51 g/cm^3', '4510 kg/m^3', '0.163 lb/in^3'"
     )
@@ -124,13 +139,18 @@ def add_report_args(parser: argparse.ArgumentParser) -> None:
     add_symmetry_arg(parser)
 
 
-def part_spec(args: argparse.Namespace) -> PartSpec:
-    """The :class:`~meshtumble.requests.PartSpec` the part arguments ask for."""
-    material_map = getattr(args, "material_map", None)
-    if material_map is not None and not material_map.strip():
+def checked_material_map(material_map: str | None) -> str | None:
+    """``--material-map`` as given, refused in one line when it names nothing."""
+    if material_map is not None and not material_map.strip(" ,"):
         from ..errors import MeshtumbleError
 
         raise MeshtumbleError(f"--material-map {material_map!r}: empty (give GLOB=MATERIAL,...)")
+    return material_map
+
+
+def part_spec(args: argparse.Namespace) -> PartSpec:
+    """The :class:`~meshtumble.requests.PartSpec` the part arguments ask for."""
+    material_map = checked_material_map(getattr(args, "material_map", None))
     return PartSpec(
         source=args.part or DEFAULT_PART,
         units=args.units,

@@ -7,6 +7,7 @@ supervising the viewer) and :mod:`meshtumble.webexport`; this module only reads 
 
 from __future__ import annotations
 
+import shlex
 import sys
 from pathlib import Path
 
@@ -21,11 +22,13 @@ from ..replay import (
     validate_recording,
 )
 
-HELP = "open a recording (FILE.rrd or a run folder's tumble.rrd) in the Rerun viewer"
+HELP = "open a recording (FILE.rrd, or a folder's: a run's tumble.rrd, a sweep's polhodes.rrd) in the Rerun viewer"
 
 
 def add_args(parser) -> None:
-    parser.add_argument("target", metavar="FILE.rrd|RUN_FOLDER", help="recording or run folder")
+    parser.add_argument(
+        "target", metavar="FILE.rrd|FOLDER", help="a recording, or a folder holding one (a run's, a sweep's)"
+    )
     parser.add_argument(
         "--web",
         action="store_true",
@@ -36,19 +39,22 @@ def add_args(parser) -> None:
         "--export-html",
         metavar="DIR",
         help="write a new folder DIR with the web viewer, the recording and an index.html opening it, "
-        "for any static file server (e.g. python -m http.server -d DIR)",
+        "for any static file server (e.g. python -m http.server --bind 127.0.0.1 -d DIR)",
     )
 
 
 def run(args) -> int:
     recording = validate_recording(resolve_target(Path(args.target)))
     if args.export_html is not None:
+        if not args.export_html.strip():
+            raise MeshtumbleError(f"--export-html {args.export_html!r}: give the name of a new folder")
         if args.web:
             raise MeshtumbleError("--export-html and --web: choose one (serve the exported folder instead)")
         from ..webexport import export_html
 
         folder = export_html(recording, Path(args.export_html))
-        print(f"meshtumble: web viewer and {recording.name} in {folder}/ (serve it: python -m http.server -d {folder})")
+        serve = f"python -m http.server --bind 127.0.0.1 -d {shlex.quote(str(folder))}"
+        print(f"meshtumble: web viewer and {recording.name} in {folder}/ (serve it: {serve})")
         return 0
     if args.web:
         code = serve_web(recording, web_port=args.port, announce=_announce)

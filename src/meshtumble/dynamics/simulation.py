@@ -81,7 +81,18 @@ def initial_omega(
     index = AXES.index(axis) % 3
     omega = np.full(3, float(perturb))
     omega[index] = float(spin)
-    return axes.T @ omega if axis in PRINCIPAL_NAMES else omega
+    return _aligned(axes).T @ omega if axis in PRINCIPAL_NAMES else omega
+
+
+def _aligned(axes: np.ndarray) -> np.ndarray:
+    """``axes`` (rows), or the signed permutation of the part axes they are within 1e-12 of: a
+    part whose principal axes are its own gets the rates it was given (4, not 3.9999999999999996),
+    the ~1e-16 of the eigenvectors' round-off not rotated into them."""
+    snapped = np.round(axes)
+    if np.max(np.abs(axes - snapped)) < 1e-12 and np.array_equal(np.abs(snapped).sum(axis=1), np.ones(3)):
+        if np.array_equal(np.abs(snapped).sum(axis=0), np.ones(3)):
+            return snapped
+    return axes
 
 
 @dataclass(frozen=True)
@@ -358,9 +369,11 @@ def simulate(
         ) from None
     omega, q = out[0], out[1]
     q_part = quat.multiply(q, axes_quat)
+    omega_part = omega @ axes
+    omega_part[0] = omega0_part  # the initial ω as given (its round trip through the axes is round-off)
     common = dict(
         t=t,
-        omega_part=omega @ axes,
+        omega_part=omega_part,
         q_part=q_part,
         principal_moments=moments,
         principal_axes=axes,

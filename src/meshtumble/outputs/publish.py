@@ -78,8 +78,10 @@ class RunFolder:
         missing = [p for p in (Path(out), *Path(out).parents) if not p.exists()]
         self.out = check_writable_dir(out, create=True)
         self._created = missing  # folders made for this run: removed again if it fails
-        self.name = name
-        self.tmp = self.out / temporary_name(name)
+        from .naming import fit_name
+
+        self.name = fit_name(name)  # a 200-character part name still makes a folder
+        self.tmp = self.out / temporary_name(self.name)
         self._path: Path | None = None
 
     @property
@@ -138,7 +140,10 @@ class RunFolder:
 
 
 def publish(tmp: Path, out: Path, name: str) -> Path:
-    """Rename the finished ``tmp`` folder to ``out/name``, adding ``_2``, ``_3``… if taken."""
+    """Rename the finished ``tmp`` folder to ``out/name``, adding ``_2``, ``_3``… if taken; its mode
+    becomes that of any folder the user makes (0o777 less the umask: the 0o700 it was built with
+    kept it private only while unfinished)."""
+    os.chmod(tmp, 0o777 & ~_umask())
     for n in range(1, 10_000):
         final = out / (name if n == 1 else f"{name}_{n}")
         try:
@@ -152,6 +157,13 @@ def publish(tmp: Path, out: Path, name: str) -> Path:
             raise
         return final
     raise MeshtumbleError(f"{out}: too many run folders named {name}")
+
+
+def _umask() -> int:
+    """The process's umask (read by setting it and setting it back)."""
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
 
 
 @contextmanager
