@@ -17,3 +17,14 @@ The flow is one way, ``cli`` → stages → ``core``:
 """
 
 __version__ = "0.4.0"
+
+#: the entry points of :mod:`meshtumble.api`, imported when first used (``import meshtumble`` stays light)
+_API = ("load_part", "analyze")
+
+
+def __getattr__(name: str):
+    if name in _API:
+        from . import api
+
+        return getattr(api, name)
+    raise AttributeError(f"module 'meshtumble' has no attribute {name!r}")

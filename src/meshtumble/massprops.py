@@ -385,7 +385,15 @@ def merged_part(assembly: Assembly) -> Part:
         inverted_fixed=sum(p.inverted_fixed for p in parts),
         degenerate=sum(p.degenerate for p in parts),
         closed=all(p.closed for p in parts),
-        warnings=(*far, *(f"{c.name}: {w}" for c in assembly.components for w in c.part.warnings)),
+        # a component's warning is prefixed with its name, one about the whole file (it names it) is not
+        warnings=(
+            *far,
+            *(
+                w if w.startswith(f"{assembly.source}: ") else f"{c.name}: {w}"
+                for c in assembly.components
+                for w in c.part.warnings
+            ),
+        ),
         integrals=summed_integrals([p.integrals for p in parts]),
         # the tessellation is compared with the B-rep only when every part has one
         brep=combined(breps) if breps and len(breps) == len(parts) else None,
@@ -441,6 +449,11 @@ def check_finite_properties(part: Part, material: Material, properties: MassProp
         raise MeshtumbleError(
             f"{where}: volume {fmt(volume)} m³, its moments of inertia out of the floating-point "
             f"range: coordinates too large to use; check --units"
+        )
+    if material.name == "mass override":  # the mass was given: the density is only its consequence
+        raise MeshtumbleError(
+            f"{where}: mass {fmt(float(properties.mass))} kg is outside [{fmt(low)}, {fmt(high)}] kg: "
+            f"check the mass and its unit"
         )
     raise MeshtumbleError(
         f"{where}: density {fmt(float(material.density))} kg/m³ gives a mass of {fmt(float(properties.mass))} kg "

@@ -40,9 +40,10 @@ def parse_material_map(text: str) -> MaterialMap:
         One line naming ``--material-map`` and the entry: an empty map, an entry without ``=``,
         an empty pattern or material, an unknown material, a bad density, too many entries.
     """
-    entries = [entry.strip() for entry in text.split(",")]
-    if not text.strip():
-        raise MeshtumbleError("--material-map '': give pattern=material pairs, e.g. 'insert*=steel,*=al6061'")
+    # an empty entry (a trailing comma, '*=steel,') is a slip, not a pattern: dropped
+    entries = [entry.strip() for entry in text.split(",") if entry.strip()]
+    if not entries:
+        raise MeshtumbleError(f"--material-map {text!r}: give pattern=material pairs, e.g. 'insert*=steel,*=al6061'")
     if len(entries) > MAX_MAP_ENTRIES:
         raise MeshtumbleError(f"--material-map: {len(entries)} entries, more than the {MAX_MAP_ENTRIES} allowed")
     pairs = []

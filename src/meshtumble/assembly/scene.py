@@ -13,7 +13,7 @@ import numpy as np
 from ..errors import MeshtumbleError
 from ..geometry import Part, load_objects
 from ..materials import Material
-from .materials_map import MaterialMap, match_material
+from .materials_map import MaterialMap
 from .model import Assembly, Component
 from .spec import MAX_ENTRIES
 
@@ -64,10 +64,11 @@ def load_scene(
     objects = load_objects(text, units, weld_tol=weld_tol, union=union, max_objects=MAX_ENTRIES, deflection=deflection)
     names = unique_names([name for name, _, _ in objects])
     components = []
-    for name, (given, placement, part) in zip(names, objects):
+    for index, (name, (given, placement, part)) in enumerate(zip(names, objects), start=1):
         # the patterns match the name the file gives (every instance of product 'pin' is a pin),
-        # not the one made unique for the report (pin_2; found by a hostile try-out)
-        material = match_material(material_map, given) or default_material
+        # the one made unique for the report (pin_2: one of two objects named alike) or the
+        # object's place in the file (#2)
+        material = _material_of(material_map, (given, name, f"#{index}")) or default_material
         if material is None:
             patterns = ", ".join(pattern for pattern, _ in material_map)
             raise MeshtumbleError(
@@ -76,13 +77,14 @@ def load_scene(
             )
         rotation, translation, part = _rigid(placement, dataclasses.replace(part, name=name))
         components.append(Component(name, part, material, rotation, translation))
-    given_names = {name for name, _, _ in objects}
-    unused = [pattern for pattern, _ in material_map if not any(fnmatchcase(name, pattern) for name in given_names)]
+    addresses = {name for name, _, _ in objects} | set(names) | {f"#{i}" for i in range(1, len(names) + 1)}
+    unused = [pattern for pattern, _ in material_map if not any(fnmatchcase(name, pattern) for name in addresses)]
     if unused and components:  # a typo must not pass for a material silently (hostile try-out)
         shown = ", ".join(repr(name) for name in names[:6]) + (", ..." if len(names) > 6 else "")
         note = (
-            f"--material-map pattern{'s' if len(unused) > 1 else ''} {', '.join(repr(u) for u in unused)} "
-            f"match{'' if len(unused) > 1 else 'es'} no object (names are case-sensitive: {shown})"
+            f"{text}: --material-map pattern{'s' if len(unused) > 1 else ''} {', '.join(repr(u) for u in unused)} "
+            f"match{'' if len(unused) > 1 else 'es'} no object (names are case-sensitive: {shown}; "
+            f"or by place: #1 to #{len(names)})"
         )
         first = components[0]
         components[0] = dataclasses.replace(
@@ -90,6 +92,20 @@ def load_scene(
         )
     units_of = objects[0][2].units
     return Assembly(os.path.splitext(os.path.basename(text))[0], text, units_of, tuple(components))
+
+
+def _material_of(material_map: MaterialMap, addresses: tuple[str, str, str]) -> Material | None:
+    """The material of an object of ``addresses`` (its name as the file gives it, its unique name,
+    ``#index``): a pattern that is exactly its unique name or index first (``Object_2=al6061``
+    beside ``Object=steel`` addresses the second of two objects named Object), else the first
+    pattern matching any of them; None if none does."""
+    for pattern, material in material_map:
+        if pattern in addresses[1:]:
+            return material
+    for pattern, material in material_map:
+        if any(fnmatchcase(address, pattern) for address in addresses):
+            return material
+    return None
 
 
 def unique_names(names: list[str]) -> list[str]:

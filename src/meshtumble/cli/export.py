@@ -6,7 +6,10 @@ import argparse
 
 from .common import add_part_args, load_analysis, print_notes
 
-HELP = "write a part or an assembly as a rigid body for MuJoCo (MJCF), URDF tools or Gazebo (SDF)"
+HELP = (
+    "write a part, an assembly or a run folder's part as a rigid body for MuJoCo (MJCF), URDF tools or Gazebo (SDF); "
+    "a run folder's model starts as the run did (its timestep, its initial ω as MJCF keyframe 'run')"
+)
 
 #: the built-in formats, named in --help without importing the registry (meshtumble.exports.FORMATS)
 BUILT_IN_FORMATS = "mjcf (MuJoCo), urdf, sdf (SDFormat 1.9, a Gazebo model folder)"
@@ -24,7 +27,8 @@ def add_args(parser: argparse.ArgumentParser) -> None:
         "--out",
         default="outputs",
         metavar="DIR",
-        help="folder in which the export folder <name>_<format>/ is made (never overwritten; default outputs)",
+        help="the parent folder in which the export folder <name>_<format>/ is made "
+        "(never overwritten; default outputs/)",
     )
     parser.add_argument("--json", action="store_true", help="print what was written as a JSON object")
 
@@ -37,9 +41,13 @@ def run(args: argparse.Namespace) -> int:
 
     find_format(args.format)  # refused in one line before the part is read
     check_writable_dir(args.out)
-    analysis = load_analysis(args)
+    motion: dict = {}
+    if run_folder_config(args.part) is not None:
+        analysis, motion = run_analysis(args)
+    else:
+        analysis = load_analysis(args)
     print_notes("warning", analysis.part.warnings)
-    done = export(analysis, args.format, args.out)
+    done = export(analysis, args.format, args.out, **motion)
     print_notes("warning", done.warnings)
     if args.json:
         out = {
@@ -62,6 +70,55 @@ def run(args: argparse.Namespace) -> int:
     for row in body.inertia:
         print("                " + "  ".join(f"{v: .9e}" for v in row))
     return 0
+
+
+def run_folder_config(part: str | None):
+    """The ``config.toml`` of ``part`` when it names a run folder (a folder holding one), else None."""
+    import os
+
+    if part is None or not os.path.isdir(part):
+        return None
+    config = os.path.join(part, "config.toml")
+    return config if os.path.isfile(config) else None
+
+
+def run_analysis(args: argparse.Namespace):
+    """The analysis of a run folder's part (its ``config.toml``, the part options given on top, as
+    ``simulate --config`` reads it) and the run's start: ``timestep`` (its dt, s) and ``omega0``
+    (its recorded initial ω, rad/s, part axes)."""
+    from ..config import read_run_config, run_request
+    from ..massprops import analyze_part
+    from ..unchanged import check_part_file
+
+    config = read_run_config(run_folder_config(args.part))
+    print_notes("note", config.notes)
+    request = run_request(
+        config,
+        units=args.units,
+        segments=args.segments,
+        weld_tol=args.weld_tol,
+        union=bool(args.union),
+        material_map=args.material_map,
+        deflection=args.deflection,
+        material=args.material,
+        density=args.density,
+    )
+    print_notes("warning", check_part_file(request, allow_changed=False))
+    analysis = analyze_part(request.part, request.material, request.symmetry_tol)
+    omega0 = read_omega0(run_folder_config(args.part))
+    return analysis, {"timestep": request.options.dt, "omega0": omega0}
+
+
+def read_omega0(config_path: str) -> tuple[float, float, float]:
+    """The run's initial ω (rad/s, part axes) as its config recorded it (``omega0_part_rad_s``,
+    checked by :func:`meshtumble.config.read_run_config`)."""
+    from ..errors import MeshtumbleError
+    from ..tomlfile import read_toml
+
+    omega = read_toml(config_path).get("simulation", {}).get("omega0_part_rad_s")
+    if omega is None:
+        raise MeshtumbleError(f"{config_path}: [simulation] omega0_part_rad_s is missing (not a run's config)")
+    return (float(omega[0]), float(omega[1]), float(omega[2]))
 
 
 def main(argv: list[str] | None = None) -> int:

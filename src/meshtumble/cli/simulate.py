@@ -35,7 +35,11 @@ def add_run_args(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument("--rtol", type=float, help=f"relative tolerance of dop853 (default {DEFAULTS['rtol']:g})")
     parser.add_argument(
-        "--out", default=_OUTPUT.folder, help=f"folder in which the run folder is made (default {_OUTPUT.folder}/)"
+        "--out",
+        default=_OUTPUT.folder,
+        metavar="DIR",
+        help=f"the parent folder in which each new run folder <part>_<axis>_<time>/ is made "
+        f"(default {_OUTPUT.folder}/)",
     )
     parser.add_argument("--plot-format", choices=PLOT_FORMATS, default=_OUTPUT.plot_format, help="format of the plots")
     parser.add_argument("--no-record", action="store_true", help="do not write the Rerun recording tumble.rrd")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 
 from .common import add_part_args, add_symmetry_arg
@@ -44,8 +45,16 @@ def add_args(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--scheduler", default=None, metavar="tcp://HOST:PORT", help="run on this existing Dask cluster instead"
     )
-    parser.add_argument("--out", default="outputs", help="folder in which the run folder is made (default outputs/)")
+    parser.add_argument(
+        "--out",
+        default="outputs",
+        metavar="DIR",
+        help="the parent folder in which the sweep's run folder <part>_sweep_<time>/ is made (default outputs/)",
+    )
     parser.add_argument("--no-record", action="store_true", help="do not write the Rerun recording polhodes.rrd")
+    parser.add_argument(
+        "--json", action="store_true", help="print the sweep's summary (summary.json and its run folder) as JSON"
+    )
 
 
 def _check(args: argparse.Namespace) -> tuple[float, float, int]:
@@ -123,6 +132,10 @@ def run(args: argparse.Namespace) -> int:
         if not args.no_record:
             write_polhodes(result, folder.tmp / "polhodes.rrd", folder.name)
     flipping = float((~result.verdicts.stable).mean())
+    if args.json:
+        summary = json.loads((folder.path / "summary.json").read_text(encoding="utf-8"))
+        print(json.dumps({**summary, "run_folder": str(folder.path.resolve())}, indent=2))
+        return 0
     print(
         f"sweep: {result.verdicts.stable.size} cases ({args.directions} directions × {count} samples) in "
         f"{result.seconds:.1f} s ({result.verdicts.stable.size / max(result.seconds, 1e-9):.3g} cases/s); "

@@ -112,7 +112,12 @@ def mesh_file(mesh: BodyMesh) -> str:
 def header_line(body: RigidBody, fmt: str) -> str:
     """The comment at the top of each model file: who wrote it and what it is."""
     made_of = f" ({body.material})" if body.material else ""
-    return f"meshtumble {__version__} export, format {fmt}: {body.label}{made_of}, mass {body.mass!r} kg"
+    run = ""
+    if body.omega0 is not None:
+        omega = ", ".join(repr(float(w)) for w in body.omega0)
+        step = f"timestep {body.timestep!r} s, " if body.timestep is not None else ""
+        run = f"; a run's start: {step}initial angular velocity ({omega}) rad/s in body axes, centre of mass at rest"
+    return f"meshtumble {__version__} export, format {fmt}: {body.label}{made_of}, mass {body.mass!r} kg{run}"
 
 
 def write_mesh(path: Path, mesh: BodyMesh, header: str) -> None:
@@ -184,10 +189,18 @@ def urdf_check(body: RigidBody) -> tuple[list[str], list[str]]:
     return [], [f"MuJoCo will not load it: {problem}" for problem in mujoco_problems(body)]
 
 
-def export(analysis, fmt: str, out: str | Path) -> Exported:
-    """:func:`export_body` of the :func:`rigid_body` of ``analysis`` (a part or an assembly)."""
+def export(analysis, fmt: str, out: str | Path, *, timestep: float | None = None, omega0=None) -> Exported:
+    """:func:`export_body` of the :func:`rigid_body` of ``analysis`` (a part or an assembly);
+    with a run's ``timestep`` (s) and initial ``omega0`` (rad/s, part axes) the model starts as
+    the run did (:attr:`RigidBody.timestep`, :attr:`RigidBody.omega0`)."""
+    import dataclasses
+
     find_format(fmt)  # before any work
-    return export_body(rigid_body(analysis), fmt, out)
+    body = rigid_body(analysis)
+    if timestep is not None or omega0 is not None:
+        omega = None if omega0 is None else np.asarray(omega0, dtype=float)
+        body = dataclasses.replace(body, timestep=timestep, omega0=omega)
+    return export_body(body, fmt, out)
 
 
 register_format(

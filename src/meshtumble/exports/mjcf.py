@@ -48,7 +48,10 @@ def mjcf_text(body: RigidBody, mesh_files: list[str], header: str) -> str:
     root.append(ET.Comment(comment_text(header)))
     root.append(ET.Comment(comment_text(CONVENTION)))
     ET.SubElement(root, "compiler", angle="radian", inertiafromgeom="false")
-    ET.SubElement(root, "option", gravity="0 0 0", integrator="RK4")
+    option = {"gravity": "0 0 0", "integrator": "RK4"}
+    if body.timestep is not None:  # a run's: its sample spacing
+        option["timestep"] = number(body.timestep)
+    ET.SubElement(root, "option", **option)
     asset = ET.SubElement(root, "asset")
     for mesh, file in zip(body.meshes, mesh_files):
         ET.SubElement(asset, "mesh", name=mesh.name, file=file)
@@ -65,4 +68,7 @@ def mjcf_text(body: RigidBody, mesh_files: list[str], header: str) -> str:
     )
     for mesh in body.meshes:
         ET.SubElement(link, "geom", name=mesh.name, type="mesh", mesh=mesh.name, rgba=numbers((*mesh.color, 1.0)))
+    if body.omega0 is not None:  # a run's initial state: load key 0 (simulate's "Load key", mj_resetDataKeyframe)
+        keyframe = ET.SubElement(root, "keyframe")
+        ET.SubElement(keyframe, "key", name="run", time="0", qpos="0 0 0 1 0 0 0", qvel=numbers(body.free_velocity()))
     return xml_text(root)

@@ -64,6 +64,11 @@ class RigidBody:
         The part's mesh, or each part's of an assembly, in its order.
     material : str
         What it is made of (a comment in the model file).
+    timestep : float or None
+        s: the run's sample spacing, for a body exported from a run folder (the model's step).
+    omega0 : (3,) float or None
+        rad/s, body (part) axes: the run's initial angular velocity, its centre of mass at rest
+        (the model's initial state, a MuJoCo keyframe); None: a body at rest.
     """
 
     name: str
@@ -73,6 +78,15 @@ class RigidBody:
     inertia: np.ndarray
     meshes: tuple[BodyMesh, ...]
     material: str = ""
+    timestep: float | None = None
+    omega0: np.ndarray | None = None
+
+    def free_velocity(self) -> np.ndarray:
+        """(6,) the free joint's velocity at t = 0 (MuJoCo's ``qvel``): the body origin's linear
+        velocity, m/s, world axes (= body axes at t = 0), and ω, rad/s, body axes. The centre of
+        mass is at rest, so the origin moves as ω × (0 − c) = c × ω."""
+        omega = np.zeros(3) if self.omega0 is None else np.asarray(self.omega0, dtype=float)
+        return np.concatenate([np.cross(self.centroid, omega), omega])
 
     def inertia_entries(self) -> dict[str, float]:
         """``ixx, iyy, izz, ixy, ixz, iyz``: the matrix entries (tensor convention), kg·m²."""
