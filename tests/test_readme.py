@@ -230,3 +230,33 @@ def test_the_printed_cad_part(readme_run):
     errors = next(args[0] for args in printed if len(args) == 1 and isinstance(args[0], dict) and "Ixx" in args[0])
     assert set(errors) == {"volume", "area", "Ixx", "Iyy", "Izz"}
     assert all(-1e-4 < e < 0 for e in errors.values())  # inscribed facets: a little less of everything
+
+
+def _readme_blocks() -> list[str]:
+    return re.findall(r"```python\n(.*?)```", (REPO / "README.md").read_text(), re.S)
+
+
+@pytest.mark.parametrize("index", range(len(_readme_blocks())))
+def test_each_python_block_runs_on_its_own(index):
+    """A reader copies one block: it runs alone in a fresh interpreter, from the repository root
+    (no name from an earlier block; blocks 2–5 raised NameError alone before)."""
+    import subprocess
+    import sys
+
+    from meshtumble.cad import available
+
+    block = _readme_blocks()[index]
+    if "Deflection" in block and not (available() or os.environ.get("MESHTUMBLE_REQUIRE_CAD") == "1"):
+        pytest.skip("the CAD block needs the [cad] extra (OpenCASCADE)")
+    done = subprocess.run([sys.executable, "-c", block], cwd=REPO, capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr.strip().splitlines()[-1:]
+
+
+def test_the_printed_in_memory_box():
+    """The README's Trimesh block: 2700 kg/m³ (Al 6061's library density) × 10 × 20 × 30 mm³."""
+    import subprocess
+    import sys
+
+    (block,) = [b for b in _readme_blocks() if "trimesh.creation.box" in b]
+    done = subprocess.run([sys.executable, "-c", block], cwd=REPO, capture_output=True, text=True, timeout=300)
+    assert math.isclose(float(done.stdout.split()[-1]), 2700.0 * 10 * 20 * 30 * 1e-9, rel_tol=1e-12)

@@ -73,6 +73,7 @@ def load_part(source: Any, units: str | None = None, **options):
 def _arrays(source) -> tuple[np.ndarray, np.ndarray, str, str | None]:
     """(vertices (V, 3) float64, faces (F, 3) int64, a label, the mesh's own unit or None) of a
     Trimesh or a (vertices, faces) pair; one-line refusals for anything else."""
+    pair: tuple | list
     if hasattr(source, "vertices") and hasattr(source, "faces"):
         pair, label = (source.vertices, source.faces), "trimesh.Trimesh"
         own = getattr(source, "units", None)

@@ -335,9 +335,9 @@ def _check_recorded(sim: dict, mass_properties: dict, options: RunOptions, path)
                 f"{where} omega0_part_rad_s = {short_repr(omega0)}: recorded, not settable: set omega instead"
             )
     where = f"{path}: [mass_properties]"
-    for key, count, positive in (("mass_kg", None, True), ("centroid_m", 3, False)):
+    for key, count, positive in (("mass_kg", 0, True), ("centroid_m", 3, False)):
         value = mass_properties.get(key)
-        ok = _finite_list(value, count) if count else _finite_list([value], 1) and value > 0
+        ok = _finite_list(value, count) if count else _finite_list([value], 1) and float(value or 0) > 0
         if value is not None and not ok:
             raise MeshtumbleError(
                 f"{where} {key} = {short_repr(value)}: recorded by the run, not settable "

@@ -185,7 +185,7 @@ def run_config(
         part_table["material_map"] = material_map
         part_table.update(deflection_record(part))
         tables = {"part": part_table, "material": _material_table(default_material), "assembly": assembly_table}
-    tables["part"].update(reading_record(analysis.spec))
+    tables["part"] = {**(tables["part"] or {}), **reading_record(analysis.spec)}
     return {
         "meshtumble_version": __version__,
         **tables,

@@ -48,10 +48,9 @@ def mjcf_text(body: RigidBody, mesh_files: list[str], header: str) -> str:
     root.append(ET.Comment(comment_text(header)))
     root.append(ET.Comment(comment_text(CONVENTION)))
     ET.SubElement(root, "compiler", angle="radian", inertiafromgeom="false")
-    option = {"gravity": "0 0 0", "integrator": "RK4"}
+    option = ET.SubElement(root, "option", gravity="0 0 0", integrator="RK4")
     if body.timestep is not None:  # a run's: its sample spacing
-        option["timestep"] = number(body.timestep)
-    ET.SubElement(root, "option", **option)
+        option.set("timestep", number(body.timestep))
     asset = ET.SubElement(root, "asset")
     for mesh, file in zip(body.meshes, mesh_files):
         ET.SubElement(asset, "mesh", name=mesh.name, file=file)
