@@ -83,7 +83,7 @@ EXPLORER_1 = Shape(
         "diameter": Parameter(EXPLORER_1_DIAMETER, "m", "of the cylinder"),
     },
     exact=cylinder_exact,
-    material=f"{EXPLORER_1_DENSITY:.1f} kg/m^3",
+    material=f"{EXPLORER_1_DENSITY!r} kg/m^3",  # full precision: 13.97 kg for the exact cylinder
     description="Explorer 1 (1958) as a bare cylinder, 2.03 m long and 0.152 m across (NSSDCA 1958-001A); "
     f"13.97 kg at --density '{EXPLORER_1_DENSITY:.1f} kg/m^3'",
 )
