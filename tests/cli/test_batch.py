@@ -19,13 +19,12 @@ from meshtumble.cli.batch import progress_line
         ),
         (["box.stl", "--material", "titanium", "--out", "r.xlsx"], "--out r.xlsx: unknown table format '.xlsx'"),
         (["box.stl", "--material", "unobtainium", "--out", "r.csv"], "unobtainium"),
-        (["box.stl", "--out", "r.csv"], "give --material or --density"),
+        (["box.stl", "--out", "r.csv"], "no material: give --material NAME or --density VALUE"),
         (["box.stl", "--material", "titanium", "--out", "r.csv", "--workers", "0"], "--workers 0: must be at least 1"),
         (
             ["box.stl", "--material", "titanium", "--out", "r.csv", "--scheduler", "localhost"],
             "--scheduler 'localhost'",
         ),
-        (["box.stl", "--material", "titanium", "--out", "r.csv", "--units", "furlong"], "--units 'furlong'"),
     ],
 )
 def test_refusals_are_one_line_exit_2_and_write_nothing(tmp_path, monkeypatch, capsys, args, message):
@@ -35,6 +34,14 @@ def test_refusals_are_one_line_exit_2_and_write_nothing(tmp_path, monkeypatch, c
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and err.startswith("meshtumble: error: ") and message in err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["box.stl"]
+
+
+def test_units_are_a_choice_as_in_every_command(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    assert main(["batch", "box.stl", "--material", "titanium", "--out", "r.csv", "--units", "furlong"]) == 2
+    err = capsys.readouterr().err
+    assert "argument --units: invalid choice: 'furlong'" in err and "(see meshtumble batch --help)" in err
+    assert list(tmp_path.iterdir()) == []
 
 
 def test_progress_line_has_rate_and_eta():

@@ -8,9 +8,24 @@ import numpy as np
 
 from .publish import writing
 
+#: one colour per axis wherever a vector is drawn: x red, y green, z blue (Rerun's convention);
+#: a quaternion's scalar part grey
+AXIS_COLOURS = {"x": "#d62728", "y": "#2ca02c", "z": "#1f77b4", "w": "#555555"}
+#: colours of series that are not components of a vector (energy, work, dissipation)
+OTHER_COLOURS = ("#9467bd", "#ff7f0e", "#8c564b", "#17becf")
+
+
+def series_colour(label: str, index: int) -> str:
+    """The colour of the series ``label``: its axis's (a label ending in x, y, z or w: ``ωx``,
+    ``σy``, ``qw``), else the ``index``-th of :data:`OTHER_COLOURS`."""
+    if len(label) <= 3 and label[-1:] in AXIS_COLOURS:
+        return AXIS_COLOURS[label[-1]]
+    return OTHER_COLOURS[index % len(OTHER_COLOURS)]
+
 
 def plot_series(path: Path, t: np.ndarray, series: np.ndarray, labels: list[str], title: str, ylabel: str) -> Path:
-    """A titled line plot of ``series`` (N, k) against time, with units and a legend."""
+    """A titled line plot of ``series`` (N, k) against time, with units and a legend beside the
+    axes (never over a curve), each vector component in its axis's colour (:func:`series_colour`)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -18,11 +33,11 @@ def plot_series(path: Path, t: np.ndarray, series: np.ndarray, labels: list[str]
 
     fig = Figure(figsize=(9, 4.5), dpi=120, layout="constrained")
     ax = fig.add_subplot()
-    for column, label in zip(np.asarray(series).T, labels):
-        ax.plot(t, column, label=label, linewidth=1.0)
+    for index, (column, label) in enumerate(zip(np.asarray(series).T, labels)):
+        ax.plot(t, column, label=label, linewidth=1.0, color=series_colour(label, index))
     ax.set(title=title, xlabel="time t (s)", ylabel=ylabel, xlim=(t[0], t[-1]))
     ax.grid(True, alpha=0.3)
-    ax.legend(loc="upper right")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
     with writing(path):
         fig.savefig(path)
     return path
