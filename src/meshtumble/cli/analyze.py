@@ -22,6 +22,13 @@ def add_args(parser: argparse.ArgumentParser) -> None:
         default=None,
         help="TOML file of values read off Inventor's iProperties; exit 1 if any disagrees",
     )
+    parser.add_argument(
+        "--png",
+        metavar="FILE",
+        default=None,
+        help="also write a picture of the part to this new file: shaded, its centre of mass, its principal "
+        "axes labelled with their moments, a scale bar (never overwritten)",
+    )
     for flag, metavar, numbers, help_text in REFERENCE_OPTIONS:
         parser.add_argument(flag, type=numbers, default=None, metavar=metavar, help=help_text)
 
@@ -78,6 +85,21 @@ REFERENCE_OPTIONS = (
 )
 
 
+def _check_png(path: str) -> None:
+    """``--png FILE``: a new ``.png`` file in an existing folder, refused in one line otherwise."""
+    import os
+
+    from ..errors import MeshtumbleError
+
+    if not path.lower().endswith(".png"):
+        raise MeshtumbleError(f"--png {path!r}: expected a file name ending in .png")
+    if os.path.lexists(path):
+        raise MeshtumbleError(f"--png {path}: already exists (refusing to overwrite)")
+    folder = os.path.dirname(path) or "."
+    if not os.path.isdir(folder):
+        raise MeshtumbleError(f"--png {path}: folder {folder} does not exist")
+
+
 def reference_spec(args: argparse.Namespace) -> ReferenceSpec | None:
     """The :class:`~meshtumble.requests.ReferenceSpec` of ``--about``, ``--frame``, ``--axis-line``."""
     if args.about is None and args.frame is None and args.axis_line is None:
@@ -86,7 +108,13 @@ def reference_spec(args: argparse.Namespace) -> ReferenceSpec | None:
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.png is not None:
+        _check_png(args.png)  # before any work
     analysis = load_analysis(args, reference=reference_spec(args))
+    if args.png is not None:
+        from ..outputs.part_image import write_part_image
+
+        write_part_image(args.png, analysis)
     comparisons = None
     if args.compare:
         from ..compare import compare
