@@ -93,7 +93,7 @@ def test_replay_finds_the_one_recording_of_a_folder(tmp_path):
         resolve_target(tmp_path)
 
 
-def test_an_empty_export_html_is_refused_for_what_it_is(capsys, tmp_path):
+def test_an_empty_export_html_is_refused_for_what_it_is(capsys, tmp_path, monkeypatch):
     from meshtumble.cli import replay
 
     class Args:
@@ -102,9 +102,8 @@ def test_an_empty_export_html_is_refused_for_what_it_is(capsys, tmp_path):
         web = False
 
     (tmp_path / "a.rrd").write_bytes(b"")
-    import meshtumble.cli.replay as module
-
-    module.validate_recording = lambda path: path  # the check of the recording is not what is tried
+    # the check of the recording is not what is tried
+    monkeypatch.setattr(replay, "validate_recording", lambda path: path)
     with pytest.raises(MeshtumbleError, match="--export-html '': give the name of a new folder"):
         replay.run(Args())
 
