@@ -206,6 +206,19 @@ def write_quaternion(record: RunRecord, output: RunOutput) -> None:
     write_csv(output.folder / QUATERNION_FILE, list(QUATERNION_COLUMNS), np.column_stack([record.t, record.q_part]))
 
 
+#: the picture of the part in every run folder (its plot format)
+PART_IMAGE = "part.{plot_format}"
+
+
+def write_part_picture(record: RunRecord, output: RunOutput) -> None:
+    """``part.<format>``: the part shaded, its centre of mass, its principal axes labelled with
+    their moments, a scale bar (:func:`meshtumble.outputs.part_image.write_part_image`)."""
+    from .outputs.part_image import write_part_image
+
+    fmt = output.plot_format
+    write_part_image(output.folder / PART_IMAGE.format(plot_format=fmt), record.analysis, fmt=fmt)
+
+
 def write_plots(record: RunRecord, output: RunOutput) -> None:
     """``omega.<format>`` and ``quaternion.<format>``: the two time series, titled."""
     options = record.options
@@ -305,6 +318,7 @@ register_writer("config", write_config, [CONFIG_FILE], description="what re-runs
 register_writer("omega", write_omega, [OMEGA_FILE], description="ω in part axes (CSV)")
 register_writer("quaternion", write_quaternion, [QUATERNION_FILE], description="attitude, part to inertial (CSV)")
 register_writer("plots", write_plots, [OMEGA_PLOT, QUATERNION_PLOT], description="ω and attitude plots")
+register_writer("part", write_part_picture, [PART_IMAGE], description="picture of the part and its principal axes")
 register_writer("recording", write_run_recording, [RECORDING_FILE], option="record", description="Rerun recording")
 register_writer("video", write_video, [VIDEO_FILE], default=False, option="video", description="MP4 video")
 register_writer("gltf", write_gltf, [GLTF_FILE], option="gltf", description="animated glTF (Blender, three.js)")

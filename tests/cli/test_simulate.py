@@ -37,6 +37,7 @@ def test_run_folder_holds_every_file_with_the_right_columns_and_rows(capsys, tmp
         "quaternion.csv",
         "omega.png",
         "quaternion.png",
+        "part.png",
         "summary.json",
         "tumble.rrd",
         "tumble.glb",

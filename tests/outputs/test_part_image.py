@@ -31,3 +31,12 @@ def test_an_existing_png_is_not_overwritten(tmp_path, capsys):
     path.write_bytes(b"mine")
     assert main(["analyze", "t-handle", "--png", str(path)]) == 2
     assert "already exists" in capsys.readouterr().err and path.read_bytes() == b"mine"
+
+
+def test_every_run_folder_has_a_picture_of_its_part(tmp_path, capsys):
+    from PIL import Image
+
+    assert main(["simulate", "--duration", "0.2", "--out", str(tmp_path), "--no-record", "--no-gltf"]) == 0
+    (folder,) = tmp_path.iterdir()
+    with Image.open(folder / "part.png") as image:
+        assert image.format == "PNG" and image.size[0] > 400

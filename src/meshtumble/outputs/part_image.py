@@ -18,9 +18,9 @@ MAX_DRAWN = 20_000
 LIGHT = np.array([0.3, -0.5, 0.8]) / np.linalg.norm([0.3, -0.5, 0.8])
 
 
-def write_part_image(path: str | Path, analysis) -> Path:
+def write_part_image(path: str | Path, analysis, *, fmt: str = "png") -> Path:
     """Write the picture of ``analysis`` (a :class:`~meshtumble.massprops.Analysis`) to ``path``
-    (PNG), atomically and never over an existing file.
+    (``fmt``: png or jpg), atomically and never over an existing file.
 
     The principal axes I1 ≤ I2 ≤ I3 are drawn from the centre of mass, red/green/blue, each
     labelled with its moment in kg·m²; lengths are shown in the part's own unit.
@@ -51,7 +51,7 @@ def write_part_image(path: str | Path, analysis) -> Path:
     _scale_bar(ax, low, radius, part.units)
     ax.set_title(f"{part.name} ({analysis.material.name}): mass {p.mass:.6g} kg", fontsize=10)
     with atomic_output(path) as tmp:
-        fig.savefig(tmp, format="png")
+        fig.savefig(tmp, format=fmt)
     return Path(path)
 
 
