@@ -65,7 +65,7 @@ def test_missing_file_and_empty_folder_are_refused(tmp_path, capsys):
     assert main(["replay", str(tmp_path / "nope.rrd")]) == 2
     assert "no such file" in one_line(capsys.readouterr().err)
     assert main(["replay", str(tmp_path)]) == 2
-    assert "tumble.rrd" in one_line(capsys.readouterr().err)
+    assert "the folder holds no recording (.rrd)" in one_line(capsys.readouterr().err)
 
 
 def wait_for_http(url: str, process: subprocess.Popen, limit_s: float) -> int:

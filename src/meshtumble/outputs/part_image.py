@@ -29,7 +29,7 @@ def write_part_image(path: str | Path, analysis, *, fmt: str = "png") -> Path:
 
     matplotlib.use("Agg")
     from matplotlib.figure import Figure
-    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # type: ignore[import-untyped]
 
     part, p = analysis.part, analysis.properties
     unit = LENGTH_M[part.units]
