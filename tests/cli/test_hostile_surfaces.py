@@ -177,19 +177,8 @@ def test_a_long_part_name_still_makes_a_run_folder(capsys, tmp_path):
     assert len(cut.encode()) <= NAME_BYTES and cut.endswith("_20261222_010203") and cut.startswith("é")
     part = tmp_path / ("p" * 200 + ".stl")
     shutil.copy(CUBE, part)
-    code, _, err = run(
-        capsys,
-        "simulate",
-        part,
-        "--material",
-        "steel",
-        "--duration",
-        "0.1",
-        "--out",
-        tmp_path / "r",
-        "--no-record",
-        "--no-gltf",
-    )
+    options = ["--material", "steel", "--duration", "0.1", "--no-record", "--no-gltf"]
+    code, _, err = run(capsys, "simulate", part, *options, "--out", tmp_path / "r")
     assert code == 0, err
     (folder,) = (tmp_path / "r").iterdir()
     assert len(folder.name.encode()) <= NAME_BYTES
