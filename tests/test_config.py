@@ -13,7 +13,7 @@ from meshtumble.cli import main
 from meshtumble.config import CONFIG_KEYS, RunConfig, material_of_config, read_run_config, run_request
 from meshtumble.errors import MeshtumbleError
 from meshtumble.materials import find_material
-from meshtumble.options import RunOptions
+from meshtumble.options import WELD_TOLERANCE, RunOptions
 from meshtumble.requests import PartSpec
 from meshtumble.unchanged import MOMENTS_CHANGED_RTOL, check_part_file, moments_changed
 
@@ -57,7 +57,8 @@ def test_a_config_read_back_gives_the_same_requests(t_handle_config, capsys):
     config = read_run_config(t_handle_config)
     assert config.path == str(t_handle_config) and config.notes == () and config.sha256 is None
     request = run_request(config)
-    assert request.part == PartSpec(source="t-handle", units="mm", segments=48)
+    # the weld tolerance used (the default) is recorded, so a re-run welds alike whatever the default becomes
+    assert request.part == PartSpec(source="t-handle", units="mm", segments=48, weld_tol=WELD_TOLERANCE)
     assert request.material == find_material("titanium")
     assert request.options == RunOptions(axis="max", spin=3.0, duration=0.05)
     assert request.recorded_sha256 is None and request.config is config
@@ -93,8 +94,9 @@ def test_an_axis_on_the_command_line_replaces_the_configs_omega(cube_config):
 def test_without_a_config_the_defaults_and_the_checks_apply():
     request = run_request(material="titanium")
     assert request.part == PartSpec() and request.options == RunOptions() and request.config is None
-    with pytest.raises(MeshtumbleError, match="no material"):
-        run_request()
+    assert run_request().material.source.startswith("the shape's default")  # the T-handle's own
+    with pytest.raises(MeshtumbleError, match="part.stl: no material"):
+        run_request(source="part.stl")  # a file has none
     with pytest.raises(MeshtumbleError, match="--method 'rk5'"):
         run_request(material="nope", options={"method": "rk5"})  # the run options are checked first
 

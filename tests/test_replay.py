@@ -34,7 +34,7 @@ def recording(tmp_path_factory):
 def test_resolve_target_takes_a_file_or_a_run_folders_recording(recording, tmp_path):
     assert resolve_target(recording) == recording
     assert resolve_target(recording.parent) == recording.parent / "tumble.rrd"
-    with pytest.raises(MeshtumbleError, match=r"run folder has no tumble\.rrd"):
+    with pytest.raises(MeshtumbleError, match=r"the folder holds no recording \(\.rrd\)"):
         resolve_target(tmp_path)
 
 
