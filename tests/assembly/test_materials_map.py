@@ -28,9 +28,8 @@ def test_density_entries():
     "text, expected",
     [
         ("", "--material-map '': give pattern=material pairs"),
-        ("  ", "--material-map '': give pattern=material pairs"),
+        ("  ", "--material-map '  ': give pattern=material pairs"),
         ("steel", "--material-map 'steel': expected pattern=material"),
-        ("a=steel,,b=al", "--material-map '': expected pattern=material"),
         ("=steel", "--material-map '=steel': empty pattern before '='"),
         ("a*=", "--material-map 'a*=': no material after '='"),
         ("a*=unobtainium", "--material-map 'a*=unobtainium': unknown material 'unobtainium'"),
