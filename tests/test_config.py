@@ -95,7 +95,7 @@ def test_without_a_config_the_defaults_and_the_checks_apply():
     request = run_request(material="titanium")
     assert request.part == PartSpec() and request.options == RunOptions() and request.config is None
     assert run_request().material.source.startswith("the shape's default")  # the T-handle's own
-    with pytest.raises(MeshtumbleError, match="part.stl: no material"):
+    with pytest.raises(MeshtumbleError, match=r"part\.stl: no material"):
         run_request(source="part.stl")  # a file has none
     with pytest.raises(MeshtumbleError, match="--method 'rk5'"):
         run_request(material="nope", options={"method": "rk5"})  # the run options are checked first

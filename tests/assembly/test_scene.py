@@ -189,8 +189,8 @@ def test_patterns_that_match_no_object_are_warned(scene):
     insert, body = load_scene(scene, parse_material_map("INSERT*=steel,*=al6061,extra=pla")).components
     assert insert.material == ALUMINIUM and body.material == ALUMINIUM
     (note,) = [w for w in insert.part.warnings if "--material-map" in w]
-    assert (
-        note
-        == "--material-map patterns 'INSERT*', 'extra' match no object (names are case-sensitive: 'insert-1', 'body')"
+    assert note == (
+        f"{scene}: --material-map patterns 'INSERT*', 'extra' match no object "
+        "(names are case-sensitive: 'insert-1', 'body'; or by place: #1 to #2)"
     )
     assert not [w for w in load_scene(scene, MAP).components[0].part.warnings if "--material-map" in w]
