@@ -292,8 +292,10 @@ def test_analyze_part_dispatches_to_the_assembly_loader(monkeypatch):
     # a plain part: the loader says None and today's path runs
     plain = analyze_part(PartSpec(segments=16), find_material("titanium"))
     assert plain.assembly is None and plain.part.name == "t-handle" and plain.exact is not None
-    # a plain part without a material: resolve_material's refusal, before the part is read
-    with pytest.raises(MeshtumbleError, match=r"^no material: give --material NAME or --density VALUE"):
+    # a plain part without a material: part_material's refusal naming it, before the part is read
+    with pytest.raises(
+        MeshtumbleError, match=r"^no-such-file\.stl: no material: give --material NAME or --density VALUE"
+    ):
         analyze_part(PartSpec("no-such-file.stl"), None)
 
 
