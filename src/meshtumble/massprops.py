@@ -27,7 +27,7 @@ from .core.solids import ExactSolid
 from .core.triangles import MassProperties, properties_from_integrals, properties_from_totals, summed_integrals
 from .errors import MeshtumbleError
 from .geometry import Part
-from .materials import Material, resolve_material
+from .materials import Material, part_material
 from .options import SYMMETRY_RTOL, check_symmetry_tol
 from .plausibility import Spread, extents, with_mass_warnings
 from .requests import PartSpec, ReferenceSpec
@@ -81,6 +81,10 @@ class Analysis:
         For an assembly: each component's own properties (assembly axes), in its order.
     reference : Reference or None
         The inertia about a point, in a frame, about a line, if asked for (``analyze --about``...).
+    spec : PartSpec or None
+        How the part was asked for and read (:func:`analyze_part`'s request: ``--weld-tol``,
+        ``--union``...), so that a run's ``config.toml`` records every option that changed a
+        number; None when the part was analysed directly (:func:`analyze`).
     """
 
     part: Part
@@ -92,6 +96,7 @@ class Analysis:
     assembly: Assembly | None = None
     components: tuple[MassProperties, ...] = ()
     reference: Reference | None = None
+    spec: PartSpec | None = None
 
     def tessellation_error(self) -> dict[str, float] | None:
         """Relative error of the mesh against the exact solid: volume, area, Ixx, Iyy, Izz.
@@ -398,7 +403,15 @@ def merged_part(assembly: Assembly) -> Part:
         inverted_fixed=sum(p.inverted_fixed for p in parts),
         degenerate=sum(p.degenerate for p in parts),
         closed=all(p.closed for p in parts),
-        warnings=(*far, *(f"{c.name}: {w}" for c in assembly.components for w in c.part.warnings)),
+        # a component's warning is prefixed with its name, one about the whole file (it names it) is not
+        warnings=(
+            *far,
+            *(
+                w if w.startswith(f"{assembly.source}: ") else f"{c.name}: {w}"
+                for c in assembly.components
+                for w in c.part.warnings
+            ),
+        ),
         notes=tuple(f"{c.name}: {n}" for c in assembly.components for n in c.part.notes),
         integrals=summed_integrals([p.integrals for p in parts]),
         # the tessellation is compared with the B-rep only when every part has one
@@ -456,6 +469,11 @@ def check_finite_properties(part: Part, material: Material, properties: MassProp
             f"{where}: volume {fmt(volume)} m³, its moments of inertia out of the floating-point "
             f"range: coordinates too large to use; check --units"
         )
+    if material.name == "mass override":  # the mass was given: the density is only its consequence
+        raise MeshtumbleError(
+            f"{where}: mass {fmt(float(properties.mass))} kg is outside [{fmt(low)}, {fmt(high)}] kg: "
+            f"check the mass and its unit"
+        )
     raise MeshtumbleError(
         f"{where}: density {fmt(float(material.density))} kg/m³ gives a mass of {fmt(float(properties.mass))} kg "
         f"(volume {fmt(float(properties.volume))} m³), outside [{fmt(low)}, {fmt(high)}] kg: "
@@ -492,8 +510,8 @@ def analyze_part(
 
     The symmetry tolerance is checked before any work is done. ``material`` is the part's; for an
     assembly, the default of components that name none (None: they must all name one). A plain
-    part without a material is refused (:func:`meshtumble.materials.resolve_material`'s message)
-    before it is read. ``reference`` adds :attr:`Analysis.reference`.
+    part without one gets its built-in shape's own material, or is refused before it is read
+    (:func:`meshtumble.materials.part_material`). ``reference`` adds :attr:`Analysis.reference`.
     """
     from .geometry import load_part
 
@@ -502,8 +520,8 @@ def analyze_part(
     if assembly is not None:
         analysis = analyze_assembly(assembly, symmetry_tol=symmetry_tol)
     else:
-        if material is None:
-            material = resolve_material(None, None)  # refuses: no material given
+        if material is None:  # a built-in shape's own material, else refused before the file is read
+            material = part_material(spec.source, None, None)
         # units None lets load_part take a unit the file declares (else its default, mm) and say so
         part = load_part(
             spec.source,
@@ -515,6 +533,7 @@ def analyze_part(
             deflection=spec.deflection,
         )
         analysis = analyze(part, material, symmetry_tol=symmetry_tol)
+    analysis = dataclasses.replace(analysis, spec=spec)
     if reference is None:
         return analysis
     return dataclasses.replace(analysis, reference=reference_for(analysis.properties, analysis.part.units, reference))

@@ -215,7 +215,7 @@ def study_table(runs: Mapping[str, tuple[str | Path, Mapping]]) -> str:
     lines = [
         "",
         f"  {'axis':<13} {'stable':<7} {'encircles':<9} {'margin':>10} {'flips':>5} {'flip interval':>15} "
-        f"{'max energy error':>17}  run folder",
+        f"{'max rel. energy error':>22}  run folder",
     ]
     symmetries = set()
     for axis, (path, s) in runs.items():
@@ -231,7 +231,7 @@ def study_table(runs: Mapping[str, tuple[str | Path, Mapping]]) -> str:
         lines.append(
             f"  {axis:<13} {'yes' if s['stable'] else 'no':<7} {s.get('encircled_axis') or '—':<9} "
             f"{'—' if margin is None else f'{margin:+.3g}':>10} {s['flips']:>5} {interval:>15} "
-            f"{s['max_rel_energy_error']:>17.2e}  {path}"
+            f"{s['max_rel_energy_error']:>22.2e}  {path}"
         )
     lines.append(
         "  encircles: the axis the polhode circles (L²/2E above I_mid: max, below: min); "

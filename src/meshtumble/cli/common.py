@@ -12,7 +12,7 @@ from ..units import DEFAULT_PRODUCTS, DEFAULT_REPORT_UNITS, DEFAULT_UNITS, LENGT
 
 
 def add_part_args(parser: argparse.ArgumentParser, part_required: bool = True) -> None:
-    """PART, ``--units``, ``--segments``, ``--weld-tol``, ``--union``, ``--material``, ``--density``.
+    """PART and the part options (:func:`add_part_options`).
 
     Their defaults are ``None`` so that a value given on the command line can be told from
     one left out (``simulate --config`` lets the former override the config);
@@ -25,6 +25,13 @@ def add_part_args(parser: argparse.ArgumentParser, part_required: bool = True) -
         help="a mesh file (STL, OBJ, PLY, OFF, GLB, 3MF), a CAD file (STEP, IGES, BREP) or a built-in shape name"
         + ("" if part_required else f" (default: {DEFAULT_PART})"),
     )
+    add_part_options(parser)
+
+
+def add_part_options(parser: argparse.ArgumentParser, built_in: bool = True) -> None:
+    """The options of how a part is read and what it is made of, the same in every command:
+    ``--units``, ``--segments`` (with ``built_in``: a command that takes built-in shapes),
+    ``--weld-tol``, ``--union``, ``--deflection``, ``--material``, ``--density``, ``--material-map``."""
     parser.add_argument(
         "--units",
         choices=list(LENGTH_M),
@@ -32,7 +39,10 @@ def add_part_args(parser: argparse.ArgumentParser, part_required: bool = True) -
         help=f"length unit of the mesh file (default: the unit the file declares, "
         f"3MF's or glTF's metres, else {DEFAULT_UNITS})",
     )
-    parser.add_argument("--segments", type=int, default=None, help="segments around each cylinder of a built-in shape")
+    if built_in:
+        parser.add_argument(
+            "--segments", type=int, default=None, help="segments around each cylinder of a built-in shape"
+        )
     parser.add_argument(
         "--weld-tol",
         type=_fraction,
@@ -70,7 +80,12 @@ def add_part_args(parser: argparse.ArgumentParser, part_required: bool = True) -
         help="tessellation of a STEP/IGES/BREP file, with units, e.g. '0.01 mm' or '0.01 mm,3 deg' "
         "(default: 1e-4 of its bounding-box diagonal, 0.1 rad); its mass properties are exact whatever it is",
     )
-    parser.add_argument("--material", default=None, help="material name (`meshtumble materials` lists them)")
+    parser.add_argument(
+        "--material",
+        default=None,
+        help="material name (`meshtumble materials` lists them); a built-in shape has its own by default, "
+        "a file needs --material or --density",
+    )
     parser.add_argument(
         "--density", default=None, help="density with units, e.g. '4.51 g/cm^3', '4510 kg/m^3', '0.163 lb/in^3'"
     )
@@ -138,13 +153,18 @@ def add_report_args(parser: argparse.ArgumentParser) -> None:
     add_symmetry_arg(parser)
 
 
-def part_spec(args: argparse.Namespace) -> PartSpec:
-    """The :class:`~meshtumble.requests.PartSpec` the part arguments ask for."""
-    material_map = getattr(args, "material_map", None)
-    if material_map is not None and not material_map.strip():
+def checked_material_map(material_map: str | None) -> str | None:
+    """``--material-map`` as given, refused in one line when it names nothing."""
+    if material_map is not None and not material_map.strip(" ,"):
         from ..errors import MeshtumbleError
 
         raise MeshtumbleError(f"--material-map {material_map!r}: empty (give GLOB=MATERIAL,...)")
+    return material_map
+
+
+def part_spec(args: argparse.Namespace) -> PartSpec:
+    """The :class:`~meshtumble.requests.PartSpec` the part arguments ask for."""
+    material_map = checked_material_map(getattr(args, "material_map", None))
     return PartSpec(
         source=args.part or DEFAULT_PART,
         units=args.units,
@@ -157,24 +177,33 @@ def part_spec(args: argparse.Namespace) -> PartSpec:
     )
 
 
-def load_analysis(args: argparse.Namespace, default_material: str | None = None, reference=None):
+def load_analysis(args: argparse.Namespace, reference=None):
     """The part named by ``args`` and its mass properties (``massprops.analyze_part``).
 
     The arguments are converted once (part spec, symmetry tolerance, then material, each refused
-    in one line before any work) and the analysis stage is called once. ``default_material`` is
-    the material when neither ``--material`` nor ``--density`` is given. With neither, the
-    material is None: an assembly's parts may name their own; the stage refuses a plain part
-    without one before reading it. ``reference`` (a :class:`~meshtumble.requests.ReferenceSpec`)
-    asks for the inertia about a point, frame or line.
+    in one line before any work) and the analysis stage is called once. The material follows the
+    one rule of every command (:func:`material_of`). ``reference`` (a
+    :class:`~meshtumble.requests.ReferenceSpec`) asks for the inertia about a point, frame or line.
     """
     from ..massprops import analyze_part
-    from ..materials import resolve_material
     from ..options import check_symmetry_tol
 
     symmetry_tol = check_symmetry_tol(getattr(args, "symmetry_tol", None))  # before any work
-    name = default_material if args.material is None and args.density is None else args.material
-    material = None if name is None and args.density is None else resolve_material(name, args.density)
-    return analyze_part(part_spec(args), material, symmetry_tol, reference=reference)
+    spec = part_spec(args)
+    return analyze_part(spec, material_of(args, spec), symmetry_tol, reference=reference)
+
+
+def material_of(args: argparse.Namespace, spec: PartSpec):
+    """The material ``--material``/``--density`` give, else a built-in shape's own
+    (:func:`meshtumble.materials.part_material`, refused in one line for a file); None for an
+    assembly (a TOML, or a scene file with ``--material-map``) given neither: its parts name
+    their own."""
+    from ..materials import part_material
+    from ..requests import is_assembly_file
+
+    if args.material is None and args.density is None and (is_assembly_file(spec.source) or spec.material_map):
+        return None
+    return part_material(spec.source, args.material, args.density)
 
 
 def print_notes(kind: str, messages) -> None:
