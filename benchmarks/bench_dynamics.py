@@ -35,7 +35,7 @@ def forward_euler(f, x, dt, inertia):
 
 
 def quaternion_rates(q, w):
-    """½ Ξ(q) ω with the article's row-2 typo corrected (physics.md §2)."""
+    """½ Ξ(q) ω with the article's row-2 typo corrected (docs/euler.md §2 and §4)."""
     xi = np.array([[-q[1], -q[2], -q[3]], [q[0], -q[3], q[2]], [q[3], q[0], -q[1]], [-q[2], q[1], q[0]]])
     return 0.5 * xi.dot(w)
 

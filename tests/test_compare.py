@@ -1,7 +1,7 @@
 """--compare: the printed precision decides agreement; units and sign conventions are honoured.
 
 Every expected value is independent of meshtumble: the article's printed Inventor values
-(*Tumbling Through Space*, physics.md §1) or the closed form of a box written in the test.
+(*Tumbling Through Space*, docs/mass-properties.md §5) or the closed form of a box written in the test.
 """
 
 import math

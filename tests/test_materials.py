@@ -162,7 +162,7 @@ def test_density_refusals_say_why(text, message):
 @pytest.mark.parametrize(
     "name, density",
     [
-        ("Titanium", 4510.0),  # Inventor's library; reproduces the article's iProperties (physics.md §1: 4.51 g/cm³)
+        ("Titanium", 4510.0),  # Inventor's; gives the article's iProperties (docs/mass-properties.md §5: 4.51 g/cm³)
         ("Ti-6Al-4V", 4430.0),  # ASM Aerospace Specification Metals: 4.43 g/cm³
         ("Aluminium 6061", 2700.0),  # ASM Aerospace Specification Metals, 6061-T6: 2.70 g/cm³
         ("Stainless steel", 8000.0),  # ASM Handbook, AISI 304: 8.00 g/cm³

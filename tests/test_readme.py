@@ -15,7 +15,7 @@ from scipy.integrate import solve_ivp
 from scipy.special import ellipk
 
 REPO = Path(__file__).resolve().parents[1]
-TITANIUM = 4510.0  # kg/m³, the density that reproduces the article's values (physics.md §1)
+TITANIUM = 4510.0  # kg/m³, the density that reproduces the article's values (docs/mass-properties.md §5)
 
 # the article's Inventor iProperties of the T-handle, kg·cm² about the CoG (products printed as 0)
 ARTICLE = {"Ixx": "0.299", "Iyy": "0.408", "Izz": "0.116", "Ixy": "0.000", "Iyz": "0.000", "Ixz": "0.000"}
@@ -48,7 +48,7 @@ def t_handle_closed_form(diameter=0.01, stem=0.05, bar=0.1, density=TITANIUM):
 
 
 def flip_interval(moments, omega):
-    """2K(k)/λ, the time between flips (Landau & Lifshitz §37; physics.md §4), for principal
+    """2K(k)/λ, the time between flips (Landau & Lifshitz §37; docs/exact-solution.md §2), for principal
     ``moments`` (kg·m², any order) and ω in the same axes (rad/s)."""
     order = np.argsort(moments)
     inertia, w = np.asarray(moments, float)[order], np.asarray(omega, float)[order]
@@ -62,14 +62,15 @@ def flip_interval(moments, omega):
 
 
 def test_the_closed_forms_reproduce_the_published_figures():
-    """The helpers above against physics.md §1 (converged values of the exact solid) and §5."""
+    """The helpers above against docs/mass-properties.md §5 (converged values of the exact solid)
+    and docs/stability.md §3."""
     volume, area, mass, x_bar, moments = t_handle_closed_form()
     assert volume * 1e9 == pytest.approx(11447.6391, abs=5e-5)  # mm³
     assert mass == pytest.approx(0.05162885, abs=5e-9)  # kg
     assert x_bar * 1e3 == pytest.approx(8.511664, abs=5e-7)  # mm
     np.testing.assert_allclose(moments * 1e4, [0.2994311, 0.4084842, 0.1155443], atol=5e-8)  # kg·cm²
     assert area * 1e6 == pytest.approx(4748.0, abs=0.05)  # mm², as compare's docstring prints Inventor's
-    # the article's printed moments spun 4 rad/s about x: a flip every 2K/λ = 3.857445 s (physics.md §5)
+    # the article's printed moments spun 4 rad/s about x: a flip every 2K/λ = 3.857445 s (docs/stability.md §3)
     assert flip_interval([0.299, 0.408, 0.116], [4.0, 0.1, 0.1]) == pytest.approx(3.857445, abs=5e-7)
 
 
@@ -186,7 +187,7 @@ def test_the_printed_dynamics(readme_run):
     assert flips == seen.size == 5  # from t ≈ 2.25 s, every 3.84 s, in 20 s
     np.testing.assert_allclose(namespace["sim"].flip_times, seen, atol=2e-3)
     assert np.diff(seen) == pytest.approx(interval, abs=2e-3)
-    assert 0 <= energy_error < 1e-13  # the exact solution: round-off (physics.md §6: ≤ 1e-15)
+    assert 0 <= energy_error < 1e-13  # the exact solution: round-off (docs/integrators.md §6: ≤ 1e-15)
 
 
 def test_the_printed_wide_t_handle(readme_run):
@@ -196,25 +197,26 @@ def test_the_printed_wide_t_handle(readme_run):
     _, _, _, _, moments = t_handle_closed_form(diameter=0.02)
     mesh = mesh_of(namespace["wide"])
     assert ixx_error == pytest.approx(mesh.moment_inertia[0, 0] / moments[0] - 1, abs=1e-9)
-    assert -1e-3 < ixx_error < 0  # 256 segments: within 1e-3 (physics.md §1)
+    assert -1e-3 < ixx_error < 0  # 256 segments: within 1e-3 (docs/mass-properties.md §5)
 
 
 def test_ci_runs_the_readme_test_command():
     """`.ci/run` is the README's copy-paste test command, word for word (lint, format check, type
-    check, tests), so what CI checks is what a user is told to run."""
+    check, the docs build, tests), so what CI checks is what a user is told to run."""
     commands = re.findall(r"```sh\n(python3 -m venv .venv && [^\n]*)\n```", (REPO / "README.md").read_text())
     assert len(commands) == 2  # the main job, and the tests
     test_command = next(c for c in commands if "pytest" in c)
-    for step in ("ruff check", "ruff format --check", "mypy", "pytest -q"):
+    for step in ("ruff check", "ruff format --check", "mypy", "mkdocs build --strict", "pytest -q"):
         assert f".venv/bin/{step}" in test_command
     assert test_command in (REPO / ".ci" / "run").read_text().splitlines()
-    # the CAD extra is installed and its tests must run, not skip (tests/cad/conftest.py)
-    assert ".venv/bin/pip install -q -e '.[test,cad]'" in test_command
+    # the CAD extra is installed and its tests must run, not skip (tests/cad/conftest.py); the docs
+    # extra builds the documentation, warnings as errors
+    assert ".venv/bin/pip install -q -e '.[test,cad,docs]'" in test_command
     assert "MESHTUMBLE_REQUIRE_CAD=1 .venv/bin/pytest -q" in test_command
 
 
 def test_the_printed_cad_part(readme_run):
-    """The README's STEP example: the T-handle's B-rep read back is the closed form (physics.md §1,
+    """The README's STEP example: the T-handle's B-rep read back is the closed form (docs/mass-properties.md §5,
     ``core.solids.t_handle_exact``), its finer tessellation (1e-5 m) within 1e-4 of it."""
     namespace, printed = readme_run
     if "cad" not in namespace:  # not run: only where the [cad] extra is missing and CI does not require it

@@ -119,7 +119,7 @@ def test_package_data_is_read():
     from meshtumble.shapes import SHAPES
 
     data = read_toml(SHAPES["t-handle"].reference)
-    # the article's printed Inventor values (Tumbling Through Space; physics.md §1)
+    # the article's printed Inventor values (Tumbling Through Space; docs/mass-properties.md §5)
     assert data["center_of_gravity_inertia"]["Ixx"] == "0.299"
     assert data["units"]["inertia"] == "kg-cm2"
 

@@ -8,9 +8,9 @@ from scipy.integrate import solve_ivp
 from meshtumble.core import rigidbody as rb
 
 KG_CM2 = 1e-4
-#: converged T-handle moments (physics.md §1), kg·m², part axes x, y, z
+#: converged T-handle moments (docs/mass-properties.md §5), kg·m², part axes x, y, z
 T_HANDLE = np.array([0.2994311, 0.4084842, 0.1155443]) * KG_CM2
-#: the article's printed (rounded) moments; physics.md §5's 3.857445 s is computed from these
+#: the article's printed (rounded) moments; docs/stability.md §3's 3.857445 s is computed from these
 T_HANDLE_PRINTED = np.array([0.299, 0.408, 0.116]) * KG_CM2
 ARTICLE_RUNS = {"x": [4.0, 0.1, 0.1], "y": [0.1, 4.0, 0.1], "z": [0.1, 0.1, 4.0]}
 

@@ -70,7 +70,7 @@ class Analysis:
         Whether two or three principal moments are equal within ``symmetry_tolerance``
         (:func:`~meshtumble.core.inertia.classify_symmetry`). The principal axes in the plane of
         equal moments are then arbitrary (chosen nearest the part axes), and the part precesses
-        freely instead of flipping (physics.md §10).
+        freely instead of flipping (docs/stability.md §4).
     symmetry_tolerance : float
         Relative tolerance of that judgement (``--symmetry-tol``).
     assembly : Assembly or None

@@ -33,7 +33,7 @@ class Material:
 
 
 # Typical room-temperature densities. "Inventor" is the value of Autodesk Inventor's default
-# material library, which reproduces the article's iProperties (docs/physics.md §1); ASM is the
+# material library, which reproduces the article's iProperties (docs/mass-properties.md §5); ASM is the
 # ASM Handbook / ASM Aerospace Specification Metals data sheets; CRC is the CRC Handbook of
 # Chemistry and Physics (97th ed.); polymer values are mid-range datasheet values (MatWeb).
 MATERIALS: tuple[Material, ...] = (

@@ -194,7 +194,7 @@ def _count(n: int, noun: str) -> str:
 
 
 def symmetry_lines(analysis: Analysis) -> list[str]:
-    """What the report says of the part's symmetry (physics.md §10)."""
+    """What the report says of the part's symmetry (docs/stability.md §4)."""
     tol = f"{analysis.symmetry_tolerance:g}"
     if analysis.symmetry == "asymmetric":
         return [f"  Symmetry         asymmetric (no two principal moments equal within {tol}, relative)"]

@@ -18,8 +18,9 @@ name            files                                  on
 ``summary``     ``summary.json``                       always
 ==============  =====================================  ==========================================
 
-:func:`register_writer` adds an entry (a later issue's glTF, MJCF or URDF exporter): on by default,
-or switched by an :class:`meshtumble.requests.OutputSpec` field. Each file name is one constant here.
+:func:`register_writer` adds an entry (a file of every run folder): on by default, or switched by an
+:class:`meshtumble.requests.OutputSpec` field. Each file name is one constant here. Model files for
+other tools (MJCF, URDF, SDF) are not run files: :mod:`meshtumble.exports` writes them (``export``).
 """
 
 from __future__ import annotations
@@ -153,6 +154,8 @@ def selected_writers(output) -> list[Writer]:
 def publish_run(record: RunRecord, output, *, wall: float) -> tuple[Path, dict]:
     """Write the run folder of ``record`` through the selected writers; its final path and summary.
 
+    Nothing is left behind on failure (:class:`meshtumble.outputs.RunFolder`).
+
     Parameters
     ----------
     record : RunRecord
@@ -161,8 +164,6 @@ def publish_run(record: RunRecord, output, *, wall: float) -> tuple[Path, dict]:
         The folder the run folder is made in, and what is written.
     wall : float, s
         The simulation's wall time (``wall_s`` in the summary).
-
-    Nothing is left behind on failure (:class:`meshtumble.outputs.RunFolder`).
     """
     summary = {**record.simulation.summary(), "wall_s": wall}
     writers = selected_writers(output)

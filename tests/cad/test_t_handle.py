@@ -45,7 +45,7 @@ def test_the_closed_form_by_hand_is_meshtumbles():
     volume, area, cx, _ = by_hand()
     exact = t_handle_exact()
     assert exact.volume == pytest.approx(volume, rel=1e-14) and exact.area == pytest.approx(area, rel=1e-14)
-    assert volume == pytest.approx(11447.6391e-9, rel=1e-9)  # physics.md §1
+    assert volume == pytest.approx(11447.6391e-9, rel=1e-9)  # docs/mass-properties.md §5
     assert exact.centroid[0] == pytest.approx(cx, rel=1e-14)
 
 

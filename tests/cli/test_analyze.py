@@ -13,7 +13,7 @@ from meshtumble.cli import main
 
 IPROPERTIES = str(Path(__file__).resolve().parents[2] / "shapes" / "t_handle.iproperties.toml")
 
-# The T-handle's exact solid, published in physics.md §1 (converged values, checked against the
+# The T-handle's exact solid, published in docs/mass-properties.md §5 (converged values, checked against the
 # closed-form volume π r² (100 + 50) − (8/3) r³, r = 5 mm), SI; its area by hand: both lateral
 # surfaces less the 4r² of each inside the other, and three end caps
 EXACT_VOLUME = 11447.6391e-9  # m³
@@ -110,7 +110,7 @@ def test_report_units_are_a_consistent_set_and_said_in_one_line(capsys, choice):
     assert code == 0
     inertia = choice.replace("2", "²").replace("-", "·")
     assert f"Units: mass {mass_unit}, length {length_unit}, inertia {inertia}" in out.splitlines()
-    # the exact solid (physics.md §1); the 512-segment mesh is within 3e-5 of it
+    # the exact solid (docs/mass-properties.md §5); the 512-segment mesh is within 3e-5 of it
     mass, unit = _printed(out, "Mass")
     assert unit == mass_unit and mass == pytest.approx(EXACT_MASS / kg, rel=1e-4)
     volume, unit = _printed(out, "Volume")
@@ -164,7 +164,7 @@ def test_cli_import_is_light():
 
 def tessellated(kind, path):
     """A torus, rod or cube turned off the part axes and written as STL: float32 corners leave
-    its equal principal moments unequal by 1e-10..1e-7 (physics.md §10), mm."""
+    its equal principal moments unequal by 1e-10..1e-7 (docs/stability.md §4), mm."""
     import trimesh
     from scipy.spatial.transform import Rotation
 

@@ -22,7 +22,7 @@ def test_the_table_prints_each_density_in_both_units(capsys):
     header, *rows = out.splitlines()
     assert header.split()[:3] == ["material", "g/cm³", "kg/m³"]
     titanium = next(row for row in rows if row.startswith("Titanium "))
-    # the article's titanium: 4.51 g/cm³ = 4510 kg/m³ (physics.md §1)
+    # the article's titanium: 4.51 g/cm³ = 4510 kg/m³ (docs/mass-properties.md §5)
     assert titanium.split()[1:3] == ["4.51", "4510"]
     water = next(row for row in rows if row.startswith("Water "))
     assert water.split()[1:3] == ["0.9982", "998.2"]  # CRC Handbook, water at 20 °C

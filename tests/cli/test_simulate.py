@@ -287,7 +287,7 @@ def test_a_torus_precesses_instead_of_flipping(capsys, tmp_path):
     summary = json.loads(out)
     assert summary["symmetry"] == "axisymmetric" and summary["stable"]
     assert summary["flips"] == 0 and summary["flip_interval_s"] is None
-    # physics.md §10: Ω = (I3 − I1)/I1 · ω3, the moments from the torus's own analysis
+    # docs/stability.md §4: Ω = (I3 − I1)/I1 · ω3, the moments from the torus's own analysis
     moments = np.array(summary["principal_moments_kg_m2"])
     omega3 = (
         np.array(summary["omega0_rad_s"])

@@ -7,7 +7,7 @@ from meshtumble.core import integrators as ig
 from meshtumble.core import quaternion as quat
 from meshtumble.core import rigidbody as rb
 
-#: the article's printed moments, kg·m² (physics.md §5, §6 were measured with these)
+#: the article's printed moments, kg·m² (docs/stability.md §3 and docs/integrators.md §6 were measured with these)
 ARTICLE = np.array([0.299, 0.408, 0.116]) * 1e-4
 INTERMEDIATE_RUN = np.array([4.0, 0.1, 0.1])
 
@@ -52,7 +52,7 @@ def test_splitting_energy_bounded_while_rk4_drifts():
 
 
 def test_euler_reproduces_the_article_drift():
-    """physics.md §6: 1.5e-1 in energy, 7.2e-2 in |L|, 0.46 rad/s in ω over 100 s at 1 ms."""
+    """docs/integrators.md §6: 1.5e-1 in energy, 7.2e-2 in |L|, 0.46 rad/s in ω over 100 s at 1 ms."""
     t = np.arange(1, 100001) * 1e-3
     omega, q = ig.euler(ARTICLE, INTERMEDIATE_RUN, t)
     energy = rb.energy(ARTICLE, omega) / rb.energy(ARTICLE, INTERMEDIATE_RUN) - 1

@@ -1,5 +1,5 @@
 """The exact T-handle in closed form against two independent references:
-the converged values in docs/physics.md §1 (a mesh refined to 8192 segments and
+the converged values in docs/mass-properties.md §5 (a mesh refined to 8192 segments and
 Richardson-extrapolated), and direct numerical quadrature of the overlap (scipy)."""
 
 import numpy as np

@@ -1,5 +1,5 @@
 """The torque-free analysis: nearest axis, stability, flips (the article's three runs), and the
-symmetric verdicts (physics.md §10), through simulate and directly."""
+symmetric verdicts (docs/stability.md §4), through simulate and directly."""
 
 import numpy as np
 import pytest
@@ -49,7 +49,7 @@ def test_noise_in_equal_moments_made_the_torus_unstable_and_no_longer_does():
     assert sim.symmetry == "axisymmetric" and sim.stable
     assert sim.flip_interval is None and sim.flips == 0
     assert sim.nearest_axis == "equal-moment plane"
-    # Ω = (I3 − I1)/I1 · ω3 (physics.md §10), with I1 the mean of the equal pair
+    # Ω = (I3 − I1)/I1 · ω3 (docs/stability.md §4), with I1 the mean of the equal pair
     i1, i3 = TORUS[:2].mean(), TORUS[2]
     expected = (i3 - i1) / i1 * omega0[2]
     assert sim.precession_rate == pytest.approx(expected, rel=1e-12)
@@ -77,7 +77,7 @@ def rod_phase_error(method, step):
 
 @pytest.mark.parametrize("method", ["exact", "rk4", "dop853"])
 def test_rod_precesses_backwards_about_its_axis(method):
-    """Prolate: I_s < I_p, so Ω = (I_s − I_p)/I_p · ω_s < 0 for ω_s > 0 (physics.md §10)."""
+    """Prolate: I_s < I_p, so Ω = (I_s − I_p)/I_p · ω_s < 0 for ω_s > 0 (docs/stability.md §4)."""
     assert rod_phase_error(method, 1e-3) < 1e-9
 
 

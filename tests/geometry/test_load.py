@@ -50,7 +50,7 @@ def test_t_handle_is_one_clean_closed_body():
 
 def test_t_handle_moments_within_1e_4_of_the_exact_solid():
     props = triangles.mass_properties(build_t_handle().triangles, density=4510.0)
-    exact = np.array([0.2994311, 0.4084842, 0.1155443]) * 1e-4  # kg·m², physics.md §1
+    exact = np.array([0.2994311, 0.4084842, 0.1155443]) * 1e-4  # kg·m², docs/mass-properties.md §5
     moments = np.diag(props.inertia_centroid)
     assert np.all(np.abs(moments / exact - 1) < 1e-4)
     assert props.volume == pytest.approx(11447.6391e-9, rel=1e-4)

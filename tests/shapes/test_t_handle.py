@@ -1,5 +1,5 @@
 """meshtumble.shapes.t_handle: the T-handle's entry, its builder at other dimensions judged against
-its own exact solid (physics.md §1), and its Inventor reference values shipped as package data."""
+its own exact solid (docs/mass-properties.md §5), and its Inventor reference values shipped as package data."""
 
 import dataclasses
 import fnmatch
@@ -27,11 +27,11 @@ def test_the_t_handle_entry():
     assert dataclasses.is_dataclass(entry) and entry.builder is build_t_handle
     with pytest.raises(dataclasses.FrozenInstanceError):
         entry.exact = None
-    # the article's dimensions (physics.md §1), in metres
+    # the article's dimensions (docs/mass-properties.md §5), in metres
     assert entry.defaults() == {"diameter": 0.010, "stem_length": 0.050, "bar_length": 0.100}
     assert all(p.unit == "m" for p in entry.parameters.values())
     assert entry.exact is t_handle_exact
-    # the Inventor values ship as package data: the article's printed moments (physics.md §1)
+    # the Inventor values ship as package data: the article's printed moments (docs/mass-properties.md §5)
     values = read_toml(entry.reference)["center_of_gravity_inertia"]
     assert (values["Ixx"], values["Iyy"], values["Izz"]) == ("0.299", "0.408", "0.116")
 
@@ -42,7 +42,7 @@ def test_a_t_handle_of_other_dimensions_is_judged_against_its_own_exact_solid():
     assert isinstance(part, Part) and part.shape == "t-handle"
     assert part.parameters == {"diameter": 0.02, "stem_length": 0.05, "bar_length": 0.1}
     analysis = analyze(part, TITANIUM)
-    # the closed-form volume of physics.md §1, π r² (L_bar + L_stem) − (8/3) r³, at r = 10 mm
+    # the closed-form volume of docs/mass-properties.md §5, π r² (L_bar + L_stem) − (8/3) r³, at r = 10 mm
     r = 0.01
     assert analysis.exact.volume == pytest.approx(math.pi * r * r * 0.15 - 8 / 3 * r**3, rel=1e-14)
     errors = analysis.tessellation_error()

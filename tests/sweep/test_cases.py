@@ -11,7 +11,7 @@ from meshtumble.dynamics import simulate
 from meshtumble.sweep.cases import NEAREST_NAMES, fibonacci_directions, verdicts
 from meshtumble.sweep.samples import parse_spread, samples_of
 
-#: the T-handle's principal moments (physics.md §1, kg·m²), ascending: z, x, y
+#: the T-handle's principal moments (docs/mass-properties.md §5, kg·m²), ascending: z, x, y
 T_HANDLE = np.array([0.1155443e-4, 0.2994311e-4, 0.4084842e-4])
 
 

@@ -1,6 +1,6 @@
 """meshtumble sweep on a real Dask cluster (a scheduler and two worker processes on 127.0.0.1, started
 here): the T-handle's stability map (directions near the intermediate axis flip, near the min and
-max axes they do not: physics.md §5), the run folder's files, chunks on Dask equal to one process."""
+max axes they do not: docs/stability.md §3), the run folder's files, chunks on Dask equal to one process."""
 
 from __future__ import annotations
 
@@ -44,7 +44,7 @@ def test_t_handle_stability_map(scheduler, tmp_path, capsys):
     assert len(table) == n and [r["case"] for r in table] == list(range(n))
     d = np.array([[r["direction_x"], r["direction_y"], r["direction_z"]] for r in table])
     flips = np.array([not r["stable"] for r in table])
-    # the T-handle's principal axes are its part axes: min z, intermediate x, max y (physics.md §1)
+    # the T-handle's principal axes are its part axes: min z, intermediate x, max y (docs/mass-properties.md §5)
     near = np.cos(np.radians(15.0))
     assert flips[np.abs(d[:, 0]) > near].all()
     assert not flips[np.abs(d[:, 1]) > near].any() and not flips[np.abs(d[:, 2]) > near].any()

@@ -22,7 +22,7 @@ def physical_violation(moments: np.ndarray, rtol: float = TRIANGLE_RTOL) -> str 
     """Which condition a rigid body's principal moments break, or None if they are valid.
 
     A real body's principal moments are positive and obey the triangle inequality
-    ``Ia + Ib ≥ Ic`` for every permutation (physics.md §10; MuJoCo's compiler and Drake's
+    ``Ia + Ib ≥ Ic`` for every permutation (docs/mass-properties.md §5; MuJoCo's compiler and Drake's
     ``IsPhysicallyValid`` check the same); for ascending moments only ``I1 + I2 ≥ I3`` can fail.
 
     Parameters
@@ -58,7 +58,7 @@ def _equal(a: float, b: float, rtol: float) -> bool:
 def classify_symmetry(moments, rtol: float) -> tuple[str, int | None]:
     """Whether principal moments are all different, two equal, or three equal within ``rtol``.
 
-    Tessellation leaves the equal moments of a symmetric part unequal by ~1e-8 (physics.md §10),
+    Tessellation leaves the equal moments of a symmetric part unequal by ~1e-8 (docs/stability.md §4),
     so equality is judged within a relative tolerance above that noise.
 
     Parameters

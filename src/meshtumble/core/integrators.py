@@ -158,7 +158,7 @@ def _outputs(out: np.ndarray, batched: bool, extra: bool):
 
 
 def _quaternion_rates(a, b, c, d, w1, w2, w3):
-    """``½ Ξ(q) ω`` (physics.md §2, the article's matrix with its row-2 typo fixed)."""
+    """``½ Ξ(q) ω`` (docs/euler.md §2, the article's matrix with its row-2 typo fixed: §4)."""
     return (
         0.5 * (-b * w1 - c * w2 - d * w3),
         0.5 * (a * w1 - d * w2 + c * w3),

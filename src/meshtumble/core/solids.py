@@ -28,7 +28,7 @@ class ExactSolid:
         return parallel_axis(origin, -density * self.volume, self.centroid)
 
 
-#: the article's T-handle (docs/physics.md §1), m: both the mesh builder and the exact solid default to it
+#: the article's T-handle (docs/mass-properties.md §5), m: both the mesh builder and the exact solid default to it
 T_HANDLE_DIAMETER, T_HANDLE_STEM_LENGTH, T_HANDLE_BAR_LENGTH = 0.010, 0.050, 0.100
 
 

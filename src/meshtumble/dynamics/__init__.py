@@ -30,7 +30,7 @@ tessellation leaves ~1e-8 between the equal moments of a torus, rod or cube) mak
 axisymmetric or spherical (:func:`meshtumble.core.inertia.classify_symmetry`). :func:`simulate`
 then symmetrises the moments (the equal ones replaced by their mean, a change within the
 tolerance) before any method runs, and gives the symmetric verdict: free precession, never
-"unstable", no flips (physics.md §10). Symmetrising is chosen over evaluating the slightly
+"unstable", no flips (docs/stability.md §4). Symmetrising is chosen over evaluating the slightly
 unequal moments so that the motion agrees with that verdict however long the run: with
 I1 < I2 by 1e-8, a spin in the plane of the equal moments is an intermediate-axis spin whose
 "flip" after thousands of seconds is tessellation noise, not physics. The exact solution handles

@@ -4,7 +4,7 @@ verdicts (free precession, its rate).
 
 Inputs are the simulated moments (ascending, kg·m², symmetrised), the initial ω (principal axes,
 rad/s), the exact solution of that start (:class:`meshtumble.core.rigidbody.TorqueFreeSolution`)
-and the samples; physics.md §5 and §10. No printing, no I/O.
+and the samples; docs/stability.md §3 and §4. No printing, no I/O.
 """
 
 from __future__ import annotations

@@ -163,7 +163,7 @@ class Simulation:
         run has None, None and no flip times.
     precession_rate : float or None
         Axisymmetric part: the body-frame free-precession rate of ω about the symmetry axis
-        (physics.md §10), Ω = (I_s − I_p)/I_p · ω_s, with I_s the moment about the symmetry axis
+        (docs/stability.md §4), Ω = (I_s − I_p)/I_p · ω_s, with I_s the moment about the symmetry axis
         (the row of ``principal_axes`` whose moment differs), I_p the other two and ω_s the
         component of ω(0) along that row. Signed: ω's component across the axis turns by
         +Ω about that row (counter-clockwise seen from its tip), ω_perp' = Ω e_s × ω_perp; the
@@ -275,6 +275,9 @@ def simulate(
 ) -> Simulation:
     """Tumbling of a part, torque-free unless torques or a damper are given, sampled at ``t``.
 
+    Methods refuse the models they cannot integrate in one line naming those that can
+    (``exact`` is torque-free only).
+
     Parameters
     ----------
     principal_moments, principal_axes : array_like, shapes (3,) and (3, 3)
@@ -312,9 +315,6 @@ def simulate(
         the attitude relative to it: :mod:`meshtumble.core.torques`).
     damper : (J, C), optional
         A spherical nutation damper: inner inertia J kg·m², damping C N·m·s.
-
-    Methods refuse the models they cannot integrate in one line naming those that can
-    (``exact`` is torque-free only).
 
     Returns
     -------

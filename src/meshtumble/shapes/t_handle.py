@@ -1,4 +1,4 @@
-"""The built-in T-handle of the article (physics.md §1): two solid cylinders, meshed by manifold3d."""
+"""The built-in T-handle of the article (docs/mass-properties.md §5): two solid cylinders, meshed by manifold3d."""
 
 from __future__ import annotations
 
@@ -22,7 +22,7 @@ def build_t_handle(
     segments: int | None = None,
     units: str = DEFAULT_UNITS,
 ) -> BuiltinPart:
-    """The T-handle of the article (physics.md §1): the union of two solid cylinders.
+    """The T-handle of the article (docs/mass-properties.md §5): the union of two solid cylinders.
 
     Parameters
     ----------

@@ -1,7 +1,7 @@
 """The verdicts of many torque-free starts at once: nearest axis, stability, flip interval, flips.
 
 Pure numerics (numpy in, arrays out, no I/O). The verdicts are those of ``meshtumble simulate``
-(:func:`meshtumble.dynamics.analysis.analyze`, physics.md §5 and §10), computed for a batch of
+(:func:`meshtumble.dynamics.analysis.analyze`, docs/stability.md §3 and §4), computed for a batch of
 bodies from the vectorised exact solution (:class:`meshtumble.core.rigidbody.TorqueFreeSolution`)
 without sampling the motion:
 

@@ -29,7 +29,7 @@ def test_article_experiments_match_dop853(moments, axis):
 
 
 def test_article_table_values():
-    """physics.md §5: k² and L²/2E for the printed moments."""
+    """docs/stability.md §3: k² and L²/2E for the printed moments."""
     for axis, (ratio, k2) in {"x": (0.299049, 0.99929), "y": (0.407898, 5.9e-4), "z": (0.116933, 1.9e-3)}.items():
         sol = rb.TorqueFreeSolution(T_HANDLE_PRINTED, ARTICLE_RUNS[axis])
         assert sol.angular_momentum_norm[0] ** 2 / (2 * sol.energy[0]) / KG_CM2 == pytest.approx(ratio, abs=1e-6)
@@ -43,7 +43,7 @@ def flip_times(moments, omega0, horizon):
 
 
 def test_intermediate_axis_flip_interval_printed_moments():
-    """(0.299, 0.408, 0.116) kg·cm² give physics.md's 3.857445 s, the first flip near 2.256 s."""
+    """(0.299, 0.408, 0.116) kg·cm² give docs/stability.md §3's 3.857445 s, the first flip near 2.256 s."""
     sol, times = flip_times(T_HANDLE_PRINTED, ARTICLE_RUNS["x"], 30.0)
     assert sol.half_period[0] == pytest.approx(3.857445, abs=1e-6)
     assert sol.omega_period[0] == pytest.approx(7.714890, abs=2e-6)
