@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from meshtumble import options as opts
+from meshtumble import limits as opts
 from meshtumble.cli import main
 from meshtumble.errors import MeshtumbleError
 from meshtumble.readers import read_mesh
@@ -182,7 +182,7 @@ def test_memory_check_names_the_figure_and_the_limit(monkeypatch):
 def test_available_memory_respects_an_address_space_limit():
     code = (
         "import resource; resource.setrlimit(resource.RLIMIT_AS, (3_000_000_000, resource.RLIM_INFINITY)); "
-        "from meshtumble.options import available_memory; print(available_memory())"
+        "from meshtumble.limits import available_memory; print(available_memory())"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert 0 < int(out) < 3_000_000_000

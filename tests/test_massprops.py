@@ -109,7 +109,7 @@ def test_report_and_json_say_where_the_length_unit_came_from(source, label):
 )
 def test_symmetry_within_the_default_tolerance(moments, expected):
     from meshtumble.core.inertia import classify_symmetry
-    from meshtumble.options import SYMMETRY_RTOL
+    from meshtumble.core.tolerances import SYMMETRY_RTOL
 
     assert classify_symmetry(moments, SYMMETRY_RTOL) == expected
 

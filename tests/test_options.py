@@ -8,26 +8,22 @@ import sys
 
 import pytest
 
-from meshtumble import options
+from meshtumble import limits, options
+from meshtumble.core.tolerances import SYMMETRY_RTOL
+from meshtumble.dynamics.methods import METHODS
 from meshtumble.errors import MeshtumbleError
-from meshtumble.names import AXES, METHODS
-from meshtumble.options import (
-    DEFAULTS,
-    MAX_RATE,
+from meshtumble.limits import (
     MEMORY_FRACTION,
     SEGMENTS_RANGE,
-    SYMMETRY_RTOL,
-    RunOptions,
-    check_density,
     check_memory,
     check_range,
     check_segments,
     check_symmetry_tol,
     estimate_memory,
     fmt,
-    parse_omega,
-    study_options,
 )
+from meshtumble.names import AXES
+from meshtumble.options import DEFAULTS, MAX_RATE, RunOptions, check_density, parse_omega, study_options
 from meshtumble.requests import STUDY_AXES
 
 
@@ -122,28 +118,28 @@ def test_density_and_symmetry_tolerance():
 def test_memory_estimate_adds_each_cost():
     assert estimate_memory() == 0
     assert estimate_memory(samples=10, flips=100, segments=2, triangles=3) == (
-        10 * options.BYTES_PER_SAMPLE
-        + 100 * options.BYTES_PER_FLIP
-        + 2 * options.BYTES_PER_SEGMENT
-        + 3 * options.BYTES_PER_TRIANGLE
+        10 * limits.BYTES_PER_SAMPLE
+        + 100 * limits.BYTES_PER_FLIP
+        + 2 * limits.BYTES_PER_SEGMENT
+        + 3 * limits.BYTES_PER_TRIANGLE
     )
 
 
 def test_a_run_beyond_the_memory_fraction_is_refused_with_the_figures(monkeypatch):
-    monkeypatch.setattr(options, "available_memory", lambda: 1_000_000_000)
+    monkeypatch.setattr(limits, "available_memory", lambda: 1_000_000_000)
     check_memory("fits", MEMORY_FRACTION * 1e9)  # at the limit: accepted
     with pytest.raises(MeshtumbleError, match=r"^big: needs about 0\.6 GB, more than 50% of the 1 GB available$"):
         check_memory("big", 6e8)
     with pytest.raises(MeshtumbleError, match=r"^2000001 samples \(--duration 2000 s at --dt 0\.001 s\): needs about"):
         RunOptions(duration=2000.0).check()  # 2e6 samples × 400 B = 0.8 GB > 0.5 GB
-    monkeypatch.setattr(options, "available_memory", lambda: None)  # unknown: nothing refused
+    monkeypatch.setattr(limits, "available_memory", lambda: None)  # unknown: nothing refused
     check_memory("anything", 1e30)
 
 
 def test_available_memory_is_bounded_by_an_address_space_limit():
     code = (
         "import resource; resource.setrlimit(resource.RLIMIT_AS, (2 * 1024**3, resource.RLIM_INFINITY)); "
-        "from meshtumble.options import available_memory; print(available_memory())"
+        "from meshtumble.limits import available_memory; print(available_memory())"
     )
     room = int(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout)
     assert 0 <= room < 2 * 1024**3

@@ -6,7 +6,7 @@ what the command line gave into one :class:`RunRequest` (part, material, run opt
 command line overriding; :mod:`meshtumble.unchanged` tells whether the part is still
 the one the config recorded (``check_part_file``, ``moments_changed``, ``assembly_changed``,
 re-exported here). An assembly's config also has an ``[assembly]`` table
-(:func:`meshtumble.runs.assembly_record`).
+(:func:`meshtumble.runconfig.assembly_record`).
 Import-light (no numpy): the command line imports it.
 """
 
@@ -18,23 +18,16 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 
 from .errors import MeshtumbleError
+from .limits import check_number, check_segments, check_symmetry_tol, short_repr
 from .materials import Material, resolve_material
-from .options import (
-    TORQUED_METHOD,
-    RunOptions,
-    check_density,
-    check_number,
-    check_segments,
-    check_symmetry_tol,
-    short_repr,
-)
+from .options import TORQUED_METHOD, RunOptions, check_density
 from .requests import DEFAULT_PART, PartSpec, is_assembly_file
 
 #: fields of RunOptions by the type a config file must give them
 _NUMBER_FIELDS = ("spin", "perturb", "duration", "dt", "rtol")
 _TEXT_FIELDS = ("axis", "method")
 
-#: the keys a config.toml may hold, by table (what :func:`meshtumble.runs.run_config` writes)
+#: the keys a config.toml may hold, by table (what :func:`meshtumble.runconfig.run_config` writes)
 CONFIG_KEYS = {
     "": ("meshtumble_version", "part", "material", "assembly", "mass_properties", "simulation"),
     "part": (
@@ -153,7 +146,7 @@ class RunConfig:
     first run started; ``notes`` says so); ``sha256`` the part file's recorded content hash
     (None for a built-in shape or an older config).
     For an assembly's config, ``assembly`` is its ``[assembly]`` table (what each part was made of
-    and read from, :func:`meshtumble.runs.assembly_record`), and ``density`` is None when it
+    and read from, :func:`meshtumble.runconfig.assembly_record`), and ``density`` is None when it
     recorded no default material; None for a part. ``material_map`` is the ``--material-map``
     a scene file's assembly was read with (None: none). ``deflection`` is the tessellation of a
     part read from a B-rep (linear m, angular rad; None for a mesh or an older config).

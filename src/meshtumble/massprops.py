@@ -24,12 +24,13 @@ from .core.inertia import (
     rotation_to_principal_deg,
 )
 from .core.solids import ExactSolid
+from .core.tolerances import SYMMETRY_RTOL
 from .core.triangles import MassProperties, properties_from_integrals, properties_from_totals, summed_integrals
 from .errors import MeshtumbleError
 from .geometry import Part
+from .limits import check_symmetry_tol
 from .materials import Material, resolve_material
-from .options import SYMMETRY_RTOL, check_symmetry_tol
-from .requests import PartSpec, ReferenceSpec
+from .requests import PartSpec, ReferenceSpec, is_assembly_file
 from .shapes import exact_solid
 from .units import LENGTH_M, PRODUCTS
 
@@ -212,7 +213,7 @@ def analyze(part: Part, material: Material, symmetry_tol: float | None = None) -
     material : Material
     symmetry_tol : float, optional
         Principal moments equal within this relative tolerance make the part axisymmetric or
-        spherical (default :data:`~meshtumble.options.SYMMETRY_RTOL`, 1e-6). The moments are
+        spherical (default :data:`~meshtumble.core.tolerances.SYMMETRY_RTOL`, 1e-6). The moments are
         reported as integrated; only the axes in a plane of equal moments are re-chosen, nearest
         the part axes (the tessellation noise would otherwise pick them).
 
@@ -375,7 +376,7 @@ def merged_part(assembly: Assembly) -> Part:
         vertices=vertices,
         faces=faces,
         # an assembly TOML states its unit; a scene file's objects share the file's own unit source
-        units_source="file" if assembly.source.lower().endswith(".toml") or not parts else parts[0].units_source,
+        units_source="file" if is_assembly_file(assembly.source) or not parts else parts[0].units_source,
         bodies=sum(p.bodies for p in parts),
         inverted_fixed=sum(p.inverted_fixed for p in parts),
         degenerate=sum(p.degenerate for p in parts),
@@ -414,7 +415,7 @@ FINITE_RANGE = (1e-150, 1e150)
 
 def check_finite_properties(part: Part, material: Material, properties: MassProperties) -> None:
     """Refuse a density that makes the mass or the moments of inertia underflow or overflow."""
-    from .options import fmt
+    from .limits import fmt
 
     low, high = FINITE_RANGE
     arrays = (
@@ -500,8 +501,6 @@ def load_assembly(spec: PartSpec, material: Material | None) -> Assembly | None:
 
     Looked up on the package when called, so that a test may stand in for the loaders.
     """
-    from .requests import is_assembly_file
-
     if not is_assembly_file(spec.source) and not getattr(spec, "material_map", None):
         return None  # a plain part: the loaders (and their imports) are not needed
     from . import assembly as assemblies

@@ -5,13 +5,6 @@ can offer them in ``--help``."""
 PRINCIPAL_NAMES = ("min", "intermediate", "max")
 #: spin axes: principal axes by moment, or the part's own axes
 AXES = PRINCIPAL_NAMES + ("x", "y", "z")
-#: default relative and absolute tolerances of the DOP853 integrator (``--rtol``)
-DOP853_RTOL, DOP853_ATOL = 1e-12, 1e-14
-
-
-def __getattr__(name: str):
-    if name == "METHODS":  # the dynamics methods' names, from their registry (import-light)
-        from .dynamics.methods import METHODS
-
-        return tuple(METHODS)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+#: the initial spin of a run unless told otherwise, the article's: 4 rad/s about the intermediate
+#: axis, 0.1 rad/s about each of the other two (``--axis``, ``--spin``, ``--perturb``)
+DEFAULT_AXIS, DEFAULT_SPIN, DEFAULT_PERTURB = "intermediate", 4.0, 0.1

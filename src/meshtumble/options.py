@@ -1,54 +1,24 @@
-"""What to simulate: :class:`RunOptions` and the checks every input gets before any work.
+"""What to simulate: :class:`RunOptions`, the command line's typed request of a run, and the checks
+it gets before any work (its bounds, :func:`check_density`, the parsers of ``--omega``,
+``--torque``, ``--damper``), the defaults (:data:`DEFAULTS`) and the study's options.
 
-Range checks with one-line refusals (:func:`check_range`, :func:`check_segments`,
-:func:`check_density`, :func:`check_symmetry_tol`), the run-cost estimate and the memory refusal
-(:func:`estimate_memory`, :func:`check_memory`, :func:`available_memory`), and the defaults
-(:data:`DEFAULTS`). Reading an earlier run's ``config.toml`` is :mod:`meshtumble.config`.
+The checks shared with the stages (numbers, segments, the memory budget) are
+:mod:`meshtumble.limits`; the core's default tolerances are :mod:`meshtumble.core.tolerances`.
+Nothing but the command line and the request builders (:mod:`meshtumble.config`) imports this
+module. Reading an earlier run's ``config.toml`` is :mod:`meshtumble.config`.
 Import-light (no numpy) so that the command line can show the defaults in ``--help``.
 """
 
 from __future__ import annotations
 
 import math
-import numbers
 from dataclasses import dataclass, fields
 
+from .core.tolerances import DOP853_RTOL
 from .dynamics.methods import get_method
 from .errors import MeshtumbleError
-from .names import AXES, DOP853_RTOL
-
-#: relative tolerance within which principal moments count as equal (``--symmetry-tol``): above
-#: the ~1e-8 a tessellation leaves between the equal moments of a torus, rod or cube, below the
-#: 1e-4 the default T-handle mesh is within of its exact solid
-SYMMETRY_RTOL = 1e-6
-
-
-#: ends of unpaired edges closer than this fraction of the part's bounding-box diagonal are welded
-#: (``--weld-tol``): far above the ~1e-16 relative noise of exporters that write 0 as ±1e-16, far
-#: below any real feature or gap
-WELD_TOLERANCE = 1e-10
-
-
-def check_symmetry_tol(value: float | None) -> float:
-    """``value`` (default :data:`SYMMETRY_RTOL`) if it is a relative tolerance in [0, 0.1]."""
-    if value is None:
-        return SYMMETRY_RTOL
-    if isinstance(value, bool) or not (isinstance(value, (int, float)) and 0 <= value <= 0.1):
-        raise MeshtumbleError(f"--symmetry-tol {value!r}: must be a relative tolerance in [0, 0.1]")
-    return float(value)
-
-
-#: bytes held per output sample (ω, q, diagnostics, CSV buffers), to refuse runs that cannot fit
-BYTES_PER_SAMPLE = 400
-#: bytes held per flip time the exact solution lists (the times and their temporaries)
-BYTES_PER_FLIP = 32
-#: bytes manifold3d and the mesh checks hold per segment of a built-in shape (measured: 0.54 GB at
-#: 65536 segments of the T-handle, 2.75 GB at 400000)
-BYTES_PER_SEGMENT = 8_500
-#: bytes per triangle of a mesh (corners, welding, edges, integrals)
-BYTES_PER_TRIANGLE = 600
-#: fraction of the available memory (MemAvailable) a run may plan to use
-MEMORY_FRACTION = 0.5
+from .limits import check_memory, check_range, estimate_memory, fmt, short_repr
+from .names import AXES, DEFAULT_AXIS, DEFAULT_PERTURB, DEFAULT_SPIN
 
 #: largest |rate| (rad/s) of --spin, --perturb and --omega: far beyond any physical part (a steel
 #: rotor bursts below 1e4 rad/s), so that I·ω², ω·t and the elliptic constants stay finite
@@ -57,9 +27,6 @@ MAX_RATE = 1e9
 MAX_DURATION, MIN_DT = 1e12, 1e-12
 #: --rtol of dop853: below 1e-15 DOP853 cannot step (round-off); above 0.1 it means nothing
 RTOL_RANGE = (1e-15, 0.1)
-#: --segments of a built-in shape: 3 at least; above 65536 manifold3d merges the extra vertices
-#: (the triangle count stops growing) while memory and time keep growing
-SEGMENTS_RANGE = (3, 65536)
 #: largest number of output samples considered at all, before memory is looked at
 MAX_SAMPLES = 10**12
 #: largest |component| of --torque (N·m), J and C of --damper: far beyond any part, finite arithmetic
@@ -70,91 +37,6 @@ ORBIT_ALTITUDE_RANGE = (0.0, 1e9)
 TORQUED_METHOD = "dop853"
 #: the frames ``--torque`` takes, and the RunOptions field of each
 TORQUE_FRAMES = {"body": "torque_body", "inertial": "torque_inertial"}
-
-
-def fmt(value) -> str:
-    """A number for a message: 4 significant digits (never 300 digits of a huge float)."""
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        return repr(value)
-    if isinstance(value, int) and abs(value) < 10**7:
-        return str(value)
-    try:
-        return f"{value:.4g}"
-    except OverflowError:  # an int beyond the floats (--segments 1e400 written out)
-        from decimal import Decimal
-
-        return f"{Decimal(value):.4g}"
-
-
-def short_repr(value) -> str:
-    """``repr(value)``, cut to 60 characters for a message."""
-    text = fmt(value) if isinstance(value, (int, float)) and not isinstance(value, bool) else repr(value)
-    return text if len(text) <= 60 else text[:57] + "..."
-
-
-def check_number(name: str, value, what: str = "a number") -> float:
-    """``value`` as a finite float, or a one-line refusal naming ``name`` (bools and text too)."""
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise MeshtumbleError(f"{name} {value!r}: expected {what}")
-    try:
-        number = float(value)
-    except OverflowError:  # an int too large for a float
-        raise MeshtumbleError(f"{name} {fmt(value)}: too large") from None
-    if not math.isfinite(number):
-        raise MeshtumbleError(f"{name} {value!r}: must be finite")
-    return number
-
-
-def check_range(
-    name: str, value, low: float | None, high: float | None, unit: str = "", *, open_low: bool = False
-) -> float:
-    """``value`` as a float if finite and within [low, high] (``(low`` with ``open_low``)."""
-    number = check_number(name, value)
-    too_low = low is not None and (number <= low if open_low else number < low)
-    if too_low or (high is not None and number > high):
-        lo = "(" if open_low else "["
-        span = (
-            f"in {lo}{fmt(low)}, {fmt(high)}]"
-            if low is not None and high is not None
-            else f"above {fmt(low)}"
-            if low is not None
-            else f"at most {fmt(high)}"
-        )
-        raise MeshtumbleError(f"{name} {fmt(number)}{unit}: must be {span}{unit}")
-    return number
-
-
-def check_segments(value, where: str = "--segments") -> int:
-    """A built-in shape's ``segments``: a whole number in :data:`SEGMENTS_RANGE`."""
-    low, high = SEGMENTS_RANGE
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
-        raise MeshtumbleError(f"{where} {short_repr(value)}: expected a whole number of segments")
-    value = int(value)
-    if not low <= value <= high:
-        raise MeshtumbleError(f"{where} {fmt(value)}: must be in [{low}, {high}]")
-    check_memory(f"{where} {value}", estimate_memory(segments=value))
-    return value
-
-
-def estimate_memory(*, samples: int = 0, flips: float = 0, segments: int = 0, triangles: int = 0) -> float:
-    """Bytes a run needs: its output samples, the flip times the exact solution lists (they grow
-    with spin × duration), a built-in shape's segments and a mesh's triangles."""
-    return (
-        samples * BYTES_PER_SAMPLE
-        + flips * BYTES_PER_FLIP
-        + segments * BYTES_PER_SEGMENT
-        + triangles * BYTES_PER_TRIANGLE
-    )
-
-
-def check_memory(what: str, needed: float) -> None:
-    """Refuse ``what`` when ``needed`` bytes exceed :data:`MEMORY_FRACTION` of the available memory."""
-    available = available_memory()
-    if available is not None and needed > available * MEMORY_FRACTION:
-        raise MeshtumbleError(
-            f"{what}: needs about {needed / 1e9:.4g} GB, more than {MEMORY_FRACTION:.0%} of the "
-            f"{available / 1e9:.4g} GB available"
-        )
 
 
 def check_density(value) -> float:
@@ -171,9 +53,9 @@ class RunOptions:
     orbit's gravity gradient), ``damper`` (J kg·m², C N·m·s: a spherical nutation damper).
     """
 
-    axis: str = "intermediate"
-    spin: float = 4.0
-    perturb: float = 0.1
+    axis: str = DEFAULT_AXIS
+    spin: float = DEFAULT_SPIN
+    perturb: float = DEFAULT_PERTURB
     omega: tuple[float, float, float] | None = None
     duration: float = 20.0
     dt: float = 0.001
@@ -268,42 +150,6 @@ class RunOptions:
 
 #: RunOptions' defaults by field, for the command line's help
 DEFAULTS = {f.name: f.default for f in fields(RunOptions)}
-
-
-def available_memory() -> int | None:
-    """Bytes of memory available to a new allocation, or None if unknown: Linux ``MemAvailable``,
-    or less when an address-space limit (``ulimit -v``, RLIMIT_AS) leaves less room."""
-    available = None
-    try:
-        with open("/proc/meminfo", encoding="ascii") as meminfo:
-            for line in meminfo:
-                if line.startswith("MemAvailable:"):
-                    available = int(line.split()[1]) * 1024
-                    break
-    except (OSError, ValueError, IndexError):
-        pass
-    try:
-        import resource
-
-        limit = resource.getrlimit(resource.RLIMIT_AS)[0]
-        if limit != resource.RLIM_INFINITY:
-            room = max(0, limit - _address_space_used())
-            available = room if available is None else min(available, room)
-    except (ImportError, OSError, ValueError):
-        pass
-    return available
-
-
-def _address_space_used() -> int:
-    """Bytes of address space this process already uses (``VmSize``), 0 if unknown."""
-    try:
-        with open("/proc/self/status", encoding="ascii") as status:
-            for line in status:
-                if line.startswith("VmSize:"):
-                    return int(line.split()[1]) * 1024
-    except (OSError, ValueError, IndexError):
-        pass
-    return 0
 
 
 def parse_omega(text: str) -> tuple[float, float, float]:

@@ -52,7 +52,7 @@ class PartSpec:
         Segments around each cylinder of a built-in shape; None: its default.
     weld_tol : float or None
         Fraction of the bounding-box diagonal within which unpaired edge ends are merged;
-        None: the default (:data:`meshtumble.options.WELD_TOLERANCE`).
+        None: the default (:data:`meshtumble.core.tolerances.WELD_TOLERANCE`).
     union : bool
         Merge overlapping solids with a boolean union.
     material_map : str or None

@@ -6,14 +6,17 @@ import shutil
 from collections.abc import Mapping
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from . import runs
 from .massprops import Analysis
-from .options import RunOptions
 from .outputs import RunFolder, run_folder_name, uninterrupted
 from .record import run_name
 from .requests import OutputSpec
 from .writers import RECORDING_FILE, WRITERS
+
+if TYPE_CHECKING:  # the request's type, named in annotations only: stages do not import options
+    from .options import RunOptions
 
 #: the label of the study's folder holding the combined recording
 STUDY_LABEL = "study"

@@ -52,7 +52,7 @@ def check_part_file(request: RunRequest, *, allow_changed: bool = False) -> list
 def _file_changed(source: str, recorded: str, where: str) -> str | None:
     """What changed about ``source`` since its sha256 was ``recorded``; None if nothing."""
     from .readers import check_regular_file
-    from .runs import file_sha256
+    from .runconfig import file_sha256
 
     check_regular_file(source, "mesh file")
     try:

@@ -26,6 +26,7 @@ from typing import Any
 
 import numpy as np
 
+from .core import quaternion as quat
 from .core.mesh import unit_face_normals
 from .core.quaternion import to_rotation_matrix
 from .outputs import atomic_output
@@ -276,19 +277,8 @@ def slerp(t: np.ndarray, q_part: np.ndarray, at: np.ndarray) -> np.ndarray:
     at = np.clip(at, t[0], t[-1])
     i = np.clip(np.searchsorted(t, at, side="right") - 1, 0, len(t) - 2)
     span = t[i + 1] - t[i]
-    u = np.divide(at - t[i], span, out=np.zeros_like(at), where=span > 0)[:, None]
-    q0, q1 = q[i], q[i + 1]
-    dot = np.sum(q0 * q1, axis=1, keepdims=True)
-    q1 = np.where(dot < 0, -q1, q1)
-    dot = np.abs(dot).clip(max=1.0)
-    theta = np.arccos(dot)
-    sin_theta = np.sin(theta)
-    close = sin_theta < 1e-9  # nearly equal: linear interpolation is exact enough
-    safe = np.where(close, 1.0, sin_theta)
-    w0 = np.where(close, 1 - u, np.sin((1 - u) * theta) / safe)
-    w1 = np.where(close, u, np.sin(u * theta) / safe)
-    out = w0 * q0 + w1 * q1
-    return out / np.linalg.norm(out, axis=1, keepdims=True)
+    u = np.divide(at - t[i], span, out=np.zeros_like(at), where=span > 0)
+    return quat.slerp(q[i], q[i + 1], u)  # the shorter arc
 
 
 def decimate(vertices: np.ndarray, faces: np.ndarray, max_triangles: int):

@@ -34,6 +34,7 @@ import numpy as np
 
 from .outputs import RunFolder, plot_series, run_folder_name, write_csv, write_text
 from .record import RunRecord, run_name
+from .runconfig import run_config
 from .tomlfile import to_toml
 
 CONFIG_FILE = "config.toml"
@@ -186,9 +187,7 @@ def publish_run(record: RunRecord, output, *, wall: float) -> tuple[Path, dict]:
 
 
 def write_config(record: RunRecord, output: RunOutput) -> None:
-    """``config.toml``: everything needed to re-run (:func:`meshtumble.runs.run_config`)."""
-    from .runs import run_config
-
+    """``config.toml``: everything needed to re-run (:func:`meshtumble.runconfig.run_config`)."""
     config = run_config(
         record.analysis, record.options, record.omega_part[0], record.default_material, record.material_map
     )

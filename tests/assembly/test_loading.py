@@ -184,9 +184,9 @@ def test_file_relative_to_the_toml(folder, tmp_path_factory, monkeypatch):
 
 
 def test_memory_checked_before_loading(toml, monkeypatch):
-    import meshtumble.options as options
+    import meshtumble.limits as limits
 
-    monkeypatch.setattr(options, "available_memory", lambda: 1000.0)
+    monkeypatch.setattr(limits, "available_memory", lambda: 1000.0)
     monkeypatch.setattr(loading, "load_part", lambda *a, **k: pytest.fail("loaded a part"))
     path = toml(TWO_CUBES)
     with pytest.raises(MeshtumbleError, match=rf"^{path}: 2 parts: needs about .* GB, more than"):

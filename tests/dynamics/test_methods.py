@@ -10,7 +10,7 @@ import pytest
 from torquefree import PRINCIPAL_AXES as AXES
 from torquefree import PRINCIPAL_MOMENTS as MOMENTS
 
-from meshtumble import dynamics, names
+from meshtumble import dynamics
 from meshtumble.core import integrators
 from meshtumble.dynamics import methods
 from meshtumble.errors import MeshtumbleError
@@ -93,7 +93,7 @@ def test_a_registered_method_is_run_by_simulate(request, exact):
 
     method = methods.register_method(methods.Method("midpoint", "a test method", midpoint, True, ("step",)))
     assert methods.get_method("midpoint") is method
-    assert names.METHODS[-1] == "midpoint" and dynamics.METHODS is methods.METHODS
+    assert list(methods.METHODS)[-1] == "midpoint" and dynamics.METHODS is methods.METHODS
     sim = dynamics.simulate(MOMENTS, AXES, exact.omega_part[0], T, method="midpoint", step=5e-4, rtol=1e-3)
     assert calls == [("midpoint", 5e-4, "torque-free")]  # rtol is not among its options
     assert sim.method == "midpoint" and sim.step == 5e-4
@@ -111,7 +111,7 @@ def test_a_method_refuses_equations_it_does_not_integrate():
 def test_the_registry_imports_neither_numpy_nor_scipy():
     code = (
         "import sys, meshtumble.dynamics.methods, meshtumble.names\n"
-        "print(sorted({'numpy', 'scipy'} & set(sys.modules)), meshtumble.names.METHODS)"
+        "print(sorted({'numpy', 'scipy'} & set(sys.modules)), tuple(meshtumble.dynamics.methods.METHODS))"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[] ('exact', 'splitting', 'rk4', 'dop853', 'euler')"

@@ -288,10 +288,10 @@ def test_finite_but_astronomical_coordinates_are_refused_as_too_large(tmp_path):
 def test_a_file_too_big_for_the_memory_is_refused_before_it_is_read(tmp_path, monkeypatch):
     """The estimate (6 bytes per byte of file) is checked against the available memory first:
     with 1 MB available, a 200 kB file is refused and nothing is read."""
-    from meshtumble import options
+    from meshtumble import limits
 
     path = write(tmp_path / "big.stl", np.repeat(cube_soup(), 400, axis=0))  # 4800 triangles, 240 kB
-    monkeypatch.setattr(options, "available_memory", lambda: 1_000_000)
+    monkeypatch.setattr(limits, "available_memory", lambda: 1_000_000)
     monkeypatch.setattr(load, "read_mesh", lambda p: pytest.fail("read before the memory check"))
     message = refusal(path)
     assert "needs about 0.001441 GB, more than 50% of the 0.001 GB available" in message  # 6 × 240084 B

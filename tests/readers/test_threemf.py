@@ -251,13 +251,13 @@ def test_3mf_component_in_another_model_part(tmp_path):
 
 
 def test_a_3mf_that_would_inflate_beyond_the_memory_there_is_is_refused_before_inflating(tmp_path, monkeypatch):
-    from meshtumble import options
+    from meshtumble import limits
     from meshtumble.readers import threemf
 
     path = tmp_path / "big.3mf"
     with zipfile.ZipFile(path, "w", zipfile.ZIP_STORED) as archive:  # ratio 1: not a bomb by ratio
         archive.writestr("3D/3dmodel.model", b" " * 2_000_000)
-    monkeypatch.setattr(options, "available_memory", lambda: 4_000_000)
+    monkeypatch.setattr(limits, "available_memory", lambda: 4_000_000)
     inflated = []
     monkeypatch.setattr(threemf, "_read_3mf_package", lambda *a: inflated.append(a))
     with pytest.raises(

@@ -12,8 +12,8 @@ import numpy as np
 from ..core.brep import moved_integrals
 from ..errors import MeshtumbleError
 from ..geometry import DEFAULT_SEGMENTS, LOAD_BYTES_PER_FILE_BYTE, Part, load_part
+from ..limits import check_memory
 from ..materials import Material
-from ..options import check_memory
 from ..requests import is_assembly_file
 from ..units import DEFAULT_UNITS
 from .materials_map import MaterialMap, as_material_map, match_material

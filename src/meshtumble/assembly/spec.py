@@ -43,6 +43,7 @@ from ..errors import MeshtumbleError
 from ..geometry import MAX_COORDINATE
 from ..materials import Material, find_material, parse_density
 from ..readers import check_regular_file
+from ..requests import is_assembly_file
 from ..tomlfile import read_toml
 from ..units import DEFAULT_UNITS, LENGTH_M, MASS_KG, length_scale
 
@@ -237,7 +238,7 @@ def _part(path: Path, index: int, table: dict, scale: float, segments: int | Non
         if not isinstance(text, str) or not text.strip():
             raise MeshtumbleError(f"{where}: file: expected a path relative to the TOML, got {text!r}")
         file = path.parent / text
-        if file.suffix.lower() == ".toml":
+        if is_assembly_file(file):
             raise MeshtumbleError(f"{where}: file {text!r}: an assembly TOML cannot be a part of another")
         try:
             check_regular_file(file, "mesh file")

@@ -30,6 +30,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import MeshtumbleError
+from ..requests import is_assembly_file
 from .files import expand_paths, sha256
 from .table import check_out, flatten, read_table, write_table
 
@@ -144,7 +145,7 @@ def _copy_key(path: str, digest: str | None) -> tuple[str, str] | None:
     """Files with the same key have the same content and are read alike (the same suffix); None
     for a file never taken as a copy (unreadable, or an assembly TOML)."""
     suffix = Path(path).suffix.lower()
-    return None if digest is None or suffix == ".toml" else (digest, suffix)
+    return None if digest is None or is_assembly_file(path) else (digest, suffix)
 
 
 Progress = Callable[[int, int, float], None]
@@ -191,7 +192,7 @@ def run_batch(
 
         resolve_material(options.material, options.density)  # refused here, not in every row
     files = expand_paths(paths)
-    if options.material is None and options.density is None and any(not f.lower().endswith(".toml") for f in files):
+    if options.material is None and options.density is None and any(not is_assembly_file(f) for f in files):
         raise MeshtumbleError("give --material or --density (only an assembly TOML may name its own materials)")
     existing = read_table(out)
     settings = options.to_json()

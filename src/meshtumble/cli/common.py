@@ -6,7 +6,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from ..options import SYMMETRY_RTOL, WELD_TOLERANCE
+from ..core.tolerances import SYMMETRY_RTOL, WELD_TOLERANCE
 from ..requests import DEFAULT_PART, PartSpec
 from ..units import DEFAULT_PRODUCTS, DEFAULT_REPORT_UNITS, DEFAULT_UNITS, LENGTH_M, PRODUCTS, REPORT_UNITS
 
@@ -152,9 +152,9 @@ def load_analysis(args: argparse.Namespace, default_material: str | None = None,
     without one before reading it. ``reference`` (a :class:`~meshtumble.requests.ReferenceSpec`)
     asks for the inertia about a point, frame or line.
     """
+    from ..limits import check_symmetry_tol
     from ..massprops import analyze_part
     from ..materials import resolve_material
-    from ..options import check_symmetry_tol
 
     symmetry_tol = check_symmetry_tol(getattr(args, "symmetry_tol", None))  # before any work
     name = default_material if args.material is None and args.density is None else args.material

@@ -7,7 +7,8 @@ import argparse
 import json
 import sys
 
-from ..names import AXES, METHODS
+from ..dynamics.methods import METHODS
+from ..names import AXES
 from ..options import DEFAULTS, TORQUED_METHOD
 from ..requests import PLOT_FORMATS, RENDERERS, OutputSpec
 from ..summaries import human_summary
@@ -30,7 +31,7 @@ def add_run_args(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--method",
-        choices=METHODS,
+        choices=tuple(METHODS),
         help=f"{', '.join(METHODS)} (default {DEFAULTS['method']}: Jacobi elliptic; euler is the article's)",
     )
     parser.add_argument("--rtol", type=float, help=f"relative tolerance of dop853 (default {DEFAULTS['rtol']:g})")

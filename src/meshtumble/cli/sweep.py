@@ -74,7 +74,7 @@ def _check(args: argparse.Namespace) -> tuple[float, float, int]:
 
 def run(args: argparse.Namespace) -> int:
     from ..batch.cluster import check_scheduler, check_workers, dask_client
-    from ..options import check_symmetry_tol
+    from ..limits import check_symmetry_tol
     from ..outputs import RunFolder, run_folder_name
     from ..sweep.outputs import write_map, write_polhodes, write_summary, write_table
     from ..sweep.run import SweepSpec, run_sweep

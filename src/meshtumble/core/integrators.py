@@ -45,8 +45,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from ..names import DOP853_ATOL, DOP853_RTOL  # defaults of dop853, defined once (import-light)
 from .rigidbody import as_bodies
+from .tolerances import DOP853_ATOL, DOP853_RTOL  # defaults of dop853, defined once (import-light)
 
 __all__ = [
     "DOP853_ATOL",

@@ -22,6 +22,7 @@ __all__ = [
     "multiply",
     "normalize",
     "rotate",
+    "slerp",
     "to_rotation_matrix",
 ]
 
@@ -221,3 +222,35 @@ def rotate(q: np.ndarray, vectors: np.ndarray) -> np.ndarray:
     # v' = v + 2 w (u × v) + 2 u × (u × v), valid for unit q.
     uv = np.cross(u, v)
     return v + 2.0 * (w * uv + np.cross(u, uv))
+
+
+def slerp(q0: np.ndarray, q1: np.ndarray, s: np.ndarray) -> np.ndarray:
+    """Spherical linear interpolation from ``q0`` to ``q1`` at fractions ``s``, the shorter way.
+
+    ``q1`` is taken on ``q0``'s side (its sign flipped where their dot product is negative), so the
+    rotation turns by the smaller angle. The weights ``sin((1 − s) θ)/sin θ`` and ``sin(s θ)/sin θ``
+    are written with ``sinc``, and the angle θ between the two as 4-vectors is
+    ``2 atan2(|q0 − q1|, |q0 + q1|)``: exact down to θ = 0 (equal rotations), with no cut-off to a
+    linear blend.
+
+    Parameters
+    ----------
+    q0, q1 : array_like, shape (..., 4)
+        Unit quaternions (scalar first); leading axes broadcast.
+    s : array_like, shape (...)
+        Fractions, 0 at ``q0`` and 1 at ``q1``; broadcast against the leading axes.
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+        Unit quaternions.
+    """
+    q0 = np.asarray(q0, dtype=float)
+    q1 = np.asarray(q1, dtype=float)
+    s = np.asarray(s, dtype=float)[..., None]
+    q1 = np.where(np.sum(q0 * q1, axis=-1, keepdims=True) < 0, -q1, q1)
+    apart, together = np.linalg.norm(q0 - q1, axis=-1, keepdims=True), np.linalg.norm(q0 + q1, axis=-1, keepdims=True)
+    theta = 2.0 * np.arctan2(apart, together)  # the angle between q0 and q1 as 4-vectors, in [0, π/2]
+    base = np.sinc(theta / np.pi)
+    out = ((1.0 - s) * np.sinc((1.0 - s) * theta / np.pi) * q0 + s * np.sinc(s * theta / np.pi) * q1) / base
+    return out / np.linalg.norm(out, axis=-1, keepdims=True)

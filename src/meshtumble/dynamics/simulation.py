@@ -18,10 +18,10 @@ from ..core import quaternion as quat
 from ..core import rigidbody
 from ..core.inertia import classify_symmetry, symmetrized_moments
 from ..core.integrators import TORQUE_FREE
+from ..core.tolerances import DOP853_ATOL, DOP853_RTOL, SYMMETRY_RTOL
 from ..core.torques import Torques
 from ..errors import MeshtumbleError
-from ..names import AXES, DOP853_ATOL, DOP853_RTOL, PRINCIPAL_NAMES
-from ..options import SYMMETRY_RTOL, RunOptions
+from ..names import AXES, DEFAULT_AXIS, DEFAULT_PERTURB, DEFAULT_SPIN, PRINCIPAL_NAMES
 from .analysis import analyze, lists_flips
 from .methods import MAX_DOP853_RADIANS, Method, get_method
 from .torqued import balances, equations_of, spin_bound, torqued_fields, torqued_summary
@@ -52,9 +52,9 @@ def check_frame(principal_moments, principal_axes) -> tuple[np.ndarray, np.ndarr
 def initial_omega(
     principal_moments,
     principal_axes,
-    axis: str = RunOptions.axis,
-    spin: float = RunOptions.spin,
-    perturb: float = RunOptions.perturb,
+    axis: str = DEFAULT_AXIS,
+    spin: float = DEFAULT_SPIN,
+    perturb: float = DEFAULT_PERTURB,
 ) -> np.ndarray:
     """The article's initial condition: ``spin`` about one axis, ``perturb`` about the others.
 
@@ -423,7 +423,7 @@ def check_cost(
 
     Memory: the samples, and for an exact method the flip times it lists (when ``lists_flips``),
     which grow with spin × duration (the interval 2K/λ between flips shrinks as the spin grows),
-    through :func:`meshtumble.options.estimate_memory`. Work: a method with ``max_radians``
+    through :func:`meshtumble.limits.estimate_memory`. Work: a method with ``max_radians``
     (DOP853, whose steps grow with the angle turned) may turn no more.
 
     Parameters
@@ -442,7 +442,7 @@ def check_cost(
         A torqued run (``omega0`` then the fastest spin its torques may reach): the refusal
         suggests RK4, the exact method being torque-free only.
     """
-    from ..options import check_memory, estimate_memory, fmt
+    from ..limits import check_memory, estimate_memory, fmt
 
     method = get_method(method) if isinstance(method, str) else method
     span = float(t.max() - t.min())

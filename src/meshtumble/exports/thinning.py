@@ -17,6 +17,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..core.quaternion import slerp  # the one slerp; viewers interpolate keys by it
+
 
 def continuous(q: np.ndarray) -> np.ndarray:
     """``q`` (N, 4) with signs flipped so that each quaternion has a non-negative dot product with
@@ -33,22 +35,6 @@ def angle_between(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
     b = np.where(np.sum(a * b, axis=-1, keepdims=True) < 0, -b, b)
     return 4.0 * np.arctan2(np.sqrt(np.sum((a - b) ** 2, axis=-1)), np.sqrt(np.sum((a + b) ** 2, axis=-1)))
-
-
-def slerp(q0: np.ndarray, q1: np.ndarray, s: np.ndarray) -> np.ndarray:
-    """Spherical linear interpolation from ``q0`` to ``q1`` at fractions ``s``, row by row.
-
-    ``q0``, ``q1`` (M, 4) or (4,) unit quaternions with non-negative dot products, ``s`` (M,) in
-    [0, 1]; returns (M, 4).
-    """
-    q0, q1 = np.broadcast_arrays(np.atleast_2d(q0), np.atleast_2d(q1))
-    s = np.asarray(s, dtype=float)[:, None]
-    theta = np.arccos(np.clip(np.sum(q0 * q1, axis=1, keepdims=True), -1.0, 1.0))
-    small = theta < 1e-8
-    sine = np.where(small, 1.0, np.sin(theta))
-    arc = (np.sin((1.0 - s) * theta) * q0 + np.sin(s * theta) * q1) / sine
-    out = np.where(small, (1.0 - s) * q0 + s * q1, arc)
-    return out / np.sqrt(np.sum(out * out, axis=1, keepdims=True))
 
 
 def nlerp(q0: np.ndarray, q1: np.ndarray, s: np.ndarray) -> np.ndarray:

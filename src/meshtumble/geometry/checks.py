@@ -16,9 +16,9 @@ import numpy as np
 
 from ..core import mesh, topology, weld
 from ..core import nesting as nest
+from ..core.tolerances import WELD_TOLERANCE
 from ..core.triangles import FacePass, face_integrals
 from ..errors import MeshtumbleError
-from ..options import WELD_TOLERANCE
 from ..units import LENGTH_M
 from .part import Part
 from .repairs import balance_edges
@@ -138,17 +138,12 @@ def checked_part(
     nesting = nest.body_nesting(vertices, faces, labels, bodies, body_volumes)
     windings = nest.interpret_windings(body_volumes, nesting.parent)
     if union and (windings.overlapping.any() or len(nesting.intersecting)):
-        from .union import united  # manifold3d, only for --union
+        from .union import noted, united  # manifold3d, only for --union
 
-        return united(
-            vertices,
-            faces,
-            labels,
-            body_volumes,
-            nesting,
-            windings,
-            where=where,
-            warnings=warnings,
+        merged = united(vertices, faces, labels, body_volumes, nesting, windings, where=where)
+        again = checked_part(  # the united surface is checked again from scratch
+            merged.vertices,
+            merged.faces,
             name=name,
             source=source,
             units=units,
@@ -156,6 +151,7 @@ def checked_part(
             segments=segments,
             weld_tol=weld_tol,
         )
+        return noted(again, merged, warnings)
     flip = windings.flip
     inverted = int(np.count_nonzero(flip))
     if inverted:

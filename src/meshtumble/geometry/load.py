@@ -15,7 +15,7 @@ from ..core import mesh
 from ..core.brep import BrepSummary, combined, tessellation_gap
 from ..core.triangles import face_integrals
 from ..errors import MeshtumbleError
-from ..options import check_memory
+from ..limits import check_memory
 from ..readers import READER_OPTIONS, MeshData, read_mesh
 from ..units import DEFAULT_UNITS, length_scale, length_unit
 from .checks import checked_part
@@ -67,7 +67,7 @@ def load_part(
         properties are then meaningless; for inspection only.
     weld_tol : float, optional
         Ends of unpaired edges closer than this fraction of the bounding-box diagonal are merged
-        (default :data:`~meshtumble.options.WELD_TOLERANCE`, 1e-10).
+        (default :data:`~meshtumble.core.tolerances.WELD_TOLERANCE`, 1e-10).
     union : bool
         Merge overlapping solids with a boolean union (manifold3d) instead of counting their
         common volume twice.

@@ -1,8 +1,14 @@
-"""``--union``: overlapping solids merged by manifold3d's boolean union, then checked again."""
+"""``--union``: overlapping solids merged by manifold3d's boolean union.
+
+:func:`united` returns the merged surface; :func:`~meshtumble.geometry.checks.checked_part`, which
+called it, checks that surface again from scratch and :func:`noted` adds what the union did to the
+checked part's warnings.
+"""
 
 from __future__ import annotations
 
 import dataclasses
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -11,13 +17,34 @@ from ..units import LENGTH_M
 from .part import Part
 
 
-def united(vertices, faces, labels, body_volumes, nesting, windings, *, where, warnings, **part) -> Part:
-    """The part with its overlapping solids merged by manifold3d's boolean union (``--union``).
+@dataclass(frozen=True)
+class United:
+    """The surface :func:`united` made.
+
+    Attributes
+    ----------
+    vertices : (V, 3) float64 array, m
+    faces : (F, 3) int64 array
+        Wound outwards.
+    bodies : int
+        How many bodies were united.
+    volume_before : float, m³
+        Their volumes added body by body (what the union replaces).
+    """
+
+    vertices: np.ndarray
+    faces: np.ndarray
+    bodies: int
+    volume_before: float
+
+
+def united(vertices, faces, labels, body_volumes, nesting, windings, *, where) -> United:
+    """The surface of the part with its overlapping solids merged by manifold3d's boolean union
+    (``--union``), to be checked again from scratch.
 
     Each body becomes the region it bounds, wound outwards; a body's region is united with the
     regions of the bodies inside it wound the same way and loses those wound against it
     (recursively, so a solid inside a cavity stays solid); the outermost regions are united.
-    The result is checked again from scratch.
 
     Parameters
     ----------
@@ -32,14 +59,8 @@ def united(vertices, faces, labels, body_volumes, nesting, windings, *, where, w
         :func:`~meshtumble.core.nesting.interpret_windings` of the bodies.
     where : str
         What a refusal names.
-    warnings : list of str
-        The warnings so far, kept before the union's.
-    **part
-        The other arguments of :func:`~meshtumble.geometry.checks.checked_part`.
     """
     import manifold3d
-
-    from .checks import checked_part  # the united surface is checked again
 
     count = len(body_volumes)
     children: list[list[int]] = [[] for _ in range(count)]
@@ -85,12 +106,16 @@ def united(vertices, faces, labels, body_volumes, nesting, windings, *, where, w
     merged = whole.to_mesh64()
     new_vertices = np.asarray(merged.vert_properties, dtype=np.float64)[:, :3]
     new_faces = np.asarray(merged.tri_verts, dtype=np.int64)
-    before = float(np.sum(np.abs(body_volumes)))
-    result = checked_part(np.ascontiguousarray(new_vertices), new_faces, **part)
-    unit_length = LENGTH_M[result.units]
+    return United(np.ascontiguousarray(new_vertices), new_faces, count, float(np.sum(np.abs(body_volumes))))
+
+
+def noted(part: Part, union: United, warnings) -> Part:
+    """``part``, the checked surface of ``union``, with the warnings before the union (``warnings``),
+    a note of what the union did, and its own warnings, in that order."""
+    unit_length = LENGTH_M[part.units]
     note = (
-        f"united {count} bodies with manifold3d's boolean union (--union): volume "
-        f"{before / unit_length**3:.6g} {result.units}³ counted body by body, "
-        f"{result.integrals.volume / unit_length**3:.6g} {result.units}³ united"
+        f"united {union.bodies} bodies with manifold3d's boolean union (--union): volume "
+        f"{union.volume_before / unit_length**3:.6g} {part.units}³ counted body by body, "
+        f"{part.integrals.volume / unit_length**3:.6g} {part.units}³ united"
     )
-    return dataclasses.replace(result, warnings=(*warnings, note, *result.warnings))
+    return dataclasses.replace(part, warnings=(*warnings, note, *part.warnings))

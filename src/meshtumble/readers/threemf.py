@@ -86,7 +86,7 @@ def _refuse_zip_bomb(path: Path, archive: zipfile.ZipFile) -> None:
             f"{path}: refused: the zip members would expand to {total / 2**30:.1f} GiB "
             f"(more than {ZIP_MAX_BYTES / 2**30:.0f} GiB; a zip bomb?)"
         )
-    from ..options import check_memory  # and within the memory there is (before inflating)
+    from ..limits import check_memory  # and within the memory there is (before inflating)
 
     check_memory(f"{path}: zip members expanding to {total / 1e9:.4g} GB", total * ZIP_MEMORY_FACTOR)
 

@@ -62,7 +62,7 @@ def build_explorer_1(
         from ..geometry import DEFAULT_SEGMENTS
 
         segments = DEFAULT_SEGMENTS
-    from ..options import check_segments
+    from ..limits import check_segments
 
     if not all(isinstance(x, (int, float)) and math.isfinite(x) and x > 0 for x in (length, diameter)):
         raise MeshtumbleError("explorer-1: length and diameter must be positive finite numbers")

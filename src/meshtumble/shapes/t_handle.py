@@ -51,7 +51,7 @@ def build_t_handle(
         from ..geometry import DEFAULT_SEGMENTS
 
         segments = DEFAULT_SEGMENTS
-    from ..options import check_segments
+    from ..limits import check_segments
 
     if not all(isinstance(x, (int, float)) and math.isfinite(x) and x > 0 for x in (diameter, stem_length, bar_length)):
         raise MeshtumbleError("t-handle: diameter and lengths must be positive finite numbers")
