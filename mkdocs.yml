@@ -5,6 +5,9 @@ site_name: meshtumble
 site_description: From a CAD part to its mass properties and its tumbling in space.
 docs_dir: docs
 site_dir: site
+# the build's own hook is code, not a page
+exclude_docs: |
+  hooks/
 strict: true
 theme:
   name: mkdocs

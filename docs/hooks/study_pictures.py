@@ -58,6 +58,7 @@ def on_files(files, config):
     """Add the tutorial's pictures, made by its code, to the site's files."""
     from mkdocs.structure.files import File
 
+    os.environ.setdefault("MPLBACKEND", "Agg")  # files only: the build needs no display
     with tempfile.TemporaryDirectory(prefix="meshtumble-docs-") as tmp:
         namespace = run_page(Path(config["docs_dir"]) / TUTORIAL, Path(tmp))
         for axis, run in namespace["study"].runs.items():
