@@ -58,7 +58,7 @@ def check_workers(workers: int | None) -> int:
             f"--workers {workers}: at most {most} ({WORKERS_PER_CPU} per CPU of the {default_workers()} this "
             "process may use; more only add memory)"
         )
-    from ..options import check_memory
+    from ..limits import check_memory
 
     check_memory(f"--workers {workers}", workers * BYTES_PER_WORKER)
     return workers

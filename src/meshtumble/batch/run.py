@@ -30,7 +30,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import MeshtumbleError
-from ..requests import Deflection, PartSpec
+from ..requests import Deflection, PartSpec, is_assembly_file
 from .files import expand_paths, sha256
 from .table import check_out, flatten, read_own_table, write_table
 
@@ -196,7 +196,7 @@ def _copy_key(path: str, digest: str | None) -> tuple[str, str] | None:
     """Files with the same key have the same content and are read alike (the same suffix); None
     for a file never taken as a copy (unreadable, or an assembly TOML)."""
     suffix = Path(path).suffix.lower()
-    return None if digest is None or suffix in (".toml", ".urdf", ".xml") else (digest, suffix)
+    return None if digest is None or is_assembly_file(path) or suffix in (".urdf", ".xml") else (digest, suffix)
 
 
 Progress = Callable[[int, int, float], None]

@@ -18,10 +18,10 @@ from ..core import quaternion as quat
 from ..core import rigidbody
 from ..core.inertia import classify_symmetry, symmetrized_moments
 from ..core.integrators import TORQUE_FREE
+from ..core.tolerances import DOP853_ATOL, DOP853_RTOL, SYMMETRY_RTOL
 from ..core.torques import Torques
 from ..errors import MeshtumbleError
-from ..names import AXES, DOP853_ATOL, DOP853_RTOL, PRINCIPAL_NAMES
-from ..options import SYMMETRY_RTOL, RunOptions
+from ..names import AXES, DEFAULT_AXIS, DEFAULT_PERTURB, DEFAULT_SPIN, PRINCIPAL_NAMES
 from .analysis import analyze, lists_flips
 from .methods import MAX_DOP853_RADIANS, Method, get_method
 from .torqued import balances, check_stiffness, equations_of, spin_bound, torqued_fields, torqued_summary
@@ -52,9 +52,9 @@ def check_frame(principal_moments, principal_axes) -> tuple[np.ndarray, np.ndarr
 def initial_omega(
     principal_moments,
     principal_axes,
-    axis: str = RunOptions.axis,
-    spin: float = RunOptions.spin,
-    perturb: float = RunOptions.perturb,
+    axis: str = DEFAULT_AXIS,
+    spin: float = DEFAULT_SPIN,
+    perturb: float = DEFAULT_PERTURB,
 ) -> np.ndarray:
     """The article's initial condition: ``spin`` about one axis, ``perturb`` about the others.
 
@@ -186,7 +186,7 @@ class Simulation:
         Greatest and least angle between the encircled axis and L over the motion, rad.
     precession_rate : float or None
         Axisymmetric part: the body-frame free-precession rate of ω about the symmetry axis
-        (physics.md §10), Ω = (I_s − I_p)/I_p · ω_s, with I_s the moment about the symmetry axis
+        (docs/stability.md §4), Ω = (I_s − I_p)/I_p · ω_s, with I_s the moment about the symmetry axis
         (the row of ``principal_axes`` whose moment differs), I_p the other two and ω_s the
         component of ω(0) along that row. Signed: ω's component across the axis turns by
         +Ω about that row (counter-clockwise seen from its tip), ω_perp' = Ω e_s × ω_perp; the
@@ -312,6 +312,9 @@ def simulate(
 ) -> Simulation:
     """Tumbling of a part, torque-free unless torques or a damper are given, sampled at ``t``.
 
+    Methods refuse the models they cannot integrate in one line naming those that can
+    (``exact`` is torque-free only).
+
     Parameters
     ----------
     principal_moments, principal_axes : array_like, shapes (3,) and (3, 3)
@@ -349,9 +352,6 @@ def simulate(
         the attitude relative to it: :mod:`meshtumble.core.torques`).
     damper : (J, C), optional
         A spherical nutation damper: inner inertia J kg·m², damping C N·m·s.
-
-    Methods refuse the models they cannot integrate in one line naming those that can
-    (``exact`` is torque-free only).
 
     Returns
     -------
@@ -469,7 +469,7 @@ def check_cost(
 
     Memory: the samples, and for an exact method the flip times it lists (when ``lists_flips``),
     which grow with spin × duration (the interval 2K/λ between flips shrinks as the spin grows),
-    through :func:`meshtumble.options.estimate_memory`. Work: a method with ``max_radians``
+    through :func:`meshtumble.limits.estimate_memory`. Work: a method with ``max_radians``
     (DOP853, whose steps grow with the angle turned) may turn no more.
 
     Parameters
@@ -488,7 +488,7 @@ def check_cost(
         A torqued run (``omega0`` then the fastest spin its torques may reach): the refusal
         suggests RK4, the exact method being torque-free only.
     """
-    from ..options import check_memory, estimate_memory, fmt
+    from ..limits import check_memory, estimate_memory, fmt
 
     method = get_method(method) if isinstance(method, str) else method
     span = float(t.max() - t.min())

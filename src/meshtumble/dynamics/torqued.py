@@ -133,7 +133,7 @@ def check_stiffness(torques: Torques | None, moments, method, span: float, step:
     step : float or None
         The fixed step, s (fixed-step methods).
     """
-    from ..options import fmt
+    from ..limits import fmt
 
     if torques is None or not torques.has_damper:
         return
@@ -299,7 +299,7 @@ def equations_of(
         if not (np.isfinite(orbit_altitude) and orbit_altitude > 0):
             raise MeshtumbleError(f"--orbit-altitude {orbit_altitude!r}: must be a positive altitude")
         rate = orbit_rate(float(orbit_altitude))
-    from ..options import check_damper
+    from ..limits import check_damper
 
     inner, damping = (0.0, 0.0) if damper is None else check_damper(tuple(damper))
     torques = Torques(tuple(axes @ body), tuple(inertial), rate, inner, damping)

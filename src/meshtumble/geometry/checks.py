@@ -18,10 +18,10 @@ import numpy as np
 from ..core import mesh, topology, weld
 from ..core import nesting as nest
 from ..core.crossings import find_crossings
+from ..core.tolerances import WELD_TOLERANCE
 from ..core.triangles import FacePass, face_integrals
 from ..core.weld import coincident
 from ..errors import MeshtumbleError
-from ..options import WELD_TOLERANCE
 from ..plausibility import size_warnings
 from ..units import LENGTH_M
 from .part import Part

@@ -1,4 +1,4 @@
-"""The built-in T-handle of the article (physics.md §1): two solid cylinders, meshed by manifold3d."""
+"""The built-in T-handle of the article (docs/mass-properties.md §5): two solid cylinders, meshed by manifold3d."""
 
 from __future__ import annotations
 
@@ -22,7 +22,7 @@ def build_t_handle(
     segments: int | None = None,
     units: str = DEFAULT_UNITS,
 ) -> BuiltinPart:
-    """The T-handle of the article (physics.md §1): the union of two solid cylinders.
+    """The T-handle of the article (docs/mass-properties.md §5): the union of two solid cylinders.
 
     Parameters
     ----------
@@ -51,7 +51,7 @@ def build_t_handle(
         from ..geometry import DEFAULT_SEGMENTS
 
         segments = DEFAULT_SEGMENTS
-    from ..options import check_segments
+    from ..limits import check_segments
 
     if not all(isinstance(x, (int, float)) and math.isfinite(x) and x > 0 for x in (diameter, stem_length, bar_length)):
         raise MeshtumbleError("t-handle: diameter and lengths must be positive finite numbers")
