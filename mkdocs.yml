@@ -64,4 +64,5 @@ nav:
       - api/outputs.md
       - api/exports.md
       - api/batch.md
+      - api/robots.md
       - api/edge.md

@@ -53,7 +53,7 @@ def test_t_handle_stability_map(scheduler, tmp_path, capsys):
     assert all(r["nearest_axis"] == "intermediate" for r in table if r["flip_interval_s"] is not None)
     assert {r["nearest_axis"] for r in table} == {"min", "intermediate", "max"}
     # issue 19: the regions are those of L²/2E against I_mid (the separatrices), not of the nearest axis
-    moments = np.array([0.2994311, 0.4084842, 0.1155443])  # part x, y, z (physics.md §1), any unit
+    moments = np.array([0.2994311, 0.4084842, 0.1155443])  # part x, y, z (docs/mass-properties.md §5), any unit
     w = d * 4.0
     margin = (np.sum((moments * w) ** 2, axis=1) / np.sum(moments * w * w, axis=1)) / moments[0] - 1
     # the meshed part's moments and axes differ from those by ~1e-6

@@ -118,30 +118,3 @@ def run_export(args: argparse.Namespace) -> int:
     if done.meshes:
         print(f"meshes          {len(done.meshes)} copied into meshes/")
     return 0
-
-
-def run_simulate_link(args: argparse.Namespace) -> int:
-    """``meshtumble simulate ROBOT --link NAME``: one link tumbling, its own mass properties."""
-    from ..config import run_request
-    from ..outputs import check_writable_dir
-    from ..robots.tumble import link_analysis
-    from ..runs import run_part
-    from ..summaries import human_summary
-    from .simulate import given_run_options, output_spec, progress_bar
-
-    if args.link is None:
-        raise MeshtumbleError(f"{args.part}: a robot description: give --link NAME, the link to tumble")
-    options = given_run_options(args)  # checked before the description is read
-    request = run_request(None, source=args.part, density="1 kg/m^3", options=options, symmetry_tol=args.symmetry_tol)
-    output = output_spec(args)
-    check_writable_dir(output.folder)
-    robot, rows, cache = robot_audit(args, keep_triangles=True)
-    link = robot.link(args.link)
-    row = next(r for r in rows if r.link is link)
-    analysis = link_analysis(row, cache, str(robot.source), request.symmetry_tol)
-    result = run_part(analysis, request.options, output, progress=progress_bar())
-    if args.json:
-        print(json.dumps({**result.summary, "run_folder": str(result.path.resolve())}, indent=2, allow_nan=False))
-    else:
-        print(human_summary(result.path, result.summary))
-    return 0

@@ -8,12 +8,13 @@ import json
 import sys
 
 from ..dynamics.methods import METHODS
+from ..errors import MeshtumbleError
 from ..names import AXES
 from ..options import DEFAULTS, TORQUED_METHOD
 from ..requests import PLOT_FORMATS, RENDERERS, OutputSpec
 from ..summaries import human_summary
 from .common import add_part_args, add_symmetry_arg, print_notes
-from .robots import add_robot_args, check_robot_only, is_robot, run_simulate_link
+from .robots import add_robot_args, check_robot_only, is_robot
 
 #: the output defaults (OutputSpec's), shown in --help
 _OUTPUT = OutputSpec()
@@ -284,3 +285,30 @@ def _first_items(items: list[str]) -> str:
         return ", ".join(items)
     more = len(items) - ASSEMBLY_LINE_ITEMS
     return ", ".join(items[:ASSEMBLY_LINE_ITEMS]) + f", … and {more} more (config.toml lists them)"
+
+
+def run_simulate_link(args: argparse.Namespace) -> int:
+    """``meshtumble simulate ROBOT --link NAME``: one link tumbling, its own mass properties."""
+    from ..config import run_request
+    from ..outputs import check_writable_dir
+    from ..robots.tumble import link_analysis
+    from ..runs import run_part
+    from ..summaries import human_summary
+    from .robots import robot_audit
+
+    if args.link is None:
+        raise MeshtumbleError(f"{args.part}: a robot description: give --link NAME, the link to tumble")
+    options = given_run_options(args)  # checked before the description is read
+    request = run_request(None, source=args.part, density="1 kg/m^3", options=options, symmetry_tol=args.symmetry_tol)
+    output = output_spec(args)
+    check_writable_dir(output.folder)
+    robot, rows, cache = robot_audit(args, keep_triangles=True)
+    link = robot.link(args.link)
+    row = next(r for r in rows if r.link is link)
+    analysis = link_analysis(row, cache, str(robot.source), request.symmetry_tol)
+    result = run_part(analysis, request.options, output, progress=progress_bar())
+    if args.json:
+        print(json.dumps({**result.summary, "run_folder": str(result.path.resolve())}, indent=2, allow_nan=False))
+    else:
+        print(human_summary(result.path, result.summary))
+    return 0

@@ -168,6 +168,7 @@ def checked_part(
 
             solid = _measured(united, strict or union, warnings, crossing=bool(len(found)))(
                 *(vertices, faces, labels, body_volumes, nesting, windings),
+                check=checked_part,
                 where=where,
                 warnings=warnings,
                 self_crossing=np.isin(np.arange(bodies), _selves(found, touching_bodies)),

@@ -86,6 +86,7 @@ def united(
     nesting,
     windings,
     *,
+    check,
     where,
     warnings,
     self_crossing=None,
@@ -105,6 +106,9 @@ def united(
     nesting, windings
         :func:`~meshtumble.core.nesting.body_nesting` and
         :func:`~meshtumble.core.nesting.interpret_windings` of the bodies.
+    check : callable
+        :func:`~meshtumble.geometry.checks.checked_part`, which checks the united surface again
+        (given by it, so that this module imports nothing of the checks).
     where : str
         What a refusal names.
     warnings : list of str
@@ -116,8 +120,6 @@ def united(
     **part
         The other arguments of :func:`~meshtumble.geometry.checks.checked_part`.
     """
-    from .checks import checked_part  # the united surface is checked again
-
     unit_length = LENGTH_M[part["units"]]
     if topology.non_manifold_edges(faces, len(vertices)):
         kept, repeats, cancelled = repeated_faces(faces)
@@ -127,7 +129,7 @@ def united(
                 cancelled
             )
             note = f"dropped {' and '.join(said)} before the union"
-            result = checked_part(vertices, kept, union=True, notes=(*warnings, note), **part)
+            result = check(vertices, kept, union=True, notes=(*warnings, note), **part)
             return dataclasses.replace(result, method="united")
     _ambiguous(body_volumes, crossing_pairs, where)
     count = len(body_volumes)
@@ -172,7 +174,7 @@ def united(
         raise MeshtumbleError(f"{where}: cannot --union: the union of its bodies is empty")
     before = float(np.sum(body_volumes))
     try:
-        result = checked_part(new_vertices, new_faces, union=False, measure=False, **part)
+        result = check(new_vertices, new_faces, union=False, measure=False, **part)
     except MeshtumbleError as exc:
         raise MeshtumbleError(
             f"{where}: cannot take the solid: manifold3d's union of its bodies is not a clean solid either "
