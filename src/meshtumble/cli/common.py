@@ -66,13 +66,6 @@ def add_part_options(parser: argparse.ArgumentParser, built_in: bool = True) -> 
         help="refuse a part whose surfaces cross or whose bodies overlap (by default: measured and warned)",
     )
     parser.add_argument(
-        "--strict",
-        dest="strict",
-        action="store_true",
-        default=None,
-        help="refuse a part whose solids overlap instead of warning of their common volume",
-    )
-    parser.add_argument(
         "--deflection",
         type=_deflection,
         default=None,
