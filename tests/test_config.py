@@ -11,9 +11,10 @@ from cubes import cube_soup
 
 from meshtumble.cli import main
 from meshtumble.config import CONFIG_KEYS, RunConfig, material_of_config, read_run_config, run_request
+from meshtumble.core.tolerances import WELD_TOLERANCE
 from meshtumble.errors import MeshtumbleError
 from meshtumble.materials import find_material
-from meshtumble.options import WELD_TOLERANCE, RunOptions
+from meshtumble.options import RunOptions
 from meshtumble.requests import PartSpec
 from meshtumble.unchanged import MOMENTS_CHANGED_RTOL, check_part_file, moments_changed
 
