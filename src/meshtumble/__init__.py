@@ -19,7 +19,7 @@ The flow is one way, ``cli`` → stages → ``core``:
 - ``cli/``: one module per subcommand; each converts its arguments once and calls one stage.
 """
 
-__version__ = "0.4.0"
+__version__ = "0.5.0"
 
 #: the entry points of :mod:`meshtumble.api`, imported when first used (``import meshtumble`` stays light)
 _API = ("load_part", "analyze")
