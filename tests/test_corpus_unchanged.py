@@ -7,7 +7,11 @@ points 1e-15 mm apart, to be welded; ten hollow balls, nested bodies with caviti
 (the default weld, and ``--weld-tol 1e-6``, which merges more): the whole ``analyze --json``
 object (floats are written by ``repr``, which reads back to the same bits), the SHA-256 of the
 checked part's vertices and faces (their order included), or, for a refused file, the refusal's
-one line. It was written by ``python tests/test_corpus_unchanged.py --record`` at that commit.
+one line. It was written by ``python tests/test_corpus_unchanged.py --record`` at that commit, and
+written again when issues 19–25 were merged (0.5.0), after checking that every number and both
+mesh digests of every file were still those of 48ff1ff to the bit: what changed were the warnings
+and notes those issues meant to change (crossings measured, routine repairs as notes, plausibility,
+the B-rep overlap check) and one refusal that now gives a crack's rim distance.
 
 This is a regression record, not a reference for correctness: that meshtumble's numbers are right
 is held by ``tests/test_corpus.py``, which compares the same files at test time with two
