@@ -60,6 +60,7 @@ def test_a_small_part_with_cavities_and_cracks_too(tmp_path):
     path = tmp_path / "hollow.stl"
     with open(path, "wb") as stream:
         write_binary_stl(stream, np.concatenate([outer, inner]))
-    warnings = " ".join(load_part(path, weld_tol=1e-6).warnings)
-    assert "welded 1 vertex" in warnings and "cavities" in warnings, warnings
+    part = load_part(path, weld_tol=1e-6)
+    warnings, notes = " ".join(part.warnings), " ".join(part.notes)  # the weld is a routine repair: a note
+    assert "welded 1 vertex" in notes and "cavities" in warnings, (warnings, notes)
     assert imported_by(["analyze", str(path), "--material", "steel", "--json", "--weld-tol", "1e-6"]) == []

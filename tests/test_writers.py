@@ -11,7 +11,7 @@ from meshtumble.record import RunRecord
 from meshtumble.requests import OutputSpec
 from meshtumble.writers import WRITERS, publish_run, register_writer, selected_writers
 
-BUILT_IN = ["config", "omega", "quaternion", "plots", "recording", "video", "gltf", "summary"]
+BUILT_IN = ["config", "omega", "quaternion", "plots", "part", "recording", "video", "gltf", "summary"]
 
 
 @pytest.fixture(scope="module")
@@ -56,10 +56,19 @@ def test_the_built_in_writers_and_their_files():
 @pytest.mark.parametrize(
     "output, names",
     [
-        (OutputSpec(), ["config", "omega", "quaternion", "plots", "recording", "gltf", "summary"]),
-        (OutputSpec(record=False), ["config", "omega", "quaternion", "plots", "gltf", "summary"]),  # --no-record
-        (OutputSpec(video=True), ["config", "omega", "quaternion", "plots", "recording", "video", "gltf", "summary"]),
-        (OutputSpec(record=False, video=True), ["config", "omega", "quaternion", "plots", "video", "gltf", "summary"]),
+        (OutputSpec(), ["config", "omega", "quaternion", "plots", "part", "recording", "gltf", "summary"]),
+        (
+            OutputSpec(record=False),
+            ["config", "omega", "quaternion", "plots", "part", "gltf", "summary"],
+        ),  # --no-record
+        (
+            OutputSpec(video=True),
+            ["config", "omega", "quaternion", "plots", "part", "recording", "video", "gltf", "summary"],
+        ),
+        (
+            OutputSpec(record=False, video=True),
+            ["config", "omega", "quaternion", "plots", "part", "video", "gltf", "summary"],
+        ),
     ],
 )
 def test_no_record_and_video_select_from_the_registry(output, names):
@@ -71,7 +80,7 @@ def test_every_built_in_writer_writes_its_files(tmp_path, record):
     path, summary = publish_run(record, output, wall=0.5)
     expected = sorted(name for w in selected_writers(output) for name in w.file_names("jpg"))
     assert run_files(path) == expected == sorted(
-        ["config.toml", "omega.csv", "quaternion.csv", "omega.jpg", "quaternion.jpg", "summary.json",
+        ["config.toml", "omega.csv", "quaternion.csv", "omega.jpg", "quaternion.jpg", "part.jpg", "summary.json",
          "tumble.rrd", "tumble.mp4", "tumble.glb"]
     )  # fmt: skip
     assert all((path / name).stat().st_size > 0 for name in expected)
