@@ -9,7 +9,7 @@ from functools import cache
 
 from meshtumble.errors import MeshtumbleError
 from meshtumble.options import RunOptions
-from meshtumble.writers import WRITERS, register_writer
+from meshtumble.writers import WRITERS, Writer
 
 #: what summary.json holds (the keys the CLI's --json, the study table and users' scripts read)
 SUMMARY_KEYS = [
@@ -48,10 +48,11 @@ def failing_writer() -> Iterator:
                 raise MeshtumbleError(f"{output.name}/broken.bin: No space left on device; nothing was kept")
             (output.folder / "broken.bin").write_bytes(b"ok")
 
-        register_writer("broken", write, ["broken.bin"])
+        WRITERS.register("broken", Writer("broken", ("broken.bin",), write))
         return calls
 
     try:
         yield register
     finally:
-        WRITERS.pop("broken", None)
+        if "broken" in WRITERS:
+            WRITERS.unregister("broken")

@@ -161,7 +161,9 @@ def test_no_import_cycles_but_the_one_named():
     assert cycles() == [KNOWN_CYCLE]
 
 
-@pytest.mark.parametrize("module", ["meshtumble.options", "meshtumble.limits", "meshtumble.core.tolerances"])
+@pytest.mark.parametrize(
+    "module", ["meshtumble.options", "meshtumble.limits", "meshtumble.core.tolerances", "meshtumble.registry"]
+)
 def test_the_light_modules_stay_light(module):
     import subprocess
     import sys

@@ -9,7 +9,7 @@ from meshtumble import writers
 from meshtumble.errors import MeshtumbleError
 from meshtumble.record import RunRecord
 from meshtumble.requests import OutputSpec
-from meshtumble.writers import WRITERS, publish_run, register_writer, selected_writers
+from meshtumble.writers import WRITERS, Writer, publish_run, selected_writers
 
 BUILT_IN = ["config", "omega", "quaternion", "plots", "part", "recording", "video", "gltf", "summary"]
 
@@ -33,12 +33,13 @@ def extra_writer():
     names = []
 
     def register(name, write, files, **kwargs):
+        entry = WRITERS.register(name, Writer(name, tuple(files), write, **kwargs))
         names.append(name)
-        return register_writer(name, write, files, **kwargs)
+        return entry
 
     yield register
     for name in names:
-        WRITERS.pop(name, None)
+        WRITERS.unregister(name)
 
 
 def run_files(folder):
@@ -110,8 +111,8 @@ def test_a_writer_off_by_default_runs_only_when_its_option_asks(tmp_path, record
 
 
 def test_a_name_is_registered_once(extra_writer):
-    with pytest.raises(ValueError, match="exists already"):
-        register_writer("omega", lambda r, o: None, ["omega.csv"])
+    with pytest.raises(ValueError, match="registered already"):
+        WRITERS.register("omega", Writer("omega", ("omega.csv",), lambda r, o: None))
     with pytest.raises(ValueError, match="no file names"):
         extra_writer("nothing", lambda r, o: None, [])
 

@@ -7,9 +7,7 @@ what ``config.toml`` holds is :mod:`meshtumble.runconfig`.
 
 from __future__ import annotations
 
-import contextlib
 import time
-from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -144,38 +142,8 @@ def run_part(
     """
     sim, wall = timed(simulate_part, analysis, options, progress=progress)
     record = RunRecord.from_run(analysis, options, sim, default_material=default_material, material_map=material_map)
-    with torqued_writers(record):
-        path, summary = writers.publish_run(record, output, wall=wall)
+    path, summary = writers.publish_run(record, output, wall=wall)
     return RunResult(path=path, summary=summary, record=record)
-
-
-def write_torqued_plots(record: RunRecord, output) -> None:
-    """The ``torqued_plots`` writer: a torqued run's energy and damper plots."""
-    from .outputs.plots import plot_torqued
-
-    plot_torqued(output.folder, record, output.plot_format)
-
-
-#: the writer of a torqued run's plots, registered for that run's publication only
-TORQUED_PLOTS = "torqued_plots"
-
-
-@contextlib.contextmanager
-def torqued_writers(record: RunRecord) -> Iterator[None]:
-    """While a torqued run is published, :data:`TORQUED_PLOTS` is registered (``energy`` and, with a
-    damper, ``damper`` plots), so that a torque-free run's writers and files stay what they were:
-    a writer is selected by the output spec, not by the run."""
-    if not record.torqued or TORQUED_PLOTS in writers.WRITERS:
-        yield
-        return
-    files = ["energy.{plot_format}"] + (["damper.{plot_format}"] if record.damper_rate_part is not None else [])
-    writers.register_writer(
-        TORQUED_PLOTS, write_torqued_plots, files, description="a torqued run's energy and damper plots"
-    )
-    try:
-        yield
-    finally:
-        writers.WRITERS.pop(TORQUED_PLOTS, None)
 
 
 def timed(fn, *args, **kwargs):

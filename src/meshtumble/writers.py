@@ -12,14 +12,19 @@ name            files                                  on
 ``omega``       ``omega.csv``                          always
 ``quaternion``  ``quaternion.csv``                     always
 ``plots``       ``omega.png``, ``quaternion.png``      always (``.jpg`` with ``plot_format``)
+``part``        ``part.png``                           always (the part, its principal axes)
 ``recording``   ``tumble.rrd``                         unless ``OutputSpec.record`` is false
 ``video``       ``tumble.mp4``                         if ``OutputSpec.video``
 ``gltf``        ``tumble.glb``                         unless ``OutputSpec.gltf`` is false
 ``summary``     ``summary.json``                       always
+``energy``      ``energy.png``                         a torqued run (``Writer.applies``)
+``damper``      ``damper.png``                         a run with a damper
 ==============  =====================================  ==========================================
 
-:func:`register_writer` adds an entry (a file of every run folder): on by default, or switched by an
-:class:`meshtumble.requests.OutputSpec` field. Each file name is one constant here. Model files for
+``WRITERS.register(name, Writer(name, files, write, ...))`` adds an entry (a file of every run
+folder; :data:`WRITERS` is a :class:`meshtumble.registry.Registry`): on by default, or switched by
+an :class:`meshtumble.requests.OutputSpec` field, and only for the runs its ``applies`` accepts.
+Each file name is one constant here. Model files for
 other tools (MJCF, URDF, SDF) are not run files: :mod:`meshtumble.exports` writes them (``export``).
 """
 
@@ -33,7 +38,9 @@ from pathlib import Path
 import numpy as np
 
 from .outputs import RunFolder, plot_series, run_folder_name, write_csv, write_text
+from .outputs.plots import DAMPER_PLOT, ENERGY_PLOT
 from .record import RunRecord, run_name
+from .registry import Registry, named
 from .runconfig import run_config
 from .tomlfile import to_toml
 
@@ -97,6 +104,9 @@ class Writer:
         The boolean field of :class:`meshtumble.requests.OutputSpec` that switches it (``record``
         for the recording, ``video`` for the video, ``gltf`` for ``tumble.glb``); None, or an
         output without that field: ``default`` decides.
+    applies : callable or None
+        ``applies(record) -> bool``: whether it writes anything for that run (the torqued
+        plots for a torqued run only); None: every run.
     description : str
         One line for listings.
     """
@@ -107,49 +117,35 @@ class Writer:
     default: bool = True
     option: str | None = None
     description: str = ""
+    applies: Callable[[RunRecord], bool] | None = None
 
     def file_names(self, plot_format: str = "png") -> list[str]:
         """The files this writer makes in a run folder."""
         return [name.format(plot_format=plot_format) for name in self.files]
 
-    def selected(self, output) -> bool:
-        """Whether this writer runs for ``output`` (an :class:`meshtumble.requests.OutputSpec`)."""
+    def selected(self, output, record: RunRecord | None = None) -> bool:
+        """Whether this writer runs for ``output`` (an :class:`meshtumble.requests.OutputSpec`) and
+        ``record``; without a record, a writer with ``applies`` is not selected (it depends on the
+        run)."""
+        if self.applies is not None and (record is None or not self.applies(record)):
+            return False
         return bool(getattr(output, self.option, self.default)) if self.option is not None else self.default
 
 
-#: run output name -> writer, in the order they run
-WRITERS: dict[str, Writer] = {}
-
-
-def register_writer(
-    name: str,
-    write: Callable[[RunRecord, RunOutput], None],
-    files: tuple[str, ...] | list[str],
-    *,
-    default: bool = True,
-    option: str | None = None,
-    description: str = "",
-    replace: bool = False,
-) -> Writer:
-    """Add a writer to :data:`WRITERS` (after the ones there); returns its entry.
-
-    Raises
-    ------
-    ValueError
-        If ``name`` is taken (unless ``replace``) or ``files`` is empty.
-    """
-    if name in WRITERS and not replace:
-        raise ValueError(f"writer {name!r} exists already (replace=True replaces it)")
-    if not files:
+def _files(name: str, writer: Writer) -> None:
+    named(name, writer)
+    if not writer.files:
         raise ValueError(f"writer {name!r}: no file names")
-    entry = Writer(name, tuple(files), write, default, option, description)
-    WRITERS[name] = entry
-    return entry
 
 
-def selected_writers(output) -> list[Writer]:
-    """The writers that run for ``output`` (an :class:`meshtumble.requests.OutputSpec`), in order."""
-    return [writer for writer in WRITERS.values() if writer.selected(output)]
+#: run output name -> :class:`Writer`, in the order they run
+WRITERS: Registry[Writer] = Registry("writer", Writer, check=_files)
+
+
+def selected_writers(output, record: RunRecord | None = None) -> list[Writer]:
+    """The writers that run for ``output`` (an :class:`meshtumble.requests.OutputSpec`) and
+    ``record``, in order (:meth:`Writer.selected`)."""
+    return [writer for writer in WRITERS.values() if writer.selected(output, record)]
 
 
 def publish_run(record: RunRecord, output, *, wall: float) -> tuple[Path, dict]:
@@ -167,7 +163,7 @@ def publish_run(record: RunRecord, output, *, wall: float) -> tuple[Path, dict]:
         The simulation's wall time (``wall_s`` in the summary).
     """
     summary = {**record.simulation.summary(), "wall_s": wall}
-    writers = selected_writers(output)
+    writers = selected_writers(output, record)
     with RunFolder(output.folder, run_folder_name(run_name(record.analysis), record.options.label)) as run:
         done = RunOutput(
             folder=run.tmp,
@@ -242,6 +238,30 @@ def write_plots(record: RunRecord, output: RunOutput) -> None:
     )
 
 
+def is_torqued(record: RunRecord) -> bool:
+    """Whether ``record`` is a torqued run (the ``energy`` writer applies)."""
+    return bool(record.torqued)
+
+
+def has_damper(record: RunRecord) -> bool:
+    """Whether ``record`` ran with a damper (the ``damper`` writer applies)."""
+    return record.damper_rate_part is not None
+
+
+def write_energy_plot(record: RunRecord, output: RunOutput) -> None:
+    """The ``energy`` writer: :func:`meshtumble.outputs.plots.plot_energy`."""
+    from .outputs.plots import plot_energy
+
+    plot_energy(output.folder, record, output.plot_format)
+
+
+def write_damper_plot(record: RunRecord, output: RunOutput) -> None:
+    """The ``damper`` writer: :func:`meshtumble.outputs.plots.plot_damper`."""
+    from .outputs.plots import plot_damper
+
+    plot_damper(output.folder, record, output.plot_format)
+
+
 def run_title(record: RunRecord) -> str:
     """``<part> (<material>)``; for an assembly ``<assembly> (<n> parts: <materials>[, <k> point masses])``."""
     analysis = record.analysis
@@ -314,12 +334,17 @@ def _progress(stream):
     return show
 
 
-register_writer("config", write_config, [CONFIG_FILE], description="what re-runs this run")
-register_writer("omega", write_omega, [OMEGA_FILE], description="ω in part axes (CSV)")
-register_writer("quaternion", write_quaternion, [QUATERNION_FILE], description="attitude, part to inertial (CSV)")
-register_writer("plots", write_plots, [OMEGA_PLOT, QUATERNION_PLOT], description="ω and attitude plots")
-register_writer("part", write_part_picture, [PART_IMAGE], description="picture of the part and its principal axes")
-register_writer("recording", write_run_recording, [RECORDING_FILE], option="record", description="Rerun recording")
-register_writer("video", write_video, [VIDEO_FILE], default=False, option="video", description="MP4 video")
-register_writer("gltf", write_gltf, [GLTF_FILE], option="gltf", description="animated glTF (Blender, three.js)")
-register_writer("summary", write_summary, [SUMMARY_FILE], description="the run's digest (JSON)")
+for _writer in (
+    Writer("config", (CONFIG_FILE,), write_config, description="what re-runs this run"),
+    Writer("omega", (OMEGA_FILE,), write_omega, description="ω in part axes (CSV)"),
+    Writer("quaternion", (QUATERNION_FILE,), write_quaternion, description="attitude, part to inertial (CSV)"),
+    Writer("plots", (OMEGA_PLOT, QUATERNION_PLOT), write_plots, description="ω and attitude plots"),
+    Writer("part", (PART_IMAGE,), write_part_picture, description="picture of the part and its principal axes"),
+    Writer("recording", (RECORDING_FILE,), write_run_recording, option="record", description="Rerun recording"),
+    Writer("video", (VIDEO_FILE,), write_video, default=False, option="video", description="MP4 video"),
+    Writer("gltf", (GLTF_FILE,), write_gltf, option="gltf", description="animated glTF (Blender, three.js)"),
+    Writer("summary", (SUMMARY_FILE,), write_summary, description="the run's digest (JSON)"),
+    Writer("energy", (ENERGY_PLOT,), write_energy_plot, description="a torqued run's energy plot", applies=is_torqued),
+    Writer("damper", (DAMPER_PLOT,), write_damper_plot, description="the damper's rate", applies=has_damper),
+):
+    WRITERS.register(_writer.name, _writer)

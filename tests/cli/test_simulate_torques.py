@@ -151,9 +151,15 @@ def test_a_torque_free_config_re_run_with_a_damper_gets_dop853(capsys, tmp_path)
     assert json.loads(out)["method"] == "dop853"
 
 
-def test_the_torqued_plots_writer_is_registered_for_a_torqued_runs_publication_only(capsys, tmp_path):
-    from meshtumble.runs import TORQUED_PLOTS
-    from meshtumble.writers import WRITERS
+def test_the_torqued_plots_writers_apply_to_torqued_runs_only(capsys, tmp_path):
+    from meshtumble.geometry import load_part
+    from meshtumble.massprops import analyze
+    from meshtumble.materials import find_material
+    from meshtumble.options import RunOptions
+    from meshtumble.record import RunRecord
+    from meshtumble.requests import OutputSpec
+    from meshtumble.runs import simulate_part
+    from meshtumble.writers import selected_writers
 
     code, _, err = run(
         capsys,
@@ -171,4 +177,9 @@ def test_the_torqued_plots_writer_is_registered_for_a_torqued_runs_publication_o
     assert code == 0, err
     (folder,) = folders(tmp_path)
     assert "energy.png" in {p.name for p in folder.iterdir()} and "damper.png" not in {p.name for p in folder.iterdir()}
-    assert TORQUED_PLOTS not in WRITERS  # a torque-free run's writers and files stay what they were
+    # a torque-free run's writers and files stay what they were (Writer.applies)
+    analysis = analyze(load_part("t-handle"), find_material("titanium"))
+    options = RunOptions(axis="intermediate", duration=0.05).check()
+    free = RunRecord.from_run(analysis, options, simulate_part(analysis, options))
+    names = [writer.name for writer in selected_writers(OutputSpec(), free)]
+    assert "energy" not in names and "damper" not in names and "summary" in names

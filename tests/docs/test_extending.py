@@ -18,7 +18,6 @@ from meshtumble.materials import find_material
 
 REGISTRIES = (
     readers.READERS,
-    readers.READER_OPTIONS,
     shapes.SHAPES,
     methods.METHODS,
     writers.WRITERS,
@@ -38,8 +37,10 @@ def page(folder):
         yield run_page(DOCS / "extending.md", folder)
     finally:
         for registry, entries in zip(REGISTRIES, saved):
-            registry.clear()
-            registry.update(entries)
+            for name in [name for name in registry if name not in entries]:
+                registry.unregister(name)
+            for name, entry in entries.items():
+                registry.register(name, entry, replace=True)
 
 
 def test_the_reader_reads_the_cube(page):

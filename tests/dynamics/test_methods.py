@@ -85,13 +85,14 @@ def test_an_unknown_name_gets_the_one_line_message():
 
 def test_a_registered_method_is_run_by_simulate(request, exact):
     calls = []
-    request.addfinalizer(lambda: methods.METHODS.pop("midpoint", None))  # the registry as it was
+    request.addfinalizer(lambda: methods.METHODS.unregister("midpoint"))  # the registry as it was
 
     def midpoint(name, moments, omega0, t, q0, *, equations, progress, step=None):
         calls.append((name, step, equations.name))
         return integrators.rk4(moments, omega0, t, q0, step=step, progress=progress, equations=equations)
 
-    method = methods.register_method(methods.Method("midpoint", "a test method", midpoint, True, ("step",)))
+    entry = methods.Method("midpoint", "a test method", midpoint, True, ("step",))
+    method = methods.METHODS.register("midpoint", entry)
     assert methods.get_method("midpoint") is method
     assert list(methods.METHODS)[-1] == "midpoint" and dynamics.METHODS is methods.METHODS
     sim = dynamics.simulate(MOMENTS, AXES, exact.omega_part[0], T, method="midpoint", step=5e-4, rtol=1e-3)

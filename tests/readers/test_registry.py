@@ -9,7 +9,7 @@ import pytest
 from meshfiles import CUBE, DATA, binary_stl, volume, write
 
 from meshtumble.errors import MeshtumbleError
-from meshtumble.readers import READERS, MeshData, read_mesh, register
+from meshtumble.readers import READERS, MeshData, Reader, read_mesh
 
 # ------------------------------------------------------------------------------------------
 # registry
@@ -47,18 +47,22 @@ def test_register_a_reader(tmp_path):
     def reader(path: Path) -> MeshData:
         return MeshData(np.zeros((1, 3, 3)), "mm")
 
-    saved = dict(READERS)
+    entry = Reader(reader)
     try:
-        register(["XYZ", ".Abc"], reader)
-        assert READERS[".xyz"] is reader and READERS[".abc"] is reader
+        READERS.register("XYZ", entry)
+        READERS.register(".Abc", entry)
+        assert READERS[".xyz"] is entry and READERS[".ABC"] is entry and READERS["abc"] is entry
         assert read_mesh(write(tmp_path, "p.ABC", b"")).unit == "mm"
+        with pytest.raises(ValueError, match="registered already"):
+            READERS.register(".xyz", entry)
     finally:
-        READERS.clear()
-        READERS.update(saved)
+        READERS.unregister(".xyz")
+        READERS.unregister(".abc")
+    assert ".xyz" not in READERS and ".abc" not in READERS
 
 
 def test_a_registered_format_is_read_by_load_part_with_no_other_change(tmp_path):
-    """The package docstring's example: a format added with register() alone reaches load_part,
+    """The package docstring's example: a format added with READERS.register alone reaches load_part,
     with its declared unit and its named bodies."""
     from meshtumble.geometry import load_part
 
@@ -70,13 +74,11 @@ def test_a_registered_format_is_read_by_load_part_with_no_other_change(tmp_path)
     soup = np.concatenate([CUBE, CUBE + [3.0, 0.0, 0.0]]) * 0.01  # two 10 mm cubes
     path = tmp_path / "two.tri"
     np.savetxt(path, soup.reshape(-1, 3))
-    saved = dict(READERS)
     try:
-        register(".tri", read_tri)
+        READERS.register(".tri", Reader(read_tri))
         part = load_part(path)
     finally:
-        READERS.clear()
-        READERS.update(saved)
+        READERS.unregister(".tri")
     assert (part.units, part.units_source, part.bodies) == ("m", "file", 2)
     assert part.integrals.volume == pytest.approx(2e-6, rel=1e-12)
     with pytest.raises(MeshtumbleError, match=r"unknown mesh format '\.tri'"):

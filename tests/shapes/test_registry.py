@@ -1,4 +1,4 @@
-"""meshtumble.shapes (the registry): SHAPES, register_shape, build_shape, exact_solid and reference_for;
+"""meshtumble.shapes (the registry): SHAPES and its register, build_shape, exact_solid and reference_for;
 parts that carry their shape through load_part; a shape of the user's."""
 
 import dataclasses
@@ -22,7 +22,6 @@ from meshtumble.shapes import (
     exact_solid,
     make_part,
     reference_for,
-    register_shape,
 )
 
 REPO = Path(__file__).resolve().parents[2]
@@ -89,9 +88,9 @@ def box_shape():
         {"width": Parameter(0.02, "m"), "depth": Parameter(0.03, "m"), "height": Parameter(0.05, "m")},
         exact=box_exact,
     )
-    register_shape("Box", shape)
+    SHAPES.register("Box", shape)
     yield shape
-    SHAPES.pop("box")
+    SHAPES.unregister("box")
 
 
 def test_a_registered_shape_loads_by_name_and_has_its_exact_solid(box_shape):
@@ -106,15 +105,17 @@ def test_a_registered_shape_loads_by_name_and_has_its_exact_solid(box_shape):
         rtol=1e-12,
     )
     assert all(abs(e) < 1e-12 for e in analysis.tessellation_error().values())
-    with pytest.raises(MeshtumbleError, match="already registered"):
-        register_shape("BOX", box_shape)
+    with pytest.raises(ValueError, match="registered already"):
+        SHAPES.register("BOX", box_shape)  # names are case-insensitive
 
 
-def test_register_shape_refuses_what_is_not_a_shape():
-    with pytest.raises(MeshtumbleError, match="expected a Shape"):
-        register_shape("thing", lambda: None)
-    with pytest.raises(MeshtumbleError, match="needs a name"):
-        register_shape("  ", SHAPES["t-handle"])
+def test_registering_a_shape_refuses_what_is_not_a_shape():
+    with pytest.raises(ValueError, match="expected Shape"):
+        SHAPES.register("thing", lambda: None)
+    with pytest.raises(ValueError, match="needs a non-empty name"):
+        SHAPES.register("  ", SHAPES["t-handle"])
+    with pytest.raises(ValueError, match="builder is not callable"):
+        SHAPES.register("thing", Shape(None, {}))
 
 
 def test_build_shape_builds_a_registered_name_and_refuses_others():

@@ -51,7 +51,7 @@ from .tolerances import DOP853_ATOL, DOP853_RTOL  # defaults of dop853, defined 
 __all__ = [
     "DOP853_ATOL",
     "DOP853_RTOL",
-    "METHODS",
+    "STEPPERS",
     "TORQUE_FREE",
     "TorqueFree",
     "dop853",
@@ -411,8 +411,8 @@ def dop853(
     return _outputs(out, batched, bool(extra.size))
 
 
-#: the steppers by name
-METHODS: dict[str, Callable[..., tuple[np.ndarray, np.ndarray]]] = {
+#: the steppers by name (the user-facing registry is :data:`meshtumble.dynamics.methods.METHODS`)
+STEPPERS: dict[str, Callable[..., tuple[np.ndarray, np.ndarray]]] = {
     "euler": euler,
     "rk4": rk4,
     "splitting": splitting,
@@ -421,15 +421,15 @@ METHODS: dict[str, Callable[..., tuple[np.ndarray, np.ndarray]]] = {
 
 
 def integrate(method: str, moments, omega0, t, q0=None, *, progress: Progress = None, **options):
-    """Run one of :data:`METHODS` by name, passing it the ``options`` it takes (others ignored).
+    """Run one of :data:`STEPPERS` by name, passing it the ``options`` it takes (others ignored).
 
     ``options`` are any of ``step`` (fixed-step methods), ``rtol``, ``atol`` (``dop853``),
     ``order`` (``splitting``) and ``equations``; ``None`` means the method's default.
     """
     try:
-        stepper = METHODS[method]
+        stepper = STEPPERS[method]
     except KeyError:
-        raise ValueError(f"unknown method {method!r} (choose from {', '.join(METHODS)})") from None
+        raise ValueError(f"unknown method {method!r} (choose from {', '.join(STEPPERS)})") from None
     takes = inspect.signature(stepper).parameters
     given = {key: value for key, value in options.items() if key in takes and value is not None}
     return stepper(moments, omega0, t, q0, progress=progress, **given)

@@ -4,11 +4,15 @@ or with external torques and a nutation damper (:mod:`meshtumble.core.torques`).
 Modules
 -------
 ``methods``
-    The method registry (:data:`METHODS`, :func:`register_method`, :func:`get_method`): what each
-    method is, its options, what it conserves, how it runs. Import-light (the CLI's ``--help``).
+    The method registry (:data:`METHODS`, a :class:`meshtumble.registry.Registry`;
+    :func:`get_method`): what each method is, its options, what it conserves, how it runs.
+    Import-light (the CLI's ``--help``).
 ``simulation``
-    :func:`simulate` runs a method and builds the diagnostics (:class:`Simulation`);
-    :func:`initial_omega`, :func:`check_cost`.
+    :func:`simulate` runs a method and builds the diagnostics (:class:`Simulation`).
+``start``
+    The checked principal frame and the article's initial condition (:func:`initial_omega`).
+``exactrun``
+    The ``exact`` method's runner and :func:`check_cost` (limits checked before a run).
 ``analysis``
     The torque-free verdicts apart from integration: nearest axis, stability, flips, precession.
 ``torqued``
@@ -44,15 +48,15 @@ from __future__ import annotations
 import importlib
 
 from ..names import AXES, PRINCIPAL_NAMES
-from .methods import METHODS, Method, get_method, register_method
+from .methods import METHODS, Method, get_method
 
 # imported on first access (numpy, scipy); METHODS is the registry itself (name → Method)
 _LAZY = {
     "Simulation": "simulation",
     "simulate": "simulation",
-    "initial_omega": "simulation",
-    "check_cost": "simulation",
-    "check_frame": "simulation",
+    "initial_omega": "start",
+    "check_cost": "exactrun",
+    "check_frame": "start",
     "MAX_DOP853_RADIANS": "methods",
     "TorqueFreeAnalysis": "analysis",
     "analyze": "analysis",
@@ -68,7 +72,6 @@ __all__ = [
     "check_cost",
     "get_method",
     "initial_omega",
-    "register_method",
     "simulate",
 ]
 

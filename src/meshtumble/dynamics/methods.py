@@ -12,6 +12,15 @@ which models (:data:`MODELS`) it supports, and a run whose equations combine mod
 lacks is refused in one line naming the methods that can run it (:func:`methods_for`). Runners
 given equations with extra state (the torques' work, impulse, damper rate) return
 ``(omega, q, extra (N, E))``.
+
+:data:`METHODS` is a :class:`meshtumble.registry.Registry`; its built-in entries, in the order
+``--method`` offers them:
+
+- ``exact``: the Jacobi-elliptic solution at the sample times (torque-free only);
+- ``splitting``: the Lie-Poisson splitting into exact axis rotations (symplectic);
+- ``rk4``: classical Runge-Kutta, fixed step;
+- ``dop853``: scipy's adaptive Dormand-Prince 8(5,3);
+- ``euler``: the article's explicit Euler loop.
 """
 
 from __future__ import annotations
@@ -21,8 +30,9 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from ..errors import MeshtumbleError
+from ..registry import Registry, named
 
-__all__ = ["CONSERVATION_LEVELS", "METHODS", "MODELS", "Method", "get_method", "methods_for", "register_method"]
+__all__ = ["CONSERVATION_LEVELS", "METHODS", "MODELS", "Method", "get_method", "methods_for"]
 
 #: the models of the equations of motion (those of :data:`meshtumble.core.torques.MODELS`)
 MODELS = ("torque-free", "body-torque", "inertial-torque", "gravity-gradient", "damper")
@@ -116,14 +126,9 @@ class Method:
         return runner(self.name, moments, omega0, t, q0, equations=equations, progress=progress, **given)
 
 
-#: the methods by name, in the order ``--method`` offers them
-METHODS: dict[str, Method] = {}
-
-
-def register_method(method: Method) -> Method:
-    """Add (or replace) a method; :func:`meshtumble.dynamics.simulate` can then run it by name."""
-    METHODS[method.name] = method
-    return method
+#: the methods by name, in the order ``--method`` offers them (``METHODS.register(name, Method(...))``
+#: adds one)
+METHODS: Registry[Method] = Registry("method", Method, check=named)
 
 
 def methods_for(models) -> list[str]:
@@ -133,28 +138,27 @@ def methods_for(models) -> list[str]:
 
 def get_method(name, option: str = "--method") -> Method:
     """The method called ``name``; the one refusal of an unknown name (one line, naming ``option``)."""
-    method = METHODS.get(name) if isinstance(name, str) else None
-    if method is None:
-        raise MeshtumbleError(f"{option} {name!r}: choose from {', '.join(METHODS)}")
-    return method
+    return METHODS.lookup(name, option)
 
 
 _STEPPERS = "meshtumble.core.integrators:integrate"
 
-register_method(
+METHODS.register(
+    "exact",
     Method(
         "exact",
         "the Jacobi-elliptic solution evaluated at the sample times, no stepping",
-        "meshtumble.dynamics.simulation:run_exact",
+        "meshtumble.dynamics.exactrun:run_exact",
         conserves=(
             ("energy", "round-off"),
             ("angular_momentum_norm", "round-off"),
             ("angular_momentum_inertial", "round-off"),
         ),
         exact=True,
-    )
+    ),
 )
-register_method(
+METHODS.register(
+    "splitting",
     Method(
         "splitting",
         "Lie-Poisson splitting into exact axis rotations (2nd order, symplectic)",
@@ -168,9 +172,10 @@ register_method(
         ),
         settings=(("order", (0, 1, 2)),),  # min-mid-max-mid-min: z-x-y-x-z in the T-handle's part axes
         equations=KICK_MODELS,  # torques as kicks between free flows (not the damper)
-    )
+    ),
 )
-register_method(
+METHODS.register(
+    "rk4",
     Method(
         "rk4",
         "classical fixed-step Runge-Kutta (4th order; energy drifts)",
@@ -178,12 +183,13 @@ register_method(
         True,
         ("step",),
         equations=MODELS,
-    )
+    ),
 )
 #: most radians a DOP853 run may turn: its work grows with the angle (measured ~0.8 ms per radian
 #: at rtol 1e-12, so about 3 minutes); the exact method costs the same at any spin
 MAX_DOP853_RADIANS = 2e5
-register_method(
+METHODS.register(
+    "dop853",
     Method(
         "dop853",
         "scipy's adaptive 8th-order Dormand-Prince (to --rtol)",
@@ -192,9 +198,10 @@ register_method(
         conserves=(("energy", "tolerance"), ("angular_momentum_norm", "tolerance")),
         max_radians=MAX_DOP853_RADIANS,
         equations=MODELS,
-    )
+    ),
 )
-register_method(
+METHODS.register(
+    "euler",
     Method(
         "euler",
         "the source article's forward Euler, corrected (1st order; drifts)",
@@ -202,5 +209,5 @@ register_method(
         True,
         ("step",),
         equations=MODELS,
-    )
+    ),
 )

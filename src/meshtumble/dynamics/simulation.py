@@ -1,16 +1,15 @@
-"""Run a dynamics method and build the run's diagnostics: :func:`simulate` and :class:`Simulation`,
-:func:`initial_omega` (the article's initial condition) and :func:`check_cost` (limits checked
-before a run). Frames and the symmetric parts: the package docstring. External torques and a
-damper (:func:`equations_of`, :mod:`meshtumble.core.torques`) replace the torque-free verdicts by
-balances and the axis the motion ends nearest to (:mod:`meshtumble.dynamics.torqued`). No
-printing, no file I/O.
+"""Run a dynamics method and build the run's diagnostics: :func:`simulate` and :class:`Simulation`
+(the start: :mod:`meshtumble.dynamics.start`; the limits checked before a run and the exact
+method's runner: :mod:`meshtumble.dynamics.exactrun`). Frames and the symmetric parts: the
+package docstring. External torques and a damper (:func:`equations_of`,
+:mod:`meshtumble.core.torques`) replace the torque-free verdicts by balances and the axis the
+motion ends nearest to (:mod:`meshtumble.dynamics.torqued`). No printing, no file I/O.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from functools import lru_cache
 
 import numpy as np
 
@@ -21,9 +20,10 @@ from ..core.integrators import TORQUE_FREE
 from ..core.tolerances import DOP853_ATOL, DOP853_RTOL, SYMMETRY_RTOL
 from ..core.torques import Torques
 from ..errors import MeshtumbleError
-from ..names import AXES, DEFAULT_AXIS, DEFAULT_PERTURB, DEFAULT_SPIN, PRINCIPAL_NAMES
 from .analysis import analyze, lists_flips
+from .exactrun import check_cost, exact_solution_of, run_exact
 from .methods import MAX_DOP853_RADIANS, Method, get_method
+from .start import check_frame, initial_omega
 from .torqued import balances, check_stiffness, equations_of, spin_bound, torqued_fields, torqued_summary
 
 __all__ = [
@@ -36,63 +36,6 @@ __all__ = [
     "run_exact",
     "simulate",
 ]
-
-
-def check_frame(principal_moments, principal_axes) -> tuple[np.ndarray, np.ndarray]:
-    """Ascending positive moments (3,) kg·m² and right-handed orthonormal axes (3, 3) as rows, or a refusal."""
-    moments = rigidbody.check_moments(principal_moments, ascending=True, single=True, error=MeshtumbleError)
-    axes = np.asarray(principal_axes, dtype=float)
-    if axes.shape != (3, 3) or not np.allclose(axes @ axes.T, np.eye(3), atol=1e-9):
-        raise MeshtumbleError("principal axes must be a 3x3 matrix of orthonormal rows")
-    if np.linalg.det(axes) < 0:
-        raise MeshtumbleError("principal axes must be right-handed (det = +1)")
-    return moments, axes
-
-
-def initial_omega(
-    principal_moments,
-    principal_axes,
-    axis: str = DEFAULT_AXIS,
-    spin: float = DEFAULT_SPIN,
-    perturb: float = DEFAULT_PERTURB,
-) -> np.ndarray:
-    """The article's initial condition: ``spin`` about one axis, ``perturb`` about the others.
-
-    Parameters
-    ----------
-    principal_moments : array_like, shape (3,)
-        Ascending principal moments, kg·m².
-    principal_axes : array_like, shape (3, 3)
-        Unit principal axes as rows, in part coordinates, right-handed.
-    axis : {"min", "intermediate", "max", "x", "y", "z"}
-        Principal axis (the other two get ``perturb``) or part axis (the other two part axes
-        get ``perturb``).
-    spin, perturb : float
-        rad/s. The article uses 4 and 0.1 (the defaults, those of ``meshtumble.options.RunOptions``).
-
-    Returns
-    -------
-    ndarray, shape (3,)
-        ω0 in PART axes, rad/s.
-    """
-    _, axes = check_frame(principal_moments, principal_axes)
-    if axis not in AXES:
-        raise MeshtumbleError(f"unknown axis {axis!r} (choose from {', '.join(AXES)})")
-    index = AXES.index(axis) % 3
-    omega = np.full(3, float(perturb))
-    omega[index] = float(spin)
-    return _aligned(axes).T @ omega if axis in PRINCIPAL_NAMES else omega
-
-
-def _aligned(axes: np.ndarray) -> np.ndarray:
-    """``axes`` (rows), or the signed permutation of the part axes they are within 1e-12 of: a
-    part whose principal axes are its own gets the rates it was given (4, not 3.9999999999999996),
-    the ~1e-16 of the eigenvectors' round-off not rotated into them."""
-    snapped = np.round(axes)
-    if np.max(np.abs(axes - snapped)) < 1e-12 and np.array_equal(np.abs(snapped).sum(axis=1), np.ones(3)):
-        if np.array_equal(np.abs(snapped).sum(axis=0), np.ones(3)):
-            return snapped
-    return axes
 
 
 @dataclass(frozen=True)
@@ -357,20 +300,12 @@ def simulate(
     -------
     Simulation
     """
-    moments, axes = check_frame(principal_moments, principal_axes)
-    if not (np.isfinite(symmetry_tol) and 0 <= symmetry_tol < 1):
-        raise MeshtumbleError(f"symmetry tolerance must be in [0, 1), got {symmetry_tol!r}")
-    symmetry, symmetry_axis = classify_symmetry(moments, symmetry_tol)
-    moments = symmetrized_moments(moments, symmetry, symmetry_axis)
+    moments, axes, symmetry, symmetry_axis = _checked_frame(principal_moments, principal_axes, symmetry_tol)
     omega0_part = np.asarray(omega0_part, dtype=float)
     if omega0_part.shape != (3,) or not np.all(np.isfinite(omega0_part)):
         raise MeshtumbleError(f"initial angular velocity must be 3 finite numbers, got {omega0_part}")
     chosen = get_method(method)
-    t = np.atleast_1d(np.asarray(t, dtype=float))
-    if t.ndim != 1 or t.size == 0 or not np.all(np.isfinite(t)):
-        raise MeshtumbleError("sample times must be a non-empty 1-D array of finite numbers")
-    if not chosen.exact and (np.any(np.diff(t) < 0) or t[0] < 0):
-        raise MeshtumbleError(f"method {method!r} needs ascending sample times ≥ 0")
+    t = _checked_times(t, chosen)
 
     axes_quat = quat.from_rotation_matrix(axes)  # part → principal coordinates
     q0_part = quat.identity() if q0 is None else quat.normalize(np.asarray(q0, dtype=float))
@@ -379,26 +314,12 @@ def simulate(
 
     torques, settings = equations_of(axes, torque_body, torque_inertial, orbit_altitude, damper)
     equations = TORQUE_FREE if torques is None else torques
-    chosen.check_models(equations.models)
-    fixed = step if step is not None else (float(np.min(np.diff(t))) if t.size > 1 else None)
-    check_stiffness(torques, moments, chosen, float(np.ptp(t)), fixed)
-    solution = exact_solution_of(moments, omega0, q0_principal)
-    fastest = omega0 if torques is None else omega0 * spin_bound(torques, moments, omega0, float(np.ptp(t)))
-    check_cost(
-        solution, t, chosen, fastest, chosen.exact and lists_flips(moments, omega0, symmetry), torques is not None
-    )
-    try:
-        out = chosen.run(
-            moments, omega0, t, q0_principal, equations=equations, progress=progress, step=step, rtol=rtol, atol=atol
-        )
-    except RuntimeError as exc:  # an integrator could not step (DOP853: spacing below round-off)
-        raise MeshtumbleError(
-            f"--method {method}: {str(exc).splitlines()[0]}; use a lower --spin or another --method"
-        ) from None
+    solution = _checked_cost(chosen, torques, moments, omega0, q0_principal, symmetry, t, step)
+    out = _run(chosen, moments, omega0, t, q0_principal, equations, progress, step=step, rtol=rtol, atol=atol)
     omega, q = out[0], out[1]
-    q_part = quat.multiply(q, axes_quat)
     omega_part = omega @ axes
     omega_part[0] = omega0_part  # the initial ω as given (its round trip through the axes is round-off)
+    q_part = quat.multiply(q, axes_quat)
     common = dict(
         t=t,
         omega_part=omega_part,
@@ -414,17 +335,68 @@ def simulate(
     )
     if torques is not None:
         return Simulation(**common, **torqued_fields(torques, settings, moments, axes, t, omega, q, out[2]))
+    verdict = analyze(moments, omega0, symmetry, symmetry_axis, solution, t, omega, chosen.exact)
+    return Simulation(**common, **_torque_free_fields(moments, omega0, q0_principal, omega, q, verdict))
 
+
+def _checked_frame(principal_moments, principal_axes, symmetry_tol: float):
+    """The checked principal frame, its symmetry (moments equal within ``symmetry_tol`` made
+    equal) and the symmetry axis: ``(moments (3,), axes (3, 3), symmetry, axis index or None)``."""
+    moments, axes = check_frame(principal_moments, principal_axes)
+    if not (np.isfinite(symmetry_tol) and 0 <= symmetry_tol < 1):
+        raise MeshtumbleError(f"symmetry tolerance must be in [0, 1), got {symmetry_tol!r}")
+    symmetry, symmetry_axis = classify_symmetry(moments, symmetry_tol)
+    return symmetrized_moments(moments, symmetry, symmetry_axis), axes, symmetry, symmetry_axis
+
+
+def _checked_times(t, method: Method) -> np.ndarray:
+    """Sample times (N,) s as a checked 1-D float array (ascending and ≥ 0 for a stepper)."""
+    t = np.atleast_1d(np.asarray(t, dtype=float))
+    if t.ndim != 1 or t.size == 0 or not np.all(np.isfinite(t)):
+        raise MeshtumbleError("sample times must be a non-empty 1-D array of finite numbers")
+    if not method.exact and (np.any(np.diff(t) < 0) or t[0] < 0):
+        raise MeshtumbleError(f"method {method.name!r} needs ascending sample times ≥ 0")
+    return t
+
+
+def _checked_cost(method: Method, torques, moments, omega0, q0, symmetry: str, t: np.ndarray, step):
+    """The models, stiffness, memory and work of the run checked before it (one-line refusals);
+    returns the start's exact solution (built once, shared with the ``exact`` runner)."""
+    method.check_models(TORQUE_FREE.models if torques is None else torques.models)
+    fixed = step if step is not None else (float(np.min(np.diff(t))) if t.size > 1 else None)
+    check_stiffness(torques, moments, method, float(np.ptp(t)), fixed)
+    solution = exact_solution_of(moments, omega0, q0)
+    fastest = omega0 if torques is None else omega0 * spin_bound(torques, moments, omega0, float(np.ptp(t)))
+    check_cost(
+        solution, t, method, fastest, method.exact and lists_flips(moments, omega0, symmetry), torques is not None
+    )
+    return solution
+
+
+def _run(method: Method, moments, omega0, t, q0, equations, progress, **options):
+    """``method.run`` in the principal frame; an integrator that cannot step is a one-line refusal."""
+    try:
+        return method.run(moments, omega0, t, q0, equations=equations, progress=progress, **options)
+    except RuntimeError as exc:  # an integrator could not step (DOP853: spacing below round-off)
+        raise MeshtumbleError(
+            f"--method {method.name}: {str(exc).splitlines()[0]}; use a lower --spin or another --method"
+        ) from None
+
+
+def _torque_free_fields(moments, omega0, q0, omega, q, verdict) -> dict:
+    """A torque-free run's invariants, their errors and its verdict, as :class:`Simulation` fields.
+
+    ``moments`` (3,) kg·m², ``omega0`` (3,) rad/s, ``q0`` (4,), ``omega`` (N, 3) and ``q`` (N, 4) in
+    the principal frame; ``verdict`` from :func:`meshtumble.dynamics.analysis.analyze`.
+    """
     energy = rigidbody.energy(moments, omega)
     norm = rigidbody.angular_momentum_norm(moments, omega)
     inertial = rigidbody.inertial_angular_momentum(moments, omega, q)
     l0 = moments * omega0
-    inertial0 = quat.rotate(q0_principal, l0)
+    inertial0 = quat.rotate(q0, l0)
     angle = np.arctan2(np.linalg.norm(np.cross(inertial, inertial0), axis=-1), inertial @ inertial0)
-    verdict = analyze(moments, omega0, symmetry, symmetry_axis, solution, t, omega, chosen.exact)
     balance = balances(energy, inertial)
-    return Simulation(
-        **common,
+    return dict(
         energy=energy,
         angular_momentum_norm=norm,
         angular_momentum_inertial=inertial,
@@ -444,75 +416,3 @@ def simulate(
         rel_energy_balance_error=balance.energy,
         rel_momentum_balance_error=balance.momentum,
     )
-
-
-def exact_solution_of(moments, omega0, q0) -> rigidbody.TorqueFreeSolution:
-    """The exact solution of one start (moments (3,) kg·m², ω0 (3,) rad/s, q0 (4,)), built once for
-    the analysis and the ``exact`` runner of the same run (its setup is ~4 ms, a fifth of a 20 s run)."""
-    return _solution(*(tuple(float(x) for x in np.ravel(a)) for a in (moments, omega0, q0)))
-
-
-@lru_cache(maxsize=1)
-def _solution(moments: tuple, omega0: tuple, q0: tuple) -> rigidbody.TorqueFreeSolution:
-    return rigidbody.TorqueFreeSolution(moments, omega0, q0)
-
-
-def run_exact(name, moments, omega0, t, q0, *, equations, progress=None):
-    """The ``exact`` method's runner (:mod:`meshtumble.dynamics.methods`): the elliptic solution at ``t``."""
-    return exact_solution_of(moments, omega0, q0).evaluate(t, progress=progress)
-
-
-def check_cost(
-    solution, t: np.ndarray, method: Method | str, omega0: np.ndarray, lists_flips: bool = True, torqued: bool = False
-) -> None:
-    """Refuse a run whose memory or work would exceed the limits, before doing it.
-
-    Memory: the samples, and for an exact method the flip times it lists (when ``lists_flips``),
-    which grow with spin × duration (the interval 2K/λ between flips shrinks as the spin grows),
-    through :func:`meshtumble.limits.estimate_memory`. Work: a method with ``max_radians``
-    (DOP853, whose steps grow with the angle turned) may turn no more.
-
-    Parameters
-    ----------
-    solution : TorqueFreeSolution
-        The exact solution of the run's start (one body).
-    t : ndarray, shape (N,)
-        Sample times, s.
-    method : Method or str
-        The method, or its name.
-    omega0 : ndarray, shape (3,)
-        ω(0), rad/s.
-    lists_flips : bool
-        Whether the run lists its flip times.
-    torqued : bool
-        A torqued run (``omega0`` then the fastest spin its torques may reach): the refusal
-        suggests RK4, the exact method being torque-free only.
-    """
-    from ..limits import check_memory, estimate_memory, fmt
-
-    method = get_method(method) if isinstance(method, str) else method
-    span = float(t.max() - t.min())
-    spin = float(np.linalg.norm(omega0))
-    flips = 0.0
-    if method.exact and lists_flips:
-        interval = float(solution.half_period[0])
-        if np.isfinite(interval) and interval > 0:
-            flips = span / interval
-        elif interval == 0:
-            flips = np.inf
-    needed = estimate_memory(samples=t.size, flips=flips)
-    what = (
-        f"{t.size} samples and {fmt(flips)} flips (spin × duration: {fmt(span)} s at {fmt(spin)} rad/s)"
-        if flips
-        else f"{t.size} samples"
-    )
-    if not np.isfinite(needed):
-        raise MeshtumbleError(f"{what}: too many to list")
-    check_memory(what, needed)
-    if method.max_radians is not None and spin * span > method.max_radians:
-        raise MeshtumbleError(
-            f"--method {method.name} at {fmt(spin)} rad/s for {fmt(span)} s "
-            f"turns {fmt(spin * span)} rad, more than the {fmt(method.max_radians)} rad it may "
-            f"(its work grows with the angle{'; the torques may spin it up so far' if torqued else ''}); "
-            f"use --method {'rk4' if torqued else 'exact'} or a shorter --duration"
-        )

@@ -9,7 +9,9 @@
 - :mod:`~meshtumble.exports.gltf`: the animated glTF ``tumble.glb`` of a run.
 
 :data:`FORMATS` is the registry of model formats (name → :class:`ExportFormat`);
-:func:`register_format` adds one. :func:`export` writes a folder ``<out>/<name>_<format>/`` with
+``FORMATS.register(name, ExportFormat(...))`` adds one (a :class:`meshtumble.registry.Registry`).
+The built-in entries: ``mjcf`` (MuJoCo), ``urdf`` and ``sdf`` (SDFormat 1.9, a Gazebo model
+folder). :func:`export` writes a folder ``<out>/<name>_<format>/`` with
 the model file and its meshes (binary STL, metres) beside it, built under a temporary name and
 published whole (never over an existing folder: ``_2``, ``_3``... are added).
 """
@@ -24,6 +26,7 @@ import numpy as np
 
 from .. import __version__
 from ..errors import MeshtumbleError
+from ..registry import Registry, named
 from .mjcf import mjcf_text, mujoco_problems
 from .model import BodyMesh, RigidBody, rigid_body, safe_name, unique_names
 from .sdf import CONFIG_FILE, SDF_FILE, model_config_text, sdf_text
@@ -60,15 +63,7 @@ class ExportFormat:
 
 
 #: format name -> :class:`ExportFormat`
-FORMATS: dict[str, ExportFormat] = {}
-
-
-def register_format(entry: ExportFormat, *, replace: bool = False) -> ExportFormat:
-    """Add ``entry`` to :data:`FORMATS`; ``ValueError`` if its name is taken (unless ``replace``)."""
-    if entry.name in FORMATS and not replace:
-        raise ValueError(f"export format {entry.name!r} exists already (replace=True replaces it)")
-    FORMATS[entry.name] = entry
-    return entry
+FORMATS: Registry[ExportFormat] = Registry("export format", ExportFormat, check=named)
 
 
 def find_format(name: str) -> ExportFormat:
@@ -203,19 +198,18 @@ def export(analysis, fmt: str, out: str | Path, *, timestep: float | None = None
     return export_body(body, fmt, out)
 
 
-register_format(
-    ExportFormat("mjcf", lambda body: f"{body.name}.xml", mjcf_text, description="MuJoCo MJCF", check=mujoco_check)
-)
-register_format(ExportFormat("urdf", lambda body: f"{body.name}.urdf", urdf_text, description="URDF", check=urdf_check))
-register_format(
+for _format in (
+    ExportFormat("mjcf", lambda body: f"{body.name}.xml", mjcf_text, description="MuJoCo MJCF", check=mujoco_check),
+    ExportFormat("urdf", lambda body: f"{body.name}.urdf", urdf_text, description="URDF", check=urdf_check),
     ExportFormat(
         "sdf",
         lambda body: SDF_FILE,
         sdf_text,
         lambda body, header: {CONFIG_FILE: model_config_text(body, header)},
         description="SDFormat 1.9 (Gazebo model folder)",
-    )
-)
+    ),
+):
+    FORMATS.register(_format.name, _format)
 
 __all__ = [
     "FORMATS",
@@ -226,7 +220,6 @@ __all__ = [
     "export",
     "export_body",
     "find_format",
-    "register_format",
     "rigid_body",
     "safe_name",
     "unique_names",

@@ -17,7 +17,7 @@ from ..core.triangles import face_integrals
 from ..errors import MeshtumbleError
 from ..limits import check_memory
 from ..plausibility import scaling_loss
-from ..readers import READER_OPTIONS, MeshData, read_mesh
+from ..readers import MeshData, read_mesh, takes_option
 from ..units import DEFAULT_UNITS, length_scale, length_unit
 from .checks import checked_part
 from .part import Part
@@ -208,11 +208,11 @@ def _read_file(
     check_memory(text, per_byte * size)  # before anything is read
     # refuses what is not a regular file (a loop of links, a FIFO...) first, and a deflection for a mesh;
     # a reader that fuses solids itself (a B-rep's, exactly) is asked to
-    fuses = checks.get("union") and "union" in READER_OPTIONS.get(path.suffix.lower(), ())
-    strictly = strict and "strict" in READER_OPTIONS.get(path.suffix.lower(), ())
+    fuses = checks.get("union") and takes_option(path, "union")
+    strictly = strict and takes_option(path, "strict")
     data = read_mesh(path, deflection=deflection, union=True if fuses else None, strict=True if strictly else None)
     # a reader that takes ``strict`` judges the overlaps of its exact solids; the checks, those of a mesh
-    checks["strict"] = strict and "strict" not in READER_OPTIONS.get(path.suffix.lower(), ())
+    checks["strict"] = strict and not takes_option(path, "strict")
     if len(data.triangles) == 0:
         raise MeshtumbleError(f"{text}: contains no triangles")
     notes = list(data.warnings)

@@ -48,43 +48,40 @@ ENERGY_PLOT = "energy.{plot_format}"
 DAMPER_PLOT = "damper.{plot_format}"
 
 
-def plot_torqued(folder: Path, record, plot_format: str = "png") -> list[Path]:
-    """A torqued run's plots in ``folder``: ``energy`` (kinetic energy, the torques' work and the
-    damper's dissipation, J) and, with a damper, ``damper`` (its rate σ relative to the part, part
-    axes, rad/s). Nothing for a torque-free record (``record.work`` None).
+def plot_energy(folder: Path, record, plot_format: str = "png") -> Path:
+    """A torqued run's ``energy`` plot in ``folder``: kinetic energy, the torques' work and, with a
+    damper, the damper's dissipation (J).
 
     Parameters
     ----------
     folder : Path
     record : meshtumble.record.MotionRecord
-        Its ``t`` (N,), ``energy`` (N,), ``work`` and ``dissipated`` (N,), ``damper_rate_part`` (N, 3).
+        A torqued record: its ``t`` (N,), ``energy`` (N,), ``work`` (N,) and, with a damper,
+        ``dissipated`` (N,).
     plot_format : {"png", "jpg"}
     """
-    if record.work is None:
-        return []
     columns, labels = [record.energy, record.work], ["kinetic energy (part + damper)", "work of the torques ∫ω·τ dt"]
     if record.damper_rate_part is not None:
         columns.append(record.dissipated)
         labels.append("dissipated by the damper ∫C|σ|² dt")
-    written = [
-        plot_series(
-            folder / ENERGY_PLOT.format(plot_format=plot_format),
-            record.t,
-            np.column_stack(columns),
-            labels,
-            "energy: E(t) = E(0) + work − dissipated",
-            "energy (J)",
-        )
-    ]
-    if record.damper_rate_part is not None:
-        written.append(
-            plot_series(
-                folder / DAMPER_PLOT.format(plot_format=plot_format),
-                record.t,
-                record.damper_rate_part,
-                ["σx", "σy", "σz"],
-                "damper rate relative to the part (part axes)",
-                "σ (rad/s)",
-            )
-        )
-    return written
+    return plot_series(
+        folder / ENERGY_PLOT.format(plot_format=plot_format),
+        record.t,
+        np.column_stack(columns),
+        labels,
+        "energy: E(t) = E(0) + work − dissipated",
+        "energy (J)",
+    )
+
+
+def plot_damper(folder: Path, record, plot_format: str = "png") -> Path:
+    """A damped run's ``damper`` plot in ``folder``: the damper's rate σ relative to the part, in
+    part axes (rad/s), from ``record.t`` (N,) and ``record.damper_rate_part`` (N, 3)."""
+    return plot_series(
+        folder / DAMPER_PLOT.format(plot_format=plot_format),
+        record.t,
+        record.damper_rate_part,
+        ["σx", "σy", "σz"],
+        "damper rate relative to the part (part axes)",
+        "σ (rad/s)",
+    )

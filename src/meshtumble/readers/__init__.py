@@ -1,10 +1,11 @@
 """Mesh readers, registered by file suffix: a file to its triangle corners, in the file's unit.
 
-:func:`read_mesh` picks the reader of a path's suffix (case-insensitive) from :data:`READERS`;
-:func:`register` adds one. Every reader returns a :class:`MeshData` (triangles, the unit the file
-declares, body names and which triangle is in which body, warnings) and refuses a file it cannot
-read with a one-line :class:`~meshtumble.errors.MeshtumbleError` ``"<path>: <cause>"``; no
-third-party warning, log line or traceback reaches the terminal.
+:func:`read_mesh` picks the reader of a path's suffix (case-insensitive) from :data:`READERS`
+(a :class:`meshtumble.registry.Registry` of :class:`Reader` entries); ``READERS.register`` adds
+one. Every reader returns a :class:`MeshData` (triangles, the unit the file declares, body names
+and which triangle is in which body, warnings) and refuses a file it cannot read with a one-line
+:class:`~meshtumble.errors.MeshtumbleError` ``"<path>: <cause>"``; no third-party warning, log line
+or traceback reaches the terminal.
 
 ========== ===================================================================================
 suffix     reader (module)
@@ -34,26 +35,29 @@ of a result), :mod:`._text` (tokens and numbers of text formats, vectorised), :m
 A new format is one call, nothing else to change::
 
     import numpy as np
-    from meshtumble.readers import MeshData, register
+    from meshtumble.readers import READERS, MeshData, Reader
 
     def read_tri(path):  # one triangle "x y z" per line, three lines a triangle, in metres
         corners = np.loadtxt(path, dtype=np.float64).reshape(-1, 3, 3)
         return MeshData(corners, unit="m")
 
-    register(".tri", read_tri)  # meshtumble.geometry.load_part("part.tri") now reads it
+    READERS.register(".tri", Reader(read_tri))  # meshtumble.geometry.load_part("part.tri") reads it
 
-A reader that takes options (the CAD readers take ``deflection``) is registered with their names;
-:func:`read_mesh` passes an option only to a reader that takes it and refuses it for any other.
+A reader that takes options (the CAD readers take ``deflection``) names them in
+``Reader(read, options=(...))``; :func:`read_mesh` passes an option only to a reader that takes it
+and refuses it for any other. A suffix is registered with or without its dot, in any case.
 """
 
 from __future__ import annotations
 
 import os
-from collections.abc import Callable, Iterable
+from collections.abc import Callable
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..cad import CAD_FORMATS
 from ..errors import MeshtumbleError
+from ..registry import Registry
 from ._common import MeshData, check_regular_file
 from .cad import read_cad_file
 from .gltf import read_gltf
@@ -64,13 +68,13 @@ from .threemf import THREEMF_UNITS, ZIP_MAX_BYTES, ZIP_MAX_RATIO, ZIP_MEMORY_FAC
 
 __all__ = [
     "READERS",
-    "READER_OPTIONS",
     "STL_RECORD",
     "THREEMF_UNITS",
     "ZIP_MAX_BYTES",
     "ZIP_MAX_RATIO",
     "ZIP_MEMORY_FACTOR",
     "MeshData",
+    "Reader",
     "check_regular_file",
     "read_3mf",
     "read_cad_file",
@@ -79,39 +83,46 @@ __all__ = [
     "read_obj",
     "read_ply_off",
     "read_stl",
-    "register",
+    "takes_option",
     "write_binary_stl",
 ]
 
-#: suffix (lower case, with its dot) -> reader
-READERS: dict[str, Callable[..., MeshData]] = {}
-#: suffix -> the keyword options its reader takes
-READER_OPTIONS: dict[str, frozenset[str]] = {}
 
+@dataclass(frozen=True)
+class Reader:
+    """An entry of :data:`READERS`.
 
-def register(suffixes: str | Iterable[str], reader: Callable[..., MeshData], *, options: Iterable[str] = ()) -> None:
-    """Make ``reader`` the reader of ``suffixes`` (``".stl"`` or ``["glb", ".GLTF"]``).
-
-    Parameters
+    Attributes
     ----------
-    suffixes : str or iterable of str
-        File suffixes, with or without the dot, any case; a later registration replaces an
-        earlier one.
-    reader : callable
-        ``reader(path: Path, **options) -> MeshData``; refuses what it cannot read with a
+    read : callable
+        ``read(path: Path, **options) -> MeshData``; refuses what it cannot read with a
         :class:`~meshtumble.errors.MeshtumbleError` ``"<path>: <cause>"``.
-    options : iterable of str
-        The keyword options ``reader`` takes (none: it is called with the path alone).
+    options : frozenset of str
+        The keyword options ``read`` takes (none: it is called with the path alone).
     """
-    if isinstance(suffixes, str):
-        suffixes = [suffixes]
-    for suffix in suffixes:
-        suffix = suffix.strip().lower()
-        if not suffix.lstrip("."):
-            raise ValueError("an empty suffix cannot be registered")
-        key = suffix if suffix.startswith(".") else "." + suffix
-        READERS[key] = reader
-        READER_OPTIONS[key] = frozenset(options)
+
+    read: Callable[..., MeshData]
+    options: frozenset[str] = field(default=frozenset())
+
+    def __post_init__(self) -> None:
+        if not callable(self.read):
+            raise ValueError(f"Reader: {self.read!r} is not callable")
+        object.__setattr__(self, "options", frozenset(self.options))
+
+
+def _suffix(name: str) -> str:
+    name = name.strip().lower()
+    return name if name.startswith(".") or not name else "." + name
+
+
+#: suffix (lower case, with its dot) -> :class:`Reader`
+READERS: Registry[Reader] = Registry("reader", Reader, key=_suffix)
+
+
+def takes_option(path: str | os.PathLike, name: str) -> bool:
+    """Whether the reader of ``path``'s suffix takes the option ``name``."""
+    suffix = Path(path).suffix.lower()
+    return suffix in READERS and name in READERS[suffix].options
 
 
 def read_mesh(path: str | os.PathLike, **options) -> MeshData:
@@ -143,19 +154,21 @@ def read_mesh(path: str | os.PathLike, **options) -> MeshData:
         known = ", ".join(sorted(READERS))
         raise MeshtumbleError(f"{path}: unknown mesh format {suffix or '(no extension)'!r} (known: {known})")
     given = {name: value for name, value in options.items() if value is not None}
-    taken = READER_OPTIONS.get(suffix, frozenset())
     for name in given:
-        if name not in taken:
-            takers = ", ".join(s for s, names in sorted(READER_OPTIONS.items()) if name in names) or "no format"
+        if name not in reader.options:
+            takers = ", ".join(s for s, entry in sorted(READERS.items()) if name in entry.options) or "no format"
             raise MeshtumbleError(
                 f"{path}: --{name.replace('_', '-')} does not apply to {suffix} files (only to {takers})"
             )
-    return reader(path, **given)
+    return reader.read(path, **given)
 
 
-register(".stl", read_stl)
-register(".obj", read_obj)
-register(".3mf", read_3mf)
-register([".glb", ".gltf"], read_gltf)
-register([".ply", ".off"], read_ply_off)
-register(list(CAD_FORMATS), read_cad_file, options=["deflection", "union", "strict"])
+READERS.register(".stl", Reader(read_stl))
+READERS.register(".obj", Reader(read_obj))
+READERS.register(".3mf", Reader(read_3mf))
+for _name in (".glb", ".gltf"):
+    READERS.register(_name, Reader(read_gltf))
+for _name in (".ply", ".off"):
+    READERS.register(_name, Reader(read_ply_off))
+for _name in CAD_FORMATS:
+    READERS.register(_name, Reader(read_cad_file, frozenset({"deflection", "union", "strict"})))

@@ -3,17 +3,20 @@
 Each entry has a builder, its parameters (defaults and units), the exact solid of the same
 dimensions (so a built-in part's tessellation error is measured against its own closed form) and
 an Inventor reference TOML for the default dimensions, or None. ``load_part(name)`` builds a
-registered shape; :func:`register_shape` adds one::
+registered shape; :meth:`SHAPES.register <meshtumble.registry.Registry.register>` adds one::
 
-    from meshtumble.shapes import Parameter, Shape, make_part, register_shape
+    from meshtumble.shapes import SHAPES, Parameter, Shape, make_part
 
     def build_plate(side=0.1, thickness=0.01, segments=None, units="mm"):
         ...  # vertices (m) and counter-clockwise faces of the plate
         return make_part(vertices, faces, shape="plate", units=units,
                          parameters={"side": side, "thickness": thickness})
 
-    register_shape("plate", Shape(build_plate, {"side": Parameter(0.1, "m"),
-                                                "thickness": Parameter(0.01, "m")}))
+    SHAPES.register("plate", Shape(build_plate, {"side": Parameter(0.1, "m"),
+                                                 "thickness": Parameter(0.01, "m")}))
+
+The built-in entries: ``t-handle`` (the article's T-handle, titanium) and ``explorer-1`` (the
+Explorer 1 satellite, its own density). Names are case-insensitive.
 
 The Inventor values of the T-handle ship as package data (``t_handle.iproperties.toml``, read
 through :mod:`importlib.resources`), so they are found wherever meshtumble is installed.
@@ -28,6 +31,7 @@ from pathlib import Path
 
 from ..core.solids import ExactSolid
 from ..errors import MeshtumbleError
+from ..registry import Registry
 from ..units import DEFAULT_UNITS, length_unit
 from ._base import BuiltinPart, Parameter, Shape, as_builtin, make_part
 from .explorer_1 import EXPLORER_1
@@ -43,36 +47,31 @@ __all__ = [
     "build_shape",
     "build_t_handle",
     "exact_solid",
+    "find_shape",
     "make_part",
     "reference_for",
-    "register_shape",
 ]
-
-#: built-in shape name (lower case) → :class:`Shape`
-SHAPES: dict[str, Shape] = {}
 
 
 def _key(name: str) -> str:
     return name.strip().lower()
 
 
-def register_shape(name: str, shape: Shape, *, replace: bool = False) -> Shape:
-    """Add ``shape`` to :data:`SHAPES` as ``name`` (case-insensitive); return it.
+def _check_shape(name: str, shape: Shape) -> None:
+    if not callable(shape.builder):
+        raise ValueError(f"shape {name!r}: its builder is not callable")
 
-    Raises
-    ------
-    MeshtumbleError
-        If ``name`` is empty or already registered (unless ``replace``), or ``shape`` is not a
-        :class:`Shape` with a callable builder.
-    """
-    key = _key(name)
-    if not key:
-        raise MeshtumbleError("a shape needs a name")
-    if not isinstance(shape, Shape) or not callable(shape.builder):
-        raise MeshtumbleError(f"shape {name!r}: expected a Shape with a callable builder")
-    if key in SHAPES and not replace:
-        raise MeshtumbleError(f"shape {name!r} is already registered (replace=True replaces it)")
-    SHAPES[key] = shape
+
+#: built-in shape name (lower case) → :class:`Shape`
+SHAPES: Registry[Shape] = Registry("shape", Shape, key=_key, check=_check_shape)
+
+
+def find_shape(name: str) -> Shape:
+    """The registered shape ``name`` (case-insensitive); a one-line :class:`MeshtumbleError`
+    listing the built-in ones otherwise."""
+    shape = SHAPES.get(_key(name)) if isinstance(name, str) else None
+    if shape is None:
+        raise MeshtumbleError(f"unknown shape {name!r} (built-in: {', '.join(SHAPES)})")
     return shape
 
 
@@ -96,9 +95,7 @@ def build_shape(name: str, *, segments: int | None = None, units: str | None = N
     """
     from ..geometry import DEFAULT_SEGMENTS
 
-    shape = SHAPES.get(_key(name))
-    if shape is None:
-        raise MeshtumbleError(f"unknown shape {name!r} (built-in: {', '.join(SHAPES)})")
+    shape = find_shape(name)
     return shape.builder(
         segments=DEFAULT_SEGMENTS if segments is None else segments,
         units=DEFAULT_UNITS if units is None else length_unit(units),
@@ -146,5 +143,5 @@ def reference_for(part) -> Traversable | Path | None:
     return Path(reference) if isinstance(reference, (str, os.PathLike)) else reference
 
 
-register_shape(T_HANDLE_NAME, T_HANDLE)
-register_shape("explorer-1", EXPLORER_1)
+SHAPES.register(T_HANDLE_NAME, T_HANDLE)
+SHAPES.register("explorer-1", EXPLORER_1)

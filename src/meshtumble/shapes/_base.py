@@ -125,7 +125,8 @@ def make_part(
     units: str = DEFAULT_UNITS,
     segments: int | None = None,
 ) -> BuiltinPart:
-    """A checked :class:`BuiltinPart` from a builder's surface, for :func:`register_shape` users.
+    """A checked :class:`BuiltinPart` from a builder's surface, for the builders of registered
+    shapes (:data:`meshtumble.shapes.SHAPES`).
 
     Parameters
     ----------

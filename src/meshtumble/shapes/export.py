@@ -1,5 +1,6 @@
-"""A built-in shape written to a file, by the file's suffix (:data:`SHAPE_WRITERS`): its mesh as
-binary STL, or its B-rep as STEP (the ``[cad]`` extra)."""
+"""A built-in shape written to a file, by the file's suffix (:data:`SHAPE_WRITERS`, a
+:class:`meshtumble.registry.Registry`): its mesh as binary STL (``.stl``), or its B-rep as STEP
+(``.step``, ``.stp``; the ``[cad]`` extra)."""
 
 from __future__ import annotations
 
@@ -9,6 +10,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from ..errors import MeshtumbleError
+from ..registry import Registry
 
 
 def write_shape_stl(path: Path, name: str, units: str, segments: int | None) -> str:
@@ -24,11 +26,9 @@ def write_shape_stl(path: Path, name: str, units: str, segments: int | None) -> 
 def write_shape_step(path: Path, name: str, units: str, segments: int | None) -> str:
     """The shape's B-rep as STEP, lengths declared in ``units``; returns what was written."""
     from ..cad.write import write_step
-    from . import SHAPES, _key
+    from . import _key, find_shape
 
-    shape = SHAPES.get(_key(name))
-    if shape is None:
-        raise MeshtumbleError(f"unknown shape {name!r} (built-in: {', '.join(SHAPES)})")
+    shape = find_shape(name)
     if shape.brep is None:
         raise MeshtumbleError(f"{path}: shape {name!r} has no B-rep to write as STEP (write it as .stl)")
     if segments is not None:
@@ -43,11 +43,10 @@ def write_shape_step(path: Path, name: str, units: str, segments: int | None) ->
 
 
 #: suffix (lower case) → ``writer(path, name, units, segments) -> description``
-SHAPE_WRITERS: dict[str, Callable[[Path, str, str, int | None], str]] = {
-    ".stl": write_shape_stl,
-    ".step": write_shape_step,
-    ".stp": write_shape_step,
-}
+SHAPE_WRITERS: Registry[Callable[[Path, str, str, int | None], str]] = Registry("shape writer", key=str.lower)
+SHAPE_WRITERS.register(".stl", write_shape_stl)
+SHAPE_WRITERS.register(".step", write_shape_step)
+SHAPE_WRITERS.register(".stp", write_shape_step)
 
 
 def write_shape(path: str | os.PathLike, name: str, *, units: str, segments: int | None = None) -> str:
