@@ -184,9 +184,12 @@ def test_nearly_and_exactly_symmetric_bodies_match_dop853(body):
     moments, omega0 = np.asarray(body[0], dtype=float), np.asarray(body[1], dtype=float)
     t = np.linspace(0.0, 40.0, 400)
     assert_matches_reference(moments, omega0, t, 1e-11, 1e-10)
-    _, q_direct = rb.TorqueFreeSolution(moments, omega0).evaluate(t, method="direct")
-    _, q_auto = rb.exact_solution(moments, omega0, t)
-    np.testing.assert_allclose(q_auto, q_direct, atol=1e-12)
+    # the uniform-grid path (Gauss's sum filled in by its addition theorem for the bodies spun
+    # near the plane of the nearly equal moments) equals the direct one to 1e-13
+    omega_direct, q_direct = rb.TorqueFreeSolution(moments, omega0).evaluate(t, method="direct")
+    omega_auto, q_auto = rb.exact_solution(moments, omega0, t)
+    np.testing.assert_allclose(q_auto, q_direct, rtol=0, atol=1e-13)
+    np.testing.assert_allclose(omega_auto, omega_direct, rtol=0, atol=1e-13 * max(np.linalg.norm(omega0), 1e-300))
     omega, q = rb.exact_solution(moments, omega0, [3.3e5, 1e6])
     assert np.all(np.isfinite(omega)) and np.all(np.isfinite(q))
     np.testing.assert_allclose(np.linalg.norm(q, axis=-1), 1.0, atol=1e-14)

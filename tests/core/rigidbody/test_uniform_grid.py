@@ -2,9 +2,9 @@
 
 import numpy as np
 import pytest
-from hypothesis import assume, given, settings
+from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
-from torquefree import ARTICLE_RUNS, SEPARATRIX, T_HANDLE, T_HANDLE_PRINTED, bodies
+from torquefree import ARTICLE_RUNS, SEPARATRIX, T_HANDLE, T_HANDLE_PRINTED, assert_matches_reference, bodies
 
 from meshtumble.core import quaternion as quat
 from meshtumble.core import rigidbody as rb
@@ -193,7 +193,81 @@ def test_near_separatrix_fast_path_matches_direct(moments, digits, above, w1, w2
 @pytest.mark.parametrize("omega0", [(1.0, 2.0, 3.0), (3.0, 0.2, -0.1), (0.1, -0.2, 3.0)])
 def test_near_symmetric_fast_path_matches_direct(moments, omega0):
     """k → 0 (I1 ≈ I2 about the max axis) and ρ → ∞ (I2 ≈ I3), where reach shrinks and the
-    bodies fall back to the direct path."""
+    bodies fall back to the direct path, or, spun near the plane of the equal pair, take Gauss's
+    sum (tested on its own below)."""
     t = np.linspace(0.0, 50.0, 5001)
     assert_fast_matches_direct(moments, omega0, t, require_fast=False)
     assert_fast_matches_direct(moments, omega0, 1e6 + t, require_fast=False)
+
+
+def takes_gauss_sum(sol) -> bool:
+    """True when the (single) body's twist is Gauss's sum (elliptic.gauss_twist)."""
+    group = sol._groups.get("circulating")
+    return group is not None and bool(group.columns["gauss"][0, 0])
+
+
+@st.composite
+def nearly_degenerate_plane_spins(draw):
+    """Two moments nearly equal ON PURPOSE (relative gap 10**U(−16, −4), the low or the high
+    pair, the third at least 10 % away) and ω0 in their plane, exactly or off it by
+    10**U(−12, −3) of its size, in any order: the bodies whose twist is Gauss's sum."""
+    moments = np.sort([draw(st.floats(0.1, 3.0)) for _ in range(3)])
+    assume(moments[2] - moments[0] > 0.1 * moments[2])
+    gap = 10.0 ** draw(st.floats(-16.0, -4.0))
+    lone = draw(st.sampled_from([0, 2]))  # the moment that differs
+    if lone == 2:
+        moments[1] = moments[0] * (1 + gap)
+    else:
+        moments[1] = moments[2] * (1 - gap)
+    omega0 = np.array([draw(st.floats(-3.0, 3.0)) for _ in range(3)])
+    omega0[lone] = 0.0
+    size = float(np.linalg.norm(omega0))
+    assume(size > 1e-2)
+    omega0[lone] = draw(st.sampled_from([0.0, 1.0, -1.0])) * 10.0 ** draw(st.floats(-12.0, -3.0)) * size
+    order = draw(st.permutations([0, 1, 2]))
+    return moments[order], omega0[order]
+
+
+@settings(max_examples=40, deadline=None)
+@given(nearly_degenerate_plane_spins())
+@example(((0.1, 0.10000000000000002, 1.0), (1.0, 1.0, 0.0)))  # bench_dynamics "gap 1e-16 low, in plane"
+@example(((1.0, 3.0 - 3e-6, 3.0), (0.0, 2.0, 3.0)))  # bench_dynamics "gap 1e-6 high, in plane"
+@example(((0.1, 1.0, 0.10000000000000002), (1.0, 0.0, 1.0)))  # issue 19's case
+def test_gauss_bodies_take_the_fast_path_and_match_direct_and_dop853(body):
+    """Spins near the plane of two nearly equal moments: on a uniform grid their Gauss sum is
+    filled in by the addition theorem to modulus k₁ (uniform_grid.gauss_phase). It must equal
+    the direct evaluation to 1e-13, match DOP853 at rtol 1e-13 over 40 s as the direct path
+    does (ω to 1e-11 of |ω0|, q to 1e-10: the reference's own error is ~1e-12), and stay unit
+    with E conserved at 1e6 s."""
+    moments, omega0 = np.asarray(body[0], dtype=float), np.asarray(body[1], dtype=float)
+    sol = rb.TorqueFreeSolution(moments, omega0)
+    assume(sol.regime[0] == "circulating" and takes_gauss_sum(sol))
+    t = np.arange(1, 20001) * 2e-3  # 40 s at 2 ms
+    assert_fast_matches_direct(moments, omega0, t, rel=1e-13)
+    assert_matches_reference(moments, omega0, t, 1e-11, 1e-10)
+    t_far = 1e6 + np.arange(5000) * 1e-3
+    omega, q = assert_fast_matches_direct(moments, omega0, t_far, rel=1e-13)[1:]
+    np.testing.assert_allclose(np.linalg.norm(q, axis=-1), 1.0, atol=1e-14)
+    np.testing.assert_allclose(rb.energy(moments, omega), rb.energy(moments, omega0), rtol=1e-13)
+
+
+@pytest.mark.parametrize(
+    "moments, omega0",
+    [((0.1, 0.10000000000000002, 1.0), (1.0, 1.0, 0.0)), ((1.0, 3.0 - 3e-6, 3.0), (0.0, 2.0, 3.0))],
+    ids=["gap 1e-16 low", "gap 1e-6 high"],
+)
+def test_gauss_fast_path_does_not_accumulate(moments, omega0):
+    """2**18 samples over 1e4 s: exact anchors every block, so the difference from the direct
+    path stays at the rounding of t (and of ν t), the same at the end as at the start."""
+    sol = rb.TorqueFreeSolution(moments, omega0, quat.normalize([1.0, 0.2, -0.3, 0.1]))
+    assert takes_gauss_sum(sol)
+    t = np.arange(2**18) * (1e4 / 2**18)
+    omega, q = sol.evaluate(t)
+    omega_d, q_d = sol.evaluate(t, method="direct")
+    diff = np.abs(q - q_d).max(axis=-1)
+    ulp_phase = np.spacing(sol.energy[0] * 2 / sol.angular_momentum_norm[0] * t[-1])
+    head, tail = diff[: t.size // 100].max(), diff[-t.size // 100 :].max()
+    assert head <= 1e-13 and tail <= 8 * ulp_phase + 1e-13
+    rate = np.linalg.norm(rb.euler_rates(np.asarray(moments), omega_d), axis=-1).max()
+    assert np.abs(omega - omega_d).max() <= 1e-13 * np.linalg.norm(omega0) + 16 * np.spacing(t[-1]) * rate
+    assert np.abs(rb.energy(moments, omega) / sol.energy[0] - 1).max() < 1e-13

@@ -17,8 +17,11 @@ __all__ = [
     "RJ_SAFE_DN2",
     "circulating_state",
     "elliptic_constants",
+    "gauss_functions",
+    "gauss_sum",
     "gauss_twist",
     "jacobi",
+    "reduced_argument",
     "third_kind_accurate",
     "third_kind_by_doubling",
     "twist_integral",
@@ -113,10 +116,15 @@ def jacobi(r, m, mc, big_k):
     return sn, cn, dn
 
 
+def reduced_argument(c: dict, t):
+    """Half-periods ``n`` and ``r = u − 2nK`` (``|r| ≤ K``) of ``u = λt + u0``, exactly in t."""
+    turns = np.rint((c["lam"] * t + c["u0"]) / (2 * c["K"]))
+    return turns, c["lam"] * (t - turns * c["half_period"]) + c["u0"]
+
+
 def circulating_state(c: dict, t):
     """sn, cn, dn of ``u = λt + u0`` and the twist integral ``α·G(u)``, directly (any t)."""
-    turns = np.rint((c["lam"] * t + c["u0"]) / (2 * c["K"]))
-    r = c["lam"] * (t - turns * c["half_period"]) + c["u0"]  # |r| ≤ K
+    turns, r = reduced_argument(c, t)
     # ellipj loses digits towards u = K as k → 1 (~3e-13 at k'² = 1e-8, 1e-11 at 1e-12), but
     # not below K/2: beyond it use w = K − |r| (exact) and sn = cd w, cn = k' sd w, dn = k' nd w,
     # which also gives cn and dn to full relative accuracy where they are small.
@@ -198,9 +206,19 @@ def gauss_twist(c: dict, r):
     (the functions of ``v`` to modulus k₁), a sum with no large coefficient: its error is
     round-off of G itself. Arrays of constants are (b, 1) columns, ``r`` (b, n).
     """
-    k1, nu1 = c["k1"], c["nu1"]
-    v = r / (1 + k1)
+    return gauss_sum(c, *gauss_functions(c, r))
+
+
+def gauss_functions(c: dict, r):
+    """``v = r/(1 + k₁)`` and sn, cn, dn of v to modulus k₁ (``|r| ≤ K``; :func:`gauss_twist`)."""
+    v = r / (1 + c["k1"])
     s, cn, dn = jacobi(v, c["m1"], c["mc1"], c["K1"])
+    return v, s, cn, dn
+
+
+def gauss_sum(c: dict, v, s, cn, dn):
+    """:func:`gauss_twist`'s sum from ``v`` and its functions to modulus k₁ (:func:`gauss_functions`)."""
+    k1, nu1 = c["k1"], c["nu1"]
     third = s**3 * special.elliprj(cn * cn, dn * dn, 1.0, 1.0 + nu1 * s * s)
     return c["alpha"] * (1 + k1) / (c["ell"] + c["c"]) * (v - (k1 + nu1) / 3 * third)
 

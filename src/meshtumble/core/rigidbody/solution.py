@@ -322,8 +322,10 @@ class TorqueFreeSolution:
             group = self._groups[kind]
             if kind == "circulating" and dt is not None:
                 blocks = block_half_length(group.columns, dt, n_times)
-                fast = np.flatnonzero(blocks)
-                tasks += _uniform_tasks(_subgroup(group, fast), blocks[fast], n_times)
+                gauss = group.columns["gauss"][:, 0]
+                for kind_rows in ((blocks > 0) & ~gauss, (blocks > 0) & gauss):  # chunks of one kind
+                    fast = np.flatnonzero(kind_rows)
+                    tasks += _uniform_tasks(_subgroup(group, fast), blocks[fast], n_times)
                 group = _subgroup(group, np.flatnonzero(blocks == 0))
                 if not group.index.size:
                     continue
