@@ -116,6 +116,36 @@ def _steady_turn(w: np.ndarray, t: np.ndarray) -> np.ndarray:
     return np.concatenate((np.cos(half)[..., None], np.sin(half)[..., None] * axis[:, None, :]), axis=-1)
 
 
+def _working_frame(moments: np.ndarray, omega0: np.ndarray):
+    """Each body's working frame and regime (module docstring): the sorting ``order`` (B, 3), the
+    proper signed permutation ``perm`` (B, 3, 3) with ``ω_work = perm ω``, the working moments and
+    ω (B, 3), and the masks ``about_min`` (L circulates the min axis), ``separatrix`` and
+    ``stationary`` (B,)."""
+    n_bodies = moments.shape[0]
+    order = np.argsort(moments, axis=1, kind="stable")
+    perm = np.zeros((n_bodies, 3, 3))
+    np.put_along_axis(perm, order[:, :, None], 1.0, axis=2)
+    perm[:, 1, :] *= np.rint(np.linalg.det(perm))[:, None]  # make it a proper rotation
+    sorted_moments = np.take_along_axis(moments, order, axis=1)
+    w = np.einsum("bij,bj->bi", perm, omega0)
+    i1, i2, i3 = sorted_moments.T
+    w1, _w2, w3 = w.T
+    # L² − 2E·I_mid from non-negative pieces: > 0 circulates the max axis, < 0 the min axis.
+    separatrix_gap = i3 * w3 * w3 * (i3 - i2) - i1 * w1 * w1 * (i2 - i1)
+    about_min = separatrix_gap < 0
+    separatrix = (separatrix_gap == 0) & (w1 != 0) & (w3 != 0) & (i1 < i2) & (i2 < i3)
+    stationary = (separatrix_gap == 0) & ~separatrix
+
+    perm = np.where(about_min[:, None, None], _SWAP_1_3 @ perm, perm)
+    work_moments = np.where(about_min[:, None], sorted_moments[:, ::-1], sorted_moments)
+    w = np.einsum("bij,bj->bi", perm, omega0)
+    perm = np.where((w[:, 2] < 0)[:, None, None], _FLIP_2_3 @ perm, perm)
+    w = np.einsum("bij,bj->bi", perm, omega0)
+    perm = np.where((separatrix & (w[:, 0] < 0))[:, None, None], _FLIP_1_2 @ perm, perm)
+    w = np.einsum("bij,bj->bi", perm, omega0)
+    return order, perm, work_moments, w, about_min, separatrix, stationary
+
+
 class TorqueFreeSolution:
     """Exact torque-free motion of one or many rigid bodies, evaluated at any times.
 
@@ -147,29 +177,7 @@ class TorqueFreeSolution:
 
     # ------------------------------------------------------------------ construction
     def _setup(self) -> None:
-        n_bodies = self.moments.shape[0]
-        order = np.argsort(self.moments, axis=1, kind="stable")
-        perm = np.zeros((n_bodies, 3, 3))
-        np.put_along_axis(perm, order[:, :, None], 1.0, axis=2)
-        perm[:, 1, :] *= np.rint(np.linalg.det(perm))[:, None]  # make it a proper rotation
-        sorted_moments = np.take_along_axis(self.moments, order, axis=1)
-        w = np.einsum("bij,bj->bi", perm, self.omega0)
-        i1, i2, i3 = sorted_moments.T
-        w1, _w2, w3 = w.T
-        # L² − 2E·I_mid from non-negative pieces: > 0 circulates the max axis, < 0 the min axis.
-        separatrix_gap = i3 * w3 * w3 * (i3 - i2) - i1 * w1 * w1 * (i2 - i1)
-        about_min = separatrix_gap < 0
-        separatrix = (separatrix_gap == 0) & (w1 != 0) & (w3 != 0) & (i1 < i2) & (i2 < i3)
-        stationary = (separatrix_gap == 0) & ~separatrix
-
-        perm = np.where(about_min[:, None, None], _SWAP_1_3 @ perm, perm)
-        work_moments = np.where(about_min[:, None], sorted_moments[:, ::-1], sorted_moments)
-        w = np.einsum("bij,bj->bi", perm, self.omega0)
-        perm = np.where((w[:, 2] < 0)[:, None, None], _FLIP_2_3 @ perm, perm)
-        w = np.einsum("bij,bj->bi", perm, self.omega0)
-        perm = np.where((separatrix & (w[:, 0] < 0))[:, None, None], _FLIP_1_2 @ perm, perm)
-        w = np.einsum("bij,bj->bi", perm, self.omega0)
-
+        order, perm, work_moments, w, about_min, separatrix, stationary = _working_frame(self.moments, self.omega0)
         with np.errstate(divide="ignore", invalid="ignore"):
             c = elliptic_constants(work_moments, w)
         # ω along a stationary direction to all digits, though the gap above is a subnormal > 0:
@@ -185,9 +193,12 @@ class TorqueFreeSolution:
         self.circulated_axis = np.where(stationary | separatrix, -1, np.where(about_min, order[:, 0], order[:, 2]))
         self.energy = energy(self.moments, self.omega0)
         self.angular_momentum_norm = angular_momentum_norm(self.moments, self.omega0)
+        self._set_orbit_constants(c, ~stationary, separatrix)
+        self._set_groups(c, perm, stationary, separatrix)
 
-        moving = ~stationary
-        nan = np.full(n_bodies, np.nan)
+    def _set_orbit_constants(self, c: dict, moving: np.ndarray, separatrix: np.ndarray) -> None:
+        """The public per-body constants of the orbit (NaN or inf where they do not apply)."""
+        nan = np.full(moving.shape, np.nan)
         #: (B, 2): least and greatest angle (rad) between the circulated axis and L over the
         #: motion, where ω3 = a3 dn runs from a3 to a3 k' (``sin² = α/L²`` to ``(α + β)/L²``,
         #: without cancellation); NaN when not circulating
@@ -210,6 +221,9 @@ class TorqueFreeSolution:
         #: time between sign changes of the intermediate-axis component of ω, 2K/λ, s
         self.half_period = self.omega_period / 2
 
+    def _set_groups(self, c: dict, perm: np.ndarray, stationary: np.ndarray, separatrix: np.ndarray) -> None:
+        """The bodies of each regime with their (b, 1) constants, the attitude's fixed C included."""
+        moving = ~stationary
         q_work0 = quat.multiply(self.q0, quat.conjugate(self._perm_quat))
         self._groups = {}
         for name, mask in (("circulating", moving & ~separatrix), ("separatrix", separatrix)):
@@ -300,22 +314,28 @@ class TorqueFreeSolution:
         t = np.atleast_1d(np.asarray(t, dtype=float))
         if t.ndim != 1:
             raise ValueError("t must be a scalar or a 1-D array")
-        n_bodies, n_times = self.moments.shape[0], t.size
-        omega = np.empty((n_bodies, n_times, 3))
-        q = np.empty((n_bodies, n_times, 4))
+        if method not in ("auto", "direct"):
+            raise ValueError(f"method must be 'auto' or 'direct', got {method!r}")
+        n_bodies = self.moments.shape[0]
+        omega = np.empty((n_bodies, t.size, 3))
+        q = np.empty((n_bodies, t.size, 4))
         if "stationary" in self._groups:
             index = self._groups["stationary"].index
             w = self.omega0[index]
             omega[index] = w[:, None, :]
-            turn = _steady_turn(w, t)
-            q[index] = quat.multiply(self.q0[index][:, None, :], turn)
+            q[index] = quat.multiply(self.q0[index][:, None, :], _steady_turn(w, t))
+        dt = uniform_step(t) if method == "auto" and "circulating" in self._groups else None
+        tasks = self._tasks(t.size, dt)
+        self._run(tasks, t, dt, (omega, q), progress, workers)
+        if not self._batched:
+            return omega[0], q[0]
+        return omega, q
 
+    def _tasks(self, n_times: int, dt: float | None) -> list:
+        """The chunks of an evaluation, ``(kind, bodies, columns of t, half block)``: uniform-grid
+        blocks where ``dt`` is given and the body's steps fit (one kind of twist per chunk),
+        direct evaluation (half block 0) for the rest."""
         tasks = []
-        if method not in ("auto", "direct"):
-            raise ValueError(f"method must be 'auto' or 'direct', got {method!r}")
-        dt = None
-        if method == "auto" and "circulating" in self._groups:
-            dt = uniform_step(t)
         for kind in ("circulating", "separatrix"):
             if kind not in self._groups:
                 continue
@@ -335,6 +355,12 @@ class TorqueFreeSolution:
                 sub = _subgroup(group, slice(start, start + rows))
                 for t0 in range(0, n_times, cols):
                     tasks.append((kind, sub, slice(t0, t0 + cols), 0))
+        return tasks
+
+    def _run(self, tasks: list, t: np.ndarray, dt: float | None, out: tuple, progress, workers) -> None:
+        """Evaluate ``tasks`` into ``out = (omega, q)`` (B, N, 3) and (B, N, 4), on a thread pool
+        when there is enough work to share out, reporting progress on this thread."""
+        omega, q = out
 
         def run(task):
             kind, sub, cols, block = task
@@ -355,7 +381,7 @@ class TorqueFreeSolution:
 
         workers = min(workers or os.cpu_count() or 1, len(tasks))
         # threads pay only when there is enough work to share out
-        if n_times * sum(task[1].index.size for task in tasks) < _THREAD_MIN_ELEMENTS:
+        if t.size * sum(task[1].index.size for task in tasks) < _THREAD_MIN_ELEMENTS:
             workers = 1
         pool = ThreadPoolExecutor(max_workers=workers) if workers > 1 else None
         try:
@@ -368,9 +394,6 @@ class TorqueFreeSolution:
                 pool.shutdown()
         if not tasks and progress is not None:
             progress(1.0)
-        if not self._batched:
-            return omega[0], q[0]
-        return omega, q
 
     def intermediate_axis_zeros(self, t_end: float, t_start: float = 0.0) -> list[np.ndarray]:
         """Times in ``[t_start, t_end]`` where ω along the intermediate axis changes sign.
