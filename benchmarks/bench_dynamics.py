@@ -72,7 +72,8 @@ def timed(function, repeat=1):
 
 
 #: nearly symmetric bodies (issue 19): relative gaps 1e-12 and 1e-6 on either pair, spun
-#: generically and in the plane of the nearly equal moments (the Gauss-transformed twist)
+#: generically and in the plane of the nearly equal moments (the Gauss-transformed twist, on the
+#: uniform grid through its own addition theorem: uniform_grid.gauss_phase)
 NEARLY_SYMMETRIC = {
     "gap 1e-12 low, generic": ((1.0, 1.0 + 1e-12, 3.0), (1.0, 2.0, 3.0)),
     "gap 1e-6 high, generic": ((1.0, 3.0 - 3e-6, 3.0), (1.0, 2.0, 3.0)),
@@ -86,7 +87,8 @@ def nearly_symmetric(t: np.ndarray, article_per_sample: float) -> None:
     against DOP853 at rtol 2.5e-14 (the exact solution is the more accurate)."""
     print(f"{'nearly symmetric':<26}{'µs/sample':>10}{'vs article':>12}{'max |Δω|/|ω0|':>16}{'max |Δq|':>10}")
     for name, (moments, omega0) in NEARLY_SYMMETRIC.items():
-        seconds, (omega, q) = timed(lambda m=moments, w=omega0: rigidbody.exact_solution(m, w, t), REPEAT)
+        # best of more runs than the rest: each is short, and the machine's load is not
+        seconds, (omega, q) = timed(lambda m=moments, w=omega0: rigidbody.exact_solution(m, w, t), 3 * REPEAT)
         ref_omega, ref_q = integrators.dop853(np.array(moments), np.array(omega0), t, rtol=2.5e-14, atol=1e-16)
         per = seconds / t.size
         print(

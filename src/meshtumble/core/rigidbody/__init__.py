@@ -9,9 +9,12 @@ Modules
 ``solution``
     :class:`TorqueFreeSolution` and :func:`exact_solution`: the Jacobi-elliptic motion (Landau &
     Lifshitz §37; Celledoni et al. 2008), its regimes and working frame, evaluated at any times
-    on a thread pool (the derivation is in its docstring).
+    (the derivation is in its docstring).
+``scheduling``
+    The chunks of bodies × samples of an evaluation and their running on a thread pool.
 ``uniform_grid``
-    The fast path on uniform time grids (addition theorems between exactly evaluated anchors).
+    The fast path on uniform time grids (addition theorems between exactly evaluated anchors,
+    for the split twist and for Gauss's sum alike).
 ``elliptic``
     The elliptic numerics: orbit constants, sn/cn/dn, the third-kind twist integral.
 

@@ -49,62 +49,21 @@ factor (≈ 40 for the article's intermediate-axis case) applies to any method.
 
 from __future__ import annotations
 
-import os
 from collections.abc import Callable
-from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass
 
 import numpy as np
 
 from .. import quaternion as quat
 from .elliptic import circulating_state, elliptic_constants
 from .invariants import angular_momentum_norm, as_bodies, energy
-from .uniform_grid import UNIFORM_CHUNK_ELEMENTS, block_half_length, evaluate_uniform, uniform_constants, uniform_step
+from .scheduling import Group, direct_tasks, run_tasks, subgroup, uniform_tasks
+from .uniform_grid import block_half_length, evaluate_uniform, uniform_constants, uniform_step
 
 __all__ = ["TorqueFreeSolution", "exact_solution"]
 
 _SWAP_1_3 = np.array([[0.0, 0.0, 1.0], [0.0, -1.0, 0.0], [1.0, 0.0, 0.0]])
 _FLIP_2_3 = np.diag([1.0, -1.0, -1.0])
 _FLIP_1_2 = np.diag([-1.0, -1.0, 1.0])
-
-#: elements per evaluation chunk (keeps temporaries small; chunks run on a thread pool)
-_CHUNK_ELEMENTS = 1 << 16
-#: below this many samples in total, evaluate on the calling thread
-_THREAD_MIN_ELEMENTS = 1 << 16
-
-
-@dataclass(frozen=True)
-class _Group:
-    """Per-body constants of one regime, as (b, 1) columns ready to broadcast against t."""
-
-    index: np.ndarray
-    columns: dict
-
-
-def _subgroup(group: _Group, rows) -> _Group:
-    """The bodies ``rows`` (a slice or an index array into the group) of a group."""
-    return _Group(group.index[rows], {k: v[rows] for k, v in group.columns.items()})
-
-
-def _uniform_tasks(group: _Group, halves: np.ndarray, n_times: int) -> list:
-    """Chunks of a uniform-grid evaluation: rows of bodies × whole blocks of samples.
-
-    Rows stay in the caller's order (contiguous rows are written in place); a chunk uses the
-    smallest block any of its bodies needs.
-    """
-    tasks = []
-    rows = max(1, UNIFORM_CHUNK_ELEMENTS // n_times)
-    for start in range(0, group.index.size, rows):
-        half = int(halves[start : start + rows].min())
-        block = 2 * half + 1
-        n_blocks = -(-n_times // block)
-        per_chunk = -(-UNIFORM_CHUNK_ELEMENTS // (rows * block))  # blocks per chunk
-        n_chunks = -(-n_blocks // per_chunk)
-        cols = -(-n_blocks // n_chunks) * block  # equal chunks, none nearly empty
-        sub = _subgroup(group, slice(start, start + rows))
-        for t0 in range(0, n_times, cols):
-            tasks.append(("circulating", sub, slice(t0, t0 + cols), half))
-    return tasks
 
 
 def _steady_turn(w: np.ndarray, t: np.ndarray) -> np.ndarray:
@@ -232,7 +191,7 @@ class TorqueFreeSolution:
                 columns = {key: value[index, None] for key, value in c.items()}
                 columns["perm"] = perm[index]
                 columns["p"] = self._perm_quat[index]
-                group = _Group(index, columns)
+                group = Group(index, columns)
                 # φ(0) = 0 and C = R_work(0) B(0)ᵀ: evaluate the phase at t = 0 once.
                 _, b0, g0 = self._phase(name, group, np.zeros(1))
                 columns["G0"] = g0
@@ -242,11 +201,11 @@ class TorqueFreeSolution:
                 self._groups[name] = group
         index = np.flatnonzero(stationary)
         if index.size:
-            self._groups["stationary"] = _Group(index, {})
+            self._groups["stationary"] = Group(index, {})
 
     # ------------------------------------------------------------------ evaluation
     @staticmethod
-    def _phase(kind: str, group: _Group, t: np.ndarray):
+    def _phase(kind: str, group: Group, t: np.ndarray):
         """ω in the working frame, B(t) and the twist integral G(u(t)); shapes (b, n, ·)."""
         c = group.columns
         if kind == "circulating":
@@ -345,55 +304,23 @@ class TorqueFreeSolution:
                 gauss = group.columns["gauss"][:, 0]
                 for kind_rows in ((blocks > 0) & ~gauss, (blocks > 0) & gauss):  # chunks of one kind
                     fast = np.flatnonzero(kind_rows)
-                    tasks += _uniform_tasks(_subgroup(group, fast), blocks[fast], n_times)
-                group = _subgroup(group, np.flatnonzero(blocks == 0))
+                    tasks += uniform_tasks(subgroup(group, fast), blocks[fast], n_times)
+                group = subgroup(group, np.flatnonzero(blocks == 0))
                 if not group.index.size:
                     continue
-            rows = max(1, _CHUNK_ELEMENTS // max(n_times, 1))
-            cols = min(n_times, max(1, _CHUNK_ELEMENTS // rows))
-            for start in range(0, group.index.size, rows):
-                sub = _subgroup(group, slice(start, start + rows))
-                for t0 in range(0, n_times, cols):
-                    tasks.append((kind, sub, slice(t0, t0 + cols), 0))
+            tasks += direct_tasks(kind, group, n_times)
         return tasks
 
     def _run(self, tasks: list, t: np.ndarray, dt: float | None, out: tuple, progress, workers) -> None:
-        """Evaluate ``tasks`` into ``out = (omega, q)`` (B, N, 3) and (B, N, 4), on a thread pool
-        when there is enough work to share out, reporting progress on this thread."""
-        omega, q = out
+        """Evaluate ``tasks`` into ``out = (omega, q)`` (B, N, 3) and (B, N, 4)."""
 
-        def run(task):
-            kind, sub, cols, block = task
-            rows = sub.index
-            if rows[-1] - rows[0] == rows.size - 1:  # contiguous: a view, not a scatter
-                rows = slice(rows[0], rows[-1] + 1)
-                w_chunk, q_chunk = omega[rows, cols], q[rows, cols]
-            else:
-                w_chunk = np.empty((sub.index.size, t[cols].size, 3))
-                q_chunk = np.empty((sub.index.size, t[cols].size, 4))
+        def evaluate_chunk(kind, sub, t_chunk, block, w_chunk, q_chunk):
             if block and dt is not None:  # blocks are only scheduled on a uniform grid
-                evaluate_uniform(sub.columns, t[cols], dt, block, w_chunk, q_chunk)
+                evaluate_uniform(sub.columns, t_chunk, dt, block, w_chunk, q_chunk)
             else:
-                self._evaluate_group(kind, sub, t[cols], w_chunk, q_chunk)
-            if not isinstance(rows, slice):
-                omega[rows, cols] = w_chunk
-                q[rows, cols] = q_chunk
+                self._evaluate_group(kind, sub, t_chunk, w_chunk, q_chunk)
 
-        workers = min(workers or os.cpu_count() or 1, len(tasks))
-        # threads pay only when there is enough work to share out
-        if t.size * sum(task[1].index.size for task in tasks) < _THREAD_MIN_ELEMENTS:
-            workers = 1
-        pool = ThreadPoolExecutor(max_workers=workers) if workers > 1 else None
-        try:
-            results = pool.map(run, tasks) if pool else map(run, tasks)
-            for done, _ in enumerate(results, start=1):  # progress reported on this thread
-                if progress is not None:
-                    progress(done / len(tasks))
-        finally:
-            if pool:
-                pool.shutdown()
-        if not tasks and progress is not None:
-            progress(1.0)
+        run_tasks(tasks, t, evaluate_chunk, out, progress, workers)
 
     def intermediate_axis_zeros(self, t_end: float, t_start: float = 0.0) -> list[np.ndarray]:
         """Times in ``[t_start, t_end]`` where ω along the intermediate axis changes sign.
