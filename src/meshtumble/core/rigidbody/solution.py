@@ -40,7 +40,9 @@ whose integral over ``u`` is written with ``α = L² − c² = J1² a1²``, ``β
 
 for ``|u| ≤ K``, extended by ``G(u + 2K) = G(u) + 2 G(K)``. On the separatrix (``k = 1``)
 ``G(u) = (2/√α) arctan(√α tanh(u/2) / (L + c))``. Then
-``φ(t) = (2E/L) t − τ·α (G(u) − G(u0))`` with ``τ = σ J1 J2 a1 a2 / (α L)``.
+``φ(t) = (2E/L) t − τ·α (G(u) − G(u0))`` with ``τ = σ J1 J2 a1 a2 / (α L)``. Where J3 is close
+to J2 (``(J3 − J1)/(J3 − J2) > 1e2``) those terms cancel, and ``α·G`` is Gauss's sum instead
+(:func:`~meshtumble.core.rigidbody.elliptic.gauss_twist`; docs/exact-solution.md §4).
 
 Accuracy: round-off, times the condition number of the motion itself. Near the separatrix a
 perturbation of the initial state grows by ~1/k' between passages near the unstable axis; that
