@@ -40,7 +40,9 @@ whose integral over ``u`` is written with ``α = L² − c² = J1² a1²``, ``β
 
 for ``|u| ≤ K``, extended by ``G(u + 2K) = G(u) + 2 G(K)``. On the separatrix (``k = 1``)
 ``G(u) = (2/√α) arctan(√α tanh(u/2) / (L + c))``. Then
-``φ(t) = (2E/L) t − τ·α (G(u) − G(u0))`` with ``τ = σ J1 J2 a1 a2 / (α L)``.
+``φ(t) = (2E/L) t − τ·α (G(u) − G(u0))`` with ``τ = σ J1 J2 a1 a2 / (α L)``. Where J3 is close
+to J2 (``(J3 − J1)/(J3 − J2) > 1e2``) those terms cancel, and ``α·G`` is Gauss's sum instead
+(:func:`~meshtumble.core.rigidbody.elliptic.gauss_twist`; docs/exact-solution.md §4).
 
 Accuracy: round-off, times the condition number of the motion itself. Near the separatrix a
 perturbation of the initial state grows by ~1/k' between passages near the unstable axis; that
@@ -49,62 +51,21 @@ factor (≈ 40 for the article's intermediate-axis case) applies to any method.
 
 from __future__ import annotations
 
-import os
 from collections.abc import Callable
-from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass
 
 import numpy as np
 
 from .. import quaternion as quat
 from .elliptic import circulating_state, elliptic_constants
 from .invariants import angular_momentum_norm, as_bodies, energy
-from .uniform_grid import UNIFORM_CHUNK_ELEMENTS, block_half_length, evaluate_uniform, uniform_constants, uniform_step
+from .scheduling import Group, direct_tasks, run_tasks, subgroup, uniform_tasks
+from .uniform_grid import block_half_length, evaluate_uniform, uniform_constants, uniform_step
 
 __all__ = ["TorqueFreeSolution", "exact_solution"]
 
 _SWAP_1_3 = np.array([[0.0, 0.0, 1.0], [0.0, -1.0, 0.0], [1.0, 0.0, 0.0]])
 _FLIP_2_3 = np.diag([1.0, -1.0, -1.0])
 _FLIP_1_2 = np.diag([-1.0, -1.0, 1.0])
-
-#: elements per evaluation chunk (keeps temporaries small; chunks run on a thread pool)
-_CHUNK_ELEMENTS = 1 << 16
-#: below this many samples in total, evaluate on the calling thread
-_THREAD_MIN_ELEMENTS = 1 << 16
-
-
-@dataclass(frozen=True)
-class _Group:
-    """Per-body constants of one regime, as (b, 1) columns ready to broadcast against t."""
-
-    index: np.ndarray
-    columns: dict
-
-
-def _subgroup(group: _Group, rows) -> _Group:
-    """The bodies ``rows`` (a slice or an index array into the group) of a group."""
-    return _Group(group.index[rows], {k: v[rows] for k, v in group.columns.items()})
-
-
-def _uniform_tasks(group: _Group, halves: np.ndarray, n_times: int) -> list:
-    """Chunks of a uniform-grid evaluation: rows of bodies × whole blocks of samples.
-
-    Rows stay in the caller's order (contiguous rows are written in place); a chunk uses the
-    smallest block any of its bodies needs.
-    """
-    tasks = []
-    rows = max(1, UNIFORM_CHUNK_ELEMENTS // n_times)
-    for start in range(0, group.index.size, rows):
-        half = int(halves[start : start + rows].min())
-        block = 2 * half + 1
-        n_blocks = -(-n_times // block)
-        per_chunk = -(-UNIFORM_CHUNK_ELEMENTS // (rows * block))  # blocks per chunk
-        n_chunks = -(-n_blocks // per_chunk)
-        cols = -(-n_blocks // n_chunks) * block  # equal chunks, none nearly empty
-        sub = _subgroup(group, slice(start, start + rows))
-        for t0 in range(0, n_times, cols):
-            tasks.append(("circulating", sub, slice(t0, t0 + cols), half))
-    return tasks
 
 
 def _steady_turn(w: np.ndarray, t: np.ndarray) -> np.ndarray:
@@ -114,6 +75,36 @@ def _steady_turn(w: np.ndarray, t: np.ndarray) -> np.ndarray:
     axis = np.divide(w, rate, out=np.zeros_like(w), where=rate > 0)
     half = 0.5 * rate * t[None, :]
     return np.concatenate((np.cos(half)[..., None], np.sin(half)[..., None] * axis[:, None, :]), axis=-1)
+
+
+def _working_frame(moments: np.ndarray, omega0: np.ndarray):
+    """Each body's working frame and regime (module docstring): the sorting ``order`` (B, 3), the
+    proper signed permutation ``perm`` (B, 3, 3) with ``ω_work = perm ω``, the working moments and
+    ω (B, 3), and the masks ``about_min`` (L circulates the min axis), ``separatrix`` and
+    ``stationary`` (B,)."""
+    n_bodies = moments.shape[0]
+    order = np.argsort(moments, axis=1, kind="stable")
+    perm = np.zeros((n_bodies, 3, 3))
+    np.put_along_axis(perm, order[:, :, None], 1.0, axis=2)
+    perm[:, 1, :] *= np.rint(np.linalg.det(perm))[:, None]  # make it a proper rotation
+    sorted_moments = np.take_along_axis(moments, order, axis=1)
+    w = np.einsum("bij,bj->bi", perm, omega0)
+    i1, i2, i3 = sorted_moments.T
+    w1, _w2, w3 = w.T
+    # L² − 2E·I_mid from non-negative pieces: > 0 circulates the max axis, < 0 the min axis.
+    separatrix_gap = i3 * w3 * w3 * (i3 - i2) - i1 * w1 * w1 * (i2 - i1)
+    about_min = separatrix_gap < 0
+    separatrix = (separatrix_gap == 0) & (w1 != 0) & (w3 != 0) & (i1 < i2) & (i2 < i3)
+    stationary = (separatrix_gap == 0) & ~separatrix
+
+    perm = np.where(about_min[:, None, None], _SWAP_1_3 @ perm, perm)
+    work_moments = np.where(about_min[:, None], sorted_moments[:, ::-1], sorted_moments)
+    w = np.einsum("bij,bj->bi", perm, omega0)
+    perm = np.where((w[:, 2] < 0)[:, None, None], _FLIP_2_3 @ perm, perm)
+    w = np.einsum("bij,bj->bi", perm, omega0)
+    perm = np.where((separatrix & (w[:, 0] < 0))[:, None, None], _FLIP_1_2 @ perm, perm)
+    w = np.einsum("bij,bj->bi", perm, omega0)
+    return order, perm, work_moments, w, about_min, separatrix, stationary
 
 
 class TorqueFreeSolution:
@@ -147,29 +138,7 @@ class TorqueFreeSolution:
 
     # ------------------------------------------------------------------ construction
     def _setup(self) -> None:
-        n_bodies = self.moments.shape[0]
-        order = np.argsort(self.moments, axis=1, kind="stable")
-        perm = np.zeros((n_bodies, 3, 3))
-        np.put_along_axis(perm, order[:, :, None], 1.0, axis=2)
-        perm[:, 1, :] *= np.rint(np.linalg.det(perm))[:, None]  # make it a proper rotation
-        sorted_moments = np.take_along_axis(self.moments, order, axis=1)
-        w = np.einsum("bij,bj->bi", perm, self.omega0)
-        i1, i2, i3 = sorted_moments.T
-        w1, _w2, w3 = w.T
-        # L² − 2E·I_mid from non-negative pieces: > 0 circulates the max axis, < 0 the min axis.
-        separatrix_gap = i3 * w3 * w3 * (i3 - i2) - i1 * w1 * w1 * (i2 - i1)
-        about_min = separatrix_gap < 0
-        separatrix = (separatrix_gap == 0) & (w1 != 0) & (w3 != 0) & (i1 < i2) & (i2 < i3)
-        stationary = (separatrix_gap == 0) & ~separatrix
-
-        perm = np.where(about_min[:, None, None], _SWAP_1_3 @ perm, perm)
-        work_moments = np.where(about_min[:, None], sorted_moments[:, ::-1], sorted_moments)
-        w = np.einsum("bij,bj->bi", perm, self.omega0)
-        perm = np.where((w[:, 2] < 0)[:, None, None], _FLIP_2_3 @ perm, perm)
-        w = np.einsum("bij,bj->bi", perm, self.omega0)
-        perm = np.where((separatrix & (w[:, 0] < 0))[:, None, None], _FLIP_1_2 @ perm, perm)
-        w = np.einsum("bij,bj->bi", perm, self.omega0)
-
+        order, perm, work_moments, w, about_min, separatrix, stationary = _working_frame(self.moments, self.omega0)
         with np.errstate(divide="ignore", invalid="ignore"):
             c = elliptic_constants(work_moments, w)
         # ω along a stationary direction to all digits, though the gap above is a subnormal > 0:
@@ -185,9 +154,12 @@ class TorqueFreeSolution:
         self.circulated_axis = np.where(stationary | separatrix, -1, np.where(about_min, order[:, 0], order[:, 2]))
         self.energy = energy(self.moments, self.omega0)
         self.angular_momentum_norm = angular_momentum_norm(self.moments, self.omega0)
+        self._set_orbit_constants(c, ~stationary, separatrix)
+        self._set_groups(c, perm, stationary, separatrix)
 
-        moving = ~stationary
-        nan = np.full(n_bodies, np.nan)
+    def _set_orbit_constants(self, c: dict, moving: np.ndarray, separatrix: np.ndarray) -> None:
+        """The public per-body constants of the orbit (NaN or inf where they do not apply)."""
+        nan = np.full(moving.shape, np.nan)
         #: (B, 2): least and greatest angle (rad) between the circulated axis and L over the
         #: motion, where ω3 = a3 dn runs from a3 to a3 k' (``sin² = α/L²`` to ``(α + β)/L²``,
         #: without cancellation); NaN when not circulating
@@ -210,6 +182,9 @@ class TorqueFreeSolution:
         #: time between sign changes of the intermediate-axis component of ω, 2K/λ, s
         self.half_period = self.omega_period / 2
 
+    def _set_groups(self, c: dict, perm: np.ndarray, stationary: np.ndarray, separatrix: np.ndarray) -> None:
+        """The bodies of each regime with their (b, 1) constants, the attitude's fixed C included."""
+        moving = ~stationary
         q_work0 = quat.multiply(self.q0, quat.conjugate(self._perm_quat))
         self._groups = {}
         for name, mask in (("circulating", moving & ~separatrix), ("separatrix", separatrix)):
@@ -218,7 +193,7 @@ class TorqueFreeSolution:
                 columns = {key: value[index, None] for key, value in c.items()}
                 columns["perm"] = perm[index]
                 columns["p"] = self._perm_quat[index]
-                group = _Group(index, columns)
+                group = Group(index, columns)
                 # φ(0) = 0 and C = R_work(0) B(0)ᵀ: evaluate the phase at t = 0 once.
                 _, b0, g0 = self._phase(name, group, np.zeros(1))
                 columns["G0"] = g0
@@ -228,11 +203,11 @@ class TorqueFreeSolution:
                 self._groups[name] = group
         index = np.flatnonzero(stationary)
         if index.size:
-            self._groups["stationary"] = _Group(index, {})
+            self._groups["stationary"] = Group(index, {})
 
     # ------------------------------------------------------------------ evaluation
     @staticmethod
-    def _phase(kind: str, group: _Group, t: np.ndarray):
+    def _phase(kind: str, group: Group, t: np.ndarray):
         """ω in the working frame, B(t) and the twist integral G(u(t)); shapes (b, n, ·)."""
         c = group.columns
         if kind == "circulating":
@@ -300,75 +275,54 @@ class TorqueFreeSolution:
         t = np.atleast_1d(np.asarray(t, dtype=float))
         if t.ndim != 1:
             raise ValueError("t must be a scalar or a 1-D array")
-        n_bodies, n_times = self.moments.shape[0], t.size
-        omega = np.empty((n_bodies, n_times, 3))
-        q = np.empty((n_bodies, n_times, 4))
+        if method not in ("auto", "direct"):
+            raise ValueError(f"method must be 'auto' or 'direct', got {method!r}")
+        n_bodies = self.moments.shape[0]
+        omega = np.empty((n_bodies, t.size, 3))
+        q = np.empty((n_bodies, t.size, 4))
         if "stationary" in self._groups:
             index = self._groups["stationary"].index
             w = self.omega0[index]
             omega[index] = w[:, None, :]
-            turn = _steady_turn(w, t)
-            q[index] = quat.multiply(self.q0[index][:, None, :], turn)
+            q[index] = quat.multiply(self.q0[index][:, None, :], _steady_turn(w, t))
+        dt = uniform_step(t) if method == "auto" and "circulating" in self._groups else None
+        tasks = self._tasks(t.size, dt)
+        self._run(tasks, t, dt, (omega, q), progress, workers)
+        if not self._batched:
+            return omega[0], q[0]
+        return omega, q
 
+    def _tasks(self, n_times: int, dt: float | None) -> list:
+        """The chunks of an evaluation, ``(kind, bodies, columns of t, half block)``: uniform-grid
+        blocks where ``dt`` is given and the body's steps fit (one kind of twist per chunk),
+        direct evaluation (half block 0) for the rest."""
         tasks = []
-        if method not in ("auto", "direct"):
-            raise ValueError(f"method must be 'auto' or 'direct', got {method!r}")
-        dt = None
-        if method == "auto" and "circulating" in self._groups:
-            dt = uniform_step(t)
         for kind in ("circulating", "separatrix"):
             if kind not in self._groups:
                 continue
             group = self._groups[kind]
             if kind == "circulating" and dt is not None:
                 blocks = block_half_length(group.columns, dt, n_times)
-                fast = np.flatnonzero(blocks)
-                tasks += _uniform_tasks(_subgroup(group, fast), blocks[fast], n_times)
-                group = _subgroup(group, np.flatnonzero(blocks == 0))
+                gauss = group.columns["gauss"][:, 0]
+                for kind_rows in ((blocks > 0) & ~gauss, (blocks > 0) & gauss):  # chunks of one kind
+                    fast = np.flatnonzero(kind_rows)
+                    tasks += uniform_tasks(subgroup(group, fast), blocks[fast], n_times)
+                group = subgroup(group, np.flatnonzero(blocks == 0))
                 if not group.index.size:
                     continue
-            rows = max(1, _CHUNK_ELEMENTS // max(n_times, 1))
-            cols = min(n_times, max(1, _CHUNK_ELEMENTS // rows))
-            for start in range(0, group.index.size, rows):
-                sub = _subgroup(group, slice(start, start + rows))
-                for t0 in range(0, n_times, cols):
-                    tasks.append((kind, sub, slice(t0, t0 + cols), 0))
+            tasks += direct_tasks(kind, group, n_times)
+        return tasks
 
-        def run(task):
-            kind, sub, cols, block = task
-            rows = sub.index
-            if rows[-1] - rows[0] == rows.size - 1:  # contiguous: a view, not a scatter
-                rows = slice(rows[0], rows[-1] + 1)
-                w_chunk, q_chunk = omega[rows, cols], q[rows, cols]
-            else:
-                w_chunk = np.empty((sub.index.size, t[cols].size, 3))
-                q_chunk = np.empty((sub.index.size, t[cols].size, 4))
+    def _run(self, tasks: list, t: np.ndarray, dt: float | None, out: tuple, progress, workers) -> None:
+        """Evaluate ``tasks`` into ``out = (omega, q)`` (B, N, 3) and (B, N, 4)."""
+
+        def evaluate_chunk(kind, sub, t_chunk, block, w_chunk, q_chunk):
             if block and dt is not None:  # blocks are only scheduled on a uniform grid
-                evaluate_uniform(sub.columns, t[cols], dt, block, w_chunk, q_chunk)
+                evaluate_uniform(sub.columns, t_chunk, dt, block, w_chunk, q_chunk)
             else:
-                self._evaluate_group(kind, sub, t[cols], w_chunk, q_chunk)
-            if not isinstance(rows, slice):
-                omega[rows, cols] = w_chunk
-                q[rows, cols] = q_chunk
+                self._evaluate_group(kind, sub, t_chunk, w_chunk, q_chunk)
 
-        workers = min(workers or os.cpu_count() or 1, len(tasks))
-        # threads pay only when there is enough work to share out
-        if n_times * sum(task[1].index.size for task in tasks) < _THREAD_MIN_ELEMENTS:
-            workers = 1
-        pool = ThreadPoolExecutor(max_workers=workers) if workers > 1 else None
-        try:
-            results = pool.map(run, tasks) if pool else map(run, tasks)
-            for done, _ in enumerate(results, start=1):  # progress reported on this thread
-                if progress is not None:
-                    progress(done / len(tasks))
-        finally:
-            if pool:
-                pool.shutdown()
-        if not tasks and progress is not None:
-            progress(1.0)
-        if not self._batched:
-            return omega[0], q[0]
-        return omega, q
+        run_tasks(tasks, t, evaluate_chunk, out, progress, workers)
 
     def intermediate_axis_zeros(self, t_end: float, t_start: float = 0.0) -> list[np.ndarray]:
         """Times in ``[t_start, t_end]`` where ω along the intermediate axis changes sign.
