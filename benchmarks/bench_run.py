@@ -19,6 +19,10 @@ import time
 EXE = [sys.executable, "-m", "meshtumble"]
 #: the goal: a whole run (every output) within this many times the analysis
 GOAL = 2.5
+#: the goal: a 4 s run with its video within this many times the analysis
+VIDEO_GOAL = 4.0
+#: frames of a 4 s video at 24 fps (both ends)
+FRAMES = 97
 
 
 def best_wall(argv: list[str], repeat: int) -> float:
@@ -37,6 +41,7 @@ def main() -> None:
     repeat = parser.parse_args().repeat
     with tempfile.TemporaryDirectory() as out:
         run = [*EXE, "simulate", "t-handle", "--duration", "20", "--out", out]
+        short = [*EXE, "simulate", "t-handle", "--duration", "4", "--out", out]
         times = {
             "python -c pass": best_wall([sys.executable, "-c", "pass"], repeat),
             "import meshtumble.cli": best_wall([sys.executable, "-c", "import meshtumble.cli"], repeat),
@@ -45,6 +50,8 @@ def main() -> None:
             "simulate --no-record": best_wall([*run, "--no-record"], repeat),
             "simulate --no-gltf": best_wall([*run, "--no-gltf"], repeat),
             "simulate --no-record --no-gltf": best_wall([*run, "--no-record", "--no-gltf"], repeat),
+            "simulate --duration 4": best_wall(short, repeat),
+            "simulate --duration 4 --video": best_wall([*short, "--video"], repeat),
         }
     analysis = times["analyze t-handle"]
     for name, seconds in times.items():
@@ -52,8 +59,13 @@ def main() -> None:
     whole = times["simulate (every output)"]
     print(f"recording (.rrd) costs              {whole - times['simulate --no-record']:7.3f} s")
     print(f"glTF (.glb) costs                   {whole - times['simulate --no-gltf']:7.3f} s")
+    print(f"outputs beyond the analysis cost     {whole - analysis:7.3f} s")
+    video = times["simulate --duration 4 --video"]
+    print(f"video (4 s at 24 fps, {FRAMES} frames) costs  {video - times['simulate --duration 4']:7.3f} s")
     ratio = whole / analysis
     print(f"whole run / analyze = {ratio:.2f} (goal ≤ {GOAL}): {'met' if ratio <= GOAL else 'NOT met'}")
+    ratio = video / analysis
+    print(f"video run / analyze = {ratio:.2f} (goal ≤ {VIDEO_GOAL}): {'met' if ratio <= VIDEO_GOAL else 'NOT met'}")
 
 
 if __name__ == "__main__":

@@ -211,7 +211,7 @@ def test_no_back_face_is_painted_over_a_front_face():
     camera (back faces painted over front ones left dark streaks along the bar)."""
     from meshtumble.core.mesh import unit_face_normals
     from meshtumble.outputs.drawing import PART_COLOR
-    from meshtumble.video import _AMBIENT, LIGHT_DIR, view_direction
+    from meshtumble.videoframes import _AMBIENT, LIGHT_DIR, view_direction
 
     corners, faces = box()
     vertices = corners / [0.1, 0.05, 0.02] * [0.2, 0.03, 0.03]
@@ -272,3 +272,34 @@ def test_a_run_is_captioned_and_its_progress_shown_on_a_terminal():
     options = RunOptions(axis="intermediate", duration=0.01).check()
     record = RunRecord.from_run(analysis, options, simulate_part(analysis, options))
     assert writers.video_caption(record) == "t-handle (Titanium), intermediate axis"
+
+
+def test_a_frame_is_the_picture_matplotlib_draws_of_the_same_triangles():
+    """The renderer projects, sorts and draws the triangles itself (one Agg call) and lays the static
+    texts over them: the reference is matplotlib's own Axes3D drawing the same triangles as a
+    Poly3DCollection (its projection, its depth sort, its edges) with every text, in the same figure."""
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    from meshtumble.outputs.drawing import PART_COLOR
+    from meshtumble.videoframes import EDGE_WIDTH_PT, FrameRenderer
+
+    corners, faces = box()
+    vertices = corners / [0.1, 0.05, 0.02] * [0.2, 0.06, 0.03]
+    q = np.array([np.cos(0.4), 0.3 * np.sin(0.4), 0.6 * np.sin(0.4), 0.74 * np.sin(0.4)])
+    q /= np.linalg.norm(q)
+    momentum = np.array([0.3, -0.5, 0.8])
+    renderer = FrameRenderer(vertices, faces, PART_COLOR, 320, 240, momentum_size=1.0, caption="a box, x axis")
+    frame = renderer.frame(q, momentum, "t = 1.250 s")
+
+    triangles, colours = renderer.scene(q, momentum)
+    for text in renderer.axes.texts:
+        text.set_visible(True)
+    mesh = Poly3DCollection(triangles, facecolors=colours, edgecolors=colours, linewidths=EDGE_WIDTH_PT)
+    renderer.axes.add_collection3d(mesh)
+    renderer.canvas.draw()
+    reference = np.asarray(renderer.canvas.buffer_rgba())[..., :3].astype(int)
+
+    difference = np.abs(frame.astype(int) - reference).max(axis=2)
+    assert (np.ptp(reference, axis=2) > 60).sum() > 200  # the arrows and the coloured letters are there
+    assert grey(reference).sum() > 2000  # and the part
+    assert difference.max() <= 2  # rounding of the texts' blending only

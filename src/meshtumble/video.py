@@ -22,21 +22,14 @@ from collections.abc import Callable
 from contextlib import contextmanager
 from fractions import Fraction
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
 from .core import quaternion as quat
-from .core.mesh import unit_face_normals
-from .core.quaternion import to_rotation_matrix
 from .outputs import atomic_output
-from .outputs.drawing import PART_COLOR, part_radius
+from .outputs.drawing import PART_COLOR
 from .record import MotionRecord, checked_array, checked_mesh, checked_times
-
-#: light direction in the inertial frame (towards the light), for Lambert shading
-LIGHT_DIR = np.array([0.4, -0.5, 0.77])
-_AMBIENT = 0.25
-_VIEW_ELEV_DEG, _VIEW_AZIM_DEG = 22.0, -58.0
+from .videoframes import FrameRenderer
 
 
 def render_video(
@@ -332,37 +325,6 @@ def _clustered(vertices: np.ndarray, faces: np.ndarray, cell: float):
     return centres, cluster[faces][kept], kept
 
 
-def view_direction(elev_deg: float = _VIEW_ELEV_DEG, azim_deg: float = _VIEW_AZIM_DEG) -> np.ndarray:
-    """Unit vector (3,) from the scene towards matplotlib's camera for ``view_init(elev, azim)``."""
-    elev, azim = np.radians(elev_deg), np.radians(azim_deg)
-    return np.array([np.cos(elev) * np.cos(azim), np.cos(elev) * np.sin(azim), np.sin(elev)])
-
-
-#: pieces each arrow is cut into, so that the part's faces hide what is behind them (matplotlib
-#: sorts the triangles of one collection by depth, not pixels)
-ARROW_PIECES = 16
-
-
-def arrow_triangles(tip: np.ndarray, width: float, view: np.ndarray) -> np.ndarray:
-    """An arrow from the origin to ``tip`` (3,) as flat triangles facing ``view``: a ribbon of
-    :data:`ARROW_PIECES` pieces and a head, (2 · ARROW_PIECES + 1, 3, 3)."""
-    length = float(np.linalg.norm(tip))
-    if length == 0.0:
-        return np.empty((0, 3, 3))
-    direction = tip / length
-    side = np.cross(direction, view)
-    side = side / max(float(np.linalg.norm(side)), 1e-300) * width
-    head = 0.1 * length
-    stops = np.linspace(0.0, length - head, ARROW_PIECES + 1)[:, None] * direction
-    a, b = stops[:-1], stops[1:]
-    ribbon = np.concatenate(
-        [np.stack([a - side, b - side, b + side], axis=1), np.stack([a - side, b + side, a + side], axis=1)]
-    )
-    base = (length - head) * direction
-    point = np.array([[base - 3.0 * side, tip, base + 3.0 * side]])
-    return np.concatenate([ribbon, point])
-
-
 def _frames(
     vertices,
     faces,
@@ -377,7 +339,7 @@ def _frames(
     progress: Callable[[int, int], None] | None = None,
 ):
     """Yield (height, width, 3) uint8 RGB frames, one per frame time; ``base_rgb`` (3,) or (F, 3)
-    in [0, 1], the faces' unlit colour.
+    in [0, 1], the faces' unlit colour (:class:`meshtumble.videoframes.FrameRenderer`).
 
     The origin (the centroid) is at the centre of the frame. Faces turned away from the camera are
     not drawn (no back face is painted over a front one: the dark streaks along long thin
@@ -386,79 +348,16 @@ def _frames(
     top, the time and ω (part axes, ``omega_frames`` (K, 3) rad/s) at the bottom, when given;
     ``progress(k, K)`` is called after each frame.
     """
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.colors import to_rgba
-    from matplotlib.figure import Figure
-    from mpl_toolkits.mplot3d import proj3d  # type: ignore[import-untyped]
-    from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # type: ignore[import-untyped]
-
-    dpi = 100
-    figure = Figure(figsize=(width / dpi, height / dpi), dpi=dpi)
-    canvas = FigureCanvasAgg(figure)
-    axes: Any = figure.add_axes((0, 0, 1, 1), projection="3d")  # an Axes3D
-    radius = part_radius(vertices)
-    limit = 1.6 * radius
-    axes.set_xlim(-limit, limit)
-    axes.set_ylim(-limit, limit)
-    axes.set_zlim(-limit, limit)
-    axes.set_box_aspect((1, 1, 1), zoom=1.5)
-    axes.view_init(elev=_VIEW_ELEV_DEG, azim=_VIEW_AZIM_DEG)
-    axes.set_axis_off()
-    view = view_direction()
-    thickness = 0.006 * radius
-
-    axis_rgba = [to_rgba(colour) for colour in ("tab:red", "tab:green", "tab:blue")]
-    fixed = []  # the inertial axes: (triangles, colour) for each
-    for axis in range(3):
-        tip = np.zeros(3)
-        tip[axis] = 1.3 * radius
-        fixed.append(arrow_triangles(tip, thickness, view))
-        axes.text(*(1.12 * tip), "xyz"[axis], color=axis_rgba[axis])
-    fixed_triangles = np.concatenate(fixed)
-    fixed_rgba = np.concatenate([np.tile(rgba, (len(t), 1)) for rgba, t in zip(axis_rgba, fixed)])
-    momentum_rgba = np.array(to_rgba("goldenrod"))
-
-    light = LIGHT_DIR / np.linalg.norm(LIGHT_DIR)
-    part_triangles = vertices[faces]  # (F, 3, 3)
-    part_normals = unit_face_normals(vertices, faces)
-    base = np.broadcast_to(np.asarray(base_rgb, dtype=float), (len(faces), 3))
-
-    mesh = Poly3DCollection(part_triangles[:1], linewidths=0.4)
-    axes.add_collection3d(mesh)
-    momentum_scale = 1.4 * radius / max(float(np.linalg.norm(momentum_frames[0])), 1e-300)
-    if caption is None:  # the keyword API's layout: the time, then the legend, top left
-        clock = axes.text2D(0.02, 0.95, "", transform=axes.transAxes)
-        axes.text2D(0.02, 0.90, "— L (inertial)", color="goldenrod", transform=axes.transAxes)
-    else:  # a run: what it is and the legend at the top, the time and ω at the bottom
-        axes.text2D(0.02, 0.95, caption, fontsize=9, transform=axes.transAxes)
-        axes.text2D(0.02, 0.90, "— L (inertial)", color="goldenrod", fontsize=9, transform=axes.transAxes)
-        clock = axes.text2D(0.02, 0.03, "", fontsize=9, family="monospace", transform=axes.transAxes)
-
-    canvas.draw()  # the projection, to centre the origin in the frame
-    x, y, _ = proj3d.proj_transform(0.0, 0.0, 0.0, axes.get_proj())
-    px, py = axes.transData.transform((x, y))
-    axes.set_position((0.5 - px / width, 0.5 - py / height, 1, 1))
-
+    renderer = FrameRenderer(
+        vertices, faces, base_rgb, width, height, momentum_size=float(np.linalg.norm(momentum_frames[0])),
+        caption=caption,
+    )  # fmt: skip
     total = len(frame_times)
     omegas = omega_frames if omega_frames is not None else [None] * total
     for k, (t, q, momentum, omega) in enumerate(zip(frame_times, q_frames, momentum_frames, omegas)):
-        rotation = to_rotation_matrix(q)
-        normals = part_normals @ rotation.T
-        front = normals @ view > 0
-        lambert = np.clip(normals[front] @ light, 0, None)
-        shaded = np.clip(base[front] * (_AMBIENT + (1 - _AMBIENT) * lambert[:, None]), 0, 1)
-        arrow = arrow_triangles(momentum * momentum_scale, 1.5 * thickness, view)
-        mesh.set_verts(np.concatenate([part_triangles[front] @ rotation.T, fixed_triangles, arrow]))
-        colours = np.concatenate(
-            [np.column_stack([shaded, np.ones(len(shaded))]), fixed_rgba, np.tile(momentum_rgba, (len(arrow), 1))]
-        )
-        mesh.set_facecolor(colours)
-        mesh.set_edgecolor(colours)  # edges of the face's own colour: no background seams between faces
         text = f"t = {t:.3f} s"
         if omega is not None:
             text += "   ω = ({:+.3f}, {:+.3f}, {:+.3f}) rad/s, part axes".format(*omega)
-        clock.set_text(text)
-        canvas.draw()
-        yield np.ascontiguousarray(np.asarray(canvas.buffer_rgba())[:, :, :3])
+        yield renderer.frame(q, momentum, text)
         if progress is not None:
             progress(k + 1, total)
