@@ -133,16 +133,18 @@ def write_map(result: SweepResult, path: Path, title: str) -> None:
             continue
         if n <= MAP_POINTS:  # every direction a dot
             lon, lat = _lon_lat(fibonacci_directions(n))
-            size = float(np.clip(4e4 / n, 0.3, 30.0))
-            art = ax.scatter(lon[mine], lat[mine], s=size, c=period[mine], cmap=cmap, norm=norm, linewidths=0)
+            size = dot_sizes(lon, lat)
+            drawn = np.flatnonzero(mine)[np.argsort(-size[mine], kind="stable")]  # big dots under small ones
+            art = ax.scatter(lon[drawn], lat[drawn], s=size[drawn], c=period[drawn], cmap=cmap, norm=norm, linewidths=0)
             art.set_rasterized(True)
         else:  # equal-area cells (equal steps of longitude and of sin latitude)
             art = _binned(ax, n, period, mine, cmap, norm)
         if art is not None:
-            fig.colorbar(
+            bar = fig.colorbar(
                 art, ax=ax, orientation="horizontal", shrink=0.45, pad=0.03,
-                label=f"polhode period (s), circling the {ENCIRCLED_NAMES[code]} axis",
+                label=f"polhode period, circling the {ENCIRCLED_NAMES[code]} axis",
             )  # fmt: skip
+            seconds_ticks(bar.ax.xaxis)
     _separatrices(ax, result.moments[0], result.axes[0])
     for k, name in enumerate(("min", "int", "max")):
         for sign in (1.0, -1.0):
@@ -160,6 +162,56 @@ def write_map(result: SweepResult, path: Path, title: str) -> None:
         fontsize=8,
     )  # fmt: skip
     fig.savefig(path)
+
+
+#: width of the map's ellipse, pt (Mollweide's 2:1 ellipse, 4√2 map units wide, in the 10 in figure)
+MAP_WIDTH_PT = 660.0
+#: largest dot where the map is not stretched, pt² (a few directions are dots, not blobs)
+MAX_DOT_PT2 = 30.0
+
+
+def dot_sizes(lon: np.ndarray, lat: np.ndarray) -> np.ndarray:
+    """The area (pt², matplotlib's ``s``) of the dots of ``n`` directions at ``lon``, ``lat`` (rad).
+
+    A dot is 1.25 times the spacing of ``n`` points spread evenly (hexagonally) over the sphere,
+    stretched as Mollweide's map stretches it there (the largest singular value of the map's local
+    scale, :func:`mollweide_stretch`): many directions cover the map with no gaps (a lattice of
+    dots smaller than their spacing beat with the pixels, a moiré). At most :data:`MAX_DOT_PT2`
+    where the map is not stretched (a few directions stay dots).
+    """
+    spacing = np.sqrt(4.0 * np.pi / len(lon) / (np.sqrt(3.0) / 2.0))  # on the unit sphere, rad
+    points_per_unit = MAP_WIDTH_PT / (4.0 * np.sqrt(2.0))
+    diameter = min(np.sqrt(MAX_DOT_PT2), 1.25 * spacing * points_per_unit)
+    return (diameter * mollweide_stretch(lon, lat)) ** 2
+
+
+def mollweide_stretch(lon: np.ndarray, lat: np.ndarray) -> np.ndarray:
+    """The largest stretch (≥ 1, at most 8) of Mollweide's map x = (2√2/π) λ cos θ, y = √2 sin θ,
+    2θ + sin 2θ = π sin φ, at ``lon`` λ, ``lat`` φ (rad): the largest singular value of its
+    Jacobian per unit length on the sphere (the map is equal-area: the product of both is 1)."""
+    theta = np.asarray(lat, dtype=float).copy()
+    for _ in range(60):  # Newton's method; converges in a few steps but near the poles
+        f = 2 * theta + np.sin(2 * theta) - np.pi * np.sin(lat)
+        theta -= f / np.maximum(2 + 2 * np.cos(2 * theta), 1e-12)
+    cos_theta = np.maximum(np.cos(theta), 1e-9)
+    dtheta = np.pi * np.cos(lat) / (4 * cos_theta**2)  # dθ/dφ
+    k = 2 * np.sqrt(2) / np.pi
+    jacobian = np.zeros((len(lon), 2, 2))
+    jacobian[:, 0, 0] = k * cos_theta / np.maximum(np.cos(lat), 1e-9)  # east, per radian on the sphere
+    jacobian[:, 0, 1] = -k * lon * np.sin(theta) * dtheta  # north
+    jacobian[:, 1, 1] = np.sqrt(2) * cos_theta * dtheta
+    return np.clip(np.linalg.svd(jacobian, compute_uv=False)[:, 0], 1.0, 8.0)
+
+
+def seconds_ticks(axis) -> None:
+    """Ticks of a log-scaled period axis at 1, 2 and 5 × 10ⁿ s, labelled ``2 s`` (not ``2×10⁰``);
+    no minor labels."""
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter, NullLocator
+
+    axis.set_major_locator(LogLocator(base=10.0, subs=(1.0, 2.0, 5.0)))
+    axis.set_major_formatter(FuncFormatter(lambda value, _: f"{value:g} s"))
+    axis.set_minor_locator(NullLocator())
+    axis.set_minor_formatter(NullFormatter())
 
 
 def separatrix_circles(moments: np.ndarray, axes: np.ndarray, points: int = 721) -> list[np.ndarray]:
