@@ -33,6 +33,7 @@ from pathlib import Path
 import numpy as np
 
 from .outputs import RunFolder, plot_series, run_folder_name, write_csv, write_text
+from .outputs.plots import fallen
 from .record import RunRecord, run_name
 from .runconfig import run_config
 from .tomlfile import to_toml
@@ -231,6 +232,7 @@ def write_plots(record: RunRecord, output: RunOutput) -> None:
         ["ωx", "ωy", "ωz"],
         f"Body angular velocity, part axes — {title}",
         "ω (rad/s)",
+        log_panel=fallen(record.omega_part),  # a damped run's final flat spin
     )
     plot_series(
         output.folder / QUATERNION_PLOT.format(plot_format=fmt),

@@ -7,7 +7,7 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
-from rrdfiles import blueprint_columns, blueprint_views, entity_paths, read_chunks, uniform_spin
+from rrdfiles import blueprint_columns, blueprint_views, entity_paths, read_chunks, read_column, uniform_spin
 
 from meshtumble.recording import write_combined_recording, write_recording
 from meshtumble.recording.layout import RunViews, entity_name, part_paths
@@ -18,27 +18,68 @@ ONE_RUN = {
     "/world/body",
     "/world/body/mesh",
     "/world/body/principal_axes",
+    "/world/body/principal_axes/labels",
     "/world/body/polhode",
     "/world/angular_momentum",
     "/plots/energy",
     "/plots/momentum",
     "/plots/errors",
+    "/plots/errors_log10",
 }
 
 
+def _run(name, energy, momentum, omega, errors, t=(0.0, 10.0)):
+    return SimpleNamespace(
+        name=name, energy=np.array(energy), angular_momentum_norm=np.array(momentum), omega_part=np.array(omega),
+        rel_energy_error=np.array(errors[0]), rel_momentum_error=np.array(errors[1]), t=np.array(t),
+    )  # fmt: skip
+
+
 def test_the_views_of_one_run_and_their_plot_ranges():
-    run = SimpleNamespace(name="box", energy=np.array([0.5, 2.0, -3.0]), angular_momentum_norm=np.array([1.0, 1.0]))
+    run = _run("box", [0.5, 2.0, -3.0], [1.0, 1.0], [[0.0, 4.0, -0.1], [2.0, 0.0, 0.1]], ([1e-15, -3e-9], [0.0, 2e-16]))
     views = RunViews.under("world/a", "plots/a", run)
     assert (views.label, views.world, views.omega) == ("box", "world/a", "world/a/body")
-    assert (views.energy, views.angular_momentum_norm, views.errors) == (
+    assert (views.energy, views.angular_momentum_norm, views.errors, views.errors_log10) == (
         "plots/a/energy",
         "plots/a/momentum",
         "plots/a/errors",
+        "plots/a/errors_log10",
     )
-    # from 0 to 1.5 × the peak of |value|: 1.5 × 3 and 1.5 × 1
+    # from 0 to 1.5 × the peak of |value|: 1.5 × 3 and 1.5 × 1; ω from -0.1 to 4 and 8 % of that beyond
     assert (views.energy_top, views.momentum_top) == (4.5, 1.5)
-    still = SimpleNamespace(name="still", energy=np.zeros(3), angular_momentum_norm=np.zeros(3))
-    assert (RunViews.under("w", "p", still).energy_top, RunViews.under("w", "p", still).momentum_top) == (1.0, 1.0)
+    assert views.omega_range == pytest.approx((-0.1 - 0.328, 4.0 + 0.328))
+    # log₁₀ 3e-9 = -8.52: the errors' plot tops at half a decade above, rounded up: -8
+    assert views.errors_top == -8.0
+    # the time axis: the run, 2 % before and 5 % after (its last label not cut)
+    assert views.time_range == pytest.approx((-0.2, 10.5))
+    still = _run("still", np.zeros(3), np.zeros(3), np.zeros((2, 3)), (np.zeros(2), np.zeros(2)))
+    still_views = RunViews.under("w", "p", still)
+    assert (still_views.energy_top, still_views.momentum_top, still_views.omega_range) == (1.0, 1.0, (-1.0, 1.0))
+    assert still_views.errors_top == -13.0  # exact: the floor's decades up to 10⁻¹³
+
+
+def test_the_blueprint_declares_every_plots_range_and_the_errors_on_a_log_scale(tmp_path):
+    """Read back from the file: each time series has its y range (ω's curves and 0 with 8 % margins, the errors
+    from the floor 10⁻¹⁷ in log₁₀) and the time axis the run's span with its margins."""
+    spin = uniform_spin(n=50)
+    path = write_recording(tmp_path / "tumble.rrd", recording_id="ranges", name="box", **spin)
+    origins = blueprint_columns(path, "ViewBlueprint:space_origin")
+    ranges = blueprint_columns(path, "ScalarAxis:range")
+    times = blueprint_columns(path, "TimeAxis:view_range")
+    by_origin = {origins[view][0]: view for view in origins}
+    y = {origin: ranges[f"{view}/ScalarAxis"][0] for origin, view in by_origin.items() if origin != "/world"}
+    low, high = min(0.0, spin["omega_part"].min()), max(0.0, spin["omega_part"].max())
+    pad = 0.08 * (high - low)
+    assert y["world/body"] == pytest.approx([low - pad, high + pad])
+    assert y["plots/energy"] == pytest.approx([0.0, 1.5 * np.abs(spin["energy"]).max()])
+    assert y["plots/errors_log10"][0] == -17.5 and -13.0 <= y["plots/errors_log10"][1] <= 0.0
+    for origin, view in by_origin.items():
+        if origin != "/world":
+            (span,) = times[f"{view}/TimeAxis"]
+            assert span["start"] < 0 < spin["t"][-1] * 1e9 < span["end"]  # ns
+    _, logged = read_column(path, "/plots/errors_log10", "Scalars:scalars")
+    expected = np.column_stack([spin["rel_energy_error"], spin["rel_momentum_error"]])
+    np.testing.assert_allclose(logged, np.log10(np.maximum(np.abs(expected), 1e-17)), rtol=1e-6)
 
 
 @pytest.mark.parametrize(
@@ -55,7 +96,7 @@ def test_a_recording_of_one_run_has_its_entities_and_views_on_sim_time(tmp_path)
     assert blueprint_views(path) == [
         ("3D", "/world", "tumbling"),
         ("TimeSeries", "plots/energy", "kinetic energy (J)"),
-        ("TimeSeries", "plots/errors", "relative errors"),
+        ("TimeSeries", "plots/errors_log10", "relative errors, log₁₀ |error| (−12 = 10⁻¹²)"),
         ("TimeSeries", "plots/momentum", "|L| (kg·m²/s)"),
         ("TimeSeries", "world/body", "ω body (rad/s)"),
     ]
@@ -82,13 +123,14 @@ def test_a_combined_recording_puts_each_run_under_its_own_name(tmp_path):
             f"/plots/{key}/energy",
             f"/plots/{key}/momentum",
             f"/plots/{key}/errors",
+            f"/plots/{key}/errors_log10",
         }
     assert entity_paths(path) == expected
     # one 3D view of the whole scene; side by side each run shows ω and its errors, named after it
     assert blueprint_views(path) == [
         ("3D", "/world", "tumbling"),
-        ("TimeSeries", "plots/max_axis/errors", "relative errors — max axis"),
-        ("TimeSeries", "plots/min_axis/errors", "relative errors — min axis"),
+        ("TimeSeries", "plots/max_axis/errors_log10", "relative errors, log₁₀ |error| (−12 = 10⁻¹²) — max axis"),
+        ("TimeSeries", "plots/min_axis/errors_log10", "relative errors, log₁₀ |error| (−12 = 10⁻¹²) — min axis"),
         ("TimeSeries", "world/max_axis/body", "ω body (rad/s) — max axis"),
         ("TimeSeries", "world/min_axis/body", "ω body (rad/s) — min axis"),
     ]

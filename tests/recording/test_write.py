@@ -177,3 +177,24 @@ def test_simulate_run_folder_recording_matches_its_csv_files(tmp_path, capsys):
         [rerun_executable(), "rrd", "verify", str(path)], capture_output=True, text=True, env=rerun_env(), timeout=60
     )
     assert verify.returncode == 0 and "1 file verified without error" in verify.stdout + verify.stderr
+
+
+def test_the_axes_colours_are_the_plots_and_the_moments_are_beyond_the_arrows(recording, spin):
+    """ω_x, ω_y, ω_z red, green, blue as in the PNG plots (outputs.plots.AXIS_COLOURS, packed RGBA);
+    the principal axes' moments labelled past the arrows' tips (a label at an arrow's middle sat on
+    the part), the min axis red, the intermediate green, the max blue."""
+    from meshtumble.outputs.drawing import part_radius
+    from meshtumble.outputs.plots import AXIS_COLOURS
+
+    packed = [int(AXIS_COLOURS[a][1:] + "ff", 16) for a in "xyz"]
+    assert list(read_static(recording, "/world/body", "SeriesLines:colors")) == packed
+    arrows = read_static(recording, "/world/body/principal_axes", "Arrows3D:vectors")
+    at = read_static(recording, "/world/body/principal_axes/labels", "Points3D:positions")
+    radius = part_radius(spin["vertices"])
+    np.testing.assert_allclose(np.linalg.norm(arrows, axis=1), 1.25 * radius, rtol=1e-6)
+    np.testing.assert_allclose(np.linalg.norm(at, axis=1), 1.3 * radius, rtol=1e-6)
+    labels = list(read_static(recording, "/world/body/principal_axes/labels", "Points3D:labels"))
+    order = np.argsort(spin["principal_moments"])
+    colours = list(read_static(recording, "/world/body/principal_axes/labels", "Points3D:colors"))
+    assert [labels[k].split(":")[0] for k in order] == ["min", "intermediate", "max"]
+    assert [colours[k] for k in order] == packed

@@ -26,12 +26,14 @@ Entity layout of :func:`write_recording` (``world`` is Rerun's name for the iner
                                   component order)
     /world/body/point_masses      an assembly's point masses: points at their part-frame
                                   positions, labelled "<name>: <mass> kg"
-    /world/body/principal_axes    the three principal axes (arrows, labelled with the moments)
+    /world/body/principal_axes    the three principal axes (arrows)
+    /world/body/principal_axes/labels  their moments, beyond the arrows' tips (one run only)
     /world/body/polhode           the tip of omega in the part frame (line strip, static)
     /world/angular_momentum       L in the inertial frame, every sample (fixed for a free body)
     /plots/energy                 kinetic energy (J)
     /plots/momentum               |L| (kg m^2/s)
     /plots/errors                 relative energy and momentum errors (1)
+    /plots/errors_log10           the same as log₁₀ |error| (0 at 10⁻¹⁷), what the blueprint plots
 
 A single part's layout has no ``parts`` or ``point_masses``. A combined recording holds the same
 entities under ``/world/<run>/`` for each run.

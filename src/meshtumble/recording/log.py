@@ -7,12 +7,14 @@ import numpy as np
 from ..core.mesh import doubled_area_vectors, unit_rows
 from ..names import PRINCIPAL_NAMES
 from ..outputs.drawing import PART_COLOR, part_radius
+from ..outputs.plots import AXIS_COLOURS
 from ..record import MotionRecord
 from . import thin
-from .layout import RunViews, part_paths
+from .layout import RunViews, error_log10, part_paths
 from .stream import time_column
 
-_AXIS_COLORS = np.array([[230, 60, 60], [60, 190, 60], [60, 110, 230]], dtype=np.uint8)
+#: x red, y green, z blue: the PNG plots' and the video's colours (outputs.plots.AXIS_COLOURS)
+_AXIS_COLORS = np.array([[int(AXIS_COLOURS[a][i : i + 2], 16) for i in (1, 3, 5)] for a in "xyz"], dtype=np.uint8)
 _L_COLOR = (250, 200, 40)
 _E_COLOR = (240, 150, 40)
 _POLHODE_COLOR = (200, 90, 220)
@@ -22,6 +24,8 @@ _WORK_COLOR = (40, 160, 160)
 _POINT_MASS_COLOR = (20, 20, 20)
 #: the radius of a point mass's dot, a fraction of the part's radius
 POINT_MASS_RADIUS = 0.04
+#: where a principal axis's label is, part radii from the centroid along it (its arrow ends at 1.25)
+AXIS_LABEL_AT = 1.3
 
 
 def log_world(rec, *, axis_length: float) -> None:
@@ -59,13 +63,22 @@ def log_run(rec, run: MotionRecord, views: RunViews, *, offset) -> None:
         rr.Arrows3D(
             vectors=(1.25 * radius * run.principal_axes).astype(np.float32),
             colors=_AXIS_COLORS[ranks],
-            labels=None
-            if offset is not None
-            else [f"{PRINCIPAL_NAMES[rank]}: {moment:.4g} kg·m²" for rank, moment in zip(ranks, run.principal_moments)],
             radii=0.015 * radius,
         ),
         static=True,
     )
+    if offset is None:  # the moments beyond the arrows' tips: an arrow's label sits at its middle, on the part
+        rec.log(
+            f"{body}/principal_axes/labels",
+            rr.Points3D(
+                (AXIS_LABEL_AT * radius * run.principal_axes).astype(np.float32),
+                colors=_AXIS_COLORS[ranks],
+                labels=[f"{PRINCIPAL_NAMES[r]}: {m:.4g} kg·m²" for r, m in zip(ranks, run.principal_moments)],
+                radii=0.0,
+                show_labels=True,
+            ),
+            static=True,
+        )
     rec.log(
         f"{body}/polhode",
         rr.LineStrips3D(
@@ -112,15 +125,13 @@ def log_run(rec, run: MotionRecord, views: RunViews, *, offset) -> None:
         rec, run.t, views.angular_momentum_norm, run.angular_momentum_norm, ["|L| (kg·m²/s)"], [_L_COLOR], steps=True
     )
     errors = np.column_stack([run.rel_energy_error, run.rel_momentum_error])
-    send_series(
-        rec,
-        run.t,
-        views.errors,
-        errors,
-        ["energy balance", "L balance"] if run.torqued else ["relative energy error", "relative |L| error"],
-        [_E_COLOR, _L_COLOR],
-        rows=thin.envelope_rows(errors, thin.MAX_ERROR_ROWS),
-    )
+    names = ["energy balance", "L balance"] if run.torqued else ["relative energy error", "relative |L| error"]
+    kept = thin.envelope_rows(errors, thin.MAX_ERROR_ROWS)
+    send_series(rec, run.t, views.errors, errors, names, [_E_COLOR, _L_COLOR], rows=kept)
+    send_series(  # what the errors' plot shows: Rerun has no log axis
+        rec, run.t, views.errors_log10, error_log10(errors), [f"log₁₀ |{name}|" for name in names],
+        [_E_COLOR, _L_COLOR], rows=kept,
+    )  # fmt: skip
 
 
 def log_torqued(rec, run: MotionRecord, views: RunViews, radius: float) -> None:
