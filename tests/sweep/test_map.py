@@ -4,7 +4,6 @@ colourbars are in seconds. Rendered with matplotlib's own Mollweide projection, 
 from __future__ import annotations
 
 import numpy as np
-import pytest
 
 from meshtumble.sweep.cases import fibonacci_directions
 from meshtumble.sweep.outputs import _lon_lat, dot_sizes, mollweide_stretch, seconds_ticks
@@ -47,10 +46,16 @@ def test_twenty_thousand_directions_cover_the_map_with_no_gaps():
     assert ((image.min(axis=2) > 200) & inside).mean() > 0.3 * inside.mean()
 
 
-def test_a_few_directions_stay_dots():
-    lon, lat = _lon_lat(fibonacci_directions(200))
+def test_a_few_directions_stay_even_dots():
+    for n in (200, 5000):
+        lon, lat = _lon_lat(fibonacci_directions(n))
+        np.testing.assert_array_equal(dot_sizes(lon, lat), 30.0)
+    lon, lat = _lon_lat(fibonacci_directions(20_000))
     sizes = dot_sizes(lon, lat)
-    assert sizes.min() == pytest.approx(30.0 * mollweide_stretch(lon, lat).min() ** 2)
+    assert sizes.max() > 4 * sizes.min()  # stretched where the map stretches the lattice
+    np.testing.assert_allclose(
+        sizes / mollweide_stretch(lon, lat) ** 2, sizes.min() / mollweide_stretch(lon, lat).min() ** 2
+    )
 
 
 def _mollweide(lon: float, lat: float) -> np.ndarray:

@@ -176,12 +176,14 @@ def dot_sizes(lon: np.ndarray, lat: np.ndarray) -> np.ndarray:
     A dot is 1.25 times the spacing of ``n`` points spread evenly (hexagonally) over the sphere,
     stretched as Mollweide's map stretches it there (the largest singular value of the map's local
     scale, :func:`mollweide_stretch`): many directions cover the map with no gaps (a lattice of
-    dots smaller than their spacing beat with the pixels, a moiré). At most :data:`MAX_DOT_PT2`
-    where the map is not stretched (a few directions stay dots).
+    dots smaller than their spacing beat with the pixels, a moiré). Directions too few to cover
+    the map with dots of :data:`MAX_DOT_PT2` stay even dots of that size.
     """
     spacing = np.sqrt(4.0 * np.pi / len(lon) / (np.sqrt(3.0) / 2.0))  # on the unit sphere, rad
     points_per_unit = MAP_WIDTH_PT / (4.0 * np.sqrt(2.0))
-    diameter = min(np.sqrt(MAX_DOT_PT2), 1.25 * spacing * points_per_unit)
+    diameter = 1.25 * spacing * points_per_unit
+    if diameter > np.sqrt(MAX_DOT_PT2):  # a few directions (below about 10 000): even dots
+        return np.full(len(lon), MAX_DOT_PT2)
     return (diameter * mollweide_stretch(lon, lat)) ** 2
 
 
