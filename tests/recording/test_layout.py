@@ -150,3 +150,16 @@ def test_an_assemblys_parts_are_entities_under_the_body_named_safely():
         "world/body/parts/run_2",
         "world/body/parts/a_b_3",
     ]
+
+
+def test_one_runs_3d_view_looks_at_the_centroid_from_the_videos_side(tmp_path):
+    """The eye at 3.6 part radii along the video's view direction, looking at the centroid, Z up."""
+    from meshtumble.outputs.drawing import part_radius
+    from meshtumble.videoframes import view_direction
+
+    spin = uniform_spin(n=20)
+    path = write_recording(tmp_path / "tumble.rrd", recording_id="eye", name="box", **spin)
+    (position,) = blueprint_columns(path, "EyeControls3D:position").values()
+    (target,) = blueprint_columns(path, "EyeControls3D:look_target").values()
+    np.testing.assert_allclose(position[0], 3.6 * part_radius(spin["vertices"]) * view_direction(), rtol=1e-6)
+    assert target[0] == [0.0, 0.0, 0.0]

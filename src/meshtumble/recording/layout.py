@@ -85,17 +85,23 @@ def errors_top(*errors: np.ndarray) -> float:
     return max(-13.0, np.ceil(largest + 0.5))
 
 
-def blueprint(spatial_origin: str, runs: list[RunViews]):
+#: the camera of one run's 3D view, part radii from the centroid (its L arrow, 1.6 radii, in view)
+EYE_DISTANCE = 3.6
+
+
+def blueprint(spatial_origin: str, runs: list[RunViews], *, radius: float | None = None):
     """3D view beside (one run) or above (several runs) the time series; time panel on sim_time.
 
     Every plot has its units in its name and a y range (:class:`RunViews`); the relative errors are
-    shown as log₁₀ |error| (Rerun has no log axis), from :data:`ERROR_FLOOR_LOG10`; the time axis
-    spans the run with a margin.
+    shown as log₁₀ |error| (Rerun has no log axis), from :data:`ERROR_FLOOR_LOG10`, their legend at
+    the top (the errors are low in the plot); the time axis spans the run with a margin. With
+    ``radius`` (m, the part's) the 3D view looks at the centroid from the video's direction, from
+    :data:`EYE_DISTANCE` radii (Rerun's own framing of the scene's bounds left the part small).
     """
     import_rerun()
     import rerun.blueprint as rrb
 
-    def series(views: RunViews, origin: str, name: str, low: float, high: float, contents: str = "$origin/**"):
+    def series(views: RunViews, origin: str, name: str, low: float, high: float, contents: str = "$origin/**", **more):
         time = rrb.TimeRange(
             start=rrb.TimeRangeBoundary.absolute(seconds=views.time_range[0]),
             end=rrb.TimeRangeBoundary.absolute(seconds=views.time_range[1]),
@@ -106,6 +112,7 @@ def blueprint(spatial_origin: str, runs: list[RunViews]):
             name=name,
             axis_x=rrb.TimeAxis(view_range=time),
             axis_y=rrb.ScalarAxis(range=(low, high)),
+            **more,
         )
 
     def plot_column(views: RunViews):
@@ -114,7 +121,7 @@ def blueprint(spatial_origin: str, runs: list[RunViews]):
         what = "relative balance errors" if views.torque else "relative errors"
         errors = series(
             views, views.errors_log10, f"{what}, log₁₀ |error| (−12 = 10⁻¹²){suffix}",
-            ERROR_FLOOR_LOG10 - 0.5, views.errors_top,
+            ERROR_FLOOR_LOG10 - 0.5, views.errors_top, plot_legend=rrb.PlotLegend(corner="LeftTop"),
         )  # fmt: skip
         if len(runs) > 1:  # side by side, the conserved quantities are read off their errors
             return rrb.Vertical(omega, errors, name=views.label, row_shares=[3, 2])
@@ -129,7 +136,13 @@ def blueprint(spatial_origin: str, runs: list[RunViews]):
         # ω and the errors taller: their y ticks are labelled only when far enough apart
         return rrb.Vertical(omega, *middle, errors, name=views.label, row_shares=[3, *[2] * len(middle), 3])
 
-    spatial = rrb.Spatial3DView(origin=f"/{spatial_origin}", name="tumbling")
+    eye = None
+    if radius is not None:
+        from ..videoframes import view_direction
+
+        position = (EYE_DISTANCE * radius * view_direction()).tolist()
+        eye = rrb.EyeControls3D(position=position, look_target=[0.0, 0.0, 0.0], eye_up=[0.0, 0.0, 1.0])
+    spatial = rrb.Spatial3DView(origin=f"/{spatial_origin}", name="tumbling", eye_controls=eye)
     layout: rrb.Horizontal | rrb.Vertical
     if len(runs) == 1:
         layout = rrb.Horizontal(spatial, plot_column(runs[0]), column_shares=[3, 2])

@@ -32,7 +32,7 @@ def record_run(path: str | os.PathLike[str], record: MotionRecord, *, recording_
         path,
         recording_id=recording_id,
         recording_name=record.name,
-        blueprint=blueprint(views.world, [views]),
+        blueprint=blueprint(views.world, [views], radius=part_radius(record.vertices)),
         log=log,
     )
 
