@@ -88,9 +88,9 @@ class FrameRenderer:
         dpi = 100
         self.figure = Figure(figsize=(width / dpi, height / dpi), dpi=dpi)
         self.canvas = FigureCanvasAgg(self.figure)
-        self.axes = self._axes(part_radius(vertices))
-        self.view = view_direction()
         radius = part_radius(vertices)
+        self.axes = self._axes(radius)
+        self.view = view_direction()
         self.thickness = 0.006 * radius
         self.momentum_scale = 1.4 * radius / max(float(momentum_size), 1e-300)
         self.fixed_triangles, self.fixed_rgba = self._inertial_axes(radius)
