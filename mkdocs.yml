@@ -46,6 +46,7 @@ nav:
       - Separatrix and verdict: stability.md
       - Integrators: integrators.md
       - Mass properties: mass-properties.md
+      - Meshes that are not solids: open-meshes.md
       - Frames, units and signs: conventions.md
       - Torque models: torques.md
       - References: references.md

@@ -21,7 +21,8 @@ from .errors import MeshtumbleError
 from .limits import check_number, check_segments, check_symmetry_tol, short_repr
 from .materials import Material, part_material
 from .options import MAX_RATE, TORQUED_METHOD, RunOptions, check_density
-from .requests import DEFAULT_PART, PartSpec, is_assembly_file
+from .requests import DEFAULT_PART, PartSpec, SurfaceMethod, is_assembly_file
+from .surfacekeys import SURFACE_KEYS, surface_from_table
 
 #: fields of RunOptions by the type a config file must give them
 _NUMBER_FIELDS = ("spin", "perturb", "duration", "dt", "rtol")
@@ -41,6 +42,7 @@ CONFIG_KEYS = {
         "angular_deflection_rad",
         "weld_tol",
         "union",
+        *SURFACE_KEYS,
     ),
     "material": ("name", "density_kg_m3"),
     "assembly": (
@@ -170,6 +172,7 @@ class RunConfig:
     deflection: tuple[float, float] | None = None
     weld_tol: float | None = None
     union: bool = False
+    surface: SurfaceMethod | None = None
 
 
 def _table(data: dict, key: str, path) -> dict:
@@ -299,6 +302,7 @@ def read_run_config(path) -> RunConfig:
         deflection=_deflection(part, path),
         weld_tol=_weld_tol(part, path),
         union=_union(part, path),
+        surface=surface_from_table(part, f"{path}: [part]"),
     )
 
 
@@ -484,6 +488,7 @@ def run_request(
     weld_tol: float | None = None,
     union: bool = False,
     strict: bool = False,
+    surface: SurfaceMethod | None = None,
     material_map: str | None = None,
     material: str | None = None,
     density: str | None = None,
@@ -502,7 +507,7 @@ def run_request(
     ----------
     config : RunConfig, optional
         An earlier run's config (:func:`read_run_config`).
-    source, units, segments, weld_tol, union, strict, material_map, deflection
+    source, units, segments, weld_tol, union, strict, surface, material_map, deflection
         The part as given (None: not given): see :class:`~meshtumble.requests.PartSpec`.
     material, density : str, optional
         ``--material`` and ``--density`` as given (:func:`meshtumble.materials.resolve_material`);
@@ -526,6 +531,7 @@ def run_request(
             segments = config.segments if segments is None else segments
             weld_tol = config.weld_tol if weld_tol is None else weld_tol
             union = union or config.union
+            surface = config.surface if surface is None else surface
             recorded_sha256 = config.sha256
             material_map = config.material_map if material_map is None else material_map
             if deflection is None and config.deflection is not None:
@@ -561,6 +567,7 @@ def run_request(
         union=union,
         strict=strict,
         deflection=deflection,
+        surface=surface,
     )
     if material_map is not None:
         spec = dataclasses.replace(spec, material_map=material_map)

@@ -532,6 +532,7 @@ def analyze_part(
             union=spec.union,
             strict=spec.strict,
             deflection=spec.deflection,
+            surface=spec.surface,
         )
         analysis = analyze(part, material, symmetry_tol=symmetry_tol)
     analysis = dataclasses.replace(analysis, spec=spec)

@@ -29,7 +29,17 @@ ROUND_OFF = 1e-12
 
 
 #: what the Part line adds when the solid is not the surface as it is (Part.method)
-SOLID_METHOD_LABEL = {"united": "; solid: united by the winding rules (--union)"}
+SOLID_METHOD_LABEL = {
+    "united": "; solid: united by the winding rules (--union)",
+    "hull": "; solid: its convex hull (--hull)",
+    "shell": "; solid: a thin wall on the surface (--shell)",
+    "filled": "; solid: its holes filled (--fill-holes)",
+}
+
+
+def _bound_label(bound: float | None) -> str:
+    """What the Part line adds of a method's error bound (``Part.error_bound_rel``)."""
+    return "" if bound is None else f", error bound {bound:.2g} (relative)"
 
 
 def _num(value: float, digits: int = 6, scale: float = 0.0) -> str:
@@ -66,7 +76,8 @@ def analysis_report(
     units_from = f" {source_label}" if source_label else ""
     lines = [
         f"Part               {part.name}  ({part.source}; lengths in {part.units}{units_from})"
-        + SOLID_METHOD_LABEL.get(getattr(part, "method", "exact"), ""),
+        + SOLID_METHOD_LABEL.get(getattr(part, "method", "exact"), "")
+        + _bound_label(getattr(part, "error_bound_rel", None)),
         *brep_lines(part),
         f"{'Tessellation' if part.brep else 'Mesh':<19}{len(part.faces)} triangles, "
         f"{part.bodies} bod{'y' if part.bodies == 1 else 'ies'}, "

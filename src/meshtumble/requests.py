@@ -37,6 +37,38 @@ class Deflection:
     angular: float | None = None
 
 
+#: the options that give a surface that is not a clean solid its mass properties, by method name
+#: (:attr:`SurfaceMethod.method`, the ``--json`` ``method``); one at most per part
+SURFACE_OPTIONS = {"hull": "--hull", "shell": "--shell", "filled": "--fill-holes"}
+
+
+@dataclass(frozen=True)
+class SurfaceMethod:
+    """How a surface that is not a clean solid gets mass properties (``--hull``, ``--shell``,
+    ``--fill-holes``; :data:`meshtumble.geometry.surfaces.SURFACE_METHODS` does each).
+
+    Attributes
+    ----------
+    method : str
+        A key of :data:`SURFACE_OPTIONS`: ``"hull"`` (the convex hull's solid), ``"shell"`` (a
+        thin wall on the surface), ``"filled"`` (its holes closed).
+    thickness : float or None
+        The wall's thickness of ``"shell"``, m.
+    max_hole : float or None
+        ``"filled"``: the largest rim (its bounding box's diagonal, m) of a hole that is closed;
+        None: :data:`meshtumble.geometry.surfaces.DEFAULT_HOLE_FRACTION` of the part's diagonal.
+    """
+
+    method: str
+    thickness: float | None = None
+    max_hole: float | None = None
+
+    @property
+    def option(self) -> str:
+        """The command-line option that asks for it (``--hull``...)."""
+        return SURFACE_OPTIONS[self.method]
+
+
 @dataclass(frozen=True)
 class PartSpec:
     """Which part to load, and how (:func:`meshtumble.geometry.load_part`'s arguments).
@@ -62,6 +94,9 @@ class PartSpec:
         ``"insert*=steel,*=al6061"`` (globs, the first match wins); None: none.
     deflection : Deflection or None
         Tessellation of a B-rep file; None: the defaults (refused for other parts).
+    surface : SurfaceMethod or None
+        How a surface that is not a clean solid gets mass properties; None: as it is (an open
+        surface refused).
     """
 
     source: str = DEFAULT_PART
@@ -72,6 +107,7 @@ class PartSpec:
     strict: bool = False
     material_map: str | None = None
     deflection: Deflection | None = None
+    surface: SurfaceMethod | None = None
 
 
 @dataclass(frozen=True)

@@ -60,6 +60,10 @@ def reading_record(spec) -> dict:
     record: dict = {"weld_tol": WELD_TOLERANCE if spec.weld_tol is None else float(spec.weld_tol)}
     if spec.union:
         record["union"] = True
+    if getattr(spec, "surface", None) is not None:
+        from .surfacekeys import surface_record
+
+        record.update(surface_record(spec.surface))
     return record
 
 

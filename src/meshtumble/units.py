@@ -113,24 +113,49 @@ def parse_deflection(text: str) -> tuple[float, float | None]:
         A one-line reason.
     """
     import math
-    import re
 
     items = [item.strip() for item in text.split(",")]
     if not 1 <= len(items) <= 2 or not all(items):
         raise ValueError(f"{text!r}: give LINEAR[,ANGULAR] with units, e.g. '0.01 mm' or '0.01 mm,3 deg'")
-    values = []
-    for item, table, what in zip(items, (LENGTH_M, ANGLE_RAD), ("linear", "angular")):
-        match = re.fullmatch(r"([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)\s*([a-zA-Z]*)", item)
-        if match is None:
-            raise ValueError(f"{item!r}: not a number with a unit")
-        number, unit = float(match.group(1)), match.group(2).lower()
-        if not unit:
-            raise ValueError(f"{item!r}: the {what} deflection needs its unit ({', '.join(table)})")
-        if unit not in table:
-            raise ValueError(f"{item!r}: unknown {what} unit {unit!r} (one of {', '.join(table)})")
-        values.append(number * table[unit])
+    values = [
+        _quantity(item, table, f"the {what} deflection")
+        for item, table, what in zip(items, (LENGTH_M, ANGLE_RAD), ("linear", "angular"))
+    ]
     if not (math.isfinite(values[0]) and values[0] > 0):
         raise ValueError(f"{items[0]!r}: the linear deflection must be positive")
     if len(values) == 2 and not 0 < values[1] <= math.pi / 2:
         raise ValueError(f"{items[1]!r}: the angular deflection must be in (0, 90] deg")
     return values[0], (values[1] if len(values) == 2 else None)
+
+
+def _quantity(item: str, table: dict[str, float], what: str) -> float:
+    """``"2.5 mm"`` → the number times its unit's factor in ``table``; a bare number, an unknown
+    unit or anything else refused (ValueError, one line naming ``what``)."""
+    import re
+
+    match = re.fullmatch(r"([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)\s*([a-zA-Z]*)", item.strip())
+    if match is None:
+        raise ValueError(f"{item!r}: not a number with a unit")
+    number, unit = float(match.group(1)), match.group(2).lower()
+    if not unit:
+        raise ValueError(f"{item!r}: {what} needs its unit ({', '.join(table)})")
+    if unit not in table:
+        raise ValueError(f"{item!r}: unknown unit {unit!r} of {what} (one of {', '.join(table)})")
+    return number * table[unit]
+
+
+def parse_length(text: str, what: str = "the length") -> float:
+    """``"2 mm"``, ``"0.5in"`` → metres: a positive finite number with its unit (a key of
+    :data:`LENGTH_M`); a bare number is refused, as for ``--density``.
+
+    Raises
+    ------
+    ValueError
+        A one-line reason naming ``what``.
+    """
+    import math
+
+    value = _quantity(str(text), LENGTH_M, what)
+    if not (math.isfinite(value) and value > 0):
+        raise ValueError(f"{str(text)!r}: {what} must be a positive length")
+    return value

@@ -62,17 +62,20 @@ def load(spec, default_material: Material | None = None) -> Assembly | None:
         # part at once are refused rather than half-recorded (a re-run from config.toml would differ)
         given = [name for name, value in (("--units", spec.units), ("--segments", spec.segments)) if value is not None]
         given += ["--union"] if spec.union else []
+        given += [spec.surface.option] if getattr(spec, "surface", None) is not None else []
         if given:
             raise MeshtumbleError(
                 f"{spec.source}: {' and '.join(given)} {'does' if len(given) == 1 else 'do'} not apply to an "
                 f"assembly TOML: give each "
-                f"[[part]] its own units = ..., segments = ... (shapes) in the file"
+                f"[[part]] its own units = ..., segments = ... (shapes), hull, shell or fill_holes in the file"
             )
         return load_toml(spec.source, default_material, material_map=material_map, **options)
     if material_map is not None:
         from .scene import load_scene
 
-        return load_scene(spec.source, material_map, default_material, **options)
+        return load_scene(
+            spec.source, material_map, default_material, surface=getattr(spec, "surface", None), **options
+        )
     return None
 
 
@@ -193,7 +196,7 @@ def _mass_override(entry: PartEntry, mass: float, part: Part) -> Material:
 def _source_key(entry: PartEntry, units: str | None) -> tuple:
     """What makes two entries the same loaded part (so it is loaded once)."""
     if entry.file is not None:
-        return ("file", os.path.realpath(entry.file), entry.units or units)
+        return ("file", os.path.realpath(entry.file), entry.units or units, entry.surface)
     return ("shape", entry.shape, tuple(sorted(entry.dimensions.items())), entry.segments, entry.units or units)
 
 
@@ -210,6 +213,7 @@ def _load_entry(entry: PartEntry, units: str | None, weld_tol: float | None, uni
                 weld_tol=weld_tol,
                 union=union,
                 deflection=deflection if cad else None,
+                surface=entry.surface,
                 units_by=f"the assembly's [[part]] units = {entry.units!r}" if entry.units else "--units",
             )
         from ..shapes import SHAPES  # lazily, as geometry does: shapes builds its parts with geometry

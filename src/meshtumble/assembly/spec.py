@@ -43,7 +43,8 @@ from ..errors import MeshtumbleError
 from ..geometry import MAX_COORDINATE
 from ..materials import Material, find_material, parse_density
 from ..readers import check_regular_file
-from ..requests import is_assembly_file
+from ..requests import SurfaceMethod, is_assembly_file
+from ..surfacekeys import SURFACE_KEYS, surface_from_table
 from ..tomlfile import read_toml
 from ..units import DEFAULT_UNITS, LENGTH_M, MASS_KG, length_scale
 
@@ -87,6 +88,9 @@ class PartEntry:
     rotation : ndarray, shape (3, 3)
     translation : ndarray, shape (3,)
         m.
+    surface : SurfaceMethod or None
+        The keys ``hull``, ``shell``, ``fill_holes`` (:mod:`meshtumble.surfacekeys`): how a file's
+        surface that is not a clean solid gets mass properties, as ``--hull``... do.
     """
 
     where: str
@@ -101,6 +105,7 @@ class PartEntry:
     mass_text: str | None = None
     rotation: np.ndarray = field(default_factory=lambda: np.eye(3))
     translation: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    surface: SurfaceMethod | None = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -226,7 +231,10 @@ def _part(path: Path, index: int, table: dict, scale: float, segments: int | Non
             raise MeshtumbleError(f"{where}: shape {shape!r}: not a built-in shape (known: {', '.join(SHAPES)})")
         shape_key = shape.strip().lower()
         found = SHAPES[shape_key]
-    refuse_unknown_keys(table, PART_KEYS + ((*found.parameters, *SHAPE_KEYS) if found else ()), where)
+    refuse_unknown_keys(table, PART_KEYS + SURFACE_KEYS + ((*found.parameters, *SHAPE_KEYS) if found else ()), where)
+    surface = surface_from_table(table, f"{where}:")
+    if surface is not None and found is not None:
+        raise MeshtumbleError(f"{where}: {surface.option.lstrip('-').replace('-', '_')} applies to a file, not a shape")
     if ("file" in table) == (found is not None):
         raise MeshtumbleError(f"{where}: give exactly one of file and shape")
     given = [key for key in ("material", "density", "mass") if key in table]
@@ -272,7 +280,7 @@ def _part(path: Path, index: int, table: dict, scale: float, segments: int | Non
     translation = _vector(where, table, "translate", scale, MAX_COORDINATE)
     return PartEntry(
         where, name, file, shape_key, dimensions, part_segments, units,
-        material, mass, mass_text, rotation, translation,
+        material, mass, mass_text, rotation, translation, surface,
     )  # fmt: skip
 
 

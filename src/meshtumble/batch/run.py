@@ -30,7 +30,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import MeshtumbleError
-from ..requests import Deflection, PartSpec, is_assembly_file
+from ..requests import Deflection, PartSpec, SurfaceMethod, is_assembly_file
+from ..surfacekeys import surface_record
 from .files import expand_paths, sha256
 from .table import check_out, flatten, read_own_table, write_table
 
@@ -56,7 +57,8 @@ GROUP_FILES = 16
 class BatchOptions:
     """What every file of a batch is analysed with (``--material``, ``--density``, ``--units``,
     ``--weld-tol``, ``--union``, ``--material-map``, ``--deflection``, the last for its B-rep
-    files only); recorded in each row's ``options`` (JSON) so that a resumed batch is the same.
+    files only, and ``--hull``/``--shell``/``--fill-holes`` as ``surface``); recorded in each row's
+    ``options`` (JSON) so that a resumed batch is the same.
     The options left at their defaults are not written, so that a table made before an option
     existed is resumed alike."""
 
@@ -68,6 +70,7 @@ class BatchOptions:
     material_map: str | None = None
     deflection: Deflection | None = None
     geometry: str | None = None
+    surface: SurfaceMethod | None = None
     package_path: tuple[str, ...] | None = None
 
     def to_json(self) -> str:
@@ -75,6 +78,8 @@ class BatchOptions:
         settings["weld_tol"] = self.weld_tol
         if self.union:
             settings["union"] = True
+        if self.surface is not None:
+            settings.update(surface_record(self.surface))
         if self.material_map is not None:
             settings["material_map"] = self.material_map
         if self.deflection is not None:
@@ -95,6 +100,7 @@ class BatchOptions:
             union=self.union,
             material_map=self.material_map,
             deflection=self.deflection if brep else None,
+            surface=self.surface,
         )
 
 

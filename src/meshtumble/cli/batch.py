@@ -55,7 +55,7 @@ def progress_line(done: int, total: int, elapsed: float, width: int = 24) -> str
 def run(args: argparse.Namespace) -> int:
     from ..batch.cluster import check_scheduler, check_workers
     from ..batch.run import BatchOptions, run_batch
-    from .common import checked_material_map
+    from .common import checked_material_map, surface_method
 
     workers = None if args.scheduler else check_workers(args.workers)
     options = BatchOptions(
@@ -67,6 +67,7 @@ def run(args: argparse.Namespace) -> int:
         package_path=tuple(args.package_path) if args.package_path else None,
         union=bool(args.union),
         material_map=checked_material_map(args.material_map),
+        surface=surface_method(args),
         deflection=args.deflection,
     )
     tty = sys.stderr.isatty()

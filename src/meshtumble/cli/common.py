@@ -31,7 +31,8 @@ def add_part_args(parser: argparse.ArgumentParser, part_required: bool = True) -
 def add_part_options(parser: argparse.ArgumentParser, built_in: bool = True) -> None:
     """The options of how a part is read and what it is made of, the same in every command:
     ``--units``, ``--segments`` (with ``built_in``: a command that takes built-in shapes),
-    ``--weld-tol``, ``--union``, ``--deflection``, ``--material``, ``--density``, ``--material-map``."""
+    ``--weld-tol``, ``--union``, ``--hull``, ``--shell``, ``--fill-holes`` (:func:`add_surface_options`),
+    ``--deflection``, ``--material``, ``--density``, ``--material-map``."""
     parser.add_argument(
         "--units",
         choices=list(LENGTH_M),
@@ -65,6 +66,7 @@ def add_part_options(parser: argparse.ArgumentParser, built_in: bool = True) -> 
         default=None,
         help="refuse a part whose surfaces cross or whose bodies overlap (by default: measured and warned)",
     )
+    add_surface_options(parser)
     parser.add_argument(
         "--deflection",
         type=_deflection,
@@ -88,6 +90,77 @@ def add_part_options(parser: argparse.ArgumentParser, built_in: bool = True) -> 
         metavar="GLOB=MATERIAL,...",
         help="materials of a scene file's named objects, e.g. 'insert*=steel,*=al6061' (first match wins); "
         "for an assembly, --material/--density are the default of parts that name none",
+    )
+
+
+def add_surface_options(parser: argparse.ArgumentParser) -> None:
+    """``--hull``, ``--shell THICKNESS`` and ``--fill-holes [MAX_SIZE]``: how a surface that is not
+    a clean solid gets mass properties (one at most; :func:`surface_method` reads them)."""
+    parser.add_argument(
+        "--hull",
+        action="store_true",
+        default=None,
+        help="the mass properties of the mesh's convex hull (MuJoCo's inertia=\"convex\"), whatever the surface",
+    )
+    parser.add_argument(
+        "--shell",
+        type=_length("--shell"),
+        default=None,
+        metavar="THICKNESS",
+        help="take the surface as a thin wall of this thickness, with its unit, e.g. '1.5 mm': mass ρ·t·A "
+        "(sheet metal, a scanned skin, a visual mesh)",
+    )
+    parser.add_argument(
+        "--fill-holes",
+        type=_length("--fill-holes"),
+        nargs="?",
+        const=FILL_HOLES_DEFAULT,
+        default=None,
+        metavar="MAX_SIZE",
+        help="close the holes whose rim fits in MAX_SIZE, with its unit (default: 1%% of the part's diagonal); "
+        "the volume added is the error bound",
+    )
+
+
+#: what ``--fill-holes`` given without MAX_SIZE holds: the default size (a fraction of the part's diagonal)
+FILL_HOLES_DEFAULT = -1.0
+
+
+def _length(option: str):
+    """An argparse type: a positive length with its unit, in metres (:func:`meshtumble.units.parse_length`)."""
+    from ..units import parse_length
+
+    def parse(text: str) -> float:
+        try:
+            return parse_length(text, option)
+        except ValueError as exc:
+            raise argparse.ArgumentTypeError(str(exc)) from None
+
+    return parse
+
+
+def surface_method(args: argparse.Namespace):
+    """The :class:`~meshtumble.requests.SurfaceMethod` ``--hull``, ``--shell`` or ``--fill-holes``
+    ask for (None: none); two of them refused in one line."""
+    from ..errors import MeshtumbleError
+    from ..requests import SurfaceMethod
+
+    given = {
+        "hull": bool(getattr(args, "hull", None)),
+        "shell": getattr(args, "shell", None) is not None,
+        "filled": getattr(args, "fill_holes", None) is not None,
+    }
+    chosen = [name for name, on in given.items() if on]
+    if len(chosen) > 1:
+        options = " and ".join(SurfaceMethod(name).option for name in chosen)
+        raise MeshtumbleError(f"{options} are different ways to make the solid: choose one")
+    if not chosen:
+        return None
+    hole = getattr(args, "fill_holes", None)
+    return SurfaceMethod(
+        chosen[0],
+        thickness=getattr(args, "shell", None),
+        max_hole=None if hole is None or hole == FILL_HOLES_DEFAULT else hole,
     )
 
 
@@ -167,6 +240,7 @@ def part_spec(args: argparse.Namespace) -> PartSpec:
         strict=bool(getattr(args, "strict", False)),
         material_map=material_map,
         deflection=getattr(args, "deflection", None),
+        surface=surface_method(args),
     )
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from .common import add_part_args, load_analysis, print_notes
+from .common import add_part_args, load_analysis, print_notes, surface_method
 from .robots import add_robot_args, check_robot_only, is_robot, run_export
 
 HELP = (
@@ -110,6 +110,7 @@ def run_analysis(args: argparse.Namespace):
         segments=args.segments,
         weld_tol=args.weld_tol,
         union=bool(args.union),
+        surface=surface_method(args),
         material_map=args.material_map,
         deflection=args.deflection,
         material=args.material,

@@ -54,6 +54,7 @@ def robot_audit(args: argparse.Namespace, keep_triangles: bool = False):
     from ..materials import resolve_material
     from ..robots import audit_description, parse_package_paths
     from ..robots.audit import MassRule
+    from .common import surface_method
 
     for flag in NOT_FOR_ROBOTS:
         if getattr(args, flag, None) not in (None, False):
@@ -63,7 +64,11 @@ def robot_audit(args: argparse.Namespace, keep_triangles: bool = False):
         material = resolve_material(args.material, args.density)
     text = getattr(args, "material_map", None)
     mapping = None if text is None else parse_material_map(text)  # an empty one refused
-    options = {"weld_tol": getattr(args, "weld_tol", None), "union": bool(getattr(args, "union", False))}
+    options = {
+        "weld_tol": getattr(args, "weld_tol", None),
+        "union": bool(getattr(args, "union", False)),
+        "surface": surface_method(args),
+    }
     return audit_description(
         args.part,
         packages=parse_package_paths(args.package_path),

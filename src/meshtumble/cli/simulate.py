@@ -13,7 +13,7 @@ from ..names import AXES
 from ..options import DEFAULTS, TORQUED_METHOD
 from ..requests import PLOT_FORMATS, RENDERERS, OutputSpec
 from ..summaries import human_summary
-from .common import add_part_args, add_symmetry_arg, print_notes
+from .common import add_part_args, add_symmetry_arg, print_notes, surface_method
 from .robots import add_robot_args, check_robot_only, is_robot
 
 #: the output defaults (OutputSpec's), shown in --help
@@ -201,6 +201,7 @@ def _run_request(args: argparse.Namespace, config):
         weld_tol=args.weld_tol,
         union=bool(args.union),
         strict=bool(args.strict),
+        surface=surface_method(args),
         material_map=getattr(args, "material_map", None),
         deflection=getattr(args, "deflection", None),
         material=args.material,

@@ -26,6 +26,7 @@ from ..plausibility import size_warnings
 from ..units import LENGTH_M
 from .part import Part
 from .repairs import balance_edges
+from .surfaces import OPEN_SURFACE_HINT
 
 #: the bodies enclose nothing (a two-sided surface, sheets) when the sum of their volumes' sizes
 #: is at most this fraction of area × largest extent
@@ -144,7 +145,7 @@ def checked_part(
     if not closure.closed:
         how_open = _how_open(vertices, faces, loose, closure, (low, high), weld_tol, units)
         if not allow_open:
-            raise MeshtumbleError(f"{where}: surface is not closed: {how_open}")
+            raise MeshtumbleError(f"{where}: surface is not closed: {how_open}; {OPEN_SURFACE_HINT}")
         warnings.append(f"the surface is not closed ({how_open}); its mass properties are wrong")
     if closure.t_junction_edges:
         warnings.append(f"closed across T-junctions ({closure.t_junction_edges} edges split)")

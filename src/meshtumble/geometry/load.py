@@ -18,6 +18,7 @@ from ..errors import MeshtumbleError
 from ..limits import check_memory
 from ..plausibility import scaling_loss
 from ..readers import READER_OPTIONS, MeshData, read_mesh
+from ..requests import SurfaceMethod
 from ..units import DEFAULT_UNITS, length_scale, length_unit
 from .checks import checked_part
 from .part import Part
@@ -48,6 +49,7 @@ def load_part(
     strict: bool = False,
     deflection=None,
     units_by: str = "--units",
+    surface: SurfaceMethod | None = None,
 ) -> Part:
     """A built-in shape (name, case-insensitive) or a mesh file, checked and in metres.
 
@@ -82,6 +84,9 @@ def load_part(
     units_by : str
         Who gave ``units``, as the warning says it when they contradict the file's own unit
         (an assembly's ``[[part]] units``).
+    surface : meshtumble.requests.SurfaceMethod, optional
+        How a surface that is not a clean solid gets mass properties (``--hull``, ``--shell``,
+        ``--fill-holes``: :data:`meshtumble.geometry.surfaces.SURFACE_METHODS`); mesh files only.
 
     Returns
     -------
@@ -101,16 +106,23 @@ def load_part(
 
     shape = SHAPES.get(text.strip().lower())
     if shape is not None:
-        if deflection is not None:
-            raise MeshtumbleError(
-                f"{text}: --deflection applies to B-rep files (STEP, IGES, BREP), not to a built-in shape"
-            )
+        if deflection is not None or surface is not None:
+            option = "--deflection" if deflection is not None else surface.option  # type: ignore[union-attr]
+            raise MeshtumbleError(f"{text}: {option} applies to files, not to a built-in shape (a solid already)")
         return shape.builder(
             segments=DEFAULT_SEGMENTS if segments is None else segments, units=DEFAULT_UNITS if units is None else units
         )
 
     data, _, make = _read_file(
-        text, units, deflection, strict, allow_open=allow_open, weld_tol=weld_tol, union=union, units_by=units_by
+        text,
+        units,
+        deflection,
+        strict,
+        allow_open=allow_open,
+        weld_tol=weld_tol,
+        union=union,
+        units_by=units_by,
+        surface=surface,
     )
     part = make(data.triangles, Path(text).stem, text, combined(data.brep) if data.brep else None)
     if data.brep and len(data.body_names) > 1:  # a CAD assembly read as one part
@@ -133,6 +145,7 @@ def load_objects(
     strict: bool = False,
     max_objects: int | None = None,
     deflection=None,
+    surface: SurfaceMethod | None = None,
 ) -> list[tuple[str, np.ndarray, Part]]:
     """The named objects of a scene file (3MF, glTF, OBJ, ASCII STL), each checked as a solid of its own.
 
@@ -145,7 +158,7 @@ def load_objects(
     ----------
     spec : str or path
         A mesh file.
-    units, allow_open, weld_tol, union, strict, deflection
+    units, allow_open, weld_tol, union, strict, deflection, surface
         As for :func:`load_part`.
     max_objects : int, optional
         Refuse a file of more named objects than this, before any is checked.
@@ -162,7 +175,7 @@ def load_objects(
         length_unit(units)
     text = os.fspath(spec)
     data, units, make = _read_file(
-        text, units, deflection, allow_open=allow_open, weld_tol=weld_tol, union=union, strict=strict
+        text, units, deflection, allow_open=allow_open, weld_tol=weld_tol, union=union, strict=strict, surface=surface
     )
     if not data.body_names or data.body_of_triangle is None:
         whole = combined(data.brep) if data.brep else None
@@ -236,6 +249,8 @@ def _read_file(
 
         if brep is None:
             return checked()
+        if checks.get("surface") is not None:  # the B-rep is the exact solid; its facets are not the part
+            raise MeshtumbleError(f"{source}: {checks['surface'].option} applies to mesh files, not to a B-rep's solid")
         try:
             part = checked()
         except MeshtumbleError as refusal:  # BRepMesh's facets may not meet (cracks between faces):
@@ -284,11 +299,15 @@ def part_from_soup(
     weld_tol: float | None = None,
     union: bool = False,
     strict: bool = False,
+    surface: SurfaceMethod | None = None,
 ) -> Part:
     """A triangle soup (n, 3, 3) in ``units`` welded, scaled to metres and checked (:func:`load_part`'s
-    work after reading); refusals start with ``source``."""
+    work after reading); refusals start with ``source``. With ``surface``, the part its method
+    makes of the welded surface (:func:`meshtumble.geometry.surfaces.surface_part`)."""
     if len(soup) == 0:
         raise MeshtumbleError(f"{source}: contains no triangles")
+    if surface is not None and union:
+        raise MeshtumbleError(f"{source}: --union and {surface.option} are two ways to make the solid: choose one")
     scale = length_scale(units)
     welded = mesh.weld(soup, overwrite_input=True, signed_zeros=False)
     if not np.isfinite(welded.vertices).all():
@@ -301,6 +320,17 @@ def part_from_soup(
         raise MeshtumbleError(
             f"{source}: coordinates up to {largest:.4g} m in {units}: too large for a "
             f"part (its mass-property integrals would overflow); check --units"
+        )
+    if surface is not None:
+        return _surface_part(
+            vertices,
+            welded.faces,
+            surface,
+            dict(name=name, source=source, units=units),
+            units_source,
+            notes,
+            weld_tol,
+            strict,
         )
     reference = 0.5 * (bounds[0] + bounds[1])
     # the surface integrals straight from the soup (sequential reads, no gather: its corners,
@@ -326,3 +356,23 @@ def part_from_soup(
         )
     lost = scaling_loss(soup, scale, part.integrals.area, part.integrals.volume)
     return part if not lost else dataclasses.replace(part, warnings=(*part.warnings, *lost))
+
+
+def _surface_part(vertices, faces, request, named: dict, units_source: str, notes, weld_tol, strict) -> Part:
+    """The part ``request`` (a :class:`~meshtumble.requests.SurfaceMethod`) makes of the welded
+    surface (m); a solid it builds gets :func:`checked_part` with the part's own options."""
+    from .surfaces import Surface, surface_part
+
+    def checked(solid_vertices: np.ndarray, solid_faces: np.ndarray) -> Part:
+        return checked_part(
+            solid_vertices,
+            solid_faces,
+            **named,
+            units_source=units_source,
+            notes=tuple(notes),
+            weld_tol=weld_tol,
+            strict=strict,
+        )
+
+    surface = Surface(vertices, faces, **named, units_source=units_source, notes=tuple(notes), checked=checked)
+    return surface_part(surface, request)

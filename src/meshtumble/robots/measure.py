@@ -101,6 +101,7 @@ def joined_meshes(geometries: list[Geometry], cache: MeshCache, name: str) -> So
             units_source="description",
             weld_tol=cache.options.get("weld_tol"),
             union=bool(cache.options.get("union")),
+            surface=cache.options.get("surface"),
         )
     except MeshtumbleError as exc:
         return str(exc)
