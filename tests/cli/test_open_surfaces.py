@@ -49,7 +49,7 @@ def test_fill_holes_takes_a_size_or_none(capsys, tmp_path):
 
 def test_hull_and_shell_say_their_method_on_the_first_line_and_in_json(capsys):
     code, hull = analyze(capsys, TEAPOT, "--hull")
-    assert code == 0 and hull["method"] == "hull" and "error_bound_rel" not in hull  # open: not known
+    assert code == 0 and hull["method"] == "hull" and 0 < hull["error_bound_rel"] < 1  # over its holes fanned shut
     code, shell = analyze(capsys, TEAPOT, "--shell", "0.01 mm")
     assert code == 0 and shell["method"] == "shell" and 0 < shell["error_bound_rel"] < 1e-3
     assert shell["volume_m3"] == pytest.approx(shell["area_m2"] * 1e-5, rel=1e-12)  # t·A

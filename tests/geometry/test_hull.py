@@ -70,21 +70,29 @@ def test_the_error_bound_of_a_closed_surface_is_the_volume_the_hull_adds():
 
 
 @pytest.mark.parametrize(
-    ("name", "units"),
+    ("name", "units", "bounded"),
     [
-        ("trimesh_teapot.stl", "mm"),  # trimesh's teapot, six holes
-        ("assimp_sphereWithHole.stl", "mm"),  # assimp's test sphere, one hole
-        ("kuka_lwr_arm_flanche.stl", "m"),  # a KUKA arm's visual mesh, one hole
-        ("mujoco_forearm_0.obj", "mm"),  # MuJoCo's test forearm, open
+        ("trimesh_teapot.stl", "mm", True),  # trimesh's teapot, six holes
+        ("assimp_sphereWithHole.stl", "mm", True),  # assimp's test sphere, one small hole
+        ("kuka_lwr_arm_flanche.stl", "m", False),  # a KUKA arm's visual mesh: a cup, open across its width
+        ("mujoco_forearm_0.obj", "mm", False),  # MuJoCo's test forearm, open across its width
     ],
 )
-def test_real_open_meshes_hulls_agree_with_mujoco_and_trimesh(name, units):
+def test_real_open_meshes_hulls_agree_with_mujoco_and_trimesh(name, units, bounded):
     part = load_part(CORPUS / name, units, surface=HULL)
     p = analyze(part, STEEL).properties
     source = trimesh.load(CORPUS / name, force="mesh")
     volume, centre, tensor = trimesh_hull(source.vertices * (1e-3 if units == "mm" else 1.0))
-    assert part.method == "hull" and part.error_bound_rel is None  # open: the volume it adds is unknown
-    assert "the surface is open" in part.warnings[0]
+    # open: the hull's excess over the surface with its holes fanned shut (what --fill-holes makes of
+    # it), unless the holes are half its area or more
+    assert part.method == "hull"
+    if bounded:
+        filled = load_part(CORPUS / name, units, surface=SurfaceMethod("filled", max_hole=1e3))
+        assert "with its holes fanned shut added" in part.warnings[0]
+        assert part.error_bound_rel == pytest.approx(part.integrals.volume / filled.integrals.volume - 1, rel=1e-9)
+        assert part.error_bound_rel >= 0
+    else:
+        assert part.error_bound_rel is None and "its own volume is not known" in part.warnings[0]
     assert p.volume == pytest.approx(volume, rel=1e-9)
     np.testing.assert_allclose(p.centroid, centre, rtol=0, atol=1e-9 * np.ptp(part.vertices))
     np.testing.assert_allclose(

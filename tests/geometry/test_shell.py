@@ -136,3 +136,18 @@ def test_real_open_meshes_as_walls_agree_with_mujoco(name, units, thickness):
     assert p.mass == pytest.approx(mass, rel=MUJOCO_RTOL)
     np.testing.assert_allclose(p.centroid, centre, rtol=0, atol=MUJOCO_RTOL * np.ptp(part.vertices))
     np.testing.assert_allclose(p.inertia_centroid, tensor, rtol=0, atol=MUJOCO_RTOL * np.abs(tensor).max())
+
+
+def test_the_faces_windings_change_nothing():
+    # a surface need not be wound consistently to be a wall: areas are unsigned, and a shared edge's
+    # bend is measured with the two faces made to agree
+    vertices, faces = tube(0.02, 0.08, 12)
+    flipped = faces.copy()
+    flipped[::3] = flipped[::3][:, [0, 2, 1]]
+    t = 1e-3
+    (_, p), (_, q) = shell_analysis(vertices, faces, t), shell_analysis(vertices, flipped, t)
+    assert q.mass == p.mass
+    np.testing.assert_allclose(q.inertia_centroid, p.inertia_centroid, rtol=0, atol=1e-14 * p.principal_moments.max())
+    one, two = shell_bound(vertices, faces, t), shell_bound(vertices, flipped, t)
+    assert two.edges == pytest.approx(one.edges, rel=1e-12) and one.edges > 0
+    assert two.reach == pytest.approx(one.reach, rel=1e-12)

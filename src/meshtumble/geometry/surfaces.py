@@ -31,6 +31,10 @@ __all__ = ["DEFAULT_HOLE_FRACTION", "OPEN_SURFACE_HINT", "SURFACE_METHODS", "Sur
 #: ``--fill-holes`` without a size closes the holes whose rim fits in this fraction of the part's diagonal
 DEFAULT_HOLE_FRACTION = 0.01
 
+#: a surface whose holes' patches are at least this fraction of its own area is mostly holes: the
+#: volume it bounds with them fanned shut says nothing of it
+MOSTLY_HOLES = 0.5
+
 #: a wall is refused as not thin when the bound of :func:`meshtumble.core.shell.shell_bound` reaches this
 MAX_SHELL_BOUND = 1.0
 
@@ -105,25 +109,52 @@ def own_volume(vertices: np.ndarray, faces: np.ndarray) -> float | None:
     return abs(face_integrals(vertices, 0.5 * (low + high), faces=faces).integrals.volume)
 
 
+def filled_volume(vertices: np.ndarray, faces: np.ndarray) -> float | None:
+    """|signed volume| (m³) of an open surface with every hole closed by a fan about its rim's
+    centre (:func:`meshtumble.core.holes.patch_holes`): a closed surface, whose volume no longer
+    depends on the point it is taken about. None where that volume says nothing of the surface:
+    two faces run an edge the same way (wound against each other: their unmatched edges are no
+    hole's rim), the patches are as large as :data:`MOSTLY_HOLES` of the surface, or it encloses
+    next to nothing (a soup of triangles, each fanned shut on itself)."""
+    edges = topology.directed_edges(faces)
+    keys = edges[:, 0] * np.int64(len(vertices)) + edges[:, 1]
+    if len(np.unique(keys)) != len(keys):
+        return None
+    patched = patch_holes(vertices, faces, find_holes(vertices, faces))
+    area = float(np.linalg.norm(mesh.doubled_area_vectors(vertices, faces), axis=1).sum()) / 2
+    volume = own_volume(patched.vertices, patched.faces)
+    low, high = mesh.bounding_box(vertices[np.unique(faces)])
+    if volume is None or not patched.area < MOSTLY_HOLES * area or not volume > 1e-9 * area * np.ptp(high - low):
+        return None
+    return volume
+
+
 def _hull(surface: Surface, request: SurfaceMethod) -> Part:
     """``--hull``: the convex hull of the vertices the faces use, checked as a solid; its
-    ``error_bound_rel`` the volume it adds over the surface's own, relative to that, when the
-    surface is closed."""
+    ``error_bound_rel`` the volume it adds over the surface's own, relative to that: of the surface
+    as it is when it is closed, else with its holes closed by fans (:func:`filled_volume`)."""
     used = surface.vertices[np.unique(surface.faces)]
     hull = convex_hull(used)
     if hull is None:
         raise MeshtumbleError(f"{surface.where}: --hull: its vertices lie in one plane (the hull has no volume)")
     part = surface.checked(hull.vertices, hull.faces)
     own = own_volume(surface.vertices, surface.faces)
+    whose = "the surface's own volume"
+    if own is None:
+        own, whose = (
+            filled_volume(surface.vertices, surface.faces),
+            "the volume of the surface with its holes fanned shut",
+        )
     volume = part.integrals.volume
     if own is not None and own > 0:
         bound: float | None = (volume - own) / own
-        said = f"the convex hull of its {len(used)} vertices: {bound:.3g} of the surface's own volume added"
+        said = f"the convex hull of its {len(used)} vertices: {bound:.3g} of {whose} added"
     else:
         bound = None
         said = (
-            f"the convex hull of its {len(used)} vertices; the surface is open, so how much volume the hull adds "
-            f"to it is not known (no error bound)"
+            f"the convex hull of its {len(used)} vertices; the surface is open and its own volume is not known "
+            f"(its holes are half its area or more, or fanned shut it encloses nothing), so neither is how much "
+            f"the hull adds (no error bound)"
         )
     return dataclasses.replace(part, warnings=(said, *part.warnings), method="hull", error_bound_rel=bound)
 
