@@ -95,8 +95,8 @@ def find_holes(vertices: np.ndarray, faces: np.ndarray) -> Holes:
     length = np.linalg.norm(heads - tails, axis=1)
     weight = np.bincount(loop, weights=length, minlength=count)
     middle = 0.5 * (tails + heads) * length[:, None]
-    centres = np.stack([np.bincount(loop, weights=middle[:, k], minlength=count) for k in range(3)], axis=1)
-    centres /= np.where(weight > 0, weight, 1.0)[:, None]
+    sums = np.stack([np.bincount(loop, weights=middle[:, k], minlength=count) for k in range(3)], axis=1)
+    centres = sums.astype(np.float64) / np.where(weight > 0, weight, 1.0)[:, None]
     return Holes(edges, loop, np.linalg.norm(high - low, axis=1), centres)
 
 
