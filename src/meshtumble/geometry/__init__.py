@@ -13,6 +13,7 @@ with one line ``<path>: <problem>``. Its modules:
 * :mod:`.checks` — :func:`~.checks.checked_part`: closed, windings, bodies, degenerate faces;
 * :mod:`.repairs` — welding unpaired edges, repeated triangles, inconsistent winding;
 * :mod:`.union` — ``--union``, overlapping solids merged (manifold3d);
+* :mod:`.surfaces` — ``--fill-holes``, ``--shell``, ``--hull``: surfaces that are not clean solids;
 * here — :func:`write_stl`, a part written as binary STL in its unit
   (:func:`meshtumble.readers.stl.write_binary_stl` encodes the format).
 """
