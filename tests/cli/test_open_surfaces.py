@@ -154,3 +154,18 @@ def test_batch_analyses_every_file_with_the_shell(capsys, tmp_path):
     rows = list(csv.DictReader(out.open()))
     assert [row["status"] for row in rows] == ["ok", "ok"]
     assert {row["method"] for row in rows} == {"shell"} and all(float(row["error_bound_rel"]) >= 0 for row in rows)
+
+
+def test_a_robots_meshes_get_the_method_too(capsys):
+    # the UR5's collision meshes (tests/data/robots/README.md): each link's computed mass is its
+    # mesh's convex hull's (trimesh) in the material
+    import trimesh
+
+    robots = CORPUS.parent / "robots" / "ur5"
+    argv = [str(robots / "urdf" / "ur5.urdf"), "--material", "al6061", "--geometry", "collision"]
+    argv += ["--package-path", f"ur_description={robots}", "--hull", "--json"]
+    assert main(["analyze", *argv]) == 0
+    links = {link["name"]: link for link in json.loads(capsys.readouterr().out)["links"]}
+    for name, mesh in (("shoulder_link", "shoulder"), ("wrist_3_link", "wrist3")):
+        hull = trimesh.load(robots / "meshes" / "ur5" / "collision" / f"{mesh}.obj", force="mesh").convex_hull
+        assert links[name]["computed"]["mass_kg"] == pytest.approx(2700.0 * hull.volume, rel=1e-9)
