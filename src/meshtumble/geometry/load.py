@@ -22,6 +22,7 @@ from ..requests import SurfaceMethod
 from ..units import DEFAULT_UNITS, length_scale, length_unit
 from .checks import checked_part
 from .part import Part
+from .surfaces import OPEN_SURFACE_HINT
 
 #: segments around each cylinder of the built-in T-handle: every central moment of inertia is
 #: within 1e-4 (relative) of the exact solid's (measured: 2.6e-5; 256 segments give 1.05e-4); the
@@ -257,7 +258,7 @@ def _read_file(
             if "surface is not closed" not in str(refusal):  # the B-rep's integrals need none of them
                 raise
             part = checked(allow_open=True)
-            said = str(refusal).split(": surface is not closed: ", 1)[-1]
+            said = str(refusal).split(": surface is not closed: ", 1)[-1].removesuffix(f"; {OPEN_SURFACE_HINT}")
             opened = (
                 f"its tessellation is not closed ({said}): the mass properties are the B-rep's, exact; what "
                 f"needs triangles (recording, video, exports) gets these open facets"
