@@ -31,7 +31,7 @@ from .geometry import Part
 from .limits import check_symmetry_tol
 from .materials import Material, part_material
 from .plausibility import Spread, extents, with_mass_warnings
-from .requests import PartSpec, ReferenceSpec, is_assembly_file
+from .requests import SURFACE_OPTIONS, PartSpec, ReferenceSpec, is_assembly_file
 from .shapes import exact_solid
 from .units import LENGTH_M, PRODUCTS
 
@@ -163,7 +163,12 @@ class Analysis:
             },
             **extents(part.vertices, p.centroid, p.principal_axes),
             "method": part.method,
-            **({} if part.error_bound_rel is None else {"error_bound_rel": part.error_bound_rel}),
+            # a surface method's bound is always said: null where it is not known (its warning says why)
+            **(
+                {"error_bound_rel": part.error_bound_rel}
+                if part.error_bound_rel is not None or part.method in SURFACE_OPTIONS
+                else {}
+            ),
             "overlap_m3": float(part.brep.overlap) if part.brep is not None else _finite_or_none(part.overlap),
             "products_convention": "tensor (Ixy = -∫ x y dm)",
             "volume_m3": p.volume,

@@ -7,6 +7,7 @@ import numpy as np
 from .compare import Comparison
 from .massprops import Analysis, displayed_tensor
 from .plausibility import extents
+from .requests import SURFACE_OPTIONS
 from .units import (
     DEFAULT_PRODUCTS,
     DEFAULT_REPORT_UNITS,
@@ -37,9 +38,12 @@ SOLID_METHOD_LABEL = {
 }
 
 
-def _bound_label(bound: float | None) -> str:
-    """What the Part line adds of a method's error bound (``Part.error_bound_rel``)."""
-    return "" if bound is None else f", error bound {bound:.2g} (relative)"
+def _bound_label(bound: float | None, method: str) -> str:
+    """What the Part line adds of a method's error bound (``Part.error_bound_rel``): a surface
+    method's (``--hull``...) is always said, "not known" where it is None (its warning says why)."""
+    if bound is None:
+        return ", error bound not known (see the warning)" if method in SURFACE_OPTIONS else ""
+    return f", error bound {bound:.2g} (relative)"
 
 
 def _num(value: float, digits: int = 6, scale: float = 0.0) -> str:
@@ -77,7 +81,7 @@ def analysis_report(
     lines = [
         f"Part               {part.name}  ({part.source}; lengths in {part.units}{units_from})"
         + SOLID_METHOD_LABEL.get(getattr(part, "method", "exact"), "")
-        + _bound_label(getattr(part, "error_bound_rel", None)),
+        + _bound_label(getattr(part, "error_bound_rel", None), getattr(part, "method", "exact")),
         *brep_lines(part),
         f"{'Tessellation' if part.brep else 'Mesh':<19}{len(part.faces)} triangles, "
         f"{part.bodies} bod{'y' if part.bodies == 1 else 'ies'}, "

@@ -93,6 +93,8 @@ def test_real_open_meshes_hulls_agree_with_mujoco_and_trimesh(name, units, bound
         assert part.error_bound_rel >= 0
     else:
         assert part.error_bound_rel is None and "its own volume is not known" in part.warnings[0]
+        said = analyze(part, STEEL).to_dict()
+        assert "error_bound_rel" in said and said["error_bound_rel"] is None  # said, as not known
     assert p.volume == pytest.approx(volume, rel=1e-9)
     np.testing.assert_allclose(p.centroid, centre, rtol=0, atol=1e-9 * np.ptp(part.vertices))
     np.testing.assert_allclose(
