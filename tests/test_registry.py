@@ -77,6 +77,7 @@ REGISTRIES = [
     ("meshtumble.writers", "WRITERS"),
     ("meshtumble.exports", "FORMATS"),
     ("meshtumble.shapes.export", "SHAPE_WRITERS"),
+    ("meshtumble.geometry.surfaces", "SURFACE_METHODS"),
 ]
 
 

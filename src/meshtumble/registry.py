@@ -1,10 +1,10 @@
 """One registry type for every table a user can extend.
 
 Readers (:data:`meshtumble.readers.READERS`), shapes (:data:`meshtumble.shapes.SHAPES`),
-integration methods (:data:`meshtumble.dynamics.methods.METHODS`), torque models
-(:data:`meshtumble.dynamics.torquemodels.TORQUE_MODELS`), run writers
+integration methods (:data:`meshtumble.dynamics.methods.METHODS`), run writers
 (:data:`meshtumble.writers.WRITERS`), export formats (:data:`meshtumble.exports.FORMATS`) and
-the files a shape can be written as (:data:`meshtumble.shapes.export.SHAPE_WRITERS`) are each a
+the files a shape can be written as (:data:`meshtumble.shapes.export.SHAPE_WRITERS`) and what an
+open surface can be taken as (:data:`meshtumble.geometry.surfaces.SURFACE_METHODS`) are each a
 :class:`Registry`: a read-only mapping, name → entry, in registration order, extended by
 :meth:`Registry.register`. Every registry follows the same rules:
 
