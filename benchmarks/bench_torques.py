@@ -80,13 +80,14 @@ def main() -> None:
     long = np.arange(600001) * DT
     print("the issue's damper run: T-handle, min axis, damper J = 2e-6 kg·m², C = 2e-6 N·m·s, 600 s at 1 ms")
     for name in ("dop853", "rk4"):
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.process_time()
         sim = simulate(moments, axes, omega0_part, long, method=name, damper=DAMPER)
-        wall = time.perf_counter() - start
+        wall, cpu = time.perf_counter() - start, time.process_time() - cpu
         summary = sim.summary()
+        # the process's CPU time as well: on a loaded machine the wall clock measures the load
         print(
-            f"  {name:<7} {wall:6.2f} s wall ({'under' if wall < 5 else 'OVER'} 5 s), ends nearest the "
-            f"{sim.final_axis} axis ({sim.final_axis_fraction:.6f} of |ω|), balances: energy "
+            f"  {name:<7} {wall:6.2f} s wall ({'under' if wall < 5 else 'OVER'} 5 s), {cpu:6.2f} s CPU, "
+            f"ends nearest the {sim.final_axis} axis ({sim.final_axis_fraction:.6f} of |ω|), balances: energy "
             f"{summary['max_rel_energy_balance_error']:.1e}, momentum {summary['max_rel_momentum_balance_error']:.1e}"
         )
 

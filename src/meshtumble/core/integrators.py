@@ -36,6 +36,7 @@ Fixed-step inner loops use plain Python floats for one body (50–70× faster th
 
 from __future__ import annotations
 
+import array
 import functools
 import inspect
 import math
@@ -45,6 +46,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .rate_source import QUATERNION_RATES, RateSource, reads_time
 from .rigidbody import as_bodies
 from .tolerances import DOP853_ATOL, DOP853_RTOL  # defaults of dop853, defined once (import-light)
 
@@ -92,6 +94,17 @@ class TorqueFree:
 
         return rates
 
+    def rate_source(self, i1, i2, i3, fns) -> RateSource:
+        """The whole state's rates (Euler's equations as in :meth:`angular_acceleration`, then
+        ``q' = ½ Ξ(q) ω``) as source, for a stepper to compile inline."""
+        k1, k2, k3 = (i2 - i3) / i1, (i3 - i1) / i2, (i1 - i2) / i3
+        return RateSource(
+            state=("w1", "w2", "w3", "a", "b", "c", "d"),
+            body=(),
+            rates=("k1 * w2 * w3", "k2 * w3 * w1", "k3 * w1 * w2", *QUATERNION_RATES),
+            constants={"k1": k1, "k2": k2, "k3": k3},
+        )
+
 
 #: the equations of motion by default
 TORQUE_FREE = TorqueFree()
@@ -114,7 +127,8 @@ def _schedule(t: np.ndarray, step: float | None) -> list[tuple[int, float]]:
     if not step > 0:
         raise ValueError("step must be positive")
     counts = np.where(gaps > 0, np.maximum(1, np.ceil(gaps / step * (1 - 1e-6))), 0).astype(int)
-    return [(int(n), float(g / n) if n else 0.0) for n, g in zip(counts, gaps)]
+    lengths = np.divide(gaps, counts, out=np.zeros_like(gaps), where=counts > 0)
+    return list(zip(counts.tolist(), lengths.tolist()))
 
 
 def _run_fixed(make_step, moments, omega0, t, q0, step, progress, equations=TORQUE_FREE, **options):
@@ -134,19 +148,33 @@ def _run_fixed(make_step, moments, omega0, t, q0, step, progress, equations=TORQ
         state = tuple(start.T.copy())
         fns = np
     advance = make_step(*consts, fns, equations, **options)
-    samples = []
-    report_every = max(1, len(schedule) // 100)
+    return _outputs(_march(advance, state, schedule, progress, single), batched, bool(extra))
+
+
+def _march(advance, state: tuple, schedule: list, progress, single: bool) -> np.ndarray:
+    """The states (B, N, 7 + E) after each interval of ``schedule`` from ``state``, stepped by
+    ``advance``; ``single``: the state is plain floats (B = 1), else arrays (B,)."""
+    flat = array.array("d")  # one body: the numbers straight into C doubles, no floats kept alive
+    stack: list = []
+    append = flat.extend if single else stack.append
+    n = len(schedule)
+    report_every = max(1, n // 100)
     time = 0.0
-    for index, (count, h) in enumerate(schedule):
-        for _ in range(count):
-            state = advance(state, time, h)
-            time += h
-        samples.append(state)
-        if progress is not None and (index % report_every == 0 or index == len(schedule) - 1):
-            progress((index + 1) / len(schedule))
-    out = np.asarray(samples, dtype=float)  # (N, 7 + E) or (N, 7 + E, B)
-    out = out[None] if single else np.moveaxis(out, 2, 0)
-    return _outputs(out, batched, bool(extra))
+    for first in range(0, n, report_every):  # progress after each hundredth, outside the hot loop
+        for count, h in schedule[first : first + report_every]:
+            if count == 1:  # one step per sample: no range() to make
+                state = advance(state, time, h)
+                time += h
+            else:
+                for _ in range(count):
+                    state = advance(state, time, h)
+                    time += h
+            append(state)
+        if progress is not None:
+            progress(min(first + report_every, n) / n)
+    if single:
+        return np.frombuffer(flat, dtype=np.float64).reshape(1, n, len(state)).copy()
+    return np.moveaxis(np.asarray(stack, dtype=float), 2, 0)  # (N, 7 + E, B) -> (B, N, 7 + E)
 
 
 def _outputs(out: np.ndarray, batched: bool, extra: bool):
@@ -213,47 +241,65 @@ def _euler_step_factory(i1, i2, i3, fns, equations):
 
 def _rk4_step_factory(i1, i2, i3, fns, equations):
     size = 7 + len(getattr(equations, "extra_state", ()))
+    source = equations.rate_source(i1, i2, i3, fns) if hasattr(equations, "rate_source") else None
+    if source is not None:  # the equations compiled into the step: no call per stage
+        return _unrolled_rk4(size, source.key)(None, fns.sqrt, **source.constants)
     return _unrolled_rk4(size)(_state_rates_of(equations, i1, i2, i3, fns), fns.sqrt)
 
 
 @functools.cache
-def _unrolled_rk4(size: int) -> Callable:
-    """``make(rates, sqrt) -> advance(state, t, h)``: one classical RK4 step of a state of ``size``
-    numbers (ω, q, then the extra state), q renormalised, written out term by term.
+def _unrolled_rk4(size: int, source: tuple | None = None) -> Callable:
+    """``make(rates, sqrt, **constants) -> advance(state, t, h)``: one classical RK4 step of a
+    state of ``size`` numbers (ω, q, then the extra state), q renormalised, written out term by
+    term; ``source`` (a :attr:`~meshtumble.core.rate_source.RateSource.key`) compiles the rates
+    into the step, else ``rates(t, *state)`` is called at each stage.
 
     The same arithmetic, term for term, as the loop over the state it replaces (``x + 0.5 * h * k``
-    for the stages, ``x + h / 6 * (p + 2 * r + 2 * s + u)`` for the step), so the same bits; spelt
-    out for each variable instead of zipped over tuples, which halves the cost of a step in
+    for the stages, ``x + h / 6 * (p + 2 * r + 2 * s + u)`` for the step; ``0.5 * h`` and ``h / 6``
+    formed once, which is the same product), so the same bits; spelt out for each variable instead
+    of zipped over tuples, and with the rates inline, the step costs a fraction of the loop's in
     CPython (the damper run of issue 23, 600 000 steps of 15 numbers).
     """
-    x = [f"x{i}" for i in range(size)]
-
-    def stage(weight: str, slopes: str) -> str:
-        return ", ".join(f"{v} + {weight} * {slopes}{i}" for i, v in enumerate(x))
-
-    def names(prefix: str) -> str:
-        return ", ".join(f"{prefix}{i}" for i in range(size))
-
-    step = [f"x{i} + h / 6 * (p{i} + 2 * r{i} + 2 * s{i} + u{i})" for i in range(size)]
-    out = [f"y{i}" for i in range(size)]
-    out[3:7] = [f"y{i} / norm" for i in range(3, 7)]
-    source = "\n".join(
-        [
-            "def make(rates, sqrt):",
-            "    def advance(state, t, h):",
-            f"        {', '.join(x)}, = state",
-            f"        {names('p')}, = rates(t, {', '.join(x)})",
-            f"        {names('r')}, = rates(t + 0.5 * h, {stage('0.5 * h', 'p')})",
-            f"        {names('s')}, = rates(t + 0.5 * h, {stage('0.5 * h', 'r')})",
-            f"        {names('u')}, = rates(t + h, {stage('h', 's')})",
-            f"        {names('y')}, = {', '.join(step)}",
-            "        norm = sqrt(y3 * y3 + y4 * y4 + y5 * y5 + y6 * y6)",
-            f"        return {', '.join(out)}",
-            "    return advance",
-        ]
-    )
+    state, body, rates, names, still = source if source else ((), (), (), (), ())
+    moving = [i for i in range(size) if i not in still]
+    lines = [
+        f"def make(_rates, _sqrt{''.join(', ' + name for name in names)}):",
+        # the constants as defaults: fast locals, not closure cells
+        f"    def advance(_state, _t, _h, _sqrt=_sqrt{''.join(f', {name}={name}' for name in names)}):",
+        f"        {', '.join(f'_x{i}' for i in range(size))}, = _state",
+        "        _half = 0.5 * _h",
+        "        _sixth = _h / 6",
+        "        _t_half = _t + _half",
+    ]
+    uses_time = reads_time((*body, *rates))
+    for slopes, time, weight, previous in (
+        ("_p", "_t", None, None),
+        ("_r", "_t_half", "_half", "_p"),
+        ("_s", "_t_half", "_half", "_r"),
+        ("_u", "_t + _h", "_h", "_s"),
+    ):
+        inputs = [f"_x{i}" if weight is None else f"_x{i} + {weight} * {previous}{i}" for i in range(size)]
+        if source is None:
+            slopes_all = ", ".join(f"{slopes}{i}" for i in range(size))
+            lines.append(f"        {slopes_all}, = _rates({time}, {', '.join(inputs)})")
+            continue
+        if uses_time:
+            lines.append(f"        t = {time}")
+        lines.append(f"        {', '.join(state[i] for i in moving)}, = {', '.join(inputs[i] for i in moving)}")
+        lines += [f"        {line}" for line in body]
+        lines.append(f"        {', '.join(f'{slopes}{i}' for i in moving)}, = {', '.join(rates[i] for i in moving)}")
+    step = [f"_x{i} + _sixth * (_p{i} + 2 * _r{i} + 2 * _s{i} + _u{i})" for i in range(size)]
+    step = [f"_x{i}" if i in still else term for i, term in enumerate(step)]
+    out = [f"_y{i}" for i in range(size)]
+    out[3:7] = [f"_y{i} / _norm" for i in range(3, 7)]
+    lines += [
+        f"        {', '.join(f'_y{i}' for i in range(size))}, = {', '.join(step)}",
+        "        _norm = _sqrt(_y3 * _y3 + _y4 * _y4 + _y5 * _y5 + _y6 * _y6)",
+        f"        return {', '.join(out)}",
+        "    return advance",
+    ]
     namespace: dict = {}
-    exec(compile(source, f"<rk4 step of {size} numbers>", "exec"), namespace)
+    exec(compile("\n".join(lines), f"<rk4 step of {size} numbers>", "exec"), namespace)
     return namespace["make"]
 
 

@@ -43,6 +43,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .rate_source import QUATERNION_RATES, RateSource
+
 __all__ = [
     "MODELS",
     "MU_EARTH",
@@ -226,62 +228,80 @@ class Torques:
         """``rates(t, ω, q, *extra) -> (ω', q', *extra')``: the whole state's rates in one function
         (what :func:`angular_acceleration` gives, with ``q' = ½ Ξ(q) ω`` inline: the steppers' hot
         loop, about twice as fast as composing them)."""
+        source = self.rate_source(i1, i2, i3, fns)
+        if source is not None:  # the damper: compiled from the source the RK4 step inlines
+            return source.compile()
         torque = self.torque_function(i1, i2, i3, fns)
         k1, k2, k3 = (i2 - i3) / i1, (i3 - i1) / i2, (i1 - i2) / i3
-        damping, inner = self.damper_damping, self.damper_inertia
 
-        if not self.has_damper:
-
-            def rates(t, w1, w2, w3, a, b, c, d, *extra):
-                t1, t2, t3 = torque(t, a, b, c, d)
-                p1, p2, p3 = _to_inertial(a, b, c, d, t1, t2, t3)
-                return (
-                    k1 * w2 * w3 + t1 / i1,
-                    k2 * w3 * w1 + t2 / i2,
-                    k3 * w1 * w2 + t3 / i3,
-                    0.5 * (-b * w1 - c * w2 - d * w3),
-                    0.5 * (a * w1 - d * w2 + c * w3),
-                    0.5 * (d * w1 + a * w2 - b * w3),
-                    0.5 * (-c * w1 + b * w2 + a * w3),
-                    w1 * t1 + w2 * t2 + w3 * t3,
-                    0.0 * w1,
-                    p1,
-                    p2,
-                    p3,
-                )
-
-            return rates
-        decay = damping / inner
-        external = self.models != ("damper",)
-
-        def damped(t, w1, w2, w3, a, b, c, d, s1, s2, s3, *extra):
-            if external:
-                t1, t2, t3 = torque(t, a, b, c, d)
-                p1, p2, p3 = _to_inertial(a, b, c, d, t1, t2, t3)
-            else:  # the damper alone: no work, no impulse
-                t1 = t2 = t3 = p1 = p2 = p3 = 0.0 * w1
-            d1 = k1 * w2 * w3 + (t1 + damping * s1) / i1
-            d2 = k2 * w3 * w1 + (t2 + damping * s2) / i2
-            d3 = k3 * w1 * w2 + (t3 + damping * s3) / i3
+        def rates(t, w1, w2, w3, a, b, c, d, *extra):
+            t1, t2, t3 = torque(t, a, b, c, d)
+            p1, p2, p3 = _to_inertial(a, b, c, d, t1, t2, t3)
             return (
-                d1,
-                d2,
-                d3,
+                k1 * w2 * w3 + t1 / i1,
+                k2 * w3 * w1 + t2 / i2,
+                k3 * w1 * w2 + t3 / i3,
                 0.5 * (-b * w1 - c * w2 - d * w3),
                 0.5 * (a * w1 - d * w2 + c * w3),
                 0.5 * (d * w1 + a * w2 - b * w3),
                 0.5 * (-c * w1 + b * w2 + a * w3),
-                -decay * s1 - (w2 * s3 - w3 * s2) - d1,
-                -decay * s2 - (w3 * s1 - w1 * s3) - d2,
-                -decay * s3 - (w1 * s2 - w2 * s1) - d3,
                 w1 * t1 + w2 * t2 + w3 * t3,
-                damping * (s1 * s1 + s2 * s2 + s3 * s3),
+                0.0 * w1,
                 p1,
                 p2,
                 p3,
             )
 
-        return damped
+        return rates
+
+    def rate_source(self, i1, i2, i3, fns) -> RateSource | None:
+        """The whole state's rates with the damper as source (:meth:`state_rates`), for a stepper
+        to compile inline; None without a damper. With the damper alone the work and the impulse
+        have rate ±0 (``still``): no external torque."""
+        if not self.has_damper:
+            return None
+        external = self.models != ("damper",)
+        constants = dict(
+            k1=(i2 - i3) / i1,
+            k2=(i3 - i1) / i2,
+            k3=(i1 - i2) / i3,
+            i1=i1,
+            i2=i2,
+            i3=i3,
+            damping=self.damper_damping,
+            minus_decay=-(self.damper_damping / self.damper_inertia),
+        )
+        if external:
+            constants.update(torque=self.torque_function(i1, i2, i3, fns), to_inertial=_to_inertial)
+            body = [
+                "t1, t2, t3 = torque(t, a, b, c, d)",
+                "p1, p2, p3 = to_inertial(a, b, c, d, t1, t2, t3)",
+                "d1 = k1 * w2 * w3 + (t1 + damping * s1) / i1",
+                "d2 = k2 * w3 * w1 + (t2 + damping * s2) / i2",
+                "d3 = k3 * w1 * w2 + (t3 + damping * s3) / i3",
+            ]
+            work, impulse = "w1 * t1 + w2 * t2 + w3 * t3", ("p1", "p2", "p3")
+        else:  # the damper alone: no torque, no work, no impulse
+            body = [
+                "d1 = k1 * w2 * w3 + damping * s1 / i1",
+                "d2 = k2 * w3 * w1 + damping * s2 / i2",
+                "d3 = k3 * w1 * w2 + damping * s3 / i3",
+            ]
+            work, impulse = "0.0 * w1", ("0.0 * w1",) * 3
+        rates = (
+            "d1",
+            "d2",
+            "d3",
+            *QUATERNION_RATES,
+            "minus_decay * s1 - (w2 * s3 - w3 * s2) - d1",
+            "minus_decay * s2 - (w3 * s1 - w1 * s3) - d2",
+            "minus_decay * s3 - (w1 * s2 - w2 * s1) - d3",
+            work,
+            "damping * (s1 * s1 + s2 * s2 + s3 * s3)",
+            *impulse,
+        )
+        state = ("w1", "w2", "w3", "a", "b", "c", "d", "s1", "s2", "s3", "work", "dissipated", "m1", "m2", "m3")
+        return RateSource(state, tuple(body), rates, constants, still=() if external else (10, 12, 13, 14))
 
     def kick(self, i1, i2, i3, fns):
         """``kick(t, h, state) -> state``: the exact flow for time h of the torque alone, q frozen.
