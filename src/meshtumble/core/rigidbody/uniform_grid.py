@@ -206,15 +206,23 @@ def split_phase(c: dict, anchor_state, s2, state, tmp):
     num = np.multiply(_anchor(c["corr_q"] * s1), s2, out=cross)
     num *= sn
     prod = np.multiply(_anchor(s1), s2, out=dot)
+    phase += _third_kind_addition(num, prod, (cn, dn, s_sq), c["rho"], c["half_corr"], tmp)
+    return phase
+
+
+def _third_kind_addition(num, prod, state, rho, factor, out):
+    """``factor · atan2(num, 1 + ρ (s² − s1 s2 c d))``, the addition term of the third-kind integral
+    (:func:`split_phase`, :func:`gauss_phase`), into ``out``; ``prod = s1 s2`` and ``state``
+    ``= (c, d, s²)`` at the sum (b, A, M) are overwritten, ``rho`` and ``factor`` are (b, 1)."""
+    cn, dn, s_sq = state
     prod *= cn
     prod *= dn
     s_sq -= prod
-    s_sq *= c["rho"][:, :, None]
+    s_sq *= rho[:, :, None]
     s_sq += 1.0
-    corr = np.arctan2(num, s_sq, out=tmp)
-    corr *= c["half_corr"][:, :, None]
-    phase += corr
-    return phase
+    corr = np.arctan2(num, s_sq, out=out)
+    corr *= factor[:, :, None]
+    return corr
 
 
 def _gauss_offsets(c: dict, v, steps):
@@ -248,14 +256,7 @@ def gauss_phase(c: dict, r_anchor, offsets, tmp):
     prod = np.multiply(_anchor(s1), s2)
     num = np.multiply(prod, s, out=s)
     num *= c["gauss_q"][:, :, None]
-    prod *= cn
-    prod *= dn
-    s_sq -= prod
-    s_sq *= c["nu1"][:, :, None]
-    s_sq += 1.0
-    phase = np.arctan2(num, s_sq, out=tmp)
-    phase *= c["gauss_corr"][:, :, None]
-    return phase
+    return _third_kind_addition(num, prod, (cn, dn, s_sq), c["nu1"], c["gauss_corr"], tmp)
 
 
 def _write_omega(matrix, ys, omega_out) -> None:
