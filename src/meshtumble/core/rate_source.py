@@ -1,6 +1,6 @@
 """Equations of motion written as Python source (:class:`RateSource`), so that a fixed-step
 stepper can compile them into its own step instead of calling a function four times a step
-(:mod:`meshtumble.core.integrators`' RK4), and so that the function other methods call is compiled
+(:func:`rk4_step`, :mod:`meshtumble.core.integrators`' RK4), and so that the function other methods call is compiled
 from the same text (:meth:`RateSource.compile`): one statement of the equations, the same float
 operations, hence the same bits, either way.
 
@@ -14,7 +14,7 @@ import re
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
-__all__ = ["QUATERNION_RATES", "RateSource", "reads_time"]
+__all__ = ["QUATERNION_RATES", "RateSource", "reads_time", "rk4_step"]
 
 #: ``q' = ½ Ξ(q) ω`` (docs/euler.md §2, the article's matrix with its row-2 typo fixed: §4), for
 #: q = (a, b, c, d) and ω = (w1, w2, w3)
@@ -100,4 +100,60 @@ def _compiled(key: tuple) -> Callable:
     )
     namespace: dict = {}
     exec(compile(source, f"<rates of {len(state)} numbers>", "exec"), namespace)
+    return namespace["make"]
+
+
+@functools.cache
+def rk4_step(size: int, source: tuple | None = None) -> Callable:
+    """``make(rates, sqrt, **constants) -> advance(state, t, h)``: one classical RK4 step of a
+    state of ``size`` numbers (ω, q, then the extra state), q renormalised, written out term by
+    term; ``source`` (a :attr:`~meshtumble.core.rate_source.RateSource.key`) compiles the rates
+    into the step, else ``rates(t, *state)`` is called at each stage.
+
+    The same arithmetic, term for term, as the loop over the state it replaces (``x + 0.5 * h * k``
+    for the stages, ``x + h / 6 * (p + 2 * r + 2 * s + u)`` for the step; ``0.5 * h`` and ``h / 6``
+    formed once, which is the same product), so the same bits; spelt out for each variable instead
+    of zipped over tuples, and with the rates inline, the step costs a fraction of the loop's in
+    CPython (the damper run of issue 23, 600 000 steps of 15 numbers).
+    """
+    state, body, rates, names, still = source if source else ((), (), (), (), ())
+    moving = [i for i in range(size) if i not in still]
+    lines = [
+        f"def make(_rates, _sqrt{''.join(', ' + name for name in names)}):",
+        # the constants as defaults: fast locals, not closure cells
+        f"    def advance(_state, _t, _h, _sqrt=_sqrt{''.join(f', {name}={name}' for name in names)}):",
+        f"        {', '.join(f'_x{i}' for i in range(size))}, = _state",
+        "        _half = 0.5 * _h",
+        "        _sixth = _h / 6",
+        "        _t_half = _t + _half",
+    ]
+    uses_time = reads_time((*body, *rates))
+    for slopes, time, weight, previous in (
+        ("_p", "_t", None, None),
+        ("_r", "_t_half", "_half", "_p"),
+        ("_s", "_t_half", "_half", "_r"),
+        ("_u", "_t + _h", "_h", "_s"),
+    ):
+        inputs = [f"_x{i}" if weight is None else f"_x{i} + {weight} * {previous}{i}" for i in range(size)]
+        if source is None:
+            slopes_all = ", ".join(f"{slopes}{i}" for i in range(size))
+            lines.append(f"        {slopes_all}, = _rates({time}, {', '.join(inputs)})")
+            continue
+        if uses_time:
+            lines.append(f"        t = {time}")
+        lines.append(f"        {', '.join(state[i] for i in moving)}, = {', '.join(inputs[i] for i in moving)}")
+        lines += [f"        {line}" for line in body]
+        lines.append(f"        {', '.join(f'{slopes}{i}' for i in moving)}, = {', '.join(rates[i] for i in moving)}")
+    step = [f"_x{i} + _sixth * (_p{i} + 2 * _r{i} + 2 * _s{i} + _u{i})" for i in range(size)]
+    step = [f"_x{i}" if i in still else term for i, term in enumerate(step)]
+    out = [f"_y{i}" for i in range(size)]
+    out[3:7] = [f"_y{i} / _norm" for i in range(3, 7)]
+    lines += [
+        f"        {', '.join(f'_y{i}' for i in range(size))}, = {', '.join(step)}",
+        "        _norm = _sqrt(_y3 * _y3 + _y4 * _y4 + _y5 * _y5 + _y6 * _y6)",
+        f"        return {', '.join(out)}",
+        "    return advance",
+    ]
+    namespace: dict = {}
+    exec(compile("\n".join(lines), f"<rk4 step of {size} numbers>", "exec"), namespace)
     return namespace["make"]
