@@ -30,6 +30,8 @@ from .predicates import orient2d, orient3d
 APART, TOUCH, CROSS = 0, 1, 2
 #: pairs classified per step (bounds the memory of the vectorised tests)
 CHUNK = 1 << 20
+#: faces from which the compiled search (numba) is used: below, importing numba costs more than it saves
+COMPILED_FROM = 50_000
 
 
 def _alone_table() -> tuple[np.ndarray, np.ndarray]:
@@ -203,19 +205,51 @@ def find_crossings(vertices: np.ndarray, faces: np.ndarray) -> Crossings:
     """
     faces = np.asarray(faces, dtype=np.int64)
     corners = vertices[faces]
+    if len(faces) >= COMPILED_FROM and _kernels() is not None:
+        return _compiled_crossings(vertices, faces, corners)
     first, second = overlapping_pairs(corners.min(axis=1), corners.max(axis=1))
-    crossing, touching = [], []
+    crossing, touching = _decided(faces, corners, first, second)
+    return Crossings(crossing=crossing, touching=touching, candidates=len(first))
+
+
+def _decided(faces, corners, first: np.ndarray, second: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The (K, 2) crossing and (M, 2) touching pairs among the face pairs ``first``, ``second``
+    (N,), decided exactly in numpy, a chunk at a time."""
+    crossing, touching = [np.empty((0, 2), dtype=np.int64)], [np.empty((0, 2), dtype=np.int64)]
     for start in range(0, len(first), CHUNK):
         i, j = first[start : start + CHUNK], second[start : start + CHUNK]
         kind = _classify_chunk(faces, corners, i, j)
         crossing.append(np.stack([i[kind == CROSS], j[kind == CROSS]], axis=1))
         touching.append(np.stack([i[kind == TOUCH], j[kind == TOUCH]], axis=1))
-    empty = np.empty((0, 2), dtype=np.int64)
+    return np.concatenate(crossing), np.concatenate(touching)
+
+
+def _kernels():
+    """The compiled search (:mod:`meshtumble.core.crossing_kernels`), or None without numba."""
+    try:
+        from . import crossing_kernels
+    except ImportError:
+        return None
+    return crossing_kernels
+
+
+def _compiled_crossings(vertices: np.ndarray, faces: np.ndarray, corners: np.ndarray) -> Crossings:
+    """:func:`find_crossings` by the compiled search; the pairs its float filter leaves unsure
+    decided exactly here. The pairs are in lexicographic order."""
+    kernels = _kernels()
+    assert kernels is not None
+    crossing, unsure, candidates = kernels.search(vertices, faces)
+    more_crossing, touching = _decided(faces, corners, unsure[:, 0], unsure[:, 1])
     return Crossings(
-        crossing=np.concatenate(crossing) if crossing else empty,
-        touching=np.concatenate(touching) if touching else empty,
-        candidates=len(first),
+        crossing=_sorted_pairs(np.concatenate([crossing, more_crossing])),
+        touching=_sorted_pairs(touching),
+        candidates=candidates,
     )
+
+
+def _sorted_pairs(pairs: np.ndarray) -> np.ndarray:
+    """(K, 2) pairs in lexicographic order."""
+    return pairs[np.lexsort((pairs[:, 1], pairs[:, 0]))]
 
 
 def _classify_chunk(faces: np.ndarray, corners: np.ndarray, i: np.ndarray, j: np.ndarray) -> np.ndarray:
