@@ -26,7 +26,7 @@ APART, CROSS, UNSURE = 0, 2, 3
 #: a sign the filter cannot certify
 _UNSURE_SIGN = 2
 #: faces per leaf of the hierarchy (compared pairwise)
-BUCKET = 8
+BUCKET = 16
 #: bits of each coordinate in the Morton code (3 × 21 = 63 bits)
 MORTON_BITS = 21
 
@@ -415,10 +415,10 @@ def _scan(vertices, faces, boxes, tree, pairs, planes, fans, found, kinds):  # p
 
 
 @numba.njit(cache=True)
-def _search(vertices, faces):  # pragma: no cover - compiled
-    """Every pair of faces (``faces`` (F, 3) in Morton order) whose boxes overlap, decided:
-    (N, 2) pairs that are not :data:`APART`, (N,) their kinds, and the number of candidate pairs."""
-    low, high, _ = _boxes(vertices, faces)
+def _search(vertices, faces, low, high):  # pragma: no cover - compiled
+    """Every pair of faces (``faces`` (F, 3) in Morton order, their boxes ``low``, ``high``) whose
+    boxes overlap, decided: (N, 2) pairs that are not :data:`APART`, (N,) their kinds, and the
+    number of candidate pairs."""
     tree = _tree(low, high)
     pairs, planes = _bucket_pairs(*tree), _planes(vertices, faces)
     fans = _fans(vertices, faces, planes)
@@ -450,9 +450,9 @@ def search(vertices: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, np.ndar
     """
     vertices = np.ascontiguousarray(vertices, dtype=np.float64)
     faces = np.ascontiguousarray(faces, dtype=np.int64)
-    _, _, codes = _boxes(vertices, faces)
+    low, high, codes = _boxes(vertices, faces)
     order = np.argsort(codes, kind="stable")
-    found, kinds, candidates = _search(vertices, faces[order])
+    found, kinds, candidates = _search(vertices, faces[order], low[order], high[order])
     found = np.sort(order[found], axis=1)
     return found[kinds == CROSS], found[kinds == UNSURE], int(candidates)
 

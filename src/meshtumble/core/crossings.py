@@ -204,9 +204,9 @@ def find_crossings(vertices: np.ndarray, faces: np.ndarray) -> Crossings:
     Crossings
     """
     faces = np.asarray(faces, dtype=np.int64)
-    corners = vertices[faces]
     if len(faces) >= COMPILED_FROM and _kernels() is not None:
-        return _compiled_crossings(vertices, faces, corners)
+        return _compiled_crossings(vertices, faces)
+    corners = vertices[faces]
     first, second = overlapping_pairs(corners.min(axis=1), corners.max(axis=1))
     crossing, touching = _decided(faces, corners, first, second)
     return Crossings(crossing=crossing, touching=touching, candidates=len(first))
@@ -233,13 +233,13 @@ def _kernels():
     return crossing_kernels
 
 
-def _compiled_crossings(vertices: np.ndarray, faces: np.ndarray, corners: np.ndarray) -> Crossings:
+def _compiled_crossings(vertices: np.ndarray, faces: np.ndarray) -> Crossings:
     """:func:`find_crossings` by the compiled search; the pairs its float filter leaves unsure
     decided exactly here. The pairs are in lexicographic order."""
     kernels = _kernels()
     assert kernels is not None
     crossing, unsure, candidates = kernels.search(vertices, faces)
-    more_crossing, touching = _decided(faces, corners, unsure[:, 0], unsure[:, 1])
+    more_crossing, touching = _decided(faces, vertices[faces] if len(unsure) else None, unsure[:, 0], unsure[:, 1])
     return Crossings(
         crossing=_sorted_pairs(np.concatenate([crossing, more_crossing])),
         touching=_sorted_pairs(touching),
