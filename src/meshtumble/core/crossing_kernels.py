@@ -58,29 +58,35 @@ def _lone(s0, s1, s2) -> int:  # pragma: no cover - compiled
     return 1 if s0 == s2 else 2
 
 
+@numba.njit(cache=True, inline="always")
+def _lone_corner(plane, a, t):  # pragma: no cover - compiled
+    """The corner of triangle ``t`` alone on its side of the plane of a face (``plane`` of
+    :func:`_planes`, its corner ``a``), and whether it lies below; −1 when all lie on one side,
+    −2 when a sign is unsure."""
+    s0, s1, s2 = _side(plane, a, t[0]), _side(plane, a, t[1]), _side(plane, a, t[2])
+    if s0 == _UNSURE_SIGN or s1 == _UNSURE_SIGN or s2 == _UNSURE_SIGN:
+        return -2, False
+    lone = _lone(s0, s1, s2)
+    return lone, lone >= 0 and (s0 if lone == 0 else s1 if lone == 1 else s2) < 0
+
+
 @numba.njit(cache=True)
 def _apart_pair(p, q, plane_p, plane_q) -> int:  # pragma: no cover - compiled
     """:data:`APART`, :data:`CROSS` or :data:`UNSURE` for triangles (3, 3) sharing no corner
     (Guigue–Devillers, as :func:`~meshtumble.core.crossings.classify_pairs`)."""
-    sp0, sp1, sp2 = _side(plane_q, q[0], p[0]), _side(plane_q, q[0], p[1]), _side(plane_q, q[0], p[2])
-    if sp0 == _UNSURE_SIGN or sp1 == _UNSURE_SIGN or sp2 == _UNSURE_SIGN:
-        return UNSURE
-    lone_p = _lone(sp0, sp1, sp2)
+    lone_p, below_p = _lone_corner(plane_q, q[0], p)
     if lone_p < 0:
-        return APART
-    sq0, sq1, sq2 = _side(plane_p, p[0], q[0]), _side(plane_p, p[0], q[1]), _side(plane_p, p[0], q[2])
-    if sq0 == _UNSURE_SIGN or sq1 == _UNSURE_SIGN or sq2 == _UNSURE_SIGN:
-        return UNSURE
-    lone_q = _lone(sq0, sq1, sq2)
+        return UNSURE if lone_p == -2 else APART
+    lone_q, below_q = _lone_corner(plane_p, p[0], q)
     if lone_q < 0:
-        return APART
+        return UNSURE if lone_q == -2 else APART
     # each turned so that its lone corner comes first, and the other turned over (corners 1 and 2
     # exchanged) where that corner lies below it, so that it lies above
     p1, p2 = (lone_p + 1) % 3, (lone_p + 2) % 3
     q1, q2 = (lone_q + 1) % 3, (lone_q + 2) % 3
-    if (sq0 if lone_q == 0 else sq1 if lone_q == 1 else sq2) < 0:
+    if below_q:
         p1, p2 = p2, p1
-    if (sp0 if lone_p == 0 else sp1 if lone_p == 1 else sp2) < 0:
+    if below_p:
         q1, q2 = q2, q1
     first = _orient(p[p1], q[lone_q], p[lone_p], q[q1])
     second = _orient(p[lone_p], q[lone_q], p[p2], q[q2])
