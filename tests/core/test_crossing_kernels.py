@@ -50,14 +50,24 @@ def test_the_same_pairs_as_numpy_on_random_indexed_soups(seed, count, pool):
 
 
 @settings(max_examples=30)
-@given(st.integers(0, 2**32 - 1))
-def test_the_same_pairs_as_numpy_on_noisy_soups(seed):
-    """Float noise: nearly every sign is certified by the filter in the kernel."""
+@given(st.integers(0, 2**32 - 1), st.sampled_from([1.0, 1e-200, 1e150]))
+def test_the_same_pairs_as_numpy_on_noisy_soups(seed, scale):
+    """Float noise: nearly every sign is certified by the filter in the kernel, but for tiny
+    (underflowing) and huge (overflowing) coordinates, where the exact path decides them all."""
     rng = np.random.default_rng(seed)
-    vertices = rng.normal(size=(40, 3))
+    vertices = rng.normal(size=(40, 3)) * scale
     faces = np.array([rng.choice(40, 3, replace=False) for _ in range(120)])
-    with pytest.MonkeyPatch.context() as monkeypatch:
-        _same(*_both(vertices, faces, monkeypatch))
+    with pytest.MonkeyPatch.context() as monkeypatch, np.errstate(over="ignore", invalid="ignore"):
+        _same(*_both(vertices, faces, monkeypatch))  # the numpy filter overflows there, on purpose
+
+
+def test_a_mesh_with_a_coordinate_not_finite_is_left_to_numpy(monkeypatch):
+    vertices, faces = _icosphere()
+    vertices[3, 0] = np.nan
+    monkeypatch.setattr(crossings, "COMPILED_FROM", 0)
+    monkeypatch.setattr(crossings, "_compiled_crossings", None)  # would fail if called
+    with np.errstate(invalid="ignore"):  # the numpy path's Morton code of a NaN box
+        assert crossings.find_crossings(vertices, faces).candidates > 0
 
 
 def test_crossing_and_touching_bodies_as_numpy(monkeypatch):

@@ -204,7 +204,7 @@ def find_crossings(vertices: np.ndarray, faces: np.ndarray) -> Crossings:
     Crossings
     """
     faces = np.asarray(faces, dtype=np.int64)
-    if len(faces) >= COMPILED_FROM and _kernels() is not None:
+    if len(faces) >= COMPILED_FROM and np.isfinite(vertices).all() and _kernels() is not None:
         return _compiled_crossings(vertices, faces)
     corners = vertices[faces]
     first, second = overlapping_pairs(corners.min(axis=1), corners.max(axis=1))
