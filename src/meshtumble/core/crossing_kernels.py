@@ -61,7 +61,7 @@ def _lone(s0, s1, s2) -> int:  # pragma: no cover - compiled
 @numba.njit(cache=True, inline="always")
 def _lone_corner(plane, a, t):  # pragma: no cover - compiled
     """The corner of triangle ``t`` alone on its side of the plane of a face (``plane`` of
-    :func:`_planes`, its corner ``a``), and whether it lies below; −1 when all lie on one side,
+    :func:`_plane`, its corner ``a``), and whether it lies below; −1 when all lie on one side,
     −2 when a sign is unsure."""
     s0, s1, s2 = _side(plane, a, t[0]), _side(plane, a, t[1]), _side(plane, a, t[2])
     if s0 == _UNSURE_SIGN or s1 == _UNSURE_SIGN or s2 == _UNSURE_SIGN:
@@ -121,7 +121,7 @@ def _neighbour_pair(p, q, at_p, at_q, plane_p, plane_q) -> int:  # pragma: no co
 
 @numba.njit(cache=True, inline="always")
 def _side(plane, a, d) -> int:  # pragma: no cover - compiled
-    """:func:`_orient` (a, b, c, d) from the face's ``plane`` (:func:`_planes`) and corner ``a``:
+    """:func:`_orient` (a, b, c, d) from the face's ``plane`` (:func:`_plane`) and corner ``a``:
     det[b − a, c − a, d − a] = (d − a) · ((b − a) × (c − a)), evaluated as Shewchuk's is (a
     difference times a 2 × 2 minor of differences, summed), so under the same bound."""
     wx, wy, wz = d[0] - a[0], d[1] - a[1], d[2] - a[2]
@@ -153,30 +153,26 @@ def _triangle(vertices, faces, f):  # pragma: no cover - compiled
     )
 
 
-@numba.njit(cache=True)
-def _planes(vertices, faces):  # pragma: no cover - compiled
-    """(F, 6) per face: (b − a) × (c − a) and the cross terms of the absolute values, the parts of
-    :func:`_orient`'s determinant and permanent that do not depend on the fourth point."""
-    planes = np.empty((len(faces), 6))
-    for f in range(len(faces)):
-        a, b, c = _triangle(vertices, faces, f)
-        ux, uy, uz = b[0] - a[0], b[1] - a[1], b[2] - a[2]
-        vx, vy, vz = c[0] - a[0], c[1] - a[1], c[2] - a[2]
-        planes[f, 0], planes[f, 1], planes[f, 2] = uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx
-        planes[f, 3] = abs(uy) * abs(vz) + abs(uz) * abs(vy)
-        planes[f, 4] = abs(uz) * abs(vx) + abs(ux) * abs(vz)
-        planes[f, 5] = abs(ux) * abs(vy) + abs(uy) * abs(vx)
-    return planes
-
-
 @numba.njit(cache=True, inline="always")
-def _plane(planes, f):  # pragma: no cover - compiled
-    """Row ``f`` of :func:`_planes` as a 6-tuple."""
-    return (planes[f, 0], planes[f, 1], planes[f, 2], planes[f, 3], planes[f, 4], planes[f, 5])
+def _plane(vertices, faces, f):  # pragma: no cover - compiled
+    """Face ``f``'s (b − a) × (c − a) and the cross terms of the absolute values (a 6-tuple): the
+    parts of :func:`_orient`'s determinant and permanent that do not depend on the fourth point
+    (computed when needed, not stored: a face's plane is rarely needed)."""
+    a, b, c = _triangle(vertices, faces, f)
+    ux, uy, uz = b[0] - a[0], b[1] - a[1], b[2] - a[2]
+    vx, vy, vz = c[0] - a[0], c[1] - a[1], c[2] - a[2]
+    return (
+        uy * vz - uz * vy,
+        uz * vx - ux * vz,
+        ux * vy - uy * vx,
+        abs(uy) * abs(vz) + abs(uz) * abs(vy),
+        abs(uz) * abs(vx) + abs(ux) * abs(vz),
+        abs(ux) * abs(vy) + abs(uy) * abs(vx),
+    )
 
 
 @numba.njit(cache=True)
-def _fans(vertices, faces, planes):  # pragma: no cover - compiled
+def _fans(vertices, faces):  # pragma: no cover - compiled
     """(V,) bool: whether the faces around each vertex are proved to meet only at it and along
     their shared edges (:func:`_fan_certified`); faces as a CSR list per vertex."""
     count = np.zeros(len(vertices) + 1, dtype=np.int64)
@@ -192,12 +188,12 @@ def _fans(vertices, faces, planes):  # pragma: no cover - compiled
     certified, balance = np.zeros(len(vertices), dtype=np.bool_), np.zeros(len(vertices), dtype=np.int64)
     for v in range(len(vertices)):
         if start[v + 1] > start[v]:
-            certified[v] = _fan_certified(vertices, faces, planes, around[start[v] : start[v + 1]], balance)
+            certified[v] = _fan_certified(vertices, faces, around[start[v] : start[v + 1]], balance)
     return certified
 
 
 @numba.njit(cache=True)
-def _fan_certified(vertices, faces, planes, fan, balance) -> bool:  # pragma: no cover - compiled
+def _fan_certified(vertices, faces, fan, balance) -> bool:  # pragma: no cover - compiled
     """Whether the faces ``fan`` (3 × face + corner of the shared vertex) around one vertex meet
     only at it and along shared edges: seen along the coordinate axis closest to their mean
     normal (dropping that coordinate: exact), every face turns the same way about the vertex, the
@@ -207,7 +203,8 @@ def _fan_certified(vertices, faces, planes, fan, balance) -> bool:  # pragma: no
     meet only there. Every sign is certified; an unsure one is a refusal."""
     nx = ny = nz = 0.0
     for entry in fan:
-        nx, ny, nz = nx + planes[entry // 3, 0], ny + planes[entry // 3, 1], nz + planes[entry // 3, 2]
+        plane = _plane(vertices, faces, entry // 3)
+        nx, ny, nz = nx + plane[0], ny + plane[1], nz + plane[2]
     axis = 0 if abs(nx) >= max(abs(ny), abs(nz)) else 1 if abs(ny) >= abs(nz) else 2
     x, y = (axis + 1) % 3, (axis + 2) % 3  # cyclic: the 2D turn has the sign of that normal component
     turn = 1 if (nx, ny, nz)[axis] > 0 else -1
@@ -268,7 +265,7 @@ def _proved_apart(faces, fans, i, j) -> bool:  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True)
-def _decide(vertices, faces, planes, fans, i, j) -> int:  # pragma: no cover - compiled
+def _decide(vertices, faces, fans, i, j) -> int:  # pragma: no cover - compiled
     """The outcome of faces ``i`` and ``j``, by the corners they share."""
     shared, at_i, at_j = 0, -1, -1
     for a in range(3):
@@ -280,7 +277,10 @@ def _decide(vertices, faces, planes, fans, i, j) -> int:  # pragma: no cover - c
                 break
     if shared == 0:
         return _apart_pair(
-            _triangle(vertices, faces, i), _triangle(vertices, faces, j), _plane(planes, i), _plane(planes, j)
+            _triangle(vertices, faces, i),
+            _triangle(vertices, faces, j),
+            _plane(vertices, faces, i),
+            _plane(vertices, faces, j),
         )
     if shared == 1 and not fans[faces[i, at_i]]:
         return _neighbour_pair(
@@ -288,8 +288,8 @@ def _decide(vertices, faces, planes, fans, i, j) -> int:  # pragma: no cover - c
             _triangle(vertices, faces, j),
             at_i,
             at_j,
-            _plane(planes, i),
-            _plane(planes, j),
+            _plane(vertices, faces, i),
+            _plane(vertices, faces, j),
         )
     return APART  # an edge shared (not tested), or a corner whose fan is proved apart
 
@@ -389,7 +389,7 @@ def _grown(buffer, used):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True)
-def _scan(vertices, faces, boxes, tree, pairs, planes, fans, found, kinds):  # pragma: no cover - compiled
+def _scan(vertices, faces, boxes, tree, pairs, fans, found, kinds):  # pragma: no cover - compiled
     """Decide every pair of faces whose boxes overlap within the bucket ``pairs`` (P, 2); the
     pairs not :data:`APART` go to ``found`` (n, 2) and their kind to ``kinds`` (n,) as long as there
     is room. Returns how many there are, and the number of candidate pairs."""
@@ -412,7 +412,7 @@ def _scan(vertices, faces, boxes, tree, pairs, planes, fans, found, kinds):  # p
                 candidates += 1
                 if _proved_apart(faces, fans, x, y):
                     continue
-                kind = _decide(vertices, faces, planes, fans, x, y)
+                kind = _decide(vertices, faces, fans, x, y)
                 if kind != APART:
                     if used < len(kinds):
                         found[used, 0], found[used, 1], kinds[used] = x, y, kind
@@ -421,17 +421,16 @@ def _scan(vertices, faces, boxes, tree, pairs, planes, fans, found, kinds):  # p
 
 
 @numba.njit(cache=True)
-def _search(vertices, faces, low, high):  # pragma: no cover - compiled
-    """Every pair of faces (``faces`` (F, 3) in Morton order, their boxes ``low``, ``high``) whose
-    boxes overlap, decided: (N, 2) pairs that are not :data:`APART`, (N,) their kinds, and the
-    number of candidate pairs."""
+def _search(vertices, faces):  # pragma: no cover - compiled
+    """Every pair of faces (``faces`` (F, 3) in Morton order) whose boxes overlap, decided: (N, 2)
+    pairs that are not :data:`APART`, (N,) their kinds, and the number of candidate pairs."""
+    low, high, _ = _boxes(vertices, faces)
     tree = _tree(low, high)
-    pairs, planes = _bucket_pairs(*tree), _planes(vertices, faces)
-    fans = _fans(vertices, faces, planes)
+    pairs, fans = _bucket_pairs(*tree), _fans(vertices, faces)
     room = 1024
     while True:
         found, kinds = np.empty((room, 2), dtype=np.int64), np.empty(room, dtype=np.int64)
-        used, candidates = _scan(vertices, faces, (low, high), tree, pairs, planes, fans, found, kinds)
+        used, candidates = _scan(vertices, faces, (low, high), tree, pairs, fans, found, kinds)
         if used <= room:
             return found[:used], kinds[:used], candidates
         room = used
@@ -456,9 +455,8 @@ def search(vertices: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, np.ndar
     """
     vertices = np.ascontiguousarray(vertices, dtype=np.float64)
     faces = np.ascontiguousarray(faces, dtype=np.int64)
-    low, high, codes = _boxes(vertices, faces)
-    order = np.argsort(codes, kind="stable")
-    found, kinds, candidates = _search(vertices, faces[order], low[order], high[order])
+    order = np.argsort(_boxes(vertices, faces)[2], kind="stable")  # the boxes are made again, sorted
+    found, kinds, candidates = _search(vertices, faces[order])
     found = np.sort(order[found], axis=1)
     return found[kinds == CROSS], found[kinds == UNSURE], int(candidates)
 
@@ -474,4 +472,4 @@ def fans_apart(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
     """
     vertices = np.ascontiguousarray(vertices, dtype=np.float64)
     faces = np.ascontiguousarray(faces, dtype=np.int64)
-    return _fans(vertices, faces, _planes(vertices, faces))
+    return _fans(vertices, faces)
