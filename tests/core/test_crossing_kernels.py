@@ -119,6 +119,17 @@ def test_an_open_fan_is_not_proved():
     assert not fans_apart(vertices, faces[:-1])[0]  # one face short: the far edges do not close
 
 
+def test_a_fan_whose_far_edges_branch_is_not_proved():
+    """Far edges c→a, a→w, w→b, w→c: each turns the right way and the ray through the first one's
+    midpoint meets one sector, but w starts two edges and ends one (b ends one only)."""
+    angles = np.radians([0.0, 100.0, 200.0, 300.0])  # c, a, w, b
+    rim = np.stack([np.cos(angles), np.sin(angles), np.full(4, 0.1)], axis=1)
+    vertices = np.concatenate([[[0.0, 0.0, 0.0]], rim])
+    c, a, w, b = 1, 2, 3, 4
+    faces = np.array([[0, c, a], [0, a, w], [0, w, b], [0, w, c]])
+    assert not fans_apart(vertices, faces)[0]
+
+
 def test_two_cones_pinched_at_one_vertex_are_not_proved(monkeypatch):
     up, faces = _cone(1, 9)
     down = up * [1, 1, -1] + [0, 0, 0]

@@ -217,9 +217,11 @@ def _fan_certified(vertices, faces, fan, balance) -> bool:  # pragma: no cover -
         balance[start] += 1
         balance[end] -= 1
         good &= _orient2(o, (vertices[start, x], vertices[start, y]), (vertices[end, x], vertices[end, y])) == turn
-    for entry in fan:  # closed, and balance left zero
+    for entry in fan:  # closed: every far corner as often a start as an end
         f, k = entry // 3, entry % 3
-        good &= balance[faces[f, (k + 1) % 3]] == 0
+        good &= balance[faces[f, (k + 1) % 3]] == 0 and balance[faces[f, (k + 2) % 3]] == 0
+    for entry in fan:  # balance left zero, once every count is read
+        f, k = entry // 3, entry % 3
         balance[faces[f, (k + 1) % 3]] = balance[faces[f, (k + 2) % 3]] = 0
     return good and _winds_once(vertices, faces, fan, o, x, y, turn)
 
