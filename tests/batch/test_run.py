@@ -191,6 +191,32 @@ def test_a_resumed_table_of_other_options_is_refused(scheduler, tmp_path, capsys
     assert out.read_bytes() == before
 
 
+def test_strict_refuses_the_files_that_cross_as_analyze_strict_does(scheduler, tmp_path, capsys):
+    """``batch --strict`` (before, accepted and not passed on): a part of two cubes sharing 500 mm³ (by
+    hand) and an assembly TOML placing it are ``refused`` rows with analyze --strict's own line; a
+    clean box is ``ok``; the table records the option, so a resume without it is refused."""
+    folder = tmp_path / "parts"
+    folder.mkdir()
+    write(folder / "two.stl", np.concatenate([cube_soup(size=10.0), cube_soup(offset=(5, 0, 0), size=10.0)]))
+    write(folder / "box.stl", _box_soup(10, 20, 30))
+    (folder / "a.toml").write_text('[[part]]\nfile = "two.stl"\nmaterial = "al6061"\n')
+    out = tmp_path / "s.csv"
+    argv = ["batch", str(folder), "--material", "al6061", "--out", str(out), "--scheduler", scheduler]
+    assert main([*argv, "--strict"]) == 0
+    rows = {Path(r["file"]).name: r for r in read_table(out)}
+    statuses = {name: r["status"] for name, r in rows.items()}
+    assert statuses == {"two.stl": "refused", "a.toml": "refused", "box.stl": "ok"}
+    for name in ("two.stl", "a.toml"):
+        capsys.readouterr()
+        assert main(["analyze", str(folder / name), "--material", "al6061", "--strict"]) == 2
+        assert rows[name]["error"] == capsys.readouterr().err.strip().removeprefix("meshtumble: error: ")
+        assert "500 mm³" in rows[name]["error"] and "refused (--strict)" in rows[name]["error"]
+    assert all(json.loads(r["options"])["strict"] is True for r in rows.values())
+    capsys.readouterr()
+    assert main(argv) == 2
+    assert "holds rows made with other options" in capsys.readouterr().err
+
+
 def test_a_worker_that_dies_is_retried_and_a_file_that_kills_every_worker_is_a_row(scheduler, tmp_path):
     for name in ("fine_1.stl", "fine_2.stl"):
         write(tmp_path / name, _box_soup(1, 2, 3 + len(name)))

@@ -88,3 +88,23 @@ def test_candidate_pairs_are_the_boxes_that_overlap():
         if np.all(boxes[i, 0] < boxes[j, 1]) and np.all(boxes[j, 0] < boxes[i, 1])
     }
     assert set(candidate_pairs(boxes)) == every and every
+
+
+def test_a_strict_step_part_of_an_assembly_toml_is_refused(tmp_path, capsys):
+    """The pin through the plate as a ``[[part]]`` with ``strict = true``: refused as ``analyze
+    --strict`` refuses the file (πr²t = π·20²·5 mm³ in common), naming the entry and its key;
+    without the key the assembly is measured, overlap summed."""
+    from meshtumble.assembly import load_toml
+    from meshtumble.cli import main
+
+    pin_through_plate(tmp_path)
+    toml = tmp_path / "a.toml"
+    toml.write_text('[[part]]\nfile = "pin.step"\nmaterial = "steel"\nstrict = true\n')
+    assert main(["analyze", str(toml)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and err.startswith(f"meshtumble: error: {toml}: part 1: ")
+    assert f"{math.pi * 400 * 5:.6g} mm³ in common" in err and "refused by strict = true in part 1" in err
+    toml.write_text('[[part]]\nfile = "pin.step"\nmaterial = "steel"\n')
+    part = load_toml(toml).components[0].part
+    summed = 100 * 100 * 5 + math.pi * 20**2 * 40
+    assert part.mass_integrals.volume == pytest.approx(summed * MM3, rel=1e-9)

@@ -34,7 +34,8 @@ def load(spec, default_material: Material | None = None) -> Assembly | None:
         ``source`` a ``.toml`` file: an assembly TOML (:func:`load_toml`); a scene file with a
         ``material_map`` (``--material-map``, text or parsed): each named object a component
         (:func:`meshtumble.assembly.scene.load_scene`). ``units``, ``segments``, ``weld_tol``
-        and ``union`` apply to every part as defaults.
+        and ``union`` apply to every part as defaults; ``strict`` (``--strict``) makes every
+        part strict.
     default_material : Material, optional
         The command line's ``--material``/``--density``: the material of a part (or object)
         that names none (and that no pattern of the map matches).
@@ -55,6 +56,7 @@ def load(spec, default_material: Material | None = None) -> Assembly | None:
         "units": spec.units,
         "weld_tol": spec.weld_tol,
         "union": spec.union,
+        "strict": bool(getattr(spec, "strict", False)),
         "deflection": getattr(spec, "deflection", None),
     }
     if is_assembly_file(spec.source):
@@ -86,6 +88,7 @@ def load_toml(
     union: bool = False,
     material_map: MaterialMap | None = None,
     deflection=None,
+    strict: bool = False,
 ) -> Assembly:
     """An assembly TOML (:mod:`meshtumble.assembly.spec`) loaded: parts placed, in SI.
 
@@ -108,6 +111,9 @@ def load_toml(
         Materials by part name for parts that name none.
     deflection : meshtumble.requests.Deflection, optional
         Tessellation of the parts read from B-rep files (STEP, IGES, BREP); mesh files ignore it.
+    strict : bool
+        ``--strict``: every part refused if its surfaces cross or its bodies or solids overlap,
+        whatever its ``strict`` key says (a part with ``strict = true`` is refused so without it).
 
     Returns
     -------
@@ -117,11 +123,12 @@ def load_toml(
     materials = [_material(entry, material_map, default_material) for entry in spec.parts]
     _check_memory(spec.path, spec.parts)
     loaded: dict[tuple, Part] = {}
+    strictly = _strict_sources(spec.path, spec.parts, units, strict)
     components = []
     for entry, material in zip(spec.parts, materials):
         key = _source_key(entry, units)
         if key not in loaded:
-            loaded[key] = _load_entry(entry, units, weld_tol, union, deflection)
+            loaded[key] = _load_entry(entry, units, weld_tol, union, deflection, strict_by=strictly[key])
         part = place_part(loaded[key], entry.rotation, entry.translation, entry.name)
         if entry.mass is not None:
             material = _mass_override(entry, entry.mass, part)
@@ -197,8 +204,26 @@ def _source_key(entry: PartEntry, units: str | None) -> tuple:
     return ("shape", entry.shape, tuple(sorted(entry.dimensions.items())), entry.segments, entry.units or units)
 
 
-def _load_entry(entry: PartEntry, units: str | None, weld_tol: float | None, union: bool, deflection=None) -> Part:
-    """The entry's part, unplaced, in m; a refusal names the entry."""
+def _strict_sources(
+    path: Path, entries: tuple[PartEntry, ...], units: str | None, strict: bool
+) -> dict[tuple, str | None]:
+    """What makes each source (:func:`_source_key`) loaded strictly, as a refusal names it:
+    ``"--strict"``, ``"strict = true in <entry>"`` (the first entry placing it that asks: it is loaded
+    once, and its refusal refuses the assembly whichever entry asked), or None (not strict)."""
+    strictly: dict[tuple, str | None] = {}
+    for entry in entries:
+        key = _source_key(entry, units)
+        if strictly.get(key) is None:
+            by = "--strict" if strict else f"strict = true in {entry.where.removeprefix(f'{path}: ')}"
+            strictly[key] = by if strict or entry.strict else None
+    return strictly
+
+
+def _load_entry(
+    entry: PartEntry, units: str | None, weld_tol: float | None, union: bool, deflection=None, strict_by=None
+) -> Part:
+    """The entry's part, unplaced, in m; a refusal names the entry. ``strict_by`` (``"--strict"``,
+    ``"strict = true"``, None: not strict) loads it strictly and is named in a strict refusal."""
     from ..cad import CAD_FORMATS
 
     try:
@@ -210,6 +235,7 @@ def _load_entry(entry: PartEntry, units: str | None, weld_tol: float | None, uni
                 weld_tol=weld_tol,
                 union=union,
                 deflection=deflection if cad else None,
+                strict=strict_by is not None,
                 units_by=f"the assembly's [[part]] units = {entry.units!r}" if entry.units else "--units",
             )
         from ..shapes import SHAPES  # lazily, as geometry does: shapes builds its parts with geometry
@@ -224,7 +250,8 @@ def _load_entry(entry: PartEntry, units: str | None, weld_tol: float | None, uni
         except (ValueError, TypeError) as exc:
             raise MeshtumbleError(f"{entry.shape}: {exc}") from None
     except MeshtumbleError as exc:
-        raise MeshtumbleError(f"{entry.where}: {exc}") from None
+        message = str(exc) if strict_by in (None, "--strict") else str(exc).replace("--strict", strict_by)
+        raise MeshtumbleError(f"{entry.where}: {message}") from None
 
 
 def _check_memory(path: Path, entries: tuple[PartEntry, ...]) -> None:

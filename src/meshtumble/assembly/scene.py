@@ -30,6 +30,7 @@ def load_scene(
     weld_tol: float | None = None,
     union: bool = False,
     deflection=None,
+    strict: bool = False,
 ) -> Assembly:
     """Each named object of a scene file as a component, its material by name.
 
@@ -43,8 +44,9 @@ def load_scene(
         (:func:`~meshtumble.assembly.materials_map.parse_material_map`).
     default_material : Material, optional
         For an object no pattern matches; without it such an object is refused, naming it.
-    units, weld_tol, union, deflection
-        As for :func:`meshtumble.geometry.load_part`.
+    units, weld_tol, union, deflection, strict
+        As for :func:`meshtumble.geometry.load_part` (``strict``: every object refused if its
+        surfaces cross or its bodies or solids overlap).
 
     Returns
     -------
@@ -61,7 +63,9 @@ def load_scene(
 
     if text.strip().lower() in SHAPES and not os.path.lexists(text):
         raise MeshtumbleError(f"--material-map: {text} is a built-in shape, one solid of one material; give --material")
-    objects = load_objects(text, units, weld_tol=weld_tol, union=union, max_objects=MAX_ENTRIES, deflection=deflection)
+    objects = load_objects(
+        text, units, weld_tol=weld_tol, union=union, strict=strict, max_objects=MAX_ENTRIES, deflection=deflection
+    )
     names = unique_names([name for name, _, _ in objects])
     components = []
     for index, (name, (given, placement, part)) in enumerate(zip(names, objects), start=1):

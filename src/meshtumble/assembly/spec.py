@@ -13,6 +13,7 @@
     material = "al6061"                  # or density = "2.7 g/cm^3", or mass = "125 g"
     translate = [0, 0, 0]
     rotate_deg = [0, 0, 30]              # Rx, Ry, Rz about the fixed axes, R = Rz·Ry·Rx; p -> R p + t
+    strict = true                        # refuse the part if its surfaces cross or its solids overlap
 
     [[point_mass]]
     name = "battery"
@@ -25,6 +26,12 @@ assembly's ``[units] length`` like every other position in the file (a dimension
 At most one of ``material``, ``density``, ``mass`` (a mass override: the density follows from
 the part's volume); with none the caller's default applies. Names are unique across parts and
 point masses. Every refusal is one line naming the TOML, the entry and the key.
+
+``strict`` (true or false) at the top of the file is every part's default, a ``[[part]]``'s own
+overrides it; ``--strict`` on the command line makes every part strict. A strict part is refused
+as ``analyze --strict`` refuses a file: any crossing of its surfaces or overlap of its bodies or
+solids (mesh or B-rep). Parts overlapping *each other* are not judged: components of an assembly
+may interpenetrate, their volumes add (see :func:`meshtumble.massprops.analyze_assembly`).
 """
 
 from __future__ import annotations
@@ -57,6 +64,9 @@ PART_KEYS = ("name", "file", "shape", "units", "material", "density", "mass", "t
 SHAPE_KEYS = ("segments",)
 POINT_MASS_KEYS = ("name", "mass", "at")
 
+#: the keys saying how strictly a part is checked: at the top of the file (every part's default) and in a [[part]]
+STRICT_KEYS = ("strict",)
+
 _MASS = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?|[-+]?(?:nan|inf))\s*(\S*)\s*$", re.I)
 
 
@@ -87,6 +97,9 @@ class PartEntry:
     rotation : ndarray, shape (3, 3)
     translation : ndarray, shape (3,)
         m.
+    strict : bool
+        Refuse the part if its surfaces cross or its bodies or solids overlap (``strict``, its
+        own or the file's).
     """
 
     where: str
@@ -101,6 +114,7 @@ class PartEntry:
     mass_text: str | None = None
     rotation: np.ndarray = field(default_factory=lambda: np.eye(3))
     translation: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    strict: bool = False
 
 
 @dataclass(frozen=True, eq=False)
@@ -161,7 +175,8 @@ def read_assembly_toml(path: str | os.PathLike, *, segments: int | None = None) 
     """
     path = Path(path)
     data = read_toml(path)
-    refuse_unknown_keys(data, TOP_KEYS, str(path))
+    refuse_unknown_keys(data, TOP_KEYS + STRICT_KEYS, str(path))
+    strict = _flag(str(path), data, "strict", False)
     name = data.get("name", path.stem)
     name = _check_name(str(path), name)
     units_table = data.get("units", {})
@@ -178,7 +193,7 @@ def read_assembly_toml(path: str | os.PathLike, *, segments: int | None = None) 
     if not parts and not masses:
         raise MeshtumbleError(f"{path}: no [[part]] and no [[point_mass]]: an assembly needs at least one")
     scale = length_scale(units)
-    entries = tuple(_part(path, i, table, scale, segments) for i, table in enumerate(parts, 1))
+    entries = tuple(_part(path, i, table, scale, segments, strict) for i, table in enumerate(parts, 1))
     point_masses = tuple(_point_mass(path, i, table, scale) for i, table in enumerate(masses, 1))
     seen: dict[str, str] = {}
     for where, entry_name in [(e.where, e.name) for e in entries] + [(w, n) for n, _, _, w in point_masses]:
@@ -215,7 +230,7 @@ def _where(path: Path, kind: str, index: int, table: dict) -> str:
     return f"{path}: {kind} {index}" + (f" {name!r}" if isinstance(name, str) else "")
 
 
-def _part(path: Path, index: int, table: dict, scale: float, segments: int | None) -> PartEntry:
+def _part(path: Path, index: int, table: dict, scale: float, segments: int | None, strict: bool) -> PartEntry:
     from ..shapes import SHAPES
 
     where = _where(path, "part", index, table)
@@ -226,7 +241,7 @@ def _part(path: Path, index: int, table: dict, scale: float, segments: int | Non
             raise MeshtumbleError(f"{where}: shape {shape!r}: not a built-in shape (known: {', '.join(SHAPES)})")
         shape_key = shape.strip().lower()
         found = SHAPES[shape_key]
-    refuse_unknown_keys(table, PART_KEYS + ((*found.parameters, *SHAPE_KEYS) if found else ()), where)
+    refuse_unknown_keys(table, PART_KEYS + STRICT_KEYS + ((*found.parameters, *SHAPE_KEYS) if found else ()), where)
     if ("file" in table) == (found is not None):
         raise MeshtumbleError(f"{where}: give exactly one of file and shape")
     given = [key for key in ("material", "density", "mass") if key in table]
@@ -272,7 +287,7 @@ def _part(path: Path, index: int, table: dict, scale: float, segments: int | Non
     translation = _vector(where, table, "translate", scale, MAX_COORDINATE)
     return PartEntry(
         where, name, file, shape_key, dimensions, part_segments, units,
-        material, mass, mass_text, rotation, translation,
+        material, mass, mass_text, rotation, translation, _flag(where, table, "strict", strict),
     )  # fmt: skip
 
 
@@ -312,6 +327,14 @@ def _text(where: str, key: str, value) -> str:
 def _unit(where: str, value, key: str) -> str:
     if not isinstance(value, str) or value not in LENGTH_M:
         raise MeshtumbleError(f"{where}: {key} {value!r}: unknown length unit (choose from {', '.join(LENGTH_M)})")
+    return value
+
+
+def _flag(where: str, table: dict, key: str, default: bool) -> bool:
+    """``table[key]``, true or false (``default`` if absent)."""
+    value = table.get(key, default)
+    if not isinstance(value, bool):
+        raise MeshtumbleError(f"{where}: {key}: expected true or false, got {value!r}")
     return value
 
 

@@ -56,7 +56,8 @@ GROUP_FILES = 16
 class BatchOptions:
     """What every file of a batch is analysed with (``--material``, ``--density``, ``--units``,
     ``--weld-tol``, ``--union``, ``--material-map``, ``--deflection``, the last for its B-rep
-    files only); recorded in each row's ``options`` (JSON) so that a resumed batch is the same.
+    files only, and ``--strict``: a file whose surfaces cross or whose bodies or solids overlap is
+    a ``refused`` row); recorded in each row's ``options`` (JSON) so that a resumed batch is the same.
     The options left at their defaults are not written, so that a table made before an option
     existed is resumed alike."""
 
@@ -69,12 +70,15 @@ class BatchOptions:
     deflection: Deflection | None = None
     geometry: str | None = None
     package_path: tuple[str, ...] | None = None
+    strict: bool = False
 
     def to_json(self) -> str:
         settings: dict = {"material": self.material, "density": self.density, "units": self.units}
         settings["weld_tol"] = self.weld_tol
         if self.union:
             settings["union"] = True
+        if self.strict:
+            settings["strict"] = True
         if self.material_map is not None:
             settings["material_map"] = self.material_map
         if self.deflection is not None:
@@ -95,6 +99,7 @@ class BatchOptions:
             union=self.union,
             material_map=self.material_map,
             deflection=self.deflection if brep else None,
+            strict=self.strict,
         )
 
 

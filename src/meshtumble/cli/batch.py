@@ -68,6 +68,7 @@ def run(args: argparse.Namespace) -> int:
         union=bool(args.union),
         material_map=checked_material_map(args.material_map),
         deflection=args.deflection,
+        strict=bool(args.strict),
     )
     tty = sys.stderr.isatty()
 
