@@ -370,7 +370,12 @@ def part_frame_mesh(analysis) -> tuple[np.ndarray, np.ndarray]:
 
     For an assembly, its components' meshes one after the other in component order
     (:meth:`meshtumble.assembly.Assembly.merged_vertices_faces`), so that each part is a range of faces.
+    The one place the run folder's triangles are taken: a B-rep face without triangles is warned of
+    here (:func:`meshtumble.cad.facets.warn_untessellated`).
     """
+    from .cad.facets import warn_untessellated
+
+    warn_untessellated(analysis, "the recording, glTF, video and part picture")
     assembly = getattr(analysis, "assembly", None)
     if assembly is None:
         return analysis.part.vertices - analysis.properties.centroid, analysis.part.faces

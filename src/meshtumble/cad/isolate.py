@@ -52,13 +52,15 @@ def _send(message: tuple) -> None:
         view = view[os.write(fd, view) :]
 
 
-def _child(work: Callable[[], Any], fd: int) -> None:
-    """Run ``work`` in the forked child and send its outcome; never returns."""
+def _child(work: Callable[[], Any], fd: int, mask) -> None:
+    """Run ``work`` in the forked child and send its outcome; never returns. ``mask``: the signal
+    mask to restore once the stop signals' default actions are back."""
     code = 0
     try:
         faulthandler.disable()  # a crash is the parent's to report, in one line
         for signum in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
             signal.signal(signum, signal.SIG_DFL)  # the parent's handlers raise; here: die
+        signal.pthread_sigmask(signal.SIG_SETMASK, mask)
         _channel["fd"] = fd
         try:
             _send(("result", work()))
@@ -101,13 +103,17 @@ def run_isolated(work: Callable[[], T], where: str) -> T:
     if not hasattr(os, "fork"):
         return work()
     read_end, write_end = os.pipe()
+    # the stop signals are held from the fork until the parent is inside ``try``: one that came in
+    # between left the child working on, orphaned (found on a loaded machine by test_isolate)
+    mask = signal.pthread_sigmask(signal.SIG_BLOCK, STOP_SIGNALS)
     pid = os.fork()
     if pid == 0:  # pragma: no cover - the child (its coverage is not collected)
         os.close(read_end)
-        _child(work, write_end)
-    os.close(write_end)
+        _child(work, write_end, mask)
     status = None
     try:
+        os.close(write_end)
+        signal.pthread_sigmask(signal.SIG_SETMASK, mask)
         messages = _read_messages(read_end)
         _, status = os.waitpid(pid, 0)
     finally:

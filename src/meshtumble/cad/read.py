@@ -19,7 +19,7 @@ from . import CAD_FORMATS, MAX_FACES
 from .isolate import risk
 from .loadcheck import judge, load_failures
 from .ocp import matrix, quiet, require
-from .stepunits import check_units
+from .stepunits import AppliedUnits, applied_units, check_units
 from .workload import check_workload
 
 #: STEP and IGES unit names (lower case, as OpenCASCADE reports them) → keys of LENGTH_M
@@ -155,10 +155,12 @@ def _read_xcaf(path: Path, kind: str) -> CadFile:
         )
     work_session = reader.Reader().WS() if kind == "STEP" else reader.WS()
     failures = load_failures(work_session, work_session.Model())
+    applied = None
     if kind == "STEP":
         check_units(path, work_session.Model())
         check_workload(path, work_session.Model(), MAX_FACES)
-    unit, notes = _declared_unit(reader, kind)
+        applied = applied_units(path, work_session.Model())
+    unit, notes = _declared_unit(reader, kind) if applied is None else _applied_unit(applied)
     if failures:  # if the translation crashes (it did on a dangling reference), this is why
         more = f" (and {len(failures) - 1} more)" if len(failures) > 1 else ""
         risk(f"a broken {kind} file: {failures[0].said}{more}")
@@ -207,6 +209,39 @@ def _declared_unit(reader, kind: str) -> tuple[str | None, list[str]]:
     if unit not in LENGTH_M:  # the shapes are in mm all the same (OpenCASCADE converted them)
         return "mm", [f"the file declares its lengths in {unit!r}; converted by OpenCASCADE, reported in mm"]
     return unit, []
+
+
+def _unit_name(mm: float) -> str:
+    """A length unit of ``mm`` millimetres: its key of LENGTH_M, else ``"<mm> mm"``."""
+    found = [key for key, metres in LENGTH_M.items() if abs(metres * 1e3 - mm) <= 1e-9 * mm]
+    return found[0] if found else f"{mm:.6g} mm"
+
+
+def _applied_unit(applied: AppliedUnits) -> tuple[str, list[str]]:
+    """The length unit reported for a STEP file whose contexts declare several
+    (:func:`~meshtumble.cad.stepunits.applied_units`): the one OpenCASCADE applied to its solids,
+    and a note naming it and the others (found in Inventor 2013's 11752.stp: inch declared for
+    the product's placement-only representation, mm for its solid; ``FileUnits`` said inch)."""
+    solids, others = [_unit_name(mm) for mm in applied.solids], [_unit_name(mm) for mm in applied.others]
+    rest = (
+        f"; {' and '.join(others)} {'is' if len(others) == 1 else 'are'} declared by representations that hold "
+        f"no solid (placements, presentation), applied to nothing measured"
+        if others
+        else ""
+    )
+    if len(solids) == 1 and solids[0] in LENGTH_M:
+        unit = solids[0]
+        return unit, [
+            f"the file declares {len(solids) + len(others)} length units: OpenCASCADE applied {unit}, the unit "
+            f"of the representations holding its solids, to its shapes{rest}; lengths reported in {unit}"
+        ]
+    if len(solids) > 1:
+        said = f"its solids' representations declare {len(solids)} length units ({', '.join(solids)}), each solid "
+        said += "scaled by OpenCASCADE by its own"
+    else:
+        said = f"its solids' representations declare {solids[0]}" if solids else "no solid's representation declares"
+        said += " a length unit" if not solids else ""
+    return "mm", [f"{said}{rest}; lengths reported in mm"]
 
 
 def _name(label) -> str | None:

@@ -9,6 +9,7 @@ was read as millimetres (found by a hostile try-out). Each is refused here with 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import MeshtumbleError
@@ -98,3 +99,67 @@ def check_units(path: Path, model) -> None:
                     f"{path}: it declares a length unit of {mm:.6g} mm, which is not a length "
                     f"(a unit must be positive, from {low:g} to {high:g} mm)"
                 )
+
+
+@dataclass(frozen=True)
+class AppliedUnits:
+    """The length units of a STEP file whose contexts declare more than one, as OpenCASCADE applies
+    them: each shape representation's geometry is scaled by the length unit of its own context.
+
+    Attributes
+    ----------
+    solids : tuple of float
+        The distinct length units (mm) of the representations that hold solids or shell models:
+        the units OpenCASCADE applied to the shapes measured.
+    others : tuple of float
+        The distinct length units (mm) of the other representations (placements, presentation:
+        Inventor 2013 put its styles in a context of its own), absent from ``solids``: declared,
+        and applied to nothing measured.
+    """
+
+    solids: tuple[float, ...]
+    others: tuple[float, ...]
+
+
+def _length_of_context(context) -> float | None:
+    """The length unit (mm) of a representation's context, None without one."""
+    from OCP.StepGeom import StepGeom_GeomRepContextAndGlobUnitAssCtxAndGlobUncertaintyAssCtx as Complex
+    from OCP.StepRepr import StepRepr_GlobalUnitAssignedContext
+
+    if isinstance(context, Complex):
+        context = context.GlobalUnitAssignedContext()
+    if not isinstance(context, StepRepr_GlobalUnitAssignedContext):
+        return None
+    units = context.Units()
+    lengths = [_named_unit_mm(units.Value(i)) for i in range(1, units.Length() + 1)]
+    return next((mm for mm in lengths if mm is not None), None)
+
+
+def _holds_solid(representation) -> bool:
+    from OCP.StepShape import StepShape_ShellBasedSurfaceModel, StepShape_SolidModel
+
+    items = representation.Items()
+    kinds = (StepShape_SolidModel, StepShape_ShellBasedSurfaceModel)
+    return any(isinstance(items.Value(i), kinds) for i in range(1, items.Length() + 1))
+
+
+def applied_units(path: Path, model) -> AppliedUnits | None:
+    """The length units OpenCASCADE applies to ``model``'s shapes when its global unit contexts
+    declare more than one (:class:`AppliedUnits`); None when they declare one (or the file has at
+    most one context: nothing is walked then)."""
+    from OCP.StepRepr import StepRepr_Representation
+
+    if path.read_bytes().count(b"GLOBAL_UNIT_ASSIGNED_CONTEXT") < 2:
+        return None
+    solids: dict[float, None] = {}
+    others: dict[float, None] = {}
+    for i in range(1, model.NbEntities() + 1):
+        entity = model.Value(i)
+        if not isinstance(entity, StepRepr_Representation):
+            continue
+        mm = _length_of_context(entity.ContextOfItems())
+        if mm is not None:
+            (solids if _holds_solid(entity) else others)[mm] = None
+    if len({*solids, *others}) < 2:
+        return None
+    return AppliedUnits(tuple(solids), tuple(mm for mm in others if mm not in solids))

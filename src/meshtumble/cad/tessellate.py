@@ -111,7 +111,7 @@ def _retry(faces: list, linear: float, angular: float, where: str) -> list[str]:
     return notes
 
 
-def tessellate(shape, linear: float, angular: float, where: str) -> tuple[np.ndarray, list[str]]:
+def tessellate(shape, linear: float, angular: float, where: str) -> tuple[np.ndarray, list[str], str]:
     """:func:`tessellate_with` Delabella's algorithm in a child process of its own, and with
     Watson's here when that crashes (BRepMesh's Delabella crashed with a segmentation fault on an
     Inventor 2021 part, extruder-idler-mmu2s.stp of Prusa's i3); the same arguments and result."""
@@ -121,17 +121,18 @@ def tessellate(shape, linear: float, angular: float, where: str) -> tuple[np.nda
         return run_isolated(lambda: tessellate_with(shape, linear, angular, where, True), where)
     except Crashed:
         risk("OpenCASCADE's BRepMesh crashed tessellating it with Delabella's algorithm and with Watson's")
-        triangles, notes = tessellate_with(shape, linear, angular, where, False)
+        triangles, notes, missing = tessellate_with(shape, linear, angular, where, False)
         risk("")
         note = "BRepMesh crashed with Delabella's algorithm: tessellated with Watson's"
-        return triangles, [note, *notes]
+        return triangles, [note, *notes], missing
 
 
 def tessellate_with(
     shape, linear: float, angular: float, where: str, delabella: bool = True
-) -> tuple[np.ndarray, list[str]]:
-    """Triangles (n, 3, 3) float64, mm, of ``shape``'s faces, wound outwards, and notes on faces
-    that had to be meshed again (:func:`_retry`).
+) -> tuple[np.ndarray, list[str], str]:
+    """Triangles (n, 3, 3) float64, mm, of ``shape``'s faces, wound outwards, notes on faces
+    that had to be meshed again (:func:`_retry`), and the faces that have no triangles, as
+    :func:`missing_faces` names them (``""``: none).
 
     Parameters
     ----------
@@ -159,10 +160,11 @@ def tessellate_with(
     _mesh(shape, _parameters(linear, angular, delabella), where)
     faces = _faces(shape)
     notes = _retry(faces, linear, angular, where)
-    pieces = []
-    for face in faces:
+    pieces, missing = [], []
+    for number, face in enumerate(faces, start=1):
         triangulation, location = _triangulation(face)
         if triangulation is None:  # left out, and said by _retry
+            missing.append(number)
             continue
         nodes = np.array([triangulation.Node(i).Coord() for i in range(1, triangulation.NbNodes() + 1)])
         corners = np.array([triangulation.Triangle(i).Get() for i in range(1, triangulation.NbTriangles() + 1)]) - 1
@@ -174,7 +176,17 @@ def tessellate_with(
         pieces.append(nodes[corners])
     if not pieces:
         raise MeshtumbleError(f"{where}: no face to tessellate")
-    return without_collapsed(np.concatenate(pieces)), notes
+    return without_collapsed(np.concatenate(pieces)), notes, missing_faces(missing, len(faces))
+
+
+def missing_faces(missing: list[int], faces: int) -> str:
+    """``"face 11 of 93"``, ``"faces 1, 67, 68 of 1011"`` (the first ten named): the faces of a
+    shape of ``faces`` faces numbered (1-based, in :func:`_faces`'s order) in ``missing``; ``""``
+    when none."""
+    if not missing:
+        return ""
+    which = ", ".join(str(i) for i in missing[:10]) + (f", ... ({len(missing)} in all)" if len(missing) > 10 else "")
+    return f"face{'s' if len(missing) > 1 else ''} {which} of {faces}"
 
 
 def without_collapsed(triangles: np.ndarray) -> np.ndarray:

@@ -164,9 +164,29 @@ def _quiet_libraries():
         with warnings.catch_warnings():
             if not sys.warnoptions:
                 warnings.simplefilter("ignore")
+            _show_own_warnings()
             yield
     finally:
         root.removeHandler(handler)
+
+
+def _show_own_warnings() -> None:
+    """meshtumble's own warnings (:class:`~meshtumble.errors.MeshtumbleWarning`) as
+    ``meshtumble: warning: <message>``, each message once (inside ``catch_warnings``, which puts
+    the filters and ``showwarning`` back)."""
+    from ..errors import MeshtumbleWarning
+
+    shown, seen = warnings.showwarning, set()
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        if not issubclass(category, MeshtumbleWarning):
+            shown(message, category, filename, lineno, file, line)
+        elif str(message) not in seen:  # a study's three runs of one part: said once
+            seen.add(str(message))
+            print(f"meshtumble: warning: {message}", file=sys.stderr)
+
+    warnings.filterwarnings("always", category=MeshtumbleWarning)
+    warnings.showwarning = show
 
 
 def main(argv: list[str] | None = None) -> int:

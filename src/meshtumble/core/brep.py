@@ -109,6 +109,10 @@ class BrepSummary:
         L³: the volume this part's solids share with one another and with the solids of the
         parts before it in its file (pairwise common volumes, exact), counted twice in
         ``integrals``; 0.0 when none overlap (summed over parts, it is the file's).
+    untessellated : tuple of str
+        The faces its tessellation lacks (BRepMesh gave them no triangles), one entry per part,
+        e.g. ``"face 11 of 93"`` or ``"part 'Mount': faces 1, 67 of 1011"``; empty when it has
+        them all. The integrals are exact all the same; what needs triangles says so.
     """
 
     integrals: SurfaceIntegrals
@@ -119,6 +123,7 @@ class BrepSummary:
     linear_deflection: float
     angular_deflection: float
     overlap: float = 0.0
+    untessellated: tuple[str, ...] = ()
 
     #: what the JSON's ``brep.method`` says
     method: ClassVar[str] = "brep"
@@ -149,6 +154,7 @@ def combined(summaries: list[BrepSummary] | tuple[BrepSummary, ...]) -> BrepSumm
         linear_deflection=max(s.linear_deflection for s in summaries),
         angular_deflection=max(s.angular_deflection for s in summaries),
         overlap=sum(s.overlap for s in summaries),
+        untessellated=tuple(dict.fromkeys(entry for s in summaries for entry in s.untessellated)),
     )
 
 

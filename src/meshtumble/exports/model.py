@@ -120,9 +120,11 @@ def rigid_body(analysis) -> RigidBody:
     already placed in assembly coordinates, with its palette colour; point masses add to the
     inertial block only (they have no mesh).
     """
+    from ..cad.facets import warn_untessellated
     from ..outputs import PART_COLOR
     from ..record import palette_color, run_name
 
+    warn_untessellated(analysis, "the exported meshes")
     p = analysis.properties
     assembly = getattr(analysis, "assembly", None)
     if assembly is None:

@@ -87,6 +87,7 @@ def _read_here(path: Path, deflection, union: bool, strict: bool) -> MeshData:
             linear_deflection=linear_mm,
             angular_deflection=angular,
             overlap=float(v),
+            untessellated=_untessellated(p.name if several else None, meshed[p.key][2]),
         ).scaled(1.0 / per_unit)
         for p, v in zip(cad.parts, shared)
     ]
@@ -108,6 +109,14 @@ def _read_here(path: Path, deflection, union: bool, strict: bool) -> MeshData:
     data = finish_pieces(path, pieces, unit, [p.name for p in cad.parts], notes, transforms=transforms)
     colours = tuple(p.colour for p in cad.parts)
     return dataclasses.replace(data, brep=tuple(summaries), body_colours=colours)
+
+
+def _untessellated(part: str | None, missing: str) -> tuple[str, ...]:
+    """:attr:`BrepSummary.untessellated` of a part (its name when the file has several) whose
+    tessellation lacks ``missing`` (:func:`meshtumble.cad.tessellate.missing_faces`)."""
+    if not missing:
+        return ()
+    return (missing if part is None else f"part {part!r}: {missing}",)
 
 
 def read_cad_checked(path: Path):
