@@ -20,9 +20,10 @@ STL), both checked to leave ``OCP`` unimported, and ``import`` of the OCP module
     python benchmarks/bench_step.py --placements 1000
 
 A product (the plate drilled with 10 × 10 holes) placed once and ``--placements`` times, side by
-side, in a STEP assembly: ``read_cad_file`` (parse, translate, checks, integration, overlap,
-tessellation, in its child process) of each, and their ratio (each product is integrated and
-tessellated once: the target is ≤ 2×).
+side, in a STEP assembly: ``analyze_part`` of each (parse, translate, checks, integration, overlap,
+tessellation in a child process, then the mass properties of the copies in closed form), both in
+this run, their ratio against the goal (≤ 2×) and whether it is met; and the reader's whole soup
+(every copy's triangles, what the recording and exports expand to), without a goal.
 
     python benchmarks/bench_step.py --files A.step B.stp ...
 
@@ -34,6 +35,7 @@ OpenCASCADE's own ``STEPControl_Reader`` read and ``BRepGProp`` volume integrati
 from __future__ import annotations
 
 import argparse
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -114,6 +116,7 @@ def bench_files(paths: list[Path], repeat: int) -> None:
     from meshtumble.readers.cad import read_cad_file
 
     print(f"{'file':<44} {'kB':>7} {'OCCT s':>8} {'ours s':>8} {'ratio':>6}  volume agreement")
+    ratios = []
     for path in paths:
         with quiet():
             occt, volume = best(repeat, lambda: occt_read_and_integrate(path))  # noqa: B023 - called at once
@@ -125,22 +128,35 @@ def bench_files(paths: list[Path], repeat: int) -> None:
         mine = sum(b.integrals.volume for b in data.brep)
         scale = 1.0 if data.unit is None else {"mm": 1.0, "cm": 1e3, "m": 1e9, "in": 25.4**3, "um": 1e-9}[data.unit]
         agreement = mine * scale / volume - 1 if volume else float("nan")
+        ratios.append(ours / occt)
         print(f"{path.name[:44]:<44} {path.stat().st_size / 1e3:7.0f} {occt:8.2f} {ours:8.2f} {ours / occt:6.2f}  "
               f"{agreement:+.1e}")  # fmt: skip
+    if ratios:
+        median = statistics.median(ratios)
+        print(f"median of {len(ratios)} files: {median:.2f} × OpenCASCADE's read + BRepGProp (goal ≤ 3): "
+              f"{'met' if median <= 3 else 'NOT met'}; worst {max(ratios):.2f} ×")  # fmt: skip
 
 
 def bench_placements(count: int, repeat: int, folder: Path) -> None:
-    """A product placed once and ``count`` times: meshtumble's read of each, and their ratio."""
+    """A product placed once and ``count`` times: meshtumble's analysis of each (``analyze_part``:
+    read, checks, integration, overlaps, tessellation, mass properties), and their ratio; also the
+    reader alone asked for the whole soup (what the recording and exports expand to)."""
     from OCP.gp import gp_Trsf, gp_Vec
 
     from meshtumble.cad.ocp import quiet
+    from meshtumble.massprops import analyze_part
+    from meshtumble.materials import find_material
     from meshtumble.readers.cad import read_cad_file
+    from meshtumble.requests import Deflection, PartSpec
 
     sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
     from cad.stepfiles import write_assembly
 
-    shape = plate(10)
-    times = {}
+    shape, steel = plate(10), find_material("steel")
+    # one deflection for both files (the default, 1e-4 of the diagonal, would mesh the copies of the
+    # larger file coarser): that of the plate alone, so that the product's triangles are the same
+    deflection = Deflection(1e-4 * 300e-3 * 2**0.5, None)
+    times, reads, soups = {}, {}, {}
     for n in (1, count):
         placements = []
         for i in range(n):
@@ -150,10 +166,18 @@ def bench_placements(count: int, repeat: int, folder: Path) -> None:
         path = folder / f"plates{n}.step"
         with quiet():
             write_assembly(path, placements)
-        times[n], data = best(repeat, lambda: read_cad_file(path))  # noqa: B023 - called at once
-        print(f"  {n:5d} placement{'s' if n > 1 else ' '}: {times[n]:7.2f} s, {len(data.triangles)} triangles, "
+        spec = PartSpec(source=str(path), deflection=deflection)
+        times[n], analysis = best(repeat, lambda: analyze_part(spec, steel))  # noqa: B023 - called at once
+        reads[n], _ = best(repeat, lambda: read_cad_file(path, deflection=deflection, instances=True))  # noqa: B023
+        soups[n], data = best(1, lambda: read_cad_file(path, deflection=deflection))  # noqa: B023 - called at once
+        mass = analysis.properties.mass
+        print(f"  {n:5d} placement{'s' if n > 1 else ' '}: analyze {times[n]:7.2f} s (mass {mass:.6g} kg), "
+              f"read {reads[n]:7.2f} s, whole soup read {soups[n]:7.2f} s, {len(data.triangles)} triangles, "
               f"{path.stat().st_size / 1e3:.0f} kB of STEP")  # fmt: skip
-    print(f"  {count} placements cost {times[count] / times[1]:.2f} × one (target ≤ 2)")
+    for what, measured in (("analyze", times), ("read (instanced)", reads)):
+        ratio = measured[count] / measured[1]
+        print(f"  {what}: {count} placements cost {ratio:.2f} × one (goal ≤ 2): {'met' if ratio <= 2 else 'NOT met'}")
+    print(f"  (the whole soup, for the recording and exports: {soups[count] / soups[1]:.2f} × one; no goal)")
 
 
 def bench_only(args) -> int:

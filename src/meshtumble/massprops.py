@@ -28,6 +28,7 @@ from .core.tolerances import SYMMETRY_RTOL
 from .core.triangles import MassProperties, properties_from_integrals, properties_from_totals, summed_integrals
 from .errors import MeshtumbleError
 from .geometry import Part
+from .geometry.instances import copies, part_points
 from .limits import check_symmetry_tol
 from .materials import Material, part_material
 from .plausibility import Spread, extents, with_mass_warnings
@@ -152,8 +153,8 @@ class Analysis:
                 "source": self.material.source,
             },
             "mesh": {
-                "triangles": int(len(part.faces)),
-                "vertices": int(len(part.vertices)),
+                "triangles": int(len(part.faces)) * copies(part),
+                "vertices": int(len(part.vertices)) * copies(part),
                 "bodies": part.bodies,
                 "closed": part.closed,
                 "inverted_fixed": part.inverted_fixed,
@@ -161,7 +162,7 @@ class Analysis:
                 "warnings": list(part.warnings),
                 "notes": list(part.notes),
             },
-            **extents(part.vertices, p.centroid, p.principal_axes),
+            **extents(part_points(part), p.centroid, p.principal_axes),
             "method": part.method,
             **({} if part.error_bound_rel is None else {"error_bound_rel": part.error_bound_rel}),
             "overlap_m3": float(part.brep.overlap) if part.brep is not None else _finite_or_none(part.overlap),

@@ -304,6 +304,10 @@ def with_mass_warnings(part, material, mass: float):
     """``part`` (:class:`~meshtumble.geometry.Part`) with a warning added when ``mass`` (kg) is
     implausible for it in ``material`` (:class:`~meshtumble.materials.Material`;
     :func:`mass_warnings`)."""
-    extent = float(np.ptp(part.vertices, axis=0).max()) if len(part.vertices) else 0.0
+    from .core.mesh import copies_extremes  # an instanced part's copies (meshtumble.geometry.instances)
+
+    instances = getattr(part, "instances", None)
+    points = part.vertices if instances is None else copies_extremes(part.vertices, instances)
+    extent = float(np.ptp(points, axis=0).max()) if len(part.vertices) else 0.0
     said = mass_warnings(mass, extent, part.units, part.units_source, material.name, material.density)
     return dataclasses.replace(part, warnings=(*part.warnings, *said)) if said else part

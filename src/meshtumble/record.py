@@ -337,6 +337,9 @@ class RunRecord(MotionRecord):
         material_map : str, optional
             See above.
         """
+        from .geometry.instances import expanded_analysis
+
+        analysis = expanded_analysis(analysis)  # every copy of an instanced part, for every writer
         vertices, faces = part_frame_mesh(analysis)
         p = analysis.properties
         parts, point_masses = assembly_pieces(analysis)

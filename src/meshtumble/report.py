@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from .compare import Comparison
+from .geometry.instances import copies, part_points
 from .massprops import Analysis, displayed_tensor
 from .plausibility import extents
 from .units import (
@@ -61,14 +62,14 @@ def analysis_report(
     mass_unit, to_mass = units.mass, MASS_KG[units.mass]
     inertia_scale = INERTIA_KG_M2[units.inertia]
     iu = inertia_label(units.inertia)
-    size = float(np.ptp(part.vertices, axis=0).max())  # the part's largest extent, m
+    size = float(np.ptp(part_points(part), axis=0).max())  # the part's largest extent, m
     source_label = UNITS_SOURCE_LABEL.get(getattr(part, "units_source", None) or "")
     units_from = f" {source_label}" if source_label else ""
     lines = [
         f"Part               {part.name}  ({part.source}; lengths in {part.units}{units_from})"
         + SOLID_METHOD_LABEL.get(getattr(part, "method", "exact"), ""),
         *brep_lines(part),
-        f"{'Tessellation' if part.brep else 'Mesh':<19}{len(part.faces)} triangles, "
+        f"{'Tessellation' if part.brep else 'Mesh':<19}{len(part.faces) * copies(part)} triangles, "
         f"{part.bodies} bod{'y' if part.bodies == 1 else 'ies'}, "
         f"{'closed' if part.closed else 'open'}"
         + (f", {part.degenerate} degenerate ignored" if part.degenerate else "")
@@ -152,7 +153,7 @@ def analysis_report(
 
 def extents_lines(analysis: Analysis, length: str, to_len: float) -> list[str]:
     """The part's bounding box in its own axes and along its principal axes, in ``length``."""
-    box = extents(analysis.part.vertices, analysis.properties.centroid, analysis.properties.principal_axes)
+    box = extents(part_points(analysis.part), analysis.properties.centroid, analysis.properties.principal_axes)
     own = " x ".join(_num(e / to_len) for e in box["extents_m"])
     principal = " x ".join(_num(e / to_len) for e in box["principal_extents_m"])
     return [f"Extents            {own} {length} (part axes X, Y, Z); {principal} {length} along the principal axes"]

@@ -162,6 +162,9 @@ def place_part(part: Part, rotation: np.ndarray, translation: np.ndarray, name: 
         A plain :class:`~meshtumble.geometry.Part` (a built-in shape's exact solid is that of the
         unplaced shape, so a placed one is not compared with it).
     """
+    from ..geometry.instances import expanded_part
+
+    part = expanded_part(part)  # every copy of an instanced part, placed
     rotation = np.asarray(rotation, dtype=np.float64)
     translation = np.asarray(translation, dtype=np.float64)
     vertices = part.vertices @ rotation.T + translation

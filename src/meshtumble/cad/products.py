@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..core.brep import BrepSummary
+from ..core.mesh import placed_corners as placed_triangles  # noqa: F401 - the one copy, kept by its name here
 from ..errors import MeshtumbleError
 from .solids import RESOLUTION, CheckedSolids
 
@@ -67,21 +68,6 @@ def check_placed_resolution(low: np.ndarray, high: np.ndarray, placement: np.nda
             f"{where}: a solid of {size:.4g} mm lies {far:.4g} mm from the origin, where float64 coordinates are "
             f"{spacing:.3g} mm apart (more than {RESOLUTION:g} of its size): its shape cannot be measured there"
         )
-
-
-def placed_triangles(triangles: np.ndarray, placement: np.ndarray) -> np.ndarray:
-    """``triangles`` (n, 3, 3) moved by ``placement`` (4, 4); wound the other way round when it
-    mirrors (a negative determinant), so that they still face outwards."""
-    rotation, translation = placement[:3, :3], placement[:3, 3]
-    if np.array_equal(placement, np.eye(4)):
-        return triangles
-    points = triangles.reshape(-1, 3)
-    # one (3n, 3) × (3, 3) product, not n small ones (40 s against 1 s for 1000 placements of 28k triangles)
-    moved = points + translation if np.array_equal(rotation, np.eye(3)) else points @ rotation.T + translation
-    moved = moved.reshape(triangles.shape)
-    if np.linalg.det(rotation) < 0:
-        moved = moved[:, ::-1]
-    return np.ascontiguousarray(moved)
 
 
 def placed_summary(summary: BrepSummary, placement: np.ndarray) -> BrepSummary:

@@ -14,6 +14,7 @@ decisions about what to refuse are the caller's.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -422,3 +423,43 @@ def bounding_box(vertices: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     low = np.array([vertices[:, k].min() for k in range(3)])
     high = np.array([vertices[:, k].max() for k in range(3)])
     return low, high
+
+
+# --------------------------------------------------------------------------------------------
+# placing
+
+
+def placed_corners(triangles: np.ndarray, placement: np.ndarray) -> np.ndarray:
+    """``triangles`` (n, 3, 3) moved by ``placement`` (4, 4, on column vectors); wound the other way
+    round when it mirrors (a negative determinant), so that they still face outwards."""
+    rotation, translation = placement[:3, :3], placement[:3, 3]
+    if np.array_equal(placement, np.eye(4)):
+        return triangles
+    points = triangles.reshape(-1, 3)
+    # one (3n, 3) × (3, 3) product, not n small ones (40 s against 1 s for 1000 placements of 28k triangles)
+    moved = points + translation if np.array_equal(rotation, np.eye(3)) else points @ rotation.T + translation
+    moved = moved.reshape(triangles.shape)
+    if np.linalg.det(rotation) < 0:
+        moved = moved[:, ::-1]
+    return np.ascontiguousarray(moved)
+
+
+def copies_extremes(vertices: np.ndarray, placements: np.ndarray) -> np.ndarray:
+    """Points (N, 3) with the extremes, in every direction, of the copies of ``vertices`` (V, 3) at
+    ``placements`` (k, 4, 4): the vertices of their convex hull at each placement (the hull has the
+    same extremes as the points, so extents and spans along any axis are exact)."""
+    hull = vertices[_hull_indices(vertices.tobytes(), len(vertices))]
+    return np.concatenate([hull @ p[:3, :3].T + p[:3, 3] for p in placements])
+
+
+@functools.lru_cache(maxsize=8)
+def _hull_indices(data: bytes, n: int) -> np.ndarray:
+    """Indices of the convex hull's vertices among ``n`` points (float64 bytes); all of them when
+    the points are flat or too few for a hull."""
+    from scipy.spatial import ConvexHull, QhullError
+
+    points = np.frombuffer(data, dtype=np.float64).reshape(n, 3)
+    try:
+        return ConvexHull(points).vertices
+    except (QhullError, ValueError):
+        return np.arange(n)

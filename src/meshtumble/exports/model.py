@@ -121,10 +121,12 @@ def rigid_body(analysis) -> RigidBody:
     inertial block only (they have no mesh).
     """
     from ..cad.facets import warn_untessellated
+    from ..geometry.instances import expanded_analysis
     from ..outputs import PART_COLOR
     from ..record import palette_color, run_name
 
     warn_untessellated(analysis, "the exported meshes")
+    analysis = expanded_analysis(analysis)  # every copy of an instanced part
     p = analysis.properties
     assembly = getattr(analysis, "assembly", None)
     if assembly is None:

@@ -110,9 +110,13 @@ def load_part(
         )
 
     data, _, make = _read_file(
-        text, units, deflection, strict, allow_open=allow_open, weld_tol=weld_tol, union=union, units_by=units_by
-    )
-    part = make(data.triangles, Path(text).stem, text, combined(data.brep) if data.brep else None)
+        text, units, deflection, strict, allow_open=allow_open, weld_tol=weld_tol, union=union, units_by=units_by,
+        instances=True,
+    )  # fmt: skip
+    if data.instances is not None:
+        part = _instanced(make, data, text)
+    else:
+        part = make(data.triangles, Path(text).stem, text, combined(data.brep) if data.brep else None)
     if data.brep and len(data.body_names) > 1:  # a CAD assembly read as one part
         shown = ", ".join(repr(n) for n in data.body_names[:4]) + (", ..." if len(data.body_names) > 4 else "")
         note = (
@@ -186,13 +190,38 @@ def load_objects(
     return objects
 
 
+def _instanced(make: Callable[[np.ndarray, str, str, BrepSummary | None], Part], data: MeshData, text: str) -> Part:
+    """The part of a file of copies of one product (:attr:`MeshData.instances`): the product's
+    soup checked once (against one copy's B-rep: volume and area are those of every copy), then
+    :func:`~meshtumble.geometry.instances.instanced_part` at the placements, with the file's B-rep."""
+    from .instances import instanced_part
+
+    one = make(data.triangles, Path(text).stem, text, data.brep[0])
+    scale = length_scale(one.units)
+    placements = np.array(data.instances, dtype=np.float64)
+    placements[:, :3, 3] *= scale
+    bodies = one.bodies * len(placements)
+    said = [w for w in one.warnings if not w.endswith(" separate bodies; their mass properties are summed")]
+    said += [f"its tessellation: {bodies} separate bodies; their mass properties are summed"] if bodies > 1 else []
+    whole = dataclasses.replace(one, brep=combined(data.brep).scaled(scale), warnings=tuple(said))
+    return instanced_part(whole, placements)
+
+
 def _read_file(
-    text: str, units: str | None, deflection, strict: bool = False, *, units_by: str = "--units", **checks
+    text: str,
+    units: str | None,
+    deflection,
+    strict: bool = False,
+    *,
+    units_by: str = "--units",
+    instances: bool = False,
+    **checks,
 ) -> tuple[MeshData, str, Callable[[np.ndarray, str, str, BrepSummary | None], Part]]:
     """A mesh file read (memory checked first): what it holds, its unit, and ``make(soup, name,
     source, brep)``, :func:`part_from_soup` of a soup of it with its unit, where that unit came
     from, its warnings (with a note when ``units`` contradicts the file's) and ``checks``, given
-    ``brep`` (the file's unit) scaled to metres."""
+    ``brep`` (the file's unit) scaled to metres. ``instances``: a reader that can give a file of
+    copies of one product as the product and its placements (:attr:`MeshData.instances`) does."""
     path = Path(text)
     if not os.path.lexists(path):
         from ..shapes import SHAPES
@@ -210,7 +239,10 @@ def _read_file(
     # a reader that fuses solids itself (a B-rep's, exactly) is asked to
     fuses = checks.get("union") and "union" in READER_OPTIONS.get(path.suffix.lower(), ())
     strictly = strict and "strict" in READER_OPTIONS.get(path.suffix.lower(), ())
-    data = read_mesh(path, deflection=deflection, union=True if fuses else None, strict=True if strictly else None)
+    copies = True if instances and "instances" in READER_OPTIONS.get(path.suffix.lower(), ()) else None
+    data = read_mesh(
+        path, deflection=deflection, union=True if fuses else None, strict=True if strictly else None, instances=copies
+    )
     # a reader that takes ``strict`` judges the overlaps of its exact solids; the checks, those of a mesh
     checks["strict"] = strict and "strict" not in READER_OPTIONS.get(path.suffix.lower(), ())
     if len(data.triangles) == 0:

@@ -85,6 +85,12 @@ class Part:
         crossings resolved, ``--union``), or an open surface's method; keyword only.
     error_bound_rel : float or None
         Bound of the relative error of its volume where ``method`` is not exact; keyword only.
+    instances : (k, 4, 4) float64 array or None
+        When given, the part is ``k`` rigid copies of ``vertices``/``faces`` (a product placed
+        ``k`` times by a STEP assembly): copy ``i`` is the mesh at ``instances[i]`` (on column
+        vectors, translation m); ``integrals``, ``brep``, ``bodies`` are those of all copies.
+        What needs every triangle takes :func:`meshtumble.geometry.instances.expanded_part`;
+        keyword only.
     """
 
     name: str
@@ -106,6 +112,7 @@ class Part:
     overlap: float = field(default=0.0, kw_only=True)
     method: str = field(default="exact", kw_only=True)
     error_bound_rel: float | None = field(default=None, kw_only=True)
+    instances: np.ndarray | None = field(default=None, kw_only=True, repr=False)
 
     @property
     def mass_integrals(self) -> SurfaceIntegrals:
@@ -115,7 +122,10 @@ class Part:
 
     @cached_property
     def triangles(self) -> np.ndarray:
-        """(F, 3, 3) float64 corners in metres, read-only; computed once, then kept."""
+        """(F, 3, 3) float64 corners in metres, read-only, of every copy when the part has
+        :attr:`instances`; computed once, then kept."""
         triangles = self.vertices[self.faces]
+        if self.instances is not None:
+            triangles = np.concatenate([mesh.placed_corners(triangles, placement) for placement in self.instances])
         triangles.setflags(write=False)
         return triangles

@@ -31,7 +31,9 @@ def write_part_image(path: str | Path, analysis, *, fmt: str = "png") -> Path:
     from matplotlib.figure import Figure
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # type: ignore[import-untyped]
 
-    part, p = analysis.part, analysis.properties
+    from ..geometry.instances import expanded_part
+
+    part, p = expanded_part(analysis.part), analysis.properties
     unit = LENGTH_M[part.units]
     triangles = part.vertices[part.faces[:: max(1, len(part.faces) // MAX_DRAWN)]] / unit
     fig = Figure(figsize=(7, 6), dpi=120, layout="constrained")

@@ -23,7 +23,7 @@ suffix     reader (module)
 ``.step``  :func:`read_cad_file` (:mod:`.cad`): through OpenCASCADE (the ``[cad]`` extra,
 ``.stp``   :mod:`meshtumble.cad`): the parts of the product structure tessellated, their exact
 ``.iges``  B-rep integrals in :attr:`MeshData.brep`; the file's declared unit (BREP: none);
-``.igs``   takes the options ``deflection``, ``union`` (its solids fused) and ``strict``
+``.igs``   options ``deflection``, ``union`` (its solids fused), ``strict``, ``instances``
 ``.brep``
 ========== ===================================================================================
 
@@ -158,4 +158,4 @@ register(".obj", read_obj)
 register(".3mf", read_3mf)
 register([".glb", ".gltf"], read_gltf)
 register([".ply", ".off"], read_ply_off)
-register(list(CAD_FORMATS), read_cad_file, options=["deflection", "union", "strict"])
+register(list(CAD_FORMATS), read_cad_file, options=["deflection", "union", "strict", "instances"])

@@ -4,6 +4,7 @@ give each reader's result its invariants and each refusal its one line."""
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import logging
 import os
 import re
@@ -15,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from ..core.brep import BrepSummary
+from ..core.mesh import placed_corners
 from ..errors import MeshtumbleError
 
 
@@ -48,6 +50,11 @@ class MeshData:
         empty for a mesh file.
     body_colours : tuple of (tuple of 3 float or None)
         An RGB colour in [0, 1] for each body, where the file gives one (STEP, IGES); else empty.
+    instances : (k, 4, 4) float64 array or None
+        When given, the file is ``k`` rigid copies of ``triangles`` (then the product's, unplaced):
+        body ``i`` is ``triangles`` at ``instances[i]`` (= ``body_transforms[i]``), and
+        ``body_of_triangle`` is None. Only a reader asked for it (``instances=True``) returns
+        this form; :func:`expanded` gives the whole soup.
     """
 
     triangles: np.ndarray
@@ -58,6 +65,7 @@ class MeshData:
     body_transforms: tuple[np.ndarray, ...] = ()
     brep: tuple[BrepSummary, ...] = ()
     body_colours: tuple[tuple[float, float, float] | None, ...] = ()
+    instances: np.ndarray | None = None
 
 
 #: what :func:`check_regular_file` calls a file of each kind that is not a regular file
@@ -148,6 +156,18 @@ def finish_pieces(
     bodies = range(len(pieces)) if piece_body is None else piece_body
     body = np.concatenate([np.full(len(p), b, dtype=np.int64) for p, b in zip(pieces, bodies)])
     return finish(path, np.concatenate(pieces), unit, names, body, warnings_, transforms=transforms)
+
+
+def expanded(path: Path, data: MeshData) -> MeshData:
+    """``data`` with its :attr:`~MeshData.instances` placed: the whole soup, one body per copy
+    (``data`` itself when it has none)."""
+    if data.instances is None:
+        return data
+    pieces = [placed_corners(data.triangles, placement) for placement in data.instances]
+    whole = finish_pieces(
+        path, pieces, data.unit, list(data.body_names), list(data.warnings), transforms=data.body_transforms
+    )
+    return dataclasses.replace(whole, brep=data.brep, body_colours=data.body_colours)
 
 
 def bodies_from_starts(starts: list[int], total: int) -> np.ndarray | None:

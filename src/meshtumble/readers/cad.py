@@ -14,7 +14,7 @@ import numpy as np
 
 from ..errors import MeshtumbleError
 from ..units import LENGTH_M
-from ._common import MeshData, finish, finish_pieces
+from ._common import MeshData, expanded, finish, finish_pieces
 
 MM = 1e-3  # m per mm
 #: the finest linear deflection, mm, whatever the part's size: ten times OpenCASCADE's confusion
@@ -22,7 +22,9 @@ MM = 1e-3  # m per mm
 COARSEST_FLOOR = 1e-6
 
 
-def read_cad_file(path: Path, *, deflection=None, union: bool = False, strict: bool = False) -> MeshData:
+def read_cad_file(
+    path: Path, *, deflection=None, union: bool = False, strict: bool = False, instances: bool = False
+) -> MeshData:
     """A STEP, IGES or BREP file: its parts tessellated, their exact integrals beside; the work
     done in a child process (:func:`meshtumble.cad.isolate.run_isolated`: a signal stops it at
     once, a crash of OpenCASCADE is a refusal).
@@ -40,6 +42,10 @@ def read_cad_file(path: Path, *, deflection=None, union: bool = False, strict: b
     strict : bool
         Refuse the file when two of its solids overlap (``--strict``); without it (and without
         ``union``) an overlap is a warning with its volume, in :attr:`BrepSummary.overlap`.
+    instances : bool
+        A file whose parts are all placements of one product comes back as that product's
+        triangles once and its placements (:attr:`MeshData.instances`), not as the whole soup
+        (:func:`meshtumble.readers._common.expanded` gives it).
 
     Returns
     -------
@@ -50,7 +56,8 @@ def read_cad_file(path: Path, *, deflection=None, union: bool = False, strict: b
     """
     from ..cad.isolate import run_isolated
 
-    return run_isolated(lambda: _read_here(path, deflection, union, strict), str(path))
+    data = run_isolated(lambda: _read_here(path, deflection, union, strict), str(path))
+    return data if instances else expanded(path, data)
 
 
 def _read_here(path: Path, deflection, union: bool, strict: bool) -> MeshData:
@@ -97,17 +104,24 @@ def _read_here(path: Path, deflection, union: bool, strict: bool) -> MeshData:
     for key in keys:
         said = (*products[key].checked.warnings, *meshed[key][1])
         notes += [f"{first[key].name}: {w}" if several else w for w in said]
-    pieces = [placed_triangles(meshed[p.key][0], p.placement) / per_unit for p in cad.parts]
-    if not several:
-        data = finish(path, pieces[0], unit, warnings_=notes)
-        return dataclasses.replace(data, brep=(summaries[0],))
     transforms = []
     for part in cad.parts:
         placement = part.placement.copy()
         placement[:3, 3] /= per_unit
         transforms.append(placement)
-    data = finish_pieces(path, pieces, unit, [p.name for p in cad.parts], notes, transforms=transforms)
     colours = tuple(p.colour for p in cad.parts)
+    if several and len(keys) == 1:  # placements of one product: its triangles once, the copies lazily
+        data = finish(path, meshed[keys[0]][0] / per_unit, unit, warnings_=notes)
+        names = tuple(p.name for p in cad.parts)
+        return dataclasses.replace(
+            data, body_names=names, body_transforms=tuple(transforms), brep=tuple(summaries),
+            body_colours=colours, instances=np.array(transforms),
+        )  # fmt: skip
+    pieces = [placed_triangles(meshed[p.key][0], p.placement) / per_unit for p in cad.parts]
+    if not several:
+        data = finish(path, pieces[0], unit, warnings_=notes)
+        return dataclasses.replace(data, brep=(summaries[0],))
+    data = finish_pieces(path, pieces, unit, [p.name for p in cad.parts], notes, transforms=transforms)
     return dataclasses.replace(data, brep=tuple(summaries), body_colours=colours)
 
 
