@@ -337,6 +337,9 @@ class RunRecord(MotionRecord):
         material_map : str, optional
             See above.
         """
+        from .geometry.instances import expanded_analysis
+
+        analysis = expanded_analysis(analysis)  # every copy of an instanced part, for every writer
         vertices, faces = part_frame_mesh(analysis)
         p = analysis.properties
         parts, point_masses = assembly_pieces(analysis)
@@ -370,7 +373,12 @@ def part_frame_mesh(analysis) -> tuple[np.ndarray, np.ndarray]:
 
     For an assembly, its components' meshes one after the other in component order
     (:meth:`meshtumble.assembly.Assembly.merged_vertices_faces`), so that each part is a range of faces.
+    The one place the run folder's triangles are taken: a B-rep face without triangles is warned of
+    here (:func:`meshtumble.cad.facets.warn_untessellated`).
     """
+    from .cad.facets import warn_untessellated
+
+    warn_untessellated(analysis, "the recording, glTF, video and part picture")
     assembly = getattr(analysis, "assembly", None)
     if assembly is None:
         return analysis.part.vertices - analysis.properties.centroid, analysis.part.faces

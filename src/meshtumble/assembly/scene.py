@@ -31,6 +31,7 @@ def load_scene(
     union: bool = False,
     deflection=None,
     surface=None,
+    strict: bool = False,
 ) -> Assembly:
     """Each named object of a scene file as a component, its material by name.
 
@@ -44,8 +45,9 @@ def load_scene(
         (:func:`~meshtumble.assembly.materials_map.parse_material_map`).
     default_material : Material, optional
         For an object no pattern matches; without it such an object is refused, naming it.
-    units, weld_tol, union, deflection, surface
-        As for :func:`meshtumble.geometry.load_part` (``surface``: each object's).
+    units, weld_tol, union, deflection, surface, strict
+        As for :func:`meshtumble.geometry.load_part` (``surface``: each object's; ``strict``: every
+        object refused if its surfaces cross or its bodies or solids overlap).
 
     Returns
     -------
@@ -63,7 +65,14 @@ def load_scene(
     if text.strip().lower() in SHAPES and not os.path.lexists(text):
         raise MeshtumbleError(f"--material-map: {text} is a built-in shape, one solid of one material; give --material")
     objects = load_objects(
-        text, units, weld_tol=weld_tol, union=union, max_objects=MAX_ENTRIES, deflection=deflection, surface=surface
+        text,
+        units,
+        weld_tol=weld_tol,
+        union=union,
+        strict=strict,
+        max_objects=MAX_ENTRIES,
+        deflection=deflection,
+        surface=surface,
     )
     names = unique_names([name for name, _, _ in objects])
     components = []

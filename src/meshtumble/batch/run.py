@@ -57,7 +57,8 @@ GROUP_FILES = 16
 class BatchOptions:
     """What every file of a batch is analysed with (``--material``, ``--density``, ``--units``,
     ``--weld-tol``, ``--union``, ``--material-map``, ``--deflection``, the last for its B-rep
-    files only, and ``--hull``/``--shell``/``--fill-holes`` as ``surface``); recorded in each row's
+    files only, ``--hull``/``--shell``/``--fill-holes`` as ``surface``, and ``--strict``: a file whose
+    surfaces cross or whose bodies or solids overlap is a ``refused`` row); recorded in each row's
     ``options`` (JSON) so that a resumed batch is the same.
     The options left at their defaults are not written, so that a table made before an option
     existed is resumed alike."""
@@ -72,6 +73,7 @@ class BatchOptions:
     geometry: str | None = None
     surface: SurfaceMethod | None = None
     package_path: tuple[str, ...] | None = None
+    strict: bool = False
 
     def to_json(self) -> str:
         settings: dict = {"material": self.material, "density": self.density, "units": self.units}
@@ -80,6 +82,8 @@ class BatchOptions:
             settings["union"] = True
         if self.surface is not None:
             settings.update(surface_record(self.surface))
+        if self.strict:
+            settings["strict"] = True
         if self.material_map is not None:
             settings["material_map"] = self.material_map
         if self.deflection is not None:
@@ -101,6 +105,7 @@ class BatchOptions:
             material_map=self.material_map,
             deflection=self.deflection if brep else None,
             surface=self.surface,
+            strict=self.strict,
         )
 
 

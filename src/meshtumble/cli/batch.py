@@ -69,6 +69,7 @@ def run(args: argparse.Namespace) -> int:
         material_map=checked_material_map(args.material_map),
         surface=surface_method(args),
         deflection=args.deflection,
+        strict=bool(args.strict),
     )
     tty = sys.stderr.isatty()
 

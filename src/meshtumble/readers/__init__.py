@@ -24,7 +24,7 @@ suffix     reader (module)
 ``.step``  :func:`read_cad_file` (:mod:`.cad`): through OpenCASCADE (the ``[cad]`` extra,
 ``.stp``   :mod:`meshtumble.cad`): the parts of the product structure tessellated, their exact
 ``.iges``  B-rep integrals in :attr:`MeshData.brep`; the file's declared unit (BREP: none);
-``.igs``   takes the options ``deflection``, ``union`` (its solids fused) and ``strict``
+``.igs``   options ``deflection``, ``union`` (its solids fused), ``strict``, ``instances``
 ``.brep``
 ========== ===================================================================================
 
@@ -171,4 +171,4 @@ for _name in (".glb", ".gltf"):
 for _name in (".ply", ".off"):
     READERS.register(_name, Reader(read_ply_off))
 for _name in CAD_FORMATS:
-    READERS.register(_name, Reader(read_cad_file, frozenset({"deflection", "union", "strict"})))
+    READERS.register(_name, Reader(read_cad_file, frozenset({"deflection", "union", "strict", "instances"})))
