@@ -106,3 +106,90 @@ def mjcf_model(tmp_path):
 </mujoco>"""
     )
     return path
+
+
+def with_mujoco_hints(path: Path, **compiler: str) -> Path:
+    """A copy of the URDF ``path`` beside it whose ``<mujoco><compiler>`` (MuJoCo's URDF extension)
+    has ``compiler``'s attributes: how MuJoCo is asked to read it (keep fixed links, visuals, paths)."""
+    from lxml import etree
+
+    tree = etree.parse(str(path))
+    root = tree.getroot()
+    for old in root.findall("mujoco"):
+        root.remove(old)
+    etree.SubElement(etree.SubElement(root, "mujoco"), "compiler", compiler)
+    target = path.with_name(path.stem + "_hinted.urdf")
+    tree.write(str(target))
+    return target
+
+
+def _names(model, kind, count):
+    import mujoco
+
+    return {mujoco.mj_id2name(model, kind, i): i for i in range(count)}
+
+
+def _matrix(quat) -> np.ndarray:
+    import mujoco
+
+    out = np.zeros(9)
+    mujoco.mju_quat2Mat(out, np.asarray(quat, float))
+    return out.reshape(3, 3)
+
+
+def assert_same_bodies(a, b, *, inertials: bool, frames: bool = True, atol: float = 1e-9):
+    """Two compiled MuJoCo models hold the same bodies (by name): parent, pose in the parent
+    (``frames``), joints (type, axis and anchor in the world, range, limits, damping, friction
+    loss, force range) and, with ``inertials``, mass and, at qpos0, the COM and full tensor in the world."""
+    import mujoco
+
+    body, joint = mujoco.mjtObj.mjOBJ_BODY, mujoco.mjtObj.mjOBJ_JOINT
+    bodies_a, bodies_b = _names(a, body, a.nbody), _names(b, body, b.nbody)
+    assert set(bodies_a) == set(bodies_b)
+    data_a, data_b = mujoco.MjData(a), mujoco.MjData(b)
+    mujoco.mj_forward(a, data_a)
+    mujoco.mj_forward(b, data_b)
+    for name, i in bodies_a.items():
+        j = bodies_b[name]
+        parents = (mujoco.mj_id2name(a, body, a.body_parentid[i]), mujoco.mj_id2name(b, body, b.body_parentid[j]))
+        assert parents[0] == parents[1], name
+        if frames:
+            np.testing.assert_allclose(a.body_pos[i], b.body_pos[j], atol=atol, err_msg=name)
+            np.testing.assert_allclose(_matrix(a.body_quat[i]), _matrix(b.body_quat[j]), atol=atol, err_msg=name)
+            np.testing.assert_allclose(data_a.xpos[i], data_b.xpos[j], atol=atol, err_msg=name)
+        if inertials:
+            assert abs(a.body_mass[i] - b.body_mass[j]) <= 1e-9 * max(a.body_mass[i], 1e-300), name
+            np.testing.assert_allclose(data_a.xipos[i], data_b.xipos[j], atol=atol, err_msg=name)
+            world = [
+                x.reshape(3, 3) @ np.diag(m.body_inertia[k]) @ x.reshape(3, 3).T
+                for x, m, k in ((data_a.ximat[i], a, i), (data_b.ximat[j], b, j))
+            ]
+            scale = max(np.abs(world[0]).max(), 1e-300)
+            np.testing.assert_allclose(world[0], world[1], atol=atol * scale, err_msg=name)
+    joints_a, joints_b = _names(a, joint, a.njnt), _names(b, joint, b.njnt)
+    assert set(joints_a) == set(joints_b)
+    for name, i in joints_a.items():
+        j = joints_b[name]
+        assert a.jnt_type[i] == b.jnt_type[j] and a.jnt_limited[i] == b.jnt_limited[j], name
+        np.testing.assert_allclose(data_a.xaxis[i], data_b.xaxis[j], atol=atol, err_msg=name)
+        np.testing.assert_allclose(data_a.xanchor[i], data_b.xanchor[j], atol=atol, err_msg=name)
+        np.testing.assert_allclose(a.jnt_range[i], b.jnt_range[j], atol=atol, err_msg=name)
+        np.testing.assert_allclose(a.jnt_actfrcrange[i], b.jnt_actfrcrange[j], atol=atol, err_msg=name)
+        dof_a, dof_b = a.jnt_dofadr[i], b.jnt_dofadr[j]
+        assert a.dof_damping[dof_a] == b.dof_damping[dof_b], name
+        assert a.dof_frictionloss[dof_a] == b.dof_frictionloss[dof_b], name
+
+
+def geoms_in_world(model) -> list[tuple]:
+    """Each geom at qpos0 as (body name, type, size, world position), sorted: what a conversion must
+    keep of the geometry (MuJoCo's mesh geoms sit at their mesh's centroid, so equal meshes placed
+    alike are at the same point)."""
+    import mujoco
+
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    out = []
+    for g in range(model.ngeom):
+        body = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, model.geom_bodyid[g])
+        out.append((body, int(model.geom_type[g]), tuple(np.round(model.geom_size[g], 9)), data.geom_xpos[g].copy()))
+    return sorted(out, key=lambda t: (t[0], t[1], t[2], tuple(np.round(t[3], 7))))

@@ -1,6 +1,6 @@
 """``export`` of a robot description: the corrected file compiled by MuJoCo (the independent
 reader), its bodies' mass, COM and tensor equal to meshtumble's computed ones to 1e-9; meshes
-referenced or copied; never overwriting; everything else kept."""
+referenced or copied; never overwriting; everything else kept (the other format: test_convert.py)."""
 
 from __future__ import annotations
 
@@ -80,7 +80,7 @@ def test_mjcf_export_compiles_in_mujoco(tmp_path):
     assert sorted(p.name for p in done.meshes) == ["box_m.stl", "box_mm.stl"]
 
 
-def test_export_never_overwrites_and_refuses_conversion(tmp_path, capsys):
+def test_export_never_overwrites(tmp_path):
     path, packages = urdf_robot(tmp_path)
     args = [
         "export",
@@ -94,9 +94,6 @@ def test_export_never_overwrites_and_refuses_conversion(tmp_path, capsys):
     ]
     assert main(args) == 0 and main(args) == 0
     assert sorted(p.name for p in (tmp_path / "out").iterdir()) == ["arm_urdf", "arm_urdf_2"]
-    capsys.readouterr()
-    assert main([*args[:3], "mjcf", *args[4:]]) == 2
-    assert "is exported as urdf" in capsys.readouterr().err
 
 
 def test_declared_mass_is_kept_by_default(tmp_path):

@@ -91,7 +91,8 @@ def run_analyze(args: argparse.Namespace) -> int:
 
 
 def run_export(args: argparse.Namespace) -> int:
-    """``meshtumble export ROBOT --format urdf|mjcf``: the corrected description in a new folder."""
+    """``meshtumble export ROBOT --format urdf|mjcf``: the corrected description in a new folder
+    (in the other format, converted; what that cannot hold said in one note)."""
     from ..outputs import check_writable_dir
     from ..robots.export import export_description
     from .common import print_notes
@@ -100,7 +101,7 @@ def run_export(args: argparse.Namespace) -> int:
     robot, rows, _ = robot_audit(args)
     done = export_description(robot, rows, args.format, args.out, copy_meshes=args.copy_meshes)
     kept = [f"link {name!r} keeps its declared inertial: {why}" for name, why in done.kept]
-    print_notes("note", kept)
+    print_notes("note", [*kept, *done.not_carried])
     if args.json:
         out = {
             "folder": str(done.folder.resolve()),
@@ -109,6 +110,8 @@ def run_export(args: argparse.Namespace) -> int:
             "meshes": [str(p.resolve()) for p in done.meshes],
             "replaced": list(done.replaced),
             "kept": [{"name": name, "reason": why} for name, why in done.kept],
+            "converted_from": None if args.format == robot.format else robot.format,
+            "not_carried": list(done.not_carried),
         }
         print(json.dumps(out, indent=2))
         return 0

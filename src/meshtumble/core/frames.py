@@ -79,3 +79,13 @@ def pose(rotation: np.ndarray | None = None, translation=None) -> np.ndarray:
     if translation is not None:
         t[:3, 3] = np.asarray(translation, dtype=float)
     return t
+
+
+def to_rpy(rotation: np.ndarray) -> np.ndarray:
+    """URDF's ``rpy`` (3,), rad, of a rotation: the inverse of :func:`from_rpy` (pitch in
+    [−π/2, π/2]; at ±π/2 the roll is taken as zero and the yaw carries the rest)."""
+    r = np.asarray(rotation, dtype=float)
+    pitch = float(np.arctan2(-r[2, 0], np.hypot(r[0, 0], r[1, 0])))
+    if np.hypot(r[0, 0], r[1, 0]) < 1e-12:
+        return np.array([0.0, pitch, float(np.arctan2(-r[0, 1], r[1, 1]))])
+    return np.array([float(np.arctan2(r[2, 1], r[2, 2])), pitch, float(np.arctan2(r[1, 0], r[0, 0]))])

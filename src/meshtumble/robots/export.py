@@ -13,49 +13,37 @@ from __future__ import annotations
 import copy
 import os
 import shutil
-from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import MeshtumbleError
-from ..exports.model import safe_name, unique_names
+from ..exports.model import safe_name
 from ..exports.xmltext import number, numbers
 from .audit import LinkAudit
+from .convert import ExportedRobot, convert_description, mesh_file_names
 from .model import Robot
 
-#: the formats a description is exported to: its own (a URDF stays a URDF, an MJCF an MJCF)
+#: the formats a description is exported to: its own (everything kept as written) or the other (converted)
 FORMATS = ("urdf", "mjcf")
-
-
-@dataclass(frozen=True)
-class ExportedRobot:
-    """What :func:`export_description` wrote: the folder, the model file, the copied meshes, the
-    links whose inertial was replaced and those kept as declared (with why)."""
-
-    folder: Path
-    model: Path
-    meshes: tuple[Path, ...]
-    replaced: tuple[str, ...]
-    kept: tuple[tuple[str, str], ...]
 
 
 def export_description(robot: Robot, rows: list[LinkAudit], fmt: str, out, copy_meshes: bool = False) -> ExportedRobot:
     """Write the corrected description of ``robot`` into a new folder ``out/<name>_<fmt>``.
 
+    The description's own format keeps everything as written; the other one is a conversion
+    (:func:`meshtumble.robots.convert.convert_description`), what it cannot hold named in
+    ``not_carried``.
+
     Raises
     ------
     MeshtumbleError
-        For a format other than the description's own (a URDF is not converted to MJCF here:
-        MuJoCo's compiler reads the URDF itself).
+        For a format that is neither URDF nor MJCF.
     """
     from ..outputs import RunFolder
 
     if fmt not in FORMATS:
         raise MeshtumbleError(f"--format {fmt!r}: a robot description is exported as {' or '.join(FORMATS)}")
     if fmt != robot.format:
-        raise MeshtumbleError(
-            f"{robot.source}: --format {fmt}: a {robot.format.upper()} is exported as {robot.format} "
-            f"(converting it is not done here; MuJoCo's compiler reads a URDF itself)"
-        )
+        return convert_description(robot, rows, fmt, out, copy_meshes)
     document = copy.deepcopy(robot.document)
     elements = _elements_by_path(robot, document)
     replaced, kept = [], []
@@ -144,9 +132,7 @@ def _mesh_paths(robot: Robot, document, folder: Path, copy_meshes: bool, fmt: st
     """Point every mesh reference of ``document`` at its file (absolute) or at a copy in
     ``folder/meshes`` (returned, relative to ``folder``)."""
     original = robot.document
-    files = [path for _, _, path in robot.mesh_references if path is not None]
-    distinct = list(dict.fromkeys(files))
-    names = {p: stem + p.suffix.lower() for p, stem in zip(distinct, unique_names([p.stem for p in distinct]))}
+    names = mesh_file_names([path for _, _, path in robot.mesh_references if path is not None])
     copied: list[Path] = []
     for element, attribute, path in robot.mesh_references:
         if path is None:

@@ -19,8 +19,9 @@ import numpy as np
 
 from ..core.frames import from_quaternion, from_zaxis, pose
 from ..errors import MeshtumbleError
+from .mjcf_joints import read_joint
 from .mjcf_xml import Compiler, attributes, expand_includes, frame, read_compiler, read_defaults
-from .model import Geometry, Link, Robot
+from .model import Geometry, Joint, Link, Robot
 from .source import finite, floats, parse_xml, resolve_mesh
 from .urdf import declared
 
@@ -81,19 +82,24 @@ def _mesh_assets(root, classes, compiler: Compiler, path: Path, packages) -> tup
     return meshes, references
 
 
-def _walk(element, parent: str | None, offset: np.ndarray, active: str, context: _Context) -> list[Geometry]:
+def _walk(element, parent: str | None, offset: np.ndarray, active: str, context: _Context) -> tuple[list, list]:
     """Read the bodies under ``element`` (a body, the world body or a ``<frame>``); return the
-    geoms directly under it, placed by ``offset`` (the frames between them and their body)."""
+    geoms and joints directly under it, placed by ``offset`` (the frames between them and their body)."""
     geometries: list[Geometry] = []
+    joints: list[Joint] = []
     for child in element:
         if child.tag == "geom":
             geometries.append(_geom(child, active, offset, len(geometries) + 1, parent, context))
+        elif child.tag in ("joint", "freejoint"):
+            joints.append(read_joint(child, active, offset, f"{context.path}: body {parent!r}", context))
         elif child.tag == "frame":
             inner = offset @ frame(child.attrib, context.compiler, f"{context.path}: <frame>")
-            geometries.extend(_walk(child, parent, inner, child.get("childclass") or active, context))
+            more, moving = _walk(child, parent, inner, child.get("childclass") or active, context)
+            geometries.extend(more)
+            joints.extend(moving)
         elif child.tag == "body":
             _body(child, parent, offset, active, context)
-    return geometries
+    return geometries, joints
 
 
 def _body(element, parent: str | None, offset: np.ndarray, active: str, context: _Context) -> None:
@@ -106,10 +112,10 @@ def _body(element, parent: str | None, offset: np.ndarray, active: str, context:
     index = len(context.links)
     context.links.append(Link(name, parent, placed, None))  # a placeholder: parents precede children
     active = element.get("childclass") or active
-    geometries = _walk(element, name, np.eye(4), active, context)
+    geometries, joints = _walk(element, name, np.eye(4), active, context)
     inertial = element.find("inertial")
     declared_inertial = None if inertial is None else _inertial(inertial, context.compiler, where)
-    context.links[index] = Link(name, parent, placed, declared_inertial, tuple(geometries), element)
+    context.links[index] = Link(name, parent, placed, declared_inertial, tuple(geometries), element, tuple(joints))
 
 
 def _inertial(element, compiler: Compiler, where: str):

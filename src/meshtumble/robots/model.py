@@ -82,6 +82,42 @@ class Inertial:
     problem: str | None = None
 
 
+#: joint kinds, named as URDF names them (MJCF's hinge is ``revolute`` with a range, else
+#: ``continuous``; slide ``prismatic``; free ``floating``; ball ``ball``)
+JOINT_KINDS = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar", "ball")
+
+
+@dataclass(frozen=True, eq=False)
+class Joint:
+    """The joint that moves a link relative to its parent, in the link's frame.
+
+    Attributes
+    ----------
+    name : str
+    kind : str
+        One of :data:`JOINT_KINDS`.
+    axis : ndarray, shape (3,)
+        Unit axis in the link's frame (URDF's ``<axis>``, MJCF's ``axis``).
+    range : tuple of float or None
+        ``(lower, upper)`` about the zero pose (rad, or m for a prismatic joint); None: unlimited.
+    position : ndarray, shape (3,)
+        Where the axis passes, m, link frame (MJCF's joint ``pos``; a URDF joint's is the link's origin).
+    damping, friction : float
+        N·m·s/rad (N·s/m) and N·m (N): URDF's ``<dynamics damping friction>``, MJCF's ``damping``/``frictionloss``.
+    effort : float or None
+        URDF's ``<limit effort>`` (MJCF's ``actuatorfrcrange``, symmetric), N·m or N.
+    """
+
+    name: str
+    kind: str
+    axis: np.ndarray = field(default_factory=lambda: np.array([1.0, 0.0, 0.0]), repr=False)
+    range: tuple[float, float] | None = None
+    position: np.ndarray = field(default_factory=lambda: np.zeros(3), repr=False)
+    damping: float = 0.0
+    friction: float = 0.0
+    effort: float | None = None
+
+
 @dataclass(frozen=True, eq=False)
 class Link:
     """A URDF link or an MJCF body.
@@ -98,6 +134,9 @@ class Link:
     geometries : tuple of Geometry
     element : object
         Its XML element (lxml), for the export.
+    joints : tuple of Joint
+        What moves it relative to its parent (URDF: one, ``fixed`` included; MJCF: its body's
+        joints, none for a body welded to its parent).
     """
 
     name: str
@@ -106,6 +145,7 @@ class Link:
     inertial: Inertial | None
     geometries: tuple[Geometry, ...] = ()
     element: Any = field(default=None, repr=False, compare=False)
+    joints: tuple[Joint, ...] = ()
 
 
 @dataclass(frozen=True, eq=False)

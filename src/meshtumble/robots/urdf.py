@@ -17,7 +17,7 @@ import numpy as np
 from ..core.frames import from_rpy, pose
 from ..core.inertia import physical_violation
 from ..errors import MeshtumbleError
-from .model import Geometry, Inertial, Link, Robot
+from .model import JOINT_KINDS, Geometry, Inertial, Joint, Link, Robot
 from .source import finite, floats, nan_free, parse_xml, resolve_mesh
 
 
@@ -127,14 +127,16 @@ def read_urdf(path: Path, packages: Mapping[str, Path]) -> Robot:
                 geometries.append(geometry)
                 if geometry.kind == "mesh":
                     references.append((item.find("geometry").find("mesh"), "filename", geometry.mesh))
-        parent, joint_pose = parents.get(name, (None, np.eye(4)))
-        links.append(Link(name, parent, joint_pose, read_inertial(element, where), tuple(geometries), element))
+        parent, joint_pose, joint = parents.get(name, (None, np.eye(4), None))
+        moves = () if joint is None else (joint,)
+        inertial = read_inertial(element, where)
+        links.append(Link(name, parent, joint_pose, inertial, tuple(geometries), element, moves))
     return Robot(root.get("name") or path.stem, "urdf", path, tuple(links), document, tuple(references))
 
 
-def _joint_tree(root, elements: dict, path: Path) -> dict[str, tuple[str, np.ndarray]]:
-    """{child link: (parent link, joint origin pose)}."""
-    parents: dict[str, tuple[str, np.ndarray]] = {}
+def _joint_tree(root, elements: dict, path: Path) -> dict[str, tuple[str, np.ndarray, Joint]]:
+    """{child link: (parent link, joint origin pose, joint)}."""
+    parents: dict[str, tuple[str, np.ndarray, Joint]] = {}
     for joint in root.findall("joint"):
         name = joint.get("name") or "(unnamed)"
         ends = []
@@ -149,14 +151,46 @@ def _joint_tree(root, elements: dict, path: Path) -> dict[str, tuple[str, np.nda
         parent, child = ends
         if child in parents:
             raise MeshtumbleError(f"{path}: link {child!r} has two parent joints (a joint cycle or a duplicate joint)")
-        parents[child] = (parent, origin_pose(joint, f"{path}: joint {name!r}"))
+        where = f"{path}: joint {name!r}"
+        parents[child] = (parent, origin_pose(joint, where), read_joint(joint, name, where))
     return parents
+
+
+def read_joint(element, name: str, where: str) -> Joint:
+    """A URDF ``<joint>``'s kind, axis (default x), limits and dynamics."""
+    kind = element.get("type") or ""
+    if kind not in JOINT_KINDS or kind == "ball":
+        raise MeshtumbleError(f"{where}: type {kind!r} is not a URDF joint type")
+    axis_element = element.find("axis")
+    text = None if axis_element is None else axis_element.get("xyz")
+    axis = finite(floats(text, 3, f"{where}: <axis xyz>", (1, 0, 0)), f"{where}: <axis xyz>")
+    if not np.any(axis):
+        raise MeshtumbleError(f"{where}: <axis xyz> is zero")
+    limit, dynamics = element.find("limit"), element.find("dynamics")
+    span, effort = None, None
+    if limit is not None:
+        if kind in ("revolute", "prismatic") and ("lower" in limit.attrib or "upper" in limit.attrib):
+            low, high = (_attribute(limit, n, where, 0.0) for n in ("lower", "upper"))
+            span = (low, high)
+        effort = _attribute(limit, "effort", where, None)
+    damping, friction = (
+        (0.0, 0.0) if dynamics is None else (_attribute(dynamics, n, where, 0.0) for n in ("damping", "friction"))
+    )
+    return Joint(name, kind, axis / np.linalg.norm(axis), span, np.zeros(3), damping, friction, effort)
+
+
+def _attribute(element, name: str, where: str, default):
+    """A finite number attribute of ``element`` (``default`` when absent)."""
+    if element.get(name) is None:
+        return default
+    value = float(floats(element.get(name), 1, f"{where}: <{element.tag} {name}>")[0])
+    return float(finite(np.array([value]), f"{where}: <{element.tag} {name}>")[0])
 
 
 def _parents_first(elements: dict, parents: dict, path: Path) -> list[str]:
     """Link names, each after its parent (file order among siblings); a joint cycle refused."""
     children: dict[str, list[str]] = {}
-    for child, (parent, _) in parents.items():
+    for child, (parent, _, _) in parents.items():
         children.setdefault(parent, []).append(child)
     order: list[str] = []
     for root in (name for name in elements if name not in parents):
