@@ -52,12 +52,17 @@ def test_analyze_json_links(robot, capsys):
         assert key in a
     for key in ("mass_kg", "com_m", "inertia_kg_m2"):
         assert key in a["declared"] and key in a["computed"]
-    assert a["geometry"] == "visual" and a["method"] == "mesh" and a["computed"]["mass_kg"] == 2.0
+    assert (
+        a["geometry"] == "visual"
+        and a["built_from"] == "mesh"
+        and a["method"] == "exact"
+        and a["computed"]["mass_kg"] == 2.0
+    )
     assert b["computed"] is None and "no declared mass" in b["reason"]
     assert b["mass_rel_error"] is None and b["com_error_m"] is None and b["inertia_rel_error"] is None
     collision = run_json(capsys, ["analyze", str(robot), "--json", "--geometry", "collision"])
     sphere = collision["links"][0]
-    assert sphere["method"] == "sphere"
+    assert sphere["built_from"] == "sphere" and sphere["method"] == "exact"
     np.testing.assert_allclose(np.diag(sphere["computed"]["inertia_kg_m2"]), 0.4 * 2.0 * 0.01, rtol=1e-12)
 
 

@@ -38,7 +38,7 @@ def test_open_pieces_joined_in_the_link_frame(tmp_path):
     path = tmp_path / "r.urdf"
     path.write_text(f'<robot name="r">{link}</robot>')
     _, (row,), _ = audit_description(path)
-    assert row.method == "mesh (2 pieces joined)"
+    assert row.built_from == "mesh (2 pieces joined)"
     np.testing.assert_allclose(row.computed.com, [0.1, 0, 0], atol=1e-12)
     np.testing.assert_allclose(row.computed.inertia, box_inertia(2.0, SIZE), atol=1e-12)
 
@@ -68,8 +68,8 @@ def test_mjcf_default_takes_the_visual_geoms(tmp_path):
         </body></worldbody></mujoco>"""
     )
     _, (row,), _ = audit_description(path)
-    assert row.geometry == "visual" and row.method == "mesh"
+    assert row.geometry == "visual" and row.built_from == "mesh"
     np.testing.assert_allclose(row.computed.inertia, box_inertia(2.0, SIZE), atol=1e-12)
     _, (collision,), _ = audit_description(path, geometry="collision")
-    assert collision.method == "sphere"
+    assert collision.built_from == "sphere"
     assert collision.computed.inertia[0, 0] == pytest.approx(0.4 * 2.0 * 0.09, rel=1e-12)

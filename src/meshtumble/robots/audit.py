@@ -11,6 +11,7 @@ its ``density``, default 1000 kg/m³). A link without geometry keeps its declare
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -20,6 +21,7 @@ from ..core.primitives import SolidMoments, relative_frobenius
 from ..materials import Material
 from .measure import MeshCache, joined_meshes, measured
 from .model import Geometry, Inertial, Link, Robot
+from .overlaps import link_overlap
 from .verdicts import verdict
 
 #: ``--geometry`` choices; None takes URDF's visuals and every geom MuJoCo weighs in an MJCF
@@ -48,9 +50,9 @@ class LinkAudit:
     link : Link
     geometry : str
         Which geometry was used: ``visual``, ``collision`` or ``all geoms``.
-    method : str
-        How the computed inertial was found (``mesh``, ``box+mesh``..., ``declared`` for a link
-        without geometry, ``none`` when it could not be).
+    built_from : str
+        What the computed inertial was found from (``mesh``, ``box+mesh``..., ``declared`` for a
+        link without geometry, ``none`` when it could not be).
     used : tuple of Geometry
     density : float or None
         kg/m³ of the computed inertial (the mean one under MuJoCo's per-geom rule).
@@ -62,11 +64,21 @@ class LinkAudit:
     errors : dict
         ``mass_rel_error``, ``com_error_m``, ``inertia_rel_error`` (None where there is nothing to compare).
     verdict : str
+    method : str
+        How the geometry stage made the solid: ``exact`` (closed forms, meshes as they are),
+        ``united`` (``--union``), or an open surface's method.
+    error_bound_rel : float or None
+        Bound of the relative error of the solid's volume where ``method`` is not exact.
+    overlap_m3 : float or None
+        Volume its geometries count twice where they overlap (0.0: checked, none; None: not
+        checked, fewer than two geometries or their boxes apart, or not measurable).
+    overlap_note : str or None
+        The sentence about it (:mod:`.overlaps`).
     """
 
     link: Link
     geometry: str
-    method: str
+    built_from: str
     used: tuple[Geometry, ...]
     density: float | None
     mass_source: str
@@ -74,6 +86,10 @@ class LinkAudit:
     reason: str | None
     errors: dict
     verdict: str
+    method: str = "exact"
+    error_bound_rel: float | None = None
+    overlap_m3: float | None = None
+    overlap_note: str | None = None
 
 
 def chosen(link: Link, geometry: str | None) -> tuple[Geometry, ...]:
@@ -109,9 +125,38 @@ def audit_link(link: Link, geometry: str | None, rule: MassRule, cache: MeshCach
         return _judged(
             row, "no geometry: the declared inertial is kept" if declared else "a frame: no geometry, no inertial"
         )
+    used, solids, built_from, reason = _measured_link(link, used, cache)
+    if reason is not None:
+        return _judged(LinkAudit(link, label, built_from, used, None, "", None, reason, {}, ""), None)
+    method, bound = _solid_method(link.name, used, solids, cache)
+    union = bool(cache.options.get("union"))
+    overlap = link_overlap(link.name, used, solids, cache, union and _one_density(used))
+    if overlap is not None and overlap.united is not None:
+        used, solids, method, bound = used[:1], [overlap.united], "united", overlap.error_bound_rel
+    found: dict[str, Any] = {"method": method, "error_bound_rel": bound}
+    if overlap is not None:
+        note = overlap.note
+        if note and union and overlap.united is None and not _one_density(used):
+            note += " (not geometries of different densities)"
+        found.update(overlap_m3=overlap.volume_m3, overlap_note=note)
+    masses, source = _masses(link, used, solids, rule)
+    if masses is None:
+        return _judged(LinkAudit(link, label, built_from, used, None, "", None, source, {}, "", **found), None)
+    totals = combine(masses, [s.centroid for s in solids], [s.inertia(m / s.volume) for s, m in zip(solids, masses)])
+    computed = Inertial(totals.mass, totals.centroid, totals.inertia_centroid)
+    density = totals.mass / sum(s.volume for s in solids)
+    compared = errors(declared, computed)
+    return _judged(
+        LinkAudit(link, label, built_from, used, density, source, computed, None, compared, "", **found), None
+    )
+
+
+def _measured_link(link: Link, used: tuple[Geometry, ...], cache: MeshCache):
+    """``(used, solids, built_from, reason)``: each geometry's unit-density solid in the link's
+    frame (open mesh pieces joined into one where they close together), or why not."""
     solids = [measured(g, cache) for g in used]
     broken = [(g, s) for g, s in zip(used, solids) if isinstance(s, str)]
-    method = "+".join(sorted({g.kind for g in used}))
+    built_from = "+".join(sorted({g.kind for g in used}))
     if broken and all(g.kind == "mesh" and g.problem is None for g, _ in broken):
         pieces = [g for g in used if g.kind == "mesh"]
         joined = joined_meshes(pieces, cache, link.name) if len(pieces) > 1 else None
@@ -119,26 +164,43 @@ def audit_link(link: Link, geometry: str | None, rule: MassRule, cache: MeshCach
             keep = [(g, s) for g, s in zip(used, solids) if g.kind != "mesh"]
             used = (*(g for g, _ in keep), pieces[0])
             solids = [*(s for _, s in keep), joined]
-            broken, method = [], method.replace("mesh", f"mesh ({len(pieces)} pieces joined)")
+            broken, built_from = [], built_from.replace("mesh", f"mesh ({len(pieces)} pieces joined)")
         elif isinstance(joined, str):
-            return _judged(LinkAudit(link, label, method, used, None, "", None, joined, {}, ""), None)
+            return used, [], built_from, joined
     if broken:
         g, why = broken[0]
         named = g.written or g.label
         reason = (why if why.startswith(named) else f"{g.kind} {named}: {why}") + (
             f" (and {len(broken) - 1} more)" if len(broken) > 1 else ""
         )
-        return _judged(LinkAudit(link, label, method, used, None, "", None, reason, {}, ""), None)
-    good = [s for s in solids if not isinstance(s, str)]
-    masses, source = _masses(link, used, good, rule)
-    if masses is None:
-        row = LinkAudit(link, label, method, used, None, "", None, source, {}, "")
-        return _judged(row, None)
-    totals = combine(masses, [s.centroid for s in good], [s.inertia(m / s.volume) for s, m in zip(good, masses)])
-    computed = Inertial(totals.mass, totals.centroid, totals.inertia_centroid)
-    density = totals.mass / sum(s.volume for s in good)
-    row = LinkAudit(link, label, method, used, density, source, computed, None, errors(declared, computed), "")
-    return _judged(row, None)
+        return used, [], built_from, reason
+    return used, [s for s in solids if not isinstance(s, str)], built_from, None
+
+
+def _solid_method(name: str, used, solids: list[SolidMoments], cache: MeshCache) -> tuple[str, float | None]:
+    """How the link's solids were made (``exact`` for closed forms and meshes taken as they are;
+    else the geometry stage's methods, joined by ``+``) and the bound of the relative error of
+    their summed volume (None: exact)."""
+    found = []
+    for g, s in zip(used, solids):
+        if g.kind != "mesh":
+            method, bound = "exact", None
+        elif name in cache.joined:  # its open pieces joined into one surface
+            method, bound = cache.joined[name]
+        else:
+            assert g.mesh is not None
+            method, bound = cache.method(g.mesh)
+        found.append((method, bound, s.volume))
+    methods = sorted({m for m, _, _ in found if m != "exact"})
+    bounded = [(b or 0.0) * v for _, b, v in found]
+    volume = sum(v for _, _, v in found)
+    bound = sum(bounded) / volume if any(b is not None for _, b, _ in found) else None
+    return "+".join(methods) or "exact", bound
+
+
+def _one_density(used) -> bool:
+    """Whether the geometries share one density (MuJoCo's per-geom rule may give them several)."""
+    return len({g.density for g in used}) <= 1 and len({g.mass for g in used}) <= 1
 
 
 def _masses(link: Link, used, solids: list[SolidMoments], rule: MassRule) -> tuple[list[float] | None, str]:

@@ -41,7 +41,7 @@ def written_inertials(rows: list[LinkAudit]) -> tuple[dict[str, Inertial | None]
     replaced, kept = [], []
     for row in rows:
         name, declared = row.link.name, row.link.inertial
-        if row.computed is not None and row.method != "declared":
+        if row.computed is not None and row.built_from != "declared":
             chosen[name] = row.computed
             replaced.append(name)
             continue

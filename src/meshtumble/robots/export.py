@@ -49,7 +49,7 @@ def export_description(robot: Robot, rows: list[LinkAudit], fmt: str, out, copy_
     replaced, kept = [], []
     for row in rows:
         element = elements[row.link.name]
-        if row.computed is None or row.method == "declared":
+        if row.computed is None or row.built_from == "declared":
             kept.append((row.link.name, row.reason or "no geometry"))
             continue
         (_urdf_inertial if fmt == "urdf" else _mjcf_inertial)(element, row.computed)

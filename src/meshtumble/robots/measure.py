@@ -13,6 +13,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
+
 from ..core import primitives
 from ..core.primitives import SolidMoments
 from ..errors import MeshtumbleError
@@ -39,6 +41,8 @@ class MeshCache:
     solids: dict[Path, SolidMoments | str] = field(default_factory=dict)
     triangles: dict[Path, object] = field(default_factory=dict)
     warnings: dict[Path, tuple[str, ...]] = field(default_factory=dict)
+    methods: dict[Path, tuple[str, float | None]] = field(default_factory=dict)
+    joined: dict[str, tuple[str, float | None]] = field(default_factory=dict)
 
     def solid(self, path: Path) -> SolidMoments | str:
         """The solid of a mesh file read as metres, or why it cannot be one (the refusal's text)."""
@@ -53,7 +57,22 @@ class MeshCache:
                 if self.keep_triangles:
                     self.triangles[key] = part.triangles
                 self.warnings[key] = part.warnings
+                self.methods[key] = (part.method, part.error_bound_rel)
         return self.solids[key]
+
+    def method(self, path: Path) -> tuple[str, float | None]:
+        """How the geometry stage made the mesh file a solid (``exact``, ``united``, or an open
+        surface's method) and the bound of its volume's relative error (None: exact)."""
+        return self.methods.get(path.resolve(), ("exact", None))
+
+    def corners(self, path: Path | None):
+        """(n, 3, 3) corners of a mesh file's surface in its own coordinates, m (read again if
+        the first reading did not keep them)."""
+        assert path is not None
+        key = path.resolve()
+        if key not in self.triangles:
+            self.triangles[key] = load_part(path, units="m", **self.options).triangles
+        return self.triangles[key]
 
 
 def measured(geometry: Geometry, cache: MeshCache) -> SolidMoments | str:
@@ -77,8 +96,6 @@ def joined_meshes(geometries: list[Geometry], cache: MeshCache, name: str) -> So
     """The meshes of one link, each open, checked as one surface in the link's frame (a visual
     split into pieces by colour closes only as a whole), or why it is not a solid; None when the
     pieces differ in density (MJCF) and so cannot be one solid."""
-    import numpy as np
-
     from ..geometry.load import part_from_soup
 
     if len({g.density for g in geometries}) > 1 or len({g.mass for g in geometries}) > 1:
@@ -90,7 +107,7 @@ def joined_meshes(geometries: list[Geometry], cache: MeshCache, name: str) -> So
             part = load_part(geometry.mesh, units="m", **{**cache.options, "allow_open": True})
         except MeshtumbleError as exc:
             return str(exc)
-        soups.append(_placed_corners(part.triangles, geometry))
+        soups.append(placed_corners(part.triangles, geometry))
     where = f"link {name!r}: its {len(geometries)} meshes joined"
     try:
         part = part_from_soup(
@@ -104,14 +121,13 @@ def joined_meshes(geometries: list[Geometry], cache: MeshCache, name: str) -> So
         )
     except MeshtumbleError as exc:
         return str(exc)
+    cache.joined[name] = (part.method, part.error_bound_rel)
     return primitives.from_integrals(part.mass_integrals)
 
 
-def _placed_corners(corners, geometry: Geometry):
+def placed_corners(corners, geometry: Geometry):
     """(n, 3, 3) corners of a mesh scaled and placed in its link's frame (a mirroring scale's
     winding turned back)."""
-    import numpy as np
-
     moved = np.asarray(corners) * geometry.scale
     if np.prod(geometry.scale) < 0:
         moved = moved[:, ::-1]
@@ -121,8 +137,6 @@ def _placed_corners(corners, geometry: Geometry):
 def link_triangles(geometries: tuple[Geometry, ...], cache: MeshCache):
     """(n, 3, 3) corners of a link's meshes in its frame, m (scale and pose applied; a mirroring
     scale reverses the winding back), for the recording of a tumbling link; None without meshes."""
-    import numpy as np
-
     pieces = []
     for geometry in geometries:
         if geometry.kind != "mesh" or geometry.mesh is None:
@@ -130,5 +144,26 @@ def link_triangles(geometries: tuple[Geometry, ...], cache: MeshCache):
         corners = cache.triangles.get(geometry.mesh.resolve())
         if corners is None:
             continue
-        pieces.append(_placed_corners(corners, geometry))
+        pieces.append(placed_corners(corners, geometry))
     return np.concatenate(pieces) if pieces else None
+
+
+#: segments around a tessellated round primitive (for the picture and the overlap check of a
+#: link's geometries; a primitive's mass properties are its closed form's)
+PICTURE_SEGMENTS = 64
+
+
+def primitive_triangles(geometry) -> np.ndarray:
+    """(n, 3, 3) triangles of a primitive in its link's frame, m (trimesh's tessellation)."""
+    import trimesh
+
+    size = geometry.size
+    makers = {
+        "box": lambda: trimesh.creation.box(extents=size),
+        "cylinder": lambda: trimesh.creation.cylinder(radius=size[0], height=size[1], sections=PICTURE_SEGMENTS),
+        "capsule": lambda: trimesh.creation.capsule(radius=size[0], height=size[1], count=[PICTURE_SEGMENTS, 32]),
+        "sphere": lambda: trimesh.creation.icosphere(subdivisions=3, radius=size[0]),
+        "ellipsoid": lambda: trimesh.creation.icosphere(subdivisions=3, radius=1.0).apply_scale(size),
+    }
+    corners = np.asarray(makers[geometry.kind]().triangles, dtype=float)
+    return corners @ geometry.pose[:3, :3].T + geometry.pose[:3, 3]

@@ -41,7 +41,10 @@ def row_dict(row: LinkAudit) -> dict:
     return {
         "name": row.link.name,
         "geometry": row.geometry,
+        "built_from": row.built_from,
         "method": row.method,
+        "error_bound_rel": row.error_bound_rel,
+        "overlap_m3": None if row.overlap_m3 is None else _plain(row.overlap_m3),
         "shapes": [{"kind": g.kind, "label": g.label, "file": str(g.mesh) if g.mesh else None} for g in row.used],
         "mass_source": row.mass_source,
         "density_kg_m3": row.density,
@@ -90,7 +93,19 @@ def audit_text(robot: Robot, rows: list[LinkAudit]) -> str:
 
 
 def _table(rows: list[LinkAudit]) -> str:
-    header = ("link", "geometry", "method", "density kg/m³", "mass decl kg", "mass comp kg", "Δmass", "ΔCOM mm", "ΔI")
+    header = (
+        "link",
+        "geometry",
+        "shapes",
+        "method",
+        "density kg/m³",
+        "mass decl kg",
+        "mass comp kg",
+        "Δmass",
+        "ΔCOM mm",
+        "ΔI",
+        "twice m³",
+    )
     body = []
     for row in rows:
         e = row.errors
@@ -99,18 +114,22 @@ def _table(rows: list[LinkAudit]) -> str:
             (
                 row.link.name,
                 row.geometry,
-                row.method,
+                row.built_from,
+                row.method if row.error_bound_rel is None else f"{row.method} (±{100 * row.error_bound_rel:.2g}%)",
                 _number(row.density),
                 _number(None if declared is None else declared.mass),
                 _number(None if computed is None else computed.mass),
                 _percent(e.get("mass_rel_error")),
                 _number(None if e.get("com_error_m") is None else 1000 * e["com_error_m"], ".3g"),
                 _percent(e.get("inertia_rel_error")),
+                _number(row.overlap_m3, ".3g"),
             )
         )
     widths = [max(len(str(r[i])) for r in (header, *body)) for i in range(len(header))]
     text = ["  ".join(str(c).ljust(w) for c, w in zip(r, widths)).rstrip() for r in (header, *body)]
-    text += [f"  {row.link.name}: {row.verdict}" for row in rows]
+    text += [
+        f"  {row.link.name}: {row.verdict}" + (f"; {row.overlap_note}" if row.overlap_note else "") for row in rows
+    ]
     return "\n".join(text)
 
 

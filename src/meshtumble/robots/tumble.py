@@ -9,26 +9,7 @@ import numpy as np
 from ..core.triangles import properties_from_totals
 from ..errors import MeshtumbleError
 from .audit import LinkAudit
-from .measure import MeshCache, link_triangles
-
-#: segments around a tessellated round primitive (the picture only: its mass properties are exact)
-PICTURE_SEGMENTS = 64
-
-
-def primitive_triangles(geometry) -> np.ndarray:
-    """(n, 3, 3) triangles of a primitive in its link's frame, m (trimesh's tessellation)."""
-    import trimesh
-
-    size = geometry.size
-    makers = {
-        "box": lambda: trimesh.creation.box(extents=size),
-        "cylinder": lambda: trimesh.creation.cylinder(radius=size[0], height=size[1], sections=PICTURE_SEGMENTS),
-        "capsule": lambda: trimesh.creation.capsule(radius=size[0], height=size[1], count=[PICTURE_SEGMENTS, 32]),
-        "sphere": lambda: trimesh.creation.icosphere(subdivisions=3, radius=size[0]),
-        "ellipsoid": lambda: trimesh.creation.icosphere(subdivisions=3, radius=1.0).apply_scale(size),
-    }
-    corners = np.asarray(makers[geometry.kind]().triangles, dtype=float)
-    return corners @ geometry.pose[:3, :3].T + geometry.pose[:3, 3]
+from .measure import MeshCache, link_triangles, primitive_triangles
 
 
 def link_analysis(row: LinkAudit, cache: MeshCache, source: str, symmetry_tol: float | None = None):

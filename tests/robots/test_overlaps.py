@@ -1,0 +1,91 @@
+"""Geometries of one link that overlap: the volume counted twice measured and said (table and
+--json), or, with --union, the link's solid their union; against closed forms (boxes whose union
+is a box; a sphere centred on a box's corner, 7/8 of it outside)."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+from robotfiles import box_inertia, box_stl
+
+from meshtumble.cli import main
+from meshtumble.robots import audit_description
+
+
+def two_shapes(tmp_path, second: str, first: str = '<box size="1 1 1"/>', name: str = "robot.urdf"):
+    path = tmp_path / name
+    path.write_text(
+        f"""<robot name="r"><link name="l">
+  <inertial><mass value="3"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
+  <visual><geometry>{first}</geometry></visual>
+  <visual><origin xyz="0.5 0 0"/><geometry>{second}</geometry></visual>
+</link></robot>"""
+    )
+    return path
+
+
+def test_overlapping_boxes_are_said_then_united(tmp_path):
+    """Two unit boxes half over one another: 0.5 m³ counted twice (closed form); --union makes
+    the link the 1.5 × 1 × 1 box (its textbook tensor at the declared mass, COM at x = 0.25)."""
+    path = two_shapes(tmp_path, '<box size="1 1 1"/>')
+    (row,) = audit_description(path)[1]
+    assert row.overlap_m3 == pytest.approx(0.5, rel=1e-12)
+    assert "0.5 m³" in row.overlap_note and "counted twice" in row.overlap_note and row.method == "exact"
+    np.testing.assert_allclose(row.computed.com, [0.25, 0, 0], atol=1e-12)  # summed: both boxes' mean
+    (united,) = audit_description(path, mesh_options={"union": True})[1]
+    assert united.method == "united" and united.error_bound_rel is None  # boxes tessellate exactly
+    assert united.computed.mass == 3.0
+    np.testing.assert_allclose(united.computed.com, [0.25, 0, 0], atol=1e-12)
+    np.testing.assert_allclose(united.computed.inertia, box_inertia(3.0, (1.5, 1, 1)), atol=1e-12)
+    assert united.overlap_m3 == pytest.approx(0.5, rel=1e-12) and "united" in united.overlap_note
+
+
+def test_union_with_a_primitive_states_its_error_bound(tmp_path):
+    """A sphere of radius 0.3 centred on the box's corner: the union's volume is the box's plus
+    7/8 of the sphere's (closed form); the united tessellation is within its stated bound of it."""
+    path = tmp_path / "corner.urdf"
+    path.write_text(
+        """<robot name="r"><link name="l">
+  <inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
+  <visual><geometry><box size="1 1 1"/></geometry></visual>
+  <visual><origin xyz="0.5 0.5 0.5"/><geometry><sphere radius="0.3"/></geometry></visual>
+</link></robot>"""
+    )
+    (row,) = audit_description(path, mesh_options={"union": True})[1]
+    exact = 1.0 + 7 / 8 * 4 / 3 * math.pi * 0.3**3
+    volume = row.computed.mass / row.density
+    assert row.method == "united" and 0 < row.error_bound_rel < 0.01
+    assert abs(volume - exact) / volume <= row.error_bound_rel
+    assert row.overlap_m3 == pytest.approx(1 / 8 * 4 / 3 * math.pi * 0.3**3, rel=row.error_bound_rel * 10)
+
+
+def test_apart_or_touching_geometries_are_not_an_overlap(tmp_path):
+    apart = two_shapes(tmp_path, '<box size="1 1 1"/>', '<sphere radius="0.1"/>', "apart.urdf")
+    path = apart.read_text().replace('xyz="0.5 0 0"', 'xyz="3 0 0"')
+    apart.write_text(path)
+    (row,) = audit_description(apart)[1]
+    assert row.overlap_m3 is None and row.overlap_note is None  # boxes apart: nothing to check
+    near = two_shapes(tmp_path, '<sphere radius="0.35"/>', '<box size="0.2 0.2 0.2"/>', "near.urdf")
+    (row,) = audit_description(near)[1]  # boxes meet (the sphere's reach), the solids do not
+    assert row.overlap_m3 == 0.0 and row.overlap_note is None
+
+
+def test_overlap_in_table_and_json(tmp_path, capsys):
+    parts = tmp_path / "parts"
+    parts.mkdir()
+    box_stl(parts / "a.stl", (1.0, 1.0, 1.0))
+    path = two_shapes(tmp_path, '<mesh filename="parts/a.stl"/>', '<mesh filename="parts/a.stl"/>')
+    assert main(["analyze", str(path), "--json"]) == 0
+    (link,) = json.loads(capsys.readouterr().out)["links"]
+    assert link["overlap_m3"] == pytest.approx(0.5, rel=1e-12) and link["method"] == "exact"
+    assert link["error_bound_rel"] is None
+    assert main(["analyze", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "twice m³" in out and "0.5 m³ (33.3 % of the solid) counted twice; --union unites them" in out
+    assert main(["analyze", str(path), "--union", "--json"]) == 0
+    (link,) = json.loads(capsys.readouterr().out)["links"]
+    assert link["method"] == "united"
+    np.testing.assert_allclose(link["computed"]["inertia_kg_m2"], box_inertia(3.0, (1.5, 1, 1)), atol=1e-12)
