@@ -157,7 +157,7 @@ def _measured_link(link: Link, used: tuple[Geometry, ...], cache: MeshCache):
     solids = [measured(g, cache) for g in used]
     broken = [(g, s) for g, s in zip(used, solids) if isinstance(s, str)]
     built_from = "+".join(sorted({g.kind for g in used}))
-    if broken and all(g.kind == "mesh" and g.problem is None for g, _ in broken):
+    if broken and all(g.kind == "mesh" and g.problem is None and g.inline is None for g, _ in broken):
         pieces = [g for g in used if g.kind == "mesh"]
         joined = joined_meshes(pieces, cache, link.name) if len(pieces) > 1 else None
         if joined is not None and not isinstance(joined, str):  # open pieces of one closed surface
@@ -188,8 +188,7 @@ def _solid_method(name: str, used, solids: list[SolidMoments], cache: MeshCache)
         elif name in cache.joined:  # its open pieces joined into one surface
             method, bound = cache.joined[name]
         else:
-            assert g.mesh is not None
-            method, bound = cache.method(g.mesh)
+            method, bound = cache.method(g)
         found.append((method, bound, s.volume))
     methods = sorted({m for m, _, _ in found if m != "exact"})
     bounded = [(b or 0.0) * v for _, b, v in found]

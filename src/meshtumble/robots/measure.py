@@ -43,6 +43,7 @@ class MeshCache:
     warnings: dict[Path, tuple[str, ...]] = field(default_factory=dict)
     methods: dict[Path, tuple[str, float | None]] = field(default_factory=dict)
     joined: dict[str, tuple[str, float | None]] = field(default_factory=dict)
+    inline: dict[str, tuple] = field(default_factory=dict)
 
     def solid(self, path: Path) -> SolidMoments | str:
         """The solid of a mesh file read as metres, or why it cannot be one (the refusal's text)."""
@@ -60,10 +61,48 @@ class MeshCache:
                 self.methods[key] = (part.method, part.error_bound_rel)
         return self.solids[key]
 
-    def method(self, path: Path) -> tuple[str, float | None]:
-        """How the geometry stage made the mesh file a solid (``exact``, ``united``, or an open
+    def method(self, geometry: Geometry) -> tuple[str, float | None]:
+        """How the geometry stage made the mesh a solid (``exact``, ``united``, or an open
         surface's method) and the bound of its volume's relative error (None: exact)."""
-        return self.methods.get(path.resolve(), ("exact", None))
+        if geometry.inline is not None:
+            return self.inline[geometry.written][1] if geometry.written in self.inline else ("exact", None)
+        assert geometry.mesh is not None
+        return self.methods.get(geometry.mesh.resolve(), ("exact", None))
+
+    def inline_solid(self, geometry: Geometry) -> SolidMoments | str:
+        """The solid of an MJCF mesh asset's own vertices (its faces, else their convex hull, as
+        MuJoCo takes them), or why it cannot be one; each asset once."""
+        from ..geometry.load import part_from_soup
+
+        name = geometry.written
+        if name not in self.inline:
+            assert geometry.inline is not None
+            where = f"mesh {name!r} (its vertices in the model)"
+            corners = np.zeros((0, 3, 3))
+            try:
+                corners = inline_corners(*geometry.inline)
+                part = part_from_soup(
+                    corners.copy(),
+                    name=name,
+                    source=where,
+                    units="m",
+                    units_source="description",
+                    weld_tol=self.options.get("weld_tol"),
+                    union=bool(self.options.get("union")),
+                )
+            except MeshtumbleError as exc:
+                self.inline[name] = (str(exc), ("exact", None), corners)
+            else:
+                solid = primitives.from_integrals(part.mass_integrals)
+                self.inline[name] = (solid, (part.method, part.error_bound_rel), corners)
+        return self.inline[name][0]
+
+    def corners_of(self, geometry: Geometry):
+        """(n, 3, 3) corners of a mesh geometry in its own coordinates, m."""
+        if geometry.inline is not None:
+            self.inline_solid(geometry)
+            return self.inline[geometry.written][2]
+        return self.corners(geometry.mesh)
 
     def corners(self, path: Path | None):
         """(n, 3, 3) corners of a mesh file's surface in its own coordinates, m (read again if
@@ -80,8 +119,11 @@ def measured(geometry: Geometry, cache: MeshCache) -> SolidMoments | str:
     if geometry.problem is not None:
         return geometry.problem
     if geometry.kind == "mesh":
-        assert geometry.mesh is not None
-        solid = cache.solid(geometry.mesh)
+        if geometry.inline is not None:
+            solid = cache.inline_solid(geometry)
+        else:
+            assert geometry.mesh is not None
+            solid = cache.solid(geometry.mesh)
         if isinstance(solid, str):
             return solid
         solid = primitives.scaled(solid, geometry.scale)
@@ -139,9 +181,14 @@ def link_triangles(geometries: tuple[Geometry, ...], cache: MeshCache):
     scale reverses the winding back), for the recording of a tumbling link; None without meshes."""
     pieces = []
     for geometry in geometries:
-        if geometry.kind != "mesh" or geometry.mesh is None:
+        if geometry.kind != "mesh":
             continue
-        corners = cache.triangles.get(geometry.mesh.resolve())
+        if geometry.inline is not None:
+            corners = cache.corners_of(geometry)
+        elif geometry.mesh is not None:
+            corners = cache.triangles.get(geometry.mesh.resolve())
+        else:
+            continue
         if corners is None:
             continue
         pieces.append(placed_corners(corners, geometry))
@@ -167,3 +214,22 @@ def primitive_triangles(geometry) -> np.ndarray:
     }
     corners = np.asarray(makers[geometry.kind]().triangles, dtype=float)
     return corners @ geometry.pose[:3, :3].T + geometry.pose[:3, 3]
+
+
+def inline_corners(vertices: np.ndarray, faces: np.ndarray | None) -> np.ndarray:
+    """(n, 3, 3) corners of an inline mesh: ``vertices[faces]``, or the convex hull's (wound
+    outwards) without faces."""
+    if faces is not None:
+        return np.asarray(vertices, dtype=float)[faces]
+    import trimesh
+
+    points = np.asarray(vertices, dtype=float)
+    spread = np.linalg.svd(points - points.mean(axis=0), compute_uv=False)
+    if not spread[-1] > 1e-12 * max(float(spread[0]), 1e-300):
+        raise MeshtumbleError("its vertices have no convex hull with a volume (they lie on a plane or a line)")
+
+    try:
+        hull = trimesh.convex.convex_hull(points)
+    except Exception as exc:  # qhull's own errors: flat or repeated points
+        raise MeshtumbleError(f"its vertices have no convex hull with a volume ({type(exc).__name__})") from None
+    return np.asarray(hull.triangles, dtype=float)

@@ -2,8 +2,10 @@
 
 Read as MuJoCo's compiler reads them: ``<include>`` expanded, ``<default>`` classes (``class``,
 ``childclass``) applied, ``<compiler angle eulerseq meshdir assetdir>`` honoured, mesh assets'
-``scale``, ``refpos`` and ``refquat`` applied to their vertices (scaled, then shifted by
-``−refpos`` and turned by the conjugate of ``refquat``), ``fromto`` of capsules and cylinders,
+``scale``, ``refpos`` and ``refquat`` applied to their vertices (shifted by ``−refpos``, turned
+by the conjugate of ``refquat``, then scaled, in MuJoCo's order; a turn with a non-uniform scale
+is not read), a mesh asset's own ``vertex``/``face`` lists, ``fromto`` of capsules, cylinders,
+boxes and ellipsoids,
 ``<frame>`` elements composed. ``fullinertia`` is M11 M22 M33 M12 M13 M23 of the tensor (its
 products ``−∫ x y dm``). A geom that collides with nothing (``contype="0" conaffinity="0"``) is
 visual, the others collision.
@@ -24,6 +26,9 @@ from .mjcf_xml import Compiler, attributes, expand_includes, frame, read_compile
 from .model import Geometry, Joint, Link, Robot
 from .source import finite, floats, parse_xml, resolve_mesh
 from .urdf import declared
+
+#: elements that MuJoCo's compiler turns into bodies, geoms or whole models, which are not read
+NOT_READ = ("composite", "flexcomp", "replicate", "attach")
 
 #: geom types that enclose no volume (MuJoCo gives them no mass either)
 NOT_SOLID = ("plane", "hfield", "sdf")
@@ -56,8 +61,8 @@ class _Context:
 
 
 def _mesh_assets(root, classes, compiler: Compiler, path: Path, packages) -> tuple[dict, list]:
-    """{mesh name: (file or None, problem, scale, (4, 4) vertex transform after scale)} and the
-    (element, "file", path) of each."""
+    """{mesh name: (file or None, problem, scale, (4, 4) vertex transform after scale, inline
+    (vertices, faces or None) or None)} and the (element, "file", path) of each file."""
     meshes: dict[str, tuple] = {}
     references: list = []
     for asset in root.findall("asset"):
@@ -66,20 +71,53 @@ def _mesh_assets(root, classes, compiler: Compiler, path: Path, packages) -> tup
             written = attrs.get("file", "")
             name = attrs.get("name") or Path(written).stem
             where = f"{path}: mesh {name!r}"
-            if not written:
-                meshes[name] = (None, "a mesh without a file (inline vertices are not read)", np.ones(3), np.eye(4))
-                continue
-            shown = Path(written).name if compiler.strippath else written
-            file, problem = resolve_mesh(shown, compiler.meshdir, packages)
             scale = finite(floats(attrs.get("scale"), 3, f"{where}: scale", (1, 1, 1)), f"{where}: scale")
-            if problem is None and not np.all(scale != 0):
-                problem = f"scale {attrs.get('scale')!r} has a zero"
             refpos = finite(floats(attrs.get("refpos"), 3, f"{where}: refpos", (0, 0, 0)), f"{where}: refpos")
             refquat = finite(floats(attrs.get("refquat"), 4, f"{where}: refquat", (1, 0, 0, 0)), f"{where}: refquat")
             turn = from_quaternion(refquat).T  # the conjugate of refquat
-            meshes[name] = (file, problem, scale, pose(turn, -turn @ refpos))
+            # MuJoCo moves a vertex by -refpos, turns it by the conjugate of refquat, then scales
+            # it: S Rᵀ (v − p), which is Rᵀ (S v) − Rᵀ S p when S is uniform or R the identity
+            inner = pose(turn, -turn @ (scale * refpos))
+            problem = _zero_scale(scale, attrs)
+            if problem is None and not np.all(scale == scale[0]) and not np.array_equal(turn, np.eye(3)):
+                problem = "refquat with a non-uniform scale is not read (MuJoCo scales the turned vertices)"
+            if not written:
+                inline, missing = inline_mesh(attrs, where)
+                meshes[name] = (None, missing or problem, scale, inner, inline)
+                continue
+            shown = Path(written).name if compiler.strippath else written
+            file, missing = resolve_mesh(shown, compiler.meshdir, packages)
+            meshes[name] = (file, missing or problem, scale, inner, None)
             references.append((element, "file", file))
     return meshes, references
+
+
+def _zero_scale(scale: np.ndarray, attrs: dict[str, str]) -> str | None:
+    return None if np.all(scale != 0) else f"scale {attrs.get('scale')!r} has a zero"
+
+
+def inline_mesh(attrs: dict[str, str], where: str) -> tuple[tuple | None, str | None]:
+    """An asset's own ``vertex`` (and ``face``) lists: ``((vertices (n, 3), faces (m, 3) or None),
+    None)``, or ``(None, why not)``; without ``face`` MuJoCo takes the vertices' convex hull."""
+    if "vertex" not in attrs:
+        return None, "a mesh without a file or vertices"
+    values = finite(floats(attrs["vertex"], None, f"{where}: vertex"), f"{where}: vertex")
+    if len(values) % 3 or len(values) < 12:
+        raise MeshtumbleError(f"{where}: vertex has {len(values)} numbers: expected at least 4 points of 3")
+    vertices = values.reshape(-1, 3)
+    if "face" not in attrs:
+        return (vertices, None), None
+    indices = floats(attrs["face"], None, f"{where}: face")
+    if (
+        len(indices) % 3
+        or len(indices) == 0
+        or not np.all(np.isfinite(indices))
+        or np.any(indices != np.round(indices))
+    ):
+        raise MeshtumbleError(f"{where}: face must be whole vertex numbers, three per triangle")
+    if indices.min() < 0 or indices.max() >= len(vertices):
+        raise MeshtumbleError(f"{where}: face names vertex {int(indices.max())}, of {len(vertices)}")
+    return (vertices, indices.astype(np.int64).reshape(-1, 3)), None
 
 
 def _walk(element, parent: str | None, offset: np.ndarray, active: str, context: _Context) -> tuple[list, list]:
@@ -99,6 +137,11 @@ def _walk(element, parent: str | None, offset: np.ndarray, active: str, context:
             joints.extend(moving)
         elif child.tag == "body":
             _body(child, parent, offset, active, context)
+        elif child.tag in NOT_READ:
+            raise MeshtumbleError(
+                f"{context.path}: body {parent or 'world'!r}: <{child.tag}> is not read (MuJoCo's compiler "
+                "expands it into bodies and geoms; meshtumble does not)"
+            )
     return geometries, joints
 
 
@@ -148,7 +191,7 @@ def _geom(element, active: str, offset: np.ndarray, index: int, body: str | None
     if kind in NOT_SOLID:
         return Geometry(kind, role, label, offset, problem=f"a {kind} encloses no volume", **common)
     size = floats(attrs.get("size"), None, f"{where}: size", ())
-    if "fromto" in attrs and kind in ("capsule", "cylinder"):
+    if "fromto" in attrs and kind in ("capsule", "cylinder", "box", "ellipsoid"):
         ends = finite(floats(attrs["fromto"], 6, f"{where}: fromto"), f"{where}: fromto")
         axis = ends[3:] - ends[:3]
         placement = offset @ pose(from_zaxis(axis), 0.5 * (ends[:3] + ends[3:]))
@@ -158,18 +201,21 @@ def _geom(element, active: str, offset: np.ndarray, index: int, body: str | None
         name = attrs.get("mesh", "")
         if name not in context.meshes:
             return Geometry("mesh", role, label, placement, problem=f"mesh {name!r} is not an asset", **common)
-        file, problem, scale, inner = context.meshes[name]
+        file, problem, scale, inner, inline = context.meshes[name]
+        at = placement @ inner
         return Geometry(
-            "mesh", role, label, placement @ inner, mesh=file, scale=scale, written=name, problem=problem, **common
+            "mesh", role, label, at, mesh=file, scale=scale, written=name, problem=problem, inline=inline, **common
         )
     return _sized(kind, role, label, placement, (size, None), where, common)
 
 
-#: how many numbers each primitive's ``size`` needs, and its dimensions from them (half lengths doubled)
+#: how many numbers each primitive's ``size`` needs, and its dimensions from them (half lengths
+#: doubled); with ``fromto`` (``length`` given) a box and an ellipsoid take ``size[0]`` across
+#: both ways and the segment along, as MuJoCo's compiler does
 _SIZES = {
-    "box": (3, lambda s, length: (2 * s[0], 2 * s[1], 2 * s[2])),
+    "box": (3, lambda s, length: (2 * s[0], 2 * s[1], 2 * s[2]) if length is None else (2 * s[0], 2 * s[0], length)),
     "sphere": (1, lambda s, length: (s[0],)),
-    "ellipsoid": (3, lambda s, length: (s[0], s[1], s[2])),
+    "ellipsoid": (3, lambda s, length: (s[0], s[1], s[2]) if length is None else (s[0], s[0], length / 2)),
     "capsule": (2, lambda s, length: (s[0], 2 * s[1] if length is None else length)),
     "cylinder": (2, lambda s, length: (s[0], 2 * s[1] if length is None else length)),
 }

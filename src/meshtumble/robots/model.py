@@ -44,6 +44,9 @@ class Geometry:
     counted : bool
         Whether MuJoCo would count it in the body's inertia (group in ``inertiagrouprange``, mass
         not zero); always true in a URDF.
+    inline : tuple or None
+        An MJCF mesh asset's own vertices (n, 3) and faces (m, 3) or None (MuJoCo then takes their
+        convex hull), in the asset's coordinates before ``scale``; None for a mesh file.
     """
 
     kind: str
@@ -58,6 +61,7 @@ class Geometry:
     mass: float | None = None
     density: float | None = None
     counted: bool = True
+    inline: tuple | None = field(default=None, repr=False)
 
 
 @dataclass(frozen=True, eq=False)

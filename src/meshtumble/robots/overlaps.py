@@ -62,7 +62,7 @@ def _box(geometry: Geometry, solid: SolidMoments, cache: MeshCache) -> tuple[np.
     """(low, high) of a geometry in its link's frame: a primitive's from its bounding sphere
     (cheap and safe), a mesh's from its corners."""
     if geometry.kind == "mesh":
-        corners = placed_corners(cache.corners(geometry.mesh), geometry).reshape(-1, 3)
+        corners = placed_corners(cache.corners_of(geometry), geometry).reshape(-1, 3)
         return corners.min(axis=0), corners.max(axis=0)
     reach = 0.5 * float(np.linalg.norm(geometry.size)) if geometry.kind == "box" else _round_reach(geometry)
     centre = geometry.pose[:3, 3]
@@ -87,7 +87,7 @@ def link_overlap(
         return None
     pieces, lost, tessellated = [], 0.0, 0.0
     for g, s in zip(used, solids):
-        corners = placed_corners(cache.corners(g.mesh), g) if g.kind == "mesh" else primitive_triangles(g)
+        corners = placed_corners(cache.corners_of(g), g) if g.kind == "mesh" else primitive_triangles(g)
         pieces.append(corners)
         volume = s.volume if g.kind == "mesh" else _soup_volume(corners)
         lost += s.volume - volume

@@ -102,6 +102,9 @@ def _inertial(element, inertial: Inertial | None, shift: np.ndarray) -> None:
 
 
 def _geometry(element, g: Geometry, shift: np.ndarray, meshes: dict[Path, str], lost: list[str], link: str) -> None:
+    if g.kind == "mesh" and g.inline is not None:
+        lost.append("meshes given by their vertices (a URDF names mesh files)")
+        return
     if g.kind == "mesh" and (g.mesh is None or g.problem is not None):
         lost.append(f"{g.role} meshes not found")
         return
