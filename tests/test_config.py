@@ -135,7 +135,7 @@ def test_config_keys_are_those_a_run_writes(t_handle_config):
     import tomllib
 
     data = tomllib.loads(t_handle_config.read_text())
-    assert set(data) == set(CONFIG_KEYS[""]) - {"assembly"}  # [assembly] only in an assembly's config
+    assert set(data) == set(CONFIG_KEYS[""]) - {"assembly", "robot"}  # [assembly]: an assembly's; [robot]: a link's
     for table in ("part", "material", "mass_properties", "simulation"):
         assert set(data[table]) <= set(CONFIG_KEYS[table])
 

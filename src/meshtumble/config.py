@@ -29,7 +29,7 @@ _TEXT_FIELDS = ("axis", "method")
 
 #: the keys a config.toml may hold, by table (what :func:`meshtumble.runconfig.run_config` writes)
 CONFIG_KEYS = {
-    "": ("meshtumble_version", "part", "material", "assembly", "mass_properties", "simulation"),
+    "": ("meshtumble_version", "part", "material", "assembly", "robot", "mass_properties", "simulation"),
     "part": (
         "source",
         "name",
@@ -43,6 +43,7 @@ CONFIG_KEYS = {
         "union",
     ),
     "material": ("name", "density_kg_m3"),
+    "robot": ("link", "geometry", "package_paths", "material", "material_density_kg_m3", "material_map"),
     "assembly": (
         "parts",
         "materials",
@@ -147,6 +148,8 @@ class RunConfig:
     is a relative path that exists there (configs before 0.x stored it relative to where the
     first run started; ``notes`` says so); ``sha256`` the part file's recorded content hash
     (None for a built-in shape or an older config).
+    For a link of a robot description, ``robot`` is its ``[robot]`` table (the link and how the
+    description was read, :mod:`meshtumble.robots.replay`); None otherwise.
     For an assembly's config, ``assembly`` is its ``[assembly]`` table (what each part was made of
     and read from, :func:`meshtumble.runconfig.assembly_record`), and ``density`` is None when it
     recorded no default material; None for a part. ``material_map`` is the ``--material-map``
@@ -170,6 +173,7 @@ class RunConfig:
     deflection: tuple[float, float] | None = None
     weld_tol: float | None = None
     union: bool = False
+    robot: dict | None = None
 
 
 def _table(data: dict, key: str, path) -> dict:
@@ -209,10 +213,12 @@ def read_run_config(path) -> RunConfig:
     part, material, sim = (_table(data, key, path) for key in ("part", "material", "simulation"))
     mass_properties = _table(data, "mass_properties", path)
     assembly = _table(data, "assembly", path) if "assembly" in data else None
+    robot = _table(data, "robot", path) if "robot" in data else None
     for key, table in (
         ("part", part),
         ("material", material),
         ("assembly", assembly or {}),
+        ("robot", robot or {}),
         ("simulation", sim),
         ("mass_properties", mass_properties),
     ):
@@ -299,7 +305,30 @@ def read_run_config(path) -> RunConfig:
         deflection=_deflection(part, path),
         weld_tol=_weld_tol(part, path),
         union=_union(part, path),
+        robot=None if robot is None else _robot(robot, path),
     )
+
+
+def _robot(table: dict, path) -> dict:
+    """The ``[robot]`` table of a link's run (:mod:`meshtumble.robots.replay`) checked: ``link`` a
+    name, ``geometry`` visual or collision, ``package_paths`` a list of ``NAME=DIR``, ``material``
+    with ``material_density_kg_m3`` (positive), ``material_map`` text."""
+    where = f"{path}: [robot]"
+    for key in ("link", "geometry", "material", "material_map"):
+        _typed(table, key, str, "text", where)
+    if not table.get("link"):
+        raise MeshtumbleError(f"{where} link is missing (the link that was tumbled)")
+    if table.get("geometry", "visual") not in ("visual", "collision"):
+        raise MeshtumbleError(f"{where} geometry = {short_repr(table['geometry'])}: expected visual or collision")
+    paths = table.get("package_paths", [])
+    if not isinstance(paths, list) or not all(isinstance(p, str) for p in paths):
+        raise MeshtumbleError(f"{where} package_paths = {short_repr(paths)}: expected a list of NAME=DIR")
+    if ("material" in table) != ("material_density_kg_m3" in table):
+        raise MeshtumbleError(f"{where}: material and material_density_kg_m3 go together")
+    if "material_density_kg_m3" in table:
+        density = _typed(table, "material_density_kg_m3", (int, float), "a density in kg/m³", where)
+        _in(where, check_density, density)
+    return dict(table)
 
 
 def _check_recorded(sim: dict, mass_properties: dict, options: RunOptions, path) -> None:

@@ -86,6 +86,9 @@ class Analysis:
         How the part was asked for and read (:func:`analyze_part`'s request: ``--weld-tol``,
         ``--union``...), so that a run's ``config.toml`` records every option that changed a
         number; None when the part was analysed directly (:func:`analyze`).
+    robot : dict or None
+        For a link of a robot description: the ``[robot]`` table its run's ``config.toml``
+        records (:func:`meshtumble.robots.replay.robot_record`); None otherwise.
     """
 
     part: Part
@@ -98,6 +101,7 @@ class Analysis:
     components: tuple[MassProperties, ...] = ()
     reference: Reference | None = None
     spec: PartSpec | None = None
+    robot: dict | None = None
 
     def tessellation_error(self) -> dict[str, float] | None:
         """Relative error of the mesh against the exact solid: volume, area, Ixx, Iyy, Izz.

@@ -124,6 +124,8 @@ def run_config(
         part_table.update(deflection_record(part))
         tables = {"part": part_table, "material": _material_table(default_material), "assembly": assembly_table}
     tables["part"] = {**(tables["part"] or {}), **reading_record(analysis.spec)}
+    if analysis.robot is not None:  # a link of a robot description: how to read it again
+        tables["robot"] = dict(analysis.robot)
     return {
         "meshtumble_version": __version__,
         **tables,

@@ -48,19 +48,27 @@ def check_robot_only(args: argparse.Namespace) -> None:
 NOT_FOR_ROBOTS = ("units", "segments", "deflection", "compare", "about", "frame", "axis_line", "config")
 
 
-def robot_audit(args: argparse.Namespace, keep_triangles: bool = False):
-    """``(robot, rows, cache)`` of the description PART, as the options ask."""
-    from ..assembly.materials_map import parse_material_map
+def robot_material(args: argparse.Namespace, recorded=None):
+    """The material ``--material``/``--density`` name (``recorded``, a config's, when neither is
+    given), or None: each link keeps its declared mass."""
     from ..materials import resolve_material
+
+    if args.material is not None or args.density is not None:
+        return resolve_material(args.material, args.density)
+    return recorded
+
+
+def robot_audit(args: argparse.Namespace, keep_triangles: bool = False, material=None):
+    """``(robot, rows, cache)`` of the description PART, as the options ask (``material``: the
+    one :func:`robot_material` gives, found here when None)."""
+    from ..assembly.materials_map import parse_material_map
     from ..robots import audit_description, parse_package_paths
     from ..robots.audit import MassRule
 
     for flag in NOT_FOR_ROBOTS:
         if getattr(args, flag, None) not in (None, False):
             raise MeshtumbleError(f"{args.part}: --{flag.replace('_', '-')} does not apply to a robot description")
-    material = None
-    if args.material is not None or args.density is not None:
-        material = resolve_material(args.material, args.density)
+    material = material or robot_material(args)
     text = getattr(args, "material_map", None)
     mapping = None if text is None else parse_material_map(text)  # an empty one refused
     options = {"weld_tol": getattr(args, "weld_tol", None), "union": bool(getattr(args, "union", False))}

@@ -229,8 +229,9 @@ def output_spec(args: argparse.Namespace):
 
 
 def run(args: argparse.Namespace) -> int:
-    if is_robot(args):
-        return run_simulate_link(args)
+    link_config = link_run_config(args)
+    if is_robot(args) or link_config is not None:
+        return run_simulate_link(args, link_config)
     check_robot_only(args)
     from ..massprops import analyze_part
     from ..outputs import check_writable_dir
@@ -287,28 +288,81 @@ def _first_items(items: list[str]) -> str:
     return ", ".join(items[:ASSEMBLY_LINE_ITEMS]) + f", … and {more} more (config.toml lists them)"
 
 
-def run_simulate_link(args: argparse.Namespace) -> int:
-    """``meshtumble simulate ROBOT --link NAME``: one link tumbling, its own mass properties."""
+def run_simulate_link(args: argparse.Namespace, config=None) -> int:
+    """``meshtumble simulate ROBOT --link NAME``: one link tumbling, its own mass properties; with
+    ``config`` (a link's run's, ``simulate --config``) the link again, read as it was
+    (:mod:`meshtumble.robots.replay`), what the command line gives on top."""
+    from dataclasses import replace
+
     from ..config import run_request
     from ..outputs import check_writable_dir
+    from ..requests import PartSpec
+    from ..robots import parse_package_paths
+    from ..robots.replay import robot_record
     from ..robots.tumble import link_analysis
     from ..runs import run_part
     from ..summaries import human_summary
-    from .robots import robot_audit
+    from ..unchanged import check_part_file, moments_changed
+    from .robots import robot_audit, robot_material
 
+    source = args.part  # None with a config: its description, whose sha256 is checked
+    if config is not None:
+        print_notes("note", config.notes)
+        args = replayed(args, config)
     if args.link is None:
         raise MeshtumbleError(f"{args.part}: a robot description: give --link NAME, the link to tumble")
     options = given_run_options(args)  # checked before the description is read
-    request = run_request(None, source=args.part, density="1 kg/m^3", options=options, symmetry_tol=args.symmetry_tol)
+    request = run_request(
+        config, source=source, units="m", density="1 kg/m^3", options=options, symmetry_tol=args.symmetry_tol
+    )
+    print_notes("warning", check_part_file(request, allow_changed=args.allow_changed_part))
     output = output_spec(args)
     check_writable_dir(output.folder)
-    robot, rows, cache = robot_audit(args, keep_triangles=True)
+    material = robot_material(args, getattr(args, "recorded_material", None))
+    robot, rows, cache = robot_audit(args, keep_triangles=True, material=material)
     link = robot.link(args.link)
     row = next(r for r in rows if r.link is link)
     analysis = link_analysis(row, cache, str(robot.source), request.symmetry_tol)
+    packages = parse_package_paths(args.package_path)
+    analysis = replace(
+        analysis,
+        spec=PartSpec(source=str(robot.source), units="m", weld_tol=args.weld_tol, union=bool(args.union)),
+        robot=robot_record(link.name, args.geometry, packages, material, getattr(args, "material_map", None)),
+    )
+    print_notes("warning", moments_changed(request, analysis.properties.principal_moments))
     result = run_part(analysis, request.options, output, progress=progress_bar())
     if args.json:
         print(json.dumps({**result.summary, "run_folder": str(result.path.resolve())}, indent=2, allow_nan=False))
     else:
         print(human_summary(result.path, result.summary))
     return 0
+
+
+def link_run_config(args: argparse.Namespace):
+    """The config of ``--config`` when it is a link's run's (it has ``[robot]``), else None."""
+    if not getattr(args, "config", None):
+        return None
+    from ..config import read_run_config
+
+    config = read_run_config(args.config)
+    return config if config.robot is not None else None
+
+
+def replayed(args: argparse.Namespace, config) -> argparse.Namespace:
+    """``args`` with what a link's run's config recorded where the command line gives nothing."""
+    from ..robots.replay import recorded_material
+
+    robot = config.robot
+    out = argparse.Namespace(**vars(args))
+    out.config = None  # read: the description options below come from it
+    out.part = args.part or config.part
+    out.link = args.link or robot["link"]
+    out.geometry = args.geometry or robot.get("geometry")
+    out.package_path = args.package_path or robot.get("package_paths") or None
+    out.weld_tol = config.weld_tol if args.weld_tol is None else args.weld_tol
+    out.union = bool(args.union) or config.union
+    weighed = any(getattr(args, k, None) is not None for k in ("material", "density", "material_map"))
+    if not weighed:
+        out.material_map = robot.get("material_map")
+        out.recorded_material = recorded_material(robot)
+    return out
