@@ -72,7 +72,6 @@ class MeshCache:
     def inline_solid(self, geometry: Geometry) -> SolidMoments | str:
         """The solid of an MJCF mesh asset's own vertices (its faces, else their convex hull, as
         MuJoCo takes them), or why it cannot be one; each asset once."""
-        from ..geometry.load import part_from_soup
 
         name = geometry.written
         if name not in self.inline:
@@ -81,21 +80,29 @@ class MeshCache:
             corners = np.zeros((0, 3, 3))
             try:
                 corners = inline_corners(*geometry.inline)
-                part = part_from_soup(
-                    corners.copy(),
-                    name=name,
-                    source=where,
-                    units="m",
-                    units_source="description",
-                    weld_tol=self.options.get("weld_tol"),
-                    union=bool(self.options.get("union")),
-                )
+                part = self.soup_part(corners.copy(), name, where)
             except MeshtumbleError as exc:
                 self.inline[name] = (str(exc), ("exact", None), corners)
             else:
                 solid = primitives.from_integrals(part.mass_integrals)
                 self.inline[name] = (solid, (part.method, part.error_bound_rel), corners)
         return self.inline[name][0]
+
+    def soup_part(self, corners: np.ndarray, name: str, where: str, union: bool | None = None):
+        """The checked :class:`~meshtumble.geometry.part.Part` of a triangle soup (n, 3, 3) in a
+        link's frame, m, read with this run's options (``union`` overriding ``--union``);
+        refusals start with ``where``."""
+        from ..geometry.load import part_from_soup
+
+        return part_from_soup(
+            corners,
+            name=name,
+            source=where,
+            units="m",
+            units_source="description",
+            weld_tol=self.options.get("weld_tol"),
+            union=bool(self.options.get("union")) if union is None else union,
+        )
 
     def corners_of(self, geometry: Geometry):
         """(n, 3, 3) corners of a mesh geometry in its own coordinates, m."""
@@ -138,7 +145,6 @@ def joined_meshes(geometries: list[Geometry], cache: MeshCache, name: str) -> So
     """The meshes of one link, each open, checked as one surface in the link's frame (a visual
     split into pieces by colour closes only as a whole), or why it is not a solid; None when the
     pieces differ in density (MJCF) and so cannot be one solid."""
-    from ..geometry.load import part_from_soup
 
     if len({g.density for g in geometries}) > 1 or len({g.mass for g in geometries}) > 1:
         return None
@@ -152,15 +158,7 @@ def joined_meshes(geometries: list[Geometry], cache: MeshCache, name: str) -> So
         soups.append(placed_corners(part.triangles, geometry))
     where = f"link {name!r}: its {len(geometries)} meshes joined"
     try:
-        part = part_from_soup(
-            np.concatenate(soups),
-            name=name,
-            source=where,
-            units="m",
-            units_source="description",
-            weld_tol=cache.options.get("weld_tol"),
-            union=bool(cache.options.get("union")),
-        )
+        part = cache.soup_part(np.concatenate(soups), name, where)
     except MeshtumbleError as exc:
         return str(exc)
     cache.joined[name] = (part.method, part.error_bound_rel)

@@ -81,8 +81,6 @@ def link_overlap(
 ) -> Overlap | None:
     """The overlap of a link's geometries (None when there is nothing to check: fewer than two,
     or their boxes apart)."""
-    from ..geometry.load import part_from_soup
-
     if len(used) < 2 or not boxes_meet(used, solids, cache):
         return None
     pieces, lost, tessellated = [], 0.0, 0.0
@@ -94,9 +92,7 @@ def link_overlap(
         tessellated += volume
     where = f"link {name!r}: its {len(used)} geometries as one surface"
     try:
-        part = part_from_soup(
-            np.concatenate(pieces), name=name, source=where, units="m", units_source="description", union=union
-        )
+        part = cache.soup_part(np.concatenate(pieces), name, where, union=union)
     except MeshtumbleError as exc:
         return Overlap(None, f"whether its geometries overlap is not known ({exc})")
     if part.method == "united":
