@@ -89,3 +89,21 @@ def test_overlap_in_table_and_json(tmp_path, capsys):
     (link,) = json.loads(capsys.readouterr().out)["links"]
     assert link["method"] == "united"
     np.testing.assert_allclose(link["computed"]["inertia_kg_m2"], box_inertia(3.0, (1.5, 1, 1)), atol=1e-12)
+
+
+def test_a_link_of_many_geometries_says_its_overlap_is_not_checked(tmp_path):
+    """Past MAX_CHECKED geometries the crossing search is not run (sixty overlapping spheres took
+    minutes in a try-out); the row says so instead of staying silent."""
+    from meshtumble.robots.overlaps import MAX_CHECKED
+
+    shapes = "".join(
+        f'<visual><origin xyz="{0.1 * i} 0 0"/><geometry><box size="0.2 0.2 0.2"/></geometry></visual>'
+        for i in range(MAX_CHECKED + 1)
+    )
+    path = tmp_path / "many.urdf"
+    path.write_text(
+        '<robot name="r"><link name="l"><inertial><mass value="1"/>'
+        f'<inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>{shapes}</link></robot>'
+    )
+    (row,) = audit_description(path)[1]
+    assert row.overlap_m3 is None and f"its {MAX_CHECKED + 1} geometries overlap is not checked" in row.overlap_note

@@ -25,6 +25,10 @@ from ..errors import MeshtumbleError
 from .measure import MeshCache, placed_corners, primitive_triangles
 from .model import Geometry
 
+#: most geometries of one link checked for overlaps (the crossing search grows with the pairs
+#: of crossing triangles: sixty overlapping spheres take minutes); beyond it the row says so
+MAX_CHECKED = 12
+
 
 @dataclass(frozen=True)
 class Overlap:
@@ -83,6 +87,8 @@ def link_overlap(
     or their boxes apart)."""
     if len(used) < 2 or not boxes_meet(used, solids, cache):
         return None
+    if len(used) > MAX_CHECKED:
+        return Overlap(None, f"whether its {len(used)} geometries overlap is not checked (more than {MAX_CHECKED})")
     pieces, lost, tessellated = [], 0.0, 0.0
     for g, s in zip(used, solids):
         corners = placed_corners(cache.corners_of(g), g) if g.kind == "mesh" else primitive_triangles(g)
