@@ -48,10 +48,20 @@ def check_robot_only(args: argparse.Namespace) -> None:
 NOT_FOR_ROBOTS = ("units", "segments", "deflection", "compare", "about", "frame", "axis_line", "config")
 
 
-def robot_audit(args: argparse.Namespace, keep_triangles: bool = False):
-    """``(robot, rows, cache)`` of the description PART, as the options ask."""
-    from ..assembly.materials_map import parse_material_map
+def robot_material(args: argparse.Namespace, recorded=None):
+    """The material ``--material``/``--density`` name (``recorded``, a config's, when neither is
+    given), or None: each link keeps its declared mass."""
     from ..materials import resolve_material
+
+    if args.material is not None or args.density is not None:
+        return resolve_material(args.material, args.density)
+    return recorded
+
+
+def robot_audit(args: argparse.Namespace, keep_triangles: bool = False, material=None):
+    """``(robot, rows, cache)`` of the description PART, as the options ask (``material``: the
+    one :func:`robot_material` gives, found here when None)."""
+    from ..assembly.materials_map import parse_material_map
     from ..robots import audit_description, parse_package_paths
     from ..robots.audit import MassRule
     from .common import surface_method
@@ -59,9 +69,7 @@ def robot_audit(args: argparse.Namespace, keep_triangles: bool = False):
     for flag in NOT_FOR_ROBOTS:
         if getattr(args, flag, None) not in (None, False):
             raise MeshtumbleError(f"{args.part}: --{flag.replace('_', '-')} does not apply to a robot description")
-    material = None
-    if args.material is not None or args.density is not None:
-        material = resolve_material(args.material, args.density)
+    material = material or robot_material(args)
     text = getattr(args, "material_map", None)
     mapping = None if text is None else parse_material_map(text)  # an empty one refused
     options = {
@@ -96,7 +104,8 @@ def run_analyze(args: argparse.Namespace) -> int:
 
 
 def run_export(args: argparse.Namespace) -> int:
-    """``meshtumble export ROBOT --format urdf|mjcf``: the corrected description in a new folder."""
+    """``meshtumble export ROBOT --format urdf|mjcf``: the corrected description in a new folder
+    (in the other format, converted; what that cannot hold said in one note)."""
     from ..outputs import check_writable_dir
     from ..robots.export import export_description
     from .common import print_notes
@@ -105,7 +114,7 @@ def run_export(args: argparse.Namespace) -> int:
     robot, rows, _ = robot_audit(args)
     done = export_description(robot, rows, args.format, args.out, copy_meshes=args.copy_meshes)
     kept = [f"link {name!r} keeps its declared inertial: {why}" for name, why in done.kept]
-    print_notes("note", kept)
+    print_notes("note", [*kept, *done.not_carried])
     if args.json:
         out = {
             "folder": str(done.folder.resolve()),
@@ -114,6 +123,8 @@ def run_export(args: argparse.Namespace) -> int:
             "meshes": [str(p.resolve()) for p in done.meshes],
             "replaced": list(done.replaced),
             "kept": [{"name": name, "reason": why} for name, why in done.kept],
+            "converted_from": None if args.format == robot.format else robot.format,
+            "not_carried": list(done.not_carried),
         }
         print(json.dumps(out, indent=2))
         return 0
