@@ -98,7 +98,7 @@ def _unit(table: dict, key: str, choices: dict, default: str, path: Path | Trave
     return unit
 
 
-def compare(analysis: Analysis, path: str | os.PathLike | Traversable) -> list[Comparison]:
+def compare(analysis: Analysis, path: str | os.PathLike | Traversable) -> list[Comparison]:  # noqa: C901, PLR0912
     """Compare ``analysis`` with the iProperties values in the TOML file at ``path``.
 
     ``path`` may be package data, e.g. ``meshtumble.shapes.SHAPES["t-handle"].reference``.

@@ -201,7 +201,7 @@ def _in(where: str, check, *args):
         raise MeshtumbleError(f"{where} {exc}") from None
 
 
-def read_run_config(path) -> RunConfig:
+def read_run_config(path) -> RunConfig:  # noqa: C901, PLR0912
     """Read and check ``config.toml`` as :func:`run_config` writes it; refusals name the file.
 
     Every value gets the checks the command line's gets (:meth:`RunOptions.check`,

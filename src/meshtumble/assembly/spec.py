@@ -235,7 +235,7 @@ def _where(path: Path, kind: str, index: int, table: dict) -> str:
     return f"{path}: {kind} {index}" + (f" {name!r}" if isinstance(name, str) else "")
 
 
-def _part(path: Path, index: int, table: dict, scale: float, segments: int | None, strict: bool) -> PartEntry:
+def _part(path: Path, index: int, table: dict, scale: float, segments: int | None, strict: bool) -> PartEntry:  # noqa: C901, PLR0912
     from ..shapes import SHAPES
 
     where = _where(path, "part", index, table)

@@ -103,7 +103,7 @@ class Weld:
     starts: np.ndarray
 
 
-def weld(soup: np.ndarray, overwrite_input: bool = False, *, signed_zeros: bool = True) -> Weld:
+def weld(soup: np.ndarray, overwrite_input: bool = False, *, signed_zeros: bool = True) -> Weld:  # noqa: PLR0915
     """Merge bit-identical corners of a triangle soup into an indexed mesh (a :class:`Weld`).
 
     Parameters

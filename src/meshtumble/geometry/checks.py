@@ -40,7 +40,7 @@ SAME_VOLUME = 1e-12
 EMPTY_FRACTION = 1e-12
 
 
-def checked_part(
+def checked_part(  # noqa: C901, PLR0912, PLR0915
     vertices: np.ndarray,
     faces: np.ndarray,
     *,

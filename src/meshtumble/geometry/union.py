@@ -78,7 +78,7 @@ def _ambiguous(body_volumes, crossing_pairs, where: str) -> None:
             )
 
 
-def united(
+def united(  # noqa: C901
     vertices,
     faces,
     labels,

@@ -246,7 +246,7 @@ def _facet_keywords_match(text: np.ndarray, facet_starts: np.ndarray, facet_ends
     return True
 
 
-def _parse_careful(path: Path, data: bytes) -> MeshData:
+def _parse_careful(path: Path, data: bytes) -> MeshData:  # noqa: C901, PLR0915
     """Token by token (Python), the same grammar as the vectorised parser: accepts what it
     missed, or refuses with the line and the cause."""
     if (bad := NOT_TEXT.search(data)) is not None:
