@@ -138,7 +138,7 @@ def test_special_states_stay_finite():
         ((1.0, 2.0, 3.0), (0.0, 0.0, 0.0)),
         ((1.0, 2.0, 3.0), (0.0, 1.5, 0.0)),
     ):
-        for method in ig.METHODS:
+        for method in ig.STEPPERS:
             omega, q = ig.integrate(method, moments, omega0, t, step=0.01)
             assert np.all(np.isfinite(omega)) and np.all(np.isfinite(q))
             # (a sphere under splitting moves by its O(h²) error: the sub-rotations do not commute)
