@@ -57,6 +57,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from meshtumble.core.winding import solid_angle_winding
+
 CORPUS = Path(__file__).parent / "data" / "corpus"
 SOURCES = CORPUS / "SOURCES.tsv"
 DENSITY = 1000.0  # kg/m³, for all three programs
@@ -97,23 +99,6 @@ def meshtumble_properties(path: Path, units: str):
 # trimesh
 
 
-def _winding_numbers(points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
-    """Generalised winding number of each point about a triangle surface (solid angles / 4π)."""
-    numbers = np.empty(len(points))
-    for i, point in enumerate(points):
-        a, b, c = (triangles[:, k] - point for k in range(3))
-        la, lb, lc = (np.linalg.norm(v, axis=1) for v in (a, b, c))
-        det = np.einsum("ij,ij->i", a, np.cross(b, c))
-        div = (
-            la * lb * lc
-            + np.einsum("ij,ij->i", a, b) * lc
-            + np.einsum("ij,ij->i", b, c) * la
-            + np.einsum("ij,ij->i", c, a) * lb
-        )
-        numbers[i] = np.arctan2(det, div).sum() / (2 * np.pi)
-    return numbers
-
-
 def trimesh_mesh(path: Path):
     """The file as trimesh reads it: one mesh, vertices merged, scene transforms applied."""
     import trimesh
@@ -147,7 +132,7 @@ def trimesh_repaired(path: Path):
             for other in range(bodies):
                 if other == b or not (np.all(low[other] <= low[b]) and np.all(high[b] <= high[other])):
                     continue
-                if abs(_winding_numbers(point, triangles[labels == other])[0]) > 0.5:
+                if abs(solid_angle_winding(triangles[labels == other], point)[0]) > 0.5:
                     depth[b] += 1
     for b in range(bodies):
         tri = triangles[labels == b]

@@ -36,6 +36,7 @@ SOLID_METHOD_LABEL = {
     "hull": "; solid: its convex hull (--hull)",
     "shell": "; solid: a thin wall on the surface (--shell)",
     "filled": "; solid: its holes filled (--fill-holes)",
+    "winding": "; solid: where its winding number is at least ½ (--solid winding)",
 }
 
 

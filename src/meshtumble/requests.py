@@ -39,7 +39,7 @@ class Deflection:
 
 #: the options that give a surface that is not a clean solid its mass properties, by method name
 #: (:attr:`SurfaceMethod.method`, the ``--json`` ``method``); one at most per part
-SURFACE_OPTIONS = {"hull": "--hull", "shell": "--shell", "filled": "--fill-holes"}
+SURFACE_OPTIONS = {"hull": "--hull", "shell": "--shell", "filled": "--fill-holes", "winding": "--solid winding"}
 
 
 @dataclass(frozen=True)
@@ -51,7 +51,8 @@ class SurfaceMethod:
     ----------
     method : str
         A key of :data:`SURFACE_OPTIONS`: ``"hull"`` (the convex hull's solid), ``"shell"`` (a
-        thin wall on the surface), ``"filled"`` (its holes closed).
+        thin wall on the surface), ``"filled"`` (its holes closed), ``"winding"`` (where its
+        generalized winding number's magnitude is at least ½, ``--solid winding``).
     thickness : float or None
         The wall's thickness of ``"shell"``, m.
     max_hole : float or None

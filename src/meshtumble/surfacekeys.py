@@ -1,6 +1,6 @@
-"""The TOML keys of the surface methods (``--hull``, ``--shell``, ``--fill-holes``), the same in
-an assembly's ``[[part]]`` and a run's ``config.toml`` ``[part]``: ``hull = true``,
-``shell = "1.5 mm"``, ``fill_holes = true`` or ``fill_holes = "2 mm"``.
+"""The TOML keys of the surface methods (``--hull``, ``--shell``, ``--fill-holes``, ``--solid``),
+the same in an assembly's ``[[part]]`` and a run's ``config.toml`` ``[part]``: ``hull = true``,
+``shell = "1.5 mm"``, ``fill_holes = true``, ``fill_holes = "2 mm"`` or ``solid = "winding"``.
 
 :func:`surface_from_table` reads them into a :class:`~meshtumble.requests.SurfaceMethod`,
 :func:`surface_record` writes one back (lengths in metres, exactly). Import-light (no numpy).
@@ -13,15 +13,18 @@ from .limits import short_repr
 from .requests import SurfaceMethod
 
 #: the keys, by the method each asks for
-SURFACE_KEYS = ("hull", "shell", "fill_holes")
+SURFACE_KEYS = ("hull", "shell", "fill_holes", "solid")
 _METHOD_OF_KEY = {"hull": "hull", "shell": "shell", "fill_holes": "filled"}
+#: what ``solid = ...`` takes (``--solid``'s choices), by the method each asks for
+SOLID_CHOICES = {"winding": "winding"}
 
 
 def surface_from_table(table: dict, where: str) -> SurfaceMethod | None:
     """The surface method a TOML table's keys ask for (None: none); refusals name ``where``.
 
     ``hull`` takes true or false; ``shell`` a length with its unit (a string); ``fill_holes``
-    true (the default size), false, or a length with its unit. Two methods at once are refused.
+    true (the default size), false, or a length with its unit; ``solid`` one of
+    :data:`SOLID_CHOICES`. Two methods at once are refused.
     """
     from .units import parse_length
 
@@ -29,6 +32,12 @@ def surface_from_table(table: dict, where: str) -> SurfaceMethod | None:
     for key in SURFACE_KEYS:
         value = table.get(key)
         if value is None or value is False:
+            continue
+        if key == "solid":
+            if value not in SOLID_CHOICES:
+                choices = " or ".join(f'"{name}"' for name in SOLID_CHOICES)
+                raise MeshtumbleError(f"{where} solid = {short_repr(value)}: expected {choices}")
+            chosen.append(SurfaceMethod(SOLID_CHOICES[value]))
             continue
         if value is True and key != "shell":
             chosen.append(SurfaceMethod(_METHOD_OF_KEY[key]))
@@ -55,4 +64,6 @@ def surface_record(surface: SurfaceMethod) -> dict:
         return {"hull": True}
     if surface.method == "shell":
         return {"shell": f"{surface.thickness!r} m"}
+    if surface.method in SOLID_CHOICES.values():
+        return {"solid": next(name for name, method in SOLID_CHOICES.items() if method == surface.method)}
     return {"fill_holes": True if surface.max_hole is None else f"{surface.max_hole!r} m"}

@@ -169,3 +169,33 @@ def test_a_robots_meshes_get_the_method_too(capsys):
     for name, mesh in (("shoulder_link", "shoulder"), ("wrist_3_link", "wrist3")):
         hull = trimesh.load(robots / "meshes" / "ur5" / "collision" / f"{mesh}.obj", force="mesh").convex_hull
         assert links[name]["computed"]["mass_kg"] == pytest.approx(2700.0 * hull.volume, rel=1e-9)
+
+
+def test_solid_winding_on_every_surface_of_the_command_line(capsys, tmp_path):
+    """--solid winding: its method in --json and on the first line, one-line refusals beside the
+    other methods, the assembly key ``solid = "winding"`` and config.toml's record of it."""
+    code, winding = analyze(capsys, TEAPOT, "--solid", "winding")
+    assert code == 0 and winding["method"] == "winding" and 0 < winding["error_bound_rel"] < 0.5
+    assert main(["analyze", TEAPOT, *DENSITY, "--solid", "winding"]) == 0
+    assert "solid: where its winding number is at least ½ (--solid winding)" in capsys.readouterr().out.splitlines()[0]
+    for given, said in (
+        (["--solid", "winding", "--hull"], "--hull and --solid winding are different ways to make the solid"),
+        (["--solid", "winding", "--union"], "--union and --solid winding are two ways to make the solid"),
+        (["--solid", "exact"], "argument --solid: invalid choice: 'exact'"),
+    ):
+        assert main(["analyze", TEAPOT, *DENSITY, *given]) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and said in err
+    shutil.copy(TEAPOT, tmp_path / "teapot.stl")
+    toml = tmp_path / "a.toml"
+    toml.write_text('[[part]]\nfile = "teapot.stl"\nsolid = "winding"\ndensity = "1000 kg/m^3"\n')
+    code, result = analyze(capsys, str(toml))
+    assert code == 0 and result["mass_kg"] == pytest.approx(winding["mass_kg"], rel=1e-12)
+    toml.write_text('[[part]]\nfile = "teapot.stl"\nsolid = "exact"\ndensity = "1000 kg/m^3"\n')
+    assert main(["analyze", str(toml), *DENSITY]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "part 1: solid = 'exact': expected \"winding\"" in err
+    run = ["--axis", "min", "--duration", "0.2", "--dt", "0.01", "--no-record", *DENSITY]
+    assert main(["simulate", TEAPOT, "--solid", "winding", "--out", str(tmp_path / "r"), *run]) == 0
+    (folder,) = (tmp_path / "r").iterdir()
+    assert tomllib.loads((folder / "config.toml").read_text())["part"]["solid"] == "winding"

@@ -94,8 +94,9 @@ def add_part_options(parser: argparse.ArgumentParser, built_in: bool = True) -> 
 
 
 def add_surface_options(parser: argparse.ArgumentParser) -> None:
-    """``--hull``, ``--shell THICKNESS`` and ``--fill-holes [MAX_SIZE]``: how a surface that is not
-    a clean solid gets mass properties (one at most; :func:`surface_method` reads them)."""
+    """``--hull``, ``--shell THICKNESS``, ``--fill-holes [MAX_SIZE]`` and ``--solid winding``: how a
+    surface that is not a clean solid gets mass properties (one at most; :func:`surface_method`
+    reads them)."""
     parser.add_argument(
         "--hull",
         action="store_true",
@@ -120,6 +121,14 @@ def add_surface_options(parser: argparse.ArgumentParser) -> None:
         help="close the holes whose rim fits in MAX_SIZE, with its unit (default: 1%% of the part's diagonal); "
         "the volume added is the error bound",
     )
+    parser.add_argument(
+        "--solid",
+        choices=("winding",),
+        default=None,
+        help="winding: the solid where the surface's generalized winding number is at least 1/2 in magnitude "
+        "(libigl's fast winding number): holes, self-crossings and inverted pieces; the error bound is "
+        "the volume not resolved near the holes",
+    )
 
 
 #: what ``--fill-holes`` given without MAX_SIZE holds: the default size (a fraction of the part's diagonal)
@@ -140,8 +149,8 @@ def _length(option: str):
 
 
 def surface_method(args: argparse.Namespace):
-    """The :class:`~meshtumble.requests.SurfaceMethod` ``--hull``, ``--shell`` or ``--fill-holes``
-    ask for (None: none); two of them refused in one line."""
+    """The :class:`~meshtumble.requests.SurfaceMethod` ``--hull``, ``--shell``, ``--fill-holes`` or
+    ``--solid`` ask for (None: none); two of them refused in one line."""
     from ..errors import MeshtumbleError
     from ..requests import SurfaceMethod
 
@@ -149,6 +158,7 @@ def surface_method(args: argparse.Namespace):
         "hull": bool(getattr(args, "hull", None)),
         "shell": getattr(args, "shell", None) is not None,
         "filled": getattr(args, "fill_holes", None) is not None,
+        "winding": getattr(args, "solid", None) == "winding",
     }
     chosen = [name for name, on in given.items() if on]
     if len(chosen) > 1:

@@ -401,7 +401,7 @@ def _surface_part(vertices, faces, request, named: dict, units_source: str, note
 
     faces, repairs = repaired_surface(vertices, faces, weld_tol=weld_tol, units=named["units"])
 
-    def checked(solid_vertices: np.ndarray, solid_faces: np.ndarray) -> Part:
+    def checked(solid_vertices: np.ndarray, solid_faces: np.ndarray, union: bool = False) -> Part:
         return checked_part(
             solid_vertices,
             solid_faces,
@@ -409,8 +409,11 @@ def _surface_part(vertices, faces, request, named: dict, units_source: str, note
             units_source=units_source,
             notes=(*notes, *repairs),
             weld_tol=weld_tol,
+            union=union,
             strict=strict,
         )
 
-    surface = Surface(vertices, faces, **named, units_source=units_source, notes=(*notes, *repairs), checked=checked)
+    surface = Surface(
+        vertices, faces, **named, units_source=units_source, notes=(*notes, *repairs), checked=checked, strict=strict
+    )
     return surface_part(surface, request)

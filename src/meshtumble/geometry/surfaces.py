@@ -1,7 +1,8 @@
 """Mass properties of surfaces that are not clean solids (docs/open-meshes.md): the registry
 :data:`SURFACE_METHODS` (a :class:`meshtumble.registry.Registry`) of what ``--fill-holes``
-(``filled``), ``--shell`` (``shell``) and ``--hull`` (``hull``) make of a welded surface, each a
-:class:`~meshtumble.geometry.part.Part` with its ``method`` and ``error_bound_rel``.
+(``filled``), ``--shell`` (``shell``), ``--hull`` (``hull``) and ``--solid winding``
+(``winding``) make of a welded surface, each a :class:`~meshtumble.geometry.part.Part` with its
+``method`` and ``error_bound_rel``.
 
 :func:`meshtumble.geometry.load.part_from_soup` hands a welded surface (metres) to
 :func:`surface_part`, which looks the method up here; a method is one entry, not a branch.
@@ -19,7 +20,8 @@ from ..core import mesh, topology
 from ..core.holes import find_holes, patch_holes, patch_volumes
 from ..core.hull import convex_hull
 from ..core.shell import shell_bound, shell_integrals
-from ..core.triangles import face_integrals
+from ..core.triangles import SurfaceIntegrals, face_integrals, summed_integrals
+from ..core.winding import fast_winding, reach_boxes, region_moments
 from ..errors import MeshtumbleError
 from ..plausibility import size_warnings
 from ..registry import Registry
@@ -53,8 +55,11 @@ class Surface:
     notes : tuple of str
         The reader's warnings, which start the part's.
     checked : callable
-        ``checked(vertices, faces) -> Part``: :func:`meshtumble.geometry.checks.checked_part`
-        with the part's name, source, unit and options (a closed solid's checks).
+        ``checked(vertices, faces, union=False) -> Part``:
+        :func:`meshtumble.geometry.checks.checked_part` with the part's name, source, unit and
+        options (a closed solid's checks; ``union``: where surfaces cross, their union).
+    strict : bool
+        ``--strict``: a crossing is refused, not resolved.
     """
 
     vertices: np.ndarray
@@ -64,12 +69,29 @@ class Surface:
     units: str
     units_source: str
     notes: tuple[str, ...]
-    checked: Callable[[np.ndarray, np.ndarray], Part]
+    checked: Callable[..., Part]
+    strict: bool = False
 
     @property
     def where(self) -> str:
         """What refusals start with."""
         return self.source if self.source != "built-in" else self.name
+
+    def part(self, vertices: np.ndarray, faces: np.ndarray, integrals: SurfaceIntegrals, **fields) -> Part:
+        """A :class:`Part` of this surface's name, source and units on ``vertices``/``faces`` (m)
+        with ``integrals``, its bodies counted; ``fields`` its other attributes."""
+        bodies, _ = mesh.face_components(faces, len(vertices))
+        return Part(
+            name=self.name,
+            source=self.source,
+            units=self.units,
+            vertices=vertices,
+            faces=faces,
+            units_source=self.units_source,
+            bodies=bodies,
+            integrals=integrals,
+            **fields,
+        )
 
     def length(self, metres: float, digits: int = 4) -> str:
         """``metres`` in the part's unit, with it."""
@@ -187,25 +209,19 @@ def _shell(surface: Surface, request: SurfaceMethod) -> Part:
             f"{surface.where}: --shell {surface.length(t)}: not a thin wall on this surface (its bent edges and "
             f"curvature bound the error by {bound.total:.3g}, at least 1); give a thinner wall"
         )
-    bodies, _ = mesh.face_components(faces, len(vertices))
     closed = not len(topology.unbalanced_edges(faces, len(vertices)))
     said = (
         f"a thin wall {surface.length(t)} thick on its {integrals.area / LENGTH_M[surface.units] ** 2:.4g} "
         f"{surface.units}² of surface "
         f"(ρ·t·A; bent edges {bound.edges:.2g}, curvature {bound.vertices:.2g} of its mass)"
     )
-    return Part(
-        name=surface.name,
-        source=surface.source,
-        units=surface.units,
-        vertices=vertices,
-        faces=faces,
-        units_source=surface.units_source,
-        bodies=bodies,
+    return surface.part(
+        vertices,
+        faces,
+        integrals,
         degenerate=dropped,
         closed=closed,
         warnings=(*surface.notes, said, *size_warnings(float((high - low).max()), surface.units, surface.units_source)),
-        integrals=integrals,
         method="shell",
         error_bound_rel=bound.total,
     )
@@ -261,11 +277,100 @@ def _filled(surface: Surface, request: SurfaceMethod) -> Part:
     return dataclasses.replace(part, warnings=(said, *part.warnings), method="filled", error_bound_rel=bound)
 
 
+def _winding(surface: Surface, request: SurfaceMethod) -> Part:
+    """``--solid winding``: the solid where the surface's winding number has magnitude ≥ ½
+    (:mod:`meshtumble.core.winding`, docs/open-meshes.md §5): its holes fanned shut and the
+    closed surface checked (crossings united), then corrected near the fans by an octree of the
+    difference; ``error_bound_rel`` the volume of the octree's unresolved cubes, relative."""
+    vertices, faces = surface.vertices, surface.faces
+    open_winding = fast_winding(vertices, faces)
+    used = vertices[np.unique(faces)]
+    region = (used.min(axis=0), used.max(axis=0))
+    holes = find_holes(vertices, faces)
+    if not holes.count:
+        try:
+            part = surface.checked(vertices, faces, union=not surface.strict)
+        except MeshtumbleError as exc:
+            if surface.strict:
+                raise
+            return _octree_part(
+                surface, vertices, faces, open_winding, region, np.zeros((0, 2, 3)), "a closed surface", exc
+            )
+        said = "--solid winding: the surface is closed, so its winding solid is its own (crossings united)"
+        return dataclasses.replace(part, notes=(*part.notes, said), method="winding", error_bound_rel=0.0)
+    patched = patch_holes(vertices, faces, holes)
+    fans = patched.vertices[patched.faces[len(faces) :]]
+    low, high = np.full((holes.count, 3), np.inf), np.full((holes.count, 3), -np.inf)
+    np.minimum.at(low, patched.patch_loop, fans.min(axis=1))
+    np.maximum.at(high, patched.patch_loop, fans.max(axis=1))
+    doubled = np.linalg.norm(np.cross(fans[:, 1] - fans[:, 0], fans[:, 2] - fans[:, 0]), axis=1)
+    areas = 0.5 * np.bincount(patched.patch_loop, weights=doubled, minlength=holes.count)
+    fan_winding = fast_winding(patched.vertices, patched.faces[len(faces) :])
+    box = np.stack([low, high], axis=1)
+    unit = LENGTH_M[surface.units]
+    shut = f"{holes.count} hole{'s' * (holes.count != 1)} ({patched.area / unit**2:.4g} {surface.units}² fanned shut)"
+    try:
+        part = surface.checked(patched.vertices, patched.faces, union=not surface.strict)
+    except MeshtumbleError as exc:
+        if surface.strict:
+            raise
+        return _octree_part(surface, patched.vertices, patched.faces, open_winding, region, box, shut, exc)
+
+    def difference(points: np.ndarray) -> np.ndarray:
+        w = open_winding(points)
+        return (np.abs(w) >= 0.5).astype(np.int8) - (np.abs(w + fan_winding(points)) >= 0.5).astype(np.int8)
+
+    reference = part.integrals.reference
+    cells = region_moments(difference, region[0], region[1], reach_boxes(low, high, areas), box, reference)
+    correction = SurfaceIntegrals(reference, 0.0, cells.volume, cells.first, cells.second)
+    integrals = summed_integrals([part.integrals, correction])
+    said = f"{shut}, {cells.volume / unit**3:+.4g} {surface.units}³ found beside the fans"
+    return _winding_solid(surface, part, integrals, cells, said)
+
+
+def _winding_solid(surface: Surface, part: Part, integrals: SurfaceIntegrals, cells, said: str) -> Part:
+    """``part`` with the winding solid's ``integrals`` (from ``cells``, a
+    :class:`~meshtumble.core.winding.CellMoments`), its bound and what it did (``said``)."""
+    if not integrals.volume > 0:
+        raise MeshtumbleError(f"{surface.where}: --solid winding: its winding number is below ½ everywhere (no solid)")
+    bound = cells.mixed_volume / integrals.volume
+    said = (
+        f"the solid where its winding number is at least ½: {said} ({cells.samples} winding numbers, cubes "
+        f"down to {surface.length(cells.finest, 3)}); {bound:.2g} of the volume unresolved: its error bound"
+    )
+    return dataclasses.replace(
+        part, integrals=integrals, warnings=(said, *part.warnings), method="winding", error_bound_rel=bound
+    )
+
+
+def _octree_part(surface: Surface, vertices, faces, winding, region, fans, said: str, cause: Exception) -> Part:
+    """The winding solid measured by the octree alone, where the surface ``vertices``/``faces`` (m;
+    fanned shut, or closed) is no solid manifold3d can unite (``cause``): the indicator
+    ``|winding| ≥ ½`` over the box ``region`` (two (3,) corners), refined near ``fans``
+    ((K, 2, 3) boxes); a :class:`Part` on that surface, which shows it."""
+    cells = region_moments(
+        lambda points: (np.abs(winding(points)) >= 0.5).astype(np.int8),
+        region[0],
+        region[1],
+        np.stack(region)[None],
+        fans,
+        0.5 * (region[0] + region[1]),
+    )
+    said = f"{said}; the octree measures the whole solid, as {str(cause).split(': ', 1)[-1]}"
+    integrals = SurfaceIntegrals(cells.reference, 0.0, cells.volume, cells.first, cells.second)
+    area = float(np.linalg.norm(mesh.doubled_area_vectors(vertices, faces), axis=1).sum()) / 2
+    part = surface.part(vertices, faces, dataclasses.replace(integrals, area=area), warnings=surface.notes)
+    return _winding_solid(surface, part, part.integrals, cells, said)
+
+
 #: what each surface method (a key of :data:`meshtumble.requests.SURFACE_OPTIONS`) makes of a surface
 SURFACE_METHODS: Registry[SurfaceEntry] = Registry("surface method", SurfaceEntry)
 SURFACE_METHODS.register("filled", SurfaceEntry(f"{SURFACE_OPTIONS['filled']} closes small holes", _filled))
 SURFACE_METHODS.register("shell", SurfaceEntry(f"{SURFACE_OPTIONS['shell']} THICKNESS takes it as a thin wall", _shell))
 SURFACE_METHODS.register("hull", SurfaceEntry(f"{SURFACE_OPTIONS['hull']} its convex hull", _hull))
+SURFACE_METHODS.register(
+    "winding", SurfaceEntry(f"{SURFACE_OPTIONS['winding']} the solid its winding number bounds", _winding)
+)
 
 #: what the refusal of an open surface adds: the options that give it mass properties
 OPEN_SURFACE_HINT = ", ".join(entry.hint for entry in SURFACE_METHODS.values())
