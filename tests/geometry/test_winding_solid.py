@@ -116,3 +116,12 @@ def test_a_teapot_whose_fanned_shut_surface_cannot_be_united_is_measured_by_the_
     assert "the octree measures the whole solid, as cannot take the solid" in part.warnings[0]
     gap = abs(part.integrals.volume - filled.integrals.volume) / part.integrals.volume
     assert gap <= part.error_bound_rel + filled.error_bound_rel
+
+
+def test_a_surface_of_holes_is_refused_naming_the_shell():
+    # triangles apart from each other: each one's hole fanned shut is the triangle again (ratio 1)
+    rng = np.random.default_rng(5)
+    soup = rng.uniform(0, 50, (40, 1, 3)) + rng.uniform(-1, 1, (40, 3, 3))
+    named = dict(name="t", source="soup.stl", units="mm", units_source="option")
+    with pytest.raises(MeshtumbleError, match=r"soup\.stl: --solid winding: its 40 holes fanned shut are 1 of its own"):
+        part_from_soup(soup, surface=WINDING, **named)

@@ -21,6 +21,7 @@ mean, and its volume is the error bound. Pure numpy, SI in and out; no I/O.
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -36,6 +37,10 @@ ROOT_CUBES = 8
 
 #: the octree stops refining where its next level would take more winding-number samples than this
 MAX_SAMPLES = 1_500_000
+
+#: points of the first call of libigl's fast winding number; the next are sized to take this long (s)
+FAST_WINDING_FIRST = 20_000
+FAST_WINDING_SECONDS = 0.5
 
 #: how far the octree's lattice starts outside its box, as a fraction of its longest side
 GRID_OFFSET = float(np.pi) * 1e-4
@@ -114,8 +119,23 @@ def fast_winding(vertices: np.ndarray, faces: np.ndarray) -> Callable[[np.ndarra
     v = np.ascontiguousarray(vertices, dtype=np.float64)
     f = np.ascontiguousarray(faces, dtype=np.int64)
 
+    chunk = [FAST_WINDING_FIRST]
+
     def winding(points: np.ndarray) -> np.ndarray:
-        return np.asarray(igl.fast_winding_number(v, f, np.ascontiguousarray(points, dtype=np.float64)))
+        points = np.ascontiguousarray(points, dtype=np.float64)
+        out = np.empty(len(points))
+        # libigl holds the interpreter while it works: calls sized to take about
+        # FAST_WINDING_SECONDS each let a signal (Ctrl-C, SIGTERM) take effect between them
+        start = 0
+        while start < len(points):
+            size = chunk[0]
+            began = time.perf_counter()
+            out[start : start + size] = igl.fast_winding_number(v, f, points[start : start + size])
+            took = time.perf_counter() - began
+            if size <= len(points) - start:  # a full call: how many points the next may take
+                chunk[0] = int(np.clip(size * FAST_WINDING_SECONDS / max(took, 1e-3), 1000, 4 * size))
+            start += size
+        return out
 
     return winding
 

@@ -299,6 +299,13 @@ def _winding(surface: Surface, request: SurfaceMethod) -> Part:
         said = "--solid winding: the surface is closed, so its winding solid is its own (crossings united)"
         return dataclasses.replace(part, notes=(*part.notes, said), method="winding", error_bound_rel=0.0)
     patched = patch_holes(vertices, faces, holes)
+    area = float(np.linalg.norm(mesh.doubled_area_vectors(vertices, faces), axis=1).sum()) / 2
+    if not patched.area < MOSTLY_HOLES * area:
+        raise MeshtumbleError(
+            f"{surface.where}: --solid winding: its {holes.count} hole{'s' * (holes.count != 1)} fanned shut are "
+            f"{patched.area / area:.2g} of its own area (at least {MOSTLY_HOLES:g}): a surface of holes, whose "
+            f"winding number bounds no solid to speak of; --shell THICKNESS takes it as a thin wall"
+        )
     fans = patched.vertices[patched.faces[len(faces) :]]
     low, high = np.full((holes.count, 3), np.inf), np.full((holes.count, 3), -np.inf)
     np.minimum.at(low, patched.patch_loop, fans.min(axis=1))
@@ -334,6 +341,11 @@ def _winding_solid(surface: Surface, part: Part, integrals: SurfaceIntegrals, ce
     if not integrals.volume > 0:
         raise MeshtumbleError(f"{surface.where}: --solid winding: its winding number is below ½ everywhere (no solid)")
     bound = cells.mixed_volume / integrals.volume
+    if not bound < 1:
+        raise MeshtumbleError(
+            f"{surface.where}: --solid winding: the octree leaves {bound:.2g} of the volume unresolved (at least "
+            f"all of it): no solid it can measure; --shell THICKNESS takes it as a thin wall"
+        )
     said = (
         f"the solid where its winding number is at least ½: {said} ({cells.samples} winding numbers, cubes "
         f"down to {surface.length(cells.finest, 3)}); {bound:.2g} of the volume unresolved: its error bound"
