@@ -24,7 +24,8 @@ Together: the numbers were right (against trimesh and MuJoCo) and have not moved
 every refusal and warning is word for word the same.
 
 The record holds for the libraries it was made with (numpy's LAPACK for the principal frame,
-trimesh for the glTF files it reads, OpenCASCADE for the STEP tessellations): a new
+OpenCASCADE for the STEP tessellations; the glTF files were read through trimesh when it was made,
+and the native glTF reader gives the same bits): a new
 version of one of them that changes their own output by a bit fails this test on purpose; once the
 difference is seen to be theirs (the failure names the first field that moved, in ulps), record again.
 """

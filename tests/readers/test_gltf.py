@@ -1,4 +1,4 @@
-"""Tests of meshtumble.readers.gltf and the trimesh-read formats' one-line failures."""
+"""Tests of meshtumble.readers.gltf (native) and the one-line failures of glTF, PLY and OFF."""
 
 from __future__ import annotations
 
@@ -15,7 +15,7 @@ from meshtumble.errors import MeshtumbleError
 from meshtumble.readers import read_mesh
 
 # ------------------------------------------------------------------------------------------
-# glTF / GLB, PLY, OFF (through trimesh)
+# glTF / GLB, PLY, OFF
 
 
 def test_glb_scaled_node_volume_scales_by_s_cubed(tmp_path):

@@ -17,9 +17,9 @@ suffix     reader (module)
            ``v/vt/vn`` forms, polygons fan-triangulated, ``o``/``g`` names as bodies
 ``.3mf``   :func:`read_3mf` (:mod:`.threemf`): native; ``<model unit>``, build-item and
            component transforms, object names as bodies; zip bombs refused before inflating
-``.glb``   :func:`read_gltf` (:mod:`.gltf`): through trimesh; metres; node transforms applied;
-``.gltf``  node names as bodies; non-triangle primitives ignored with a warning
-``.ply``   :func:`read_ply_off` (:mod:`.ply`): through trimesh (``process=False``); no unit
+``.glb``   :func:`read_gltf` (:mod:`.gltf`): native (json, struct, numpy); metres; node transforms
+``.gltf``  applied; node names as bodies; non-triangle primitives ignored with a warning
+``.ply``   :func:`read_ply_off` (:mod:`.ply`): native (ASCII, binary); no unit
 ``.off``
 ``.step``  :func:`read_cad_file` (:mod:`.cad`): through OpenCASCADE (the ``[cad]`` extra,
 ``.stp``   :mod:`meshtumble.cad`): the parts of the product structure tessellated, their exact
@@ -29,8 +29,8 @@ suffix     reader (module)
 ========== ===================================================================================
 
 Shared pieces: :mod:`._common` (:class:`MeshData`, :func:`check_regular_file`, the invariants
-of a result), :mod:`._text` (tokens and numbers of text formats, vectorised), :mod:`._trimesh`
-(formats read through trimesh).
+of a result), :mod:`._text` (tokens and numbers of text formats, vectorised), :mod:`._polygons`
+(PLY's and OFF's polygons), :mod:`._gltf_data` and :mod:`._gltf_nodes` (glTF's buffers and scene).
 
 A new format is one call, nothing else to change::
 

@@ -3,9 +3,7 @@ give each reader's result its invariants and each refusal its one line."""
 
 from __future__ import annotations
 
-import contextlib
 import dataclasses
-import logging
 import os
 import re
 import stat
@@ -263,23 +261,6 @@ def line_of(data: bytes, offset: int) -> int:
     """1-based line number of byte ``offset`` (LF, CRLF or lone-CR line endings)."""
     head = data[:offset]
     return head.count(b"\n") + 1 if b"\n" in data else head.count(b"\r") + 1
-
-
-@contextlib.contextmanager
-def quiet():
-    """Silence Python warnings and trimesh's logger (restored afterwards)."""
-    logger = logging.getLogger("trimesh")
-    level, propagate = logger.level, logger.propagate
-    logger.setLevel(logging.CRITICAL + 1)
-    logger.propagate = False
-    try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            with np.errstate(all="ignore"):
-                yield
-    finally:
-        logger.setLevel(level)
-        logger.propagate = propagate
 
 
 def first_line(exc: BaseException) -> str:
