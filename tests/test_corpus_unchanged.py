@@ -15,7 +15,10 @@ the B-rep overlap check) and one refusal that now gives a crack's rim distance. 
 more when PLY and OFF came to be read without trimesh (issue 23): the one file that changed is
 ``trimesh_comments.off``, whose quads are fanned in the file's order (trimesh put them in another),
 so its triangles' order and its rounding noise moved (centroid 1e-20 m from 0, products 1e-29); every
-other PLY and OFF file's numbers and digests stayed those of trimesh's reading to the bit.
+other PLY and OFF file's numbers and digests stayed those of trimesh's reading to the bit. When glTF
+came to be read without trimesh, one glTF file was added to the corpus (a ``data:`` URI, three
+primitives in one node: bodies ``Cube``, ``Cube_1``, ``Cube_2``); its entries were recorded through
+trimesh's reading, and the native reader gives the same to the bit.
 
 This is a regression record, not a reference for correctness: that meshtumble's numbers are right
 is held by ``tests/test_corpus.py``, which compares the same files at test time with two
