@@ -64,3 +64,11 @@ def test_a_small_part_with_cavities_and_cracks_too(tmp_path):
     warnings, notes = " ".join(part.warnings), " ".join(part.notes)  # the weld is a routine repair: a note
     assert "welded 1 vertex" in notes and "cavities" in warnings, (warnings, notes)
     assert imported_by(["analyze", str(path), "--material", "steel", "--json", "--weld-tol", "1e-6"]) == []
+
+
+def test_a_glb_part_too():
+    """glTF is read natively (json, struct, numpy): analysing a GLB imports no trimesh either."""
+    from pathlib import Path
+
+    glb = Path(__file__).parent / "data" / "readers" / "cube.glb"
+    assert imported_by(["analyze", str(glb), "--material", "steel"]) == []

@@ -50,7 +50,7 @@ SEEDS = {
     "ply": ["corpus/assimp_cube_binary.ply", "corpus/draco_test_pos_color_ascii.ply"],
     "off": ["corpus/trimesh_comments.off"],
     "glb": ["readers/cube.glb"],
-    "gltf": ["readers/IndexOutOfRange.gltf", CONVERTED],
+    "gltf": ["readers/IndexOutOfRange.gltf", CONVERTED, "corpus/trimesh_rgb_cube_with_primitives.gltf"],
     "3mf": ["corpus/assimp_production_components.3mf", "readers/3mf_conformance/MUSTPASS_Chapter4.2_Components.3mf"],
 }
 KINDS = ("truncate", "flip", "indices", "counts")
