@@ -179,6 +179,29 @@ def test_a_buffer_file_beside_it_and_sequential_triangles(tmp_path):
     np.testing.assert_array_equal(mesh.triangles, CUBE_VERTICES[CUBE_FACES])
 
 
+@pytest.mark.parametrize("normalized", [False, True])
+def test_quantized_positions_raw_or_normalized(tmp_path, normalized):
+    """KHR_mesh_quantization: u16 positions taken as they are (as trimesh), or c / 65535 when
+    normalized (trimesh took those raw too)."""
+    document, _ = cube_document()
+    padded = np.zeros((8, 4), "<u2")  # u16 VEC3 rows padded to 8 bytes
+    padded[:, :3] = CUBE_VERTICES * 65535
+    indices = CUBE_FACES.astype("<u2").tobytes()
+    binary = padded.tobytes() + indices
+    document["bufferViews"] = [
+        {"buffer": 0, "byteLength": 64, "byteStride": 8},
+        {"buffer": 0, "byteOffset": 64, "byteLength": len(indices)},
+    ]
+    document["buffers"] = [{"byteLength": len(binary)}]
+    document["accessors"][0].update(componentType=5123, normalized=normalized)
+    document["extensionsUsed"] = ["KHR_mesh_quantization"]
+    path = write(tmp_path, "quantized.glb", glb(document, binary))
+    expected = CUBE_VERTICES[CUBE_FACES] * (1.0 if normalized else 65535.0)
+    np.testing.assert_array_equal(read_mesh(path).triangles, expected)
+    if not normalized:
+        assert_as_trimesh_reads(path)
+
+
 def test_unnamed_and_repeated_node_names_are_trimesh_s(tmp_path):
     """Unnamed nodes take their index; repeats take _1, _2...; several primitives a frame each."""
     nodes = [{"mesh": 0}, {"name": "a", "mesh": 0}, {"name": "a", "mesh": 1}, {"name": "a_1", "mesh": 0}]
@@ -212,7 +235,7 @@ REFUSALS = {
     "sparse": (lambda d: d["accessors"][0].update(sparse={"count": 1}), "is sparse"),
     "huge count": (lambda d: d["accessors"][0].update(count=4_294_967_295), "needs 51539607540 bytes"),
     "view past its buffer": (lambda d: d["bufferViews"][1].update(byteLength=10_000), "runs past the end of buffer 0"),
-    "integer positions": (lambda d: d["accessors"][0].update(componentType=5123), "only 5126 (float) are read"),
+    "integer positions": (lambda d: d["accessors"][0].update(componentType=5125), "5125; only 5126 (float), 5120"),
     "not triangles": (lambda d: d["accessors"][1].update(count=35), "35 indices, not a multiple of 3"),
     "cycle": (lambda d: d.update(nodes=[{"mesh": 0, "children": [1]}, {"children": [0]}]), "reached twice"),
     "two parents": (

@@ -21,7 +21,10 @@ _GLTF_GEOMETRY_MODES = (0, 1, 4, 5)
 _GLTF_MODE_NAMES = {0: "points", 1: "lines", 2: "line loop", 3: "line strip", 6: "triangle fan"}
 #: glTF extensions that compress mesh data, which meshtumble does not decode
 _GLTF_COMPRESSION = frozenset({"KHR_draco_mesh_compression", "EXT_meshopt_compression"})
-_POSITION_TYPES = {5126: "float"}
+#: POSITION component types: float, or integers (KHR_mesh_quantization), normalized or not
+_POSITION_TYPES = {5126: "float", 5120: "byte", 5121: "unsigned byte", 5122: "short", 5123: "unsigned short"}
+#: what a normalized integer's largest value stands for (1.0), by componentType (glTF 2.0, 3.11)
+_NORMALIZED = {5120: 127.0, 5121: 255.0, 5122: 32767.0, 5123: 65535.0}
 _INDEX_TYPES = {5121: "unsigned byte", 5123: "unsigned short", 5125: "unsigned int"}
 
 
@@ -36,10 +39,12 @@ def read_gltf(path: str | os.PathLike) -> MeshData:
       the node (made unique, as trimesh names them);
     * TRIANGLES and TRIANGLE_STRIP primitives are read (a strip's every other triangle turned to
       keep its winding); others (points, lines, fans) are ignored, with a warning;
-    * refused in one line: compressed meshes (Draco, meshopt), sparse accessors, positions that
-      are not float, an index out of range, a count or offset past the end of its buffer (checked
-      before anything is allocated), a node cycle, a buffer ``uri`` that is absolute, a URL, or
-      leaves the file's folder.
+    * quantized positions (KHR_mesh_quantization: integers, normalized or not) are read as the
+      specification says (trimesh took normalized ones raw);
+    * refused in one line: compressed meshes (Draco, meshopt), sparse accessors, an index out
+      of range, a count or offset past the end of its buffer (checked before anything is
+      allocated), a node cycle, a buffer ``uri`` that is absolute, a URL, or leaves the file's
+      folder.
 
     Parameters
     ----------
@@ -103,8 +108,7 @@ def _primitive(document: Document, mesh: int, index: int) -> tuple[np.ndarray, n
     attributes = primitive.get("attributes")
     if not isinstance(attributes, dict) or "POSITION" not in attributes:
         raise refused(document.path, f"{what} has no POSITION attribute")
-    vertices = accessor(document, attributes["POSITION"], f"{what}'s POSITION", _POSITION_TYPES, "VEC3")
-    vertices = vertices.astype(np.float64)
+    vertices = _positions(document, attributes["POSITION"], f"{what}'s POSITION")
     if "indices" in primitive:
         flat = accessor(document, primitive["indices"], f"{what}'s indices", _INDEX_TYPES, "SCALAR")
         flat = flat.reshape(-1).astype(np.int64)
@@ -115,6 +119,18 @@ def _primitive(document: Document, mesh: int, index: int) -> tuple[np.ndarray, n
     if len(flat) % 3:
         raise refused(document.path, f"{what} has {len(flat)} indices, not a multiple of 3 (triangles)")
     return vertices, flat.reshape(-1, 3)
+
+
+def _positions(document: Document, index: object, what: str) -> np.ndarray:
+    """Vertices (V, 3) float64 of a POSITION accessor: floats as they are; integers (quantized)
+    as they are too, or, when ``normalized``, mapped to [0, 1] (unsigned) or [-1, 1] (signed)
+    as the specification says (c / 255, max(c / 127, -1), ...)."""
+    values = accessor(document, index, what, _POSITION_TYPES, "VEC3").astype(np.float64)
+    entry = document.item("accessors", index, what)
+    kind = entry["componentType"]
+    if kind != 5126 and entry.get("normalized") is True:
+        values = np.maximum(values / _NORMALIZED[kind], -1.0)
+    return values
 
 
 def strip_triangles(strip: np.ndarray) -> np.ndarray:
