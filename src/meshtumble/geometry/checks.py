@@ -57,6 +57,7 @@ def checked_part(  # noqa: C901, PLR0912, PLR0915
     union: bool = False,
     strict: bool = False,
     measure: bool = True,
+    crossings: bool = True,
 ) -> Part:
     """Check an indexed surface in metres and fix what can be fixed; see the module docstring.
 
@@ -87,6 +88,9 @@ def checked_part(  # noqa: C901, PLR0912, PLR0915
     measure : bool
         Measure the volume counted wrongly against the solid (False: a crossing is refused, touching
         accepted; for the check of a union's own result).
+    crossings : bool
+        Look for surfaces that cross and bodies that overlap (False: a B-rep's tessellation, whose
+        solids' overlaps its reader judges exactly, and whose mass properties are the B-rep's).
 
     Raises
     ------
@@ -153,13 +157,13 @@ def checked_part(  # noqa: C901, PLR0912, PLR0915
     # integrals, which therefore stand without them; dropped below, they crowd no edge and pinch nothing
     degenerate = mesh.repeated_vertex_faces(faces) | sums.zero_area
     proper = faces[~degenerate]
-    found, touching_bodies = _crossings(vertices, faces, labels, degenerate)
+    found, touching_bodies = _crossings(vertices, faces, labels, degenerate, look=crossings)
     crowded = topology.non_manifold_edges(proper, n_vertices)
     repeats = bool(crowded) and closure.closed and _has_repeats(proper)
     overlap = 0.0
     if not measure and (len(found) or windings.overlapping.any() or repeats):
         raise MeshtumbleError(f"{where}: its surfaces still cross or its bodies overlap")
-    if measure and (len(found) or len(touching_bodies) or windings.overlapping.any() or repeats):
+    if measure and crossings and (len(found) or len(touching_bodies) or windings.overlapping.any() or repeats):
         solid = None
         if union or closure.closed:
             from .union import united  # manifold3d, only where surfaces cross or bodies overlap
@@ -335,11 +339,14 @@ def _crosses(vertices, faces, labels, zero_area) -> bool:
     return bool(len(_crossings(vertices, faces, labels, mesh.repeated_vertex_faces(faces) | zero_area)[0]))
 
 
-def _crossings(vertices, faces, labels, degenerate) -> tuple[np.ndarray, np.ndarray]:
+def _crossings(vertices, faces, labels, degenerate, look: bool = True) -> tuple[np.ndarray, np.ndarray]:
     """(K, 2) pairs of bodies (0-based, lower first; equal for a body crossing itself) whose
     surfaces cross, and (M, 2) pairs of distinct bodies whose surfaces touch (where they may
     still cross, along an edge or over a shared plane), found exactly
-    (:func:`meshtumble.core.crossings.find_crossings`) among the faces not ``degenerate`` (F,) bool."""
+    (:func:`meshtumble.core.crossings.find_crossings`) among the faces not ``degenerate`` (F,) bool;
+    none of either unless ``look``."""
+    if not look:
+        return np.zeros((0, 2), dtype=np.int64), np.zeros((0, 2), dtype=np.int64)
     keep = np.flatnonzero(~degenerate)
     found = find_crossings(vertices, faces[keep])
     # a body touching itself (solids welded at a corner or an edge) is not measured: manifold3d can

@@ -284,12 +284,12 @@ def _read_file(
             return checked()
         if checks.get("surface") is not None:  # the B-rep is the exact solid; its facets are not the part
             raise MeshtumbleError(f"{source}: {checks['surface'].option} applies to mesh files, not to a B-rep's solid")
-        try:
-            part = checked()
+        try:  # the reader judged its solids' overlaps exactly: the facets' crossings are not looked for
+            part = checked(crossings=False)
         except MeshtumbleError as refusal:  # BRepMesh's facets may not meet (cracks between faces):
             if "surface is not closed" not in str(refusal):  # the B-rep's integrals need none of them
                 raise
-            part = checked(allow_open=True)
+            part = checked(allow_open=True, crossings=False)
             said = str(refusal).split(": surface is not closed: ", 1)[-1].removesuffix(f"; {OPEN_SURFACE_HINT}")
             opened = (
                 f"its tessellation is not closed ({said}): the mass properties are the B-rep's, exact; what "
@@ -333,10 +333,12 @@ def part_from_soup(
     union: bool = False,
     strict: bool = False,
     surface: SurfaceMethod | None = None,
+    crossings: bool = True,
 ) -> Part:
     """A triangle soup (n, 3, 3) in ``units`` welded, scaled to metres and checked (:func:`load_part`'s
     work after reading); refusals start with ``source``. With ``surface``, the part its method
-    makes of the welded surface (:func:`meshtumble.geometry.surfaces.surface_part`)."""
+    makes of the welded surface (:func:`meshtumble.geometry.surfaces.surface_part`); without
+    ``crossings``, surfaces that cross are not looked for (a B-rep's facets)."""
     if len(soup) == 0:
         raise MeshtumbleError(f"{source}: contains no triangles")
     if surface is not None and union:
@@ -386,6 +388,7 @@ def part_from_soup(
             weld_tol=weld_tol,
             union=union,
             strict=strict,
+            crossings=crossings,
         )
     lost = scaling_loss(soup, scale, part.integrals.area, part.integrals.volume)
     return part if not lost else dataclasses.replace(part, warnings=(*part.warnings, *lost))
