@@ -209,7 +209,7 @@ def checked_part(  # noqa: C901, PLR0912, PLR0915
         if closure.closed and not closure.t_junction_edges
         else 0
     )
-    if touching:
+    if touching and crossings:  # a B-rep's solids are judged by its reader
         overlap = overlap if overlap != 0.0 else float("nan")  # not judged: unknown, not zero
         warnings.append(
             "solids touch at an edge or a vertex, so they are taken as one body: whether they "
