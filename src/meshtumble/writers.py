@@ -21,6 +21,10 @@ name            files                                  on
 ``damper``      ``damper.png``                         a run with a damper
 ==============  =====================================  ==========================================
 
+The drawings (``plots``, ``part``, ``energy``, ``damper``: :attr:`Writer.beside`) run in a forked
+child process while this one writes the rest (:mod:`meshtumble.outputs.beside`), so both cores
+work; the files are the same in one process (:data:`RUN_PROCESSES` = 1).
+
 ``WRITERS.register(name, Writer(name, files, write, ...))`` adds an entry (a file of every run
 folder; :data:`WRITERS` is a :class:`meshtumble.registry.Registry`): on by default, or switched by
 an :class:`meshtumble.requests.OutputSpec` field, and only for the runs its ``applies`` accepts.
@@ -31,6 +35,7 @@ other tools (MJCF, URDF, SDF) are not run files: :mod:`meshtumble.exports` write
 from __future__ import annotations
 
 import json
+import threading
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -38,6 +43,7 @@ from pathlib import Path
 import numpy as np
 
 from .outputs import RunFolder, plot_series, run_folder_name, write_csv, write_text
+from .outputs.beside import beside
 from .outputs.plots import DAMPER_PLOT, ENERGY_PLOT, fallen
 from .record import RunRecord, run_name
 from .registry import Registry, named
@@ -109,6 +115,9 @@ class Writer:
         plots for a torqued run only); None: every run.
     description : str
         One line for listings.
+    beside : bool
+        It may run in a second process beside the others (:mod:`meshtumble.outputs.beside`): it
+        reads only the record and writes only its own files (the matplotlib drawings).
     """
 
     name: str
@@ -118,6 +127,7 @@ class Writer:
     option: str | None = None
     description: str = ""
     applies: Callable[[RunRecord], bool] | None = None
+    beside: bool = False
 
     def file_names(self, plot_format: str = "png") -> list[str]:
         """The files this writer makes in a run folder."""
@@ -148,10 +158,16 @@ def selected_writers(output, record: RunRecord | None = None) -> list[Writer]:
     return [writer for writer in WRITERS.values() if writer.selected(output, record)]
 
 
-def publish_run(record: RunRecord, output, *, wall: float) -> tuple[Path, dict]:
+#: processes a run folder is written with (:func:`publish_run`): 2, the drawings beside the rest
+RUN_PROCESSES = 2
+
+
+def publish_run(record: RunRecord, output, *, wall: float, processes: int | None = None) -> tuple[Path, dict]:
     """Write the run folder of ``record`` through the selected writers; its final path and summary.
 
-    Nothing is left behind on failure (:class:`meshtumble.outputs.RunFolder`).
+    Nothing is left behind on failure (:class:`meshtumble.outputs.RunFolder`). With two
+    ``processes`` (None: :data:`RUN_PROCESSES`), the writers marked :attr:`Writer.beside` run in
+    a forked child while this process runs the others (the files are the same either way).
 
     Parameters
     ----------
@@ -172,8 +188,23 @@ def publish_run(record: RunRecord, output, *, wall: float) -> tuple[Path, dict]:
             plot_format=output.plot_format,
             renderer=getattr(output, "renderer", "matplotlib"),
         )
-        for writer in writers:
-            writer.write(record, done)
+        apart = [writer for writer in writers if writer.beside]
+        here = [writer for writer in writers if not writer.beside]
+        # a fork copies only the calling thread: with other Python threads alive, stay in one process
+        two = (
+            (RUN_PROCESSES if processes is None else processes) > 1
+            and bool(apart)
+            and bool(here)
+            and threading.active_count() == 1
+        )
+
+        def drawings() -> None:
+            for writer in apart:
+                writer.write(record, done)
+
+        with beside(drawings, enabled=two):
+            for writer in here:
+                writer.write(record, done)
     return run.path, summary
 
 
@@ -339,13 +370,24 @@ for _writer in (
     Writer("config", (CONFIG_FILE,), write_config, description="what re-runs this run"),
     Writer("omega", (OMEGA_FILE,), write_omega, description="ω in part axes (CSV)"),
     Writer("quaternion", (QUATERNION_FILE,), write_quaternion, description="attitude, part to inertial (CSV)"),
-    Writer("plots", (OMEGA_PLOT, QUATERNION_PLOT), write_plots, description="ω and attitude plots"),
-    Writer("part", (PART_IMAGE,), write_part_picture, description="picture of the part and its principal axes"),
+    Writer("plots", (OMEGA_PLOT, QUATERNION_PLOT), write_plots, description="ω and attitude plots", beside=True),
+    Writer(
+        "part", (PART_IMAGE,), write_part_picture, description="picture of the part and its principal axes", beside=True
+    ),
     Writer("recording", (RECORDING_FILE,), write_run_recording, option="record", description="Rerun recording"),
     Writer("video", (VIDEO_FILE,), write_video, default=False, option="video", description="MP4 video"),
     Writer("gltf", (GLTF_FILE,), write_gltf, option="gltf", description="animated glTF (Blender, three.js)"),
     Writer("summary", (SUMMARY_FILE,), write_summary, description="the run's digest (JSON)"),
-    Writer("energy", (ENERGY_PLOT,), write_energy_plot, description="a torqued run's energy plot", applies=is_torqued),
-    Writer("damper", (DAMPER_PLOT,), write_damper_plot, description="the damper's rate", applies=has_damper),
+    Writer(
+        "energy",
+        (ENERGY_PLOT,),
+        write_energy_plot,
+        description="a torqued run's energy plot",
+        applies=is_torqued,
+        beside=True,
+    ),
+    Writer(
+        "damper", (DAMPER_PLOT,), write_damper_plot, description="the damper's rate", applies=has_damper, beside=True
+    ),
 ):
     WRITERS.register(_writer.name, _writer)
