@@ -111,7 +111,7 @@ def bench(shape: str, triangles: int, repeat: int, numpy_too: bool) -> None:
         none = np.empty((0, 2), dtype=np.int64)
 
         def run(with_check: bool) -> tuple[float, float]:
-            checks._crossings = checked if with_check else (lambda *a: (none, none))
+            checks._crossings = checked if with_check else (lambda *a, **k: (none, none))
             try:
                 start, cpu = time.perf_counter(), time.process_time()
                 analyze(load_part(path), material)

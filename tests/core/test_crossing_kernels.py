@@ -149,3 +149,23 @@ def test_a_fan_folded_through_itself_is_not_proved(monkeypatch):
     numpy_path, compiled = _both(vertices, faces, monkeypatch)
     _same(numpy_path, compiled)
     assert not (proved and len(numpy_path.crossing))
+
+
+@pytest.mark.parametrize("threaded_from", [0, 10**9])
+def test_the_two_threads_find_what_one_finds_and_what_numpy_finds(monkeypatch, threaded_from):
+    """The bucket pairs shared between two threads (THREADED_PAIRS 0) or scanned on one: the
+    same pairs as the numpy path, on two spheres crossing each other and a soup of crossings."""
+    from meshtumble.core import crossing_kernels
+
+    monkeypatch.setattr(crossing_kernels, "THREADED_PAIRS", threaded_from)
+    a, fa = _icosphere(3)
+    b, fb = _icosphere(3, radius=0.8, centre=(0.9, 0.1, 0.0))
+    rng = np.random.default_rng(11)
+    c = rng.integers(0, 4, size=(30, 3)).astype(float) * 0.5
+    fc = np.array([rng.choice(30, 3, replace=False) for _ in range(300)])
+    fc = fc[np.linalg.norm(np.cross(c[fc[:, 1]] - c[fc[:, 0]], c[fc[:, 2]] - c[fc[:, 0]]), axis=1) > 0]
+    vertices = np.concatenate([a, b, c])
+    faces = np.concatenate([fa, fb + len(a), fc + len(a) + len(b)])
+    numpy_path, compiled = _both(vertices, faces, monkeypatch)
+    assert len(compiled.crossing) > 0
+    _same(numpy_path, compiled)

@@ -390,7 +390,7 @@ def _grown(buffer, used):  # pragma: no cover - compiled
     return bigger
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True)
 def _scan(vertices, faces, boxes, tree, pairs, fans, found, kinds):  # pragma: no cover - compiled
     """Decide every pair of faces whose boxes overlap within the bucket ``pairs`` (P, 2); the
     pairs not :data:`APART` go to ``found`` (n, 2) and their kind to ``kinds`` (n,) as long as there
@@ -423,19 +423,46 @@ def _scan(vertices, faces, boxes, tree, pairs, fans, found, kinds):  # pragma: n
 
 
 @numba.njit(cache=True)
-def _search(vertices, faces):  # pragma: no cover - compiled
-    """Every pair of faces (``faces`` (F, 3) in Morton order) whose boxes overlap, decided: (N, 2)
-    pairs that are not :data:`APART`, (N,) their kinds, and the number of candidate pairs."""
+def _prepare(vertices, faces):  # pragma: no cover - compiled
+    """The boxes of ``faces`` (F, 3) in Morton order, their tree, the pairs of buckets whose boxes
+    overlap, and the vertices whose fans are proved apart."""
     low, high, _ = _boxes(vertices, faces)
     tree = _tree(low, high)
-    pairs, fans = _bucket_pairs(*tree), _fans(vertices, faces)
+    return (low, high), tree, _bucket_pairs(*tree), _fans(vertices, faces)
+
+
+@numba.njit(cache=True, nogil=True)
+def _scan_all(vertices, faces, boxes, tree, pairs, fans):  # pragma: no cover - compiled
+    """:func:`_scan` of the bucket ``pairs`` with room for all it finds: (N, 2) pairs that are
+    not :data:`APART`, (N,) their kinds, and the number of candidate pairs."""
     room = 1024
     while True:
         found, kinds = np.empty((room, 2), dtype=np.int64), np.empty(room, dtype=np.int64)
-        used, candidates = _scan(vertices, faces, (low, high), tree, pairs, fans, found, kinds)
+        used, candidates = _scan(vertices, faces, boxes, tree, pairs, fans, found, kinds)
         if used <= room:
             return found[:used], kinds[:used], candidates
         room = used
+
+
+#: bucket pairs below which the search stays on one thread
+THREADED_PAIRS = 4096
+
+
+def _search(vertices, faces):
+    """Every pair of faces (``faces`` (F, 3) in Morton order) whose boxes overlap, decided: (N, 2)
+    pairs that are not :data:`APART`, (N,) their kinds, and the number of candidate pairs. The
+    pairs of buckets are shared between two threads (the scan holds no lock: both cores work)."""
+    boxes, tree, pairs, fans = _prepare(vertices, faces)
+    if len(pairs) < THREADED_PAIRS:
+        return _scan_all(vertices, faces, boxes, tree, pairs, fans)
+    from concurrent.futures import ThreadPoolExecutor
+
+    halves = [np.ascontiguousarray(pairs[k::2]) for k in range(2)]  # interleaved: neighbours share the work
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        results = list(pool.map(lambda half: _scan_all(vertices, faces, boxes, tree, half, fans), halves))
+    found = np.concatenate([r[0] for r in results])
+    kinds = np.concatenate([r[1] for r in results])
+    return found, kinds, sum(r[2] for r in results)
 
 
 def search(vertices: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, np.ndarray, int]:
