@@ -179,12 +179,13 @@ def raw_frame(vertices, faces, q=(1.0, 0.0, 0.0, 0.0), size=(320, 240), **kwargs
     """One frame as the renderer makes it, before H.264 (exact colours)."""
     from meshtumble.outputs.drawing import PART_COLOR
     from meshtumble.video import _frames
+    from meshtumble.videoframes import FrameRenderer
 
-    frames = _frames(
-        vertices, faces, np.asarray(PART_COLOR), np.zeros(1), np.array([q], float), np.array([[-1.0, -1.0, 0.0]]),
-        *size, **kwargs,
-    )  # fmt: skip
-    return next(iter(frames)).astype(int)
+    momentum = np.array([[-1.0, -1.0, 0.0]])
+    omega = kwargs.pop("omega_frames", None)
+    renderer = FrameRenderer(vertices, faces, np.asarray(PART_COLOR), *size, momentum_size=np.sqrt(2.0), **kwargs)
+    frames = _frames(renderer, np.zeros(1), np.array([q], float), momentum, omega_frames=omega)
+    return next(iter(frames(0, 1))).astype(int)
 
 
 def grey(frame):
@@ -303,3 +304,32 @@ def test_a_frame_is_the_picture_matplotlib_draws_of_the_same_triangles():
     assert (np.ptp(reference, axis=2) > 60).sum() > 200  # the arrows and the coloured letters are there
     assert grey(reference).sum() > 2000  # and the part
     assert difference.max() <= 2  # rounding of the texts' blending only
+
+
+@pytest.mark.parametrize("total", [5, 24, 97])
+def test_frames_rendered_on_two_cores_are_sent_in_order(total):
+    """The second half of a video's frames rendered in a forked child (each frame here says its
+    index and the process that drew it): every frame sent once, in order, the later half drawn
+    elsewhere from 24 frames on."""
+    import os
+
+    from meshtumble.video import TWO_PROCESS_FRAMES, _send_on_two_cores
+
+    shape = (4, 6, 3)
+
+    def frames(start, stop):
+        for k in range(start, stop):
+            frame = np.zeros(shape, dtype=np.uint8)
+            frame[0, 0, 0], frame[0, 1] = k, np.frombuffer(os.getpid().to_bytes(3, "little"), np.uint8)
+            yield frame
+
+    sent = []
+    _send_on_two_cores(frames, total, shape, lambda frame: sent.append(frame.copy()))
+    assert [int(f[0, 0, 0]) for f in sent] == list(range(total))
+    drawn_by = [int.from_bytes(f[0, 1].tobytes(), "little") for f in sent]
+    here = os.getpid() % (1 << 24)
+    if total < TWO_PROCESS_FRAMES:
+        assert set(drawn_by) == {here}
+    else:
+        assert drawn_by[: total // 2] == [here] * (total // 2)
+        assert here not in drawn_by[total // 2 :] and len(set(drawn_by[total // 2 :])) == 1

@@ -18,7 +18,7 @@ import errno
 import os
 import subprocess
 import tempfile
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from fractions import Fraction
 from pathlib import Path
@@ -141,15 +141,43 @@ def _render(
     vertices, faces, kept = decimated(vertices, faces, max_triangles)
     base = np.asarray(PART_COLOR) if face_colors is None else np.asarray(face_colors, dtype=float)[kept] / 255.0
 
-    with atomic_output(path) as tmp:
-        with _ffmpeg_writer(tmp, path, width, height, fps) as send:
-            frames = _frames(
-                vertices, faces, base, frame_times, q_frames, momentum_frames, width, height,
-                caption=caption, omega_frames=omega_frames, progress=progress,
-            )  # fmt: skip
-            for frame in frames:
-                send(frame)
+    renderer = FrameRenderer(
+        vertices, faces, base, width, height, momentum_size=float(np.linalg.norm(momentum_frames[0])), caption=caption
+    )
+    frames = _frames(renderer, frame_times, q_frames, momentum_frames, omega_frames=omega_frames, progress=progress)
+    with atomic_output(path) as tmp, _ffmpeg_writer(tmp, path, width, height, fps) as send:
+        _send_on_two_cores(frames, len(frame_times), (height, width, 3), send)
     return Path(path)
+
+
+#: frames below which a video is rendered in one process
+TWO_PROCESS_FRAMES = 24
+
+
+def _send_on_two_cores(frames: Callable[[int, int], Iterator[np.ndarray]], total: int, shape, send) -> None:
+    """``send`` every frame of ``frames(start, stop)`` in order, the second half rendered in a
+    forked child (:mod:`meshtumble.outputs.beside`) into a temporary file while this process
+    renders and sends the first; one process for a short video or with other threads alive."""
+    import threading
+
+    from .outputs.beside import beside
+
+    half = total // 2 if total >= TWO_PROCESS_FRAMES and threading.active_count() == 1 else total
+    with tempfile.TemporaryFile() as later:
+
+        def render_later() -> None:
+            for frame in frames(half, total):
+                later.write(np.ascontiguousarray(frame, dtype=np.uint8).tobytes())
+            later.flush()  # the child leaves by os._exit, which flushes nothing
+
+        with beside(render_later, enabled=half < total):
+            for frame in frames(0, half):
+                send(frame)
+        if half < total:
+            later.seek(0)
+            size = int(np.prod(shape))
+            for _ in range(total - half):
+                send(np.frombuffer(later.read(size), dtype=np.uint8).reshape(shape))
 
 
 #: longest wait for ffmpeg to finish the file once the last frame is sent, s
@@ -326,20 +354,15 @@ def _clustered(vertices: np.ndarray, faces: np.ndarray, cell: float):
 
 
 def _frames(
-    vertices,
-    faces,
-    base_rgb,
+    renderer: FrameRenderer,
     frame_times,
     q_frames,
     momentum_frames,
-    width: int,
-    height: int,
-    caption: str | None = None,
     omega_frames=None,
     progress: Callable[[int, int], None] | None = None,
-):
-    """Yield (height, width, 3) uint8 RGB frames, one per frame time; ``base_rgb`` (3,) or (F, 3)
-    in [0, 1], the faces' unlit colour (:class:`meshtumble.videoframes.FrameRenderer`).
+) -> Callable[[int, int], Iterator[np.ndarray]]:
+    """``frames(start, stop)``: yields the (height, width, 3) uint8 RGB frames ``start`` to ``stop``
+    of the frame times, drawn by ``renderer`` (:class:`meshtumble.videoframes.FrameRenderer`).
 
     The origin (the centroid) is at the centre of the frame. Faces turned away from the camera are
     not drawn (no back face is painted over a front one: the dark streaks along long thin
@@ -348,16 +371,16 @@ def _frames(
     top, the time and ω (part axes, ``omega_frames`` (K, 3) rad/s) at the bottom, when given;
     ``progress(k, K)`` is called after each frame.
     """
-    renderer = FrameRenderer(
-        vertices, faces, base_rgb, width, height, momentum_size=float(np.linalg.norm(momentum_frames[0])),
-        caption=caption,
-    )  # fmt: skip
     total = len(frame_times)
     omegas = omega_frames if omega_frames is not None else [None] * total
-    for k, (t, q, momentum, omega) in enumerate(zip(frame_times, q_frames, momentum_frames, omegas)):
-        text = f"t = {t:.3f} s"
-        if omega is not None:
-            text += "   ω = ({:+.3f}, {:+.3f}, {:+.3f}) rad/s, part axes".format(*omega)
-        yield renderer.frame(q, momentum, text)
-        if progress is not None:
-            progress(k + 1, total)
+
+    def frames(start: int, stop: int) -> Iterator[np.ndarray]:
+        for k in range(start, stop):
+            text, omega = f"t = {frame_times[k]:.3f} s", omegas[k]
+            if omega is not None:
+                text += "   ω = ({:+.3f}, {:+.3f}, {:+.3f}) rad/s, part axes".format(*omega)
+            yield renderer.frame(q_frames[k], momentum_frames[k], text)
+            if progress is not None:
+                progress(k + 1, total)
+
+    return frames
