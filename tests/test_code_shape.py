@@ -18,7 +18,7 @@ MAX_FUNCTION_LINES = 80
 #: modules over the limit today (path under src/meshtumble: lines when listed)
 LONG_MODULES: dict[str, int] = {
     "config.py": 626,
-    "core/crossing_kernels.py": 477,
+    "core/crossing_kernels.py": 458,
     "core/mesh.py": 465,
     "massprops.py": 563,
 }

@@ -155,9 +155,9 @@ def test_a_fan_folded_through_itself_is_not_proved(monkeypatch):
 def test_the_two_threads_find_what_one_finds_and_what_numpy_finds(monkeypatch, threaded_from):
     """The bucket pairs shared between two threads (THREADED_PAIRS 0) or scanned on one: the
     same pairs as the numpy path, on two spheres crossing each other and a soup of crossings."""
-    from meshtumble.core import crossing_kernels
+    from meshtumble.core import crossing_search
 
-    monkeypatch.setattr(crossing_kernels, "THREADED_PAIRS", threaded_from)
+    monkeypatch.setattr(crossing_search, "THREADED_PAIRS", threaded_from)
     a, fa = _icosphere(3)
     b, fb = _icosphere(3, radius=0.8, centre=(0.9, 0.1, 0.0))
     rng = np.random.default_rng(11)

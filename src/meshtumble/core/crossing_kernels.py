@@ -444,52 +444,6 @@ def _scan_all(vertices, faces, boxes, tree, pairs, fans):  # pragma: no cover - 
         room = used
 
 
-#: bucket pairs below which the search stays on one thread
-THREADED_PAIRS = 4096
-
-
-def _search(vertices, faces):
-    """Every pair of faces (``faces`` (F, 3) in Morton order) whose boxes overlap, decided: (N, 2)
-    pairs that are not :data:`APART`, (N,) their kinds, and the number of candidate pairs. The
-    pairs of buckets are shared between two threads (the scan holds no lock: both cores work)."""
-    boxes, tree, pairs, fans = _prepare(vertices, faces)
-    if len(pairs) < THREADED_PAIRS:
-        return _scan_all(vertices, faces, boxes, tree, pairs, fans)
-    from concurrent.futures import ThreadPoolExecutor
-
-    halves = [np.ascontiguousarray(pairs[k::2]) for k in range(2)]  # interleaved: neighbours share the work
-    with ThreadPoolExecutor(max_workers=2) as pool:
-        results = list(pool.map(lambda half: _scan_all(vertices, faces, boxes, tree, half, fans), halves))
-    found = np.concatenate([r[0] for r in results])
-    kinds = np.concatenate([r[1] for r in results])
-    return found, kinds, sum(r[2] for r in results)
-
-
-def search(vertices: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, np.ndarray, int]:
-    """Every pair of faces whose boxes overlap, decided where the float filter is sure.
-
-    Parameters
-    ----------
-    vertices : (V, 3) float64 array
-        Any length unit.
-    faces : (F, 3) int64 array
-        Indices into ``vertices``.
-
-    Returns
-    -------
-    crossing, unsure : (K, 2), (U, 2) int64 arrays
-        Pairs of faces (lower first) that cross, and those the filter left undecided.
-    candidates : int
-        The pairs of faces whose boxes overlap.
-    """
-    vertices = np.ascontiguousarray(vertices, dtype=np.float64)
-    faces = np.ascontiguousarray(faces, dtype=np.int64)
-    order = np.argsort(_boxes(vertices, faces)[2], kind="stable")  # the boxes are made again, sorted
-    found, kinds, candidates = _search(vertices, faces[order])
-    found = np.sort(order[found], axis=1)
-    return found[kinds == CROSS], found[kinds == UNSURE], int(candidates)
-
-
 def fans_apart(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
     """(V,) bool: the vertices whose faces are proved to meet only at them and along shared edges
     (so no pair of them that shares only that vertex needs a test); see :func:`_fan_certified`.

@@ -281,12 +281,13 @@ def _decided(faces, corners, first: np.ndarray, second: np.ndarray) -> tuple[np.
 
 
 def _kernels():
-    """The compiled search (:mod:`meshtumble.core.crossing_kernels`), or None without numba."""
+    """The compiled search (:mod:`meshtumble.core.crossing_search` over
+    :mod:`meshtumble.core.crossing_kernels`), or None without numba."""
     try:
-        from . import crossing_kernels
+        from . import crossing_search
     except ImportError:
         return None
-    return crossing_kernels
+    return crossing_search
 
 
 def _compiled_crossings(vertices: np.ndarray, faces: np.ndarray) -> Crossings:
