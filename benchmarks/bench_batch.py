@@ -8,7 +8,7 @@ refused) into a temporary folder, then analyses them (``meshtumble.batch.run.run
 aluminium) on a local cluster of 1 and of 2 worker processes (one thread each, as
 ``meshtumble.batch.cluster.dask_client`` starts them). The cluster is started and its workers
 have imported meshtumble before the clock starts (both are paid once per cluster, and printed apart); the
-baseline is the same task, ``analyse_file``, in a plain loop in this process.
+baseline is the same task, ``analyze_file``, in a plain loop in this process.
 
 Sweep: ``--directions`` directions on the T-handle over ``--duration`` s of motion
 (``meshtumble.sweep.run.run_sweep``, chunks of 50k), on the same clusters and in this process.
@@ -81,7 +81,7 @@ def main() -> None:
     args = parser.parse_args()
 
     from meshtumble.batch.cluster import dask_client
-    from meshtumble.batch.run import BatchOptions, analyse_file, run_batch
+    from meshtumble.batch.run import BatchOptions, analyze_file, run_batch
     from meshtumble.massprops import analyze_part
     from meshtumble.materials import resolve_material
     from meshtumble.requests import PartSpec
@@ -102,7 +102,7 @@ def main() -> None:
         )
 
         t0 = time.perf_counter()
-        rows = [analyse_file(q, options) for q in paths]
+        rows = [analyze_file(q, options) for q in paths]
         plain_batch = time.perf_counter() - t0
         statuses = {s: sum(r["status"] == s for r in rows) for s in ("ok", "refused", "failed")}
         print(f"  plain loop in this process: {plain_batch:.2f} s, {len(paths) / plain_batch:.1f} files/s {statuses}")

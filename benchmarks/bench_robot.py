@@ -1,4 +1,4 @@
-"""A robot description audited against analysing its meshes one by one, in one process.
+"""A robot description audited against analyzing its meshes one by one, in one process.
 
     python benchmarks/bench_robot.py [--links 30] [--triangles 1000000] [--repeat 3]
 

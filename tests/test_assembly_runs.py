@@ -1,4 +1,4 @@
-"""Runs of an assembly (issue 10, item 5): one rigid body, each part its own coloured mesh in the
+"""Runs of an assembly (issue 10, item 5): one rigid body, each part its own colored mesh in the
 recording, point masses as points, the run folder and config named for the assembly.
 
 The analysis is built here by hand from :mod:`meshtumble.assembly.model`: two boxes of different
@@ -122,7 +122,7 @@ def test_a_run_of_the_assembly_is_the_run_of_its_merged_mesh_with_the_same_total
     assert not theirs.record.is_assembly and theirs.record.parts == ()
 
 
-def test_the_recording_shows_each_part_in_its_colour_and_the_point_masses_as_points(tmp_path, assembly_analysis):
+def test_the_recording_shows_each_part_in_its_color_and_the_point_masses_as_points(tmp_path, assembly_analysis):
     analysis, (body_v, insert_v, faces) = assembly_analysis
     result = runs.run_part(analysis, short(), OutputSpec(folder=str(tmp_path)))
     assert result.path.name.startswith("bracket_intermediate_")
@@ -236,9 +236,9 @@ def test_the_study_of_an_assembly_shows_its_parts_in_every_run_of_the_combined_r
         assert f"/world/{run}/body/point_masses" in paths and f"/world/{run}/body/mesh" not in paths
 
 
-def test_the_video_colours_each_part_in_its_palette_colour(tmp_path, assembly_analysis):
+def test_the_video_colors_each_part_in_its_palette_color(tmp_path, assembly_analysis):
     """Seen from the default view at rest, the brightest pixels of each hue are the parts':
-    blue (the body, palette 0) and orange (the insert, palette 1), no grey part colour."""
+    blue (the body, palette 0) and orange (the insert, palette 1), no grey part color."""
     import imageio.v2 as imageio
 
     from meshtumble.video import render_run
@@ -298,7 +298,7 @@ def test_a_rerun_with_another_default_warns_that_a_parts_density_changed(tmp_pat
         (("point_masses_kg = [0.045]", "point_masses_kg = [0.0]"), "point_masses_kg = [0.0]: expected positive"),
         (("parts = [", "parts = [1, "), "parts = [1, 'body', 'insert']: expected a list of names"),
         (('files_sha256 = ["', 'files_sha256 = ["abc'), "files_sha256: 'abc"),
-        (("[assembly]", "[assembly]\ncolour = 1"), "unknown key 'colour'"),
+        (("[assembly]", "[assembly]\ncolor = 1"), "unknown key 'color'"),
     ],
 )
 def test_a_bad_assembly_table_is_refused_naming_the_file_and_key(tmp_path, assembly_analysis, edit, message):

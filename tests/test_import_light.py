@@ -44,7 +44,7 @@ def cube(tmp_path):
     return str(path)
 
 
-def test_a_small_part_is_analysed_without_heavy_imports(cube):
+def test_a_small_part_is_analyzed_without_heavy_imports(cube):
     assert imported_by(["analyze", cube, "--material", "steel"]) == []
     assert imported_by(["analyze", cube, "--material", "steel", "--json"]) == []
 
@@ -67,7 +67,7 @@ def test_a_small_part_with_cavities_and_cracks_too(tmp_path):
 
 
 def test_a_glb_part_too():
-    """glTF is read natively (json, struct, numpy): analysing a GLB imports no trimesh either."""
+    """glTF is read natively (json, struct, numpy): analyzing a GLB imports no trimesh either."""
     from pathlib import Path
 
     glb = Path(__file__).parent / "data" / "readers" / "cube.glb"

@@ -137,7 +137,7 @@ def test_bad_pieces_are_refused_naming_them(parts, masses, message):
         MotionRecord(**motion(), parts=parts, point_masses=masses)
 
 
-def test_an_assemblys_pieces_give_each_face_its_parts_colour_and_each_part_its_own_mesh():
+def test_an_assemblys_pieces_give_each_face_its_parts_color_and_each_part_its_own_mesh():
     parts = [RecordedPart("a", 0, 1, (10, 20, 30)), RecordedPart("b", 1, 4, (40, 50, 60))]
     record = MotionRecord(**motion(), parts=parts, point_masses=[RecordedPointMass("p", 2, [0, 0, 1])])
     assert record.is_assembly and not MotionRecord(**motion()).is_assembly

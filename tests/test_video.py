@@ -51,7 +51,7 @@ def test_video_has_one_frame_per_exact_frame_time_and_the_asked_size(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["tumble.mp4"]
 
 
-#: the colours of the inertial axes' arrows in the frames (matplotlib's tab:red, tab:green, tab:blue)
+#: the colors of the inertial axes' arrows in the frames (matplotlib's tab:red, tab:green, tab:blue)
 AXIS_RGB = {"x": (214, 39, 40), "y": (44, 160, 44), "z": (31, 119, 180)}
 
 
@@ -69,7 +69,7 @@ def bar_alignment(frame):
 
     The bar is the grey (unsaturated, not white) pixels below the text lines; its long axis is
     the principal direction of those pixels; an axis's direction runs from the bar's centre (the
-    origin, where the arrows start) to the mean of the pixels of its colour.
+    origin, where the arrows start) to the mean of the pixels of its color.
     """
     f = frame.astype(int)
     rows, cols = np.indices(f.shape[:2])
@@ -176,7 +176,7 @@ def test_decimated_keeps_the_index_of_each_face_it_keeps():
 
 
 def raw_frame(vertices, faces, q=(1.0, 0.0, 0.0, 0.0), size=(320, 240), **kwargs):
-    """One frame as the renderer makes it, before H.264 (exact colours)."""
+    """One frame as the renderer makes it, before H.264 (exact colors)."""
     from meshtumble.outputs.drawing import PART_COLOR
     from meshtumble.video import _frames
     from meshtumble.videoframes import FrameRenderer
@@ -203,8 +203,8 @@ def test_the_centroid_is_at_the_centre_of_the_frame_and_hides_the_axes_behind_it
     centre = np.array([cols[part].mean(), rows[part].mean()])
     np.testing.assert_allclose(centre, [160, 120], atol=3.0)
     near = np.hypot(cols - 160, rows - 120) < 0.3 * np.sqrt(part.sum() / np.pi)  # well inside the silhouette
-    coloured = np.ptp(frame, axis=2) > 60
-    assert part[near].all() and not coloured[near].any()
+    colored = np.ptp(frame, axis=2) > 60
+    assert part[near].all() and not colored[near].any()
 
 
 def test_no_back_face_is_painted_over_a_front_face():
@@ -292,26 +292,30 @@ def test_a_frame_is_the_picture_matplotlib_draws_of_the_same_triangles():
     renderer = FrameRenderer(vertices, faces, PART_COLOR, 320, 240, momentum_size=1.0, caption="a box, x axis")
     frame = renderer.frame(q, momentum, "t = 1.250 s")
 
-    triangles, colours = renderer.scene(q, momentum)
+    triangles, colors = renderer.scene(q, momentum)
     for text in renderer.axes.texts:
         text.set_visible(True)
-    mesh = Poly3DCollection(triangles, facecolors=colours, edgecolors=colours, linewidths=EDGE_WIDTH_PT)
+    mesh = Poly3DCollection(triangles, facecolors=colors, edgecolors=colors, linewidths=EDGE_WIDTH_PT)
     renderer.axes.add_collection3d(mesh)
     renderer.canvas.draw()
     reference = np.asarray(renderer.canvas.buffer_rgba())[..., :3].astype(int)
 
     difference = np.abs(frame.astype(int) - reference).max(axis=2)
-    assert (np.ptp(reference, axis=2) > 60).sum() > 200  # the arrows and the coloured letters are there
+    assert (np.ptp(reference, axis=2) > 60).sum() > 200  # the arrows and the colored letters are there
     assert grey(reference).sum() > 2000  # and the part
     assert difference.max() <= 2  # rounding of the texts' blending only
 
 
 @pytest.mark.parametrize("total", [5, 24, 97])
-def test_frames_rendered_on_two_cores_are_sent_in_order(total):
+def test_frames_rendered_on_two_cores_are_sent_in_order(total, monkeypatch):
     """The second half of a video's frames rendered in a forked child (each frame here says its
     index and the process that drew it): every frame sent once, in order, the later half drawn
-    elsewhere from 24 frames on."""
+    elsewhere from 24 frames on. (Other tests may leave threads alive in this process, which keep
+    a run in one process: the count is taken as meshtumble's alone.)"""
     import os
+    import threading
+
+    monkeypatch.setattr(threading, "active_count", lambda: 1)
 
     from meshtumble.video import TWO_PROCESS_FRAMES, _send_on_two_cores
 

@@ -86,7 +86,7 @@ class Analysis:
     spec : PartSpec or None
         How the part was asked for and read (:func:`analyze_part`'s request: ``--weld-tol``,
         ``--union``...), so that a run's ``config.toml`` records every option that changed a
-        number; None when the part was analysed directly (:func:`analyze`).
+        number; None when the part was analyzed directly (:func:`analyze`).
     robot : dict or None
         For a link of a robot description: the ``[robot]`` table its run's ``config.toml``
         records (:func:`meshtumble.robots.replay.robot_record`); None otherwise.
@@ -217,8 +217,8 @@ class Analysis:
         keys = ("name", "material", "volume_m3", "mass_kg", "centroid_m", "inertia_centroid_kg_m2")
         found = [dict(zip(keys, (*row[:4], row[4].tolist(), self.shown(row[5]).tolist()))) for row in rows]
         for entry, component in zip(found, self.assembly.components):
-            if component.part.colour is not None:  # the file's own colour (STEP, IGES products)
-                entry["colour_rgb"] = list(component.part.colour)
+            if component.part.color is not None:  # the file's own color (STEP, IGES products)
+                entry["color_rgb"] = list(component.part.color)
         return found
 
 

@@ -8,7 +8,7 @@ keyword arrays. :class:`RunRecord` adds where the run came from (analysis, optio
 so that a writer needs nothing else; :meth:`RunRecord.from_run` builds it once per run.
 
 An assembly's record also holds its pieces: :class:`RecordedPart` (name, the range of its faces
-in the merged mesh, its colour from :data:`PART_PALETTE` by component order, its material) and
+in the merged mesh, its color from :data:`PART_PALETTE` by component order, its material) and
 :class:`RecordedPointMass` (name, mass, position in the part frame). A single part has none, and
 every writer then draws it as before.
 
@@ -63,7 +63,7 @@ def checked_mesh(vertices: Any, faces: Any) -> tuple[np.ndarray, np.ndarray]:
     return vertices, faces
 
 
-#: the colours of an assembly's parts, by component order (RGB uint8; cycled beyond ten parts):
+#: the colors of an assembly's parts, by component order (RGB uint8; cycled beyond ten parts):
 #: Tableau's ten, distinguishable side by side
 PART_PALETTE = np.array(
     [
@@ -83,7 +83,7 @@ PART_PALETTE = np.array(
 
 
 def palette_color(index: int) -> np.ndarray:
-    """The colour (3,) uint8 of the ``index``-th part of an assembly (:data:`PART_PALETTE`, cycled)."""
+    """The color (3,) uint8 of the ``index``-th part of an assembly (:data:`PART_PALETTE`, cycled)."""
     return PART_PALETTE[index % len(PART_PALETTE)]
 
 
@@ -98,7 +98,7 @@ class RecordedPart:
     start, stop : int
         Its faces are ``faces[start:stop]`` of the record (the parts tile the faces in order).
     color : (3,) uint8
-        Its colour: the file's own (a STEP or IGES product's), else :func:`palette_color` of its
+        Its color: the file's own (a STEP or IGES product's), else :func:`palette_color` of its
         component index.
     material : str
         The name of its material.
@@ -134,7 +134,7 @@ class RecordedPointMass:
 
 def checked_pieces(parts: Any, point_masses: Any, face_count: int) -> tuple[tuple, tuple]:
     """An assembly's parts and point masses, checked: the parts tile ``face_count`` faces in
-    order, names are distinct (parts and point masses together), colours RGB, masses positive
+    order, names are distinct (parts and point masses together), colors RGB, masses positive
     and positions finite (3,); ``ValueError`` naming the piece otherwise."""
     parts = tuple(parts or ())
     point_masses = tuple(point_masses or ())
@@ -212,9 +212,9 @@ class MotionRecord:
     name : str
         Label of the run (also used, sanitised, in entity paths of combined recordings).
     color : None, (3,) or (4,) or (V, 3|4)
-        Flat colour (floats in [0, 1] or uint8) or one colour per vertex (e.g. by material).
+        Flat color (floats in [0, 1] or uint8) or one color per vertex (e.g. by material).
     parts : tuple of RecordedPart
-        An assembly's parts (empty for one part): each drawn as its own mesh in its own colour.
+        An assembly's parts (empty for one part): each drawn as its own mesh in its own color.
     point_masses : tuple of RecordedPointMass
         An assembly's point masses (drawn as points).
     torque_inertial : None or (N, 3) float, N·m
@@ -279,7 +279,7 @@ class MotionRecord:
         return self.vertices[used], local.reshape(faces.shape)
 
     def face_colors(self) -> np.ndarray | None:
-        """One colour per face (F, 3) uint8 from :attr:`parts`; None for a single part."""
+        """One color per face (F, 3) uint8 from :attr:`parts`; None for a single part."""
         if not self.parts:
             return None
         colors = np.empty((len(self.faces), 3), dtype=np.uint8)
@@ -390,7 +390,7 @@ def part_frame_mesh(analysis: Analysis) -> tuple[np.ndarray, np.ndarray]:
 
 
 def assembly_pieces(analysis: Analysis) -> tuple[tuple[RecordedPart, ...], tuple[RecordedPointMass, ...]]:
-    """An assembly's parts (face ranges of :func:`part_frame_mesh`, palette colours, materials) and
+    """An assembly's parts (face ranges of :func:`part_frame_mesh`, palette colors, materials) and
     point masses (about the centroid); two empty tuples for a single part."""
     assembly = analysis.assembly
     if assembly is None:
@@ -399,8 +399,8 @@ def assembly_pieces(analysis: Analysis) -> tuple[tuple[RecordedPart, ...], tuple
     for index, component in enumerate(assembly.components):
         stop = start + len(component.part.faces)
         material = component.material
-        colour = component.part.colour  # the file's own (a STEP product's), else the palette's
-        shown = palette_color(index) if colour is None else np.round(np.clip(colour, 0.0, 1.0) * 255).astype(np.uint8)
+        color = component.part.color  # the file's own (a STEP product's), else the palette's
+        shown = palette_color(index) if color is None else np.round(np.clip(color, 0.0, 1.0) * 255).astype(np.uint8)
         parts.append(RecordedPart(component.name, start, stop, shown, material.name, material.density))
         start = stop
     centroid = analysis.properties.centroid

@@ -100,7 +100,7 @@ def render_run(
     """Write the MP4 of a run whose arrays are checked already (a :class:`meshtumble.record.RunRecord`).
 
     ``fps``, ``size`` and ``max_triangles`` as in :func:`render_video`.
-    An assembly's parts are drawn in their own colours (:meth:`~meshtumble.record.MotionRecord.face_colors`).
+    An assembly's parts are drawn in their own colors (:meth:`~meshtumble.record.MotionRecord.face_colors`).
     ``caption`` (e.g. part, material and axis) is written at the top, the time and ω (part axes,
     interpolated linearly between samples) at the bottom; ``progress(frames_done, frames)`` is
     called after each frame.
@@ -130,7 +130,7 @@ def _render(
     caption=None, omega=None, progress=None,
 ) -> Path:  # fmt: skip
     """Render checked arrays (see :func:`render_video`) at ``fps`` in frames of ``frame`` (width, height);
-    ``face_colors`` (F, 3) uint8, one per face, or None for the part colour; ``caption``, ``omega``
+    ``face_colors`` (F, 3) uint8, one per face, or None for the part color; ``caption``, ``omega``
     (N, 3) rad/s and ``progress`` as :func:`render_run`'s."""
     width, height = frame
     frame_times = sample_frame_times(t[0], t[-1], fps)
@@ -313,7 +313,7 @@ def decimate(vertices: np.ndarray, faces: np.ndarray, max_triangles: int):
 
 
 def decimated(vertices: np.ndarray, faces: np.ndarray, max_triangles: int):
-    """:func:`decimate`, and the index (G,) into ``faces`` of each face kept (to keep its colour).
+    """:func:`decimate`, and the index (G,) into ``faces`` of each face kept (to keep its color).
 
     The cell is the finest (within 5 %, by bisection) whose clustering fits ``max_triangles``: a
     first guess from the extent alone left the 4092-triangle T-handle, whose cylinders are long

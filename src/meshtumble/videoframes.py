@@ -19,19 +19,19 @@ import numpy as np
 from .core.mesh import unit_face_normals
 from .core.quaternion import to_rotation_matrix
 from .outputs.drawing import part_radius
-from .outputs.plots import AXIS_COLOURS
+from .outputs.plots import AXIS_COLORS
 
 #: light direction in the inertial frame (towards the light), for Lambert shading
 LIGHT_DIR = np.array([0.4, -0.5, 0.77])
 _AMBIENT = 0.25
 _VIEW_ELEV_DEG, _VIEW_AZIM_DEG = 22.0, -58.0
-#: width of the faces' edges, drawn in the face's own colour (no background seams between faces), pt
+#: width of the faces' edges, drawn in the face's own color (no background seams between faces), pt
 EDGE_WIDTH_PT = 0.4
 #: pieces each arrow is cut into, so that the part's faces hide what is behind them (the triangles
 #: are sorted by depth, not pixels)
 ARROW_PIECES = 16
-#: colour of the angular momentum's arrow and legend
-MOMENTUM_COLOUR = "goldenrod"
+#: color of the angular momentum's arrow and legend
+MOMENTUM_COLOR = "goldenrod"
 
 
 def view_direction(elev_deg: float = _VIEW_ELEV_DEG, azim_deg: float = _VIEW_AZIM_DEG) -> np.ndarray:
@@ -70,7 +70,7 @@ class FrameRenderer:
     faces : (F, 3) int
         Its triangles (outward winding: faces turned away from the camera are not drawn).
     base_rgb : (3,) or (F, 3) float in [0, 1]
-        The faces' unlit colour.
+        The faces' unlit color.
     width, height : int
         Frame size, pixels.
     momentum_size : float, kg m^2/s
@@ -94,7 +94,7 @@ class FrameRenderer:
         self.thickness = 0.006 * radius
         self.momentum_scale = 1.4 * radius / max(float(momentum_size), 1e-300)
         self.fixed_triangles, self.fixed_rgba = self._inertial_axes(radius)
-        self.momentum_rgba = np.array(to_rgba(MOMENTUM_COLOUR))
+        self.momentum_rgba = np.array(to_rgba(MOMENTUM_COLOR))
         self.clock = self._texts(caption)
         self._centre_origin(width, height)
         self.overlay = self._static_overlay()
@@ -123,25 +123,25 @@ class FrameRenderer:
         """The inertial axes' arrows (triangles (K, 3, 3), RGBA (K, 4)), lettered, x red, y green, z blue."""
         from matplotlib.colors import to_rgba
 
-        triangles, colours = [], []
+        triangles, colors = [], []
         for axis, name in enumerate("xyz"):
             tip = np.zeros(3)
             tip[axis] = 1.3 * radius
             arrow = arrow_triangles(tip, self.thickness, self.view)
             triangles.append(arrow)
-            colours.append(np.tile(to_rgba(AXIS_COLOURS[name]), (len(arrow), 1)))
-            self.axes.text(*(1.12 * tip), name, color=AXIS_COLOURS[name])
-        return np.concatenate(triangles), np.concatenate(colours)
+            colors.append(np.tile(to_rgba(AXIS_COLORS[name]), (len(arrow), 1)))
+            self.axes.text(*(1.12 * tip), name, color=AXIS_COLORS[name])
+        return np.concatenate(triangles), np.concatenate(colors)
 
     def _texts(self, caption):
         """The caption and legend (static) and the clock (its text set per frame)."""
         axes = self.axes
         if caption is None:  # the keyword API's layout: the time, then the legend, top left
             clock = axes.text2D(0.02, 0.95, "", transform=axes.transAxes)
-            axes.text2D(0.02, 0.90, "— L (inertial)", color=MOMENTUM_COLOUR, transform=axes.transAxes)
+            axes.text2D(0.02, 0.90, "— L (inertial)", color=MOMENTUM_COLOR, transform=axes.transAxes)
             return clock
         axes.text2D(0.02, 0.95, caption, fontsize=9, transform=axes.transAxes)
-        axes.text2D(0.02, 0.90, "— L (inertial)", color=MOMENTUM_COLOUR, fontsize=9, transform=axes.transAxes)
+        axes.text2D(0.02, 0.90, "— L (inertial)", color=MOMENTUM_COLOR, fontsize=9, transform=axes.transAxes)
         return axes.text2D(0.02, 0.03, "", fontsize=9, family="monospace", transform=axes.transAxes)
 
     def _centre_origin(self, width: int, height: int) -> None:
@@ -155,7 +155,7 @@ class FrameRenderer:
 
     def _static_overlay(self) -> tuple[tuple[slice, slice], np.ndarray, np.ndarray]:
         """The texts that do not change, drawn once on a transparent frame: the rows and columns
-        they cover, their colour (h, w, 3) times their opacity and their opacity (h, w, 1) there
+        they cover, their color (h, w, 3) times their opacity and their opacity (h, w, 1) there
         (float32, 0-255 and 0-1). They are then hidden."""
         patches = (self.figure.patch, self.axes.patch)
         for patch in patches:
@@ -193,17 +193,17 @@ class FrameRenderer:
 
     def frame(self, q: np.ndarray, momentum: np.ndarray, clock: str) -> np.ndarray:
         """The frame (height, width, 3) uint8 of :meth:`scene` with the clock text ``clock``."""
-        triangles, colours = self.scene(q, momentum)
+        triangles, colors = self.scene(q, momentum)
         pixels, depth = self._project(triangles)
         order = np.argsort(depth)[::-1]  # far to near, as matplotlib's Poly3DCollection sorts
         self.renderer.restore_region(self.background)
-        self.triangles.show(pixels[order], colours[order])
+        self.triangles.show(pixels[order], colors[order])
         self.triangles.draw(self.renderer)
         self.clock.set_text(clock)
         self.clock.draw(self.renderer)
         image = np.array(np.asarray(self.renderer.buffer_rgba())[..., :3])
-        region, colour, opacity = self.overlay  # the static texts, over everything drawn
-        image[region] = np.rint(colour + image[region] * (1.0 - opacity)).astype(np.uint8)
+        region, color, opacity = self.overlay  # the static texts, over everything drawn
+        image[region] = np.rint(color + image[region] * (1.0 - opacity)).astype(np.uint8)
         return image
 
     def _project(self, triangles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -241,7 +241,7 @@ def _triangles(figure, axes):
             self._transforms = affine
             self.set_offsets(np.zeros((len(pixels), 2)))  # Agg draws max(paths, offsets) items
             self.set_facecolor(rgba)
-            self.set_edgecolor(rgba)  # edges in the face's own colour: no background seams
+            self.set_edgecolor(rgba)  # edges in the face's own color: no background seams
 
     triangles = Triangles()
     triangles.set_figure(figure)

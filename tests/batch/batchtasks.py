@@ -5,14 +5,14 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from meshtumble.batch.run import BatchOptions, analyse_file
+from meshtumble.batch.run import BatchOptions, analyze_file
 
 
 def counting(path: str, options: BatchOptions) -> dict:
-    """analyse_file, logging each call (one line per file analysed) in ``analysed.log`` beside the file."""
-    with open(Path(path).parent / "analysed.log", "a") as f:
+    """analyze_file, logging each call (one line per file analyzed) in ``analyzed.log`` beside the file."""
+    with open(Path(path).parent / "analyzed.log", "a") as f:
         f.write(os.path.basename(path) + "\n")
-    return analyse_file(path, options)
+    return analyze_file(path, options)
 
 
 def dies_once(path: str, options: BatchOptions) -> dict:
@@ -21,11 +21,11 @@ def dies_once(path: str, options: BatchOptions) -> dict:
     if "doomed" in path or not marker.exists():
         marker.touch()
         os._exit(1)
-    return analyse_file(path, options)
+    return analyze_file(path, options)
 
 
 def kills_for_doomed(path: str, options: BatchOptions) -> dict:
-    """Kill the worker process on every file named 'doomed'; analyse the others."""
+    """Kill the worker process on every file named 'doomed'; analyze the others."""
     if "doomed" in path:
         os._exit(1)
-    return analyse_file(path, options)
+    return analyze_file(path, options)

@@ -116,7 +116,7 @@ def test_mixed_files_through_scheduler_and_local_cluster(files, scheduler, tmp_p
         main(["batch", str(folder), "--material", "titanium", "--out", str(out_remote), "--scheduler", scheduler]) == 0
     )
     line = capsys.readouterr().out.strip()
-    assert line.startswith("batch: 4 ok, 3 refused, 0 failed; 6 analysed") and "1 copy of another file" in line
+    assert line.startswith("batch: 4 ok, 3 refused, 0 failed; 6 analyzed") and "1 copy of another file" in line
     rows = read_table(out_remote)
     _check_rows(rows, expected, capsys)
     copy = next(r for r in rows if r["file"].endswith("copy_of_box.stl"))
@@ -152,25 +152,25 @@ def test_resume_after_an_interrupted_batch_analyses_no_file_twice(scheduler, tmp
 
     with pytest.raises(_Stop):
         run_batch(
-            [str(folder)], options, str(out), scheduler=scheduler, progress=stop_after_four, analyse=batchtasks.counting
+            [str(folder)], options, str(out), scheduler=scheduler, progress=stop_after_four, analyze=batchtasks.counting
         )
     first = read_table(out)  # what was done before the interrupt is in the table
     assert len(first) == 4 and all(r["status"] == "ok" for r in first)
-    summary = run_batch([str(folder)], options, str(out), scheduler=scheduler, analyse=batchtasks.counting)
+    summary = run_batch([str(folder)], options, str(out), scheduler=scheduler, analyze=batchtasks.counting)
     rows = read_table(out)
     assert sorted(r["file"] for r in rows) == sorted(str(p) for p in folder.glob("*.stl"))
     assert summary.kept == 4 and summary.ok == 12
     # the rows kept are the first batch's, unchanged
     assert [r for r in rows if r["batch"] == first[0]["batch"]] == first
-    # the first run may have started tasks it had not collected: those are analysed again (their rows
+    # the first run may have started tasks it had not collected: those are analyzed again (their rows
     # were not written), but no file whose row was written is
-    log = (folder / "analysed.log").read_text().split()
+    log = (folder / "analyzed.log").read_text().split()
     done_first = {Path(r["file"]).name for r in first}
-    second_run = log[-summary.analysed :]
-    assert summary.analysed == 8 and not done_first & set(second_run) and len(set(second_run)) == 8
+    second_run = log[-summary.analyzed :]
+    assert summary.analyzed == 8 and not done_first & set(second_run) and len(set(second_run)) == 8
     # a third run has nothing left to do
-    again = run_batch([str(folder)], options, str(out), scheduler=scheduler, analyse=batchtasks.counting)
-    assert again.analysed == 0 and again.kept == 12 and read_table(out) == rows
+    again = run_batch([str(folder)], options, str(out), scheduler=scheduler, analyze=batchtasks.counting)
+    assert again.analyzed == 0 and again.kept == 12 and read_table(out) == rows
 
 
 def test_a_resumed_table_of_other_options_is_refused(scheduler, tmp_path, capsys):
@@ -222,7 +222,7 @@ def test_a_worker_that_dies_is_retried_and_a_file_that_kills_every_worker_is_a_r
         write(tmp_path / name, _box_soup(1, 2, 3 + len(name)))
     out = tmp_path / "r.parquet"
     summary = run_batch(
-        [str(tmp_path)], BatchOptions(material="al6061"), str(out), scheduler=scheduler, analyse=batchtasks.dies_once
+        [str(tmp_path)], BatchOptions(material="al6061"), str(out), scheduler=scheduler, analyze=batchtasks.dies_once
     )
     rows = {Path(r["file"]).name: r for r in read_table(out)}
     # each killed its worker once; the task ran again on a worker started in its place
@@ -230,16 +230,16 @@ def test_a_worker_that_dies_is_retried_and_a_file_that_kills_every_worker_is_a_r
     assert summary.ok == 2 and summary.failed == 0
     doomed = write(tmp_path / "doomed.stl", _box_soup(1, 2, 3))
     summary = run_batch(
-        [str(doomed)], BatchOptions(material="al6061"), str(out), scheduler=scheduler, analyse=batchtasks.dies_once
+        [str(doomed)], BatchOptions(material="al6061"), str(out), scheduler=scheduler, analyze=batchtasks.dies_once
     )
     row = next(r for r in read_table(out) if r["file"] == str(doomed))
     assert row["status"] == "failed" and "KilledWorker" in row["error"] and summary.failed == 1
     # a failed row is tried again on resume (the crash may not recur), the others are kept
     summary = run_batch(
-        [str(tmp_path)], BatchOptions(material="al6061"), str(out), scheduler=scheduler, analyse=batchtasks.counting
+        [str(tmp_path)], BatchOptions(material="al6061"), str(out), scheduler=scheduler, analyze=batchtasks.counting
     )
-    assert summary.analysed == 1
-    assert (tmp_path / "analysed.log").read_text().split() == ["doomed.stl"]
+    assert summary.analyzed == 1
+    assert (tmp_path / "analyzed.log").read_text().split() == ["doomed.stl"]
     assert summary.ok == 3 and summary.failed == 0 and summary.kept == 2
 
 
@@ -258,7 +258,7 @@ def test_small_files_share_tasks_and_a_group_whose_worker_died_is_split(schedule
         BatchOptions(material="al6061"),
         str(out),
         scheduler=scheduler,
-        analyse=batchtasks.kills_for_doomed,
+        analyze=batchtasks.kills_for_doomed,
     )
     rows = {Path(r["file"]).name: r for r in read_table(out)}
     assert len(rows) == 40 and summary.ok == 39 and summary.failed == 1

@@ -121,7 +121,7 @@ class Chromium:
                 deviceScaleFactor=1,
                 mobile=False,
             )
-            self.call(  # the viewer follows the page's colour scheme: fixed, so its colours are known
+            self.call(  # the viewer follows the page's color scheme: fixed, so its colors are known
                 "Emulation.setEmulatedMedia",
                 session=True,
                 features=[{"name": "prefers-color-scheme", "value": "light"}],

@@ -1,11 +1,11 @@
 """What a screenshot of the Rerun viewer shows, read from its pixels (RGB uint8 arrays (H, W, 3)).
 
-- :func:`part_pixels`: pixels of the part's own colour as the 3D view lights it: a shaded colour
+- :func:`part_pixels`: pixels of the part's own color as the 3D view lights it: a shaded color
   is the albedo scaled, so its direction in RGB space is the albedo's (a grey UI element is
   ~1.9° away from the part's bluish grey, the mesh's lit faces within 0.3°).
-- :func:`line_pixels`: pixels of a plotted series' colour, anti-aliased over the plot's
+- :func:`line_pixels`: pixels of a plotted series' color, anti-aliased over the plot's
   background: p = a·c + (1 − a)·bg, the same coverage a in every channel (a lit 3D arrow of
-  the same colour is darker than c, so it is no blend of c and the background).
+  the same color is darker than c, so it is no blend of c and the background).
 - :func:`longest_column_run`: the widest stretch of consecutive columns holding such a pixel: a
   time series spans its plot's width, a label or a legend dot does not.
 - :func:`plot_panels`: the plots of the viewer's column of plots, each with its tick labels (rows
@@ -24,7 +24,7 @@ PLOT_BACKGROUND = (255, 255, 255)
 
 
 def part_pixels(image: np.ndarray, albedo, *, within_deg: float = 0.6) -> np.ndarray:
-    """Mask (H, W) bool of pixels whose colour is ``albedo`` (RGB, any scale) lit: its direction in
+    """Mask (H, W) bool of pixels whose color is ``albedo`` (RGB, any scale) lit: its direction in
     RGB space within ``within_deg`` of the albedo's, more than twice that from grey, not black or white."""
     pixels = image.astype(float)
     norm = np.linalg.norm(pixels, axis=2)

@@ -26,10 +26,10 @@ def test_a_plotted_line_is_found_across_its_width_at_any_coverage_above_the_thre
         image[y, x] = blend(red, 0.7)
         image[y + 1, x] = blend(red, 0.4)
     assert longest_column_run(line_pixels(image, red)) == (50, 300)
-    assert longest_column_run(line_pixels(image, _AXIS_COLORS[1])) == (0, 0)  # another series' colour
+    assert longest_column_run(line_pixels(image, _AXIS_COLORS[1])) == (0, 0)  # another series' color
 
 
-def test_a_lit_arrow_of_the_lines_colour_or_a_faint_edge_is_not_a_line():
+def test_a_lit_arrow_of_the_lines_color_or_a_faint_edge_is_not_a_line():
     image = WHITE.copy()
     red = np.asarray(_AXIS_COLORS[0], float)
     image[10, 0:300] = np.round(0.6 * red).astype(np.uint8)  # shaded darker: no blend with white
@@ -38,7 +38,7 @@ def test_a_lit_arrow_of_the_lines_colour_or_a_faint_edge_is_not_a_line():
     assert not line_pixels(image, red).any()
 
 
-def test_the_parts_colour_is_found_at_any_lighting_and_grey_is_not():
+def test_the_parts_color_is_found_at_any_lighting_and_grey_is_not():
     image = WHITE.copy()
     for k, row in zip(np.linspace(0.3, 1.3, 10), range(10, 20), strict=True):
         image[row, 100:200] = np.clip(np.round(k * 255 * np.asarray(PART_COLOR)), 0, 255).astype(np.uint8)

@@ -3,7 +3,7 @@
 Each page is loaded in Debian's Chromium (software WebGL, WebGPU off, no host but loopback
 resolvable), screenshots are taken until two in a row are the same (the viewer has loaded the
 recording, played its 2 s and stopped), and the last one is judged from its pixels
-(:mod:`pixels`): the part's colour lit in the 3D view on the left, each of ω's three series and
+(:mod:`pixels`): the part's color lit in the 3D view on the left, each of ω's three series and
 the energy and |L| drawn across a plot of the column on the right (the recording's layout,
 :func:`meshtumble.recording.layout.blueprint`: 3D view and plots side by side, 3 : 2), and each
 plot labelled with nothing cut at the right edge.
@@ -69,7 +69,7 @@ def assert_mesh_and_series_drawn(shot: np.ndarray, where: Path) -> None:
     runs = {name: longest_column_run(line_pixels(shot, color)) for name, color in SERIES.items()}
     print("longest stretch of columns of each series (start, width):", runs)
     for name, (_, length) in runs.items():
-        assert length >= 0.2 * width, f"{name}: no line of its colour across a plot ({length} px wide; {where})"
+        assert length >= 0.2 * width, f"{name}: no line of its color across a plot ({length} px wide; {where})"
     plots_left = min(start for start, _ in runs.values())
     # the plots' column starts past the middle (3 : 2), less its axis labels; Rerun's own layout
     # (used when the recording's is not applied) puts plots left of a 3D view in a grid
@@ -77,9 +77,9 @@ def assert_mesh_and_series_drawn(shot: np.ndarray, where: Path) -> None:
 
     part = part_pixels(shot, PART_COLOR)
     inside = part[:, : plots_left - 60].sum()
-    print(f"part-coloured pixels: {part.sum()}, {inside} of them left of the plots")
-    assert inside >= 2000, f"the part is not drawn in the 3D view ({inside} pixels of its colour; {where})"
-    assert inside >= 0.95 * part.sum(), f"part-coloured pixels outside the 3D view ({where})"
+    print(f"part-colored pixels: {part.sum()}, {inside} of them left of the plots")
+    assert inside >= 2000, f"the part is not drawn in the 3D view ({inside} pixels of its color; {where})"
+    assert inside >= 0.95 * part.sum(), f"part-colored pixels outside the 3D view ({where})"
 
 
 def assert_plots_readable(shot: np.ndarray, where: Path) -> None:

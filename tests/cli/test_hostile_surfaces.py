@@ -1,5 +1,5 @@
 """What a hostile try-out of the command line found (issue 22 item 4), kept: globs and folder
-links, the scheduler and worker bounds, tables that are not ours, the hash of what was analysed,
+links, the scheduler and worker bounds, tables that are not ours, the hash of what was analyzed,
 edited configs, long names, folder modes, the initial ω as given, and the misleading causes."""
 
 import os
@@ -102,20 +102,20 @@ def test_a_file_that_is_not_a_batch_table_is_never_overwritten(capsys, tmp_path,
     assert "see meshtumble batch --help" in err and out.read_text() == content
 
 
-def test_the_row_hashes_what_was_analysed(tmp_path, monkeypatch):
+def test_the_row_hashes_what_was_analyzed(tmp_path, monkeypatch):
     import hashlib
 
     from meshtumble.batch import run as batch_run
-    from meshtumble.batch.run import BatchOptions, analyse_file
+    from meshtumble.batch.run import BatchOptions, analyze_file
 
     part = tmp_path / "a.stl"
     shutil.copy(CUBE, part)
-    row = analyse_file(str(part), BatchOptions(material="steel"))
+    row = analyze_file(str(part), BatchOptions(material="steel"))
     assert row["status"] == "ok" and row["sha256"] == hashlib.sha256(part.read_bytes()).hexdigest()
     digests = iter(["0" * 64, "1" * 64])  # the file changed while it was read
     monkeypatch.setattr(batch_run, "sha256", lambda path: next(digests))
-    row = analyse_file(str(part), BatchOptions(material="steel"))
-    assert row["status"] == "refused" and "changed while it was analysed" in row["error"]
+    row = analyze_file(str(part), BatchOptions(material="steel"))
+    assert row["status"] == "refused" and "changed while it was analyzed" in row["error"]
 
 
 @pytest.fixture(scope="module")

@@ -10,7 +10,7 @@ from meshtumble.core import mesh, nesting, topology
 from meshtumble.core.triangles import face_integrals
 
 
-def analyse(soup):
+def analyze(soup):
     """Weld, integrate and test for closure as ``geometry`` does."""
     welded = mesh.weld(np.asarray(soup, dtype=np.float64))
     vertices, faces = welded.vertices, welded.faces
@@ -129,14 +129,14 @@ def test_doubled_area_vectors_point_outwards_with_twice_the_area():
 
 
 def test_closed_cube_passes_the_fast_test():
-    vertices, faces, closure = analyse(cube_soup())
+    vertices, faces, closure = analyze(cube_soup())
     assert not topology.unbalanced_vertices(faces, len(vertices)).any()
     assert closure.closed and closure.unpaired_edges == 0 and closure.t_junction_edges == 0
     assert closure.vector_area_residual < 1e-15
 
 
 def test_cube_with_a_missing_face_is_open_and_says_how_open():
-    vertices, faces, closure = analyse(cube_soup()[1:])
+    vertices, faces, closure = analyze(cube_soup()[1:])
     assert topology.unbalanced_vertices(faces, len(vertices)).any()
     assert len(topology.unbalanced_edges(faces, len(vertices))) == 3
     assert not closure.closed
@@ -146,7 +146,7 @@ def test_cube_with_a_missing_face_is_open_and_says_how_open():
 
 def test_t_junction_cube_is_closed():
     soup = t_junction_cube_soup()
-    vertices, faces, closure = analyse(soup)
+    vertices, faces, closure = analyze(soup)
     assert topology.unbalanced_vertices(faces, len(vertices)).any()  # edges are not shared vertex to vertex
     assert closure.closed
     assert closure.t_junction_edges > 0 and closure.unpaired_edges == 0
@@ -155,7 +155,7 @@ def test_t_junction_cube_is_closed():
 
 def test_t_junction_cube_with_a_hole_is_open():
     soup = t_junction_cube_soup()
-    _vertices, _faces, closure = analyse(soup[:-1])  # drop one triangle of the top's diamond
+    _vertices, _faces, closure = analyze(soup[:-1])  # drop one triangle of the top's diamond
     assert not closure.closed and closure.unpaired_edges == 3
 
 
@@ -169,7 +169,7 @@ def test_open_tube_is_refused_although_its_vector_area_vanishes():
     for i in range(n):
         j = (i + 1) % n
         soup += [(low[i], low[j], high[j]), (low[i], high[j], high[i])]
-    _vertices, _faces, closure = analyse(np.array(soup))
+    _vertices, _faces, closure = analyze(np.array(soup))
     assert closure.vector_area_residual < 1e-12
     assert not closure.closed and closure.unpaired_edges == 2 * n
 
@@ -177,7 +177,7 @@ def test_open_tube_is_refused_although_its_vector_area_vanishes():
 def test_flipped_face_inside_a_body_is_not_closed():
     soup = cube_soup()
     soup[0] = soup[0][::-1]
-    _, _, closure = analyse(soup)
+    _, _, closure = analyze(soup)
     assert not closure.closed and closure.unpaired_edges == 6
 
 
@@ -263,7 +263,7 @@ def test_components_of_a_duplicated_body_with_unused_vertices():
 def test_closure_from_sums_matches_per_face_cross_products():
     """The sums of ``face_integrals`` and those of plain per-face cross products agree."""
     soup = cube_soup()[1:]
-    vertices, faces, expected = analyse(soup)
+    vertices, faces, expected = analyze(soup)
     a, b, c = (vertices[faces[:, k]] for k in range(3))
     doubled = np.cross(b - a, c - a)
     reference = 0.5 * (vertices.min(0) + vertices.max(0))

@@ -1,4 +1,4 @@
-"""Shared by the export tests: the built-in T-handle and a two-material assembly analysed, MuJoCo's
+"""Shared by the export tests: the built-in T-handle and a two-material assembly analyzed, MuJoCo's
 compiled inertia, and the SDFormat 1.9 schema (tests/exports/data/sdformat-1.9, see its README)
 compiled by lxml."""
 
@@ -45,7 +45,7 @@ at = [5, 8, -2]
 
 @pytest.fixture(scope="session")
 def t_handle():
-    """The built-in titanium T-handle analysed (its frame: the article's)."""
+    """The built-in titanium T-handle analyzed (its frame: the article's)."""
     return analyze_part(PartSpec(source="t-handle"), resolve_material("titanium", None))
 
 

@@ -13,8 +13,8 @@ def test_the_picture_shows_the_part_and_its_three_axes(tmp_path, capsys):
     path = tmp_path / "part.png"
     assert main(["analyze", "t-handle", "--png", str(path)]) == 0
     image = np.asarray(Image.open(path).convert("RGB")).astype(int)
-    for colour in ((0xD6, 0x27, 0x28), (0x2C, 0xA0, 0x2C), (0x1F, 0x77, 0xB4)):  # I1, I2, I3
-        assert (np.abs(image - colour).sum(axis=2) < 30).sum() > 40  # none without the axis (I2 runs inside the bar)
+    for color in ((0xD6, 0x27, 0x28), (0x2C, 0xA0, 0x2C), (0x1F, 0x77, 0xB4)):  # I1, I2, I3
+        assert (np.abs(image - color).sum(axis=2) < 30).sum() > 40  # none without the axis (I2 runs inside the bar)
     grey = np.abs(image - np.array([0.62, 0.66, 0.72]) * 255 * 0.9).sum(axis=2) < 60  # the lit part
     assert grey.sum() > 2000
 

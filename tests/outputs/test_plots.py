@@ -18,8 +18,8 @@ def test_a_plot_is_a_png_of_9_by_4_5_inches_at_120_dpi(tmp_path):
     with Image.open(path) as image:  # read back by Pillow
         assert image.format == "PNG" and image.size == (9 * 120, round(4.5 * 120))
         pixels = np.asarray(image.convert("RGB")).reshape(-1, 3).astype(int)
-    coloured = np.ptp(pixels, axis=1) > 60  # lines in colour, not only black text on white
-    assert coloured.sum() > 1000
+    colored = np.ptp(pixels, axis=1) > 60  # lines in color, not only black text on white
+    assert colored.sum() > 1000
 
 
 def test_a_plot_that_cannot_be_written_is_refused_naming_it(tmp_path):

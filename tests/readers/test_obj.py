@@ -82,7 +82,7 @@ def test_obj_line_continuation_and_short_faces(tmp_path):
     assert mesh.warnings == ("ignored 1 face of fewer than 3 corners",)
 
 
-def test_obj_keeps_float64_digits_and_vertex_colours(tmp_path):
+def test_obj_keeps_float64_digits_and_vertex_colors(tmp_path):
     text = "v 1.00000001 0 0 0.5 0.5 0.5\nv 0 1 0 1 1 1\nv 0 0 1 0 0 0\nf 1 2 3\n"
     mesh = read_mesh(write(tmp_path, "c.obj", text.encode()))
     assert mesh.triangles[0, 0, 0] == 1.00000001

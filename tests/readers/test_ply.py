@@ -44,7 +44,7 @@ def test_ply_and_off(tmp_path):
 
 
 def _binary(order: str, polygons: list[list[int]], vertices: np.ndarray, extra: bool) -> bytes:
-    """A binary PLY: float vertices with a colour, faces as uchar counts of uint indices (and a
+    """A binary PLY: float vertices with a color, faces as uchar counts of uint indices (and a
     trailing uchar flag per face when ``extra``)."""
     end = "<" if order == "little" else ">"
     vertex_props = "property float x\nproperty float y\nproperty float z\nproperty uchar red\n"
@@ -133,7 +133,7 @@ def test_a_header_line_ply_does_not_define_is_passed_over_and_said(tmp_path):
 
 def test_off_variants(tmp_path):
     """Counts on the keyword's line (even glued to it, as trimesh's whitespace.off has them),
-    colours after the coordinates and the corners, comments; 4OFF and binary OFF refused."""
+    colors after the coordinates and the corners, comments; 4OFF and binary OFF refused."""
     body = "".join(f"{x:g} {y:g} {z:g} 0.5 0.5 0.5\n" for x, y, z in CUBE_VERTICES)
     body += "".join(f"3 {a} {b} {c} 1 0 0 # a face\n" for a, b, c in CUBE_FACES)
     for first in ("COFF 8 12 0\n", "OFF8 12 0\n", "# cube\nOFF\n\n8 12 0\n", "8 12 0\n"):

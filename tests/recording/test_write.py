@@ -179,14 +179,14 @@ def test_simulate_run_folder_recording_matches_its_csv_files(tmp_path, capsys):
     assert verify.returncode == 0 and "1 file verified without error" in verify.stdout + verify.stderr
 
 
-def test_the_axes_colours_are_the_plots_and_the_moments_are_beyond_the_arrows(recording, spin):
-    """ω_x, ω_y, ω_z red, green, blue as in the PNG plots (outputs.plots.AXIS_COLOURS, packed RGBA);
+def test_the_axes_colors_are_the_plots_and_the_moments_are_beyond_the_arrows(recording, spin):
+    """ω_x, ω_y, ω_z red, green, blue as in the PNG plots (outputs.plots.AXIS_COLORS, packed RGBA);
     the principal axes' moments labelled past the arrows' tips (a label at an arrow's middle sat on
     the part), the min axis red, the intermediate green, the max blue."""
     from meshtumble.outputs.drawing import part_radius
-    from meshtumble.outputs.plots import AXIS_COLOURS
+    from meshtumble.outputs.plots import AXIS_COLORS
 
-    packed = [int(AXIS_COLOURS[a][1:] + "ff", 16) for a in "xyz"]
+    packed = [int(AXIS_COLORS[a][1:] + "ff", 16) for a in "xyz"]
     assert list(read_static(recording, "/world/body", "SeriesLines:colors")) == packed
     arrows = read_static(recording, "/world/body/principal_axes", "Arrows3D:vectors")
     at = read_static(recording, "/world/body/principal_axes/labels", "Points3D:positions")
@@ -195,6 +195,6 @@ def test_the_axes_colours_are_the_plots_and_the_moments_are_beyond_the_arrows(re
     np.testing.assert_allclose(np.linalg.norm(at, axis=1), 1.45 * radius, rtol=1e-6)
     labels = list(read_static(recording, "/world/body/principal_axes/labels", "Points3D:labels"))
     order = np.argsort(spin["principal_moments"])
-    colours = list(read_static(recording, "/world/body/principal_axes/labels", "Points3D:colors"))
+    colors = list(read_static(recording, "/world/body/principal_axes/labels", "Points3D:colors"))
     assert [labels[k].split(":")[0] for k in order] == ["min", "intermediate", "max"]
-    assert [colours[k] for k in order] == packed
+    assert [colors[k] for k in order] == packed

@@ -33,5 +33,5 @@ def test_batch_rows_per_link(tmp_path):
     assert not any(r["file"].endswith(".stl") for r in rows)
     assert summary.ok == len(links) and summary.refused == 1
     again = run_batch([str(folder)], BatchOptions(), out, workers=1)
-    assert again.analysed == 0 and again.kept == 2
+    assert again.analyzed == 0 and again.kept == 2
     assert len(list(csv.DictReader(open(out)))) == len(rows)

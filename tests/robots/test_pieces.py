@@ -1,4 +1,4 @@
-"""A link's visual split into open pieces (exporters split a mesh by colour): the pieces are
+"""A link's visual split into open pieces (exporters split a mesh by color): the pieces are
 checked as one surface in the link's frame; the body's visual geoms chosen over its collision
 primitives in an MJCF by default."""
 

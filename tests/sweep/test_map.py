@@ -1,5 +1,5 @@
 """sweep.png's pictures: many directions cover the map (no lattice of dots, no moiré), the
-colourbars are in seconds. Rendered with matplotlib's own Mollweide projection, read by pixels."""
+colorbars are in seconds. Rendered with matplotlib's own Mollweide projection, read by pixels."""
 
 from __future__ import annotations
 
@@ -88,7 +88,7 @@ def test_mollweide_stretch_is_the_maps_own():
     np.testing.assert_allclose(ax.transProjection.transform(np.column_stack([lon, lat])), mine, atol=1e-3)
 
 
-def test_the_colourbar_of_periods_is_in_seconds():
+def test_the_colorbar_of_periods_is_in_seconds():
     import matplotlib
 
     matplotlib.use("Agg")

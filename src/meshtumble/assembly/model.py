@@ -90,7 +90,7 @@ class Assembly:
 
     def merged_vertices_faces(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """All components' meshes as one: vertices (V, 3) m, faces (F, 3), and the component
-        index of each vertex (V,) (for colours in recordings)."""
+        index of each vertex (V,) (for colors in recordings)."""
         vertices, faces, owner, offset = [], [], [], 0
         for index, component in enumerate(self.components):
             v, f = component.part.vertices, component.part.faces

@@ -10,7 +10,7 @@ Modules
 ``cluster``
     A local Dask cluster (processes, one thread each) or a client of an existing scheduler.
 ``run``
-    :func:`~meshtumble.batch.run.run_batch`: the files analysed as Dask tasks (retried when a
+    :func:`~meshtumble.batch.run.run_batch`: the files analyzed as Dask tasks (retried when a
     worker dies), each a row whatever happens, checkpointed as they complete.
 
 Nothing here is imported by ``meshtumble --help``; dask and pyarrow are imported on first use.

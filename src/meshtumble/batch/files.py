@@ -32,7 +32,7 @@ def readable_suffixes() -> frozenset[str]:
 
 
 def _readable(path: str, suffixes: frozenset[str]) -> bool:
-    """Whether a folder's or a glob's file is one to analyse: of ``suffixes``, and an ``.xml`` only
+    """Whether a folder's or a glob's file is one to analyze: of ``suffixes``, and an ``.xml`` only
     if it is a robot description (an MJCF, or a URDF written as .xml)."""
     suffix = Path(path).suffix.lower()
     if suffix != ".xml":
@@ -76,7 +76,7 @@ def expand_paths(paths: list[str]) -> list[str]:
         for path in files:
             add(path)
     if not found:
-        raise MeshtumbleError("no file to analyse")
+        raise MeshtumbleError("no file to analyze")
     return list(found.values())
 
 

@@ -1,6 +1,6 @@
 """A batch: the mass properties of many files, each a row of the results table, on Dask.
 
-Each file is analysed by :func:`analyse_file` on a worker (``massprops.analyze_part``, the stage
+Each file is analyzed by :func:`analyze_file` on a worker (``massprops.analyze_part``, the stage
 ``meshtumble analyze`` calls; small files a few to a task, :func:`file_groups`), which never
 raises: a refusal (:class:`MeshtumbleError`) is a row with ``status = "refused"`` and the one-line
 reason, any other exception ``"failed"`` with its type.
@@ -14,8 +14,8 @@ Rows are checkpointed (the whole table rewritten atomically) at most every
 ``--out`` keeps the rows there and analyses only files whose content hash (sha256) is not already
 in the table under their path (``failed`` rows are tried again: a crash may not recur). A file
 whose content is already in the table (or earlier in this batch) under another path is not
-analysed again: its row is the other's, with its own ``file`` and ``part`` and ``duplicate_of``
-naming the file analysed. Assembly TOMLs are never treated as
+analyzed again: its row is the other's, with its own ``file`` and ``part`` and ``duplicate_of``
+naming the file analyzed. Assembly TOMLs are never treated as
 copies (their relative file references make the same text mean different parts).
 """
 
@@ -39,8 +39,8 @@ __all__ = [
     "CHECKPOINT_SECONDS",
     "BatchOptions",
     "BatchSummary",
-    "analyse_file",
-    "analyse_group",
+    "analyze_file",
+    "analyze_group",
     "file_groups",
     "run_batch",
 ]
@@ -48,14 +48,14 @@ __all__ = [
 #: longest time between two writes of the table while a batch runs, s
 CHECKPOINT_SECONDS = 5.0
 #: most bytes and files of one task: small files share a task (Dask costs a few ms per task; a
-#: 1 MB binary STL, 20k triangles, takes ~0.1 s to analyse)
+#: 1 MB binary STL, 20k triangles, takes ~0.1 s to analyze)
 GROUP_BYTES = 1 << 20
 GROUP_FILES = 16
 
 
 @dataclass(frozen=True)
 class BatchOptions:
-    """What every file of a batch is analysed with (``--material``, ``--density``, ``--units``,
+    """What every file of a batch is analyzed with (``--material``, ``--density``, ``--units``,
     ``--weld-tol``, ``--union``, ``--material-map``, ``--deflection``, the last for its B-rep
     files only, ``--hull``/``--shell``/``--fill-holes`` as ``surface``, and ``--strict``: a file whose
     surfaces cross or whose bodies or solids overlap is a ``refused`` row); recorded in each row's
@@ -112,12 +112,12 @@ class BatchOptions:
 @dataclass(frozen=True)
 class BatchSummary:
     """What a batch did: counts of the rows by status (this batch's and the kept ones'), the files
-    analysed now, those kept from the table, the copies, the wall time (s) and the table."""
+    analyzed now, those kept from the table, the copies, the wall time (s) and the table."""
 
     ok: int
     refused: int
     failed: int
-    analysed: int
+    analyzed: int
     kept: int
     copies: int
     seconds: float
@@ -129,7 +129,7 @@ class BatchSummary:
             "ok": self.ok,
             "refused": self.refused,
             "failed": self.failed,
-            "analysed": self.analysed,
+            "analyzed": self.analyzed,
             "kept": self.kept,
             "copies": self.copies,
             "seconds": self.seconds,
@@ -141,12 +141,12 @@ class BatchSummary:
         extra += [f"{self.copies} {'copy' if self.copies == 1 else 'copies'} of another file"] if self.copies else []
         more = f" ({', '.join(extra)})" if extra else ""
         return (
-            f"batch: {self.ok} ok, {self.refused} refused, {self.failed} failed; {self.analysed} analysed "
+            f"batch: {self.ok} ok, {self.refused} refused, {self.failed} failed; {self.analyzed} analyzed "
             f"in {self.seconds:.1f} s{more} -> {self.out}"
         )
 
 
-def analyse_file(path: str, options: BatchOptions) -> dict:
+def analyze_file(path: str, options: BatchOptions) -> dict:
     """One file's row: ``status``, ``error``, ``seconds`` and the flattened ``analyze --json`` keys.
 
     Runs on a worker; never raises (module docstring).
@@ -174,7 +174,7 @@ def analyse_file(path: str, options: BatchOptions) -> dict:
             warnings.simplefilter("ignore")  # what matters is in the row (mesh.warnings)
             analysis = analyze_part(options.spec(path), material)
         if sha256(path) != before:
-            raise MeshtumbleError(f"{path}: changed while it was analysed (run the batch again)")
+            raise MeshtumbleError(f"{path}: changed while it was analyzed (run the batch again)")
         row.update(status="ok", error=None, sha256=before, **flatten(analysis.to_dict()))
     except MeshtumbleError as exc:
         row.update(status="refused", error=_first_line(exc))
@@ -221,9 +221,9 @@ def run_batch(
     workers: int | None = None,
     scheduler: str | None = None,
     progress: Progress | None = None,
-    analyse: Callable[[str, BatchOptions], dict] = analyse_file,
+    analyze: Callable[[str, BatchOptions], dict] = analyze_file,
 ) -> BatchSummary:
-    """Analyse the files of ``paths`` into the table ``out`` (module docstring).
+    """Analyze the files of ``paths`` into the table ``out`` (module docstring).
 
     Parameters
     ----------
@@ -237,9 +237,9 @@ def run_batch(
     scheduler : str, optional
         Address of an existing Dask scheduler (``tcp://HOST:PORT``).
     progress : callable(done, total, elapsed_s), optional
-        Called after each file analysed.
-    analyse : callable(path, options) -> dict
-        The task (default :func:`analyse_file`); importable by the workers.
+        Called after each file analyzed.
+    analyze : callable(path, options) -> dict
+        The task (default :func:`analyze_file`); importable by the workers.
 
     Raises
     ------
@@ -284,8 +284,8 @@ def run_batch(
         and r.get("status") in ("ok", "refused")
     }
     new_rows: dict[str, dict] = {}
-    to_analyse: list[str] = []
-    waiting: dict[tuple[str, str], list[str]] = {}  # copies of a file analysed in this batch
+    to_analyze: list[str] = []
+    waiting: dict[tuple[str, str], list[str]] = {}  # copies of a file analyzed in this batch
     for f in files:
         if f in kept:
             continue
@@ -295,7 +295,7 @@ def run_batch(
         elif key is not None and key in waiting:
             waiting[key].append(f)
         else:
-            to_analyse.append(f)
+            to_analyze.append(f)
             if key is not None:
                 waiting[key] = []
     # rows of other files in the table (not named now) are kept as they are
@@ -307,7 +307,7 @@ def run_batch(
 
     def finish(row: dict) -> None:
         path = row["file"]
-        # the hash of what was analysed (the worker's), else of the file as listed
+        # the hash of what was analyzed (the worker's), else of the file as listed
         row.update(sha256=row.get("sha256") or digests[path], options=settings, batch=batch_id)
         new_rows[path] = row
         key = _copy_key(path, digests[path])
@@ -317,10 +317,10 @@ def run_batch(
     for row in new_rows.values():
         row.update(options=settings, batch=batch_id)
         row["sha256"] = digests[row["file"]]
-    analysed = 0
+    analyzed = 0
     try:
-        if to_analyse:
-            analysed = _run_tasks(to_analyse, options, analyse, finish, workers, scheduler, progress, out, table_rows)
+        if to_analyze:
+            analyzed = _run_tasks(to_analyze, options, analyze, finish, workers, scheduler, progress, out, table_rows)
     finally:
         from ..outputs import uninterrupted
 
@@ -333,7 +333,7 @@ def run_batch(
         counts["ok"],
         counts["refused"],
         counts["failed"],
-        analysed,
+        analyzed,
         len(kept),
         sum(1 for f in files if f in new_rows and new_rows[f].get("duplicate_of")),
         time.perf_counter() - start,
@@ -374,10 +374,10 @@ def per_link(row: dict) -> list[dict]:
     return [{**base, **link} for link in links] or [{**base, "status": "refused", "error": "no links"}]
 
 
-def analyse_group(paths: list[str], options: BatchOptions, analyse: Callable[[str, BatchOptions], dict]) -> list[dict]:
+def analyze_group(paths: list[str], options: BatchOptions, analyze: Callable[[str, BatchOptions], dict]) -> list[dict]:
     """The rows of ``paths``, one task (a few small files share one: Dask's few ms per task is then
     paid once); runs on a worker."""
-    return [analyse(path, options) for path in paths]
+    return [analyze(path, options) for path in paths]
 
 
 def file_groups(files: list[str], workers: int) -> list[list[str]]:
@@ -399,7 +399,7 @@ def file_groups(files: list[str], workers: int) -> list[list[str]]:
     return groups
 
 
-def _run_tasks(files, options, analyse, finish, workers, scheduler, progress, out, table_rows) -> int:
+def _run_tasks(files, options, analyze, finish, workers, scheduler, progress, out, table_rows) -> int:
     """Submit the files in groups, collect their rows as they complete (checkpointing the table); the
     count done. A group whose worker died every time is split: each of its files is tried alone, so
     that only a file that kills its worker is a ``failed`` row."""
@@ -413,7 +413,7 @@ def _run_tasks(files, options, analyse, finish, workers, scheduler, progress, ou
         from distributed import as_completed
 
         groups = file_groups(files, sum(client.nthreads().values()))
-        futures = [client.submit(analyse_group, g, options, analyse, retries=RETRIES, pure=False) for g in groups]
+        futures = [client.submit(analyze_group, g, options, analyze, retries=RETRIES, pure=False) for g in groups]
         paths_of = {f.key: g for f, g in zip(futures, groups)}
         pending = as_completed(futures)
         try:
@@ -425,13 +425,13 @@ def _run_tasks(files, options, analyse, finish, workers, scheduler, progress, ou
                     future.release()
                     if len(paths) > 1:  # one of them may be the culprit: each alone
                         for path in paths:
-                            alone = client.submit(analyse_group, [path], options, analyse, retries=RETRIES, pure=False)
+                            alone = client.submit(analyze_group, [path], options, analyze, retries=RETRIES, pure=False)
                             paths_of[alone.key] = [path]
                             futures.append(alone)
                             pending.add(alone)
                         continue
                     name = type(exc).__name__
-                    why = f"the worker analysing it died {RETRIES + 1} times" if name == "KilledWorker" else exc
+                    why = f"the worker analyzing it died {RETRIES + 1} times" if name == "KilledWorker" else exc
                     rows = [{"file": paths[0], "status": "failed", "error": f"{name}: {why}"}]
                 for row in rows:
                     finish(row)

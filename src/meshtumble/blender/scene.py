@@ -58,7 +58,7 @@ def go_to(scene, t: float) -> float:
 
 
 def aim_camera(scene, body, size: tuple[int, int]) -> None:
-    """Workbench, studio light, the materials' colours on a light grey; a camera on the diagonal
+    """Workbench, studio light, the materials' colors on a light grey; a camera on the diagonal
     (1, −1, 0.8) looking at the body's origin (the centre of mass, which stays put as it tumbles),
     far enough to keep the whole part in the frame at every attitude."""
     bpy = _bpy()
@@ -71,7 +71,7 @@ def aim_camera(scene, body, size: tuple[int, int]) -> None:
     scene.display.shading.light = "STUDIO"
     scene.display.shading.color_type = "MATERIAL"
     world = bpy.data.worlds.new("background")
-    world.color = (0.92, 0.92, 0.92)  # Workbench renders the world's colour behind the part
+    world.color = (0.92, 0.92, 0.92)  # Workbench renders the world's color behind the part
     scene.world = world
     go_to(scene, 0.0)
     centre = np.array(body.matrix_world.translation)

@@ -13,7 +13,7 @@ module             job
 :mod:`.ocp`        the OpenCASCADE import (a one-line refusal naming the install command without
                    it), its console silenced, locations as matrices
 :mod:`.read`       a file to its parts: the XCAF product structure of STEP and IGES (names,
-                   placements, colours), its declared length unit
+                   placements, colors), its declared length unit
 :mod:`.solids`     a part's solids checked (open shells refused, closed ones made solids,
                    inverted ones turned) and integrated: a :class:`~meshtumble.core.brep.BrepSummary`
 :mod:`.tessellate` a part's solids as a triangle soup at a deflection

@@ -7,7 +7,7 @@ enumeration), Fusion 360's ``$`` for the name of a transformation or a shape def
 
 * a failure in a name or description parameter only (the entity itself is read) is a warning;
 * a failing entity from which no translated entity can be reached upwards (through the entities
-  that refer to it) is one no shape uses (a style, a colour, a layer, a presentation): a warning
+  that refer to it) is one no shape uses (a style, a color, a layer, a presentation): a warning
   naming its kind and count;
 * any other failing entity lies under a shape the translation made (a face, a solid, a product):
   the file is refused, as before (one deleted line of a box's STEP file lost 22 % of its volume).

@@ -1,5 +1,5 @@
 """A CAD file to its parts: the product structure (XCAF) of STEP and IGES files, with names,
-placements and colours, or the one shape of a BREP file; and the length unit the file declares.
+placements and colors, or the one shape of a BREP file; and the length unit the file declares.
 
 Every shape comes out in millimetres (OpenCASCADE converts the file's unit to its session unit);
 :attr:`CadFile.unit` says which unit the file declared, so the reader can give lengths in it.
@@ -51,8 +51,8 @@ class CadPart:
         Its shape, placed (the product structure's locations applied), millimetres.
     placement : (4, 4) float64 array
         The placement of the part in the file (on column vectors, translation in mm).
-    colour : tuple of 3 float or None
-        Its RGB colour in [0, 1], if the file gives one.
+    color : tuple of 3 float or None
+        Its RGB color in [0, 1], if the file gives one.
     product : TopoDS_Shape or None
         The product's shape, unplaced (``shape`` is it at ``location``); None: ``shape`` itself.
     location : TopLoc_Location or None
@@ -64,7 +64,7 @@ class CadPart:
     name: str
     shape: Any
     placement: np.ndarray
-    colour: tuple[float, float, float] | None = None
+    color: tuple[float, float, float] | None = None
     product: Any = None
     location: Any = None
     key: str = ""
@@ -174,9 +174,9 @@ def _read_xcaf(path: Path, kind: str) -> CadFile:
     if not transferred:
         raise MeshtumbleError(f"{path}: OpenCASCADE could not translate its shapes")
     shapes = XCAFDoc_DocumentTool.ShapeTool_s(document.Main())
-    colours = XCAFDoc_DocumentTool.ColorTool_s(document.Main())
+    colors = XCAFDoc_DocumentTool.ColorTool_s(document.Main())
     parts: list[CadPart] = []
-    _walk_free_shapes(path, shapes, colours, parts)
+    _walk_free_shapes(path, shapes, colors, parts)
     if not parts:
         raise MeshtumbleError(f"{path}: holds no shape")
     assembly = len(parts) > 1
@@ -254,19 +254,19 @@ def _name(label) -> str | None:
     return None
 
 
-def _colour(colours, labels) -> tuple[float, float, float] | None:
+def _color(colors, labels) -> tuple[float, float, float] | None:
     from OCP.Quantity import Quantity_Color
     from OCP.XCAFDoc import XCAFDoc_ColorType
 
-    colour = Quantity_Color()
+    color = Quantity_Color()
     for label in labels:
         for kind in (XCAFDoc_ColorType.XCAFDoc_ColorGen, XCAFDoc_ColorType.XCAFDoc_ColorSurf):
-            if colours.GetColor_s(label, kind, colour):
-                return (colour.Red(), colour.Green(), colour.Blue())
+            if colors.GetColor_s(label, kind, color):
+                return (color.Red(), color.Green(), color.Blue())
     return None
 
 
-def _walk_free_shapes(path: Path, shapes, colours, parts: list[CadPart]) -> None:
+def _walk_free_shapes(path: Path, shapes, colors, parts: list[CadPart]) -> None:
     """Append every leaf part of the document's free shapes to ``parts``, placed."""
     from OCP.OCP.collections import Sequence_TDF_Label
     from OCP.TCollection import TCollection_AsciiString
@@ -296,8 +296,8 @@ def _walk_free_shapes(path: Path, shapes, colours, parts: list[CadPart]) -> None
         placed = shape.Moved(location) if not location.IsIdentity() else shape
         key = TCollection_AsciiString()
         TDF_Tool.Entry_s(label, key)
-        colour = _colour(colours, labels)
-        parts.append(CadPart(name, placed, matrix(location), colour, shape, location, key.ToCString()))
+        color = _color(colors, labels)
+        parts.append(CadPart(name, placed, matrix(location), color, shape, location, key.ToCString()))
 
     free = Sequence_TDF_Label()
     shapes.GetFreeShapes(free)

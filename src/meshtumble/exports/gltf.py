@@ -161,7 +161,7 @@ def glb_bytes(
 
 def record_pieces(record) -> list[tuple[str, np.ndarray, np.ndarray, tuple[float, ...]]]:
     """The meshes of a run record (a :class:`meshtumble.record.MotionRecord`): its parts' (each
-    with its colour), else the one mesh in :data:`meshtumble.outputs.PART_COLOR`."""
+    with its color), else the one mesh in :data:`meshtumble.outputs.PART_COLOR`."""
     from ..outputs import PART_COLOR
 
     if not record.parts:

@@ -121,7 +121,7 @@ def rigid_body(analysis: Analysis) -> RigidBody:
     """The :class:`RigidBody` of ``analysis`` (a :class:`meshtumble.massprops.Analysis`).
 
     A part: its mesh as loaded (metres, its file's frame). An assembly: each component's mesh,
-    already placed in assembly coordinates, with its palette colour; point masses add to the
+    already placed in assembly coordinates, with its palette color; point masses add to the
     inertial block only (they have no mesh).
     """
     from ..cad.facets import warn_untessellated

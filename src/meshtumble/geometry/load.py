@@ -199,8 +199,8 @@ def load_objects(
         soup = np.ascontiguousarray(data.triangles[order[starts[i] : starts[i + 1]]])
         brep = data.brep[i] if data.brep else None
         part = make(soup, name, f"{text} (object {name!r})", brep)
-        colour = data.body_colours[i] if data.body_colours else None
-        objects.append((name, placement, part if colour is None else dataclasses.replace(part, colour=colour)))
+        color = data.body_colors[i] if data.body_colors else None
+        objects.append((name, placement, part if color is None else dataclasses.replace(part, color=color)))
     return objects
 
 

@@ -71,8 +71,8 @@ class Part:
         For a part read from a B-rep (STEP, IGES, BREP): its exact integrals (m) and how they
         and the tessellation ``vertices``/``faces`` were made; keyword only. Its mass properties
         come from these (:attr:`mass_integrals`), ``integrals`` then measure the tessellation.
-    colour : tuple of 3 float or None
-        Its RGB colour in [0, 1] where the file gives one (a STEP or IGES product's); keyword only.
+    color : tuple of 3 float or None
+        Its RGB color in [0, 1] where the file gives one (a STEP or IGES product's); keyword only.
     notes : tuple of str
         Routine repairs that change no number beyond round-off (a vertex weld within the
         tolerance, zero-area triangles dropped); keyword only. Reports print them as notes.
@@ -107,7 +107,7 @@ class Part:
     segments: int | None = None
     integrals: SurfaceIntegrals = field(kw_only=True, repr=False)
     brep: BrepSummary | None = field(default=None, kw_only=True, repr=False)
-    colour: tuple[float, float, float] | None = field(default=None, kw_only=True, repr=False)
+    color: tuple[float, float, float] | None = field(default=None, kw_only=True, repr=False)
     notes: tuple[str, ...] = field(default=(), kw_only=True)
     overlap: float = field(default=0.0, kw_only=True)
     method: str = field(default="exact", kw_only=True)

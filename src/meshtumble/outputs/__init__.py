@@ -9,7 +9,7 @@
   (:func:`handle_signals`), deferred over a step that must not be cut (:func:`uninterrupted`);
 - :mod:`~meshtumble.outputs.naming`: run folder names;
 - :mod:`~meshtumble.outputs.tables` and :mod:`~meshtumble.outputs.plots`: CSV and text files, plots;
-- :mod:`~meshtumble.outputs.drawing`: the drawing scale and colour the recording and the video share.
+- :mod:`~meshtumble.outputs.drawing`: the drawing scale and color the recording and the video share.
 
 The TOML writer is :mod:`meshtumble.tomlfile`; what a run writes is :data:`meshtumble.writers.WRITERS`.
 """

@@ -1,10 +1,10 @@
-"""Drawing helpers shared by the recording and the video: the part's scale and colour."""
+"""Drawing helpers shared by the recording and the video: the part's scale and color."""
 
 from __future__ import annotations
 
 import numpy as np
 
-#: the part's colour when none is given (brushed steel, RGB in [0, 1])
+#: the part's color when none is given (brushed steel, RGB in [0, 1])
 PART_COLOR = (0.62, 0.66, 0.72)
 
 

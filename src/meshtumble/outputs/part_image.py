@@ -9,7 +9,7 @@ import numpy as np
 
 from ..units import LENGTH_M
 from .drawing import PART_COLOR, part_radius
-from .plots import AXIS_COLOURS
+from .plots import AXIS_COLORS
 from .publish import atomic_output
 
 #: most triangles drawn (a finer mesh is drawn from an even subset: the picture, not the numbers)
@@ -45,8 +45,8 @@ def write_part_image(path: str | Path, analysis, *, fmt: str = "png") -> Path:
     ax.text(*centre, "  centre of mass", fontsize=8)
     for index, (axis, moment, name) in enumerate(zip(p.principal_axes, p.principal_moments, "xyz")):
         tip = centre + 0.9 * radius * np.asarray(axis)
-        ax.plot(*np.column_stack([centre, tip]), color=AXIS_COLOURS[name], linewidth=2)
-        ax.text(*tip, f" I{index + 1} = {moment:.4g} kg·m²", color=AXIS_COLOURS[name], fontsize=8)
+        ax.plot(*np.column_stack([centre, tip]), color=AXIS_COLORS[name], linewidth=2)
+        ax.text(*tip, f" I{index + 1} = {moment:.4g} kg·m²", color=AXIS_COLORS[name], fontsize=8)
     low, high = centre - radius, centre + radius
     ax.set(xlim=(low[0], high[0]), ylim=(low[1], high[1]), zlim=(low[2], high[2]), box_aspect=(1, 1, 1))
     ax.set(xlabel=f"x ({part.units})", ylabel=f"y ({part.units})", zlabel=f"z ({part.units})")
@@ -58,7 +58,7 @@ def write_part_image(path: str | Path, analysis, *, fmt: str = "png") -> Path:
 
 
 def _shades(triangles: np.ndarray) -> np.ndarray:
-    """(F, 4) RGBA of the facets: the part's colour lit by :data:`LIGHT` (ambient 0.35)."""
+    """(F, 4) RGBA of the facets: the part's color lit by :data:`LIGHT` (ambient 0.35)."""
     normals = np.cross(triangles[:, 1] - triangles[:, 0], triangles[:, 2] - triangles[:, 0])
     lengths = np.linalg.norm(normals, axis=1, keepdims=True)
     normals = np.divide(normals, lengths, out=np.zeros_like(normals), where=lengths > 0)

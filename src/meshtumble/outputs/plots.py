@@ -8,19 +8,19 @@ import numpy as np
 
 from .publish import writing
 
-#: one colour per axis wherever a vector is drawn: x red, y green, z blue (Rerun's convention);
+#: one color per axis wherever a vector is drawn: x red, y green, z blue (Rerun's convention);
 #: a quaternion's scalar part grey
-AXIS_COLOURS = {"x": "#d62728", "y": "#2ca02c", "z": "#1f77b4", "w": "#555555"}
-#: colours of series that are not components of a vector (energy, work, dissipation)
-OTHER_COLOURS = ("#9467bd", "#ff7f0e", "#8c564b", "#17becf")
+AXIS_COLORS = {"x": "#d62728", "y": "#2ca02c", "z": "#1f77b4", "w": "#555555"}
+#: colors of series that are not components of a vector (energy, work, dissipation)
+OTHER_COLORS = ("#9467bd", "#ff7f0e", "#8c564b", "#17becf")
 
 
-def series_colour(label: str, index: int) -> str:
-    """The colour of the series ``label``: its axis's (a label ending in x, y, z or w: ``ωx``,
-    ``σy``, ``qw``), else the ``index``-th of :data:`OTHER_COLOURS`."""
-    if len(label) <= 3 and label[-1:] in AXIS_COLOURS:
-        return AXIS_COLOURS[label[-1]]
-    return OTHER_COLOURS[index % len(OTHER_COLOURS)]
+def series_color(label: str, index: int) -> str:
+    """The color of the series ``label``: its axis's (a label ending in x, y, z or w: ``ωx``,
+    ``σy``, ``qw``), else the ``index``-th of :data:`OTHER_COLORS`."""
+    if len(label) <= 3 and label[-1:] in AXIS_COLORS:
+        return AXIS_COLORS[label[-1]]
+    return OTHER_COLORS[index % len(OTHER_COLORS)]
 
 
 #: a vector series whose last |value| is below this fraction of its largest gets a second panel
@@ -47,8 +47,8 @@ def plot_series(
 
 def series_figure(t: np.ndarray, series: np.ndarray, labels: list[str], title: str, ylabel: str, *, log_panel=False):
     """The figure of :func:`plot_series`: ``series`` (N, k) against time, with units and a legend
-    beside the axes (never over a curve), each vector component in its axis's colour
-    (:func:`series_colour`).
+    beside the axes (never over a curve), each vector component in its axis's color
+    (:func:`series_color`).
 
     With ``log_panel`` a second panel below shows the same curves on a symmetric log scale, linear
     only near 0, below a tenth of the last row's norm: what the series ends at is read off it (see
@@ -64,7 +64,7 @@ def series_figure(t: np.ndarray, series: np.ndarray, labels: list[str], title: s
     values = np.asarray(series)
     for ax in axes:
         for index, (column, label) in enumerate(zip(values.T, labels)):
-            ax.plot(t, column, label=label, linewidth=1.0, color=series_colour(label, index))
+            ax.plot(t, column, label=label, linewidth=1.0, color=series_color(label, index))
         ax.set(ylabel=ylabel, xlim=(t[0], t[-1]))
         ax.grid(True, alpha=0.3)
     axes[0].set_title(title)

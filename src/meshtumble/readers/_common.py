@@ -46,8 +46,8 @@ class MeshData:
         For a B-rep file (STEP, IGES, BREP): the exact integrals of each body (of the whole file
         when it has no bodies), in the file's unit, and how they and the triangles were made;
         empty for a mesh file.
-    body_colours : tuple of (tuple of 3 float or None)
-        An RGB colour in [0, 1] for each body, where the file gives one (STEP, IGES); else empty.
+    body_colors : tuple of (tuple of 3 float or None)
+        An RGB color in [0, 1] for each body, where the file gives one (STEP, IGES); else empty.
     instances : (k, 4, 4) float64 array or None
         When given, the file is ``k`` rigid copies of ``triangles`` (then the product's, unplaced):
         body ``i`` is ``triangles`` at ``instances[i]`` (= ``body_transforms[i]``), and
@@ -62,7 +62,7 @@ class MeshData:
     warnings: tuple[str, ...] = ()
     body_transforms: tuple[np.ndarray, ...] = ()
     brep: tuple[BrepSummary, ...] = ()
-    body_colours: tuple[tuple[float, float, float] | None, ...] = ()
+    body_colors: tuple[tuple[float, float, float] | None, ...] = ()
     instances: np.ndarray | None = None
 
 
@@ -165,7 +165,7 @@ def expanded(path: Path, data: MeshData) -> MeshData:
     whole = finish_pieces(
         path, pieces, data.unit, list(data.body_names), list(data.warnings), transforms=data.body_transforms
     )
-    return dataclasses.replace(whole, brep=data.brep, body_colours=data.body_colours)
+    return dataclasses.replace(whole, brep=data.brep, body_colors=data.body_colors)
 
 
 def bodies_from_starts(starts: list[int], total: int) -> np.ndarray | None:

@@ -109,20 +109,20 @@ def _read_here(path: Path, deflection, union: bool, strict: bool) -> MeshData:
         placement = part.placement.copy()
         placement[:3, 3] /= per_unit
         transforms.append(placement)
-    colours = tuple(p.colour for p in cad.parts)
+    colors = tuple(p.color for p in cad.parts)
     if several and len(keys) == 1:  # placements of one product: its triangles once, the copies lazily
         data = finish(path, meshed[keys[0]][0] / per_unit, unit, warnings_=notes)
         names = tuple(p.name for p in cad.parts)
         return dataclasses.replace(
             data, body_names=names, body_transforms=tuple(transforms), brep=tuple(summaries),
-            body_colours=colours, instances=np.array(transforms),
+            body_colors=colors, instances=np.array(transforms),
         )  # fmt: skip
     pieces = [placed_triangles(meshed[p.key][0], p.placement) / per_unit for p in cad.parts]
     if not several:
         data = finish(path, pieces[0], unit, warnings_=notes)
         return dataclasses.replace(data, brep=(summaries[0],))
     data = finish_pieces(path, pieces, unit, [p.name for p in cad.parts], notes, transforms=transforms)
-    return dataclasses.replace(data, brep=tuple(summaries), body_colours=colours)
+    return dataclasses.replace(data, brep=tuple(summaries), body_colors=colors)
 
 
 def _untessellated(part: str | None, missing: str) -> tuple[str, ...]:

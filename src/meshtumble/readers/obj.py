@@ -23,7 +23,7 @@ def read_obj(path: str | os.PathLike) -> MeshData:
     resolves relative indices against the final vertex count, not the count at the face, and so
     gets ``f -3 -2 -1`` wrong when vertices follow).
 
-    * ``v x y z [w]`` (extra values such as vertex colours ignored), float64;
+    * ``v x y z [w]`` (extra values such as vertex colors ignored), float64;
     * ``f`` with ``i``, ``i/t``, ``i//n`` or ``i/t/n`` corners, 1-based, or negative: relative
       to the vertices read so far (``-1`` the last one);
     * polygons fan-triangulated (``a b c d`` gives ``a b c``, ``a c d``), winding kept;
@@ -272,7 +272,7 @@ def _vertices(path: Path, lines: list[bytes], numbers: list[int]) -> np.ndarray:
     if flat is not None and len(flat) == 3 * len(lines):
         return flat.reshape(-1, 3)
     rows = []
-    for line, number in zip(lines, numbers):  # extra values (w, colours) or a bad number
+    for line, number in zip(lines, numbers):  # extra values (w, colors) or a bad number
         parts = line.split()[1:4]
         if len(parts) < 3:
             raise MeshtumbleError(f"{path}: malformed OBJ at line {number}: a vertex with {len(parts)} coordinates")

@@ -1,5 +1,5 @@
 """OFF (ASCII; Princeton's, and Geomview's ``[ST][C][N]OFF`` variants), read without trimesh: the
-counts, then the vertices' first three numbers and each face's corners; colours and other values
+counts, then the vertices' first three numbers and each face's corners; colors and other values
 after them are passed over. 4D, nD and binary OFF are refused."""
 
 from __future__ import annotations

@@ -22,7 +22,7 @@ Entity layout of :func:`write_recording` (``world`` is Rerun's name for the iner
                                   (Scalars, 3 series, rad/s), every sample on ``sim_time``
     /world/body/mesh              the part, static, in the part frame
     /world/body/parts/<name>      an assembly's parts instead of mesh: one mesh each, static, in
-                                  the part frame, in its palette colour (record.PART_PALETTE by
+                                  the part frame, in its palette color (record.PART_PALETTE by
                                   component order)
     /world/body/point_masses      an assembly's point masses: points at their part-frame
                                   positions, labelled "<name>: <mass> kg"

@@ -7,14 +7,14 @@ import numpy as np
 from ..core.mesh import doubled_area_vectors, unit_rows
 from ..names import PRINCIPAL_NAMES
 from ..outputs.drawing import PART_COLOR, part_radius
-from ..outputs.plots import AXIS_COLOURS
+from ..outputs.plots import AXIS_COLORS
 from ..record import MotionRecord
 from . import thin
 from .layout import RunViews, error_log10, part_paths
 from .stream import time_column
 
-#: x red, y green, z blue: the PNG plots' and the video's colours (outputs.plots.AXIS_COLOURS)
-_AXIS_COLORS = np.array([[int(AXIS_COLOURS[a][i : i + 2], 16) for i in (1, 3, 5)] for a in "xyz"], dtype=np.uint8)
+#: x red, y green, z blue: the PNG plots' and the video's colors (outputs.plots.AXIS_COLORS)
+_AXIS_COLORS = np.array([[int(AXIS_COLORS[a][i : i + 2], 16) for i in (1, 3, 5)] for a in "xyz"], dtype=np.uint8)
 _L_COLOR = (250, 200, 40)
 _E_COLOR = (240, 150, 40)
 _POLHODE_COLOR = (200, 90, 220)
@@ -168,7 +168,7 @@ def log_torqued(rec, run: MotionRecord, views: RunViews, radius: float) -> None:
 
 def log_shape(rec, run: MotionRecord, body: str, radius: float) -> None:
     """The part at ``<body>/mesh``; an assembly's parts at ``<body>/parts/<name>`` in their own
-    colours and its point masses at ``<body>/point_masses`` (points, labelled, in the part frame)."""
+    colors and its point masses at ``<body>/point_masses`` (points, labelled, in the part frame)."""
     import rerun as rr
 
     if not run.is_assembly:
@@ -203,7 +203,7 @@ def send_series(
     with_columns=(),
     rows=None,
 ) -> None:
-    """One named plot (static names and colours), all samples in one call, at float32 precision.
+    """One named plot (static names and colors), all samples in one call, at float32 precision.
 
     float32 (relative 6e-8) is far finer than a plot can show and compresses much better
     than float64. With ``steps=True`` (for quantities that should stay constant), only the
@@ -247,14 +247,14 @@ def vertex_normals(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
 
 
 def _mesh(rr, vertices: np.ndarray, faces: np.ndarray, color):
-    colour = np.asarray(PART_COLOR if color is None else color)
-    per_vertex = colour.ndim == 2
-    if per_vertex and len(colour) != len(vertices):
-        raise ValueError(f"color: {len(colour)} vertex colours for {len(vertices)} vertices")
+    color = np.asarray(PART_COLOR if color is None else color)
+    per_vertex = color.ndim == 2
+    if per_vertex and len(color) != len(vertices):
+        raise ValueError(f"color: {len(color)} vertex colors for {len(vertices)} vertices")
     return rr.Mesh3D(
         vertex_positions=vertices.astype(np.float32),
         triangle_indices=faces.astype(np.uint32),
         vertex_normals=vertex_normals(vertices, faces),
-        vertex_colors=colour if per_vertex else None,
-        albedo_factor=None if per_vertex else colour,
+        vertex_colors=color if per_vertex else None,
+        albedo_factor=None if per_vertex else color,
     )

@@ -144,7 +144,7 @@ def measured(geometry: Geometry, cache: MeshCache) -> SolidMoments | str:
 
 def joined_meshes(geometries: list[Geometry], cache: MeshCache, name: str) -> SolidMoments | str | None:
     """The meshes of one link, each open, checked as one surface in the link's frame (a visual
-    split into pieces by colour closes only as a whole), or why it is not a solid; None when the
+    split into pieces by color closes only as a whole), or why it is not a solid; None when the
     pieces differ in density (MJCF) and so cannot be one solid."""
 
     if len({g.density for g in geometries}) > 1 or len({g.mass for g in geometries}) > 1:

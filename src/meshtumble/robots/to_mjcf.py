@@ -191,7 +191,7 @@ def _urdf_extras(robot: Robot) -> list[str]:
                 sum(1 for j in joints if (j.find("limit") is not None and "velocity" in j.find("limit").attrib)),
                 "velocity limit",
             ),
-            (len(root.findall(".//material")), "material (colour)"),
+            (len(root.findall(".//material")), "material (color)"),
         ]
     )
     if root.find("mujoco") is not None:

@@ -6,12 +6,12 @@
   L²/2E against I_mid; null on the separatrix or with none), ``separatrix_margin``
   ((L²/2E − I_mid)/I_mid), ``polhode_period_s``, ``stable``, ``flip_interval_s`` (null unless the
   start flips: nearest the intermediate axis), ``flips`` (int64).
-- ``sweep.png``: the sphere of initial directions of sample 0 (the part as analysed) in Mollweide's
+- ``sweep.png``: the sphere of initial directions of sample 0 (the part as analyzed) in Mollweide's
   equal-area projection (longitude atan2(y, x), latitude asin z, part axes), each direction
-  coloured by the axis its polhode circles (blues: min, reds: max) and shaded by its polhode
+  colored by the axis its polhode circles (blues: min, reds: max) and shaded by its polhode
   period (log scale, longest next to the separatrices), the two separatrices (the great circles
   L²/2E = I_mid through the intermediate axis) drawn, the ± principal axes marked; above
-  :data:`MAP_POINTS` directions, equal-area cells (:data:`MAP_CELLS`) coloured by the median
+  :data:`MAP_POINTS` directions, equal-area cells (:data:`MAP_CELLS`) colored by the median
   period of the directions of the cell's majority.
 - ``polhodes.rrd``: a few polhodes of sample 0 (ω(t)/|ω| in part axes over the sweep's duration, as
   line strips under ``/polhodes/<n>``, red if the start flips, blue if not) and the principal axes.
@@ -304,8 +304,8 @@ def write_polhodes(result: SweepResult, path: Path, run_name: str) -> None:
             static=True,
         )
         for i, (line, ok) in enumerate(zip(paths, stable)):
-            colour = [70, 110, 220] if ok else [220, 60, 60]
-            rec.log(f"polhodes/{i}", rr.LineStrips3D([line], colors=[colour], radii=[0.004]), static=True)
+            color = [70, 110, 220] if ok else [220, 60, 60]
+            rec.log(f"polhodes/{i}", rr.LineStrips3D([line], colors=[color], radii=[0.004]), static=True)
 
     blueprint = rrb.Blueprint(rrb.Spatial3DView(origin="/polhodes", name="polhodes (ω/|ω|, part axes)"))
     write_stream(path, recording_id=run_name, recording_name=run_name, blueprint=blueprint, log=log)

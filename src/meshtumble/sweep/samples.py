@@ -1,7 +1,7 @@
 """The bodies of a sweep: the part's principal frame, and samples of it under uncertain densities
 or moments (``--density-spread``, ``--moments-spread``).
 
-Sample 0 is always the part as analysed; samples 1… are drawn (numpy's PCG64, ``seed``):
+Sample 0 is always the part as analyzed; samples 1… are drawn (numpy's PCG64, ``seed``):
 
 - density spread s: each part's density times 1 + s·N(0, 1), independently (an assembly's parts;
   point masses kept), the totals recombined (:func:`meshtumble.core.assembly.combine`) and their
