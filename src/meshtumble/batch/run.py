@@ -361,7 +361,7 @@ def _own_materials(path: str) -> bool:
     """An assembly TOML or a robot description: its masses need no --material."""
     from ..robots import is_description
 
-    return path.lower().endswith(".toml") or is_description(path)
+    return is_assembly_file(path) or is_description(path)
 
 
 def per_link(row: dict) -> list[dict]:
