@@ -68,8 +68,7 @@ def _common_volume(a, b, tolerance: float) -> float | None:
     from OCP.BRepGProp import BRepGProp
     from OCP.GProp import GProp_GProps
 
-    common = BRepAlgoAPI_Common(a, b)
-    common.Build()
+    common = BRepAlgoAPI_Common(a, b)  # the constructor performs the operation (a Build() again redid it)
     if not common.IsDone():
         return None
     props = GProp_GProps()
@@ -109,9 +108,16 @@ def overlaps(
             f"{where}: {len(pairs)} pairs of solids lie in each other's bounding boxes, more than the "
             f"{MAX_PAIRS} checked for overlap (--union fuses them instead)"
         )
+    from OCP.BOPAlgo import BOPAlgo_Options
+
+    parallel = BOPAlgo_Options.GetParallelMode_s()
+    BOPAlgo_Options.SetParallelMode_s(True)  # each boolean on both cores (as1-oc-214's 17 pairs: 2.3 s -> 1.5 s)
+    try:
+        volumes_found = [(i, j, _common_volume(solids[i], solids[j], tolerance)) for i, j in pairs]
+    finally:
+        BOPAlgo_Options.SetParallelMode_s(parallel)
     found = []
-    for i, j in pairs:
-        volume = _common_volume(solids[i], solids[j], tolerance)
+    for i, j, volume in volumes_found:
         if volume is None:
             raise MeshtumbleError(
                 f"{where}: OpenCASCADE could not intersect solids {i + 1} and {j + 1} to find whether they overlap"
