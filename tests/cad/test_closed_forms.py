@@ -243,3 +243,29 @@ def test_any_placed_cylinder_is_exact(tmp_path, analyze, radius, height, axis, a
     path = sf.write_step(tmp_path / "random.step", shape)
     exact = sf.cylinder_exact(radius * MM, height * MM).moved(sf.rotation_matrix(axis, angle), np.array(shift) * MM)
     assert_exact(analyze(path), exact)
+
+
+def test_a_plate_of_many_holes_has_its_area_the_same_beside_or_here(tmp_path, analyze, monkeypatch):
+    """A 100×60×5 mm plate drilled with 6×10 holes r = 2 mm: its area integrated in a second
+    process (from 0 faces on) and in this one (never) both give the closed form, to the same digits."""
+    from meshtumble.cad import solids
+
+    r, h = 2.0, 5.0
+    shape = sf.box(100.0, 60.0, h)
+    centres = [(10.0 + 9.0 * i, 10.0 + 8.0 * j) for i in range(10) for j in range(6)]
+    for x, y in centres:
+        shape = sf.cut(shape, sf.cylinder(r, h + 2.0, (x, y, -1.0)))
+    assert len(sf.faces(shape)) >= 66
+    path = sf.write_step(tmp_path / "plate.step", shape)
+    plate = sf.box_exact(100 * MM, 60 * MM, h * MM)
+    holes = [(sf.cylinder_exact(r * MM, h * MM, (x * MM, y * MM, 0.0)), -1) for x, y in centres]
+    exact = sf.combined((plate, 1), *holes)
+    n = len(centres)
+    area = plate.area - n * 2 * np.pi * (r * MM) ** 2 + n * 2 * np.pi * r * MM * h * MM
+    areas = []
+    for beside_from in (0, 10**9):
+        monkeypatch.setattr(solids, "AREA_BESIDE_FACES", beside_from)
+        data = analyze(path)
+        assert_exact(data, sf.Exact(exact.volume, area, exact.centroid, exact.inertia))
+        areas.append(data["area_m2"])
+    assert areas[0] == areas[1]

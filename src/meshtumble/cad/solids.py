@@ -10,6 +10,7 @@ inverted body is).
 from __future__ import annotations
 
 import dataclasses
+import os
 from dataclasses import dataclass
 from typing import Any
 
@@ -18,6 +19,7 @@ import numpy as np
 from ..core.brep import BrepSummary, integrals_from_properties
 from ..core.triangles import summed_integrals
 from ..errors import MeshtumbleError
+from ..outputs.beside import started
 
 
 @dataclass(frozen=True, eq=False)
@@ -155,13 +157,44 @@ def _properties(shape, tolerance: float) -> tuple[float, float, np.ndarray, np.n
         move = gp_Trsf()
         move.SetTranslation(gp_Vec(*(-shift)))
         shape = BRepBuilderAPI_Transform(shape, move, True).Shape()  # the geometry itself, copied
-    volume_props, area_props = GProp_GProps(), GProp_GProps()
-    error = BRepGProp.VolumeProperties_s(shape, volume_props, tolerance)
-    area_error = BRepGProp.SurfaceProperties_s(shape, area_props, tolerance)
+
+    def area() -> tuple[float, float]:
+        area_props = GProp_GProps()
+        area_error = BRepGProp.SurfaceProperties_s(shape, area_props, tolerance)
+        return area_props.Mass(), float(area_error)
+
+    # a solid of many faces has its area integrated in a child process while its volume is here
+    # (Ventilator.stp: 6.6 s of area beside 7.4 s of volume)
+    beside = _face_count(shape) >= AREA_BESIDE_FACES and hasattr(os, "fork")
+    pending = started(area) if beside else None
+    volume_props = GProp_GProps()
+    try:
+        error = BRepGProp.VolumeProperties_s(shape, volume_props, tolerance)
+    except BaseException:
+        if pending is not None:
+            pending.stop()
+        raise
+    surface, area_error = pending.result() if pending is not None else area()
     m = volume_props.MatrixOfInertia()
     inertia = np.array([[m.Value(i, j) for j in (1, 2, 3)] for i in (1, 2, 3)])
     centre = np.array(volume_props.CentreOfMass().Coord()) + shift
-    return volume_props.Mass(), area_props.Mass(), centre, inertia, max(float(error), float(area_error))
+    return volume_props.Mass(), surface, centre, inertia, max(float(error), area_error)
+
+
+#: faces from which a solid's area is integrated in a second process, beside its volume
+AREA_BESIDE_FACES = 100
+
+
+def _face_count(shape) -> int:
+    """The faces of ``shape``."""
+    from OCP.TopAbs import TopAbs_FACE
+    from OCP.TopExp import TopExp_Explorer
+
+    explorer, count = TopExp_Explorer(shape, TopAbs_FACE), 0
+    while explorer.More():
+        count += 1
+        explorer.Next()
+    return count
 
 
 def compound_of(solids: list):

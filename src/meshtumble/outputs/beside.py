@@ -1,12 +1,14 @@
-"""Work done in a second process beside the rest: the run writers that draw with matplotlib (the
-plots, the part's picture) run in a forked child while this process writes the recording, the
-glTF and the tables, so that both cores work (:func:`meshtumble.writers.publish_run`).
+"""Work done in a second process beside the rest, so that both cores work: the run writers that
+draw with matplotlib (the plots, the part's picture) while this process writes the recording, the
+glTF and the tables (:func:`meshtumble.writers.publish_run`), half a video's frames, a B-rep's area
+while its volume is integrated.
 
-The child shares nothing but the memory it was forked with: it writes its own files into the
-run's temporary folder and reports how it ended through a pipe. A failure there is raised here as
-the same exception (its message, not its traceback); a failure or a stop signal here kills the
-child before the temporary folder is cleaned up. A stop signal (Ctrl-C, SIGTERM, SIGHUP) kills
-the child outright (its handlers are the default ones), and this process unwinds as usual.
+:func:`started` forks a child that runs the work and sends back through a pipe its result or
+its exception (pickled); :meth:`Pending.result` waits for it and returns the one or raises the
+other (an exception that does not pickle comes back as a ``RuntimeError`` with its text).
+:meth:`Pending.stop` kills the child and reaps it. The child's stop signals (Ctrl-C, SIGTERM,
+SIGHUP) take their default action, and on Linux it dies with its parent, so nothing outlives a
+run that is stopped or fails. :func:`beside` runs work in a child while a ``with`` block runs here.
 """
 
 from __future__ import annotations
@@ -14,68 +16,101 @@ from __future__ import annotations
 import os
 import pickle
 import signal
+import sys
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
+from typing import Any
 
 from .signals import STOP_SIGNALS
 
-__all__ = ["beside"]
+__all__ = ["Pending", "beside", "started"]
+
+
+class Pending:
+    """A child process doing work: :meth:`result` waits for it, :meth:`stop` kills it."""
+
+    def __init__(self, pid: int, read: int):
+        self.pid, self.read = pid, read
+
+    def result(self) -> Any:
+        """The work's result, or its exception raised here."""
+        with os.fdopen(self.read, "rb") as stream:
+            report = stream.read()  # until the child ends (it closes its end by exiting)
+        _, status = os.waitpid(self.pid, 0)
+        if not report:
+            raise RuntimeError(f"the helper process ended with status {status:#x} and no result")
+        failed, value = pickle.loads(report)
+        if failed:
+            raise value
+        return value
+
+    def stop(self) -> None:
+        """Kill the child and reap it."""
+        try:
+            os.kill(self.pid, signal.SIGKILL)
+        except ProcessLookupError:  # pragma: no cover - it had ended already
+            pass
+        os.waitpid(self.pid, 0)
+        os.close(self.read)
+
+
+def started(work: Callable[[], Any]) -> Pending:
+    """``work`` started in a forked child process (see the module docstring)."""
+    read, write = os.pipe()
+    pid = os.fork()
+    if pid == 0:  # the child: do the work, send how it ended, and leave without unwinding the parent's frames
+        os.close(read)
+        code = 0
+        try:
+            for signum in STOP_SIGNALS:
+                signal.signal(signum, signal.SIG_DFL)
+            _die_with_parent()
+            _report(write, False, work())
+        except BaseException as exc:  # reported to the parent, which raises it
+            code = 1
+            _report(write, True, exc)
+        finally:
+            os._exit(code)
+    os.close(write)
+    return Pending(pid, read)
 
 
 @contextmanager
 def beside(work: Callable[[], None], enabled: bool = True) -> Iterator[None]:
-    """Run ``work`` in a forked child process while the ``with`` block runs here; on leaving the
-    block, wait for it and raise its exception, if any. Without ``enabled`` (or ``os.fork``),
-    ``work`` runs here after the block."""
+    """Run ``work`` in a forked child while the ``with`` block runs here; on leaving the block,
+    wait for it and raise its exception, if any. Without ``enabled`` (or ``os.fork``), ``work``
+    runs here after the block."""
     if not enabled or not hasattr(os, "fork"):
         yield
         work()
         return
-    read, write = os.pipe()
-    pid = os.fork()
-    if pid == 0:  # the child: do the work, say how it ended, and leave without unwinding the parent's frames
-        os.close(read)
-        for signum in STOP_SIGNALS:
-            signal.signal(signum, signal.SIG_DFL)
-        code = 0
-        try:
-            work()
-        except BaseException as exc:  # reported to the parent, which raises it
-            code = 1
-            _report(write, exc)
-        finally:
-            os._exit(code)
-    os.close(write)
+    pending = started(work)
     try:
         yield
     except BaseException:
-        _stop(pid)
-        os.close(read)
+        pending.stop()
         raise
-    with os.fdopen(read, "rb") as stream:
-        report = stream.read()  # until the child ends (it closes its end by exiting)
-    _, status = os.waitpid(pid, 0)
-    if report:
-        raise pickle.loads(report)
-    if status != 0:
-        raise RuntimeError(f"the plotting process ended with status {status:#x}")
+    pending.result()
 
 
-def _report(fd: int, exc: BaseException) -> None:
-    """Write ``exc`` (or, if it does not pickle, a ``RuntimeError`` with its text) to ``fd``."""
+def _report(fd: int, failed: bool, value: Any) -> None:
+    """Write ``(failed, value)`` to ``fd``; an exception that does not pickle as its text."""
     try:
-        data = pickle.dumps(exc)
+        data = pickle.dumps((failed, value))
         pickle.loads(data)
     except Exception:
-        data = pickle.dumps(RuntimeError(f"{type(exc).__name__}: {exc}"))
+        data = pickle.dumps((True, RuntimeError(f"{type(value).__name__}: {value}")))
     with os.fdopen(fd, "wb") as stream:
         stream.write(data)
 
 
-def _stop(pid: int) -> None:
-    """Kill the child ``pid`` and reap it."""
+def _die_with_parent() -> None:
+    """On Linux, have the kernel kill this process when its parent ends (PR_SET_PDEATHSIG)."""
+    if not sys.platform.startswith("linux"):
+        return
+    import ctypes
+
     try:
-        os.kill(pid, signal.SIGKILL)
-    except ProcessLookupError:  # pragma: no cover - it had ended already
+        ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL)  # 1: PR_SET_PDEATHSIG
+    except (OSError, AttributeError):  # pragma: no cover - no prctl
         pass
-    os.waitpid(pid, 0)
