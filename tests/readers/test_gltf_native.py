@@ -279,3 +279,21 @@ def test_reading_gltf_does_not_import_trimesh():
     code += "print('trimesh' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "False"
+
+
+def test_a_buffer_file_too_large_for_the_memory_is_refused_before_it_is_read(tmp_path, monkeypatch):
+    """The memory check of a .gltf's own size does not see the buffers beside it: each is checked
+    before it is read (here with the memory available made 1 MB)."""
+    from meshtumble import limits
+
+    document, _ = cube_document()
+    soup = CUBE_VERTICES[CUBE_FACES].astype("<f4").tobytes() * 20_000  # 8.6 MB
+    (tmp_path / "big.bin").write_bytes(soup)
+    document["buffers"] = [{"byteLength": len(soup), "uri": "big.bin"}]
+    document["bufferViews"] = [{"buffer": 0, "byteLength": len(soup)}]
+    document["accessors"] = [{"bufferView": 0, "componentType": 5126, "count": 36, "type": "VEC3"}]
+    document["meshes"] = [{"primitives": [{"attributes": {"POSITION": 0}}]}]
+    path = write(tmp_path, "big.gltf", json.dumps(document).encode())
+    monkeypatch.setattr(limits, "available_memory", lambda: 1_000_000)
+    with pytest.raises(MeshtumbleError, match=r"big\.gltf \(its buffer 'big\.bin'\): needs about 0\.05\d* GB"):
+        read_mesh(path)

@@ -18,12 +18,18 @@ from urllib.parse import unquote
 import numpy as np
 
 from ..errors import MeshtumbleError
+from ..limits import check_memory
 
 #: componentType -> little-endian numpy dtype (glTF 2.0, 3.6.2.2)
 COMPONENT_TYPES = {5120: "<i1", 5121: "<u1", 5122: "<i2", 5123: "<u2", 5125: "<u4", 5126: "<f4"}
 #: accessor type -> number of components
 ACCESSOR_WIDTHS = {"SCALAR": 1, "VEC2": 2, "VEC3": 3, "VEC4": 4, "MAT2": 4, "MAT3": 9, "MAT4": 16}
 _GLB_MAGIC, _JSON_CHUNK, _BIN_CHUNK = b"glTF", b"JSON", b"BIN\0"
+
+
+#: peak memory of a mesh read and checked, per byte of a buffer a .gltf names beside it (as
+#: meshtumble.geometry.load's per byte of a mesh file)
+BUFFER_BYTES_PER_BYTE = 6
 
 
 def refused(path: Path, cause: str) -> MeshtumbleError:
@@ -171,6 +177,9 @@ def _uri_bytes(path: Path, uri: str) -> bytes:
             continue
         if not stat.S_ISREG(info.st_mode):
             raise refused(path, f"the file {uri!r} it refers to is not a regular file")
+        # the check of the .gltf's own size before reading does not see its buffers: each is
+        # checked here as a mesh file of its size would be, before it is read
+        check_memory(f"{path} (its buffer {uri!r})", BUFFER_BYTES_PER_BYTE * info.st_size)
         try:
             return target.read_bytes()
         except OSError as exc:
