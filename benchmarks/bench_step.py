@@ -29,7 +29,7 @@ this run, their ratio against the goal (≤ 2×) and whether it is met; and the 
 
 Public STEP files (none is shipped: give their paths): for each, ``read_cad_file`` against
 OpenCASCADE's own ``STEPControl_Reader`` read and ``BRepGProp`` volume integration of each solid
-(Eps 1e-12), in the same run, and their ratio (the target is ≤ 3×).
+(Eps 1e-12), in the same run, and their ratio (the goal: each ≤ 3×; the median is printed too).
 """
 
 from __future__ import annotations
@@ -132,9 +132,11 @@ def bench_files(paths: list[Path], repeat: int) -> None:
         print(f"{path.name[:44]:<44} {path.stat().st_size / 1e3:7.0f} {occt:8.2f} {ours:8.2f} {ours / occt:6.2f}  "
               f"{agreement:+.1e}")  # fmt: skip
     if ratios:
-        median = statistics.median(ratios)
-        print(f"median of {len(ratios)} files: {median:.2f} × OpenCASCADE's read + BRepGProp (goal ≤ 3): "
-              f"{'met' if median <= 3 else 'NOT met'}; worst {max(ratios):.2f} ×")  # fmt: skip
+        median, over = statistics.median(ratios), sum(ratio > 3 for ratio in ratios)
+        print(
+            f"median of {len(ratios)} files: {median:.2f} × OpenCASCADE's read + BRepGProp; worst {max(ratios):.2f} ×"
+        )
+        print(f"each file ≤ 3 × (the goal): {'met' if not over else f'NOT met ({over} of {len(ratios)} over)'}")
 
 
 def bench_placements(count: int, repeat: int, folder: Path) -> None:
