@@ -208,11 +208,13 @@ def supervise(command: list[str]) -> int:
         stopped_by["signal"] = signum
         raise KeyboardInterrupt
 
+    from .outputs.signals import parent_death_signal
+
     previous = None
     if _in_main_thread():
         previous = signal.signal(signal.SIGTERM, on_sigterm)
     try:
-        child = subprocess.Popen(command, env=rerun_env(), preexec_fn=_parent_death_signal())
+        child = subprocess.Popen(command, env=rerun_env(), preexec_fn=parent_death_signal(signal.SIGTERM))
         try:
             code = child.wait()
         except KeyboardInterrupt:
@@ -240,20 +242,3 @@ def _in_main_thread() -> bool:
     import threading
 
     return threading.current_thread() is threading.main_thread()
-
-
-def _parent_death_signal():
-    """A ``preexec_fn`` asking Linux to SIGTERM the child if we die (``None`` elsewhere).
-
-    libc is loaded here, in the parent: the function run in the forked child only calls it.
-    """
-    if not sys.platform.startswith("linux"):
-        return None
-    import ctypes
-
-    try:
-        prctl = ctypes.CDLL(None, use_errno=True).prctl
-    except (OSError, AttributeError):
-        return None
-    PR_SET_PDEATHSIG = 1
-    return lambda: prctl(PR_SET_PDEATHSIG, signal.SIGTERM)

@@ -13,12 +13,14 @@ import json
 import os
 import re
 import shutil
+import signal
 import subprocess
 import time
 from pathlib import Path
 
 from .errors import MeshtumbleError
-from .replay import _parent_death_signal, _stop, free_port, rerun_env, rerun_executable
+from .outputs.signals import parent_death_signal
+from .replay import _stop, free_port, rerun_env, rerun_executable
 
 #: the web viewer's files as the rerun binary serves them: its page, its script and WebAssembly
 #: module, its icons
@@ -69,7 +71,7 @@ def viewer_files(*, timeout: float = VIEWER_START_TIMEOUT) -> dict[str, bytes]:
         stdin=subprocess.DEVNULL,
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
-        preexec_fn=_parent_death_signal(),
+        preexec_fn=parent_death_signal(signal.SIGTERM),
     )
     try:
         deadline = time.monotonic() + timeout

@@ -122,6 +122,11 @@ def surface_part(surface: Surface, request: SurfaceMethod) -> Part:
     return entry.build(surface, request)
 
 
+def _area(vertices: np.ndarray, faces: np.ndarray) -> float:
+    """The area (m²) of the surface ``faces`` on ``vertices``."""
+    return float(np.linalg.norm(mesh.doubled_area_vectors(vertices, faces), axis=1).sum()) / 2
+
+
 def own_volume(vertices: np.ndarray, faces: np.ndarray) -> float | None:
     """|signed volume| (m³) of a surface whose every edge is matched by one running the other
     way (a closed surface); None for an open one, whose signed volume depends on the point it is
@@ -144,7 +149,7 @@ def filled_volume(vertices: np.ndarray, faces: np.ndarray) -> float | None:
     if len(np.unique(keys)) != len(keys):
         return None
     patched = patch_holes(vertices, faces, find_holes(vertices, faces))
-    area = float(np.linalg.norm(mesh.doubled_area_vectors(vertices, faces), axis=1).sum()) / 2
+    area = _area(vertices, faces)
     volume = own_volume(patched.vertices, patched.faces)
     low, high = mesh.bounding_box(vertices[np.unique(faces)])
     if volume is None or not patched.area < MOSTLY_HOLES * area or not volume > 1e-9 * area * np.ptp(high - low):
@@ -299,7 +304,7 @@ def _winding(surface: Surface, request: SurfaceMethod) -> Part:
         said = "--solid winding: the surface is closed, so its winding solid is its own (crossings united)"
         return dataclasses.replace(part, notes=(*part.notes, said), method="winding", error_bound_rel=0.0)
     patched = patch_holes(vertices, faces, holes)
-    area = float(np.linalg.norm(mesh.doubled_area_vectors(vertices, faces), axis=1).sum()) / 2
+    area = _area(vertices, faces)
     if not patched.area < MOSTLY_HOLES * area:
         raise MeshtumbleError(
             f"{surface.where}: --solid winding: its {holes.count} hole{'s' * (holes.count != 1)} fanned shut are "
@@ -370,7 +375,7 @@ def _octree_part(surface: Surface, vertices, faces, winding, region, fans, said:
     )
     said = f"{said}; the octree measures the whole solid, as {str(cause).split(': ', 1)[-1]}"
     integrals = SurfaceIntegrals(cells.reference, 0.0, cells.volume, cells.first, cells.second)
-    area = float(np.linalg.norm(mesh.doubled_area_vectors(vertices, faces), axis=1).sum()) / 2
+    area = _area(vertices, faces)
     part = surface.part(vertices, faces, dataclasses.replace(integrals, area=area), warnings=surface.notes)
     return _winding_solid(surface, part, part.integrals, cells, said)
 

@@ -16,12 +16,11 @@ from __future__ import annotations
 import os
 import pickle
 import signal
-import sys
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from typing import Any
 
-from .signals import STOP_SIGNALS
+from .signals import STOP_SIGNALS, parent_death_signal
 
 __all__ = ["Pending", "beside", "started"]
 
@@ -56,6 +55,7 @@ class Pending:
 
 def started(work: Callable[[], Any]) -> Pending:
     """``work`` started in a forked child process (see the module docstring)."""
+    die_with_parent = parent_death_signal(signal.SIGKILL)
     read, write = os.pipe()
     pid = os.fork()
     if pid == 0:  # the child: do the work, send how it ended, and leave without unwinding the parent's frames
@@ -64,7 +64,8 @@ def started(work: Callable[[], Any]) -> Pending:
         try:
             for signum in STOP_SIGNALS:
                 signal.signal(signum, signal.SIG_DFL)
-            _die_with_parent()
+            if die_with_parent is not None:
+                die_with_parent()
             _report(write, False, work())
         except BaseException as exc:  # reported to the parent, which raises it
             code = 1
@@ -102,15 +103,3 @@ def _report(fd: int, failed: bool, value: Any) -> None:
         data = pickle.dumps((True, RuntimeError(f"{type(value).__name__}: {value}")))
     with os.fdopen(fd, "wb") as stream:
         stream.write(data)
-
-
-def _die_with_parent() -> None:
-    """On Linux, have the kernel kill this process when its parent ends (PR_SET_PDEATHSIG)."""
-    if not sys.platform.startswith("linux"):
-        return
-    import ctypes
-
-    try:
-        ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL)  # 1: PR_SET_PDEATHSIG
-    except (OSError, AttributeError):  # pragma: no cover - no prctl
-        pass

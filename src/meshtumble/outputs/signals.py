@@ -7,6 +7,7 @@ over a step that must not be cut in two (publishing a folder, removing a tempora
 from __future__ import annotations
 
 import signal
+import sys
 import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -89,3 +90,19 @@ def uninterrupted() -> Iterator[None]:
             _signals["pending"] = None
             _signals["stopping"] = True
             raise Interrupted(pending)
+
+
+def parent_death_signal(signum: int):
+    """A function that, called in a forked child, asks Linux to send it ``signum`` when its parent
+    dies (``PR_SET_PDEATHSIG``); None elsewhere. libc is loaded here, in the parent: the function
+    run in the child only calls it (a ``preexec_fn``, or the first thing a forked child does)."""
+    if not sys.platform.startswith("linux"):
+        return None
+    import ctypes
+
+    try:
+        prctl = ctypes.CDLL(None, use_errno=True).prctl
+    except (OSError, AttributeError):
+        return None
+    PR_SET_PDEATHSIG = 1
+    return lambda: prctl(PR_SET_PDEATHSIG, signum)
